@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.22)
+project(ece VERSION 0.1.0 LANGUAGES C CXX)
+
+# One build for everything: shared domain libraries are built once, the thin bus
+# layer and every service executable once per DDS vendor (suffix _fastdds / _cyclonedds).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(ECE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(ECE_BUILD_TESTS "Build tests and benchmarks" ON)
+# Development aid: build only some top-level folders (e.g. "common/ece_graph;services/grasp_planner").
+# Empty (the default) builds everything.
+set(ECE_ONLY "" CACHE STRING "Semicolon list of source folders to build; empty builds all")
+set(ECE_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with data/ and reference/")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(EceHelpers)
+
+enable_testing()
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+if(ECE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+
+# Order matters: libraries before their users.
+set(ECE_FOLDERS
+  idl
+  common/core
+  common/ece_graph
+  common/pointcloud
+  common/render
+  common/hybrid_automaton
+  common/robot
+  common/belief
+  common/policy
+  common/bus
+  common/service
+  services/perception
+  services/grasp_planner
+  services/motion_planner
+  tools
+  tests)
+
+foreach(folder IN LISTS ECE_FOLDERS)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/${folder}/CMakeLists.txt")
+    if(ECE_ONLY STREQUAL "" OR folder IN_LIST ECE_ONLY)
+      add_subdirectory(${folder})
+    endif()
+  endif()
+endforeach()

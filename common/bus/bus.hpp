@@ -1,0 +1,268 @@
+#pragma once
+// The typed bus API every service uses: Publisher<T>, Subscriber<T> (callback or polling),
+// Client<Req, Rep> / Server<Req, Rep> (request/reply with correlation ids and timeouts).
+// T is a message class generated from idl/ (see messages.hpp). Messages are encoded once,
+// here, to CDR; the linked backend (Fast DDS or Cyclone DDS) only moves the bytes.
+//
+//   auto p = ece::bus::createParticipant({.name = "perception"});
+//   ece::bus::Publisher<ece::msg::EceGraph> pub(*p, ece::bus::topics::kEceGraph);
+//   ece::bus::Subscriber<ece::msg::PointCloud> sub(*p, ece::bus::topics::kPoints,
+//       [](ece::msg::PointCloud&& cloud) { ... });
+
+#include "common/bus/cdr.hpp"
+#include "common/bus/messages.hpp"
+#include "common/bus/participant.hpp"
+#include "common/bus/topics.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace ece::bus {
+
+// A type may travel under another registered name when its layout is identical: our
+// PointCloud has PointCloud2's layout, so it reads a ROS 2 driver's topic.
+template <class T>
+bool wireCompatible(std::string_view type_name) {
+  if (type_name == kMessageName<T>) return true;
+  if constexpr (std::is_same_v<T, ece::msg::PointCloud>) {
+    return type_name == kMessageName<sensor_msgs::msg::dds_::PointCloud2_>;
+  }
+  return false;
+}
+
+template <class T>
+void checkWireType(const TopicSpec& spec) {
+  if (!wireCompatible<T>(spec.type)) {
+    throw std::logic_error("topic '" + std::string(spec.name) + "' carries '" + std::string(spec.type) + "', not '" +
+                           kMessageName<T> + "'");
+  }
+}
+
+bool waitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+
+ece::msg::Time timeNow();
+
+template <class T>
+class Publisher {
+ public:
+  Publisher(Participant& participant, const TopicSpec& spec) : topic_(spec.name) {
+    checkWireType<T>(spec);
+    writer_ = participant.createWriter(std::string(spec.name), std::string(spec.type), qosFor(spec.qos));
+  }
+  bool publish(const T& msg) {
+    const auto bytes = toCdr(msg);
+    return writer_->write(bytes.data(), bytes.size());
+  }
+  std::size_t matchedSubscribers() const { return writer_->matchedReaders(); }
+  bool waitForSubscribers(std::size_t n, std::chrono::milliseconds timeout) const {
+    return waitUntil([&] { return writer_->matchedReaders() >= n; }, timeout);
+  }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::string topic_;
+  std::unique_ptr<RawWriter> writer_;
+};
+
+template <class T>
+class Subscriber {
+ public:
+  using Callback = std::function<void(T&&)>;
+  using ErrorCallback = std::function<void(const std::string&)>;
+
+  // With a callback, samples are delivered on a vendor thread; without one they queue for
+  // take(). Samples that do not decode are dropped and reported to on_error.
+  Subscriber(Participant& participant, const TopicSpec& spec, Callback on_sample = {}, ErrorCallback on_error = {})
+      : state_(std::make_shared<State>()) {
+    checkWireType<T>(spec);
+    const Qos qos = qosFor(spec.qos);
+    state_->topic = std::string(spec.name);
+    state_->on_sample = std::move(on_sample);
+    state_->on_error = std::move(on_error);
+    // Polling queue bound: the history depth, or a large cap for keep-all topics.
+    state_->max_queue = qos.history == History::KeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
+    std::weak_ptr<State> weak = state_;
+    reader_ = participant.createReader(state_->topic, std::string(spec.type), qos,
+                                       [weak](RawSample&& s) {
+                                         if (auto st = weak.lock()) st->deliver(std::move(s));
+                                       });
+  }
+  ~Subscriber() { reader_.reset(); }  // stop callbacks before the state goes
+
+  std::optional<T> take() {
+    std::lock_guard lock(state_->mutex);
+    if (state_->queue.empty()) return std::nullopt;
+    T v = std::move(state_->queue.front());
+    state_->queue.pop_front();
+    return v;
+  }
+  std::optional<T> takeFor(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(state_->mutex);
+    if (!state_->cv.wait_for(lock, timeout, [&] { return !state_->queue.empty(); })) return std::nullopt;
+    T v = std::move(state_->queue.front());
+    state_->queue.pop_front();
+    return v;
+  }
+  std::size_t matchedPublishers() const { return reader_->matchedWriters(); }
+  bool waitForPublishers(std::size_t n, std::chrono::milliseconds timeout) const {
+    return waitUntil([&] { return reader_->matchedWriters() >= n; }, timeout);
+  }
+  std::uint64_t received() const { return state_->received.load(); }
+  std::uint64_t rejected() const { return state_->rejected.load(); }
+
+ private:
+  struct State {
+    std::string topic;
+    Callback on_sample;
+    ErrorCallback on_error;
+    std::size_t max_queue = 1;
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::deque<T> queue;
+    std::atomic<std::uint64_t> received{0};
+    std::atomic<std::uint64_t> rejected{0};
+
+    void deliver(RawSample&& s) {
+      T msg;
+      if (std::string err = fromCdr(s.bytes.data(), s.bytes.size(), msg); !err.empty()) {
+        ++rejected;
+        if (on_error) on_error(topic + ": " + err);
+        return;
+      }
+      ++received;
+      if (on_sample) {
+        on_sample(std::move(msg));
+        return;
+      }
+      {
+        std::lock_guard lock(mutex);
+        if (queue.size() >= max_queue) queue.pop_front();
+        queue.push_back(std::move(msg));
+      }
+      cv.notify_all();
+    }
+  };
+  std::shared_ptr<State> state_;
+  std::unique_ptr<RawReader> reader_;
+};
+
+std::string uniqueClientId(const std::string& name);
+
+// Request/reply over a pair of topics. Req and Rep carry an ece::msg::RequestId `request`
+// field: the client fills it, the server copies it into the reply.
+template <class Req, class Rep>
+class Client {
+ public:
+  Client(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic,
+         const std::string& name = "client")
+      : id_(uniqueClientId(name)),
+        state_(std::make_shared<State>()),
+        requests_(participant, request_topic),
+        replies_(participant, reply_topic, [st = std::weak_ptr<State>(state_), id = id_](Rep&& rep) {
+          auto s = st.lock();
+          if (!s || rep.request().client_id() != id) return;  // another client's reply
+          {
+            std::lock_guard lock(s->mutex);
+            s->replies[rep.request().sequence_number()] = std::move(rep);
+          }
+          s->cv.notify_all();
+        }) {}
+
+  // Both directions matched: a request sent now reaches a server whose reply can reach us.
+  bool waitForServer(std::chrono::milliseconds timeout) const {
+    return waitUntil([&] { return requests_.matchedSubscribers() > 0 && replies_.matchedPublishers() > 0; }, timeout);
+  }
+
+  // Sends the request and waits for its reply. nullopt on timeout (error says why).
+  std::optional<Rep> call(Req request, std::chrono::milliseconds timeout, std::string* error = nullptr) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const std::uint64_t seq = ++sequence_;
+    request.request().client_id(id_);
+    request.request().sequence_number(seq);
+    if (!requests_.publish(request)) {
+      if (error) *error = "request could not be written on '" + requests_.topic() + "'";
+      return std::nullopt;
+    }
+    std::unique_lock lock(state_->mutex);
+    if (!state_->cv.wait_until(lock, deadline, [&] { return state_->replies.count(seq) > 0; })) {
+      if (error) *error = "no reply on the reply topic within " + std::to_string(timeout.count()) + " ms";
+      return std::nullopt;
+    }
+    Rep rep = std::move(state_->replies[seq]);
+    state_->replies.erase(seq);
+    return rep;
+  }
+  const std::string& id() const { return id_; }
+
+ private:
+  struct State {
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::map<std::uint64_t, Rep> replies;
+  };
+  std::string id_;
+  std::shared_ptr<State> state_;
+  std::atomic<std::uint64_t> sequence_{0};
+  Publisher<Req> requests_;
+  Subscriber<Rep> replies_;
+};
+
+// Serves requests one at a time on its own thread (handlers may take seconds, e.g. planning,
+// and must not block the vendor's listener thread).
+template <class Req, class Rep>
+class Server {
+ public:
+  using Handler = std::function<Rep(const Req&)>;
+
+  Server(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic, Handler handler)
+      : handler_(std::move(handler)),
+        replies_(participant, reply_topic),
+        requests_(participant, request_topic) {
+    worker_ = std::thread([this] { run(); });
+  }
+  ~Server() {
+    stop_ = true;
+    worker_.join();
+  }
+  std::uint64_t served() const { return served_.load(); }
+
+ private:
+  void run() {
+    while (!stop_) {
+      auto req = requests_.takeFor(std::chrono::milliseconds(50));
+      if (!req) continue;
+      Rep rep;
+      try {
+        rep = handler_(*req);
+      } catch (const std::exception& e) {
+        rep = Rep();
+        if constexpr (requires { rep.error(std::string()); rep.success(false); }) {
+          rep.success(false);
+          rep.error(std::string("internal error: ") + e.what());
+        }
+      }
+      rep.request(req->request());
+      rep.header().stamp(timeNow());
+      replies_.publish(rep);
+      ++served_;
+    }
+  }
+  Handler handler_;
+  Publisher<Rep> replies_;
+  Subscriber<Req> requests_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> served_{0};
+  std::thread worker_;
+};
+
+}  // namespace ece::bus

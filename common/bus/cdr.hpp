@@ -1,0 +1,51 @@
+#pragma once
+// CDR encoding of generated message types: XCDR1 (plain CDR), little endian, with the
+// 4-byte encapsulation header 00 01 00 00 — what Fast DDS 2.9, Cyclone DDS 0.10 and ROS 2
+// all read for @final types.
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastcdr/exceptions/Exception.h>
+
+#include <cstdint>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace ece::bus {
+
+template <class T>
+std::vector<std::uint8_t> toCdr(const T& msg) {
+  std::vector<std::uint8_t> buf(4 + T::getCdrSerializedSize(msg));
+  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.serialize_encapsulation();
+  msg.serialize(cdr);
+  buf.resize(cdr.getSerializedDataLength());
+  return buf;
+}
+
+// Decodes `size` bytes into `out`. Returns "" on success, else why the bytes are not a T.
+template <class T>
+std::string fromCdr(const std::uint8_t* data, std::size_t size, T& out) {
+  if (size < 4) return "sample of " + std::to_string(size) + " bytes has no encapsulation header";
+  if (data[0] != 0 || data[1] > 1) {
+    return "unsupported encapsulation " + std::to_string(data[0]) + "," + std::to_string(data[1]) +
+           " (expected plain CDR, XCDR1)";
+  }
+  try {
+    eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(const_cast<std::uint8_t*>(data)), size);
+    eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+    cdr.read_encapsulation();
+    out.deserialize(cdr);
+  } catch (const eprosima::fastcdr::exception::Exception& e) {
+    return std::string("malformed CDR: ") + e.what();
+  } catch (const std::bad_alloc&) {
+    return "malformed CDR: a sequence length exceeds available memory";
+  } catch (const std::length_error&) {
+    return "malformed CDR: a sequence length is too large";
+  }
+  return "";
+}
+
+}  // namespace ece::bus

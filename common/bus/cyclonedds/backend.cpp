@@ -1,0 +1,397 @@
+// Cyclone DDS 0.10 backend. A custom sertype whose samples are CDR byte strings: the bytes
+// the typed layer serialized go on the wire unchanged and received bytes come back
+// unchanged (the route ROS 2's Cyclone layer takes), so no idlc descriptor is needed at run
+// time and both backends share one message representation. The sertype offers no XTypes
+// type information, so endpoints match on the type name, as with Fast DDS 2.9.
+
+#include "common/bus/participant.hpp"
+
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
+#include <dds/ddsi/ddsi_sertype.h>
+#include <dds/ddsi/q_radmin.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace ece::bus {
+namespace {
+
+struct RawSerdata : ddsi_serdata {
+  std::vector<unsigned char> bytes;
+};
+
+RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
+  auto* d = new RawSerdata();
+  ddsi_serdata_init(d, type, kind);
+  return d;
+}
+
+// ---- serdata ops -------------------------------------------------------------------------
+bool sdEqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }  // keyless
+uint32_t sdGetSize(const ddsi_serdata* d) { return static_cast<uint32_t>(static_cast<const RawSerdata*>(d)->bytes.size()); }
+
+ddsi_serdata* sdFromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* frag, size_t size) {
+  auto* d = newSerdata(type, kind);
+  d->bytes.resize(size);
+  uint32_t off = 0;
+  // Fragments may overlap; copy only the bytes each one adds.
+  for (; frag; frag = frag->nextfrag) {
+    if (frag->maxp1 > off) {
+      const unsigned char* payload = NN_RMSG_PAYLOADOFF(frag->rmsg, NN_RDATA_PAYLOAD_OFF(frag));
+      std::memcpy(d->bytes.data() + off, payload + (off - frag->min), frag->maxp1 - off);
+      off = frag->maxp1;
+    }
+  }
+  return d;
+}
+
+ddsi_serdata* sdFromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
+                           const ddsrt_iovec_t* iov, size_t size) {
+  auto* d = newSerdata(type, kind);
+  d->bytes.reserve(size);
+  for (ddsrt_msg_iovlen_t i = 0; i < niov; ++i) {
+    auto* p = static_cast<const unsigned char*>(iov[i].iov_base);
+    d->bytes.insert(d->bytes.end(), p, p + iov[i].iov_len);
+  }
+  return d;
+}
+
+ddsi_serdata* sdFromKeyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return newSerdata(type, SDK_KEY); }
+
+// A "sample" of this sertype is a std::vector<unsigned char> holding CDR bytes.
+ddsi_serdata* sdFromSample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
+  auto* d = newSerdata(type, kind);
+  if (kind == SDK_DATA) d->bytes = *static_cast<const std::vector<unsigned char>*>(sample);
+  return d;
+}
+
+void sdToSer(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
+  std::memcpy(buf, static_cast<const RawSerdata*>(d)->bytes.data() + off, sz);
+}
+
+ddsi_serdata* sdToSerRef(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
+  ref->iov_base = const_cast<unsigned char*>(static_cast<const RawSerdata*>(d)->bytes.data() + off);
+  ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
+  return ddsi_serdata_ref(d);
+}
+
+void sdToSerUnref(ddsi_serdata* d, const ddsrt_iovec_t*) { ddsi_serdata_unref(d); }
+
+bool sdToSample(const ddsi_serdata* d, void* sample, void**, void*) {
+  *static_cast<std::vector<unsigned char>*>(sample) = static_cast<const RawSerdata*>(d)->bytes;
+  return true;
+}
+
+ddsi_serdata* sdToUntyped(const ddsi_serdata* d) {
+  // Untyped serdata carry only the key; keyless types have none.
+  auto* u = newSerdata(d->type, SDK_KEY);
+  u->type = nullptr;
+  return u;
+}
+
+bool sdUntypedToSample(const ddsi_sertype*, const ddsi_serdata*, void*, void**, void*) { return true; }
+void sdFree(ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); }
+size_t sdPrint(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) {
+  return static_cast<size_t>(std::snprintf(buf, size, "<%zu CDR bytes>", static_cast<const RawSerdata*>(d)->bytes.size()));
+}
+void sdGetKeyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) { std::memset(buf, 0, sizeof(*buf)); }
+
+const ddsi_serdata_ops kSerdataOps = [] {
+  ddsi_serdata_ops ops{};
+  ops.eqkey = sdEqkey;
+  ops.get_size = sdGetSize;
+  ops.from_ser = sdFromSer;
+  ops.from_ser_iov = sdFromSerIov;
+  ops.from_keyhash = sdFromKeyhash;
+  ops.from_sample = sdFromSample;
+  ops.to_ser = sdToSer;
+  ops.to_ser_ref = sdToSerRef;
+  ops.to_ser_unref = sdToSerUnref;
+  ops.to_sample = sdToSample;
+  ops.to_untyped = sdToUntyped;
+  ops.untyped_to_sample = sdUntypedToSample;
+  ops.free = sdFree;
+  ops.print = sdPrint;
+  ops.get_keyhash = sdGetKeyhash;
+  return ops;
+}();
+
+// ---- sertype ops -------------------------------------------------------------------------
+using Sample = std::vector<unsigned char>;
+
+void stFree(ddsi_sertype* st) {
+  ddsi_sertype_fini(st);
+  delete st;
+}
+void stZeroSamples(const ddsi_sertype*, void* samples, size_t count) {
+  auto* s = static_cast<Sample*>(samples);
+  for (size_t i = 0; i < count; ++i) s[i].clear();
+}
+void stReallocSamples(void** ptrs, const ddsi_sertype*, void* old, size_t oldcount, size_t count) {
+  auto* fresh = new Sample[count];
+  auto* prev = static_cast<Sample*>(old);
+  for (size_t i = 0; i < std::min(oldcount, count); ++i) fresh[i] = std::move(prev[i]);
+  delete[] prev;
+  for (size_t i = 0; i < count; ++i) ptrs[i] = &fresh[i];
+}
+void stFreeSamples(const ddsi_sertype*, void** ptrs, size_t count, dds_free_op_t op) {
+  if (count == 0) return;
+  auto* s = static_cast<Sample*>(ptrs[0]);
+  for (size_t i = 0; i < count; ++i) s[i].clear();
+  if (op & DDS_FREE_ALL_BIT) delete[] s;
+}
+bool stEqual(const ddsi_sertype*, const ddsi_sertype*) { return true; }  // names compared by Cyclone
+uint32_t stHash(const ddsi_sertype*) { return 0; }
+size_t stSerializedSize(const ddsi_sertype*, const void* sample) { return static_cast<const Sample*>(sample)->size(); }
+bool stSerializeInto(const ddsi_sertype*, const void* sample, void* dst, size_t size) {
+  const auto* s = static_cast<const Sample*>(sample);
+  if (size < s->size()) return false;
+  std::memcpy(dst, s->data(), s->size());
+  return true;
+}
+
+const ddsi_sertype_ops kSertypeOps = [] {
+  ddsi_sertype_ops ops{};
+  ops.version = ddsi_sertype_v0;
+  ops.free = stFree;
+  ops.zero_samples = stZeroSamples;
+  ops.realloc_samples = stReallocSamples;
+  ops.free_samples = stFreeSamples;
+  ops.equal = stEqual;
+  ops.hash = stHash;
+  ops.get_serialized_size = stSerializedSize;
+  ops.serialize_into = stSerializeInto;
+  return ops;
+}();
+
+ddsi_sertype* newSertype(const std::string& type_name) {
+  auto* st = new ddsi_sertype();
+  ddsi_sertype_init(st, type_name.c_str(), &kSertypeOps, &kSerdataOps, /*topickind_no_key=*/true);
+  st->allowed_data_representation = DDS_DATA_REPRESENTATION_FLAG_XCDR1;
+  return st;
+}
+
+// ---- entities ----------------------------------------------------------------------------
+std::string ret(dds_return_t rc) { return dds_strretcode(rc); }
+
+dds_qos_t* makeQos(const Qos& q) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, q.reliability == Reliability::Reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_SECS(2));
+  dds_qset_durability(qos, q.durability == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, q.history == History::KeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST, q.depth);
+  dds_data_representation_id_t rep[] = {DDS_DATA_REPRESENTATION_XCDR1};
+  dds_qset_data_representation(qos, 1, rep);
+  return qos;
+}
+
+class CycloneWriter final : public RawWriter {
+ public:
+  CycloneWriter(dds_entity_t w, const ddsi_sertype* st) : writer_(w), sertype_(st) {}
+  ~CycloneWriter() override { dds_delete(writer_); }
+  bool write(const std::uint8_t* data, std::size_t size) override {
+    if (size < 4) return false;
+    auto* d = newSerdata(sertype_, SDK_DATA);
+    d->bytes.assign(data, data + size);
+    d->timestamp.v = dds_time();
+    d->statusinfo = 0;
+    return dds_writecdr(writer_, d) == DDS_RETCODE_OK;  // takes ownership of d
+  }
+  std::size_t matchedReaders() const override {
+    dds_publication_matched_status_t st{};
+    dds_get_publication_matched_status(writer_, &st);
+    return st.current_count;
+  }
+
+ private:
+  dds_entity_t writer_;
+  const ddsi_sertype* sertype_;
+};
+
+class CycloneReader final : public RawReader {
+ public:
+  explicit CycloneReader(RawCallback cb) : cb_(std::move(cb)) {}
+  ~CycloneReader() override {
+    if (reader_ > 0) dds_delete(reader_);
+  }
+  void attach(dds_entity_t r) { reader_ = r; }
+  std::size_t matchedWriters() const override {
+    dds_subscription_matched_status_t st{};
+    dds_get_subscription_matched_status(reader_, &st);
+    return st.current_count;
+  }
+  static void onData(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<CycloneReader*>(arg);
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    while (dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE) == 1) {
+      if (info.valid_data) {
+        RawSample s;
+        s.bytes = std::move(static_cast<RawSerdata*>(sd)->bytes);
+        s.source_timestamp_ns = info.source_timestamp;
+        self->cb_(std::move(s));
+      }
+      ddsi_serdata_unref(sd);
+    }
+  }
+
+ private:
+  RawCallback cb_;
+  dds_entity_t reader_ = 0;
+};
+
+// Explicitly created domains (with our XML), shared by participants of one process.
+std::mutex g_domains_mutex;
+std::map<int, std::pair<dds_entity_t, int>> g_domains;  // id -> (domain handle, participants)
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& options) {
+    domain_ = resolveDomainId(options.domain_id);
+    const std::string profile = defaultProfilePath(options, "CYCLONEDDS_URI", "cyclonedds.xml");
+    if (!profile.empty()) {
+      std::lock_guard lock(g_domains_mutex);
+      auto& entry = g_domains[domain_];
+      if (entry.second == 0) {
+        const std::string uri = "file://" + profile;
+        dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain_), uri.c_str());
+        if (d < 0) {
+          g_domains.erase(domain_);
+          throw std::runtime_error("Cyclone DDS could not create domain " + std::to_string(domain_) + " from '" +
+                                   profile + "': " + ret(d));
+        }
+        entry.first = d;
+      }
+      ++entry.second;
+      owns_domain_ = true;
+    }
+    dds_qos_t* qos = dds_create_qos();
+    dds_qset_entity_name(qos, options.name.c_str());
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_), qos, nullptr);
+    dds_delete_qos(qos);
+    if (participant_ < 0) {
+      releaseDomain();
+      throw std::runtime_error("Cyclone DDS could not create a participant on domain " + std::to_string(domain_) +
+                               ": " + ret(participant_));
+    }
+    dds_get_guid(participant_, &guid_);
+    pub_discovery_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+    sub_discovery_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+  }
+
+  ~CycloneParticipant() override {
+    dds_delete(participant_);
+    releaseDomain();
+  }
+
+  const char* vendor() const override { return "cyclonedds"; }
+  int domainId() const override { return domain_; }
+
+  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type,
+                                          const Qos& qos) override {
+    std::lock_guard lock(mutex_);
+    auto [t, st] = topicFor(topic, type);
+    dds_qos_t* q = makeQos(qos);
+    dds_entity_t w = dds_create_writer(participant_, t, q, nullptr);
+    dds_delete_qos(q);
+    if (w < 0) throw std::runtime_error("Cyclone DDS could not create a writer on '" + topic + "': " + ret(w));
+    return std::make_unique<CycloneWriter>(w, st);
+  }
+
+  std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type, const Qos& qos,
+                                          RawCallback on_sample) override {
+    std::lock_guard lock(mutex_);
+    auto [t, st] = topicFor(topic, type);
+    (void)st;
+    auto reader = std::make_unique<CycloneReader>(std::move(on_sample));
+    dds_qos_t* q = makeQos(qos);
+    dds_listener_t* l = dds_create_listener(reader.get());
+    dds_lset_data_available(l, &CycloneReader::onData);
+    dds_entity_t r = dds_create_reader(participant_, t, q, l);
+    dds_delete_listener(l);
+    dds_delete_qos(q);
+    if (r < 0) throw std::runtime_error("Cyclone DDS could not create a reader on '" + topic + "': " + ret(r));
+    reader->attach(r);
+    return reader;
+  }
+
+  std::vector<EndpointInfo> discoveredEndpoints() const override {
+    std::vector<EndpointInfo> out;
+    collect(pub_discovery_, true, out);
+    collect(sub_discovery_, false, out);
+    return out;
+  }
+
+ private:
+  void collect(dds_entity_t rd, bool writers, std::vector<EndpointInfo>& out) const {
+    constexpr int kMax = 256;
+    void* samples[kMax] = {nullptr};
+    dds_sample_info_t infos[kMax];
+    const int n = dds_read(rd, samples, infos, kMax, kMax);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (std::memcmp(e->participant_key.v, guid_.v, 12) == 0) continue;  // our own endpoints
+      char hex[33];
+      for (int b = 0; b < 16; ++b) std::snprintf(hex + 2 * b, 3, "%02x", e->key.v[b]);
+      out.push_back(EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers});
+    }
+    if (n > 0) dds_return_loan(rd, samples, n);
+  }
+
+  std::pair<dds_entity_t, const ddsi_sertype*> topicFor(const std::string& topic, const std::string& type) {
+    if (auto it = topics_.find(topic); it != topics_.end()) {
+      if (it->second.type != type) {
+        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second.type + "', not '" + type + "'");
+      }
+      return {it->second.topic, it->second.sertype};
+    }
+    ddsi_sertype* st = newSertype(type);
+    dds_entity_t t = dds_create_topic_sertype(participant_, topic.c_str(), &st, nullptr, nullptr, nullptr);
+    if (t < 0) {
+      // On failure Cyclone leaves the sertype with us.
+      ddsi_sertype_free(st);
+      throw std::runtime_error("Cyclone DDS could not create topic '" + topic + "' of type '" + type + "': " + ret(t));
+    }
+    topics_[topic] = TopicEntry{t, st, type};
+    return {t, st};
+  }
+
+  void releaseDomain() {
+    if (!owns_domain_) return;
+    std::lock_guard lock(g_domains_mutex);
+    auto it = g_domains.find(domain_);
+    if (it != g_domains.end() && --it->second.second == 0) {
+      dds_delete(it->second.first);
+      g_domains.erase(it);
+    }
+    owns_domain_ = false;
+  }
+
+  struct TopicEntry {
+    dds_entity_t topic;
+    const ddsi_sertype* sertype;
+    std::string type;
+  };
+  int domain_ = 0;
+  bool owns_domain_ = false;
+  dds_entity_t participant_ = 0;
+  dds_guid_t guid_{};
+  dds_entity_t pub_discovery_ = 0;
+  dds_entity_t sub_discovery_ = 0;
+  std::mutex mutex_;
+  std::map<std::string, TopicEntry> topics_;
+};
+
+}  // namespace
+
+std::shared_ptr<Participant> createParticipant(const ParticipantOptions& options) {
+  return std::make_shared<CycloneParticipant>(options);
+}
+
+}  // namespace ece::bus

@@ -1,0 +1,302 @@
+// Fast DDS 2.9 backend. Carries CDR bytes through a raw TopicDataType so that the bytes
+// written are exactly what the typed layer serialized (the same bytes the Cyclone backend
+// sends), registered under the IDL's fully scoped type name.
+
+#include "common/bus/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+namespace ece::bus {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+struct RawBuffer {
+  // Write side: borrowed view of the caller's bytes. Read side: owned copy.
+  const std::uint8_t* view = nullptr;
+  std::size_t view_size = 0;
+  std::vector<std::uint8_t> owned;
+};
+
+class RawType final : public dds::TopicDataType {
+ public:
+  explicit RawType(const std::string& name) {
+    setName(name.c_str());
+    // Initial payload size; PREALLOCATED_WITH_REALLOC lets payloads grow past it.
+    m_typeSize = 4 + 4096;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
+    auto* b = static_cast<RawBuffer*>(data);
+    if (b->view_size < 4 || payload->max_size < b->view_size) return false;
+    std::memcpy(payload->data, b->view, b->view_size);
+    payload->length = static_cast<std::uint32_t>(b->view_size);
+    // Byte 1 of the encapsulation header: 0 big endian, 1 little endian (CDR_BE/CDR_LE).
+    payload->encapsulation = (b->view[1] & 1) ? CDR_LE : CDR_BE;
+    return true;
+  }
+  bool deserialize(rtps::SerializedPayload_t* payload, void* data) override {
+    auto* b = static_cast<RawBuffer*>(data);
+    b->owned.assign(payload->data, payload->data + payload->length);
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    auto* b = static_cast<RawBuffer*>(data);
+    return [b] { return static_cast<std::uint32_t>(b->view_size); };
+  }
+  void* createData() override { return new RawBuffer(); }
+  void deleteData(void* data) override { delete static_cast<RawBuffer*>(data); }
+  bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+std::string guidToString(const rtps::GUID_t& g) {
+  std::ostringstream os;
+  os << std::hex;
+  for (auto b : g.guidPrefix.value) os << (b < 16 ? "0" : "") << static_cast<int>(b);
+  for (auto b : g.entityId.value) os << (b < 16 ? "0" : "") << static_cast<int>(b);
+  return os.str();
+}
+
+void applyQos(const Qos& q, dds::ReliabilityQosPolicy& rel, dds::DurabilityQosPolicy& dur,
+              dds::HistoryQosPolicy& hist) {
+  rel.kind = q.reliability == Reliability::Reliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                    : dds::BEST_EFFORT_RELIABILITY_QOS;
+  dur.kind = q.durability == Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                        : dds::VOLATILE_DURABILITY_QOS;
+  hist.kind = q.history == History::KeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  hist.depth = q.depth;
+}
+
+class FastParticipant;
+
+class FastWriter final : public RawWriter {
+ public:
+  FastWriter(dds::Publisher* pub, dds::DataWriter* w) : pub_(pub), writer_(w) {}
+  ~FastWriter() override { pub_->delete_datawriter(writer_); }
+  bool write(const std::uint8_t* data, std::size_t size) override {
+    RawBuffer b;
+    b.view = data;
+    b.view_size = size;
+    return writer_->write(&b);
+  }
+  std::size_t matchedReaders() const override {
+    dds::PublicationMatchedStatus st;
+    writer_->get_publication_matched_status(st);
+    return static_cast<std::size_t>(st.current_count);
+  }
+
+ private:
+  dds::Publisher* pub_;
+  dds::DataWriter* writer_;
+};
+
+class ReaderListener final : public dds::DataReaderListener {
+ public:
+  explicit ReaderListener(RawCallback cb) : cb_(std::move(cb)) {}
+  void on_data_available(dds::DataReader* reader) override {
+    RawBuffer b;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&b, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      RawSample s;
+      s.bytes = std::move(b.owned);
+      s.source_timestamp_ns = info.source_timestamp.to_ns();
+      cb_(std::move(s));
+      b.owned.clear();
+    }
+  }
+
+ private:
+  RawCallback cb_;
+};
+
+class FastReader final : public RawReader {
+ public:
+  FastReader(dds::Subscriber* sub, dds::DataReader* r, std::unique_ptr<ReaderListener> l)
+      : sub_(sub), reader_(r), listener_(std::move(l)) {}
+  ~FastReader() override {
+    reader_->set_listener(nullptr);
+    sub_->delete_datareader(reader_);
+  }
+  std::size_t matchedWriters() const override {
+    dds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return static_cast<std::size_t>(st.current_count);
+  }
+
+ private:
+  dds::Subscriber* sub_;
+  dds::DataReader* reader_;
+  std::unique_ptr<ReaderListener> listener_;
+};
+
+class DiscoveryListener final : public dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(dds::DomainParticipant* self, rtps::WriterDiscoveryInfo&& info) override {
+    if (info.info.guid().guidPrefix == self->guid().guidPrefix) return;  // our own endpoint
+    update(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), true,
+           info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
+               info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER);
+  }
+  void on_subscriber_discovery(dds::DomainParticipant* self, rtps::ReaderDiscoveryInfo&& info) override {
+    if (info.info.guid().guidPrefix == self->guid().guidPrefix) return;  // our own endpoint
+    update(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), false,
+           info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
+               info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER);
+  }
+  std::vector<EndpointInfo> snapshot() const {
+    std::lock_guard lock(mutex_);
+    std::vector<EndpointInfo> out;
+    for (const auto& [k, v] : endpoints_) out.push_back(v);
+    return out;
+  }
+
+ private:
+  void update(const rtps::GUID_t& guid, std::string topic, std::string type, bool writer, bool alive) {
+    std::string id = guidToString(guid);
+    std::lock_guard lock(mutex_);
+    if (!alive) {
+      endpoints_.erase(id);
+      return;
+    }
+    endpoints_[id] = EndpointInfo{std::move(topic), std::move(type),
+                                  vendorFromGuidPrefix(guid.guidPrefix.value[0], guid.guidPrefix.value[1]), id,
+                                  writer};
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, EndpointInfo> endpoints_;
+};
+
+class FastParticipant final : public Participant {
+ public:
+  explicit FastParticipant(const ParticipantOptions& options) {
+    domain_ = resolveDomainId(options.domain_id);
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos pqos = factory->get_default_participant_qos();
+    const std::string profile = defaultProfilePath(options, "FASTRTPS_DEFAULT_PROFILES_FILE", "fastdds.xml");
+    if (!profile.empty()) {
+      loadProfilesOnce(profile);
+      if (factory->get_participant_qos_from_profile("ece_participant", pqos) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("Fast DDS profile file '" + profile + "' has no participant profile 'ece_participant'");
+      }
+    }
+    pqos.name(options.name);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_), pqos, &discovery_,
+                                               dds::StatusMask::none());
+    if (!participant_) throw std::runtime_error("Fast DDS could not create a participant on domain " + std::to_string(domain_));
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher_ || !subscriber_) throw std::runtime_error("Fast DDS could not create publisher/subscriber");
+  }
+
+  ~FastParticipant() override {
+    participant_->set_listener(nullptr);
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  const char* vendor() const override { return "fastdds"; }
+  int domainId() const override { return domain_; }
+
+  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type,
+                                          const Qos& qos) override {
+    std::lock_guard lock(mutex_);
+    dds::Topic* t = topicFor(topic, type);
+    dds::DataWriterQos wq = publisher_->get_default_datawriter_qos();
+    applyQos(qos, wq.reliability(), wq.durability(), wq.history());
+    wq.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(2, 0);
+    wq.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, kHeartbeatPeriodMs * 1000000u);
+    wq.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
+    wq.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+    dds::DataWriter* w = publisher_->create_datawriter(t, wq, nullptr, dds::StatusMask::none());
+    if (!w) throw std::runtime_error("Fast DDS could not create a writer on '" + topic + "'");
+    return std::make_unique<FastWriter>(publisher_, w);
+  }
+
+  std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type, const Qos& qos,
+                                          RawCallback on_sample) override {
+    std::lock_guard lock(mutex_);
+    dds::Topic* t = topicFor(topic, type);
+    dds::DataReaderQos rq = subscriber_->get_default_datareader_qos();
+    applyQos(qos, rq.reliability(), rq.durability(), rq.history());
+    rq.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    rq.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
+    auto listener = std::make_unique<ReaderListener>(std::move(on_sample));
+    dds::DataReader* r = subscriber_->create_datareader(t, rq, listener.get(), dds::StatusMask::data_available());
+    if (!r) throw std::runtime_error("Fast DDS could not create a reader on '" + topic + "'");
+    return std::make_unique<FastReader>(subscriber_, r, std::move(listener));
+  }
+
+  std::vector<EndpointInfo> discoveredEndpoints() const override { return discovery_.snapshot(); }
+
+ private:
+  static void loadProfilesOnce(const std::string& path) {
+    static std::mutex m;
+    static std::map<std::string, bool> loaded;
+    std::lock_guard lock(m);
+    if (loaded[path]) return;
+    if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS could not load profile file '" + path + "'");
+    }
+    loaded[path] = true;
+  }
+
+  dds::Topic* topicFor(const std::string& topic, const std::string& type) {
+    if (auto it = topics_.find(topic); it != topics_.end()) {
+      if (it->second->get_type_name() != type) {
+        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second->get_type_name() +
+                                 "', not '" + type + "'");
+      }
+      return it->second;
+    }
+    if (!participant_->find_type(type).empty()) {
+      // registered already by another topic of the same type
+    } else {
+      dds::TypeSupport ts(new RawType(type));
+      if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("Fast DDS could not register type '" + type + "'");
+      }
+    }
+    dds::Topic* t = participant_->create_topic(topic, type, dds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("Fast DDS could not create topic '" + topic + "'");
+    topics_[topic] = t;
+    return t;
+  }
+
+  int domain_ = 0;
+  DiscoveryListener discovery_;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+}  // namespace
+
+std::shared_ptr<Participant> createParticipant(const ParticipantOptions& options) {
+  return std::make_shared<FastParticipant>(options);
+}
+
+}  // namespace ece::bus

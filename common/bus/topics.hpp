@@ -1,0 +1,69 @@
+#pragma once
+// The topic registry: every topic of the system with its wire type and QoS profile.
+// Services, the logger and the `ece` tool all look topics up here, so a name is spelled once.
+
+#include "common/bus/qos.hpp"
+
+#include <span>
+#include <string_view>
+
+namespace ece::bus {
+
+struct TopicSpec {
+  std::string_view name;         // DDS topic name
+  std::string_view type;         // registered type name, identical for both vendors
+  QosProfile qos;
+  std::string_view description;
+};
+
+namespace topics {
+// Sensor data
+inline constexpr TopicSpec kPoints{"ece/points", "ece::msg::PointCloud", QosProfile::Sensor,
+                                   "camera / simulator point cloud (PointCloud2 layout)"};
+inline constexpr TopicSpec kRosPoints{"rt/points", "sensor_msgs::msg::dds_::PointCloud2_", QosProfile::Sensor,
+                                      "a ROS 2 driver's /points topic, as ROS 2 names it on DDS"};
+inline constexpr TopicSpec kDepth{"ece/depth", "ece::msg::DepthImage", QosProfile::Sensor,
+                                  "depth image with pinhole intrinsics"};
+inline constexpr TopicSpec kJointStates{"ece/joint_states", "ece::msg::JointState", QosProfile::Sensor,
+                                        "measured joint positions/velocities/efforts"};
+inline constexpr TopicSpec kWrench{"ece/wrench", "ece::msg::WrenchStamped", QosProfile::Sensor,
+                                   "measured wrist force/torque"};
+// Perception and planning state
+inline constexpr TopicSpec kEceGraph{"ece/ece_graph", "ece::msg::EceGraph", QosProfile::State,
+                                     "latest ECE graph from perception"};
+inline constexpr TopicSpec kBelief{"ece/belief", "ece::msg::Belief", QosProfile::State,
+                                   "executor's current belief"};
+inline constexpr TopicSpec kPolicy{"ece/policy", "ece::msg::Policy", QosProfile::State,
+                                   "policy being executed"};
+// Request/reply pairs
+inline constexpr TopicSpec kPlanRequest{"ece/plan/request", "ece::msg::PlanRequest", QosProfile::Command,
+                                        "motion planning requests"};
+inline constexpr TopicSpec kPlanReply{"ece/plan/reply", "ece::msg::PlanResult", QosProfile::Command,
+                                      "motion planning results"};
+inline constexpr TopicSpec kGraspRequest{"ece/grasp/request", "ece::msg::GraspRequest", QosProfile::Command,
+                                         "grasp planning requests"};
+inline constexpr TopicSpec kGraspReply{"ece/grasp/reply", "ece::msg::GraspPlan", QosProfile::Command,
+                                       "grasp plans"};
+// Execution
+inline constexpr TopicSpec kRobotCommand{"ece/robot_command", "ece::msg::RobotCommand", QosProfile::Command,
+                                         "commands to the robot (or simulator)"};
+inline constexpr TopicSpec kContactEvents{"ece/contact_events", "ece::msg::ContactEvent", QosProfile::Event,
+                                          "contact made/lost events"};
+inline constexpr TopicSpec kExecutionEvents{"ece/execution_events", "ece::msg::ExecutionEvent", QosProfile::Event,
+                                            "executor mode switches, safety stops, outcomes"};
+// Tasks
+inline constexpr TopicSpec kTaskOrder{"ece/task/order", "ece::msg::TaskOrder", QosProfile::Command,
+                                      "orders such as 'pick 4 from bin'"};
+inline constexpr TopicSpec kTaskStatus{"ece/task/status", "ece::msg::TaskStatus", QosProfile::State,
+                                       "task manager state"};
+// Health
+inline constexpr TopicSpec kHeartbeat{"ece/heartbeat", "ece::msg::Heartbeat", QosProfile::Sensor,
+                                      "1 Hz liveliness of every process"};
+inline constexpr TopicSpec kHealth{"ece/health", "ece::msg::Health", QosProfile::Event,
+                                   "rejected input and health changes, with reasons"};
+}  // namespace topics
+
+std::span<const TopicSpec> topicRegistry();
+const TopicSpec* findTopic(std::string_view name);
+
+}  // namespace ece::bus
