@@ -1,5 +1,7 @@
 #include "common/bus/bus.hpp"
 
+#include "common/idl/dynamic.hpp"
+
 #include <unistd.h>
 
 #include <random>
@@ -22,6 +24,22 @@ ece::msg::Time timeNow() {
   t.sec(static_cast<std::int32_t>(ns / 1000000000));
   t.nanosec(static_cast<std::uint32_t>(ns % 1000000000));
   return t;
+}
+
+std::string checkWire(std::string_view type_name, const std::vector<std::uint8_t>& bytes) {
+  // Loaded once; without the IDL files (a broken install) every sample is refused with the
+  // reason rather than decoded unchecked.
+  static const auto registry = []() -> std::pair<std::unique_ptr<ece::idl::TypeRegistry>, std::string> {
+    try {
+      return {std::make_unique<ece::idl::TypeRegistry>(ece::idl::TypeRegistry::fromDirectory(ECE_IDL_DIR)), ""};
+    } catch (const std::exception& e) {
+      return {nullptr, std::string("cannot load the IDL to check samples: ") + e.what()};
+    }
+  }();
+  if (!registry.first) return registry.second;
+  const auto* type = registry.first->find(std::string(type_name));
+  if (!type) return "type '" + std::string(type_name) + "' is not in the IDL";
+  return ece::idl::validate(*type, bytes.data(), bytes.size());
 }
 
 std::string uniqueClientId(const std::string& name) {

@@ -50,6 +50,11 @@ void checkWireType(const TopicSpec& spec) {
 
 bool waitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
+// Structural check of received bytes against the IDL before the generated decoder sees them
+// (that decoder allocates a sequence before checking its length against the sample size).
+// Returns "" or the reason.
+std::string checkWire(std::string_view type_name, const std::vector<std::uint8_t>& bytes);
+
 ece::msg::Time timeNow();
 
 template <class T>
@@ -134,7 +139,9 @@ class Subscriber {
 
     void deliver(RawSample&& s) {
       T msg;
-      if (std::string err = fromCdr(s.bytes.data(), s.bytes.size(), msg); !err.empty()) {
+      std::string err = checkWire(kMessageName<T>, s.bytes);
+      if (err.empty()) err = fromCdr(s.bytes.data(), s.bytes.size(), msg);
+      if (!err.empty()) {
         ++rejected;
         if (on_error) on_error(topic + ": " + err);
         return;
