@@ -6,11 +6,12 @@
 #               written against Cyclone's native C API.
 
 find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 find_program(IDLC idlc REQUIRED)
 
-set(ECE_IDL_FILES Common ros2 EceGraph Planning Grasp Execution Task Health)
+set(ECE_IDL_FILES Common ros2 EceGraph Planning Grasp Execution Task Health Bench)
 set(ECE_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
 set(fast_dir ${CMAKE_BINARY_DIR}/gen/fastdds/ece/msg)
 set(cyc_dir ${CMAKE_BINARY_DIR}/gen/cyclonedds/ece/msg_c)
@@ -21,7 +22,7 @@ set(fast_outputs)
 set(cyc_outputs)
 foreach(f IN LISTS ECE_IDL_FILES)
   list(APPEND idl_paths ${CMAKE_CURRENT_SOURCE_DIR}/${f}.idl)
-  list(APPEND fast_outputs ${fast_dir}/${f}.cxx ${fast_dir}/${f}.h)
+  list(APPEND fast_outputs ${fast_dir}/${f}.cxx ${fast_dir}/${f}.h ${fast_dir}/${f}PubSubTypes.cxx)
   list(APPEND cyc_outputs ${cyc_dir}/${f}.c ${cyc_dir}/${f}.h)
 endforeach()
 
@@ -66,3 +67,9 @@ target_link_libraries(ece_msgs_c PUBLIC CycloneDDS::ddsc)
 # The IDL text is also read at run time (ece topic echo/pub, logger schemas).
 add_library(ece_idl_path INTERFACE)
 target_compile_definitions(ece_idl_path INTERFACE ECE_IDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Fast DDS's own type support for the bench probe: bus_bench's "raw" baseline uses the
+# vendor API directly, as a user without our bus would.
+add_library(ece_bench_fastdds_types STATIC ${fast_dir}/BenchPubSubTypes.cxx)
+target_link_libraries(ece_bench_fastdds_types PUBLIC ece_msgs fastrtps)
+set_source_files_properties(${fast_dir}/BenchPubSubTypes.cxx PROPERTIES GENERATED TRUE)

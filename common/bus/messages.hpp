@@ -2,6 +2,7 @@
 // Every wire message type (fastddsgen classes generated from idl/) with its registered type
 // name. The name is the IDL's fully scoped name, the string both vendors must agree on.
 
+#include <ece/msg/Bench.h>
 #include <ece/msg/Common.h>
 #include <ece/msg/EceGraph.h>
 #include <ece/msg/Execution.h>
@@ -34,6 +35,7 @@
   X(ece::msg::TaskStatus)                      \
   X(ece::msg::Heartbeat)                       \
   X(ece::msg::Health)                          \
+  X(ece::msg::BenchPing)                       \
   X(sensor_msgs::msg::dds_::PointCloud2_)
 
 namespace ece::bus {

@@ -1,0 +1,19 @@
+# Benchmarks print JSON; BENCHMARKS.md records their figures. bench-smoke tests only check
+# that they run end to end and produce well-formed output on tiny inputs.
+add_executable(bench_peer_fastdds bench_peer.cpp)
+target_compile_definitions(bench_peer_fastdds PRIVATE ECE_BENCH_FASTDDS ECE_DDS_CONFIG_DIR="${ECE_DDS_CONFIG_DIR}")
+target_link_libraries(bench_peer_fastdds PRIVATE ece_bus_fastdds ece_bench_fastdds_types fastrtps CLI11::CLI11)
+add_executable(bench_peer_cyclonedds bench_peer.cpp)
+target_compile_definitions(bench_peer_cyclonedds PRIVATE ECE_DDS_CONFIG_DIR="${ECE_DDS_CONFIG_DIR}")
+target_link_libraries(bench_peer_cyclonedds PRIVATE ece_bus_cyclonedds ece_msgs_c CLI11::CLI11)
+add_executable(bus_bench bus_bench.cpp)
+target_link_libraries(bus_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(t bench_peer_fastdds bench_peer_cyclonedds bus_bench)
+  ece_warnings(${t})
+  set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endforeach()
+
+add_test(NAME bench_smoke_bus_bench_mixed
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:bus_bench> "-DARGS=--pub;fastdds;--sub;cyclonedds;--size;1000;--iterations;40"
+          "-DEXPECT=overhead_ratio" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+set_tests_properties(bench_smoke_bus_bench_mixed PROPERTIES LABELS bench-smoke TIMEOUT 120)

@@ -1,0 +1,10 @@
+# Runs CMD ARGS and fails unless it exits 0 and prints a JSON object containing EXPECT.
+execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${CMD} exited ${rc}: ${err}")
+endif()
+string(JSON value ERROR_VARIABLE jerr GET "${out}" ${EXPECT})
+if(jerr)
+  message(FATAL_ERROR "output is not JSON with '${EXPECT}': ${out}")
+endif()
+message(STATUS "${EXPECT} = ${value}: ${out}")

@@ -1,0 +1,8 @@
+# `ece` is the Fast DDS build; `ece_cyclonedds` the same tool on Cyclone DDS.
+foreach(vendor IN LISTS ECE_VENDORS)
+  add_executable(ece_cli_${vendor} ece.cpp)
+  target_link_libraries(ece_cli_${vendor} PRIVATE ece_bus_${vendor} ece_idl CLI11::CLI11)
+  ece_warnings(ece_cli_${vendor})
+endforeach()
+set_target_properties(ece_cli_fastdds PROPERTIES OUTPUT_NAME ece RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set_target_properties(ece_cli_cyclonedds PROPERTIES OUTPUT_NAME ece_cyclonedds RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
