@@ -1,0 +1,8 @@
+ece_library(ece_ece_graph
+  SOURCES ece_graph.cpp
+  PUBLIC_LIBS Eigen3::Eigen)
+
+ece_gtest(ece_graph_test
+  SOURCES test/ece_graph_test.cpp
+  LIBS ece_ece_graph
+  LABELS unit)

@@ -1,0 +1,414 @@
+// CONVERT(pi) of Alg. 8: a symbolic strategy becomes a hybrid automaton (Sec. 6.1.2
+// phases approach / slide / grasp, Sec. 6.1.3 parameters, Sec. 7.2.3 safety switches,
+// Sec. 7.2.4 control sets).
+#include "services/grasp_planner/strategy_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ece::grasp {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+const EceNode* node(const EceGraph& g, const std::string& id) {
+  const auto i = g.find(id);
+  return i ? &g.nodes[*i] : nullptr;
+}
+
+double supportAlong(const OrientedBox& b, const Eigen::Vector3d& dir) {
+  double s = 0.0;
+  for (int k = 0; k < 3; ++k) s += std::abs(dir.dot(b.X_WB.linear().col(k))) * b.half_extents_m[k];
+  return s;
+}
+
+int wrapDeg(int deg) { return ((deg % 360) + 360) % 360; }
+
+int circularDistance(int a, int b) {
+  const int d = std::abs(wrapDeg(a) - wrapDeg(b));
+  return std::min(d, 360 - d);
+}
+
+Eigen::Matrix4d pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
+  Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
+  X.topLeftCorner<3, 3>() = R;
+  X.topRightCorner<3, 1>() = p;
+  return X;
+}
+
+Eigen::MatrixXd column(std::initializer_list<double> values) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(values.size()), 1);
+  Eigen::Index i = 0;
+  for (double v : values) m(i++, 0) = v;
+  return m;
+}
+
+Eigen::MatrixXd wrench(const Eigen::Vector3d& f, const Eigen::Vector3d& t = Eigen::Vector3d::Zero()) {
+  return column({f.x(), f.y(), f.z(), t.x(), t.y(), t.z()});
+}
+
+}  // namespace
+
+StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
+                                 const HardwareConfig& hw) {
+  const StrategyParams& sp = hw.strategy;
+  StrategyGeometry g;
+  const EceNode* target = node(graph, strategy.target_node);
+  const EceNode* ec = node(graph, strategy.ec_node);
+  const EceNode* surface = node(graph, strategy.surface_node);
+  if (!target || !ec) return g;  // enumerate() only produces strategies over existing nodes
+
+  const Eigen::Vector3d c_t = target->X_WN.translation();
+  g.up_W = surface ? Eigen::Vector3d(surface->X_WN.linear().col(2)) : Eigen::Vector3d::UnitZ();
+  const double h_t = supportAlong(target->hand_region, g.up_W);
+  const Eigen::Vector3d o_S = surface ? Eigen::Vector3d(surface->X_WN.translation()) : Eigen::Vector3d(c_t - g.up_W * h_t);
+  const auto horizontal = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) {
+    const Eigen::Vector3d h = v - g.up_W * g.up_W.dot(v);
+    if (h.norm() > 1e-9) return Eigen::Vector3d(h.normalized());
+    const Eigen::Vector3d f = fallback - g.up_W * g.up_W.dot(fallback);
+    return Eigen::Vector3d(f.norm() > 1e-9 ? f.normalized() : g.up_W.unitOrthogonal());
+  };
+  const auto onSurface = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(p - g.up_W * (p - o_S).dot(g.up_W)); };
+  const bool pushed = strategy.usesConnectPile();
+  const Eigen::Vector3d o_E = ec->X_WN.translation();
+  const Eigen::Vector3d n_E = ec->X_WN.linear().col(2);
+  const Eigen::Vector3d x_t = target->X_WN.linear().col(0);
+
+  // Direction of motion d (horizontal).
+  Eigen::Vector3d d;
+  switch (strategy.kind) {
+    case StrategyKind::Wall:
+      d = horizontal(-n_E, o_E - c_t);  // into the wall: alpha is measured from its normal
+      break;
+    case StrategyKind::Corner:
+      // Along the interior bisector (Sec. 6.1.4). A pile pushed into the corner by
+      // ConnectPile travels on the line pile -> corner; the grasp keeps that line.
+      d = pushed ? horizontal(o_E - c_t, -n_E) : horizontal(-n_E, o_E - c_t);
+      break;
+    case StrategyKind::PileAlone:
+    case StrategyKind::Surface:
+      d = horizontal(x_t, Eigen::Vector3d::UnitX());  // the target frame's x: perception's approach direction
+      break;
+    case StrategyKind::Edge:
+      d = horizontal(o_E - c_t, x_t);  // push towards the edge
+      break;
+  }
+  if (strategy.kind == StrategyKind::Wall || strategy.kind == StrategyKind::Corner) {
+    d = Eigen::AngleAxisd(request.alpha_deg * kDeg, g.up_W) * d;
+  }
+
+  // Hand yaw = direction of the fingers (d turned by beta), snapped to the ECE's R
+  // (R_ec intersected with R_target where both are given; Eq. 6.2's orientation sets).
+  const Eigen::Vector3d f0 = Eigen::AngleAxisd(request.beta_deg * kDeg, g.up_W) * d;
+  const int desired = wrapDeg(static_cast<int>(std::lround(std::atan2(f0.y(), f0.x()) / kDeg)));
+  std::vector<int> allowed = ec->orientations_deg;
+  if (ec != target && !target->orientations_deg.empty()) {
+    std::vector<int> both;
+    std::set_intersection(allowed.begin(), allowed.end(), target->orientations_deg.begin(), target->orientations_deg.end(),
+                          std::back_inserter(both));
+    if (!both.empty()) allowed = std::move(both);
+  }
+  g.hand_yaw_deg = desired;
+  if (!allowed.empty()) {
+    g.hand_yaw_deg = *std::min_element(allowed.begin(), allowed.end(), [&](int a, int b) {
+      return circularDistance(a, desired) < circularDistance(b, desired);
+    });
+  }
+  if (g.hand_yaw_deg != desired) {  // the snapped fingers carry the motion with them
+    const double yaw = g.hand_yaw_deg * kDeg - request.beta_deg * kDeg;
+    d = horizontal(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0), d);
+  }
+  g.slide_dir_W = d;
+  const Eigen::Vector3d fingers = Eigen::AngleAxisd(request.beta_deg * kDeg, g.up_W) * d;
+
+  // Sec. 6.2.3 raised theta from 15 to 30 deg in the bin. Decision: the support surface
+  // is "in a bin" when it connects to three or more walls (a table beside a room wall or
+  // in a room corner has one or two).
+  if (surface) {
+    const auto si = graph.find(surface->id);
+    int walls = 0;
+    for (const EceEdge& e : graph.edges) {
+      if (e.from == *si && graph.nodes[e.to].kind == EcKind::Wall) ++walls;
+    }
+    g.in_bin = walls >= 3;
+  }
+
+  const bool palm_up = strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge;
+  if (palm_up) {
+    g.finger_slope_deg = g.in_bin ? sp.finger_slope_bin_deg : sp.finger_slope_deg;
+    Eigen::Matrix3d R0;
+    R0.col(0) = fingers;
+    R0.col(2) = g.up_W;
+    R0.col(1) = g.up_W.cross(fingers);
+    // Tilt the fingers up by theta: the slope objects roll onto (Fig. 6.4).
+    g.R_WH = R0 * Eigen::AngleAxisd(-g.finger_slope_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  } else {
+    Eigen::Matrix3d R;
+    R.col(0) = fingers;
+    R.col(2) = -g.up_W;
+    R.col(1) = R.col(2).cross(fingers);
+    g.R_WH = R;
+  }
+
+  const double r_t = supportAlong(target->hand_region, d);
+  if (palm_up) {
+    g.p_touch_W = onSurface(c_t) - d * (r_t + sp.approach_standoff_m);
+    g.p_pre_W = g.p_touch_W + g.up_W * sp.approach_height_m;
+    g.descent_m = sp.approach_height_m + sp.descent_overshoot_m;
+    // Distance along d from the touch-down point to the wall plane / corner point.
+    double to_support = -1.0;
+    if (strategy.kind == StrategyKind::Wall) {
+      const double den = d.dot(n_E);
+      if (den < -1e-3) to_support = (g.p_touch_W - o_E).dot(n_E) / -den;
+    } else if (strategy.kind == StrategyKind::Corner) {
+      to_support = (onSurface(o_E) - g.p_touch_W).dot(d);
+    }
+    if (strategy.kind == StrategyKind::PileAlone) {
+      // Through the pile: the max-distance trigger of Sec. 6.1.4 for unsupported piles.
+      g.slide_m = std::max(sp.slide_distance_m, 2.0 * r_t + sp.approach_standoff_m);
+    } else if (pushed && to_support > 0.0) {
+      g.push_m = to_support + sp.wall_overshoot_m;
+      g.slide_m = sp.connect_pile_retreat_m + sp.wall_overshoot_m;
+    } else {
+      // 0.30 m (Sec. 6.1.3), longer when the wall is farther, so that F_grasp can fire.
+      g.slide_m = std::max(sp.slide_distance_m, to_support > 0.0 ? to_support + sp.wall_overshoot_m : 0.0);
+      if (pushed) g.push_m = g.slide_m;
+    }
+  } else {
+    g.p_touch_W = c_t + g.up_W * h_t;
+    g.p_pre_W = g.p_touch_W + g.up_W * sp.approach_height_m;
+    g.descent_m = sp.approach_height_m + h_t + sp.descent_overshoot_m;
+    if (strategy.kind == StrategyKind::Edge) {
+      Eigen::Vector3d to_edge = o_E - c_t;
+      to_edge -= g.up_W * g.up_W.dot(to_edge);
+      g.slide_m = to_edge.norm() + sp.edge_overhang_m;
+    }
+  }
+  return g;
+}
+
+HybridAutomaton GraspPlanner::toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,
+                                                const GraspRequest& request) const {
+  const HardwareConfig& hw = config_.hardware;
+  const StrategyParams& sp = hw.strategy;
+  const StrategyGeometry geo = computeGeometry(graph, strategy, request, hw);
+  const double speed = strategy.heavy ? sp.heavy_hand_speed_m_s : sp.hand_speed_m_s;
+  const double f_grasp = strategy.heavy ? sp.heavy_grasp_force_n : sp.grasp_force_n;
+  const Eigen::Vector3d& up = geo.up_W;
+  const Eigen::Vector3d& d = geo.slide_dir_W;
+  const std::size_t n_joints = hw.safety.max_joint_speed_rad_s.size();
+
+  HybridAutomaton ha;
+  ha.name = std::string("grasp_") + toString(strategy.kind) + "_" + strategy.target_node;
+
+  // --- controller factories (role attribute: what the controller does, for executors
+  // that do not know the Soma class names; the Soma reader ignores it).
+  const auto controller = [&](const std::string& name, const std::string& type, const std::string& role) {
+    HaController c;
+    c.name = name;
+    c.type = type;
+    c.attributes["role"] = role;
+    return c;
+  };
+  const auto cartesianMove = [&](const std::string& name, const Eigen::Matrix4d& X_goal, double v) {
+    HaController c = controller(name, hw.controllers.cartesian_move, "cartesian_move");
+    c.goal = X_goal;
+    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
+    c.attributes["operational_frame"] = hw.operational_frame;
+    c.attributes["interpolation_type"] = "cubic";
+    return c;
+  };
+  // Relative goals are world-frame displacements (and rotations about the hand origin)
+  // applied to the hand pose when the mode starts.
+  const auto relative = [&](HaController c, const Eigen::Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+    c.goal = pose(R, t);
+    c.goal_is_relative = true;
+    return c;
+  };
+  const auto guardedMove = [&](const std::string& name, const Eigen::Vector3d& t, double v) {
+    HaController c = controller(name, hw.controllers.guarded_move, "guarded_move");
+    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
+    c.attributes["operational_frame"] = hw.operational_frame;
+    c.attributes["interpolation_type"] = "linear";
+    return relative(c, t);
+  };
+  const auto slide = [&](const std::string& name, const Eigen::Vector3d& t, double v) {
+    // Sliding in contact: move along the surface while an impedance term keeps pressing
+    // the hand onto it with slide_press_force_n (Sec. 6.1.4: the shovel needed it).
+    HaController c = controller(name, hw.controllers.slide, "slide");
+    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
+    c.matrices["desired_force"] = wrench(-up * sp.slide_press_force_n);
+    c.attributes["operational_frame"] = hw.operational_frame;
+    c.attributes["interpolation_type"] = "linear";
+    return relative(c, t);
+  };
+  const auto hand = [&](const std::string& name, bool close) {
+    HaController c = controller(name, hw.controllers.hand, close ? "hand_close" : "hand_open");
+    c.goal = column({close ? 1.0 : 0.0});  // synergy activation: 0 open, 1 closed
+    c.parameters["duration"] = sp.hand_close_time_s;
+    return c;
+  };
+  const auto hold = [&](const std::string& name) {
+    HaController c = controller(name, hw.controllers.hold, "hold");
+    c.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints), 1);
+    c.goal_is_relative = true;  // stay where the mode started
+    return c;
+  };
+
+  // --- jump conditions
+  const auto converged = [&](const std::string& controller_name) {
+    HaJumpCondition j;
+    j.sensor_type = "FramePoseSensor";
+    j.sensor_frame = hw.operational_frame;
+    j.criterion = JumpCriterion::NormTransform;
+    j.controller = controller_name;
+    j.norm_weights = column({1.0, 0.1});  // translation [m], rotation [rad]
+    j.epsilon = sp.convergence_epsilon;
+    return j;
+  };
+  // Contact event: the reaction force on the hand along unit u exceeds f (projection
+  // w.s > w.goal with w = u; for an axis-aligned u exactly Soma's one-component check).
+  const auto forceAlong = [&](const Eigen::Vector3d& u, double f) {
+    HaJumpCondition j;
+    j.sensor_type = "ForceTorqueSensor";
+    j.sensor_frame = hw.force_frame;
+    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.goal = wrench(u * f);
+    j.norm_weights = wrench(u);
+    return j;
+  };
+  const auto elapsed = [&](double seconds) {
+    HaJumpCondition j;
+    j.sensor_type = "ClockSensor";
+    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.goal = column({seconds});
+    j.goal_is_relative = true;  // time since the mode started
+    return j;
+  };
+
+  // --- modes in sequence; each gets its regular exits, safety switches come last.
+  struct Exit {
+    std::string name;
+    std::string target;
+    HaJumpCondition condition;
+  };
+  std::vector<std::pair<HaControlMode, std::vector<Exit>>> seq;
+  const auto addMode = [&](const std::string& name, std::vector<HaController> cs, std::vector<Exit> exits) {
+    HaControlMode m;
+    m.name = name;
+    m.control_set_type = hw.controllers.control_set;
+    m.control_set_name = name + "_set";
+    m.controllers = std::move(cs);
+    seq.emplace_back(std::move(m), std::move(exits));
+  };
+
+  const Eigen::Matrix4d X_pre = pose(geo.R_WH, geo.p_pre_W);
+  const bool palm_up = strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge;
+  const std::string after_descent = strategy.usesConnectPile() ? "push_pile" : (palm_up || strategy.kind == StrategyKind::Edge ? "slide" : "grasp");
+
+  if (!hw.home_joint_config_rad.empty()) {
+    HaController home = controller("go_home", hw.controllers.joint_move, "joint_move");
+    home.goal = Eigen::Map<const Eigen::VectorXd>(hw.home_joint_config_rad.data(),
+                                                   static_cast<Eigen::Index>(hw.home_joint_config_rad.size()));
+    home.matrices["v_max"] = Eigen::MatrixXd::Constant(home.goal.rows(), 1, 0.2);
+    home.attributes["interpolation_type"] = "cubic";
+    HaJumpCondition at_home;
+    at_home.sensor_type = "JointConfigurationSensor";
+    at_home.criterion = JumpCriterion::NormLInf;
+    at_home.controller = "go_home";
+    at_home.epsilon = 0.05;
+    addMode("home", {home}, {{"home_reached", "approach", at_home}});
+  }
+  addMode("approach", {cartesianMove("go_to_pre_approach", X_pre, sp.hand_speed_m_s), hand("open_hand", false)},
+          {{"pre_approach_reached", "descend", converged("go_to_pre_approach")}});
+  // Guarded move: down until the support (or the object, palm down) pushes back.
+  addMode("descend", {guardedMove("guarded_descent", -up * geo.descent_m, speed)},
+          {{"support_contact", after_descent, forceAlong(up, sp.contact_force_n)}});
+  if (strategy.usesConnectPile()) {
+    // ConnectPile: push the pile portion against the wall / into the corner, back off
+    // so the fingers are outside the pushed objects, then the normal supported slide.
+    addMode("push_pile", {slide("push_to_support", d * geo.push_m, speed)},
+            {{"push_contact", "retreat", forceAlong(-d, f_grasp)}, {"push_done", "retreat", converged("push_to_support")}});
+    addMode("retreat", {guardedMove("back_off", -d * sp.connect_pile_retreat_m, speed)},
+            {{"retreat_done", "slide", converged("back_off")}});
+  }
+  if (palm_up) {
+    // Slide ends when the pile or wall pushes back with F_grasp or after the slide length.
+    addMode("slide", {slide("slide_into_pile", d * geo.slide_m, speed)},
+            {{"grasp_force", "grasp", forceAlong(-d, f_grasp)}, {"slide_distance", "grasp", converged("slide_into_pile")}});
+  } else if (strategy.kind == StrategyKind::Edge) {
+    addMode("slide", {slide("push_over_edge", d * geo.slide_m, speed)},
+            {{"over_edge", "grasp", converged("push_over_edge")}});
+  }
+  std::vector<HaController> grasp_set{hand("close_hand", true)};
+  if (strategy.kind == StrategyKind::Wall || strategy.kind == StrategyKind::Corner) {
+    // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close.
+    const Eigen::Vector3d axis = geo.R_WH.col(1);
+    const Eigen::Matrix3d R_rel = Eigen::AngleAxisd(sp.wrist_pitch_deg * kDeg, axis).toRotationMatrix();
+    HaController wrist = controller("rotate_wrist", hw.controllers.cartesian_move, "wrist_rotation");
+    wrist.matrices["v_max"] = column({0.0, sp.rotation_speed_rad_s});
+    wrist.attributes["operational_frame"] = hw.operational_frame;
+    grasp_set.push_back(relative(wrist, Eigen::Vector3d::Zero(), R_rel));
+  }
+  addMode("grasp", grasp_set, {{"hand_closed", "lift", elapsed(sp.hand_close_time_s)}});
+  addMode("lift", {guardedMove("lift_up", up * sp.lift_height_m, sp.hand_speed_m_s)},
+          {{"lifted", "finished", converged("lift_up")}});
+  addMode("finished", {hold("hold_pose")}, {});
+
+  // --- safety switches (Sec. 7.2.3): every working mode -> safety_stop on a hardware limit.
+  HaJumpCondition joint_speed;
+  joint_speed.sensor_type = "JointVelocitySensor";
+  joint_speed.criterion = JumpCriterion::NormLInf;
+  joint_speed.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints), 1);
+  joint_speed.norm_weights = Eigen::MatrixXd(static_cast<Eigen::Index>(n_joints), 1);
+  for (std::size_t i = 0; i < n_joints; ++i) {
+    joint_speed.norm_weights(static_cast<Eigen::Index>(i), 0) = 1.0 / hw.safety.max_joint_speed_rad_s[i];
+  }
+  joint_speed.epsilon = 1.0;  // max_i |qdot_i| / limit_i >= 1
+  joint_speed.negate = true;  // fire when the norm is NOT below epsilon
+  HaJumpCondition force;
+  force.sensor_type = "ForceTorqueSensor";
+  force.sensor_frame = hw.operational_frame;
+  force.criterion = JumpCriterion::NormL1;
+  force.goal = Eigen::MatrixXd::Zero(6, 1);
+  force.norm_weights = column({1, 1, 1, 0, 0, 0});
+  force.epsilon = hw.safety.max_force_l1_n;
+  force.negate = true;
+  HaJumpCondition torque = force;
+  torque.norm_weights = column({0, 0, 0, 1, 1, 1});
+  torque.epsilon = hw.safety.max_torque_l1_nm;
+
+  ha.initial_mode = seq.front().first.name;
+  for (auto& [mode, exits] : seq) {
+    for (Exit& e : exits) {
+      HaControlSwitch s;
+      s.name = e.name;
+      s.source = mode.name;
+      s.target = e.target;
+      s.conditions.push_back(std::move(e.condition));
+      ha.switches.push_back(std::move(s));
+    }
+    for (const auto& [suffix, cond] : {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
+                                       std::pair{"torque_limit", &torque}}) {
+      HaControlSwitch s;
+      s.name = mode.name + "_" + suffix;
+      s.source = mode.name;
+      s.target = "safety_stop";
+      s.is_safety = true;
+      s.conditions.push_back(*cond);
+      ha.switches.push_back(std::move(s));
+    }
+    ha.modes.push_back(std::move(mode));
+  }
+  // The safe mode: hold still until the task manager takes over (Idle mode, Sec. 7.2.1).
+  HaControlMode safe;
+  safe.name = "safety_stop";
+  safe.control_set_type = hw.controllers.control_set;
+  safe.control_set_name = "safety_stop_set";
+  safe.controllers.push_back(hold("stop"));
+  ha.modes.push_back(std::move(safe));
+  return ha;
+}
+
+}  // namespace ece::grasp

@@ -1,0 +1,113 @@
+// The bin-picking ECE graph of Fig. 6.14 (Sec. 6.2.3, Ocado use case), built in code:
+// the figure shows wall (W), corner (C), surface (S) and pile (P) nodes of one bin with
+// the pile beside one wall (the bin was tilted 5 deg so the pile stays there).
+#include "services/grasp_planner/grasp_planner.hpp"
+
+#include <cmath>
+
+namespace ece::grasp {
+
+namespace {
+
+// A frame whose z axis is the given horizontal EC normal and whose y axis is world up.
+Eigen::Isometry3d horizontalNormalFrame(const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d z = normal.normalized();
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitZ();
+  X.linear().col(0) = y.cross(z);
+  X.linear().col(1) = y;
+  X.linear().col(2) = z;
+  X.translation() = p;
+  return X;
+}
+
+OrientedBox axisBox(const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
+  OrientedBox b;
+  b.X_WB.translation() = centre;
+  b.half_extents_m = half;
+  return b;
+}
+
+// Yaws within +-45 deg of the direction against the EC normal, in 15 deg steps.
+std::vector<int> yawsFacing(const Eigen::Vector3d& normal) {
+  const double deg = std::atan2(-normal.y(), -normal.x()) * 180.0 / M_PI;
+  const int centre = 15 * static_cast<int>(std::lround(deg / 15.0));  // on the surface's 15 deg grid
+  std::vector<int> out;
+  for (int k = -3; k <= 3; ++k) out.push_back((((centre + 15 * k) % 360) + 360) % 360);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<int> allYaws() {
+  std::vector<int> out;
+  for (int a = 0; a < 360; a += 15) out.push_back(a);
+  return out;
+}
+
+}  // namespace
+
+EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_type, const HandParams& hand) {
+  // A 0.60 x 0.40 m tote, 0.20 m deep (Ocado-style; the thesis gives no dimensions).
+  constexpr double hx = 0.30;
+  constexpr double hy = 0.20;
+  constexpr double band = 0.05;  // depth of the hand region in front of a wall
+  EceGraph g;
+  g.frame_id = "world";
+
+  EceNode s;
+  s.id = "S";
+  s.kind = EcKind::Surface;
+  s.hand_region = axisBox({0, 0, 0.03}, {hx, hy, 0.03});
+  s.orientations_deg = allYaws();
+  s.extent_m = 2 * hx;
+  g.nodes.push_back(s);
+
+  // Walls W0 (-x, the one the pile rests against), W1 (+y), W2 (+x), W3 (-y).
+  const Eigen::Vector3d wall_normals[4] = {{1, 0, 0}, {0, -1, 0}, {-1, 0, 0}, {0, 1, 0}};
+  const Eigen::Vector3d wall_points[4] = {{-hx, 0, 0}, {0, hy, 0}, {hx, 0, 0}, {0, -hy, 0}};
+  for (int i = 0; i < 4; ++i) {
+    EceNode w;
+    w.id = "W" + std::to_string(i);
+    w.kind = EcKind::Wall;
+    w.X_WN = horizontalNormalFrame(wall_points[i], wall_normals[i]);
+    const bool along_y = std::abs(wall_normals[i].x()) > 0.5;
+    const Eigen::Vector3d half = along_y ? Eigen::Vector3d(band / 2, hy, band) : Eigen::Vector3d(hx, band / 2, band);
+    w.hand_region = axisBox(wall_points[i] + wall_normals[i] * (band / 2) + Eigen::Vector3d(0, 0, band), half);
+    w.orientations_deg = yawsFacing(wall_normals[i]);
+    w.extent_m = along_y ? 2 * hy : 2 * hx;
+    g.nodes.push_back(w);
+  }
+  // Corners C0 (-x,-y), C1 (-x,+y), C2 (+x,+y), C3 (+x,-y): 90 deg concave.
+  const Eigen::Vector3d corner_points[4] = {{-hx, -hy, 0}, {-hx, hy, 0}, {hx, hy, 0}, {hx, -hy, 0}};
+  for (int i = 0; i < 4; ++i) {
+    EceNode c;
+    c.id = "C" + std::to_string(i);
+    c.kind = EcKind::Corner;
+    // Interior bisector of the two walls meeting there (45 deg to each wall normal).
+    const Eigen::Vector3d bisector =
+        Eigen::Vector3d(corner_points[i].x() < 0 ? 1 : -1, corner_points[i].y() < 0 ? 1 : -1, 0).normalized();
+    c.X_WN = horizontalNormalFrame(corner_points[i], bisector);
+    const Eigen::Vector3d inward(corner_points[i].x() < 0 ? band : -band, corner_points[i].y() < 0 ? band : -band, 0);
+    c.hand_region = axisBox(corner_points[i] + inward + Eigen::Vector3d(0, 0, band), {band, band, band});
+    c.orientations_deg = yawsFacing(bisector);
+    c.corner_angle_deg = 90.0;
+    g.nodes.push_back(c);
+  }
+  // The pile beside W0, its size growing with the cardinality like the frame of Sec.
+  // 6.1.3 (0.77 |Pile| + 11.15 cm side).
+  EceNode p;
+  p.id = "P";
+  p.kind = EcKind::Pile;
+  const double side = std::min((0.77 * pile_cardinality + 11.15) / 100.0, 2 * hy);
+  p.X_WN.translation() = Eigen::Vector3d(-hx + side / 2, 0, 0.03);
+  p.hand_region = axisBox(p.X_WN.translation(), {side / 2, side / 2, 0.03});
+  p.orientations_deg = allYaws();
+  p.pile_cardinality = pile_cardinality;
+  p.object_type = object_type;
+  g.nodes.push_back(p);
+
+  buildEdges(g, hand);
+  return g;
+}
+
+}  // namespace ece::grasp

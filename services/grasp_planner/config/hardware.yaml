@@ -1,0 +1,45 @@
+# Hardware- and application-specific parameters of the grasp planner (Sec. 7.2.3: "a
+# configuration file defining hardware-specific parameters for grasp strategy selection,
+# motion generation, and hybrid automaton generation"). Units in the key names.
+
+strategy:                      # the granular-ECE strategy of Sec. 6.1.2
+  hand_speed_m_s: 0.1          # |v_hand|, Sec. 6.1.3
+  heavy_hand_speed_m_s: 0.25   # Sec. 6.1.4: heavy objects, 60 % -> 85 % success
+  grasp_force_n: 17            # F_grasp, Sec. 6.1.3
+  heavy_grasp_force_n: 25      # Sec. 6.1.4
+  slide_distance_m: 0.30       # Sec. 6.1.3: "the sliding motion terminated after 30 cm"
+  finger_slope_deg: 15         # theta, Sec. 6.1.3
+  finger_slope_bin_deg: 30     # theta in the bin, Sec. 6.2.3
+  # Not in the thesis (our choices): approach/contact details of the Soma-style plan.
+  contact_force_n: 5           # guarded descent stops when the support pushes back this hard
+  slide_press_force_n: 3       # normal force held while sliding
+  approach_height_m: 0.10
+  approach_standoff_m: 0.05
+  descent_overshoot_m: 0.05
+  wall_overshoot_m: 0.02
+  edge_overhang_m: 0.03
+  connect_pile_retreat_m: 0.10
+  hand_close_time_s: 2.0
+  wrist_pitch_deg: 15
+  lift_height_m: 0.15
+  rotation_speed_rad_s: 0.5
+  convergence_epsilon: 0.005
+
+safety:                        # Soma defaults (Sec. 7.2.3 safety switches)
+  max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3, 4]   # > 4 rad/s for the last joint
+  max_force_l1_n: 35
+  max_torque_l1_nm: 2
+
+controllers:                   # class names the executing hybrid automaton manager knows
+  joint_move: InterpolatedJointController
+  cartesian_move: InterpolatedHTransformController
+  guarded_move: InterpolatedHTransformController
+  slide: ForceHTransformController
+  hand: RBOHandController
+  hold: InterpolatedJointController
+  control_set: NakamuraControlSet
+
+home_joint_config_rad: []      # e.g. [0, 0.7, 0, 1.57, 0, 0, 0]; empty = no home move
+wall_clearance_m: 0.05         # epsilon of the geometric filter (Sec. 7.2.3)
+operational_frame: EE
+force_frame: world

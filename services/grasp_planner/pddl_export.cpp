@@ -1,0 +1,192 @@
+// PDDL 2.1 export of the symbolic grasp problem (Sec. 6.2.2, Alg. 8 line 7).
+#include "services/grasp_planner/grasp_planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace ece::grasp {
+
+namespace {
+
+std::string num(double v) {
+  if (v == 0.0) v = 0.0;  // no "-0"
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
+
+}  // namespace
+
+// PDDL names: a letter, then letters, digits, '-' and '_'; case-insensitive, so lower it.
+std::string pddlName(const std::string& node_id) {
+  std::string out;
+  for (char c : node_id) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_') out += static_cast<char>(std::tolower(u));
+    else out += '_';
+  }
+  if (out.empty() || !std::isalpha(static_cast<unsigned char>(out.front()))) out = "n_" + out;
+  return out;
+}
+
+// Thesis domain with its three actions. Decisions where the thesis is silent:
+//  - T = {hand, ECE} collapses to one type `ece`: there is one hand, so Hand(~Y) is the
+//    unary predicate (hand ?e) as in the thesis' P.
+//  - GraspProbability(~Y) becomes the binary fluent (grasp-probability ?e ?p): the
+//    probability of grasping target ?p while exploiting ?e, precomputed by the model for
+//    this object type and end-effector (h and g are not linear, so PDDL cannot compute
+//    them). A granular ECE is connected with itself (Sec. 6.2.2): (connected p p).
+//  - The numeric fluent (pile-cardinality ?p) guards the grasp and drops by one.
+//  - "maximize probability, then fewest steps" becomes one metric with the steps
+//    weighted 1e-4, exact for any probability gap > 1e-4 * plan length.
+//  - free-space is an extra ECE for the hand before the approach; connected to every
+//    support surface.
+std::string exportPddlDomain() {
+  return R"PDDL(; ECE grasp planning domain (thesis Sec. 6.2.2), PDDL 2.1 with numeric fluents.
+(define (domain ece-grasp)
+  (:requirements :strips :typing :negative-preconditions :fluents)
+  (:types ece)
+  (:predicates
+    (connected ?from ?to - ece)   ; Eq. 6.2 transition ~Y_i -> ~Y_j
+    (hand ?e - ece)               ; the hand currently exploits ?e
+    (is-surface ?e - ece)
+    (is-support ?e - ece)         ; a wall or corner
+    (is-target ?e - ece)          ; a pile or single object of the requested type
+    (pile-pushed)                 ; ConnectPile has been used
+    (object-grasped))
+  (:functions
+    (pile-cardinality ?p - ece)
+    (grasp-probability ?e ?p - ece)
+    (grasp-score)
+    (total-steps))
+
+  (:action move-hand
+    :parameters (?from ?to - ece)
+    :precondition (and (hand ?from) (connected ?from ?to) (not (object-grasped)))
+    :effect (and (not (hand ?from)) (hand ?to) (increase (total-steps) 1)))
+
+  ; Push part of pile ?p along surface ?s next to wall/corner ?to: adds the connection.
+  (:action connect-pile
+    :parameters (?p ?s ?to - ece)
+    :precondition (and (hand ?p) (is-target ?p) (is-surface ?s) (is-support ?to)
+                       (connected ?s ?p) (connected ?s ?to) (not (connected ?p ?to))
+                       (not (pile-pushed)) (not (object-grasped))
+                       (>= (pile-cardinality ?p) 1))
+    :effect (and (connected ?p ?to) (connected ?to ?p) (pile-pushed)
+                 (not (hand ?p)) (hand ?to) (increase (total-steps) 1)))
+
+  ; Grasp target ?p exploiting ?e (?e = ?p: granular EC alone).
+  (:action grasp-object
+    :parameters (?p ?e - ece)
+    :precondition (and (hand ?e) (is-target ?p) (connected ?p ?e) (not (object-grasped))
+                       (>= (pile-cardinality ?p) 1) (> (grasp-probability ?e ?p) 0))
+    :effect (and (object-grasped) (decrease (pile-cardinality ?p) 1)
+                 (increase (grasp-score) (grasp-probability ?e ?p)) (increase (total-steps) 1)))
+)
+)PDDL";
+}
+
+std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request,
+                              std::string* error) {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return std::string();
+  };
+  if (error) error->clear();
+  if (graph.nodes.empty()) return fail("empty ECE graph: no nodes");
+  if (std::string v = validate(graph); !v.empty()) return fail("invalid ECE graph: " + v);
+  if (std::string v = validateRequest(model, request); !v.empty()) return fail("invalid request: " + v);
+  const ObjectType& type = *model.objectType(request.object_type);
+  const double factor = model.objectFactor(*model.endEffector(request.end_effector), type);
+
+  // Unique PDDL names (sanitising may merge ids: suffix the index then).
+  std::vector<std::string> names;
+  std::set<std::string> used{"free-space"};
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    std::string nm = pddlName(graph.nodes[i].id);
+    if (used.count(nm)) nm += "_" + std::to_string(i);
+    used.insert(nm);
+    names.push_back(nm);
+  }
+  const auto isTarget = [&](const EceNode& n) {
+    return (n.kind == EcKind::Pile || n.kind == EcKind::Object) && n.object_type == request.object_type;
+  };
+
+  std::ostringstream os;
+  os << "; ECE grasp problem: " << graph.nodes.size() << " ECEs, object type " << request.object_type
+     << ", end-effector " << request.end_effector << "\n";
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    os << ";   " << names[i] << " = node \"" << graph.nodes[i].id << "\" (" << toString(graph.nodes[i].kind) << ")\n";
+  }
+  os << "(define (problem ece-grasp-" << pddlName(request.object_type) << ")\n";
+  os << "  (:domain ece-grasp)\n";
+  os << "  (:objects free-space";
+  for (const std::string& nm : names) os << ' ' << nm;
+  os << " - ece)\n";
+  os << "  (:init\n";
+  if (request.start_node.empty()) {
+    os << "    (hand free-space)\n";
+  } else {
+    const auto s = graph.find(request.start_node);
+    if (!s) return fail("start_node \"" + request.start_node + "\" is not a node of the graph");
+    os << "    (hand " << names[*s] << ")\n";
+  }
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    const EceNode& n = graph.nodes[i];
+    if (n.kind == EcKind::Surface) os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
+    if (n.kind == EcKind::Wall || n.kind == EcKind::Corner) os << "    (is-support " << names[i] << ")\n";
+    if (isTarget(n)) {
+      os << "    (is-target " << names[i] << ") (connected " << names[i] << ' ' << names[i] << ")\n";
+      os << "    (= (pile-cardinality " << names[i] << ") " << n.pile_cardinality << ")\n";
+    }
+  }
+  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const EceEdge& e : graph.edges) edges.insert({e.from, e.to});
+  for (const auto& [a, b] : edges) os << "    (connected " << names[a] << ' ' << names[b] << ")\n";
+  // Probabilities for every (ECE, target) pair a grasp could use, with the same model
+  // terms as the search (GraspPlanner::enumerate).
+  for (std::size_t t = 0; t < graph.nodes.size(); ++t) {
+    const EceNode& tn = graph.nodes[t];
+    if (!isTarget(tn)) continue;
+    for (std::size_t e = 0; e < graph.nodes.size(); ++e) {
+      const EceNode& en = graph.nodes[e];
+      double p = 0.0;
+      if (e == t) {
+        if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
+      } else if (en.kind == EcKind::Wall || en.kind == EcKind::Corner) {
+        p = model.supported(en.kind == EcKind::Wall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
+      } else if (en.kind == EcKind::Surface && tn.pile_cardinality == 1) {
+        p = model.single_surface;
+      } else if (en.kind == EcKind::Edge && tn.pile_cardinality == 1 && type.shape == ObjectShape::Flat) {
+        p = model.single_edge;
+      }
+      p *= factor;
+      if (p > 0.0) os << "    (= (grasp-probability " << names[e] << ' ' << names[t] << ") " << num(p) << ")\n";
+    }
+  }
+  os << "    (= (grasp-score) 0)\n    (= (total-steps) 0))\n";
+  os << "  (:goal (and (object-grasped) (>= (grasp-score) " << num(request.min_probability) << ")))\n";
+  os << "  (:metric maximize (- (grasp-score) (* 0.0001 (total-steps)))))\n";
+  return os.str();
+}
+
+std::string writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
+                           const GraspModel& model, const GraspRequest& request) {
+  std::string error;
+  const std::string problem = exportPddlProblem(graph, model, request, &error);
+  if (problem.empty()) return error;
+  for (const auto& [path, text] : {std::pair{domain_path, exportPddlDomain()}, std::pair{problem_path, problem}}) {
+    std::ofstream out(path);
+    out << text;
+    if (!out) return path + ": cannot write";
+  }
+  return {};
+}
+
+}  // namespace ece::grasp

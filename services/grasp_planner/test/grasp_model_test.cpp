@@ -1,0 +1,137 @@
+#include "services/grasp_planner/grasp_model.hpp"
+#include "services/grasp_planner/test/test_graphs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace ece::grasp {
+namespace {
+
+GraspModel loadDefault() {
+  GraspModelLoad m = loadGraspModel(test::configDir() + "/grasp_model.yaml");
+  EXPECT_TRUE(m.model.has_value()) << m.error;
+  return m.model ? *m.model : GraspModel{};
+}
+
+TEST(GraspModel, DefaultYamlFollowsTheThesis) {
+  const GraspModel m = loadDefault();
+  // Sec. 6.2.2: h linear, 100 % above twenty objects; Table 6.2: 0 for a single object.
+  EXPECT_DOUBLE_EQ(m.pileAlone(1), 0.0);
+  EXPECT_NEAR(m.pileAlone(5), 0.2, 0.02);  // Table 6.2 P(GS | 5) = 0.2
+  EXPECT_DOUBLE_EQ(m.pileAlone(20), 1.0);
+  EXPECT_DOUBLE_EQ(m.pileAlone(25), 1.0);
+  EXPECT_LT(m.pileAlone(10), m.pileAlone(14));
+  // Fig. 6.9 ordering for 18 light balls: none < 270 < 180 < 90.
+  const double none = m.pileAlone(18);
+  EXPECT_LT(none, m.supported(270, 18));
+  EXPECT_LT(m.supported(270, 18), m.supported(180, 18));
+  EXPECT_LT(m.supported(180, 18), m.supported(90, 18));
+  // A wall enables small piles (Hypothesis 3) and never hurts a big one.
+  EXPECT_GT(m.supported(180, 5), 0.9);
+  EXPECT_DOUBLE_EQ(m.supported(180, 25), 1.0);
+  // Figs. 6.10-6.11: round easier than cubes; the shovel only handles light balls.
+  const EndEffector& hand = *m.endEffector("rbo_hand2");
+  const EndEffector& shovel = *m.endEffector("shovel");
+  EXPECT_GT(m.objectFactor(hand, *m.objectType("cylinder")), m.objectFactor(hand, *m.objectType("cube")));
+  EXPECT_LT(m.objectFactor(hand, *m.objectType("cube")), 0.5);
+  EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("tennis_ball_60g")), 0.85);
+  EXPECT_LT(m.objectFactor(shovel, *m.objectType("tennis_ball_180g")), 0.5);
+  // Fig. 6.13 size limit: the shovel cannot take an apple.
+  EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("apple")), 0.0);
+  EXPECT_TRUE(m.isHeavy(*m.objectType("tennis_ball_180g")));
+  EXPECT_FALSE(m.isHeavy(*m.objectType("tennis_ball_60g")));
+}
+
+// Review rule: every number in the model YAML says where it comes from, on its line or in
+// a comment just above it.
+TEST(GraspModel, EveryNumberInTheYamlIsDocumented) {
+  std::ifstream in(test::configDir() + "/grasp_model.yaml");
+  ASSERT_TRUE(in.good());
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  const auto trimmed = [](const std::string& l) {
+    const auto b = l.find_first_not_of(' ');
+    return b == std::string::npos ? std::string() : l.substr(b);
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string t = trimmed(lines[i]);
+    if (t.empty() || t[0] == '#') continue;
+    const std::string value = t.substr(0, t.find('#'));
+    const auto colon = value.find(':');
+    const std::string rhs = colon == std::string::npos ? value : value.substr(colon + 1);
+    if (rhs.find_first_of("0123456789") == std::string::npos) continue;
+    bool documented = t.find('#') != std::string::npos;
+    for (std::size_t k = i >= 3 ? i - 3 : 0; k < i && !documented; ++k) documented = trimmed(lines[k]).rfind('#', 0) == 0;
+    EXPECT_TRUE(documented) << "grasp_model.yaml:" << i + 1 << " has an undocumented number: " << lines[i];
+  }
+}
+
+TEST(PiecewiseLinear, InterpolatesAndClamps) {
+  PiecewiseLinear f{{{0, 0.0}, {10, 1.0}, {20, 0.5}}};
+  EXPECT_DOUBLE_EQ(f(-5), 0.0);
+  EXPECT_DOUBLE_EQ(f(5), 0.5);
+  EXPECT_DOUBLE_EQ(f(15), 0.75);
+  EXPECT_DOUBLE_EQ(f(100), 0.5);
+}
+
+constexpr const char* kMinimal = R"(
+pile_alone: [[1, 0.0], [20, 1.0]]
+supported_by_angle: [[90, 1.0], [270, 0.9]]
+single_object: {surface: 0.8, edge: 0.7}
+heavy_mass_g: 120
+object_types:
+  ball: {mass_g: 60, size_mm: 54, shape: sphere}
+end_effectors:
+  hand:
+    hand_width_m: 0.1
+    finger_length_m: 0.1
+    object_factor: {ball: 1.0}
+)";
+
+TEST(GraspModel, ParsesMinimalYaml) {
+  const GraspModelLoad m = parseGraspModel(kMinimal);
+  ASSERT_TRUE(m.model.has_value()) << m.error;
+  EXPECT_EQ(m.model->end_effectors.at("hand").object_factor.at("ball"), 1.0);
+}
+
+void expectError(std::string yaml, const std::string& from, const std::string& to, const std::string& message) {
+  const auto pos = yaml.find(from);
+  ASSERT_NE(pos, std::string::npos) << from;
+  yaml.replace(pos, from.size(), to);
+  const GraspModelLoad m = parseGraspModel(yaml, "model.yaml");
+  EXPECT_FALSE(m.model.has_value());
+  EXPECT_EQ(m.error, message);
+}
+
+TEST(GraspModel, BadYamlNamesTheKey) {
+  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy", "model.yaml: heavy_mass_g is not a number");
+  expectError(kMinimal, "heavy_mass_g: 120", "", "model.yaml: heavy_mass_g is missing");
+  expectError(kMinimal, "[20, 1.0]", "[20, 1.5]", "model.yaml: pile_alone[1] probability must be in [0, 1]");
+  expectError(kMinimal, "[[90, 1.0], [270, 0.9]]", "[[270, 1.0], [90, 0.9]]",
+              "model.yaml: supported_by_angle[1] x must be strictly increasing");
+  expectError(kMinimal, "{ball: 1.0}", "{bal: 1.0}", "model.yaml: end_effectors.hand.object_factor.bal names an unknown object type");
+  expectError(kMinimal, "shape: sphere", "shape: blob",
+              "model.yaml: object_types.ball.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
+  expectError(kMinimal, "mass_g: 60,", "mass_g: -1,", "model.yaml: object_types.ball.mass_g must be > 0");
+  const GraspModelLoad syntax = parseGraspModel("pile_alone: [[1, 0", "x.yaml");
+  EXPECT_NE(syntax.error.find("x.yaml: YAML syntax error"), std::string::npos) << syntax.error;
+  EXPECT_EQ(loadGraspModel("/nonexistent/model.yaml").error, "/nonexistent/model.yaml: cannot open file");
+}
+
+TEST(HardwareConfig, DefaultsAndErrors) {
+  const HardwareConfigLoad empty = parseHardwareConfig("{}");
+  ASSERT_TRUE(empty.config.has_value()) << empty.error;
+  EXPECT_DOUBLE_EQ(empty.config->strategy.grasp_force_n, 17.0);
+  EXPECT_DOUBLE_EQ(empty.config->strategy.slide_distance_m, 0.30);
+  EXPECT_EQ(empty.config->safety.max_joint_speed_rad_s.back(), 4.0);
+  const HardwareConfigLoad bad = parseHardwareConfig("strategy: {grasp_force_n: -3}", "hw.yaml");
+  EXPECT_EQ(bad.error, "hw.yaml: strategy.grasp_force_n must be > 0");
+  const HardwareConfigLoad type = parseHardwareConfig("safety: {max_joint_speed_rad_s: fast}", "hw.yaml");
+  EXPECT_NE(type.error.find("hw.yaml: safety.max_joint_speed_rad_s has the wrong type"), std::string::npos) << type.error;
+  const HardwareConfigLoad home = parseHardwareConfig("home_joint_config_rad: [0, 1]", "hw.yaml");
+  EXPECT_EQ(home.error, "hw.yaml: home_joint_config_rad has 2 joints but safety.max_joint_speed_rad_s has 7");
+}
+
+}  // namespace
+}  // namespace ece::grasp

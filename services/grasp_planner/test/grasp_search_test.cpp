@@ -1,0 +1,287 @@
+#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/test/test_graphs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace ece::grasp {
+namespace {
+
+using test::connect;
+using test::tableScene;
+using test::WallSetup;
+
+class Search : public ::testing::Test {
+ protected:
+  GraspPlanner planner{test::defaultConfig()};
+  GraspRequest request;
+};
+
+TEST_F(Search, PileOfFiveBesideAWallBeatsTheSamePileInTheOpen) {
+  const GraspPlanResult open = planner.plan(tableScene(5, WallSetup::None), request);
+  const GraspPlanResult wall = planner.plan(tableScene(5, WallSetup::Beside), request);
+  ASSERT_TRUE(open.success) << open.error;
+  ASSERT_TRUE(wall.success) << wall.error;
+  EXPECT_EQ(open.strategy.kind, StrategyKind::PileAlone);
+  EXPECT_EQ(wall.strategy.kind, StrategyKind::Wall);
+  EXPECT_EQ(wall.strategy.ec_node, "W");
+  EXPECT_EQ(wall.strategy.target_node, "P");
+  EXPECT_GT(wall.strategy.probability, open.strategy.probability + 0.5);
+  EXPECT_NEAR(open.strategy.probability, 4.0 / 19.0, 1e-9);  // h(5) on the (1,0)-(20,1) line
+  EXPECT_NEAR(wall.strategy.probability, 0.95, 1e-9);        // g(180)
+  // Free -> S -> W, grasp with the pile next to it: three steps, no push needed.
+  EXPECT_EQ(wall.strategy.describe(), "MoveHand(free,S) MoveHand(S,W) GraspObject(P,W)");
+  EXPECT_FALSE(wall.strategy.usesConnectPile());
+}
+
+TEST_F(Search, PileOfTwentyFiveInTheOpenNeedsNoWall) {
+  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::Reachable), request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.kind, StrategyKind::PileAlone);
+  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_FALSE(r.strategy.usesConnectPile());
+  EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) GraspObject(P,P)");
+  // The pushed alternative exists and ties on probability; it loses on steps.
+  bool saw_push = false;
+  for (const GraspStrategy& c : r.candidates) {
+    if (c.usesConnectPile()) {
+      saw_push = true;
+      EXPECT_DOUBLE_EQ(c.probability, 1.0);
+      EXPECT_GT(c.stepCount(), r.strategy.stepCount());
+    }
+  }
+  EXPECT_TRUE(saw_push);
+}
+
+TEST_F(Search, ConnectPileIsChosenWhenItRaisesProbability) {
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Reachable), request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_TRUE(r.strategy.usesConnectPile());
+  EXPECT_EQ(r.strategy.kind, StrategyKind::Wall);
+  EXPECT_NEAR(r.strategy.probability, 0.95, 1e-9);
+  EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) ConnectPile(P,W) GraspObject(P,W)");
+  // Without the wall the same pile only gets h(5).
+  EXPECT_GT(r.strategy.probability, planner.plan(tableScene(5, WallSetup::None), request).strategy.probability);
+}
+
+TEST_F(Search, CornerBeatsWallAndFewerStepsBreakTies) {
+  EceGraph g = tableScene(5, WallSetup::Beside);
+  EceNode c = test::makeNode("C", EcKind::Corner, {0.1, 0.1, 0.05}, {0.05, 0.05, 0.05});
+  c.corner_angle_deg = 90.0;
+  g.nodes.push_back(c);
+  connect(g, "W", "C");  // reachable only through the wall: one step more
+  connect(g, "P", "C");
+  const GraspPlanResult r = planner.plan(g, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.kind, StrategyKind::Corner);
+  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) MoveHand(P,C) GraspObject(P,C)");
+  // The same probability through a longer path never wins.
+  for (std::size_t i = 1; i < r.candidates.size(); ++i) {
+    const GraspStrategy& a = r.candidates[i - 1];
+    const GraspStrategy& b = r.candidates[i];
+    EXPECT_TRUE(a.probability > b.probability || (a.probability == b.probability && a.stepCount() <= b.stepCount()));
+  }
+}
+
+TEST_F(Search, ObjectTypeAndEndEffectorScaleTheProbability) {
+  request.object_type = "cube";
+  const GraspPlanResult cube = planner.plan(tableScene(5, WallSetup::Beside, "cube"), request);
+  ASSERT_TRUE(cube.success) << cube.error;
+  EXPECT_NEAR(cube.strategy.probability, 0.95 * 0.45, 1e-9);
+  request.object_type = "tennis_ball_60g";
+  request.end_effector = "shovel";
+  const GraspPlanResult shovel = planner.plan(tableScene(5, WallSetup::Beside), request);
+  ASSERT_TRUE(shovel.success) << shovel.error;
+  EXPECT_NEAR(shovel.strategy.probability, 0.95 * 0.85, 1e-9);
+}
+
+TEST_F(Search, SingleObjectUsesSurfaceGraspOrWall) {
+  const GraspPlanResult open = planner.plan(tableScene(1, WallSetup::None), request);
+  ASSERT_TRUE(open.success) << open.error;
+  EXPECT_EQ(open.strategy.kind, StrategyKind::Surface);
+  EXPECT_EQ(open.strategy.describe(), "MoveHand(free,S) GraspObject(P,S)");
+  EXPECT_DOUBLE_EQ(open.strategy.probability, 0.8);
+  const GraspPlanResult wall = planner.plan(tableScene(1, WallSetup::Beside), request);
+  ASSERT_TRUE(wall.success) << wall.error;
+  EXPECT_EQ(wall.strategy.kind, StrategyKind::Wall);  // Sec. 6.2.1: a wall grasps single objects robustly
+}
+
+TEST_F(Search, EdgeGraspForFlatObjects) {
+  request.object_type = "ticket";
+  EceGraph g = tableScene(1, WallSetup::None, "ticket");
+  g.nodes.push_back(test::makeNode("E", EcKind::Edge, {0.5, 0, 0}, {0.02, 0.5, 0.02}));
+  connect(g, "S", "E");
+  connect(g, "P", "E");
+  const std::vector<GraspStrategy> all = planner.enumerate(g, request, nullptr);
+  bool edge = false;
+  for (const GraspStrategy& s : all) edge |= s.kind == StrategyKind::Edge;
+  EXPECT_TRUE(edge);
+  // A round object is never edge-grasped.
+  request.object_type = "tennis_ball_60g";
+  g.nodes[1].object_type = "tennis_ball_60g";
+  for (const GraspStrategy& s : planner.enumerate(g, request, nullptr)) EXPECT_NE(s.kind, StrategyKind::Edge);
+}
+
+TEST_F(Search, StartNodeShortensThePlan) {
+  request.start_node = "P";
+  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::None), request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.describe(), "GraspObject(P,P)");
+}
+
+TEST_F(Search, MinProbabilityThresholdFailsWithTheBest) {
+  request.min_probability = 0.5;
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::None), request);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.error, "no strategy reaches min_probability 0.500 (best: pile grasp of P with P, p = 0.211)");
+  request.min_probability = 0.2;
+  EXPECT_TRUE(planner.plan(tableScene(5, WallSetup::None), request).success);
+}
+
+TEST_F(Search, RandomAndSampleModesAreSeededAndRespectTheThreshold) {
+  EceGraph g = tableScene(5, WallSetup::Beside);  // pile alone 0.21, wall 0.95
+  std::map<StrategyKind, int> random_counts;
+  std::map<StrategyKind, int> sample_counts;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
+    request.seed = seed;
+    request.mode = SelectionMode::Random;
+    const GraspPlanResult a = planner.plan(g, request);
+    ASSERT_TRUE(a.success);
+    ++random_counts[a.strategy.kind];
+    request.mode = SelectionMode::Sample;
+    const GraspPlanResult b = planner.plan(g, request);
+    ASSERT_TRUE(b.success);
+    ++sample_counts[b.strategy.kind];
+  }
+  // Uniform: about half each. Proportional: wall about 0.95 / (0.95 + 0.21) = 82 %.
+  EXPECT_NEAR(random_counts[StrategyKind::Wall] / 400.0, 0.5, 0.1);
+  EXPECT_NEAR(sample_counts[StrategyKind::Wall] / 400.0, 0.95 / (0.95 + 4.0 / 19.0), 0.06);
+  // Same seed, same answer.
+  request.seed = 7;
+  EXPECT_EQ(planner.plan(g, request).strategy.describe(), planner.plan(g, request).strategy.describe());
+  // Threshold removes the weak option from both random modes.
+  request.min_probability = 0.5;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    request.seed = seed;
+    request.mode = SelectionMode::Random;
+    EXPECT_EQ(planner.plan(g, request).strategy.kind, StrategyKind::Wall);
+  }
+  EXPECT_EQ(selectionModeFromString("sample"), SelectionMode::Sample);
+  EXPECT_FALSE(selectionModeFromString("greedy").has_value());
+}
+
+TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
+  // A single object 3 cm from a wall it does not use: the surface grasp is filtered
+  // (Sec. 7.2.3), the wall grasp survives.
+  EceGraph g;
+  g.nodes.push_back(test::makeNode("S", EcKind::Surface, {0, 0, 0}, {0.5, 0.5, 0.02}));
+  g.nodes.push_back(test::makePile("O", 1, {0, 0, 0.03}));
+  g.nodes.back().hand_region.half_extents_m = {0.03, 0.03, 0.03};
+  g.nodes.push_back(test::makeWall("W", 0.06));
+  connect(g, "S", "O");
+  connect(g, "S", "W");
+  request.check_motion = true;
+  request.min_probability = 0.0;
+  GraspPlanResult r = planner.plan(g, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.kind, StrategyKind::Wall);  // ConnectPile pushes it to the wall
+  ASSERT_EQ(r.rejected.size(), 1u);
+  EXPECT_EQ(r.rejected[0], "MoveHand(free,S) GraspObject(O,S): surface grasp of O is within 0.05 m of wall W (gap 0.03 m)");
+  // Without the check the surface grasp is a candidate.
+  request.check_motion = false;
+  r = planner.plan(g, request);
+  ASSERT_TRUE(r.success);
+  EXPECT_TRUE(r.rejected.empty());
+  bool has_surface = false;
+  for (const GraspStrategy& c : r.candidates) has_surface |= c.kind == StrategyKind::Surface;
+  EXPECT_TRUE(has_surface);
+}
+
+TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
+  request.check_motion = true;
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const HybridAutomaton&) -> std::string {
+    return s.kind == StrategyKind::Wall ? "slide collides with the bin rim" : "";
+  });
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside), request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.kind, StrategyKind::PileAlone);
+  ASSERT_FALSE(r.rejected.empty());
+  EXPECT_NE(r.rejected[0].find("motion infeasible: slide collides with the bin rim"), std::string::npos);
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const HybridAutomaton&) { return std::string("no IK"); });
+  const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::Beside), request);
+  EXPECT_FALSE(none.success);
+  EXPECT_NE(none.error.find("every strategy above min_probability is infeasible"), std::string::npos) << none.error;
+}
+
+TEST_F(Search, BinPickingGraphOfFig614) {
+  const EceGraph g = makeBinPickingGraph(10);
+  EXPECT_EQ(validate(g), "");
+  EXPECT_EQ(g.nodes.size(), 10u);  // S, W0-3, C0-3, P
+  const auto P = *g.find("P");
+  EXPECT_TRUE(g.hasEdge(P, *g.find("W0")));
+  EXPECT_TRUE(g.hasEdge(P, *g.find("S")));
+  EXPECT_FALSE(g.hasEdge(P, *g.find("W2")));  // the far wall
+  EXPECT_FALSE(g.hasEdge(*g.find("W0"), *g.find("W2")));
+  const GraspPlanResult r = planner.plan(g, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.kind, StrategyKind::Corner);  // 90 deg corner beside the pile
+  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_EQ(r.strategy.stepCount(), 3);
+}
+
+// --- bad input: every case is a failure naming the problem, never a crash.
+TEST_F(Search, BadInputNamesTheProblem) {
+  EXPECT_EQ(planner.plan(EceGraph{}, request).error, "empty ECE graph: no nodes");
+
+  EceGraph no_pile = tableScene(5, WallSetup::Beside);
+  no_pile.nodes[1].object_type = "apple";
+  EXPECT_EQ(planner.plan(no_pile, request).error,
+            "no graspable node: the graph has no pile or object of type \"tennis_ball_60g\"");
+
+  EceGraph missing = tableScene(5, WallSetup::None);
+  missing.edges.push_back({0, 7});
+  EXPECT_EQ(planner.plan(missing, request).error,
+            "invalid ECE graph: edges[2].to = 7 refers to a missing node (graph has 2 nodes)");
+
+  EceGraph nan = tableScene(5, WallSetup::None);
+  nan.nodes[1].X_WN.translation().x() = std::nan("");
+  EXPECT_EQ(planner.plan(nan, request).error, "invalid ECE graph: nodes[1].X_WN is not finite");
+
+  GraspRequest unknown = request;
+  unknown.object_type = "banana";
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error,
+            "invalid request: object_type \"banana\" is not in the grasp model");
+  unknown = request;
+  unknown.end_effector = "gripper";
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error,
+            "invalid request: end_effector \"gripper\" is not in the grasp model");
+  unknown = request;
+  unknown.min_probability = std::nan("");
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error, "invalid request: min_probability must be in [0, 1]");
+  unknown = request;
+  unknown.start_node = "Z";
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error, "start_node \"Z\" is not a node of the graph");
+
+  // A single object alone on nothing but a wall: no surface to approach, nothing reachable.
+  EceGraph no_surface;
+  no_surface.nodes.push_back(test::makePile("P", 5, {0, 0, 0}));
+  EXPECT_EQ(planner.plan(no_surface, request).error, "no support surface to approach from free space (give start_node)");
+
+  // A pile no ECE sequence can exploit (not connected to anything, one object).
+  EceGraph isolated = tableScene(1, WallSetup::None);
+  isolated.edges.clear();
+  EXPECT_EQ(planner.plan(isolated, request).error,
+            "no graspable node: no ECE sequence from free space reaches a grasp of P with non-zero probability");
+
+  // The shovel cannot take apples at all (size, Fig. 6.13).
+  GraspRequest apple = request;
+  apple.object_type = "apple";
+  apple.end_effector = "shovel";
+  EXPECT_NE(planner.plan(tableScene(5, WallSetup::None, "apple"), apple).error.find("cannot grasp \"apple\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ece::grasp
