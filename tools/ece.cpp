@@ -101,11 +101,11 @@ int echo(const Common& c, const std::string& topic, int count, std::size_t max_a
   std::mutex m;
   std::condition_variable cv;
   int seen = 0;
-  auto reader = p->createReader(topic, r.type, r.qos, [&](bus::RawSample&& s) {
+  auto reader = p->createReader(topic, r.type, r.qos, [&](const bus::RawView& s) {
     std::lock_guard lock(m);
     if (count > 0 && seen >= count) return;
     try {
-      std::cout << ece::idl::decode(*type, s.bytes.data(), s.bytes.size(), max_array).dump() << std::endl;
+      std::cout << ece::idl::decode(*type, s.data, s.size, max_array).dump() << std::endl;
     } catch (const ece::idl::CodecError& e) {
       std::cerr << "undecodable sample on " << topic << ": " << e.what() << "\n";
     }
@@ -126,7 +126,7 @@ int hz(const Common& c, const std::string& topic, double duration_s) {
   auto p = participant(c);
   const auto r = resolve(*p, topic, c);
   std::atomic<int> n{0};
-  auto reader = p->createReader(topic, r.type, r.qos, [&](bus::RawSample&&) { ++n; });
+  auto reader = p->createReader(topic, r.type, r.qos, [&](const bus::RawView&) { ++n; });
   const auto start = std::chrono::steady_clock::now();
   int last = 0;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < duration_s) {

@@ -26,7 +26,7 @@ ece::msg::Time timeNow() {
   return t;
 }
 
-std::string checkWire(std::string_view type_name, const std::vector<std::uint8_t>& bytes) {
+std::string checkWire(std::string_view type_name, const std::uint8_t* data, std::size_t size) {
   // Loaded once; without the IDL files (a broken install) every sample is refused with the
   // reason rather than decoded unchecked.
   static const auto registry = []() -> std::pair<std::unique_ptr<ece::idl::TypeRegistry>, std::string> {
@@ -39,7 +39,7 @@ std::string checkWire(std::string_view type_name, const std::vector<std::uint8_t
   if (!registry.first) return registry.second;
   const auto* type = registry.first->find(std::string(type_name));
   if (!type) return "type '" + std::string(type_name) + "' is not in the IDL";
-  return ece::idl::validate(*type, bytes.data(), bytes.size());
+  return ece::idl::validate(*type, data, size);
 }
 
 std::string uniqueClientId(const std::string& name) {

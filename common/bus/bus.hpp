@@ -53,7 +53,7 @@ bool waitUntil(const std::function<bool()>& pred, std::chrono::milliseconds time
 // Structural check of received bytes against the IDL before the generated decoder sees them
 // (that decoder allocates a sequence before checking its length against the sample size).
 // Returns "" or the reason.
-std::string checkWire(std::string_view type_name, const std::vector<std::uint8_t>& bytes);
+std::string checkWire(std::string_view type_name, const std::uint8_t* data, std::size_t size);
 
 ece::msg::Time timeNow();
 
@@ -65,8 +65,9 @@ class Publisher {
     writer_ = participant.createWriter(std::string(spec.name), std::string(spec.type), qosFor(spec.qos));
   }
   bool publish(const T& msg) {
-    const auto bytes = toCdr(msg);
-    return writer_->write(bytes.data(), bytes.size());
+    std::lock_guard lock(mutex_);
+    const std::size_t n = serializeInto(msg, scratch_);
+    return writer_->write(scratch_.data(), n);
   }
   std::size_t matchedSubscribers() const { return writer_->matchedReaders(); }
   bool waitForSubscribers(std::size_t n, std::chrono::milliseconds timeout) const {
@@ -77,6 +78,8 @@ class Publisher {
  private:
   std::string topic_;
   std::unique_ptr<RawWriter> writer_;
+  std::mutex mutex_;
+  std::vector<std::uint8_t> scratch_;  // reused serialization buffer
 };
 
 template <class T>
@@ -98,8 +101,8 @@ class Subscriber {
     state_->max_queue = qos.history == History::KeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
     std::weak_ptr<State> weak = state_;
     reader_ = participant.createReader(state_->topic, std::string(spec.type), qos,
-                                       [weak](RawSample&& s) {
-                                         if (auto st = weak.lock()) st->deliver(std::move(s));
+                                       [weak](const RawView& v) {
+                                         if (auto st = weak.lock()) st->deliver(v);
                                        });
   }
   ~Subscriber() { reader_.reset(); }  // stop callbacks before the state goes
@@ -137,10 +140,10 @@ class Subscriber {
     std::atomic<std::uint64_t> received{0};
     std::atomic<std::uint64_t> rejected{0};
 
-    void deliver(RawSample&& s) {
+    void deliver(const RawView& v) {
       T msg;
-      std::string err = checkWire(kMessageName<T>, s.bytes);
-      if (err.empty()) err = fromCdr(s.bytes.data(), s.bytes.size(), msg);
+      std::string err = checkWire(kMessageName<T>, v.data, v.size);
+      if (err.empty()) err = fromCdr(v.data, v.size, msg);
       if (!err.empty()) {
         ++rejected;
         if (on_error) on_error(topic + ": " + err);

@@ -14,14 +14,23 @@
 
 namespace ece::bus {
 
+// Serializes into `buf` (grown when too small, never shrunk, so a reused buffer costs no
+// allocation) and returns the sample length.
 template <class T>
-std::vector<std::uint8_t> toCdr(const T& msg) {
-  std::vector<std::uint8_t> buf(4 + T::getCdrSerializedSize(msg));
+std::size_t serializeInto(const T& msg, std::vector<std::uint8_t>& buf) {
+  const std::size_t bound = 4 + T::getCdrSerializedSize(msg);
+  if (buf.size() < bound) buf.resize(bound);
   eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
   eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
   cdr.serialize_encapsulation();
   msg.serialize(cdr);
-  buf.resize(cdr.getSerializedDataLength());
+  return cdr.getSerializedDataLength();
+}
+
+template <class T>
+std::vector<std::uint8_t> toCdr(const T& msg) {
+  std::vector<std::uint8_t> buf;
+  buf.resize(serializeInto(msg, buf));
   return buf;
 }
 

@@ -15,13 +15,15 @@
 
 namespace ece::bus {
 
-struct RawSample {
-  std::vector<std::uint8_t> bytes;  // encapsulation header + CDR body
+// A received sample, valid only during the callback: the bytes are the vendor's (or a
+// reused buffer), so large samples are not copied once more before they are decoded.
+struct RawView {
+  const std::uint8_t* data = nullptr;  // encapsulation header + CDR body
+  std::size_t size = 0;
   std::int64_t source_timestamp_ns = 0;
-  std::string writer_guid;  // hex GUID of the writer (identifies the remote process)
 };
 
-using RawCallback = std::function<void(RawSample&&)>;
+using RawCallback = std::function<void(const RawView&)>;
 
 class RawWriter {
  public:

@@ -2,7 +2,8 @@
 //   bus  through ece::bus (the typed API services use);
 //   raw  straight on the vendor's API with its own generated type support (fastddsgen's
 //        PubSubTypes for Fast DDS, idlc's C types for Cyclone DDS): the baseline.
-// Both modes use the same QoS and the same deploy/dds profile.
+// Both modes use the same QoS (the bus's "command" profile: reliable, volatile, keep all)
+// and the same deploy/dds profile.
 #include "common/bus/bus.hpp"
 
 #include <CLI/CLI.hpp>
@@ -33,8 +34,6 @@
 using namespace std::chrono_literals;
 
 namespace {
-
-const ece::bus::Qos kQos{ece::bus::Reliability::Reliable, ece::bus::Durability::Volatile, ece::bus::History::KeepLast, 1};
 
 // A link sends a probe on one topic and reports probes arriving on the other.
 class Link {
@@ -88,16 +87,14 @@ class RawLink final : public Link, public fdds::DataReaderListener {
     fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
     wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    wq.history().depth = 1;
+    wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
     writer_ = pub->create_datawriter(tout, wq);
     fdds::DataReaderQos rq = sub->get_default_datareader_qos();
     rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    rq.history().depth = 1;
+    rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     reader_ = sub->create_datareader(tin, rq, this);
     msg_.payload().assign(size, 0x5a);
@@ -143,7 +140,7 @@ class RawLink final : public Link {
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(2));
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
     dds_data_representation_id_t rep[] = {DDS_DATA_REPRESENTATION_XCDR1};
     dds_qset_data_representation(q, 1, rep);
     dds_entity_t tout = dds_create_topic(p_, &ece_msg_BenchPing_desc, out.c_str(), nullptr, nullptr);
@@ -237,11 +234,17 @@ int main(int argc, char** argv) {
   std::vector<double> rtt_us;
   const int warmup = std::max(10, iterations / 10);
   for (int i = 1; i <= warmup + iterations; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    link->send(static_cast<std::uint64_t>(i));
-    std::unique_lock lock(m);
-    if (!cv.wait_for(lock, 5s, [&] { return last == static_cast<std::uint64_t>(i); })) {
-      std::cerr << "ping: probe " << i << " got no pong within 5 s\n";
+    // A probe sent before the pong's writer has matched us is lost (volatile): resend it.
+    auto t0 = std::chrono::steady_clock::now();
+    bool answered = false;
+    for (int attempt = 0; attempt < 5 && !answered; ++attempt) {
+      t0 = std::chrono::steady_clock::now();
+      link->send(static_cast<std::uint64_t>(i));
+      std::unique_lock lock(m);
+      answered = cv.wait_for(lock, 1s, [&] { return last == static_cast<std::uint64_t>(i); });
+    }
+    if (!answered) {
+      std::cerr << "ping: probe " << i << " got no pong in 5 tries\n";
       return 1;
     }
     if (i > warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());

@@ -88,9 +88,9 @@ int receiveAll(bus::Participant& p, std::uint64_t seed, int count, std::chrono::
   } box;
   std::vector<std::unique_ptr<bus::RawReader>> readers;
   for (const auto& t : allTypes()) {
-    readers.push_back(p.createReader(topicOf(t), t, kTestQos, [&box, t](bus::RawSample&& s) {
+    readers.push_back(p.createReader(topicOf(t), t, kTestQos, [&box, t](const bus::RawView& v) {
       std::lock_guard lock(box.m);
-      box.got[t].push_back(std::move(s.bytes));
+      box.got[t].emplace_back(v.data, v.data + v.size);
     }));
   }
   const auto types = allTypes();

@@ -235,10 +235,8 @@ class CycloneReader final : public RawReader {
     dds_sample_info_t info;
     while (dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE) == 1) {
       if (info.valid_data) {
-        RawSample s;
-        s.bytes = std::move(static_cast<RawSerdata*>(sd)->bytes);
-        s.source_timestamp_ns = info.source_timestamp;
-        self->cb_(std::move(s));
+        const auto& bytes = static_cast<RawSerdata*>(sd)->bytes;
+        self->cb_(RawView{bytes.data(), bytes.size(), info.source_timestamp});
       }
       ddsi_serdata_unref(sd);
     }

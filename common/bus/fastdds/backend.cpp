@@ -114,20 +114,17 @@ class ReaderListener final : public dds::DataReaderListener {
  public:
   explicit ReaderListener(RawCallback cb) : cb_(std::move(cb)) {}
   void on_data_available(dds::DataReader* reader) override {
-    RawBuffer b;
     dds::SampleInfo info;
-    while (reader->take_next_sample(&b, &info) == ReturnCode_t::RETCODE_OK) {
+    // One buffer per reader, reused: its capacity stays, so big samples cost no allocation.
+    while (reader->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      RawSample s;
-      s.bytes = std::move(b.owned);
-      s.source_timestamp_ns = info.source_timestamp.to_ns();
-      cb_(std::move(s));
-      b.owned.clear();
+      cb_(RawView{buffer_.owned.data(), buffer_.owned.size(), info.source_timestamp.to_ns()});
     }
   }
 
  private:
   RawCallback cb_;
+  RawBuffer buffer_;
 };
 
 class FastReader final : public RawReader {
