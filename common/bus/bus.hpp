@@ -4,7 +4,9 @@
 // T is a message class generated from idl/ (see messages.hpp). Messages are encoded once,
 // here, to CDR; the linked backend (Fast DDS or Cyclone DDS) only moves the bytes.
 //
-//   auto p = ece::bus::createParticipant({.name = "perception"});
+//   ece::bus::ParticipantOptions options;
+//   options.name = "perception";
+//   auto p = ece::bus::createParticipant(options);
 //   ece::bus::Publisher<ece::msg::EceGraph> pub(*p, ece::bus::topics::kEceGraph);
 //   ece::bus::Subscriber<ece::msg::PointCloud> sub(*p, ece::bus::topics::kPoints,
 //       [](ece::msg::PointCloud&& cloud) { ... });
