@@ -6,3 +6,11 @@ foreach(vendor IN LISTS ECE_VENDORS)
 endforeach()
 set_target_properties(ece_cli_fastdds PROPERTIES OUTPUT_NAME ece RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set_target_properties(ece_cli_cyclonedds PROPERTIES OUTPUT_NAME ece_cyclonedds RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The embedded demo's driver (plays the simulated camera, calls perception + grasp planner).
+if(TARGET ece_render)
+  add_executable(ece_demo ece_demo.cpp)
+  target_link_libraries(ece_demo PRIVATE ece_bus_fastdds ece_render ece_pointcloud CLI11::CLI11)
+  ece_warnings(ece_demo)
+  set_target_properties(ece_demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()

@@ -212,10 +212,6 @@ int main(int argc, char** argv) {
   std::condition_variable cv;
   std::uint64_t last = 0;
   link->on_probe = [&](std::uint64_t seq) {
-    if (role == "pong") {
-      link->send(seq);
-      return;
-    }
     {
       std::lock_guard lock(m);
       last = seq;
@@ -223,8 +219,16 @@ int main(int argc, char** argv) {
     cv.notify_all();
   };
   if (role == "pong") {
-    std::this_thread::sleep_for(std::chrono::hours(1));  // killed by bus_bench
-    return 0;
+    // Answer from this thread, not from the listener: a reliable write inside a Cyclone
+    // listener can wait on acknowledgements that the same receive thread must process.
+    std::uint64_t answered = 0;
+    for (;;) {  // killed by bus_bench
+      std::unique_lock lock(m);
+      cv.wait(lock, [&] { return last != answered; });
+      answered = last;
+      lock.unlock();
+      link->send(answered);
+    }
   }
   if (!ece::bus::waitUntil([&] { return link->matched(); }, 20s)) {
     std::cerr << "ping: no pong matched\n";

@@ -1,0 +1,131 @@
+// The embedded demo's driver: plays the depth camera (the simulated one of common/render —
+// a stand-in for hardware, rendering the Sec. 7.2.2 bin with a pile of tennis balls),
+// waits for the perception process's ECE graph, asks the grasp planner process for a
+// plan, and prints the strategy; the hybrid automaton is written as Soma XML.
+#include "common/bus/bus.hpp"
+#include "common/pointcloud/point_cloud.hpp"
+#include "common/render/depth_camera.hpp"
+#include "common/render/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <iostream>
+
+namespace bus = ece::bus;
+using namespace std::chrono_literals;
+
+namespace {
+
+ece::msg::PointCloud toMsg(const ece::PointCloud2Layout& l) {
+  ece::msg::PointCloud m;
+  m.header().frame_id(l.frame_id);
+  m.header().stamp().sec(static_cast<std::int32_t>(l.stamp_ns / 1000000000));
+  m.header().stamp().nanosec(static_cast<std::uint32_t>(l.stamp_ns % 1000000000));
+  m.height(l.height);
+  m.width(l.width);
+  for (const auto& f : l.fields) {
+    ece::msg::PointField pf;
+    pf.name(f.name);
+    pf.offset(f.offset);
+    pf.datatype(f.datatype);
+    pf.count(f.count);
+    m.fields().push_back(pf);
+  }
+  m.is_bigendian(l.is_bigendian);
+  m.point_step(l.point_step);
+  m.row_step(l.row_step);
+  m.data(l.data);
+  m.is_dense(l.is_dense);
+  return m;
+}
+
+const char* kindName(ece::msg::EcKind k) {
+  switch (k) {
+    case ece::msg::EC_SURFACE: return "surface";
+    case ece::msg::EC_WALL: return "wall";
+    case ece::msg::EC_CORNER: return "corner";
+    case ece::msg::EC_EDGE: return "edge";
+    case ece::msg::EC_PILE: return "pile";
+    case ece::msg::EC_OBJECT: return "object";
+  }
+  return "?";
+}
+
+const char* stepName(ece::msg::StepAction a) {
+  switch (a) {
+    case ece::msg::STEP_MOVE_HAND: return "MoveHand";
+    case ece::msg::STEP_CONNECT_PILE: return "ConnectPile";
+    case ece::msg::STEP_GRASP_OBJECT: return "GraspObject";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ECE embedded demo driver"};
+  std::string scene_file, object = "tennis_ball", hand = "rbo_hand2", out = "grasp_plan.xml";
+  double timeout_s = 30;
+  app.add_option("--scene", scene_file, "scene YAML (default: the built-in bin with a pile of tennis balls)");
+  app.add_option("--object", object, "object type to pick");
+  app.add_option("--end-effector", hand);
+  app.add_option("--out", out, "where to write the hybrid automaton (Soma XML)");
+  app.add_option("--timeout", timeout_s);
+  CLI11_PARSE(app, argc, argv);
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+
+  try {
+    const auto scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file);
+    auto cloud = ece::render::renderCloud(scene);
+    cloud.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const auto cloud_msg = toMsg(ece::encodePointCloud2(cloud));
+    std::cout << "camera (simulated): " << cloud.width << "x" << cloud.height << " cloud in " << cloud.frame_id << ", "
+              << cloud_msg.data().size() / 1024 << " KiB\n";
+
+    bus::ParticipantOptions options;
+    options.name = "demo";
+    auto p = bus::createParticipant(options);
+    bus::Publisher<ece::msg::PointCloud> camera(*p, bus::topics::kPoints);
+    bus::Subscriber<ece::msg::EceGraph> graphs(*p, bus::topics::kEceGraph);
+    bus::Client<ece::msg::GraspRequest, ece::msg::GraspPlan> planner(*p, bus::topics::kGraspRequest,
+                                                                     bus::topics::kGraspReply, "demo");
+    if (!camera.waitForSubscribers(1, timeout)) throw std::runtime_error("no perception process subscribed to ece/points");
+    // Camera data is best effort: repeat the frame until perception answers.
+    std::optional<ece::msg::EceGraph> graph;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!graph && std::chrono::steady_clock::now() < deadline) {
+      camera.publish(cloud_msg);
+      graph = graphs.takeFor(1s);
+    }
+    if (!graph) throw std::runtime_error("perception published no ECE graph (see its log / ece/health)");
+    std::cout << "perception: ECE graph with " << graph->nodes().size() << " nodes, " << graph->edges().size() << " edges\n";
+    for (const auto& n : graph->nodes()) {
+      std::cout << "  " << n.id() << " (" << kindName(n.kind()) << ")";
+      if (n.kind() == ece::msg::EC_PILE) std::cout << " cardinality " << n.pile_cardinality() << " of " << n.object_type();
+      if (n.kind() == ece::msg::EC_CORNER) std::cout << " angle " << n.corner_angle_deg() << " deg";
+      std::cout << "\n";
+    }
+    if (!planner.waitForServer(timeout)) throw std::runtime_error("no grasp planner process answered on ece/grasp/request");
+    ece::msg::GraspRequest req;
+    req.object_type(object);
+    req.end_effector(hand);
+    req.mode(ece::msg::SELECT_BEST);
+    std::string err;
+    auto plan = planner.call(req, timeout, &err);
+    if (!plan) throw std::runtime_error("grasp planner: " + err);
+    if (!plan->success()) throw std::runtime_error("grasp planner refused: " + plan->error());
+    std::cout << "grasp planner: p = " << plan->strategy().probability() << ", hand yaw " << plan->strategy().hand_yaw_deg()
+              << " deg\n";
+    for (const auto& s : plan->strategy().steps()) {
+      std::cout << "  " << stepName(s.action()) << "(" << s.from_node() << (s.from_node().empty() ? "" : ", ") << s.to_node() << ")\n";
+    }
+    std::cout << "hybrid automaton: " << plan->automaton().modes().size() << " modes, " << plan->automaton().switches().size()
+              << " switches -> " << out << "\n";
+    std::ofstream(out) << plan->automaton_xml();
+  } catch (const std::exception& e) {
+    std::cerr << "demo: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
