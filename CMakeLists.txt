@@ -50,6 +50,7 @@ set(ECE_FOLDERS
   common/robot
   common/belief
   common/policy
+  common/convert
   common/idl
   common/bus
   common/service

@@ -235,11 +235,15 @@ template <class Req, class Rep>
 class Server {
  public:
   using Handler = std::function<Rep(const Req&)>;
+  using ErrorCallback = typename Subscriber<Req>::ErrorCallback;
 
-  Server(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic, Handler handler)
+  // on_error hears about requests that do not decode (they get no reply: there is no
+  // request id to answer to).
+  Server(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic, Handler handler,
+         ErrorCallback on_error = {})
       : handler_(std::move(handler)),
         replies_(participant, reply_topic),
-        requests_(participant, request_topic) {
+        requests_(participant, request_topic, {}, std::move(on_error)) {
     worker_ = std::thread([this] { run(); });
   }
   ~Server() {
@@ -265,6 +269,12 @@ class Server {
       }
       rep.request(req->request());
       rep.header().stamp(timeNow());
+      // The client waited until it saw our reply writer, but our writer may not have seen
+      // its reader yet, and a volatile reply sent now would be lost. Every client has one
+      // request writer and one reply reader, so wait (bounded) until we match at least as
+      // many reply readers as request writers.
+      waitUntil([&] { return replies_.matchedSubscribers() >= requests_.matchedPublishers(); },
+                std::chrono::milliseconds(1000));
       replies_.publish(rep);
       ++served_;
     }

@@ -222,8 +222,17 @@ int serve(bus::Participant& p, std::chrono::milliseconds linger) {
 
 int call(bus::Participant& p, int count, std::chrono::milliseconds timeout) {
   bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client(p, bus::topics::kPlanRequest, bus::topics::kPlanReply, "peer");
+  // Discovery on one host must be quick with the deploy/dds/local profiles (Cyclone's
+  // multicast-less loopback default took 11 s): both directions matched within 3 s.
+  const auto t0 = std::chrono::steady_clock::now();
   if (!client.waitForServer(timeout)) {
     std::cerr << "no server\n";
+    return 1;
+  }
+  const double match_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "{\"match_ms\":" << match_ms << "}\n";
+  if (match_ms > 3000) {
+    std::cerr << "discovery took " << match_ms << " ms\n";
     return 1;
   }
   int ok = 0;

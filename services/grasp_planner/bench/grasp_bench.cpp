@@ -2,19 +2,104 @@
 // (Sec. 6.2.3: 6.75 ms on average in the thesis). One JSON object per run on stdout.
 //   select_ms: GraspPlanner::plan() (validate, search, select, build the hybrid automaton)
 //   search_ms: GraspPlanner::enumerate() alone
-// --over-dds belongs to the service benchmark (tests/bench), not to this in-process one.
+// grasp_bench --over-dds --runs N [--service PATH] [--domain D] [--warmup W]: starts a real
+// grasp_planner process (default: this build's ece_grasp_planner_fastdds), publishes the
+// same graph and times each GraspRequest -> GraspPlan over DDS:
+//   roundtrip_ms: Client::call() from publishing the request to holding the decoded reply
+// A median/p99 summary goes to stderr.
+#include "common/bus/bus.hpp"
+#include "common/convert/grasp.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/test/child_process.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+struct OverDds {
+  std::string service = ECE_GRASP_PLANNER_SERVICE;
+  int domain = 78;
+  int warmup = 20;
+};
+
+int runOverDds(const OverDds& o, int runs, int cardinality) {
+  using namespace std::chrono_literals;
+  using Clock = std::chrono::steady_clock;
+  const std::string log = "/tmp/grasp_bench_service_" + std::to_string(::getpid()) + ".log";
+  ece::test::ChildProcess service(o.service, {"--domain", std::to_string(o.domain), "--log-level", "warn"}, {}, log);
+  if (!service.started()) {
+    std::fprintf(stderr, "grasp_bench: cannot start %s\n", o.service.c_str());
+    return 1;
+  }
+  auto participant = ece::bus::createParticipant({.domain_id = o.domain, .name = "grasp_bench", .profile_file = ""});
+  ece::bus::Publisher<ece::msg::EceGraph> graphs(*participant, ece::bus::topics::kEceGraph);
+  ece::bus::Client<ece::msg::GraspRequest, ece::msg::GraspPlan> client(*participant, ece::bus::topics::kGraspRequest,
+                                                                       ece::bus::topics::kGraspReply, "grasp_bench");
+  if (!client.waitForServer(20s) || !graphs.waitForSubscribers(1, 20s)) {
+    std::fprintf(stderr, "grasp_bench: %s did not come up on domain %d (log: %s)\n%s", o.service.c_str(), o.domain,
+                 log.c_str(), service.output().c_str());
+    return 1;
+  }
+  const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
+  graphs.publish(ece::convert::toMsg(graph));
+  const ece::msg::GraspRequest request = ece::convert::toMsg(ece::grasp::GraspRequest{});
+  // The graph travels on its own topic: wait until the service plans with it.
+  bool ready = false;
+  for (const auto deadline = Clock::now() + 15s; !ready && Clock::now() < deadline;) {
+    auto rep = client.call(request, 2s);
+    ready = rep && rep->success();
+    if (!ready) std::this_thread::sleep_for(20ms);
+  }
+  if (!ready) {
+    std::fprintf(stderr, "grasp_bench: the service never planned with the bin graph (log: %s)\n", log.c_str());
+    return 1;
+  }
+  for (int i = 0; i < o.warmup; ++i) client.call(request, 2s);
+  std::vector<double> times;
+  for (int run = 0; run < runs; ++run) {
+    std::string error;
+    const auto t0 = Clock::now();
+    const auto rep = client.call(request, 5s, &error);
+    const auto t1 = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    const bool ok = rep && rep->success();
+    if (rep) times.push_back(ms);
+    std::printf(
+        "{\"bench\":\"grasp_roundtrip\",\"scene\":\"bin_picking_fig_6_14\",\"run\":%d,\"client_vendor\":\"%s\","
+        "\"service\":\"%s\",\"nodes\":%zu,\"edges\":%zu,\"success\":%s,\"steps\":%zu,\"xml_bytes\":%zu,"
+        "\"roundtrip_ms\":%.6f}\n",
+        run, participant->vendor(), o.service.substr(o.service.find_last_of('/') + 1).c_str(), graph.nodes.size(),
+        graph.edges.size(), ok ? "true" : "false", rep ? rep->strategy().steps().size() : 0,
+        rep ? rep->automaton_xml().size() : 0, rep ? ms : -1.0);
+    if (!rep) std::fprintf(stderr, "grasp_bench: run %d: %s\n", run, error.c_str());
+  }
+  std::fflush(stdout);
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    const auto at = [&](double q) { return times[std::min(times.size() - 1, static_cast<std::size_t>(q * times.size()))]; };
+    std::fprintf(stderr, "grasp_bench --over-dds: %zu replies, roundtrip_ms median %.3f p90 %.3f p99 %.3f max %.3f\n",
+                 times.size(), at(0.5), at(0.9), at(0.99), times.back());
+  }
+  return static_cast<int>(times.size()) == runs ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   int runs = 100;
   std::string model = std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/grasp_model.yaml";
   std::string hardware = std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/hardware.yaml";
   int cardinality = 10;
+  bool over_dds = false;
+  OverDds dds;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&]() -> std::string {
@@ -33,16 +118,31 @@ int main(int argc, char** argv) {
     } else if (a == "--pile") {
       cardinality = std::atoi(next().c_str());
     } else if (a == "--over-dds") {
-      std::fprintf(stderr, "grasp_bench: --over-dds is measured by the service benchmark, not this in-process one\n");
-      return 2;
+      over_dds = true;
+    } else if (a == "--service") {
+      dds.service = next();
+    } else if (a == "--domain") {
+      dds.domain = std::atoi(next().c_str());
+    } else if (a == "--warmup") {
+      dds.warmup = std::atoi(next().c_str());
     } else {
-      std::fprintf(stderr, "usage: grasp_bench [--runs N] [--pile CARDINALITY] [--model YAML] [--hardware YAML]\n");
+      std::fprintf(stderr,
+                   "usage: grasp_bench [--runs N] [--pile CARDINALITY] [--model YAML] [--hardware YAML]\n"
+                   "       grasp_bench --over-dds [--runs N] [--pile CARDINALITY] [--service PATH] [--domain D] "
+                   "[--warmup W]\n");
       return a == "--help" ? 0 : 2;
     }
   }
   if (runs <= 0 || cardinality <= 0) {
     std::fprintf(stderr, "grasp_bench: --runs and --pile must be positive\n");
     return 2;
+  }
+  if (over_dds) {
+    if (dds.domain < 0 || dds.domain > 232 || dds.warmup < 0) {
+      std::fprintf(stderr, "grasp_bench: --domain must be in [0, 232] and --warmup >= 0\n");
+      return 2;
+    }
+    return runOverDds(dds, runs, cardinality);
   }
   const ece::grasp::PlannerConfigLoad cfg = ece::grasp::loadPlannerConfig(model, hardware);
   if (!cfg.config) {

@@ -1,0 +1,23 @@
+# Wire messages <-> domain types, validated at the boundary. No DDS: only the generated
+# message classes (ece_msgs) and the domain libraries.
+ece_library(ece_convert
+  SOURCES convert.cpp
+  PUBLIC_LIBS ece_msgs ece_ece_graph ece_hybrid_automaton Eigen3::Eigen)
+
+ece_gtest(convert_test
+  SOURCES test/convert_test.cpp
+  LIBS ece_convert
+  LABELS unit)
+
+# The grasp request/plan conversions need the grasp planner's domain types, which live in
+# services/grasp_planner (configured after common/). Target names resolve at generate time,
+# so the forward reference works whenever that folder is part of the build.
+if(ECE_ONLY STREQUAL "" OR "services/grasp_planner" IN_LIST ECE_ONLY)
+  ece_library(ece_convert_grasp
+    SOURCES grasp.cpp
+    PUBLIC_LIBS ece_convert ece_grasp_planner)
+  ece_gtest(convert_grasp_test
+    SOURCES test/convert_grasp_test.cpp
+    LIBS ece_convert_grasp
+    LABELS unit)
+endif()

@@ -1,0 +1,219 @@
+// grasp_planner: ECE graph (ece/ece_graph) + GraspRequest (ece/grasp/request) ->
+// GraspPlan (ece/grasp/reply). A thin shell around ece_grasp_planner: messages are
+// converted and validated by ece_convert, planned by GraspPlanner, never trusted.
+//
+//   ece_grasp_planner_fastdds [--config FILE] [--set key=value] [--pddl DIR] [--domain N]
+//
+// Config keys (all optional; relative paths are relative to the config file):
+//   grasp_model: PATH          grasp-success model (default: the shipped config/grasp_model.yaml)
+//   hardware: PATH             hardware parameters  (default: the shipped config/hardware.yaml)
+//   max_graph_nodes: N         larger graphs are rejected (validation and search grow with it)
+//   max_graph_edges: N
+//   pddl_dir: DIR              same as --pddl
+//   pddl_end_effector: NAME    end-effector whose probabilities the PDDL problems use
+#include "common/bus/bus.hpp"
+#include "common/convert/convert.hpp"
+#include "common/convert/grasp.hpp"
+#include "common/service/runner.hpp"
+#include "services/grasp_planner/grasp_planner.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ece::service::ConfigError;
+using ece::service::Context;
+
+const std::vector<std::string> kKnownKeys = {"grasp_model",     "hardware", "max_graph_nodes", "max_graph_edges",
+                                             "pddl_dir",        "pddl_end_effector"};
+
+struct Settings {
+  std::string model_path;
+  std::string hardware_path;
+  int max_graph_nodes = 1000;
+  int max_graph_edges = 100000;
+  std::string pddl_dir;
+  std::string pddl_end_effector = "rbo_hand2";
+};
+
+// A path from the config file is relative to that file, so a config travels with its YAMLs.
+std::string resolvePath(const ece::service::Config& config, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute() || config.source() == "<defaults>") return path;
+  return (fs::path(config.source()).parent_path() / path).string();
+}
+
+Settings readSettings(const ece::service::Config& config, const std::string& pddl_flag) {
+  Settings s;
+  const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
+  s.model_path = config.has("grasp_model") ? resolvePath(config, config.get<std::string>("grasp_model", ""))
+                                           : dir + "/grasp_model.yaml";
+  s.hardware_path = config.has("hardware") ? resolvePath(config, config.get<std::string>("hardware", ""))
+                                           : dir + "/hardware.yaml";
+  s.max_graph_nodes = config.get<int>("max_graph_nodes", s.max_graph_nodes);
+  s.max_graph_edges = config.get<int>("max_graph_edges", s.max_graph_edges);
+  if (s.max_graph_nodes < 1) throw ConfigError(config.source() + ": max_graph_nodes: must be >= 1");
+  if (s.max_graph_edges < 0) throw ConfigError(config.source() + ": max_graph_edges: must be >= 0");
+  s.pddl_dir = pddl_flag.empty() ? config.get<std::string>("pddl_dir", "") : pddl_flag;
+  s.pddl_end_effector = config.get<std::string>("pddl_end_effector", s.pddl_end_effector);
+  return s;
+}
+
+// The graph the planner works on: the latest valid one, plus why the latest received one
+// was rejected (so a request made before any valid graph arrived can say so).
+class GraphStore {
+ public:
+  void accept(std::shared_ptr<const ece::EceGraph> g) {
+    std::lock_guard lock(mutex_);
+    graph_ = std::move(g);
+    last_rejection_.clear();
+  }
+  void reject(const std::string& why) {
+    std::lock_guard lock(mutex_);
+    last_rejection_ = why;
+  }
+  std::pair<std::shared_ptr<const ece::EceGraph>, std::string> get() const {
+    std::lock_guard lock(mutex_);
+    return {graph_, last_rejection_};
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::shared_ptr<const ece::EceGraph> graph_;
+  std::string last_rejection_;
+};
+
+// --pddl: the domain once per graph (it is fixed) and one problem per object type in the
+// graph that the model knows, named problem_<graph#>_<type>.pddl.
+void writePddl(Context& ctx, const Settings& s, const ece::grasp::GraspModel& model, const ece::EceGraph& graph,
+               std::uint64_t graph_number) {
+  std::set<std::string> types;
+  for (const ece::EceNode& n : graph.nodes) {
+    if ((n.kind == ece::EcKind::Pile || n.kind == ece::EcKind::Object) && !n.object_type.empty()) {
+      types.insert(n.object_type);
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(s.pddl_dir, ec);
+  if (ec) {
+    ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "cannot create " + s.pddl_dir + ": " + ec.message());
+    return;
+  }
+  for (const std::string& type : types) {
+    ece::grasp::GraspRequest req;
+    req.object_type = type;
+    req.end_effector = s.pddl_end_effector;
+    const std::string problem =
+        (fs::path(s.pddl_dir) / ("problem_" + std::to_string(graph_number) + "_" + ece::grasp::pddlName(type) + ".pddl"))
+            .string();
+    const std::string err =
+        ece::grasp::writePddlFiles((fs::path(s.pddl_dir) / "domain.pddl").string(), problem, graph, model, req);
+    if (!err.empty()) {
+      ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "object_type \"" + type + "\": " + err);
+    } else {
+      ctx.log().debug("wrote {}", problem);
+    }
+  }
+}
+
+std::string checkSize(const ece::msg::EceGraph& msg, const Settings& s) {
+  if (msg.nodes().size() > static_cast<std::size_t>(s.max_graph_nodes)) {
+    return "nodes has " + std::to_string(msg.nodes().size()) + " entries, more than max_graph_nodes = " +
+           std::to_string(s.max_graph_nodes);
+  }
+  if (msg.edges().size() > static_cast<std::size_t>(s.max_graph_edges)) {
+    return "edges has " + std::to_string(msg.edges().size()) + " entries, more than max_graph_edges = " +
+           std::to_string(s.max_graph_edges);
+  }
+  return {};
+}
+
+ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner, const GraphStore& store,
+                           const ece::msg::GraspRequest& msg) {
+  const std::string who = msg.request().client_id() + "#" + std::to_string(msg.request().sequence_number());
+  auto request = ece::convert::fromMsg(msg);
+  if (!request) {
+    ctx.reportError("input:" + std::string(ece::bus::topics::kGraspRequest.name), who + ": " + request.error);
+    return ece::convert::failedPlanMsg("invalid request: " + request.error);
+  }
+  const auto [graph, rejection] = store.get();
+  if (!graph) {
+    std::string why = "no ECE graph received yet on " + std::string(ece::bus::topics::kEceGraph.name);
+    if (!rejection.empty()) why = "no valid ECE graph yet; the last one was rejected: " + rejection;
+    ctx.log().warn("request {}: {}", who, why);
+    return ece::convert::failedPlanMsg(why);
+  }
+  const ece::grasp::GraspPlanResult r = planner.plan(*graph, *request);
+  if (!r.success) {
+    ctx.log().warn("request {} ({}, {}): {}", who, request->object_type, request->end_effector, r.error);
+  } else {
+    ctx.log().info("request {} ({}, {}): {} p={:.3f}", who, request->object_type, request->end_effector,
+                   r.strategy.describe(), r.strategy.probability);
+  }
+  return ece::convert::toMsg(r);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string pddl_flag;
+  ece::service::ServiceInfo info;
+  info.process = "grasp_planner";
+  info.default_config = "";  // defaults: the shipped YAMLs in ECE_GRASP_PLANNER_CONFIG_DIR
+  info.known_keys = kKnownKeys;
+  info.add_flags = [&pddl_flag](CLI::App& app) {
+    app.add_option("--pddl", pddl_flag, "write the PDDL domain and problems of every received ECE graph into DIR")
+        ->type_name("DIR");
+  };
+  return ece::service::run(info, argc, argv, [&pddl_flag](Context& ctx) {
+    const Settings settings = readSettings(ctx.config(), pddl_flag);
+    const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
+    if (!loaded.config) throw ConfigError(loaded.error);
+    const ece::grasp::GraspPlanner planner(*loaded.config);
+    ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
+                   settings.pddl_dir.empty() ? "" : ", PDDL into " + settings.pddl_dir);
+
+    const std::string graph_source = "input:" + std::string(ece::bus::topics::kEceGraph.name);
+    GraphStore store;
+    // Polled from this thread (not a vendor callback): validation and PDDL writing happen
+    // here, and shutdown is noticed within one poll period.
+    ece::bus::Subscriber<ece::msg::EceGraph> graphs(ctx.participant(), ece::bus::topics::kEceGraph, {},
+                                                    [&ctx, &graph_source](const std::string& err) {
+                                                      ctx.reportError(graph_source, err);
+                                                    });
+    ece::bus::Server<ece::msg::GraspRequest, ece::msg::GraspPlan> server(
+        ctx.participant(), ece::bus::topics::kGraspRequest, ece::bus::topics::kGraspReply,
+        [&](const ece::msg::GraspRequest& req) { return answer(ctx, planner, store, req); });
+
+    std::uint64_t accepted = 0;
+    while (!ctx.shutdownRequested()) {
+      std::optional<ece::msg::EceGraph> msg = graphs.takeFor(std::chrono::milliseconds(100));
+      if (!msg) continue;
+      std::string why = checkSize(*msg, settings);
+      ece::convert::Result<ece::EceGraph> graph;
+      if (why.empty()) {
+        graph = ece::convert::fromMsg(*msg);
+        why = graph.error;
+      }
+      if (!why.empty()) {
+        store.reject(why);
+        ctx.reportError(graph_source, why + " (keeping the previous graph)");
+        continue;
+      }
+      ++accepted;
+      auto shared = std::make_shared<const ece::EceGraph>(std::move(*graph));
+      ctx.log().info("ECE graph #{}: {} nodes, {} edges, frame {}", accepted, shared->nodes.size(),
+                     shared->edges.size(), shared->frame_id);
+      if (!settings.pddl_dir.empty()) writePddl(ctx, settings, loaded.config->model, *shared, accepted);
+      store.accept(std::move(shared));
+    }
+    return 0;
+  });
+}

@@ -1,0 +1,292 @@
+// Integration: a real grasp_planner process of one DDS vendor (ECE_SERVICE_BIN) against a
+// test client linked with the other vendor's bus. Each test picks its own ECE domain
+// (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
+#include "common/bus/bus.hpp"
+#include "common/convert/grasp.hpp"
+#include "services/grasp_planner/test/child_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using ece::test::ChildProcess;
+using GraspClient = ece::bus::Client<ece::msg::GraspRequest, ece::msg::GraspPlan>;
+
+std::string tempDir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("grasp_planner_" + std::string(ECE_CLIENT_VENDOR) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, std::vector<std::string> args = {}) {
+  args.insert(args.begin(), {"--domain", std::to_string(domain)});
+  auto p = std::make_unique<ChildProcess>(ECE_SERVICE_BIN, args, std::vector<std::string>{},
+                                          tempDir(name + "_log") + "/service.log");
+  EXPECT_TRUE(p->started());
+  return p;
+}
+
+ece::grasp::PlannerConfig plannerConfig() {
+  const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
+  auto c = ece::grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
+  EXPECT_TRUE(c.config) << c.error;
+  return *c.config;
+}
+
+ece::msg::GraspRequest defaultRequest() { return ece::convert::toMsg(ece::grasp::GraspRequest{}); }
+
+// The client side of one test: participant of the client vendor, graph publisher, grasp
+// client, health listener, all on `domain`.
+struct Peer {
+  explicit Peer(int domain)
+      : participant(ece::bus::createParticipant({.domain_id = domain, .name = "grasp_planner_test", .profile_file = ""})),
+        graphs(*participant, ece::bus::topics::kEceGraph),
+        client(*participant, ece::bus::topics::kGraspRequest, ece::bus::topics::kGraspReply, "grasp_test"),
+        health(*participant, ece::bus::topics::kHealth) {}
+
+  // Matched both ways is not yet "replies reach us": the server's reply writer may match
+  // our reader a moment after we see it, and a reply written before that is lost
+  // (volatile). So ask until one reply comes back; any answer will do.
+  void connect(ChildProcess& service) {
+    ASSERT_TRUE(client.waitForServer(20s)) << service.output();
+    ASSERT_TRUE(graphs.waitForSubscribers(1, 20s)) << service.output();
+    ece::msg::GraspRequest ping = defaultRequest();
+    ping.object_type("connection_check");
+    bool answered = false;
+    for (int i = 0; i < 20 && !answered; ++i) answered = client.call(ping, 500ms).has_value();
+    ASSERT_TRUE(answered) << service.output();
+  }
+  ece::msg::GraspPlan call(const ece::msg::GraspRequest& req) {
+    std::string error;
+    auto rep = client.call(req, 10s, &error);
+    EXPECT_TRUE(rep.has_value()) << error;
+    return rep.value_or(ece::msg::GraspPlan{});
+  }
+  // Asks until the reply is no longer "no (valid) graph yet": the graph travels on its
+  // own topic, so a request right after publishing may overtake it.
+  ece::msg::GraspPlan callOnceGraphArrived(const ece::msg::GraspRequest& req, const std::string& still_waiting) {
+    const auto deadline = std::chrono::steady_clock::now() + 15s;
+    ece::msg::GraspPlan rep;
+    do {
+      rep = call(req);
+      if (rep.success() || rep.error().find(still_waiting) == std::string::npos) return rep;
+      std::this_thread::sleep_for(20ms);
+    } while (std::chrono::steady_clock::now() < deadline);
+    return rep;
+  }
+  // The next Health message from `source` whose text contains `needle`.
+  std::optional<ece::msg::Health> waitHealth(const std::string& source, const std::string& needle) {
+    const auto deadline = std::chrono::steady_clock::now() + 15s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto h = health.takeFor(100ms);
+      if (h && h->source() == source && h->message().find(needle) != std::string::npos) return h;
+    }
+    return std::nullopt;
+  }
+
+  std::shared_ptr<ece::bus::Participant> participant;
+  ece::bus::Publisher<ece::msg::EceGraph> graphs;
+  GraspClient client;
+  ece::bus::Subscriber<ece::msg::Health> health;
+};
+
+ece::msg::EceGraph binGraphMsg() { return ece::convert::toMsg(ece::grasp::makeBinPickingGraph(10)); }
+
+TEST(GraspPlannerService, CrossVendorPlansTheBinGraph) {
+  const int domain = ECE_DOMAIN_BASE + 0;
+  auto service = startService(domain, "plan");
+  Peer peer(domain);
+  ASSERT_EQ(std::string(peer.participant->vendor()), ECE_CLIENT_VENDOR);
+  ece::bus::Subscriber<ece::msg::Heartbeat> heartbeats(*peer.participant, ece::bus::topics::kHeartbeat);
+  peer.connect(*service);
+
+  const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(10);
+  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(graph)));
+  const ece::msg::GraspPlan rep = peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  ASSERT_TRUE(rep.success()) << rep.error() << "\n" << service->output();
+  EXPECT_EQ(rep.error(), "");
+  EXPECT_EQ(rep.request().client_id(), peer.client.id());
+
+  // The same plan the domain library makes in-process.
+  const ece::grasp::GraspPlanner planner(plannerConfig());
+  const ece::grasp::GraspPlanResult expected = planner.plan(graph, ece::grasp::GraspRequest{});
+  ASSERT_TRUE(expected.success) << expected.error;
+  auto got = ece::convert::fromMsg(rep, &graph);
+  ASSERT_TRUE(got) << got.error;
+  EXPECT_EQ(got->strategy.describe(), expected.strategy.describe());
+  EXPECT_EQ(got->strategy.kind, expected.strategy.kind);
+  EXPECT_EQ(got->strategy.probability, expected.strategy.probability);
+  EXPECT_EQ(got->strategy.hand_yaw_deg, expected.strategy.hand_yaw_deg);
+  ASSERT_FALSE(rep.automaton_xml().empty());
+  EXPECT_EQ(rep.automaton_xml(), ece::toXml(expected.automaton));
+  EXPECT_TRUE(ece::fromXml(rep.automaton_xml()).automaton.has_value());
+  EXPECT_EQ(ece::toXml(got->automaton), rep.automaton_xml());
+
+  // The other side really is the other vendor.
+  std::optional<ece::msg::Heartbeat> hb;
+  for (int i = 0; i < 50 && !(hb && hb->process() == "grasp_planner"); ++i) hb = heartbeats.takeFor(100ms);
+  ASSERT_TRUE(hb && hb->process() == "grasp_planner");
+  EXPECT_EQ(hb->vendor(), ECE_SERVICE_VENDOR);
+  EXPECT_NE(hb->vendor(), std::string(peer.participant->vendor()));
+}
+
+TEST(GraspPlannerService, BadInputGetsReasonsAndServiceKeepsServing) {
+  const int domain = ECE_DOMAIN_BASE + 1;
+  auto service = startService(domain, "bad_input");
+  Peer peer(domain);
+  peer.connect(*service);
+  const std::string graph_source = "input:ece/ece_graph";
+
+  // No graph yet.
+  ece::msg::GraspPlan rep = peer.call(defaultRequest());
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("no ECE graph received yet on ece/ece_graph"), std::string::npos) << rep.error();
+
+  // A graph with a dangling edge is rejected, reported, and named in the reply.
+  ece::msg::EceGraph dangling = binGraphMsg();
+  dangling.edges()[0].to_node(99);
+  ASSERT_TRUE(peer.graphs.publish(dangling));
+  const std::string dangling_reason = "edges[0].to_node = 99 refers to a missing node";
+  auto h = peer.waitHealth(graph_source, dangling_reason);
+  ASSERT_TRUE(h) << service->output();
+  EXPECT_EQ(h->level(), ece::msg::HEALTH_ERROR);
+  EXPECT_EQ(h->process(), "grasp_planner");
+  rep = peer.call(defaultRequest());
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("the last one was rejected: " + dangling_reason), std::string::npos) << rep.error();
+
+  // A valid graph, then bad requests: each fails with its reason.
+  ASSERT_TRUE(peer.graphs.publish(binGraphMsg()));
+  rep = peer.callOnceGraphArrived(defaultRequest(), "no valid ECE graph");
+  ASSERT_TRUE(rep.success()) << rep.error();
+
+  ece::msg::GraspRequest banana = defaultRequest();
+  banana.object_type("banana");
+  rep = peer.call(banana);
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("object_type \"banana\""), std::string::npos) << rep.error();
+  EXPECT_TRUE(rep.automaton_xml().empty());
+
+  ece::msg::GraspRequest bad_field = defaultRequest();
+  bad_field.min_probability(std::numeric_limits<double>::quiet_NaN());
+  rep = peer.call(bad_field);
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("invalid request: min_probability"), std::string::npos) << rep.error();
+
+  ece::msg::GraspRequest hand = defaultRequest();
+  hand.end_effector("");
+  rep = peer.call(hand);
+  EXPECT_FALSE(rep.success());
+  EXPECT_EQ(rep.error(), "invalid request: end_effector is empty");
+
+  ece::msg::GraspRequest lost = defaultRequest();  // a planner failure, not a field error
+  lost.start_node("Q7");
+  rep = peer.call(lost);
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("start_node \"Q7\" is not a node of the graph"), std::string::npos) << rep.error();
+
+  // A NaN pose later on: reported, the previous graph kept and used.
+  ece::msg::EceGraph nan_pose = binGraphMsg();
+  nan_pose.nodes()[3].frame().position().x(std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(peer.graphs.publish(nan_pose));
+  ASSERT_TRUE(peer.waitHealth(graph_source, "nodes[3].frame.position.x is NaN (keeping the previous graph)"))
+      << service->output();
+  rep = peer.call(defaultRequest());
+  EXPECT_TRUE(rep.success()) << rep.error();
+
+  ASSERT_TRUE(peer.graphs.publish(dangling));
+  ASSERT_TRUE(peer.waitHealth(graph_source, dangling_reason));
+  rep = peer.call(defaultRequest());
+  EXPECT_TRUE(rep.success()) << rep.error();
+  EXPECT_FALSE(rep.automaton_xml().empty());
+  EXPECT_TRUE(service->running()) << service->output();
+}
+
+TEST(GraspPlannerService, SigtermExitsZeroWithinTwoSeconds) {
+  const int domain = ECE_DOMAIN_BASE + 2;
+  auto service = startService(domain, "sigterm");
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(peer.graphs.publish(binGraphMsg()));
+  ASSERT_TRUE(peer.callOnceGraphArrived(defaultRequest(), "no ECE graph").success());
+  const auto t0 = std::chrono::steady_clock::now();
+  service->signal(SIGTERM);
+  ASSERT_TRUE(service->waitExit(2s)) << "still running 2 s after SIGTERM\n" << service->output();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(service->exitCode(), 0) << service->output();
+  EXPECT_LT(s, 2.0);
+}
+
+// A config file problem: exit code 2 and a message naming the key, before serving.
+void expectConfigRejected(const std::string& name, const std::string& yaml, const std::string& must_name) {
+  const std::string dir = tempDir(name);
+  const std::string path = dir + "/grasp_planner.yaml";
+  std::ofstream(path) << yaml;
+  auto service = startService(ECE_DOMAIN_BASE + 3, name, {"--config", path});
+  ASSERT_TRUE(service->waitExit(10s)) << service->output();
+  EXPECT_EQ(service->exitCode(), 2) << service->output();
+  EXPECT_NE(service->output().find(must_name), std::string::npos) << service->output();
+  EXPECT_NE(service->output().find("bad configuration"), std::string::npos) << service->output();
+}
+
+TEST(GraspPlannerService, BadConfigExitsTwoNamingTheKey) {
+  expectConfigRejected("unknown_key", "grasp_modle: model.yaml\n", "unknown key 'grasp_modle'");
+  expectConfigRejected("wrong_type_int", "max_graph_nodes: lots\n", "max_graph_nodes: expected an integer, got 'lots'");
+  expectConfigRejected("wrong_type_path", "grasp_model: [a, b]\n", "grasp_model: expected a string");
+  expectConfigRejected("bad_limit", "max_graph_nodes: 0\n", "max_graph_nodes: must be >= 1");
+  expectConfigRejected("missing_model", "grasp_model: /nonexistent/model.yaml\n", "/nonexistent/model.yaml");
+}
+
+TEST(GraspPlannerService, RelativeConfigPathsResolveAgainstTheConfigFile) {
+  const int domain = ECE_DOMAIN_BASE + 6;
+  const std::string dir = tempDir("relative_config");
+  fs::create_directories(dir + "/models");
+  fs::copy_file(std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/grasp_model.yaml", dir + "/models/model.yaml");
+  fs::copy_file(std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/hardware.yaml", dir + "/models/hw.yaml");
+  std::ofstream(dir + "/grasp_planner.yaml") << "grasp_model: models/model.yaml\nhardware: models/hw.yaml\n";
+  auto service = startService(domain, "relative_config", {"--config", dir + "/grasp_planner.yaml"});
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(peer.graphs.publish(binGraphMsg()));
+  EXPECT_TRUE(peer.callOnceGraphArrived(defaultRequest(), "no ECE graph").success()) << service->output();
+  EXPECT_NE(service->output().find(dir + "/models/model.yaml"), std::string::npos) << service->output();
+}
+
+TEST(GraspPlannerService, OversizedGraphIsRejectedBeforeValidation) {
+  const int domain = ECE_DOMAIN_BASE + 5;
+  auto service = startService(domain, "oversized", {"--set", "max_graph_nodes=5"});
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(peer.graphs.publish(binGraphMsg()));  // 10 nodes
+  ASSERT_TRUE(peer.waitHealth("input:ece/ece_graph", "nodes has 10 entries, more than max_graph_nodes = 5"))
+      << service->output();
+  const ece::msg::GraspPlan rep = peer.call(defaultRequest());
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("max_graph_nodes = 5"), std::string::npos) << rep.error();
+}
+
+TEST(GraspPlannerService, PddlFlagWritesDomainAndProblemPerGraph) {
+  const int domain = ECE_DOMAIN_BASE + 4;
+  const std::string out = tempDir("pddl_out");
+  auto service = startService(domain, "pddl", {"--pddl", out});
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(peer.graphs.publish(binGraphMsg()));
+  ASSERT_TRUE(peer.callOnceGraphArrived(defaultRequest(), "no ECE graph").success());
+  ASSERT_TRUE(fs::exists(out + "/domain.pddl")) << service->output();
+  const std::string problem = out + "/problem_1_tennis_ball_60g.pddl";
+  ASSERT_TRUE(fs::exists(problem)) << service->output();
+  std::ifstream in(problem);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("(define (problem"), std::string::npos) << text.substr(0, 200);
+}
+
+}  // namespace
