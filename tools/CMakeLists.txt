@@ -10,7 +10,7 @@ set_target_properties(ece_cli_cyclonedds PROPERTIES OUTPUT_NAME ece_cyclonedds R
 # The embedded demo's driver (plays the simulated camera, calls perception + grasp planner).
 if(TARGET ece_render)
   add_executable(ece_demo ece_demo.cpp)
-  target_link_libraries(ece_demo PRIVATE ece_bus_fastdds ece_render ece_pointcloud CLI11::CLI11)
+  target_link_libraries(ece_demo PRIVATE ece_bus_fastdds ece_render ece_convert CLI11::CLI11)
   ece_warnings(ece_demo)
   set_target_properties(ece_demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()

@@ -3,7 +3,7 @@
 // waits for the perception process's ECE graph, asks the grasp planner process for a
 // plan, and prints the strategy; the hybrid automaton is written as Soma XML.
 #include "common/bus/bus.hpp"
-#include "common/pointcloud/point_cloud.hpp"
+#include "common/convert/point_cloud.hpp"
 #include "common/render/depth_camera.hpp"
 #include "common/render/scene.hpp"
 
@@ -16,29 +16,6 @@ namespace bus = ece::bus;
 using namespace std::chrono_literals;
 
 namespace {
-
-ece::msg::PointCloud toMsg(const ece::PointCloud2Layout& l) {
-  ece::msg::PointCloud m;
-  m.header().frame_id(l.frame_id);
-  m.header().stamp().sec(static_cast<std::int32_t>(l.stamp_ns / 1000000000));
-  m.header().stamp().nanosec(static_cast<std::uint32_t>(l.stamp_ns % 1000000000));
-  m.height(l.height);
-  m.width(l.width);
-  for (const auto& f : l.fields) {
-    ece::msg::PointField pf;
-    pf.name(f.name);
-    pf.offset(f.offset);
-    pf.datatype(f.datatype);
-    pf.count(f.count);
-    m.fields().push_back(pf);
-  }
-  m.is_bigendian(l.is_bigendian);
-  m.point_step(l.point_step);
-  m.row_step(l.row_step);
-  m.data(l.data);
-  m.is_dense(l.is_dense);
-  return m;
-}
 
 const char* kindName(ece::msg::EcKind k) {
   switch (k) {
@@ -79,7 +56,7 @@ int main(int argc, char** argv) {
     const auto scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file);
     auto cloud = ece::render::renderCloud(scene);
     cloud.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    const auto cloud_msg = toMsg(ece::encodePointCloud2(cloud));
+    const auto cloud_msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));
     std::cout << "camera (simulated): " << cloud.width << "x" << cloud.height << " cloud in " << cloud.frame_id << ", "
               << cloud_msg.data().size() / 1024 << " KiB\n";
 

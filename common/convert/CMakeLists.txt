@@ -1,11 +1,11 @@
 # Wire messages <-> domain types, validated at the boundary. No DDS: only the generated
 # message classes (ece_msgs) and the domain libraries.
 ece_library(ece_convert
-  SOURCES convert.cpp
-  PUBLIC_LIBS ece_msgs ece_ece_graph ece_hybrid_automaton Eigen3::Eigen)
+  SOURCES convert.cpp point_cloud.cpp
+  PUBLIC_LIBS ece_msgs ece_ece_graph ece_hybrid_automaton ece_pointcloud Eigen3::Eigen)
 
 ece_gtest(convert_test
-  SOURCES test/convert_test.cpp
+  SOURCES test/convert_test.cpp test/point_cloud_msg_test.cpp
   LIBS ece_convert
   LABELS unit)
 

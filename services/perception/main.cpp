@@ -5,6 +5,7 @@
 // with the reason; the last good graph stays published.
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
+#include "common/convert/point_cloud.hpp"
 #include "common/service/runner.hpp"
 #include "services/perception/detector.hpp"
 
@@ -14,21 +15,6 @@
 #include <thread>
 
 namespace {
-
-ece::PointCloud2Layout toLayout(ece::msg::PointCloud&& msg) {
-  ece::PointCloud2Layout l;
-  l.frame_id = msg.header().frame_id();
-  l.stamp_ns = static_cast<std::int64_t>(msg.header().stamp().sec()) * 1000000000 + msg.header().stamp().nanosec();
-  l.height = msg.height();
-  l.width = msg.width();
-  for (const auto& f : msg.fields()) l.fields.push_back({f.name(), f.offset(), f.datatype(), f.count()});
-  l.is_bigendian = msg.is_bigendian();
-  l.point_step = msg.point_step();
-  l.row_step = msg.row_step();
-  l.data = std::move(msg.data());
-  l.is_dense = msg.is_dense();
-  return l;
-}
 
 // The newest input, handed from the listener threads to the worker.
 struct Latest {
@@ -82,7 +68,7 @@ int main(int argc, char** argv) {
       }
       const std::string source = "input:" + item.first;
       const auto stamp = item.second.header().stamp();
-      const auto decoded = ece::decodePointCloud2(toLayout(std::move(item.second)));
+      const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(item.second)));
       if (!decoded.ok()) {
         ctx.reportError(source, decoded.error);
         continue;

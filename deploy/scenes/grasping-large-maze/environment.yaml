@@ -1,8 +1,8 @@
-# grasping-large-maze (thesis Fig. 3.7 right): the grasping-maze (x in [0, 24], z in [0, 16]; the thesis geometry scaled so that the 1 m wide hand and Table 3.1 noise fit the corridors)
+# grasping-large-maze (thesis Fig. 3.7 right): the grasping-maze (x in [0, 24], z in [0, 16])
 # inside a large hall (x in [0, 52], z in [0, 36]). The maze roof has two large openings
 # into the hall above; the hall and the area right of the maze are task irrelevant and
-# cluttered with pillars. Irrelevant volume ~80 %; reachable surfaces ~51, ~32 irrelevant
-# (hall walls/ceiling, roof top, maze outer wall, 7 pillars x 4 faces).
+# cluttered with pillars. Irrelevant volume ~80 % of the free area (thesis: 81 %); reachable
+# faces ~55, ~38 of them irrelevant (thesis: 32/51). Approximate, by design of the layout.
 obstacles:
   - {name: floor,      type: box, position: [26, 0, -1], size: [56, 2, 2]}
   - {name: ceiling,    type: box, position: [26, 0, 37], size: [56, 2, 2]}

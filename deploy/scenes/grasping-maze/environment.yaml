@@ -1,9 +1,10 @@
-# grasping-maze (thesis Fig. 3.7 middle): the grasping POMDP problem inside an S-shaped maze
-# (x in [0, 24], z in [0, 16]; the thesis geometry scaled so that the 1 m wide hand and Table 3.1 noise fit the corridors). Two shelves make three corridors; a dead-end alcove at the
-# top left (behind the start, x < 3.2) and the block hanging from the ceiling are task
-# irrelevant. Surfaces reachable by the gripper: 19 (floor, 2 walls x 3 corridor sections,
-# ceiling, 2 x 3 shelf faces, object left/top, alcove block 3); 3 of them (alcove block)
-# irrelevant; irrelevant volume ~13 % (alcove and the region right of the object above it).
+# grasping-maze (thesis Fig. 3.7 middle): the grasping POMDP task inside an S-shaped maze,
+# x in [0, 24], z in [0, 16] (the thesis layout scaled so that the 1 m wide hand and the
+# Table 3.1 noise fit the corridors). Two shelves make three corridors; the goal is in the
+# bottom one. Faces the gripper can reach: 15 (floor, ceiling, 2 walls, 3 per shelf, 3 of
+# the alcove block, object left/top); the 3 alcove faces are task irrelevant (thesis: 3/21).
+# Irrelevant volume: the dead-end alcove behind the start, ~5 % of the free area (thesis:
+# 13 %) -- the numbers are approximate, not measured from the thesis' figure.
 obstacles:
   - {name: floor,      type: box, position: [12, 0, -1], size: [28, 2, 2]}
   - {name: ceiling,    type: box, position: [12, 0, 17],  size: [28, 2, 2]}

@@ -1,0 +1,42 @@
+#include "common/convert/point_cloud.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+TEST(PointCloudMsg, CloudSurvivesMessageRoundTrip) {
+  ece::PointCloud cloud;
+  cloud.width = 3;
+  cloud.height = 2;
+  cloud.frame_id = "camera_depth_optical_frame";
+  cloud.stamp_ns = -1500000000;  // before the epoch: nanosec must stay in range
+  for (int i = 0; i < 6; ++i) cloud.points.emplace_back(0.1f * i, -0.2f * i, i == 4 ? NAN : 1.0f + i);
+  const auto msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));
+  EXPECT_EQ(msg.header().stamp().sec(), -2);
+  EXPECT_EQ(msg.header().stamp().nanosec(), 500000000u);
+  EXPECT_EQ(msg.row_step(), msg.width() * msg.point_step());
+  auto copy = msg;
+  const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(copy)));
+  ASSERT_TRUE(decoded.ok()) << decoded.error;
+  EXPECT_EQ(decoded.cloud->stamp_ns, cloud.stamp_ns);
+  EXPECT_EQ(decoded.cloud->frame_id, cloud.frame_id);
+  ASSERT_EQ(decoded.cloud->points.size(), 6u);
+  EXPECT_TRUE(std::isnan(decoded.cloud->points[4].z()));
+  EXPECT_FLOAT_EQ(decoded.cloud->points[5].x(), 0.5f);
+}
+
+TEST(PointCloudMsg, InconsistentSizesAreReportedByTheDecoder) {
+  ece::PointCloud cloud;
+  cloud.width = 2;
+  cloud.height = 1;
+  cloud.points = {{0, 0, 1}, {0, 0, 1}};
+  auto msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));
+  msg.row_step(msg.row_step() + 4);  // row_step != width * point_step
+  const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(msg)));
+  ASSERT_FALSE(decoded.ok());
+  EXPECT_NE(decoded.error.find("row_step"), std::string::npos) << decoded.error;
+}
+
+}  // namespace

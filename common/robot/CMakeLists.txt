@@ -1,0 +1,13 @@
+find_package(urdfdom REQUIRED)
+find_package(fcl REQUIRED)
+
+ece_library(ece_robot
+  SOURCES robot_model.cpp collision.cpp
+  PUBLIC_LIBS Eigen3::Eigen
+  PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl)
+target_include_directories(ece_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+
+ece_gtest(ece_robot_test
+  SOURCES test/robot_model_test.cpp test/collision_test.cpp
+  LIBS ece_robot
+  LABELS unit TIMEOUT 60)

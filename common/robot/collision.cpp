@@ -1,0 +1,263 @@
+#include "common/robot/collision.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace ece::robot {
+namespace {
+const char* kFaceNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+
+// Face of a box nearest to a point outside (or on) it: the axis along which the point
+// lies farthest outside the box. Robust at edges because it uses the robot-side point.
+int boxFace(const Obstacle& o, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d p_O = o.X_WO.inverse() * p_W;
+  int best = 0;
+  double best_out = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double out = std::abs(p_O[i]) - 0.5 * o.size[i];
+    if (out > best_out) {
+      best_out = out;
+      best = 2 * i + (p_O[i] < 0 ? 1 : 0);
+    }
+  }
+  return best;
+}
+}  // namespace
+
+std::string Environment::surfaceName(int surface_id) const {
+  const auto& o = obstacles.at(static_cast<size_t>(surface_id / 6));
+  if (o.kind == Obstacle::Kind::kPlane) return o.name;
+  return o.name + "/" + kFaceNames[surface_id % 6];
+}
+
+Eigen::Vector3d Environment::surfaceNormal(int surface_id) const {
+  const auto& o = obstacles.at(static_cast<size_t>(surface_id / 6));
+  const int face = surface_id % 6;
+  Eigen::Vector3d n_O = Eigen::Vector3d::Zero();
+  n_O[face / 2] = (face % 2 == 0) ? 1.0 : -1.0;
+  return o.X_WO.linear() * n_O;
+}
+
+int Environment::surfaceCount() const {
+  int n = 0;
+  for (const auto& o : obstacles) n += o.kind == Obstacle::Kind::kPlane ? 1 : 6;
+  return n;
+}
+
+bool ContactState::operator==(const ContactState& o) const {
+  if (contacts.size() != o.contacts.size()) return false;
+  for (size_t i = 0; i < contacts.size(); ++i)
+    if (contacts[i].link != o.contacts[i].link || contacts[i].surface != o.contacts[i].surface) return false;
+  return true;
+}
+
+std::string ContactState::toString(const RobotModel& model, const Environment& env) const {
+  std::ostringstream os;
+  os << "{";
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    if (i) os << ", ";
+    os << "(" << model.links()[static_cast<size_t>(contacts[i].link)].name << ", " << env.surfaceName(contacts[i].surface) << ")";
+  }
+  os << "}";
+  return os.str();
+}
+
+const char* toString(Validity v) {
+  switch (v) {
+    case Validity::kValid: return "valid";
+    case Validity::kNotFinite: return "configuration not finite";
+    case Validity::kJointLimits: return "joint limits violated";
+    case Validity::kPenetration: return "penetration";
+    case Validity::kNonSensingContact: return "non-sensing link in contact";
+  }
+  return "unknown";
+}
+
+struct CollisionChecker::Impl {
+  struct RobotShape {
+    int link;
+    Eigen::Isometry3d X_LS;
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+  std::vector<RobotShape> robot;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objects;
+  std::vector<int> env_index;  // user data targets (stable storage)
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+
+  struct Query {
+    const CollisionChecker* self;
+    int link;
+    double tolerance;
+    bool penetration = false;
+    std::map<std::pair<int, int>, Contact>* hits;  // (link, obstacle) -> closest
+  };
+
+  static bool distanceCallback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
+    auto* q = static_cast<Query*>(data);
+    fcl::CollisionObjectd* env_obj = a->getUserData() ? a : b;
+    fcl::CollisionObjectd* rob_obj = a->getUserData() ? b : a;
+    const int obstacle = *static_cast<int*>(env_obj->getUserData());
+    fcl::DistanceRequestd req;
+    req.enable_nearest_points = true;
+    fcl::DistanceResultd res;
+    fcl::distance(rob_obj, env_obj, req, res);
+    // Prune the broadphase at the contact tolerance: every pair closer than it is visited.
+    dist = q->tolerance;
+    if (res.min_distance <= 0.0) {
+      q->penetration = true;
+      return true;  // stop: the configuration is invalid
+    }
+    if (res.min_distance <= q->tolerance) {
+      const auto key = std::make_pair(q->link, obstacle);
+      auto it = q->hits->find(key);
+      if (it == q->hits->end() || it->second.distance > res.min_distance) {
+        const Obstacle& o = q->self->env_.obstacles[static_cast<size_t>(obstacle)];
+        Contact c;
+        c.link = q->link;
+        c.p_robot_W = res.nearest_points[0];
+        c.surface = obstacle * 6 + (o.kind == Obstacle::Kind::kPlane ? 4 : boxFace(o, c.p_robot_W));
+        c.normal_W = q->self->env_.surfaceNormal(c.surface);
+        c.distance = res.min_distance;
+        (*q->hits)[key] = c;
+      }
+    }
+    return false;
+  }
+
+  void place(const RobotModel& model, const Eigen::VectorXd& q) {
+    const auto X_WL = model.forwardKinematics(q);
+    for (auto& s : robot) {
+      const Eigen::Isometry3d X_WS = X_WL[static_cast<size_t>(s.link)] * s.X_LS;
+      s.object->setTransform(X_WS.linear(), X_WS.translation());
+      s.object->computeAABB();
+    }
+  }
+};
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
+                                   const std::vector<std::string>& sensing_links, double contact_tolerance)
+    : model_(std::move(model)), env_(std::move(env)), sensing_names_(sensing_links), tolerance_(contact_tolerance),
+      impl_(std::make_unique<Impl>()) {
+  if (!model_) throw std::invalid_argument("CollisionChecker: null robot model");
+  if (!(contact_tolerance > 0.0)) throw std::invalid_argument("CollisionChecker: contact_tolerance must be > 0");
+  sensing_.assign(model_->links().size(), false);
+  for (const auto& name : sensing_links) {
+    const int l = model_->linkIndex(name);
+    if (l < 0) throw std::invalid_argument("sensing link '" + name + "' is not a link of robot '" + model_->name() + "'");
+    sensing_[static_cast<size_t>(l)] = true;
+  }
+  for (size_t l = 0; l < model_->links().size(); ++l) {
+    for (const auto& s : model_->links()[l].collision) {
+      std::shared_ptr<fcl::CollisionGeometryd> g;
+      switch (s.kind) {
+        case CollisionShape::Kind::kSphere: g = std::make_shared<fcl::Sphered>(s.size[0]); break;
+        case CollisionShape::Kind::kBox: g = std::make_shared<fcl::Boxd>(s.size[0], s.size[1], s.size[2]); break;
+        case CollisionShape::Kind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.size[0], s.size[1]); break;
+        case CollisionShape::Kind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.size[0], s.size[1]); break;
+      }
+      impl_->robot.push_back({static_cast<int>(l), s.X_LS, std::make_unique<fcl::CollisionObjectd>(g)});
+    }
+  }
+  impl_->env_index.resize(env_.obstacles.size());
+  for (size_t i = 0; i < env_.obstacles.size(); ++i) {
+    const Obstacle& o = env_.obstacles[i];
+    if (!(o.size.head<2>().minCoeff() > 0) || (o.kind == Obstacle::Kind::kBox && !(o.size[2] > 0)))
+      throw std::invalid_argument("obstacle '" + o.name + "': size must be positive");
+    impl_->env_index[i] = static_cast<int>(i);
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    Eigen::Isometry3d X = o.X_WO;
+    if (o.kind == Obstacle::Kind::kBox) {
+      g = std::make_shared<fcl::Boxd>(o.size[0], o.size[1], o.size[2]);
+    } else {
+      g = std::make_shared<fcl::Boxd>(o.size[0], o.size[1], kPlaneThickness);
+      X = o.X_WO * Eigen::Translation3d(0, 0, -0.5 * kPlaneThickness);
+    }
+    auto obj = std::make_unique<fcl::CollisionObjectd>(g, X.linear(), X.translation());
+    obj->setUserData(&impl_->env_index[i]);
+    obj->computeAABB();
+    impl_->manager.registerObject(obj.get());
+    impl_->env_objects.push_back(std::move(obj));
+  }
+  impl_->manager.setup();
+}
+
+CollisionChecker::~CollisionChecker() = default;
+CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
+CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
+
+CollisionChecker CollisionChecker::clone() const {
+  return CollisionChecker(model_, env_, sensing_names_, tolerance_);
+}
+
+StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
+  ++queries_;
+  StateCheck out;
+  if (q.size() != model_->dof() || !q.allFinite()) {
+    out.reason = Validity::kNotFinite;
+    return out;
+  }
+  if (!model_->withinLimits(q)) {
+    out.reason = Validity::kJointLimits;
+    return out;
+  }
+  impl_->place(*model_, q);
+  std::map<std::pair<int, int>, Contact> hits;
+  for (auto& s : impl_->robot) {
+    Impl::Query query{this, s.link, tolerance_, false, &hits};
+    impl_->manager.distance(s.object.get(), &query, &Impl::distanceCallback);
+    if (query.penetration) {
+      out.reason = Validity::kPenetration;
+      return out;
+    }
+  }
+  for (auto& [key, c] : hits) {
+    if (!sensing_[static_cast<size_t>(c.link)]) {
+      out.reason = Validity::kNonSensingContact;
+      out.contact.contacts.clear();
+      return out;
+    }
+    out.contact.contacts.push_back(c);
+  }
+  std::sort(out.contact.contacts.begin(), out.contact.contacts.end());
+  // Two faces of one box touched by one link collapse to the nearer face (one entry per pair).
+  return out;
+}
+
+double CollisionChecker::linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id, Eigen::Vector3d* p_robot_W,
+                                             Eigen::Vector3d* p_env_W, bool* penetrating) {
+  ++queries_;
+  impl_->place(*model_, q);
+  const auto& env_obj = impl_->env_objects.at(static_cast<size_t>(surface_id / 6));
+  double best = std::numeric_limits<double>::infinity();
+  *penetrating = false;
+  for (auto& s : impl_->robot) {
+    if (s.link != link) continue;
+    fcl::DistanceRequestd req;
+    req.enable_nearest_points = true;
+    fcl::DistanceResultd res;
+    fcl::distance(s.object.get(), env_obj.get(), req, res);
+    if (res.min_distance <= 0.0) {
+      *penetrating = true;
+      return 0.0;
+    }
+    if (res.min_distance < best) {
+      best = res.min_distance;
+      if (p_robot_W) *p_robot_W = res.nearest_points[0];
+      if (p_env_W) *p_env_W = res.nearest_points[1];
+    }
+  }
+  return best;
+}
+
+}  // namespace ece::robot

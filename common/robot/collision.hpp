@@ -1,0 +1,112 @@
+#pragma once
+// Collision and contact of a RobotModel against an environment of named surfaces (FCL).
+//
+//   CollisionChecker checker(model, env, {"finger_left", "finger_right"}, 0.005);
+//   StateCheck s = checker.check(q);   // s.valid, s.reason, s.contacts
+//
+// A configuration is valid when it is inside the joint limits, nothing penetrates the
+// environment, and only links that sense contact are within `contact_tolerance` of it.
+// The contact state is the set {(robot link, environment surface, outward normal)} of all
+// (sensing) link / surface pairs closer than the tolerance. A box obstacle contributes six
+// surfaces (its faces, named "<box>/+x", "<box>/-x", ...); a plane contributes one
+// ("<plane>"), modelled as a slab of thickness `kPlaneThickness` below the plane.
+// Self-collision is not checked (the planners' robots never fold onto themselves in the
+// scenes we ship; adding an allowed-collision matrix is future work).
+//
+// Not thread-safe: FCL objects carry the current transforms. Use clone() per thread.
+#include "common/robot/robot_model.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::robot {
+
+struct Obstacle {
+  enum class Kind { kBox, kPlane };
+  std::string name;
+  Kind kind = Kind::kBox;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // box centre / plane point, plane normal = +z of O
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();          // box full extents; plane: (extent_x, extent_y, -)
+};
+
+struct Environment {
+  std::vector<Obstacle> obstacles;
+  // Surface id = obstacle index * 6 + face (face: 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z).
+  std::string surfaceName(int surface_id) const;
+  Eigen::Vector3d surfaceNormal(int surface_id) const;  // outward, world frame
+  int surfaceCount() const;                               // number of distinct named surfaces
+};
+
+constexpr double kPlaneThickness = 1.0;
+
+struct Contact {
+  int link = -1;
+  int surface = -1;
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  // outward surface normal
+  Eigen::Vector3d p_robot_W = Eigen::Vector3d::Zero();  // closest point on the robot
+  double distance = 0.0;
+  bool operator<(const Contact& o) const { return link != o.link ? link < o.link : surface < o.surface; }
+};
+
+// Sorted by (link, surface); equality compares the (link, surface) pairs only, since the
+// normal is a function of the surface.
+struct ContactState {
+  std::vector<Contact> contacts;
+  bool empty() const { return contacts.empty(); }
+  bool operator==(const ContactState& o) const;
+  bool operator!=(const ContactState& o) const { return !(*this == o); }
+  std::string toString(const RobotModel& model, const Environment& env) const;
+};
+
+enum class Validity { kValid, kNotFinite, kJointLimits, kPenetration, kNonSensingContact };
+const char* toString(Validity v);
+
+struct StateCheck {
+  Validity reason = Validity::kValid;
+  ContactState contact;
+  bool valid() const { return reason == Validity::kValid; }
+};
+
+class CollisionChecker {
+ public:
+  CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env, const std::vector<std::string>& sensing_links,
+                   double contact_tolerance);
+  ~CollisionChecker();
+  CollisionChecker(CollisionChecker&&) noexcept;
+  CollisionChecker& operator=(CollisionChecker&&) noexcept;
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+  CollisionChecker clone() const;
+
+  StateCheck check(const Eigen::VectorXd& q);
+  bool isValid(const Eigen::VectorXd& q) { return check(q).valid(); }
+  // Signed-free distance (clamped at 0 on penetration, then *penetrating = true) from `link`
+  // to surface `surface_id`'s obstacle, with the closest points in W.
+  double linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id, Eigen::Vector3d* p_robot_W,
+                             Eigen::Vector3d* p_env_W, bool* penetrating);
+
+  const RobotModel& model() const { return *model_; }
+  std::shared_ptr<const RobotModel> modelPtr() const { return model_; }
+  const Environment& environment() const { return env_; }
+  double contactTolerance() const { return tolerance_; }
+  bool isSensing(int link) const { return sensing_[static_cast<size_t>(link)]; }
+  const std::vector<std::string>& sensingLinks() const { return sensing_names_; }
+  // Number of configuration queries (check / linkSurfaceDistance) since construction.
+  std::uint64_t queryCount() const { return queries_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<const RobotModel> model_;
+  Environment env_;
+  std::vector<std::string> sensing_names_;
+  std::vector<bool> sensing_;
+  double tolerance_;
+  std::uint64_t queries_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ece::robot

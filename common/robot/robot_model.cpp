@@ -1,0 +1,261 @@
+#include "common/robot/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace ece::robot {
+namespace {
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  return X;
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Returns false for meshes: visual and collision meshes are treated as absent (the shared
+// robot data carries no mesh files; every robot we use has primitive collision geometry).
+bool toShape(const urdf::Collision& c, CollisionShape* out) {
+  if (!c.geometry) return false;
+  out->X_LS = toIsometry(c.origin);
+  switch (c.geometry->type) {
+    case urdf::Geometry::SPHERE: {
+      const auto& g = static_cast<const urdf::Sphere&>(*c.geometry);
+      out->kind = CollisionShape::Kind::kSphere;
+      out->size = Eigen::Vector3d(g.radius, 0, 0);
+      return g.radius > 0;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& g = static_cast<const urdf::Box&>(*c.geometry);
+      out->kind = CollisionShape::Kind::kBox;
+      out->size = Eigen::Vector3d(g.dim.x, g.dim.y, g.dim.z);
+      return out->size.minCoeff() > 0;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& g = static_cast<const urdf::Cylinder&>(*c.geometry);
+      out->kind = endsWith(c.name, "capsule") ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
+      out->size = Eigen::Vector3d(g.radius, g.length, 0);
+      return g.radius > 0 && g.length >= 0;
+    }
+    default:
+      return false;
+  }
+}
+
+// urdfdom reports why a document is rejected only through console_bridge; capture the
+// first error so the exception names the problem (e.g. the joint without limits).
+class CaptureErrors : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string& xml, std::string* error) {
+  static std::mutex mutex;  // console_bridge's handler is process-global
+  std::lock_guard<std::mutex> lock(mutex);
+  CaptureErrors capture;
+  console_bridge::useOutputHandler(&capture);
+  auto model = urdf::parseURDF(xml);
+  console_bridge::restorePreviousOutputHandler();
+  *error = capture.first_error;
+  return model;
+}
+
+}  // namespace
+
+RobotModel RobotModel::fromUrdfFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RobotModelError("cannot read URDF file '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return fromUrdfString(ss.str());
+}
+
+RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
+  if (urdf_xml.find("<robot") == std::string::npos) throw RobotModelError("URDF has no <robot> element");
+  std::string parse_error;
+  urdf::ModelInterfaceSharedPtr urdf_model = parseCapturingErrors(urdf_xml, &parse_error);
+  if (!urdf_model) throw RobotModelError("URDF does not parse: " + (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
+  if (!urdf_model->getRoot()) throw RobotModelError("URDF has no root link");
+
+  RobotModel m;
+  m.name_ = urdf_model->getName();
+  std::map<std::string, int> dof_of_joint;
+  std::vector<std::pair<int, urdf::JointMimicSharedPtr>> mimics;
+
+  // Depth-first traversal gives parents-before-children order and the q order.
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& ul, int parent_joint) {
+    Link link;
+    link.name = ul->name;
+    link.parent_joint = parent_joint;
+    for (const auto& c : ul->collision_array) {
+      CollisionShape s;
+      if (c && toShape(*c, &s)) link.collision.push_back(s);
+    }
+    if (ul->collision_array.empty() && ul->collision) {
+      CollisionShape s;
+      if (toShape(*ul->collision, &s)) link.collision.push_back(s);
+    }
+    const int link_index = static_cast<int>(m.links_.size());
+    m.links_.push_back(link);
+    if (parent_joint >= 0) m.joints_[static_cast<size_t>(parent_joint)].child_link = link_index;
+    for (const auto& uj : ul->child_joints) {
+      Joint j;
+      j.name = uj->name;
+      j.parent_link = link_index;
+      j.X_PJ = toIsometry(uj->parent_to_joint_origin_transform);
+      Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+      switch (uj->type) {
+        case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+        case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
+        case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
+        case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+        default:
+          throw RobotModelError("joint '" + uj->name + "': unsupported type (only revolute, continuous, prismatic, fixed)");
+      }
+      if (j.type != JointType::kFixed) {
+        if (axis.norm() < 1e-12) throw RobotModelError("joint '" + uj->name + "': zero axis");
+        j.axis = axis.normalized();
+      }
+      const int joint_index = static_cast<int>(m.joints_.size());
+      if (j.type != JointType::kFixed && uj->mimic) {
+        mimics.emplace_back(joint_index, uj->mimic);
+      } else if (j.type != JointType::kFixed) {
+        j.dof = static_cast<int>(m.dof_joints_.size());
+        m.dof_joints_.push_back(joint_index);
+        dof_of_joint[j.name] = j.dof;
+        double lo = -M_PI, hi = M_PI;
+        if (j.type != JointType::kContinuous) {
+          if (!uj->limits) throw RobotModelError("joint '" + uj->name + "': missing <limit>");
+          lo = uj->limits->lower;
+          hi = uj->limits->upper;
+          if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi))
+            throw RobotModelError("joint '" + uj->name + "': invalid limits");
+        }
+        m.continuous_.push_back(j.type == JointType::kContinuous);
+        const auto n = m.lower_.size();
+        m.lower_.conservativeResize(n + 1);
+        m.upper_.conservativeResize(n + 1);
+        m.lower_[n] = lo;
+        m.upper_[n] = hi;
+      }
+      m.joints_.push_back(j);
+      const auto child = urdf_model->getLink(uj->child_link_name);
+      if (!child) throw RobotModelError("joint '" + uj->name + "': child link missing");
+      visit(child, joint_index);
+    }
+  };
+  visit(urdf_model->getRoot(), -1);
+
+  for (const auto& [joint_index, mimic] : mimics) {
+    auto it = dof_of_joint.find(mimic->joint_name);
+    if (it == dof_of_joint.end())
+      throw RobotModelError("joint '" + m.joints_[static_cast<size_t>(joint_index)].name + "': mimics unknown or passive joint '" + mimic->joint_name + "'");
+    auto& j = m.joints_[static_cast<size_t>(joint_index)];
+    j.mimic_dof = it->second;
+    j.mimic_multiplier = mimic->multiplier;
+    j.mimic_offset = mimic->offset;
+  }
+  return m;
+}
+
+std::vector<std::string> RobotModel::jointNames() const {
+  std::vector<std::string> names;
+  for (int j : dof_joints_) names.push_back(joints_[static_cast<size_t>(j)].name);
+  return names;
+}
+
+int RobotModel::linkIndex(const std::string& link_name) const {
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == link_name) return static_cast<int>(i);
+  return -1;
+}
+
+bool RobotModel::withinLimits(const Eigen::VectorXd& q, double tolerance) const {
+  if (q.size() != dof()) return false;
+  for (int i = 0; i < dof(); ++i) {
+    if (!std::isfinite(q[i])) return false;
+    if (continuous_[static_cast<size_t>(i)]) continue;
+    if (q[i] < lower_[i] - tolerance || q[i] > upper_[i] + tolerance) return false;
+  }
+  return true;
+}
+
+void RobotModel::checkConfiguration(const Eigen::VectorXd& q) const {
+  if (q.size() != dof())
+    throw std::invalid_argument("configuration has " + std::to_string(q.size()) + " values, robot has " + std::to_string(dof()) + " dof");
+}
+
+double RobotModel::jointValue(const Joint& j, const Eigen::VectorXd& q) const {
+  if (j.dof >= 0) return q[j.dof];
+  if (j.mimic_dof >= 0) return j.mimic_multiplier * q[j.mimic_dof] + j.mimic_offset;
+  return 0.0;
+}
+
+Eigen::Isometry3d RobotModel::jointMotion(const Joint& j, double value) const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (j.type == JointType::kRevolute || j.type == JointType::kContinuous)
+    X.linear() = Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
+  else if (j.type == JointType::kPrismatic)
+    X.translation() = value * j.axis;
+  return X;
+}
+
+std::vector<Eigen::Isometry3d> RobotModel::forwardKinematics(const Eigen::VectorXd& q) const {
+  checkConfiguration(q);
+  std::vector<Eigen::Isometry3d> X_WL(links_.size(), Eigen::Isometry3d::Identity());
+  for (size_t i = 1; i < links_.size(); ++i) {
+    const Joint& j = joints_[static_cast<size_t>(links_[i].parent_joint)];
+    X_WL[i] = X_WL[static_cast<size_t>(j.parent_link)] * j.X_PJ * jointMotion(j, jointValue(j, q));
+  }
+  return X_WL;
+}
+
+Eigen::Isometry3d RobotModel::linkPose(const Eigen::VectorXd& q, int link) const {
+  if (link < 0 || link >= static_cast<int>(links_.size())) throw std::out_of_range("link index out of range");
+  return forwardKinematics(q)[static_cast<size_t>(link)];
+}
+
+Eigen::MatrixXd RobotModel::jacobianAtPoint(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_W) const {
+  if (link < 0 || link >= static_cast<int>(links_.size())) throw std::out_of_range("link index out of range");
+  const auto X_WL = forwardKinematics(q);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, dof());
+  // Walk from the link to the root; each moving joint contributes to its (master) dof column.
+  for (int l = link; links_[static_cast<size_t>(l)].parent_joint >= 0;) {
+    const Joint& j = joints_[static_cast<size_t>(links_[static_cast<size_t>(l)].parent_joint)];
+    const int col = j.dof >= 0 ? j.dof : j.mimic_dof;
+    if (col >= 0) {
+      const double scale = j.dof >= 0 ? 1.0 : j.mimic_multiplier;
+      // The joint frame coincides with the child frame at zero motion; its axis in W:
+      const Eigen::Isometry3d X_WJ = X_WL[static_cast<size_t>(j.parent_link)] * j.X_PJ;
+      const Eigen::Vector3d a_W = X_WJ.linear() * j.axis;
+      if (j.type == JointType::kPrismatic) {
+        J.block<3, 1>(0, col) += scale * a_W;
+      } else {
+        J.block<3, 1>(0, col) += scale * a_W.cross(p_W - X_WJ.translation());
+        J.block<3, 1>(3, col) += scale * a_W;
+      }
+    }
+    l = j.parent_link;
+  }
+  return J;
+}
+
+Eigen::MatrixXd RobotModel::jacobian(const Eigen::VectorXd& q, int link) const {
+  return jacobianAtPoint(q, link, linkPose(q, link).translation());
+}
+
+}  // namespace ece::robot

@@ -1,0 +1,121 @@
+#include "common/robot/collision.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace ece::robot;
+
+namespace {
+// A point finger (sensing sphere "tip") on an xyz gantry with a non-sensing "knuckle"
+// sphere 0.3 m above the tip.
+const char* kFingerUrdf = R"(<robot name="finger">
+  <link name="world"/><link name="px"/><link name="py"/>
+  <link name="tip"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <link name="knuckle"><collision><origin xyz="0 0 0.3"/><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="px"/><child link="py"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="py"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="k" type="fixed"><parent link="tip"/><child link="knuckle"/></joint>
+</robot>)";
+
+Environment tableAndWall() {
+  Environment env;
+  Obstacle table;
+  table.name = "table";
+  table.X_WO.translation() = Eigen::Vector3d(0, 0, -0.5);
+  table.size = Eigen::Vector3d(2, 2, 1);  // top face at z = 0
+  env.obstacles.push_back(table);
+  Obstacle wall;
+  wall.name = "wall";
+  wall.X_WO.translation() = Eigen::Vector3d(0.6, 0, 0.1);
+  wall.size = Eigen::Vector3d(0.2, 2, 0.2);  // -x face at x = 0.5, top at z = 0.2 (below the knuckle)
+  env.obstacles.push_back(wall);
+  return env;
+}
+
+CollisionChecker makeChecker(double tol = 0.01) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFingerUrdf));
+  return CollisionChecker(model, tableAndWall(), {"tip"}, tol);
+}
+
+TEST(Collision, FreeSpaceHasEmptyContactState) {
+  auto c = makeChecker();
+  const auto s = c.check(Eigen::Vector3d(0, 0, 0.2));
+  EXPECT_TRUE(s.valid());
+  EXPECT_TRUE(s.contact.empty());
+}
+
+TEST(Collision, TipOnTableIsOneContactWithUpwardNormal) {
+  auto c = makeChecker();
+  const auto s = c.check(Eigen::Vector3d(0, 0, 0.055));  // 5 mm above the table
+  ASSERT_TRUE(s.valid()) << toString(s.reason);
+  ASSERT_EQ(s.contact.contacts.size(), 1u);
+  const auto& k = s.contact.contacts[0];
+  EXPECT_EQ(c.environment().surfaceName(k.surface), "table/+z");
+  EXPECT_TRUE(k.normal_W.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_NEAR(k.distance, 0.005, 1e-6);
+  EXPECT_NEAR(k.p_robot_W.z(), 0.005, 1e-6);
+}
+
+TEST(Collision, CornerGivesTwoContacts) {
+  auto c = makeChecker();
+  const auto s = c.check(Eigen::Vector3d(0.445, 0, 0.055));
+  ASSERT_TRUE(s.valid());
+  ASSERT_EQ(s.contact.contacts.size(), 2u);
+  EXPECT_EQ(s.contact.toString(c.model(), c.environment()), "{(tip, table/+z), (tip, wall/-x)}");
+  EXPECT_TRUE(c.environment().surfaceNormal(s.contact.contacts[1].surface).isApprox(-Eigen::Vector3d::UnitX()));
+}
+
+TEST(Collision, PenetrationAndLimitsAreInvalid) {
+  auto c = makeChecker();
+  EXPECT_EQ(c.check(Eigen::Vector3d(0, 0, 0.02)).reason, Validity::kPenetration);
+  EXPECT_EQ(c.check(Eigen::Vector3d(0, 1.5, 0.3)).reason, Validity::kJointLimits);
+  EXPECT_EQ(c.check(Eigen::Vector3d(0, std::nan(""), 0.3)).reason, Validity::kNotFinite);
+  EXPECT_EQ(c.check(Eigen::Vector2d(0, 0)).reason, Validity::kNotFinite);
+}
+
+TEST(Collision, NonSensingLinkInContactIsInvalid) {
+  auto c = makeChecker();
+  // A shelf at knuckle height only: the non-sensing knuckle touches it, the tip does not.
+  Environment env;
+  Obstacle shelf;
+  shelf.name = "shelf";
+  shelf.X_WO.translation() = Eigen::Vector3d(0.6, 0, 0.6);
+  shelf.size = Eigen::Vector3d(0.2, 2, 0.2);  // spans z in [0.5, 0.7]
+  env.obstacles.push_back(shelf);
+  CollisionChecker k(c.modelPtr(), env, {"tip"}, 0.01);
+  EXPECT_EQ(k.check(Eigen::Vector3d(0.445, 0, 0.3)).reason, Validity::kNonSensingContact);  // knuckle at z 0.6
+  EXPECT_TRUE(k.check(Eigen::Vector3d(0.3, 0, 0.3)).valid());
+  CollisionChecker all_sense(c.modelPtr(), env, {"tip", "knuckle"}, 0.01);
+  EXPECT_TRUE(all_sense.check(Eigen::Vector3d(0.445, 0, 0.3)).valid());
+}
+
+TEST(Collision, PlaneSurfaceAndDistanceQuery) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFingerUrdf));
+  Environment env;
+  Obstacle floor;
+  floor.name = "floor";
+  floor.kind = Obstacle::Kind::kPlane;
+  floor.size = Eigen::Vector3d(10, 10, 0);
+  env.obstacles.push_back(floor);
+  CollisionChecker c(model, env, {"tip"}, 0.01);
+  const auto s = c.check(Eigen::Vector3d(0.2, 0.1, 0.052));
+  ASSERT_EQ(s.contact.contacts.size(), 1u);
+  EXPECT_EQ(env.surfaceName(s.contact.contacts[0].surface), "floor");
+  Eigen::Vector3d pr, pe;
+  bool pen = false;
+  const double d = c.linkSurfaceDistance(Eigen::Vector3d(0.2, 0.1, 0.3), model->linkIndex("tip"), 4, &pr, &pe, &pen);
+  EXPECT_FALSE(pen);
+  EXPECT_NEAR(d, 0.25, 1e-6);
+  EXPECT_NEAR(pe.z(), 0.0, 1e-6);
+  c.linkSurfaceDistance(Eigen::Vector3d(0.2, 0.1, 0.0), model->linkIndex("tip"), 4, &pr, &pe, &pen);
+  EXPECT_TRUE(pen);
+  EXPECT_GE(c.queryCount(), 3u);
+}
+
+TEST(Collision, BadConstructionArgumentsThrow) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFingerUrdf));
+  EXPECT_THROW(CollisionChecker(model, tableAndWall(), {"no_such_link"}, 0.01), std::invalid_argument);
+  EXPECT_THROW(CollisionChecker(model, tableAndWall(), {"tip"}, 0.0), std::invalid_argument);
+}
+
+}  // namespace

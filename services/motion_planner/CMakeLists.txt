@@ -1,0 +1,20 @@
+find_package(ompl REQUIRED)
+
+ece_library(ece_motion_planner
+  SOURCES actions.cpp planner.cpp wavefront.cpp cerrt.cpp ceet.cpp rrt_connect.cpp ompl_rrt_connect.cpp
+          motion_planner.cpp scene.cpp
+  PUBLIC_LIBS ece_policy ece_belief ece_robot Eigen3::Eigen
+  PRIVATE_LIBS ${OMPL_LIBRARIES} yaml-cpp)
+target_include_directories(ece_motion_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
+if(ECE_BUILD_TESTS)
+  add_executable(planner_bench bench/planner_bench.cpp)
+  target_link_libraries(planner_bench PRIVATE ece_motion_planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(planner_bench PRIVATE ECE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  ece_warnings(planner_bench)
+endif()
+
+ece_gtest(ece_motion_planner_test
+  SOURCES test/actions_test.cpp test/planners_test.cpp test/scene_test.cpp
+  LIBS ece_motion_planner
+  LABELS unit TIMEOUT 120)

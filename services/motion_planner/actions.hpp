@@ -1,0 +1,69 @@
+#pragma once
+// Action simulation (thesis Sec. 2.3, 2.5.1, 3.1): CONNECT, GUARDED_MOVE, SLIDE and
+// GUARDED_SLIDE, each simulated per particle in steps of delta_step with the noisy motion
+// model. Actions are open-loop joint displacements `dq` applied to every particle.
+//
+// - CONNECT: straight joint-space line; any invalid step fails the particle.
+// - GUARDED_MOVE: CONNECT that stops at the first contact state different from the start
+//   (bisection on the penetrating step puts the particle within contact_tolerance). It keeps
+//   going past |dq| up to |dq| + guard_overshoot * sqrt(tr Sigma + |dq| |sigma_motion|^2)
+//   + 2 delta_step, so particles that started farther away still reach the surface: this is
+//   what collapses uncertainty. No contact event within that travel fails the particle.
+// - SLIDE: every step is followed by task projection onto the start contact manifold,
+//   q <- q + J_M^+ dx_distance with J_M = n^T J_p (Sec. 2.3); it ends after |dq| or when
+//   the contact state changes.
+// - GUARDED_SLIDE: SLIDE that continues (same travel cap as GUARDED_MOVE) until the contact
+//   state changes (a new contact is gained or one is lost); no change fails the particle.
+#include "common/belief/belief.hpp"
+#include "common/policy/policy.hpp"
+#include "common/robot/collision.hpp"
+#include "services/motion_planner/params.hpp"
+
+#include <string>
+
+namespace ece::motion_planner {
+
+class ActionSimulator {
+ public:
+  ActionSimulator(robot::CollisionChecker& checker, const PlannerParams& params);
+
+  struct ParticleResult {
+    bool ok = false;
+    Eigen::VectorXd q;
+    robot::StateCheck state;
+    std::string failure;
+  };
+  // rng == nullptr simulates the nominal (noise-free) motion.
+  ParticleResult simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a, const robot::ContactState& start_contact,
+                                  double start_sqrt_trace, belief::Rng* rng);
+
+  struct BeliefResult {
+    bool valid = false;
+    belief::Belief belief;
+    std::string failure;
+  };
+  // Propagates every particle (each with its own stream seeded from `rng`, so the result
+  // does not depend on evaluation order) and applies the belief validity test of Alg. 2.
+  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng);
+
+  // Task projection of q onto the contact manifold of every (link, surface) pair of
+  // `contact`; true if all pairs end within (0, contact_tolerance].
+  bool projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact);
+
+  robot::CollisionChecker& checker() { return checker_; }
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  // Bisection between a valid q_lo and an invalid q_hi (optionally re-projecting onto
+  // `keep`), returning the last valid configuration and its state.
+  void bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eigen::VectorXd q_hi, const robot::ContactState* keep);
+
+  robot::CollisionChecker& checker_;
+  PlannerParams params_;
+  belief::MotionModel motion_;
+};
+
+// Damped least-squares pseudo-inverse solve: dq = A^T (A A^T + lambda^2 I)^-1 b.
+Eigen::VectorXd dampedSolve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double lambda = 1e-4);
+
+}  // namespace ece::motion_planner

@@ -1,0 +1,77 @@
+// planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M]
+// Prints one JSON object per run (fields as in issue 3). Run i uses seed K + i.
+#include "services/motion_planner/motion_planner.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"Belief-space planner benchmark"};
+  std::string scene_name, planner, scenes_dir = std::string(ECE_SOURCE_DIR) + "/deploy/scenes";
+  int runs = 1, validate = 0;
+  bool verbose = false;
+  double time_limit = 10.0;
+  std::uint64_t seed = 1;
+  app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
+  app.add_option("--planner", planner, "planner name")->required();
+  app.add_option("--runs", runs, "number of runs")->check(CLI::PositiveNumber);
+  app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed of the first run");
+  app.add_option("--validate", validate, "Monte-Carlo validation executions per solved plan")->check(CLI::NonNegativeNumber);
+  app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
+  app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  namespace mp = ece::motion_planner;
+  mp::Scene scene;
+  try {
+    scene = mp::loadScene(scenes_dir + "/" + scene_name);
+  } catch (const std::exception& e) {
+    std::cerr << "planner_bench: " << e.what() << "\n";
+    return 2;
+  }
+  for (int run = 0; run < runs; ++run) {
+    mp::PlanRequest req = scene.request;
+    req.planner = planner;
+    req.time_limit_s = time_limit;
+    req.seed = seed + static_cast<std::uint64_t>(run);
+    const mp::PlanResult r = mp::planMotion(req);
+    if (r.status == mp::PlanResult::Status::kBadRequest) {
+      std::cerr << "planner_bench: bad request: " << r.error << "\n";
+      return 2;
+    }
+    nlohmann::json j;
+    j["scene"] = scene.name;
+    j["planner"] = planner;
+    j["run"] = run;
+    j["seed"] = req.seed;
+    j["solved"] = r.solved();
+    j["time_s"] = r.time_s;
+    j["nodes"] = r.stats.nodes;
+    j["collision_checks"] = r.stats.collision_checks;
+    j["path_length"] = r.solved() ? nlohmann::json(r.policy.pathLength()) : nlohmann::json(nullptr);
+    j["final_sqrt_trace"] = r.solved() ? nlohmann::json(r.policy.nodes().back().sqrt_trace) : nlohmann::json(nullptr);
+    if (verbose && !r.solved()) std::cerr << "not solved: " << r.error << "\n";
+    if (verbose && r.solved()) {
+      for (const auto& e : r.policy.edges()) {
+        const auto& to = r.policy.nodes()[static_cast<size_t>(e.to)];
+        std::cerr << "  " << ece::policy::toString(e.action.type) << " dq=" << e.action.dq.transpose() << " -> mean=" << to.mean.transpose()
+                  << " sqrt_trace=" << to.sqrt_trace << " contacts=" << to.contact.contacts.size() << "\n";
+      }
+    }
+    if (validate > 0 && r.solved()) {
+      const auto v = mp::validatePlan(req, r.policy, validate, req.seed * 7919 + 17);
+      j["validated_success"] = v.success_rate();
+      if (verbose)
+        for (const auto& [why, n] : v.failures) std::cerr << "  validation failure x" << n << ": " << why << "\n";
+    }
+    else if (validate > 0)
+      j["validated_success"] = 0.0;
+    else
+      j["validated_success"] = nullptr;
+    std::cout << j.dump() << std::endl;
+  }
+  return 0;
+}

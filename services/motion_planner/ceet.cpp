@@ -1,0 +1,225 @@
+// CEET (thesis Alg. 2-4) with the two escape strategies CEET_b (backtracking to the parent
+// sphere) and CEET_e (random exploration of C_valid until an unvisited sphere is reached).
+//
+// Decisions where the pseudo-code is ambiguous (each marked "Decision" below):
+// - Alg. 2 line 24 reads "r_next + r_s >= r_next (1+alpha)^k_s"; the text says the planner is
+//   stuck once the virtually grown next sphere covers the current one, so we escape when
+//   r_next (1+alpha)^k_s >= r_next + r_s (the printed inequality is the "keep trying" case).
+// - Alg. 4 line 6 "while |p_new - p_sample| < eps" is read as "until within eps", line 7 as
+//   dx = T_sample - T_new and line 8 as J*(q_new) (the Jacobian at the current iterate).
+// - SAMPLE: N(p_s, beta r_s) is read with beta r_s as the standard deviation: at beta = 1
+//   samples then cover the sphere, which is what Sec. 3.2.3 describes.
+// - A sphere is "unvisited" until a valid belief's mean tool frame lies in it; reaching any
+//   unvisited sphere of the sequence (the next or a later one) moves s there (line 13).
+#include "services/motion_planner/planners.hpp"
+
+#include <cmath>
+
+namespace ece::motion_planner {
+
+SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng) {
+  const int tool = problem.model->linkIndex(problem.tool_link);
+  WavefrontParams wp;
+  wp.workspace_min = problem.workspace_min;
+  wp.workspace_max = problem.workspace_max;
+  wp.min_radius = problem.params.min_sphere_radius;
+  wp.robot_radius = problem.params.robot_radius;
+  wp.epsilon_ec = problem.params.epsilon_ec;
+  wp.samples = problem.params.sphere_samples;
+  const Eigen::Vector3d p0 = problem.model->linkPose(problem.q_start, tool).translation();
+  const Eigen::Vector3d pg = problem.model->linkPose(problem.q_goal, tool).translation();
+  return computeWavefront(problem.environment, p0, pg, wp, rng);
+}
+
+CeetPlanner::CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking)
+    : CerrtPlanner(problem, seed, true), backtrack_(escape_by_backtracking) {
+  for (int i = 0; i < 3; ++i) task_axes_[i] = problem.workspace_max[i] > problem.workspace_min[i];
+}
+
+void CeetPlanner::clear() {
+  CerrtPlanner::clear();
+  visited_.clear();
+  backtracks_ = random_phases_ = reached_ = 0;
+}
+
+int CeetPlanner::unvisitedSphereAt(const Eigen::Vector3d& p) const {
+  for (int i = static_cast<int>(spheres_.spheres.size()) - 1; i >= 0; --i) {
+    const auto& s = spheres_.spheres[static_cast<size_t>(i)];
+    if (!visited_[static_cast<size_t>(i)] && (s.center - p).norm() <= s.radius) return i;
+  }
+  return -1;
+}
+
+CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample) {
+  using policy::ActionType;
+  const auto& model = problem_.model;
+  const Eigen::VectorXd q_near = near.mean();
+  const robot::ContactState& c0 = near.contact();
+  const double eps_pos = params_.epsilon_position > 0 ? params_.epsilon_position : params_.delta_step;
+  const bool use_rot = params_.orientation_weight > 0;
+  std::vector<int> rows;
+  for (int i = 0; i < 3; ++i)
+    if (task_axes_[i]) rows.push_back(i);
+  if (use_rot)
+    for (int i = 3; i < 6; ++i) rows.push_back(i);
+
+  // Alg. 4 lines 1-4: CONNECT from free space or when the potential is (anti)parallel to the
+  // contact normal (it breaks contact); otherwise SLIDE.
+  ActionType u = ActionType::kConnect;
+  if (!c0.empty()) {
+    const Eigen::Vector3d P = p_sample - model->linkPose(q_near, tool_).translation();
+    const Eigen::Vector3d n = c0.contacts.front().normal_W;
+    if (P.norm() > 1e-9 && n.cross(P.normalized()).norm() >= params_.epsilon_angle) u = ActionType::kSlide;
+  }
+  Steered out;
+  Eigen::VectorXd q = q_near;
+  for (int it = 0; it < params_.max_steer_steps; ++it) {
+    const Eigen::Isometry3d X = model->linkPose(q, tool_);
+    const Eigen::Vector3d dp = p_sample - X.translation();
+    Eigen::Vector3d dp_task = dp;
+    for (int i = 0; i < 3; ++i)
+      if (!task_axes_[i]) dp_task[i] = 0;
+    if (dp_task.norm() < eps_pos) break;
+    Eigen::VectorXd dx(static_cast<int>(rows.size()));
+    const Eigen::MatrixXd J6 = model->jacobian(q, tool_);
+    Eigen::MatrixXd J(static_cast<int>(rows.size()), q.size());
+    Eigen::Vector3d rot_err = Eigen::Vector3d::Zero();
+    if (use_rot) {
+      const Eigen::AngleAxisd aa(R_sample.toRotationMatrix() * X.linear().transpose());
+      rot_err = params_.orientation_weight * aa.angle() * aa.axis();
+    }
+    for (size_t r = 0; r < rows.size(); ++r) {
+      J.row(static_cast<int>(r)) = J6.row(rows[r]);
+      dx[static_cast<int>(r)] = rows[r] < 3 ? dp[rows[r]] : rot_err[rows[r] - 3];
+    }
+    Eigen::VectorXd dq;
+    const double manipulability = std::sqrt(std::max(0.0, (J * J.transpose()).determinant()));
+    if (manipulability < params_.singularity_threshold) {
+      dq = sampleUniform() - q;  // Alg. 4 line 11: RAND() at a singularity
+    } else {
+      dq = dampedSolve(J, dx);
+    }
+    if (dq.norm() < 1e-12) break;
+    if (dq.norm() > params_.delta_step) dq *= params_.delta_step / dq.norm();  // INTERPOLATE
+    Eigen::VectorXd q_next = q + dq;
+    if (!model->withinLimits(q_next)) break;
+    if (u == ActionType::kConnect) {
+      const auto s = checker_->check(q_next);
+      if (!s.valid() || (!s.contact.empty() && s.contact != c0)) {
+        // Free-space motion ends in contact: a guarded move aimed through the contact.
+        u = ActionType::kGuardedMove;
+        q = q_next;
+        break;
+      }
+    } else {
+      sim_->projectToContact(q_next, c0);  // task projection back onto the surface
+      const auto s = checker_->check(q_next);
+      if (!s.valid() && s.reason != robot::Validity::kPenetration) break;
+      if (!s.valid() || s.contact != c0) {
+        u = ActionType::kGuardedSlide;  // the slide ends in a different contact state
+        q = q_next;
+        break;
+      }
+    }
+    q = q_next;
+  }
+  out.action.type = u;
+  out.action.dq = q - q_near;
+  out.action.q_target = q;
+  out.moved = out.action.dq.norm() > 1e-9;
+  return out;
+}
+
+int CeetPlanner::expandGuided(int s, int s_next, double beta) {
+  const auto& sn = spheres_.spheres[static_cast<size_t>(s_next)];
+  // SAMPLE (Alg. 3 line 1): position ~ N(p_s, beta r_s) on the explored axes, uniform
+  // orientation; with probability beta projected onto one EC of s_next or s.
+  Eigen::Vector3d p = sn.center;
+  for (int i = 0; i < 3; ++i)
+    if (task_axes_[i]) p[i] += beta * sn.radius * belief::standardNormal(rng_);
+  Eigen::Quaterniond R(belief::standardNormal(rng_), belief::standardNormal(rng_), belief::standardNormal(rng_), belief::standardNormal(rng_));
+  R.normalize();
+  std::vector<const SphereEc*> ecs;
+  for (const auto& e : sn.ecs) ecs.push_back(&e);
+  for (const auto& e : spheres_.spheres[static_cast<size_t>(s)].ecs) ecs.push_back(&e);
+  if (!ecs.empty() && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < beta) {
+    const SphereEc* e = ecs[static_cast<size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(ecs.size()) - 1)(rng_))];
+    p = closestPointOnSurface(problem_.environment, e->surface, p);
+  }
+  // NEAREST_NEIGHBOUR (line 2): gamma d_Sigma + (1 - gamma) |T_b - T_sample|.
+  int near = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < tree_.size(); ++i) {
+    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].p_tool - p).norm();
+    if (c < best) {
+      best = c;
+      near = static_cast<int>(i);
+    }
+  }
+  const auto& nb = tree_[static_cast<size_t>(near)].belief;
+  const Steered st = steer(nb, p, R);  // line 3
+  if (!st.moved) return -1;
+  auto r = sim_->simulate(nb, st.action, rng_);  // line 4
+  if (!r.valid || (r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
+  return addNode(std::move(r.belief), near, st.action);
+}
+
+bool CeetPlanner::solve(const Termination& termination) {
+  if (!ensureStart()) return false;
+  if (spheres_.spheres.empty()) {
+    failure_ = "wavefront produced no spheres";
+    return false;
+  }
+  if (goalConnect(0)) return true;
+  const int last = static_cast<int>(spheres_.spheres.size()) - 1;
+  if (visited_.empty()) visited_.assign(spheres_.spheres.size(), false);
+  visited_[0] = true;
+  int s = 0;
+  double beta = params_.beta_init;
+  int k_s = 0;
+  bool random_mode = false;
+  while (!termination(iterations_)) {
+    ++iterations_;
+    const int s_next = std::min(s + 1, last);
+    const int n = random_mode ? expandToward(sampleUniform()) : expandGuided(s, s_next, beta);
+    if (n >= 0) {
+      if (goalConnect(n)) return true;
+      const int reached = unvisitedSphereAt(tree_[static_cast<size_t>(n)].p_tool);
+      if (reached >= 0) {
+        visited_[static_cast<size_t>(reached)] = true;
+        s = reached;
+        reached_ = std::max(reached_, reached);
+        beta = params_.beta_init;
+        k_s = 0;
+        random_mode = false;
+        continue;
+      }
+      if (random_mode) continue;
+      beta *= 1.0 + params_.alpha;  // valid but no new sphere
+    } else {
+      if (random_mode) continue;
+      beta *= (1.0 + params_.alpha) * (1.0 + params_.alpha);  // expansion failed
+    }
+    if (beta > 1.0) {
+      beta = params_.beta_init;
+      ++k_s;
+      const double r_next = spheres_.spheres[static_cast<size_t>(s_next)].radius;
+      const double r_s = spheres_.spheres[static_cast<size_t>(s)].radius;
+      // Decision: escape once the grown next sphere covers the current one (see header).
+      if (r_next * std::pow(1.0 + params_.alpha, k_s) >= r_next + r_s) {
+        k_s = 0;
+        if (backtrack_) {
+          s = std::max(0, s - 1);  // parent of s in the sequence
+          ++backtracks_;
+        } else {
+          random_mode = true;
+          ++random_phases_;
+        }
+      }
+    }
+  }
+  failure_ = "time limit reached without a solution";
+  return false;
+}
+
+}  // namespace ece::motion_planner

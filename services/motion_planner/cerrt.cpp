@@ -1,0 +1,67 @@
+// CERRT and CET (thesis Alg. 5): belief-space RRT with contact-exploiting actions. CERRT
+// samples the whole configuration space (W_explore = W); CET accepts only samples whose tool
+// frame lies inside the wavefront sphere sequence S (W_explore = S). Both use 10 % goal bias.
+#include "services/motion_planner/planners.hpp"
+
+namespace ece::motion_planner {
+
+CerrtPlanner::CerrtPlanner(const PlanningProblem& problem, std::uint64_t seed, bool restrict_to_spheres)
+    : Planner(problem, seed), restrict_(restrict_to_spheres) {}
+
+void CerrtPlanner::setup() {
+  Planner::setup();
+  if (restrict_) spheres_ = computeSpheres(problem_, rng_);
+}
+
+void CerrtPlanner::clear() {
+  Planner::clear();
+  start_ready_ = false;
+}
+
+bool CerrtPlanner::ensureStart() {
+  if (start_ready_) return true;
+  auto b0 = belief::sampleInitialBelief(problem_.q_start, params_.sigma_init, params_.particles, rng_);
+  const auto v = belief::checkBelief(b0, *checker_);
+  if (!v.valid) {
+    failure_ = "start belief invalid: " + std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
+    return false;
+  }
+  addNode(std::move(b0), -1, {});
+  start_ready_ = true;
+  return true;
+}
+
+Eigen::VectorXd CerrtPlanner::sample() {
+  if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias) return problem_.q_goal;
+  if (!restrict_) return sampleUniform();
+  // Rejection sampling into S; give up after a bounded number of tries and keep the sample
+  // closest to a sphere, so a thin S (high-DOF arms) cannot stall the planner.
+  Eigen::VectorXd best = sampleUniform();
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 200; ++i) {
+    Eigen::VectorXd q = i == 0 ? best : sampleUniform();
+    const Eigen::Vector3d p = toolPosition(q);
+    double gap = std::numeric_limits<double>::infinity();
+    for (const auto& s : spheres_.spheres) gap = std::min(gap, (p - s.center).norm() - s.radius);
+    if (gap <= 0) return q;
+    if (gap < best_gap) {
+      best_gap = gap;
+      best = q;
+    }
+  }
+  return best;
+}
+
+bool CerrtPlanner::solve(const Termination& termination) {
+  if (!ensureStart()) return false;
+  if (goalConnect(0)) return true;
+  while (!termination(iterations_)) {
+    ++iterations_;
+    const int n = expandToward(sample());
+    if (n >= 0 && goalConnect(n)) return true;
+  }
+  failure_ = "time limit reached without a solution";
+  return false;
+}
+
+}  // namespace ece::motion_planner

@@ -1,0 +1,87 @@
+#include "services/motion_planner/planners.hpp"
+
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+namespace ece::motion_planner {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+// OMPL seeds every RNG from one process-global generator; a locally seeded sampler makes a
+// run depend only on our seed, like the other planners.
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) { rng_.setLocalSeed(seed); }
+};
+}  // namespace
+
+bool OmplRrtConnectPlanner::solve(const Termination& termination) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const int n = problem_.model->dof();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(static_cast<unsigned>(i), problem_.model->lowerLimits()[i]);
+    bounds.setHigh(static_cast<unsigned>(i), problem_.model->upperLimits()[i]);
+  }
+  space->setBounds(bounds);
+  const auto sampler_seed = static_cast<std::uint_fast32_t>(rng_() & 0xffffffffu);
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, sampler_seed); });
+  og::SimpleSetup ss(space);
+  auto toEigen = [n](const ob::State* s) {
+    const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) q[i] = rv->values[i];
+    return q;
+  };
+  ss.setStateValidityChecker([&](const ob::State* s) { return checker_->isValid(toEigen(s)); });
+  // Same motion resolution as our rrt_connect: one check every delta_step of joint distance.
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(params_.delta_step / space->getMaximumExtent());
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < n; ++i) {
+    start[static_cast<unsigned>(i)] = problem_.q_start[i];
+    goal[static_cast<unsigned>(i)] = problem_.q_goal[i];
+  }
+  ss.setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
+  planner->setRange(params_.range);
+  ss.setPlanner(planner);
+  ss.setup();
+  const ob::PlannerStatus status = ss.solve(ob::PlannerTerminationCondition([&] { return termination(0); }));
+  ob::PlannerData data(ss.getSpaceInformation());
+  ss.getPlannerData(data);
+  tree_.resize(data.numVertices());
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    failure_ = "time limit reached without a solution";
+    return false;
+  }
+  std::vector<Eigen::VectorXd> path;
+  for (const auto* s : ss.getSolutionPath().getStates()) path.push_back(toEigen(s));
+  policy_ = waypointPolicy(path, *checker_);
+  return true;
+}
+
+const std::map<std::string, PlannerFactory>& plannerRegistry() {
+  static const std::map<std::string, PlannerFactory> registry = {
+      {"rrt_connect", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<RrtConnectPlanner>(p, s); }},
+      {"ompl_rrt_connect", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<OmplRrtConnectPlanner>(p, s); }},
+      {"cerrt", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CerrtPlanner>(p, s, false); }},
+      {"cet", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CerrtPlanner>(p, s, true); }},
+      {"ceet_b", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CeetPlanner>(p, s, true); }},
+      {"ceet_e", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CeetPlanner>(p, s, false); }},
+  };
+  return registry;
+}
+
+std::unique_ptr<Planner> makePlanner(const std::string& name, const PlanningProblem& problem, std::uint64_t seed) {
+  const auto& r = plannerRegistry();
+  auto it = r.find(name);
+  if (it == r.end()) return nullptr;
+  return it->second(problem, seed);
+}
+
+}  // namespace ece::motion_planner

@@ -1,0 +1,226 @@
+#include "services/motion_planner/planner.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ece::motion_planner {
+
+Termination::Termination(double seconds, long max_iterations)
+    : start_(std::chrono::steady_clock::now()),
+      deadline_(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))),
+      max_iterations_(max_iterations) {}
+
+bool Termination::operator()(long iteration) const {
+  if (max_iterations_ >= 0 && iteration >= max_iterations_) return true;
+  return std::chrono::steady_clock::now() >= deadline_;
+}
+
+double Termination::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+Planner::Planner(PlanningProblem problem, std::uint64_t seed) : problem_(std::move(problem)), params_(problem_.params), rng_(seed) {}
+Planner::~Planner() = default;
+
+void Planner::setup() {
+  checker_ = std::make_unique<robot::CollisionChecker>(problem_.model, problem_.environment, problem_.sensing_links,
+                                                       params_.contact_tolerance);
+  sim_ = std::make_unique<ActionSimulator>(*checker_, params_);
+  tool_ = problem_.model->linkIndex(problem_.tool_link);
+  if (tool_ < 0) throw std::invalid_argument("tool_link '" + problem_.tool_link + "' is not a link of the robot");
+  clear();
+}
+
+void Planner::clear() {
+  tree_.clear();
+  policy_ = policy::Policy();
+  iterations_ = 0;
+  failure_.clear();
+}
+
+PlannerStats Planner::stats() const {
+  PlannerStats s;
+  s.iterations = iterations_;
+  s.nodes = static_cast<long>(tree_.size());
+  s.collision_checks = checker_ ? checker_->queryCount() : 0;
+  return s;
+}
+
+Eigen::Vector3d Planner::toolPosition(const Eigen::VectorXd& q) const {
+  return problem_.model->linkPose(q, tool_).translation();
+}
+
+int Planner::addNode(belief::Belief b, int parent, policy::Action a) {
+  TreeNode n;
+  n.p_tool = toolPosition(b.mean());
+  n.belief = std::move(b);
+  n.parent = parent;
+  n.action = std::move(a);
+  tree_.push_back(std::move(n));
+  return static_cast<int>(tree_.size()) - 1;
+}
+
+Eigen::VectorXd Planner::sampleUniform() {
+  const auto& lo = problem_.model->lowerLimits();
+  const auto& hi = problem_.model->upperLimits();
+  Eigen::VectorXd q(lo.size());
+  for (int i = 0; i < q.size(); ++i) q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng_);
+  return q;
+}
+
+bool Planner::inGoal(const belief::Belief& b) const {
+  if (!params_.goal_in_tool_space) return b.maxDistanceTo(problem_.q_goal) <= params_.epsilon_goal;
+  const Eigen::Vector3d g = toolPosition(problem_.q_goal);
+  for (const auto& p : b.particles())
+    if ((toolPosition(p) - g).norm() > params_.epsilon_goal) return false;
+  return true;
+}
+
+double Planner::goalSpread(const belief::Belief& b) const {
+  if (!params_.goal_in_tool_space) return b.maxDistanceTo(b.mean());
+  const Eigen::Vector3d m = toolPosition(b.mean());
+  double spread = 0.0;
+  for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
+  return spread;
+}
+
+int Planner::nearestByConfiguration(const Eigen::VectorXd& q) const {
+  // Alg. 5 NEAREST_NEIGHBOUR: gamma * d_Sigma + (1 - gamma) * joint distance.
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < tree_.size(); ++i) {
+    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].belief.mean() - q).norm();
+    if (c < best_cost) {
+      best_cost = c;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+bool Planner::goalConnect(int from) {
+  const auto& b = tree_[static_cast<size_t>(from)].belief;
+  if (inGoal(b)) {
+    buildPolicy(from);
+    return acceptCandidate(false);
+  }
+  policy::Action a;
+  a.type = policy::ActionType::kConnect;
+  a.dq = problem_.q_goal - b.mean();
+  a.q_target = problem_.q_goal;
+  // Cheap reject: the goal must be reachable within the goal region by every particle, so
+  // the spread alone must already fit (a free-space CONNECT cannot shrink the belief).
+  if (goalSpread(b) > params_.epsilon_goal) return false;
+  const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
+  if (!nominal.ok) return false;
+  auto r = sim_->simulate(b, a, rng_);
+  if (!r.valid || !inGoal(r.belief)) return false;
+  const int g = addNode(std::move(r.belief), from, a);
+  buildPolicy(g);
+  return acceptCandidate(true);
+}
+
+bool Planner::acceptCandidate(bool goal_node_appended) {
+  if (params_.acceptance_runs <= 0) return true;
+  ProblemSimulator world(problem_);
+  const auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
+  if (v.success_rate() >= params_.acceptance_threshold) return true;
+  // Not robust enough: drop the goal node and keep searching.
+  if (goal_node_appended) tree_.pop_back();
+  policy_ = policy::Policy();
+  ++rejected_plans_;
+  return false;
+}
+
+void Planner::buildPolicy(int goal_node) {
+  std::vector<int> path;
+  for (int n = goal_node; n >= 0; n = tree_[static_cast<size_t>(n)].parent) path.insert(path.begin(), n);
+  policy_ = policy::Policy();
+  for (size_t i = 0; i < path.size(); ++i) {
+    const auto& n = tree_[static_cast<size_t>(path[i])];
+    policy_.addNode(policy::PolicyNode::fromBelief(n.belief, i + 1 == path.size()));
+    if (i > 0) policy_.addEdge({static_cast<int>(i) - 1, static_cast<int>(i), n.action, n.belief.contact(), 1.0});
+  }
+}
+
+int Planner::expandToward(const Eigen::VectorXd& q_rand) {
+  const int near = nearestByConfiguration(q_rand);
+  const auto& nb = tree_[static_cast<size_t>(near)].belief;
+  Eigen::VectorXd dq = q_rand - nb.mean();
+  const double d = dq.norm();
+  if (d < 1e-9) return -1;
+  // SELECT_ACTION (Alg. 5): with probability gamma a contact-exploiting action: a guarded
+  // move from free space, a slide or guarded slide (equally likely) from contact.
+  policy::Action a;
+  const bool exploit = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.gamma;
+  if (!exploit) {
+    a.type = policy::ActionType::kConnect;
+  } else if (nb.contact().empty()) {
+    a.type = policy::ActionType::kGuardedMove;
+  } else {
+    a.type = std::uniform_int_distribution<int>(0, 1)(rng_) ? policy::ActionType::kSlide : policy::ActionType::kGuardedSlide;
+  }
+  // CONNECT and SLIDE extend at most `range` (RRT step); guarded actions run toward the
+  // sample until contact, since their purpose is to reach a surface.
+  if ((a.type == policy::ActionType::kConnect || a.type == policy::ActionType::kSlide) && d > params_.range) dq *= params_.range / d;
+  a.dq = dq;
+  a.q_target = nb.mean() + dq;
+  auto r = sim_->simulate(nb, a, rng_);
+  if (!r.valid) return -1;
+  if ((r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
+  return addNode(std::move(r.belief), near, a);
+}
+
+ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
+    : problem_(problem),
+      checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance),
+      sim_(checker_, problem.params),
+      tool_(problem.model->linkIndex(problem.tool_link)) {}
+
+Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
+  return belief::sampleInitialBelief(problem_.q_start, problem_.params.sigma_init, 1, rng).particles().front();
+}
+
+policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action& a, const policy::PolicyNode& from,
+                                                           const Eigen::VectorXd& q, belief::Rng& rng) {
+  Outcome o;
+  auto r = sim_.simulateParticle(q, a, from.contact, from.sqrt_trace, &rng);
+  o.ok = r.ok;
+  o.q = r.q;
+  o.contact = r.state.contact;
+  o.failure = r.failure;
+  return o;
+}
+
+bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) {
+  if (!problem_.params.goal_in_tool_space) return (q - problem_.q_goal).norm() <= problem_.params.epsilon_goal;
+  return (problem_.model->linkPose(q, tool_).translation() - problem_.model->linkPose(problem_.q_goal, tool_).translation()).norm() <=
+         problem_.params.epsilon_goal;
+}
+
+std::string PlannerParams::validate(int dof) const {
+  if (particles <= 0) return "particles must be positive";
+  if (!(delta_step > 0) || !std::isfinite(delta_step)) return "delta_step must be positive";
+  if (!(epsilon_goal > 0) || !std::isfinite(epsilon_goal)) return "epsilon_goal must be positive";
+  if (!(gamma >= 0 && gamma <= 1)) return "gamma must be in [0, 1]";
+  if (!(beta_init > 0 && beta_init <= 1)) return "beta_init must be in (0, 1]";
+  if (!(alpha >= 0) || !std::isfinite(alpha)) return "alpha must be non-negative";
+  if (sigma_init.size() != dof) return "sigma_init must have one value per joint (" + std::to_string(dof) + ")";
+  if (sigma_motion.size() != dof) return "sigma_motion must have one value per joint (" + std::to_string(dof) + ")";
+  if (!sigma_init.allFinite() || (sigma_init.array() < 0).any()) return "sigma_init must be finite and non-negative";
+  if (!sigma_motion.allFinite() || (sigma_motion.array() < 0).any()) return "sigma_motion must be finite and non-negative";
+  if (!(contact_tolerance > 0) || !std::isfinite(contact_tolerance)) return "contact_tolerance must be positive";
+  if (!(goal_bias >= 0 && goal_bias <= 1)) return "goal_bias must be in [0, 1]";
+  if (!(range > 0) || !std::isfinite(range)) return "range must be positive";
+  if (!(min_sphere_radius > 0)) return "min_sphere_radius must be positive";
+  if (!(robot_radius >= 0) || !std::isfinite(robot_radius)) return "robot_radius must be non-negative";
+  if (sphere_samples < 4) return "sphere_samples must be at least 4";
+  if (max_steer_steps < 1) return "max_steer_steps must be at least 1";
+  if (!(guard_overshoot >= 0)) return "guard_overshoot must be non-negative";
+  if (acceptance_runs < 0) return "acceptance_runs must be non-negative";
+  if (!(acceptance_threshold >= 0 && acceptance_threshold <= 1)) return "acceptance_threshold must be in [0, 1]";
+  return "";
+}
+
+}  // namespace ece::motion_planner

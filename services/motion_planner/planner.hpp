@@ -1,0 +1,130 @@
+#pragma once
+// Planner framework shared by every planner (OMPL style): a planner is constructed on a
+// PlanningProblem and a seed, then setup(), solve(termination), policy(), clear().
+// Shared pieces: the termination condition, joint-space sampler, linear nearest-neighbour
+// search, the belief tree, GOAL_CONNECT and policy extraction.
+#include "common/belief/belief.hpp"
+#include "common/policy/policy.hpp"
+#include "common/robot/collision.hpp"
+#include "services/motion_planner/actions.hpp"
+#include "services/motion_planner/params.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::motion_planner {
+
+struct PlanningProblem {
+  std::shared_ptr<const robot::RobotModel> model;
+  robot::Environment environment;
+  std::vector<std::string> sensing_links;
+  std::string tool_link;
+  Eigen::VectorXd q_start;  // mean of the start belief N(q_start, sigma_init)
+  Eigen::VectorXd q_goal;   // goal: every particle within epsilon_goal
+  // Workspace box for the tool point (wavefront bounds, CET sampling). An axis with
+  // min == max is not explored (planar robots).
+  Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
+  Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
+  PlannerParams params;
+};
+
+class Termination {
+ public:
+  explicit Termination(double seconds, long max_iterations = -1);
+  bool operator()(long iteration) const;
+  double elapsed() const;
+
+ private:
+  std::chrono::steady_clock::time_point start_, deadline_;
+  long max_iterations_;
+};
+
+struct PlannerStats {
+  long iterations = 0;
+  long nodes = 0;
+  std::uint64_t collision_checks = 0;
+};
+
+class Planner {
+ public:
+  Planner(PlanningProblem problem, std::uint64_t seed);
+  virtual ~Planner();
+  virtual std::string name() const = 0;
+  // Builds the collision checker and simulator (and, for CET/CEET, the wavefront spheres).
+  // Throws std::invalid_argument for an unknown tool link. An invalid start belief is a
+  // solve() failure, reported by failure().
+  virtual void setup();
+  virtual bool solve(const Termination& termination) = 0;
+  virtual void clear();
+  const policy::Policy& policy() const { return policy_; }
+  PlannerStats stats() const;
+  const std::string& failure() const { return failure_; }
+
+ protected:
+  struct TreeNode {
+    belief::Belief belief;
+    int parent = -1;
+    policy::Action action;  // action from parent
+    Eigen::Vector3d p_tool = Eigen::Vector3d::Zero();
+  };
+  int addNode(belief::Belief b, int parent, policy::Action a);
+  Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
+  Eigen::VectorXd sampleUniform();
+  bool inGoal(const belief::Belief& b) const;
+  // Largest goal-metric distance of any particle from the belief's mean (spread).
+  double goalSpread(const belief::Belief& b) const;
+  // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
+  // node and build the policy. The nominal mean path is checked first (cheap reject).
+  bool goalConnect(int from);
+  void buildPolicy(int goal_node);
+  // Acceptance test of the policy just built (see PlannerParams::acceptance_runs).
+  bool acceptCandidate(bool goal_node_appended);
+  // One Alg. 5 expansion toward q_rand (SELECT_ACTION with gamma, SIMULATE). Returns the new
+  // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
+  int expandToward(const Eigen::VectorXd& q_rand);
+  int nearestByConfiguration(const Eigen::VectorXd& q) const;
+
+  PlanningProblem problem_;
+  const PlannerParams& params_;
+  belief::Rng rng_;
+  std::unique_ptr<robot::CollisionChecker> checker_;
+  std::unique_ptr<ActionSimulator> sim_;
+  int tool_ = -1;
+  std::vector<TreeNode> tree_;
+  policy::Policy policy_;
+  long iterations_ = 0;
+  std::string failure_;
+  int rejected_plans_ = 0;
+
+ public:
+  // Candidate plans rejected by the acceptance test (acceptance_runs > 0).
+  int rejectedPlans() const { return rejected_plans_; }
+};
+
+// The executor's world model: single particles through the planner's action simulator,
+// starts from N(q_start, sigma_init), goal test with the problem's goal metric.
+class ProblemSimulator : public policy::PolicySimulator {
+ public:
+  explicit ProblemSimulator(const PlanningProblem& problem);
+  Eigen::VectorXd sampleStart(belief::Rng& rng) override;
+  Outcome execute(const policy::Action& a, const policy::PolicyNode& from, const Eigen::VectorXd& q, belief::Rng& rng) override;
+  bool reachedGoal(const Eigen::VectorXd& q) override;
+
+ private:
+  const PlanningProblem& problem_;
+  robot::CollisionChecker checker_;
+  ActionSimulator sim_;
+  int tool_;
+};
+
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlanningProblem&, std::uint64_t)>;
+// Finished planners only: rrt_connect, cerrt, cet, ceet_b, ceet_e, ompl_rrt_connect.
+const std::map<std::string, PlannerFactory>& plannerRegistry();
+std::unique_ptr<Planner> makePlanner(const std::string& name, const PlanningProblem& problem, std::uint64_t seed);
+
+}  // namespace ece::motion_planner

@@ -1,0 +1,117 @@
+#include "services/motion_planner/planners.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace ece::motion_planner {
+
+policy::Policy waypointPolicy(const std::vector<Eigen::VectorXd>& path, robot::CollisionChecker& checker) {
+  policy::Policy p;
+  for (size_t i = 0; i < path.size(); ++i) {
+    belief::Belief b({path[i]}, checker.check(path[i]).contact);
+    p.addNode(policy::PolicyNode::fromBelief(b, i + 1 == path.size()));
+    if (i > 0) {
+      policy::Action a;
+      a.type = policy::ActionType::kConnect;
+      a.dq = path[i] - path[i - 1];
+      a.q_target = path[i];
+      p.addEdge({static_cast<int>(i) - 1, static_cast<int>(i), a, b.contact(), 1.0});
+    }
+  }
+  return p;
+}
+
+void RrtConnectPlanner::clear() {
+  Planner::clear();
+  ta_ = {};
+  tb_ = {};
+}
+
+bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  // End state first, then the interior points in bisection order: a blocked segment is
+  // usually blocked away from its start, so this finds collisions with fewer queries.
+  if (!checker_->isValid(b)) return false;
+  const double len = (b - a).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / params_.delta_step)));
+  std::queue<std::pair<int, int>> ranges;
+  if (steps > 1) ranges.emplace(1, steps - 1);
+  while (!ranges.empty()) {
+    const auto [lo, hi] = ranges.front();
+    ranges.pop();
+    const int mid = (lo + hi) / 2;
+    if (!checker_->isValid(a + (b - a) * (static_cast<double>(mid) / steps))) return false;
+    if (lo < mid) ranges.emplace(lo, mid - 1);
+    if (mid < hi) ranges.emplace(mid + 1, hi);
+  }
+  return true;
+}
+
+RrtConnectPlanner::Extend RrtConnectPlanner::extend(Tree& t, const Eigen::VectorXd& target) {
+  int near = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < t.q.size(); ++i) {
+    const double d = (t.q[i] - target).squaredNorm();
+    if (d < best) {
+      best = d;
+      near = static_cast<int>(i);
+    }
+  }
+  const Eigen::VectorXd& qn = t.q[static_cast<size_t>(near)];
+  Eigen::VectorXd q_new = target;
+  const double d = std::sqrt(best);
+  bool reached = true;
+  if (d > params_.range) {
+    q_new = qn + (target - qn) * (params_.range / d);
+    reached = false;
+  }
+  if (!motionValid(qn, q_new)) return Extend::kTrapped;
+  t.q.push_back(q_new);
+  t.parent.push_back(near);
+  return reached ? Extend::kReached : Extend::kAdvanced;
+}
+
+bool RrtConnectPlanner::solve(const Termination& termination) {
+  if (!checker_->isValid(problem_.q_start)) {
+    failure_ = "start configuration invalid";
+    return false;
+  }
+  if (!checker_->isValid(problem_.q_goal)) {
+    failure_ = "goal configuration invalid";
+    return false;
+  }
+  ta_ = {{problem_.q_start}, {-1}};
+  tb_ = {{problem_.q_goal}, {-1}};
+  Tree* a = &ta_;
+  Tree* b = &tb_;
+  while (!termination(iterations_)) {
+    ++iterations_;
+    const Eigen::VectorXd q_rand =
+        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias ? (a == &ta_ ? problem_.q_goal : problem_.q_start) : sampleUniform();
+    if (extend(*a, q_rand) != Extend::kTrapped) {
+      const Eigen::VectorXd q_new = a->q.back();
+      Extend e;
+      do {
+        e = extend(*b, q_new);
+      } while (e == Extend::kAdvanced);
+      if (e == Extend::kReached) {
+        // Both trees end in q_new: a's chain from its root, then b's chain back to its root.
+        std::vector<Eigen::VectorXd> path;
+        for (int n = static_cast<int>(a->q.size()) - 1; n >= 0; n = a->parent[static_cast<size_t>(n)]) path.insert(path.begin(), a->q[static_cast<size_t>(n)]);
+        for (int n = b->parent.back(); n >= 0; n = b->parent[static_cast<size_t>(n)]) path.push_back(b->q[static_cast<size_t>(n)]);
+        if (a != &ta_) std::reverse(path.begin(), path.end());
+        policy_ = waypointPolicy(path, *checker_);
+        tree_.resize(ta_.q.size() + tb_.q.size());  // node count for stats (no beliefs)
+        return true;
+      }
+    }
+    std::swap(a, b);
+  }
+  tree_.resize(ta_.q.size() + tb_.q.size());
+  failure_ = "time limit reached without a solution";
+  return false;
+}
+
+}  // namespace ece::motion_planner

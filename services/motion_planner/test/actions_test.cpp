@@ -1,0 +1,180 @@
+#include "services/motion_planner/actions.hpp"
+
+#include "services/motion_planner/test/test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace ece;
+using motion_planner::ActionSimulator;
+using policy::ActionType;
+
+namespace {
+// Sphere finger (r = 0.05) on x/z prismatic joints above a floor (z = 0) with a wall whose
+// -x face is at x = 1.
+const char* kFinger = R"(<robot name="finger">
+  <link name="world"/><link name="px"/>
+  <link name="tip"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="px"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+
+struct World {
+  std::shared_ptr<const robot::RobotModel> model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(kFinger));
+  robot::CollisionChecker checker{model, env(), {"tip"}, 0.01};
+  motion_planner::PlannerParams params = makeParams();
+  ActionSimulator sim{checker, params};
+  static robot::Environment env() {
+    robot::Environment e;
+    robot::Obstacle floor;
+    floor.name = "floor";
+    floor.kind = robot::Obstacle::Kind::kPlane;
+    floor.size = Eigen::Vector3d(20, 20, 0);
+    e.obstacles.push_back(floor);
+    robot::Obstacle wall;
+    wall.name = "wall";
+    wall.X_WO.translation() = Eigen::Vector3d(1.5, 0, 1.0);
+    wall.size = Eigen::Vector3d(1.0, 2.0, 2.0);
+    e.obstacles.push_back(wall);
+    return e;
+  }
+  static motion_planner::PlannerParams makeParams() {
+    motion_planner::PlannerParams p;
+    p.delta_step = 0.05;
+    p.sigma_init = Eigen::Vector2d(0.1, 0.1);
+    p.sigma_motion = Eigen::Vector2d(0.05, 0.05);
+    return p;
+  }
+  policy::Action action(ActionType t, double dx, double dz) const {
+    policy::Action a;
+    a.type = t;
+    a.dq = Eigen::Vector2d(dx, dz);
+    return a;
+  }
+};
+
+TEST(Actions, GuardedMoveCollapsesUncertaintyOntoTheFloor) {
+  World w;
+  belief::Rng rng(5);
+  auto b0 = belief::sampleInitialBelief(Eigen::Vector2d(0.0, 0.6), w.params.sigma_init, 20, rng);
+  const auto r = w.sim.simulate(b0, w.action(ActionType::kGuardedMove, 0.0, -0.55), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  ASSERT_EQ(r.belief.contact().contacts.size(), 1u);
+  EXPECT_EQ(w.checker.environment().surfaceName(r.belief.contact().contacts[0].surface), "floor");
+  for (const auto& p : r.belief.particles()) EXPECT_NEAR(p[1], 0.05, 0.01);  // resting on the floor
+  EXPECT_LT(std::sqrt(r.belief.covariance()(1, 1)), 0.005);
+  EXPECT_GT(std::sqrt(b0.covariance()(1, 1)), 0.05);
+}
+
+TEST(Actions, SlideKeepsContactByTaskProjection) {
+  World w;
+  belief::Rng rng(6);
+  std::vector<Eigen::VectorXd> ps;
+  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(-1.0 + 0.02 * i, 0.055));
+  belief::Belief b(ps);
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  // Commanded slide also pushes 0.1 into the floor and carries noise on z: projection must
+  // keep every particle within the contact band.
+  const auto r = w.sim.simulate(b, w.action(ActionType::kSlide, 1.0, -0.1), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_EQ(r.belief.contact(), b.contact());
+  for (const auto& p : r.belief.particles()) {
+    EXPECT_GT(p[1], 0.05);
+    EXPECT_LE(p[1], 0.05 + 0.01);
+  }
+  EXPECT_NEAR(r.belief.mean()[0], b.mean()[0] + 1.0, 0.15);
+}
+
+TEST(Actions, GuardedSlideEndsInTheCornerWhereTheWallIsHit) {
+  World w;
+  belief::Rng rng(7);
+  std::vector<Eigen::VectorXd> ps;
+  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(0.3 + 0.03 * i, 0.055));
+  belief::Belief b(ps);
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  const auto r = w.sim.simulate(b, w.action(ActionType::kGuardedSlide, 0.5, 0.0), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  ASSERT_EQ(r.belief.contact().contacts.size(), 2u);  // floor and wall
+  for (const auto& p : r.belief.particles()) EXPECT_NEAR(p[0], 0.95, 0.011);
+  EXPECT_LT(r.belief.sqrtTrace(), 0.01);
+}
+
+TEST(Actions, ConnectIntoTheWallIsInvalidAndMixedOutcomesAreRejected) {
+  World w;
+  belief::Rng rng(8);
+  belief::Belief b({Eigen::Vector2d(0.5, 0.5)});
+  const auto r = w.sim.simulate(b, w.action(ActionType::kConnect, 1.0, 0.0), rng);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.failure.find("penetration"), std::string::npos);
+  // One particle lands on the floor, the other on top of the wall: the contact states
+  // differ, so the belief is invalid.
+  belief::Belief mixed({Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(1.5, 2.3)});
+  const auto m = w.sim.simulate(mixed, w.action(ActionType::kGuardedMove, 0.0, -0.3), rng);
+  EXPECT_FALSE(m.valid);
+}
+
+TEST(Actions, SimulationIsDeterministicForASeed) {
+  World w;
+  belief::Rng a(11), b(11);
+  auto b0 = belief::sampleInitialBelief(Eigen::Vector2d(0.0, 0.6), w.params.sigma_init, 20, a);
+  auto b1 = belief::sampleInitialBelief(Eigen::Vector2d(0.0, 0.6), w.params.sigma_init, 20, b);
+  const auto r0 = w.sim.simulate(b0, w.action(ActionType::kGuardedMove, 0.3, -0.55), a);
+  const auto r1 = w.sim.simulate(b1, w.action(ActionType::kGuardedMove, 0.3, -0.55), b);
+  ASSERT_TRUE(r0.valid && r1.valid);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(r0.belief.particles()[static_cast<size_t>(i)], r1.belief.particles()[static_cast<size_t>(i)]);
+}
+
+TEST(Actions, TaskProjectionKeepsContactOnTheRealIiwa) {
+  // All iiwa links sense contact here so only the projected pair matters. Place a table just
+  // below the lowest point of link 7 at a bent-down configuration, slide the joints a
+  // little and project back: link 7 must stay in contact with the table.
+  auto model = std::make_shared<const robot::RobotModel>(
+      robot::RobotModel::fromUrdfFile(motion_planner::test::robotsDir() + "/iiwa14/iiwa14_spheres_collision.urdf"));
+  std::vector<std::string> all;
+  for (const auto& l : model->links()) all.push_back(l.name);
+  const int l7 = model->linkIndex("iiwa_link_7");
+  robot::Environment probe;
+  robot::Obstacle far_plane;
+  far_plane.name = "table";
+  far_plane.kind = robot::Obstacle::Kind::kPlane;
+  far_plane.X_WO.translation() = Eigen::Vector3d(0, 0, -5.0);
+  far_plane.size = Eigen::Vector3d(20, 20, 0);
+  probe.obstacles.push_back(far_plane);
+  robot::CollisionChecker probe_checker(model, probe, all, 0.01);
+  // A configuration where link 7 is the lowest link by at least 2 cm (seeded search).
+  belief::Rng rng(3);
+  Eigen::VectorXd q(7);
+  double d = 0;
+  for (int attempt = 0; attempt < 2000; ++attempt) {
+    for (int i = 0; i < 7; ++i)
+      q[i] = std::uniform_real_distribution<double>(model->lowerLimits()[i], model->upperLimits()[i])(rng);
+    bool pen = false;
+    d = probe_checker.linkSurfaceDistance(q, l7, 4, nullptr, nullptr, &pen);
+    double others = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < static_cast<int>(model->links().size()); ++l)
+      if (l != l7 && !model->links()[static_cast<size_t>(l)].collision.empty())
+        others = std::min(others, probe_checker.linkSurfaceDistance(q, l, 4, nullptr, nullptr, &pen));
+    if (others > d + 0.02) break;
+  }
+  robot::Environment env = probe;
+  env.obstacles[0].X_WO.translation().z() = -5.0 + d - 0.005;  // 5 mm below link 7
+  robot::CollisionChecker checker(model, env, all, 0.01);
+  auto s = checker.check(q);
+  ASSERT_TRUE(s.valid()) << robot::toString(s.reason);
+  ASSERT_EQ(s.contact.contacts.size(), 1u);
+  ASSERT_EQ(s.contact.contacts[0].link, l7);
+  motion_planner::PlannerParams params;
+  params.sigma_motion = Eigen::VectorXd::Zero(7);
+  ActionSimulator sim(checker, params);
+  Eigen::VectorXd moved = q;
+  moved[0] += 0.05;
+  moved[1] += 0.03;  // pushes link 7 into the table
+  ASSERT_TRUE(sim.projectToContact(moved, s.contact));
+  const auto after = checker.check(moved);
+  ASSERT_TRUE(after.valid()) << robot::toString(after.reason);
+  EXPECT_EQ(after.contact, s.contact);
+  EXPECT_GT((moved - q).norm(), 0.03);
+}
+
+}  // namespace

@@ -1,0 +1,184 @@
+#include "services/motion_planner/motion_planner.hpp"
+#include "services/motion_planner/planners.hpp"
+#include "services/motion_planner/test/test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace mp = ece::motion_planner;
+using mp::PlanResult;
+
+namespace {
+
+class EachPlanner : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EachPlanner, SolvesTheSmallGripperScene) {
+  const auto req = mp::test::smallGripperRequest(GetParam(), 4);
+  const auto r = mp::planMotion(req);
+  ASSERT_TRUE(r.solved()) << r.error;
+  ASSERT_GE(r.policy.nodes().size(), 2u);
+  EXPECT_TRUE(r.policy.isChain());
+  EXPECT_TRUE(r.policy.nodes().back().is_goal);
+  EXPECT_GT(r.stats.collision_checks, 0u);
+  // The mean of the final node is in the goal region.
+  EXPECT_LE((r.policy.nodes().back().mean - req.q_goal).norm(), req.params.epsilon_goal);
+  if (GetParam().find("rrt_connect") == std::string::npos) {
+    // Belief planners: every particle of the final belief is within epsilon_goal, which from
+    // sigma_init = 0.2 is only possible through contact.
+    for (const auto& p : r.policy.nodes().back().particles) EXPECT_LE((p - req.q_goal).norm(), req.params.epsilon_goal);
+    EXPECT_FALSE(r.policy.nodes().back().contact.empty());
+    bool used_contact_action = false;
+    for (const auto& e : r.policy.edges()) used_contact_action |= e.action.type != ece::policy::ActionType::kConnect;
+    EXPECT_TRUE(used_contact_action);
+  }
+}
+
+TEST_P(EachPlanner, SameSeedSamePlan) {
+  const auto a = mp::planMotion(mp::test::smallGripperRequest(GetParam(), 9));
+  const auto b = mp::planMotion(mp::test::smallGripperRequest(GetParam(), 9));
+  ASSERT_TRUE(a.solved() && b.solved());
+  ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
+  for (size_t i = 0; i < a.policy.nodes().size(); ++i) {
+    EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
+    EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+  }
+  EXPECT_EQ(a.stats.collision_checks, b.stats.collision_checks);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EachPlanner, ::testing::Values("rrt_connect", "ompl_rrt_connect", "cerrt", "cet", "ceet_b", "ceet_e"));
+
+TEST(Planners, RegistryHoldsExactlyTheFinishedPlanners) {
+  EXPECT_EQ(mp::plannerNames(), (std::vector<std::string>{"ceet_b", "ceet_e", "cerrt", "cet", "ompl_rrt_connect", "rrt_connect"}));
+  EXPECT_EQ(mp::makePlanner("concerrt", {}, 1), nullptr);
+}
+
+TEST(Planners, BeliefPlansSurviveNoiseAndMeanOnlyPlansDoNot) {
+  auto req = mp::test::smallGripperRequest("ceet_e", 4);
+  const auto ceet = mp::planMotion(req);
+  ASSERT_TRUE(ceet.solved());
+  req.planner = "rrt_connect";
+  const auto rrt = mp::planMotion(req);
+  ASSERT_TRUE(rrt.solved());
+  const auto v_ceet = mp::validatePlan(req, ceet.policy, 100, 77);
+  const auto v_rrt = mp::validatePlan(req, rrt.policy, 100, 77);
+  EXPECT_EQ(v_ceet.runs, 100);
+  EXPECT_GE(v_ceet.success_rate(), 0.8);
+  EXPECT_LE(v_rrt.success_rate(), 0.1);
+}
+
+TEST(Planners, WavefrontSpheresLinkStartToGoal) {
+  const auto req = mp::test::smallGripperRequest("cet", 1);
+  mp::PlanningProblem p;
+  p.model = std::make_shared<const ece::robot::RobotModel>(ece::robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
+  p.environment = req.environment;
+  p.tool_link = req.tool_link;
+  p.q_start = req.q_start;
+  p.q_goal = req.q_goal;
+  p.workspace_min = req.workspace_min;
+  p.workspace_max = req.workspace_max;
+  p.params = req.params;
+  ece::belief::Rng rng(1);
+  const auto seq = mp::computeSpheres(p, rng);
+  ASSERT_TRUE(seq.reaches_goal);
+  ASSERT_GE(seq.spheres.size(), 2u);
+  for (size_t i = 0; i < seq.spheres.size(); ++i) {
+    const auto& s = seq.spheres[i];
+    EXPECT_LE(s.radius, mp::obstacleClearance(req.environment, s.center) + 1e-9);
+    EXPECT_EQ(s.center.y(), 0.0);  // planar workspace
+    if (i > 0) {
+      EXPECT_LE((s.center - seq.spheres[i - 1].center).norm(), seq.spheres[i - 1].radius + 1e-9);
+    }
+  }
+  // The goal lies in the corner of floor and object: both are ECs of the sequence, the left
+  // wall (far from the path) is not.
+  std::set<std::string> names;
+  for (const auto& sp : seq.spheres)
+    for (const auto& e : sp.ecs) names.insert(req.environment.surfaceName(e.surface));
+  EXPECT_FALSE(names.count("left_wall/+x"));
+  EXPECT_TRUE(names.count("floor/+z"));
+  EXPECT_TRUE(names.count("object/-x"));
+}
+
+TEST(Planners, BadRequestsAreRejectedWithTheProblemNamed) {
+  auto expectError = [](mp::PlanRequest r, const std::string& needle) {
+    const auto res = mp::planMotion(r);
+    EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << needle;
+    EXPECT_NE(res.error.find(needle), std::string::npos) << res.error;
+  };
+  const auto good = mp::test::smallGripperRequest("cerrt", 1);
+  auto r = good;
+  r.planner = "dijkstra";
+  expectError(r, "unknown planner 'dijkstra'");
+  r = good;
+  r.q_goal = Eigen::Vector2d(50.0, 1.0);
+  expectError(r, "q_goal is outside the joint limits");
+  r = good;
+  r.q_start[1] = std::nan("");
+  expectError(r, "q_start contains NaN");
+  r = good;
+  r.q_goal = Eigen::Vector3d(1, 1, 1);
+  expectError(r, "q_goal has 3 values");
+  r = good;
+  r.params.particles = 0;
+  expectError(r, "particles must be positive");
+  r = good;
+  r.robot_urdf = "<robot name='x'><link name='a'/><joint name='j' type='revolute'><parent link='a'/></joint></robot>";
+  expectError(r, "URDF does not parse");
+  r = good;
+  r.robot_urdf_path = "/no/such.urdf";
+  expectError(r, "cannot read URDF");
+  r = good;
+  r.sensing_links.push_back("thumb");
+  expectError(r, "sensing link 'thumb'");
+  r = good;
+  r.params.sigma_motion = Eigen::VectorXd::Constant(1, 0.1);
+  expectError(r, "sigma_motion");
+  r = good;
+  r.time_limit_s = 0;
+  expectError(r, "time_limit_s");
+}
+
+TEST(Planners, InvalidStartBeliefIsAFailureNotACrash) {
+  auto r = mp::test::smallGripperRequest("cerrt", 1);
+  r.q_start = Eigen::Vector2d(6.45, 0.7);  // right finger inside the object
+  const auto res = mp::planMotion(r);
+  EXPECT_EQ(res.status, PlanResult::Status::kNotSolved);
+  EXPECT_NE(res.error.find("start belief invalid"), std::string::npos) << res.error;
+}
+
+struct ArmCase {
+  std::string urdf, tool, planner;
+};
+void PrintTo(const ArmCase& c, std::ostream* os) { *os << c.urdf << " / " << c.planner; }
+class RealArm : public ::testing::TestWithParam<ArmCase> {};
+
+TEST_P(RealArm, PlansAboveATable) {
+  auto req = mp::test::realArmRequest(GetParam().urdf, GetParam().tool, GetParam().planner);
+  auto model = ece::robot::RobotModel::fromUrdfFile(req.robot_urdf_path);
+  const int n = model.dof();
+  req.q_start = 0.5 * (model.lowerLimits() + model.upperLimits());
+  req.q_goal = req.q_start;
+  req.q_start[0] = -0.8;
+  req.q_goal[0] = 0.8;
+  req.params.particles = 5;
+  req.params.delta_step = 0.05;
+  req.params.range = 0.5;
+  req.params.epsilon_goal = 0.2;
+  req.params.sigma_init = Eigen::VectorXd::Constant(n, 0.005);
+  req.params.sigma_motion = Eigen::VectorXd::Constant(n, 0.005);
+  req.params.min_sphere_radius = 0.05;
+  // Every link may touch the table (the arm only needs to be valid, not to exploit contact).
+  for (const auto& l : model.links()) req.sensing_links.push_back(l.name);
+  const auto r = mp::planMotion(req);
+  ASSERT_TRUE(r.solved()) << r.error;
+  EXPECT_LE((r.policy.nodes().back().mean - req.q_goal).norm(), req.params.epsilon_goal);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedRobots, RealArm,
+                         ::testing::Values(ArmCase{"iiwa14/iiwa14_spheres_collision.urdf", "iiwa_link_ee", "cerrt"},
+                                           ArmCase{"panda/panda_arm_hand.urdf", "panda_hand", "ceet_b"},
+                                           ArmCase{"ur5/ur5_spherized.urdf", "tool0", "rrt_connect"},
+                                           ArmCase{"ur5/ur5_spherized.urdf", "tool0", "cet"}));
+
+}  // namespace
