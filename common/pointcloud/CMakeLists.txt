@@ -1,0 +1,9 @@
+# ece_pointcloud: vendor-neutral XYZ cloud + sensor_msgs/PointCloud2 layout decode/encode.
+ece_library(ece_pointcloud
+  SOURCES point_cloud.cpp
+  PUBLIC_LIBS Eigen3::Eigen)
+
+ece_gtest(ece_pointcloud_test
+  SOURCES test/point_cloud_test.cpp
+  LIBS ece_pointcloud
+  LABELS unit)

@@ -1,0 +1,48 @@
+# ece_perception: EC detection -> ECE graph (no DDS). PCL is confined to detector.cpp and
+# pcd_io.cpp (and only the PCL components used, not PCL_LIBRARIES, which drags in VTK);
+# OpenCV to depth_image.cpp and the tool's overlay.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters search kdtree sample_consensus segmentation)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+ece_library(ece_perception
+  SOURCES detector.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
+  PUBLIC_LIBS ece_ece_graph ece_pointcloud Eigen3::Eigen
+  PRIVATE_LIBS ece_render pcl_common pcl_io pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_segmentation
+               opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
+# PCL/OpenCV/Boost headers warn under -Wpedantic -Wshadow: include them as system headers.
+target_include_directories(ece_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+add_executable(ece-detect tools/ece_detect.cpp)
+target_link_libraries(ece-detect PRIVATE ece_perception CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(ece-detect SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+ece_warnings(ece-detect)
+
+if(ECE_BUILD_TESTS)
+  add_executable(perception_bench tools/perception_bench.cpp)
+  target_link_libraries(perception_bench PRIVATE ece_perception ece_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+  ece_warnings(perception_bench)
+endif()
+
+ece_gtest(ece_perception_test
+  SOURCES test/geometry_test.cpp test/detector_test.cpp test/input_test.cpp
+  LIBS ece_perception ece_render
+  LABELS unit)
+ece_gtest(ece_perception_real_scans_test
+  SOURCES test/real_scans_test.cpp
+  LIBS ece_perception
+  LABELS unit)
+# 100 rendered scenes take a few seconds: cheap enough for the unit run as well.
+ece_gtest(ece_perception_accuracy_test
+  SOURCES test/accuracy_test.cpp
+  LIBS ece_perception ece_render
+  LABELS unit integration
+  TIMEOUT 600)
+
+# The perception process (one executable per DDS vendor). Guarded so that a domain-only
+# build (ECE_ONLY without common/bus, common/service, common/convert) still configures.
+if(TARGET ece_service_runner AND TARGET ece_convert)
+  ece_service(perception SOURCES main.cpp LIBS ece_perception ece_convert)
+  foreach(vendor IN LISTS ECE_VENDORS)
+    target_compile_definitions(ece_perception_${vendor} PRIVATE ECE_PERCEPTION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+endif()

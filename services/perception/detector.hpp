@@ -1,0 +1,147 @@
+#pragma once
+// ece_perception: environmental-constraint detection -> ECE graph (thesis Sec. 6.2.2 line 3
+// of Alg. 8, Sec. 7.2.2). No DDS, no PCL in this header.
+//
+//   DetectorConfig cfg = loadDetectorConfig("services/perception/config/perception.yaml");
+//   cfg.frames["camera_depth_optical_frame"] = X_WC;   // or in the YAML under `frames:`
+//   Detector det(cfg);
+//   DecodeResult in = decodePointCloud2(msg_fields);     // common/pointcloud
+//   if (!in.ok()) -> report in.error
+//   Result r = det.detect(*in.cloud);                   // thread-safe: const, no shared state
+//   if (r.ok()) publish(*r.graph); else report(r.reason);  // r.error says which failure
+//
+// Frames: the cloud's frame_id is looked up in cfg.frames (X_W<frame>, world z up); the world
+// frame itself maps to identity. `gravity: scene` instead estimates "up" from the dominant
+// plane closest to cfg.up_hint (for recorded scans without extrinsics).
+// Modes: general (support surface, walls, corners, edges, objects/piles) or known-bin
+// (cfg.known_bin.enabled: only the bin pose from two perpendicular walls, then the
+// predefined bin graph; Sec. 7.2.2's task-tailored detector).
+
+#include "common/ece_graph/ece_graph.hpp"
+#include "common/pointcloud/point_cloud.hpp"
+#include "services/perception/geometry.hpp"
+
+#include <Eigen/Geometry>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace ece::perception {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct KnownBinConfig {
+  bool enabled = false;
+  double inner_length_m = 0.595, inner_width_m = 0.395, wall_height_m = 0.18;  // Sec. 7.2.2 bin
+  double floor_height_m = 0.01;  // world z of the bin floor (fixed installation)
+  int stride = 8;                // pixel stride for the wall search (organized clouds)
+  int pile_stride = 4;           // pixel stride for the pile box
+};
+
+struct DetectorConfig {
+  // Frames: X_W<frame_id> for every frame a cloud may arrive in. "world" is implicit.
+  std::string world_frame = "world";
+  std::map<std::string, Eigen::Isometry3d> frames;
+  enum class Gravity { Frame, Scene } gravity = Gravity::Frame;
+  Eigen::Vector3d up_hint = Eigen::Vector3d(0, -1, 0);  // sensor frame; optical frames: image up
+
+  // Input filtering.
+  // Every n-th pixel in u and v. 3 (640x480 -> 214x160) meets the 30 ms budget with all
+  // accuracy targets (2 gives ~1.5 mm better worst-case wall offsets at ~2.3x the time).
+  int organized_stride = 3;
+  double voxel_leaf_m = 0.01;   // unorganized clouds: voxel-grid leaf
+  double max_range_m = 4.0;     // from the sensor
+  Eigen::Vector3d crop_min_W = Eigen::Vector3d::Constant(-1e3), crop_max_W = Eigen::Vector3d::Constant(1e3);
+
+  // Planes (RANSAC on a subsample, inliers on all points, least-squares refit).
+  int ransac_points = 3000;
+  int ransac_iterations = 400;
+  double plane_distance_m = 0.006;
+  double horizontal_tolerance_deg = 10;
+  double vertical_tolerance_deg = 6;
+  int max_horizontal_planes = 5;
+  double min_support_fraction = 0.04;  // of the filtered points
+  int max_walls = 6;
+  std::size_t min_wall_points = 60;
+  double min_wall_height_m = 0.08;     // above the support surface (cube faces are not walls)
+  double min_wall_length_m = 0.12;
+  double max_wall_gap_m = 0.05;        // wall foot above the support surface / beyond its side
+  double connect_cell_m = 0.03;        // connected-component grid for plane inliers (> 2x point spacing)
+  double corner_max_gap_m = 0.08;
+  double side_tolerance_m = 0.05;
+  double edge_drop_m = 0.05;           // convex edge: points this far below the surface beyond it
+  std::size_t edge_min_points = 10;
+
+  // Objects.
+  double object_min_height_m = 0.012;  // above the support plane
+  double max_object_height_m = 0.5;
+  double wall_clearance_m = 0.008;     // points this close to a wall belong to it
+  double cluster_tolerance_m = 0.02;
+  std::size_t min_cluster_points = 12;
+  double heightmap_cell_m = 0.006;
+  std::string object_type = "tennis_ball";  // Table 6.1 name; sizes for the cardinality
+  int pile_cardinality = 0;                 // > 0: given by the order, not estimated
+
+  GraphParams graph;
+  KnownBinConfig known_bin;
+};
+
+// Throws ConfigError naming the key ("planes.plane_distance_m: must be > 0").
+DetectorConfig parseDetectorConfig(const std::string& yaml_text);
+DetectorConfig loadDetectorConfig(const std::string& path);
+
+enum class DetectError { None, EmptyCloud, UnknownFrame, NoSupportSurface, NoObject, NoBin };
+const char* toString(DetectError e);  // "none", "empty_cloud", "unknown_frame", ...
+
+struct DetectOptions {
+  std::optional<int> pile_cardinality;   // from the order; overrides the estimate
+  std::optional<std::string> object_type;
+};
+
+struct Result {
+  DetectError error = DetectError::None;
+  std::string reason;                 // human-readable, empty on success
+  std::optional<ece::EceGraph> graph;  // set whenever a support surface was found
+  SceneGeometry geometry;             // what the graph was built from
+  Eigen::Isometry3d X_W_sensor = Eigen::Isometry3d::Identity();
+  std::size_t input_points = 0, used_points = 0;
+  double time_ms = 0;
+  bool ok() const { return error == DetectError::None; }
+};
+
+class Detector {
+ public:
+  explicit Detector(DetectorConfig config);  // throws ConfigError on inconsistent values
+  ~Detector();
+  Detector(Detector&&) noexcept;
+  Detector& operator=(Detector&&) noexcept;
+
+  const DetectorConfig& config() const;
+  // Cloud in a frame listed in config().frames (or the world frame).
+  Result detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
+  // Cloud with an explicit sensor pose (ignores frame_id).
+  Result detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The comparison baseline: plain PCL RANSAC (SACMODEL_PLANE, no normals, no gravity prior)
+// extracting up to max_planes planes from the same cloud, every pixel, no decimation.
+struct BaselineResult {
+  int planes = 0;
+  std::size_t points = 0;
+  double time_ms = 0;
+};
+BaselineResult runRansacBaseline(const ece::PointCloud& cloud, int max_planes, double distance_m, int max_iterations);
+
+// Unorganized/organized PCD (x, y, z fields, any encoding) via PCL; throws std::runtime_error.
+ece::PointCloud loadPcd(const std::string& path);
+
+}  // namespace ece::perception

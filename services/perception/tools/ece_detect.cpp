@@ -1,0 +1,125 @@
+// ece-detect FILE.pcd|depth.png [--config FILE] [--json] [--overlay out.png]
+//            [--fx F --fy F --cx C --cy C] [--object-type T] [--cardinality N] [--up-hint X Y Z]
+// Offline EC detection. Prints the ECE graph as JSON (nodes with "kind" among surface,
+// wall, corner, edge, pile, object) plus "ok", "error", "reason", "time_ms".
+// The cloud's frame ("sensor" for PCD, "camera_depth_optical_frame" for depth images) is
+// looked up under `frames:` in the config; when it is not there the tool estimates gravity
+// from the scene (gravity: scene), as recorded scans carry no extrinsics.
+// Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config.
+#include "services/perception/depth_image.hpp"
+#include "services/perception/detector.hpp"
+#include "services/perception/graph_json.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <iostream>
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                                                   [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+
+// Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
+// object/pile boxes, yellow along convex edges.
+void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Result& r,
+                  const ece::perception::DetectorConfig& cfg) {
+  if (!cloud.organized()) throw std::runtime_error("--overlay needs an organized cloud (an image)");
+  cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
+  float zmin = 1e9f, zmax = -1e9f;
+  for (const auto& p : cloud.points)
+    if (p.allFinite()) { zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z()); }
+  const auto& g = r.geometry;
+  const Eigen::Isometry3d S_inv = g.support.X_WS.inverse();
+  for (std::uint32_t v = 0; v < cloud.height; ++v)
+    for (std::uint32_t u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p = cloud.at(u, v);
+      if (!p.allFinite()) continue;
+      const int grey = int(255 - 200 * (p.z() - zmin) / std::max(1e-6f, zmax - zmin));
+      const auto gv = static_cast<uchar>(grey);
+      cv::Vec3b c{gv, gv, gv};
+      const Eigen::Vector3d q = r.X_W_sensor * p.cast<double>();
+      const Eigen::Vector3d s = S_inv * q;
+      if (r.graph && std::abs(s.z()) < 2 * cfg.plane_distance_m && std::abs(s.x()) <= g.support.size.x() / 2 &&
+          std::abs(s.y()) <= g.support.size.y() / 2)
+        c = cv::Vec3b(uchar(grey / 2), 200, uchar(grey / 2));
+      for (const auto& w : g.walls) {
+        const Eigen::Vector3d along = (w.p1 - w.p0).normalized();
+        const double t = along.dot(q - w.p0);
+        if (std::abs(w.inward_normal.dot(q) - w.offset) < 2 * cfg.plane_distance_m && t >= 0 && t <= w.length() && q.z() <= w.top_z + 0.01)
+          c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
+      }
+      for (const auto& e : g.edges) {
+        const Eigen::Vector3d along = (e.p1 - e.p0).normalized();
+        const Eigen::Vector3d d = q - e.p0;
+        if (std::abs(d.dot(e.outward)) < 0.015 && d.dot(along) >= 0 && d.dot(along) <= (e.p1 - e.p0).norm() && std::abs(s.z()) < 0.02)
+          c = cv::Vec3b(0, 230, 230);
+      }
+      for (const auto& k : g.clusters) {
+        const Eigen::Vector3d b = k.box.X_WB.inverse() * q;
+        if ((b.cwiseAbs().array() <= k.box.half_extents_m.array() + 0.003).all()) c = cv::Vec3b(40, 40, 230);
+      }
+      img.at<cv::Vec3b>(int(v), int(u)) = c;
+    }
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write overlay '" + path + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ece-detect: environmental constraints and the ECE graph from a PCD file or a depth image"};
+  std::string input, config_file, overlay, object_type;
+  bool json = false;
+  int cardinality = 0;
+  ece::perception::PinholeIntrinsics K;
+  app.add_option("input", input, "FILE.pcd, or a depth image (16-bit PNG in mm, 32-bit float in m)")->required();
+  app.add_option("--config", config_file, "perception YAML config (services/perception/config/perception.yaml)");
+  app.add_flag("--json", json, "print the graph as JSON (default: a one-line summary)");
+  app.add_option("--overlay", overlay, "write a PNG overlay of the detected ECs");
+  app.add_option("--fx", K.fx, "depth image focal length x [px]");
+  app.add_option("--fy", K.fy, "depth image focal length y [px]");
+  app.add_option("--cx", K.cx, "depth image principal point x [px]");
+  app.add_option("--cy", K.cy, "depth image principal point y [px]");
+  app.add_option("--object-type", object_type, "Table 6.1 type of the order (tennis_ball, cylinder, cube, apple, lime)");
+  app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)");
+  std::vector<double> up_hint;
+  app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")->expected(3);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    ece::perception::DetectorConfig cfg =
+        config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
+    ece::PointCloud cloud = endsWith(input, ".pcd") ? ece::perception::loadPcd(input) : ece::perception::loadDepthImage(input, K);
+    if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id)) cfg.gravity = ece::perception::DetectorConfig::Gravity::Scene;
+    if (up_hint.size() == 3) cfg.up_hint = Eigen::Vector3d(up_hint[0], up_hint[1], up_hint[2]);
+    const ece::perception::Detector det(cfg);
+    ece::perception::DetectOptions opt;
+    if (!object_type.empty()) opt.object_type = object_type;
+    if (cardinality > 0) opt.pile_cardinality = cardinality;
+    const ece::perception::Result r = det.detect(cloud, opt);
+    nlohmann::json out = r.graph ? nlohmann::json::parse(ece::perception::toJson(*r.graph)) : nlohmann::json::object();
+    out["ok"] = r.ok();
+    out["error"] = ece::perception::toString(r.error);
+    out["reason"] = r.reason;
+    out["time_ms"] = r.time_ms;
+    out["input"] = input;
+    out["points"] = r.input_points;
+    if (json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << input << ": " << (r.ok() ? "ok" : ece::perception::toString(r.error)) << ", "
+                << (r.graph ? r.graph->nodes.size() : 0) << " nodes, " << (r.graph ? r.graph->edges.size() : 0) << " edges, "
+                << r.time_ms << " ms" << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
+    }
+    if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
+    return r.ok() ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ece-detect: " << e.what() << "\n";
+    return 1;
+  }
+}
