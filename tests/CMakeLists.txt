@@ -1,5 +1,8 @@
 add_subdirectory(unit)
 add_subdirectory(interop)
+if(TARGET ece_cli_fastdds)
+  add_subdirectory(integration)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -89,7 +89,13 @@ int main(int argc, char** argv) {
     req.end_effector(hand);
     req.mode(ece::msg::SELECT_BEST);
     std::string err;
-    auto plan = planner.call(req, timeout, &err);
+    std::optional<ece::msg::GraspPlan> plan;
+    // The planner may not have taken in the graph we just saw yet: ask again briefly.
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      plan = planner.call(req, timeout, &err);
+      if (!plan || plan->success() || plan->error().find("no ECE graph") == std::string::npos) break;
+      std::this_thread::sleep_for(250ms);
+    }
     if (!plan) throw std::runtime_error("grasp planner: " + err);
     if (!plan->success()) throw std::runtime_error("grasp planner refused: " + plan->error());
     std::cout << "grasp planner: p = " << plan->strategy().probability() << ", hand yaw " << plan->strategy().hand_yaw_deg()

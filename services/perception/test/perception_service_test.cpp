@@ -1,0 +1,114 @@
+// The real perception process (built for one vendor) fed by a client of the other vendor:
+// bad clouds are reported on ece/health with the reason and the process keeps serving; a
+// good cloud of the simulated bin becomes an ECE graph on ece/ece_graph.
+#include "common/bus/bus.hpp"
+#include "common/convert/point_cloud.hpp"
+#include "common/render/depth_camera.hpp"
+#include "common/render/scene.hpp"
+#include "services/grasp_planner/test/child_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace std::chrono_literals;
+namespace bus = ece::bus;
+
+namespace {
+
+class PerceptionService : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string domain = std::to_string(ECE_TEST_DOMAIN);
+    setenv("ECE_DOMAIN_ID", domain.c_str(), 1);
+    service_ = std::make_unique<ece::test::ChildProcess>(ECE_PERCEPTION_SERVICE, std::vector<std::string>{},
+                                                         std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
+                                                         std::string(ECE_BINARY_DIR) + "/perception_service_test_" + domain + ".log");
+    bus::ParticipantOptions o;
+    o.name = "perception-test";
+    participant_ = bus::createParticipant(o);
+    camera_ = std::make_unique<bus::Publisher<ece::msg::PointCloud>>(*participant_, bus::topics::kPoints);
+    health_ = std::make_unique<bus::Subscriber<ece::msg::Health>>(*participant_, bus::topics::kHealth);
+    graphs_ = std::make_unique<bus::Subscriber<ece::msg::EceGraph>>(*participant_, bus::topics::kEceGraph);
+    ASSERT_TRUE(camera_->waitForSubscribers(1, 15s)) << "perception did not subscribe to ece/points";
+  }
+
+  // Publishes (best effort, so repeated) until perception reports on health; returns the message.
+  std::string healthAfter(const ece::msg::PointCloud& cloud) {
+    for (int i = 0; i < 20; ++i) {
+      camera_->publish(cloud);
+      if (auto h = health_->takeFor(500ms)) {
+        if (h->level() == ece::msg::HEALTH_ERROR) return h->source() + ": " + h->message();
+      }
+    }
+    return "";
+  }
+
+  static ece::msg::PointCloud binCloud() {
+    return ece::convert::toMsg(ece::encodePointCloud2(ece::render::renderCloud(ece::render::defaultBinScene())));
+  }
+
+  std::unique_ptr<ece::test::ChildProcess> service_;
+  std::shared_ptr<bus::Participant> participant_;
+  std::unique_ptr<bus::Publisher<ece::msg::PointCloud>> camera_;
+  std::unique_ptr<bus::Subscriber<ece::msg::Health>> health_;
+  std::unique_ptr<bus::Subscriber<ece::msg::EceGraph>> graphs_;
+};
+
+TEST_F(PerceptionService, BadCloudsAreReportedAndTheServiceKeepsServing) {
+  const auto good = binCloud();
+
+  auto empty = good;
+  empty.width(0);
+  empty.height(0);
+  empty.row_step(0);
+  empty.data().clear();
+  EXPECT_NE(healthAfter(empty).find("input:ece/points"), std::string::npos);
+
+  auto bad_row = good;
+  bad_row.row_step(bad_row.row_step() + 4);
+  EXPECT_NE(healthAfter(bad_row).find("row_step"), std::string::npos);
+
+  auto nan = good;
+  for (std::size_t k = 0; k + 4 <= nan.data().size(); k += 4) {
+    const float v = NAN;
+    std::memcpy(nan.data().data() + k, &v, 4);
+  }
+  const std::string nan_err = healthAfter(nan);
+  EXPECT_FALSE(nan_err.empty());
+
+  auto huge = good;
+  huge.width(50000000);
+  huge.height(1);
+  huge.row_step(huge.width() * huge.point_step());
+  EXPECT_FALSE(healthAfter(huge).empty());
+
+  auto frame = good;
+  frame.header().frame_id("no_such_frame");
+  EXPECT_NE(healthAfter(frame).find("no_such_frame"), std::string::npos);
+
+  // Still serving: the good cloud becomes a graph with the pile in it.
+  std::optional<ece::msg::EceGraph> graph;
+  for (int i = 0; i < 20 && !graph; ++i) {
+    camera_->publish(good);
+    graph = graphs_->takeFor(500ms);
+  }
+  ASSERT_TRUE(graph) << "no ECE graph after a good cloud";
+  EXPECT_EQ(graph->header().frame_id(), "world");
+  int piles = 0, walls = 0;
+  for (const auto& n : graph->nodes()) {
+    piles += n.kind() == ece::msg::EC_PILE;
+    walls += n.kind() == ece::msg::EC_WALL;
+  }
+  EXPECT_EQ(piles, 1);
+  EXPECT_EQ(walls, 4);
+  EXPECT_FALSE(graph->edges().empty());
+  EXPECT_TRUE(service_->running());
+
+  service_->signal(SIGTERM);
+  ASSERT_TRUE(service_->waitExit(5s));
+  EXPECT_EQ(service_->exitCode(), std::optional<int>(0));
+}
+
+}  // namespace
