@@ -21,3 +21,20 @@ if(ECE_ONLY STREQUAL "" OR "services/grasp_planner" IN_LIST ECE_ONLY)
     LIBS ece_convert_grasp
     LABELS unit)
 endif()
+
+# The plan request/result, policy and belief conversions need the motion planner's domain
+# types (services/motion_planner, configured after common/), resolved at generate time
+# like ece_convert_grasp's.
+if(ECE_ONLY STREQUAL "" OR "services/motion_planner" IN_LIST ECE_ONLY)
+  ece_library(ece_convert_planning
+    SOURCES planning.cpp
+    PUBLIC_LIBS ece_convert ece_motion_planner)
+  ece_gtest(convert_planning_test
+    SOURCES test/convert_planning_test.cpp
+    LIBS ece_convert_planning
+    LABELS unit
+    TIMEOUT 120)
+  if(TARGET convert_planning_test)
+    target_compile_definitions(convert_planning_test PRIVATE ECE_SCENES_DIR="${CMAKE_SOURCE_DIR}/deploy/scenes")
+  endif()
+endif()

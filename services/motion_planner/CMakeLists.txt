@@ -18,3 +18,38 @@ ece_gtest(ece_motion_planner_test
   SOURCES test/actions_test.cpp test/planners_test.cpp test/scene_test.cpp
   LIBS ece_motion_planner
   LABELS unit TIMEOUT 120)
+
+# The motion_planner process: ece_motion_planner_fastdds and ece_motion_planner_cyclonedds.
+# Needs the wire side (common/convert, common/bus, common/service); a domain-only build
+# (ECE_ONLY without those folders) still builds and tests the library above.
+if(TARGET ece_convert_planning AND TARGET ece_service_runner)
+  ece_service(motion_planner SOURCES main.cpp LIBS ece_motion_planner ece_convert_planning)
+  foreach(vendor IN LISTS ECE_VENDORS)
+    target_compile_definitions(ece_motion_planner_${vendor} PRIVATE
+      ECE_MOTION_PLANNER_SCENES_DIR="${CMAKE_SOURCE_DIR}/deploy/scenes"
+      ECE_MOTION_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+
+  if(ECE_BUILD_TESTS)
+    # Integration: each vendor's test client against the other vendor's service process.
+    set(domain_base 80)
+    foreach(client IN LISTS ECE_VENDORS)
+      foreach(other IN LISTS ECE_VENDORS)
+        if(NOT other STREQUAL client)
+          set(service ${other})
+        endif()
+      endforeach()
+      set(test motion_planner_service_test_${client}_client)
+      ece_gtest(${test}
+        SOURCES test/motion_planner_service_test.cpp
+        LIBS ece_convert_planning ece_bus_${client}
+        LABELS integration
+        TIMEOUT 120)
+      target_compile_definitions(${test} PRIVATE
+        ECE_SERVICE_BIN="$<TARGET_FILE:ece_motion_planner_${service}>"
+        ECE_SERVICE_VENDOR="${service}" ECE_CLIENT_VENDOR="${client}" ECE_DOMAIN_BASE=${domain_base})
+      add_dependencies(${test} ece_motion_planner_${service})
+      math(EXPR domain_base "${domain_base} + 10")
+    endforeach()
+  endif()
+endif()

@@ -76,7 +76,7 @@ PlanResult planMotion(const PlanRequest& request) {
   }
   try {
     auto planner = makePlanner(request.planner, problem, request.seed);
-    const Termination termination(request.time_limit_s);
+    const Termination termination(request.time_limit_s, -1, request.cancel);
     planner->setup();
     const bool ok = planner->solve(termination);
     result.time_s = termination.elapsed();
@@ -86,7 +86,7 @@ PlanResult planMotion(const PlanRequest& request) {
       result.policy = planner->policy();
     } else {
       result.status = PlanResult::Status::kNotSolved;
-      result.error = planner->failure();
+      result.error = termination.stopped() ? "cancelled" : planner->failure();
     }
   } catch (const std::exception& e) {
     result.status = PlanResult::Status::kBadRequest;

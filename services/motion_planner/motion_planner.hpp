@@ -18,6 +18,7 @@
 #include "services/motion_planner/planner.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ struct PlanRequest {
   PlannerParams params;
   double time_limit_s = 10.0;
   std::uint64_t seed = 1;
+  // Optional: polled while planning; returning true ends the plan as kNotSolved
+  // ("cancelled"), so a service can shut down without waiting out the time limit.
+  std::function<bool()> cancel;
 };
 
 struct PlanResult {

@@ -3,17 +3,19 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace ece::motion_planner {
 
-Termination::Termination(double seconds, long max_iterations)
+Termination::Termination(double seconds, long max_iterations, std::function<bool()> stop)
     : start_(std::chrono::steady_clock::now()),
       deadline_(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))),
-      max_iterations_(max_iterations) {}
+      max_iterations_(max_iterations),
+      stop_(std::move(stop)) {}
 
 bool Termination::operator()(long iteration) const {
   if (max_iterations_ >= 0 && iteration >= max_iterations_) return true;
-  return std::chrono::steady_clock::now() >= deadline_;
+  return std::chrono::steady_clock::now() >= deadline_ || stopped();
 }
 
 double Termination::elapsed() const {

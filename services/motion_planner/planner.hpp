@@ -35,13 +35,17 @@ struct PlanningProblem {
 
 class Termination {
  public:
-  explicit Termination(double seconds, long max_iterations = -1);
+  // `stop`, when set, is polled with the clock: a service ends a running plan on shutdown
+  // instead of holding the process until the time limit.
+  explicit Termination(double seconds, long max_iterations = -1, std::function<bool()> stop = {});
   bool operator()(long iteration) const;
   double elapsed() const;
+  bool stopped() const { return stop_ && stop_(); }
 
  private:
   std::chrono::steady_clock::time_point start_, deadline_;
   long max_iterations_;
+  std::function<bool()> stop_;
 };
 
 struct PlannerStats {

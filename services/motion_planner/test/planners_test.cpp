@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <set>
 
 namespace mp = ece::motion_planner;
@@ -137,6 +138,18 @@ TEST(Planners, BadRequestsAreRejectedWithTheProblemNamed) {
   r = good;
   r.time_limit_s = 0;
   expectError(r, "time_limit_s");
+}
+
+TEST(Planners, CancelEndsPlanningBeforeTheTimeLimit) {
+  mp::PlanRequest r = mp::test::smallGripperRequest("cerrt", 3);
+  r.params.epsilon_goal = 1e-6;  // unreachable: runs until the time limit or the cancel
+  r.time_limit_s = 30;
+  const auto t0 = std::chrono::steady_clock::now();
+  r.cancel = [t0] { return std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(200); };
+  const PlanResult res = mp::planMotion(r);
+  EXPECT_EQ(res.status, PlanResult::Status::kNotSolved);
+  EXPECT_EQ(res.error, "cancelled");
+  EXPECT_LT(res.time_s, 5.0);
 }
 
 TEST(Planners, InvalidStartBeliefIsAFailureNotACrash) {

@@ -1,0 +1,818 @@
+#include "common/convert/planning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace ece::convert {
+
+namespace mp = ece::motion_planner;
+
+namespace {
+
+template <class T>
+Result<T> fail(std::string why) {
+  return Result<T>::fail(std::move(why));
+}
+
+std::string indexed(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// "is NaN" / "is not finite (inf)" for a bad number, "" for a good one.
+std::string numberProblem(double v) {
+  if (std::isnan(v)) return "is NaN";
+  if (!std::isfinite(v)) return v > 0 ? "is not finite (inf)" : "is not finite (-inf)";
+  return {};
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// Surface name -> surface id (obstacle * 6 + face), as Environment::surfaceName spells them.
+std::map<std::string, int> surfaceIds(const robot::Environment& env) {
+  std::map<std::string, int> ids;
+  for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
+    const int base = static_cast<int>(o) * 6;
+    if (env.obstacles[o].kind == robot::Obstacle::Kind::kPlane) {
+      ids.emplace(env.surfaceName(base + 4), base + 4);  // a plane is its +z face
+    } else {
+      for (int face = 0; face < 6; ++face) ids.emplace(env.surfaceName(base + face), base + face);
+    }
+  }
+  return ids;
+}
+
+// Joint-limit check per entry, so the error names the joint (continuous joints never violate).
+std::string limitProblem(const Eigen::VectorXd& q, const robot::RobotModel& model, const std::string& field) {
+  const auto names = model.jointNames();
+  for (int i = 0; i < q.size(); ++i) {
+    if (model.isContinuous(i)) continue;
+    const double lo = model.lowerLimits()[i], hi = model.upperLimits()[i];
+    if (q[i] < lo - 1e-9 || q[i] > hi + 1e-9) {
+      return indexed(field + ".q", static_cast<std::size_t>(i)) + " = " + fmt(q[i]) + " is outside the joint limits [" +
+             fmt(lo) + ", " + fmt(hi) + "] of joint '" + names[static_cast<std::size_t>(i)] + "'";
+    }
+  }
+  return {};
+}
+
+// Tool-frame box spanned by the obstacles (a default workspace when no scene gives one).
+bool environmentBounds(const robot::Environment& env, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  if (env.obstacles.empty()) return false;
+  *lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  *hi = -*lo;
+  for (const robot::Obstacle& o : env.obstacles) {
+    const Eigen::Vector3d half = 0.5 * o.size;
+    const Eigen::Vector3d r = o.X_WO.linear().cwiseAbs() * half;
+    *lo = lo->cwiseMin(o.X_WO.translation() - r);
+    *hi = hi->cwiseMax(o.X_WO.translation() + r);
+  }
+  return true;
+}
+
+// ---- parameters ----------------------------------------------------------------------
+
+// Setter for one named parameter: "" or what is wrong with the value (the caller adds the
+// parameter's field path).
+using ParamSetter = std::function<std::string(mp::PlannerParams&, double)>;
+
+ParamSetter realParam(double mp::PlannerParams::*member, double minimum = -std::numeric_limits<double>::infinity()) {
+  return [member, minimum](mp::PlannerParams& p, double v) -> std::string {
+    if (v < minimum) return "is below " + fmt(minimum) + " (planning would not finish in useful time)";
+    p.*member = v;
+    return {};
+  };
+}
+
+// Integer parameters arrive as doubles; bounded so that one request cannot keep the
+// service busy inside a loop that does not look at the time limit.
+ParamSetter intParam(int mp::PlannerParams::*member, int maximum) {
+  return [member, maximum](mp::PlannerParams& p, double v) -> std::string {
+    if (v != std::floor(v)) return "must be an integer";
+    if (v < 0 || v > maximum) return "must be in [0, " + std::to_string(maximum) + "]";
+    p.*member = static_cast<int>(v);
+    return {};
+  };
+}
+
+const std::map<std::string, ParamSetter>& scalarParams() {
+  using P = mp::PlannerParams;
+  static const std::map<std::string, ParamSetter> table = {
+      {"delta_step", realParam(&P::delta_step, 1e-4)},
+      {"gamma", realParam(&P::gamma)},
+      {"beta_init", realParam(&P::beta_init)},
+      {"alpha", realParam(&P::alpha)},
+      {"contact_tolerance", realParam(&P::contact_tolerance)},
+      {"goal_bias", realParam(&P::goal_bias)},
+      {"range", realParam(&P::range)},
+      {"epsilon_ec", realParam(&P::epsilon_ec)},
+      {"epsilon_position", realParam(&P::epsilon_position)},
+      {"epsilon_angle", realParam(&P::epsilon_angle)},
+      {"singularity_threshold", realParam(&P::singularity_threshold)},
+      {"orientation_weight", realParam(&P::orientation_weight)},
+      {"min_sphere_radius", realParam(&P::min_sphere_radius, 1e-3)},
+      {"robot_radius", realParam(&P::robot_radius)},
+      {"guard_overshoot", realParam(&P::guard_overshoot)},
+      {"acceptance_threshold", realParam(&P::acceptance_threshold)},
+      {"sphere_samples", intParam(&P::sphere_samples, 10000)},
+      {"max_steer_steps", intParam(&P::max_steer_steps, 100000)},
+      {"acceptance_runs", intParam(&P::acceptance_runs, 10000)},
+      {"goal_space",
+       [](P& p, double v) -> std::string {
+         if (v != 0 && v != 1) return "must be 0 (joint) or 1 (tool)";
+         p.goal_in_tool_space = v == 1;
+         return {};
+       }},
+  };
+  return table;
+}
+
+const char* const kWorkspaceNames[2][3] = {{"workspace_min_x", "workspace_min_y", "workspace_min_z"},
+                                           {"workspace_max_x", "workspace_max_y", "workspace_max_z"}};
+
+// "sigma_init[3]" -> ("sigma_init", 3); false when the name has no index.
+bool splitIndexed(const std::string& name, std::string* base, long* index) {
+  const auto open = name.find('[');
+  if (open == std::string::npos || name.back() != ']' || open + 2 >= name.size()) return false;
+  const std::string digits = name.substr(open + 1, name.size() - open - 2);
+  if (digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  *base = name.substr(0, open);
+  *index = std::stol(digits);
+  return true;
+}
+
+struct ParamState {
+  mp::PlannerParams* params;
+  mp::PlanRequest* request;
+  int dof;
+  bool sigma_motion_set = false;
+};
+
+// Applies the wire's parameter list: names checked, duplicates rejected, whole-vector sigmas
+// before per-joint ones so the result does not depend on the list order.
+std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamState& st) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string f = indexed("parameters", i);
+    const std::string& name = list[i].name();
+    if (name.empty()) return f + ".name is empty";
+    if (auto [it, fresh] = seen.emplace(name, i); !fresh) {
+      return f + ".name '" + name + "' duplicates " + indexed("parameters", it->second) + ".name";
+    }
+    if (name == "particles") return f + ".name 'particles': set the particles field instead";
+    if (name == "epsilon_goal") return f + ".name 'epsilon_goal': set the goal_tolerance field instead";
+    if (auto p = numberProblem(list[i].value()); !p.empty()) return f + ".value " + p + " (" + name + ")";
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string f = indexed("parameters", i);
+      const std::string& name = list[i].name();
+      const double v = list[i].value();
+      std::string base;
+      long index = -1;
+      const bool has_index = splitIndexed(name, &base, &index);
+      const std::string sigma_name = has_index ? base : name;
+      if (sigma_name == "sigma_init" || sigma_name == "sigma_motion") {
+        if (has_index != (pass == 1)) continue;
+        if (v < 0) return f + ".value = " + fmt(v) + " (" + name + ") must be >= 0";
+        Eigen::VectorXd& sigma = sigma_name == "sigma_init" ? st.params->sigma_init : st.params->sigma_motion;
+        if (!has_index) {
+          sigma = Eigen::VectorXd::Constant(st.dof, v);
+        } else {
+          if (index >= st.dof) {
+            return f + ".name '" + name + "': the robot has " + std::to_string(st.dof) + " joints (0.." +
+                   std::to_string(st.dof - 1) + ")";
+          }
+          // Per-joint entries on a vector nobody set start from zero; a scene's vector for
+          // another robot is not silently resized.
+          if (sigma.size() == 0) sigma = Eigen::VectorXd::Zero(st.dof);
+          if (sigma.size() != st.dof) {
+            return f + ".name '" + name + "': " + sigma_name + " has " + std::to_string(sigma.size()) +
+                   " values, the robot has " + std::to_string(st.dof) + " joints (set " + sigma_name + " first)";
+          }
+          sigma[index] = v;
+        }
+        if (sigma_name == "sigma_motion") st.sigma_motion_set = true;
+        continue;
+      }
+      if (pass == 1) continue;
+      bool workspace = false;
+      for (int m = 0; m < 2 && !workspace; ++m) {
+        for (int axis = 0; axis < 3 && !workspace; ++axis) {
+          if (name != kWorkspaceNames[m][axis]) continue;
+          (m == 0 ? st.request->workspace_min : st.request->workspace_max)[axis] = v;
+          workspace = true;
+        }
+      }
+      if (workspace) continue;
+      const auto it = scalarParams().find(name);
+      if (it == scalarParams().end()) {
+        return f + ".name '" + name + "' is not a known parameter (known: " + joinNames(planParameterNames()) + ")";
+      }
+      if (auto e = it->second(*st.params, v); !e.empty()) return f + ".value = " + fmt(v) + " (" + name + ") " + e;
+    }
+  }
+  return {};
+}
+
+bool validSceneName(const std::string& name) {
+  return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos &&
+         name.find('\\') == std::string::npos && name.find('\0') == std::string::npos;
+}
+
+std::vector<std::string> sceneNames(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (fs::exists(it->path() / "problem.yaml", ec)) names.push_back(it->path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace
+
+// ---- configurations -------------------------------------------------------------------
+
+ece::msg::Configuration toConfigurationMsg(const Eigen::VectorXd& q) {
+  ece::msg::Configuration m;
+  m.q().assign(q.data(), q.data() + q.size());
+  return m;
+}
+
+Result<Eigen::VectorXd> fromMsg(const ece::msg::Configuration& msg, int dof, const std::string& field) {
+  if (dof >= 0 && msg.q().size() != static_cast<std::size_t>(dof)) {
+    return fail<Eigen::VectorXd>(field + ".q has " + std::to_string(msg.q().size()) + " values, the robot has " +
+                                 std::to_string(dof) + " joints");
+  }
+  for (std::size_t i = 0; i < msg.q().size(); ++i) {
+    if (auto p = numberProblem(msg.q()[i]); !p.empty())
+      return fail<Eigen::VectorXd>(indexed(field + ".q", i) + " " + p);
+  }
+  return Result<Eigen::VectorXd>::ok(
+      Eigen::Map<const Eigen::VectorXd>(msg.q().data(), static_cast<Eigen::Index>(msg.q().size())));
+}
+
+// ---- contact states -------------------------------------------------------------------
+
+ece::msg::ContactState toMsg(const robot::ContactState& contact, const robot::RobotModel& model,
+                             const robot::Environment& env) {
+  ece::msg::ContactState m;
+  for (const robot::Contact& c : contact.contacts) {
+    ece::msg::Contact mc;
+    mc.robot_link(model.links()[static_cast<std::size_t>(c.link)].name);
+    mc.surface(env.surfaceName(c.surface));
+    mc.normal(toMsg(Eigen::Vector3d(c.normal_W)));
+    m.contacts().push_back(std::move(mc));
+  }
+  return m;
+}
+
+Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const robot::RobotModel& model,
+                                    const robot::Environment& env, const std::string& field) {
+  using R = Result<robot::ContactState>;
+  const std::map<std::string, int> surfaces = surfaceIds(env);
+  robot::ContactState out;
+  for (std::size_t i = 0; i < msg.contacts().size(); ++i) {
+    const ece::msg::Contact& mc = msg.contacts()[i];
+    const std::string f = indexed(field + ".contacts", i);
+    robot::Contact c;
+    c.link = model.linkIndex(mc.robot_link());
+    if (c.link < 0) return R::fail(f + ".robot_link '" + mc.robot_link() + "' is not a link of the robot");
+    const auto s = surfaces.find(mc.surface());
+    if (s == surfaces.end()) return R::fail(f + ".surface '" + mc.surface() + "' is not a surface of the environment");
+    c.surface = s->second;
+    auto n = fromMsg(mc.normal(), f + ".normal");
+    if (!n) return R::fail(n.error);
+    c.normal_W = env.surfaceNormal(c.surface);
+    if ((*n - c.normal_W).norm() > 1e-3) {
+      return R::fail(f + ".normal (" + fmt((*n)[0]) + ", " + fmt((*n)[1]) + ", " + fmt((*n)[2]) +
+                     ") is not the outward normal of '" + mc.surface() + "' (" + fmt(c.normal_W[0]) + ", " +
+                     fmt(c.normal_W[1]) + ", " + fmt(c.normal_W[2]) + ")");
+    }
+    for (const robot::Contact& prev : out.contacts) {
+      if (prev.link == c.link && prev.surface == c.surface) {
+        return R::fail(f + ": (" + mc.robot_link() + ", " + mc.surface() + ") is listed twice");
+      }
+    }
+    out.contacts.push_back(c);
+  }
+  std::sort(out.contacts.begin(), out.contacts.end());  // the domain's canonical order
+  return R::ok(std::move(out));
+}
+
+// ---- beliefs --------------------------------------------------------------------------
+
+namespace {
+
+ece::msg::Belief beliefMsg(const std::vector<Eigen::VectorXd>& particles, const Eigen::VectorXd& mean,
+                           const Eigen::MatrixXd& covariance, double sqrt_trace, const robot::ContactState& contact,
+                           const robot::RobotModel& model, const robot::Environment& env) {
+  ece::msg::Belief m;
+  for (const Eigen::VectorXd& p : particles) m.particles().push_back(toConfigurationMsg(p));
+  m.mean(toConfigurationMsg(mean));
+  for (Eigen::Index r = 0; r < covariance.rows(); ++r) {
+    for (Eigen::Index c = 0; c < covariance.cols(); ++c) m.covariance().push_back(covariance(r, c));
+  }
+  m.sqrt_trace(sqrt_trace);
+  m.contact_state(toMsg(contact, model, env));
+  return m;
+}
+
+// The checked content of a wire belief, before it becomes a domain Belief or PolicyNode.
+struct BeliefParts {
+  std::vector<Eigen::VectorXd> particles;
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd covariance;
+  double sqrt_trace = 0;
+  robot::ContactState contact;
+};
+
+Result<BeliefParts> beliefParts(const ece::msg::Belief& msg, const robot::RobotModel& model,
+                                const robot::Environment& env, const std::string& field) {
+  using R = Result<BeliefParts>;
+  const int dof = model.dof();
+  BeliefParts b;
+  if (msg.particles().empty()) return R::fail(field + ".particles is empty");
+  for (std::size_t i = 0; i < msg.particles().size(); ++i) {
+    auto q = fromMsg(msg.particles()[i], dof, indexed(field + ".particles", i));
+    if (!q) return R::fail(q.error);
+    b.particles.push_back(std::move(*q));
+  }
+  auto mean = fromMsg(msg.mean(), dof, field + ".mean");
+  if (!mean) return R::fail(mean.error);
+  b.mean = std::move(*mean);
+  const std::size_t n = static_cast<std::size_t>(dof) * static_cast<std::size_t>(dof);
+  if (msg.covariance().size() != n) {
+    return R::fail(field + ".covariance has " + std::to_string(msg.covariance().size()) + " values, DOF x DOF = " +
+                   std::to_string(dof) + " x " + std::to_string(dof) + " needs " + std::to_string(n));
+  }
+  b.covariance.resize(dof, dof);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (auto p = numberProblem(msg.covariance()[i]); !p.empty())
+      return R::fail(indexed(field + ".covariance", i) + " " + p);
+    b.covariance(static_cast<Eigen::Index>(i) / dof, static_cast<Eigen::Index>(i) % dof) = msg.covariance()[i];
+  }
+  if (auto p = numberProblem(msg.sqrt_trace()); !p.empty()) return R::fail(field + ".sqrt_trace " + p);
+  if (msg.sqrt_trace() < 0) return R::fail(field + ".sqrt_trace = " + fmt(msg.sqrt_trace()) + " is negative");
+  b.sqrt_trace = msg.sqrt_trace();
+  auto contact = fromMsg(msg.contact_state(), model, env, field + ".contact_state");
+  if (!contact) return R::fail(contact.error);
+  b.contact = std::move(*contact);
+  return R::ok(std::move(b));
+}
+
+}  // namespace
+
+ece::msg::Belief toMsg(const belief::Belief& b, const robot::RobotModel& model, const robot::Environment& env) {
+  return beliefMsg(b.particles(), b.mean(), b.covariance(), b.sqrtTrace(), b.contact(), model, env);
+}
+
+ece::msg::Belief toBeliefMsg(const policy::PolicyNode& n, const robot::RobotModel& model,
+                             const robot::Environment& env) {
+  return beliefMsg(n.particles, n.mean, n.covariance, n.sqrt_trace, n.contact, model, env);
+}
+
+Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotModel& model,
+                               const robot::Environment& env, const std::string& field) {
+  auto parts = beliefParts(msg, model, env, field);
+  if (!parts) return fail<belief::Belief>(parts.error);
+  return Result<belief::Belief>::ok(belief::Belief(std::move(parts->particles), std::move(parts->contact)));
+}
+
+// ---- policies -------------------------------------------------------------------------
+
+ece::msg::ActionType toMsg(policy::ActionType type) {
+  switch (type) {
+    case policy::ActionType::kConnect:
+      return ece::msg::ACTION_CONNECT;
+    case policy::ActionType::kGuardedMove:
+      return ece::msg::ACTION_GUARDED_MOVE;
+    case policy::ActionType::kSlide:
+      return ece::msg::ACTION_SLIDE;
+    case policy::ActionType::kGuardedSlide:
+      return ece::msg::ACTION_GUARDED_SLIDE;
+  }
+  return ece::msg::ACTION_CONNECT;
+}
+
+Result<policy::ActionType> fromMsg(ece::msg::ActionType type, const std::string& field) {
+  using R = Result<policy::ActionType>;
+  switch (type) {
+    case ece::msg::ACTION_CONNECT:
+      return R::ok(policy::ActionType::kConnect);
+    case ece::msg::ACTION_GUARDED_MOVE:
+      return R::ok(policy::ActionType::kGuardedMove);
+    case ece::msg::ACTION_SLIDE:
+      return R::ok(policy::ActionType::kSlide);
+    case ece::msg::ACTION_GUARDED_SLIDE:
+      return R::ok(policy::ActionType::kGuardedSlide);
+  }
+  return R::fail(field + " = " + std::to_string(static_cast<std::uint32_t>(type)) +
+                 " is not a known ActionType (0..3)");
+}
+
+ece::msg::Policy toMsg(const policy::Policy& p, const robot::RobotModel& model, const robot::Environment& env,
+                       const std::string& planner) {
+  ece::msg::Policy m;
+  m.header().frame_id(model.links().empty() ? "" : model.links().front().name);
+  m.planner(planner);
+  m.joint_names(model.jointNames());
+  m.root(0);
+  for (std::size_t i = 0; i < p.nodes().size(); ++i) {
+    ece::msg::PolicyNode n;
+    n.id(static_cast<std::uint32_t>(i));
+    n.belief(toBeliefMsg(p.nodes()[i], model, env));
+    n.is_goal(p.nodes()[i].is_goal);
+    m.nodes().push_back(std::move(n));
+  }
+  for (const policy::PolicyEdge& e : p.edges()) {
+    ece::msg::PolicyEdge me;
+    me.from_node(static_cast<std::uint32_t>(e.from));
+    me.to_node(static_cast<std::uint32_t>(e.to));
+    me.action(toMsg(e.action.type));
+    me.target(toConfigurationMsg(e.action.q_target));
+    me.expected_contact(toMsg(e.observation, model, env));
+    me.probability(e.probability);
+    m.edges().push_back(std::move(me));
+  }
+  return m;
+}
+
+Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotModel& model,
+                               const robot::Environment& env) {
+  using R = Result<policy::Policy>;
+  const auto joints = model.jointNames();
+  if (msg.joint_names() != joints) {
+    return R::fail("joint_names [" + joinNames(msg.joint_names()) + "] are not the robot's joints [" +
+                   joinNames(joints) + "]");
+  }
+  const std::size_t n_nodes = msg.nodes().size();
+  if (n_nodes > 0 && msg.root() != 0) {
+    return R::fail("root = " + std::to_string(msg.root()) + ": the policy must start at node 0");
+  }
+  policy::Policy out;
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    const ece::msg::PolicyNode& mn = msg.nodes()[i];
+    const std::string f = indexed("nodes", i);
+    if (mn.id() != i) return R::fail(f + ".id = " + std::to_string(mn.id()) + " is not its index " + std::to_string(i));
+    auto parts = beliefParts(mn.belief(), model, env, f + ".belief");
+    if (!parts) return R::fail(parts.error);
+    policy::PolicyNode node;
+    node.particles = std::move(parts->particles);
+    node.mean = std::move(parts->mean);
+    node.covariance = std::move(parts->covariance);
+    node.sqrt_trace = parts->sqrt_trace;
+    node.contact = std::move(parts->contact);
+    node.is_goal = mn.is_goal();
+    out.addNode(std::move(node));
+  }
+  std::vector<int> first_edge_from(n_nodes, -1);
+  std::vector<int> indegree(n_nodes, 0);
+  for (std::size_t i = 0; i < msg.edges().size(); ++i) {
+    const ece::msg::PolicyEdge& me = msg.edges()[i];
+    const std::string f = indexed("edges", i);
+    for (const auto& [name, id] : {std::pair{"from_node", me.from_node()}, std::pair{"to_node", me.to_node()}}) {
+      if (id >= n_nodes) {
+        return R::fail(f + "." + name + " = " + std::to_string(id) + " refers to a missing node (policy has " +
+                       std::to_string(n_nodes) + " nodes)");
+      }
+    }
+    if (me.from_node() == me.to_node())
+      return R::fail(f + " loops from node " + std::to_string(me.from_node()) + " to itself");
+    policy::PolicyEdge e;
+    e.from = static_cast<int>(me.from_node());
+    e.to = static_cast<int>(me.to_node());
+    auto type = fromMsg(me.action(), f + ".action");
+    if (!type) return R::fail(type.error);
+    e.action.type = *type;
+    auto target = fromMsg(me.target(), model.dof(), f + ".target");
+    if (!target) return R::fail(target.error);
+    e.action.q_target = std::move(*target);
+    e.action.dq = e.action.q_target - out.nodes()[static_cast<std::size_t>(e.from)].mean;
+    auto observation = fromMsg(me.expected_contact(), model, env, f + ".expected_contact");
+    if (!observation) return R::fail(observation.error);
+    e.observation = std::move(*observation);
+    if (!(me.probability() >= 0.0 && me.probability() <= 1.0)) {
+      return R::fail(f + ".probability = " + fmt(me.probability()) + " is not in [0, 1]");
+    }
+    e.probability = me.probability();
+    int& first = first_edge_from[static_cast<std::size_t>(e.from)];
+    if (first >= 0) {
+      const policy::PolicyEdge& other = out.edges()[static_cast<std::size_t>(first)];
+      if (other.action.type != e.action.type || other.action.q_target != e.action.q_target) {
+        return R::fail(f + ": its action differs from " + indexed("edges", static_cast<std::size_t>(first)) +
+                       ", which leaves the same node (one action per node, branches differ by observation)");
+      }
+    } else {
+      first = static_cast<int>(i);
+    }
+    ++indegree[static_cast<std::size_t>(e.to)];
+    out.addEdge(std::move(e));
+  }
+  // Kahn's algorithm: a cycle would make the executor run forever.
+  std::vector<int> ready;
+  for (std::size_t i = 0; i < n_nodes; ++i)
+    if (indegree[i] == 0) ready.push_back(static_cast<int>(i));
+  std::size_t visited = 0;
+  while (!ready.empty()) {
+    const int v = ready.back();
+    ready.pop_back();
+    ++visited;
+    for (int ei : out.outgoing(v))
+      if (--indegree[static_cast<std::size_t>(out.edges()[static_cast<std::size_t>(ei)].to)] == 0)
+        ready.push_back(out.edges()[static_cast<std::size_t>(ei)].to);
+  }
+  if (visited != n_nodes) return R::fail("edges form a cycle (a policy is a DAG)");
+  return R::ok(std::move(out));
+}
+
+// ---- environment ----------------------------------------------------------------------
+
+std::vector<ece::msg::Surface> toSurfaceMsgs(const robot::Environment& env) {
+  std::vector<ece::msg::Surface> out;
+  for (const robot::Obstacle& o : env.obstacles) {
+    ece::msg::Surface s;
+    s.name(o.name);
+    s.box().pose(toMsg(o.X_WO));
+    const bool plane = o.kind == robot::Obstacle::Kind::kPlane;
+    s.box().half_extents(toMsg(Eigen::Vector3d(0.5 * o.size[0], 0.5 * o.size[1], plane ? 0.0 : 0.5 * o.size[2])));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+Result<robot::Environment> environmentFromMsg(const std::vector<ece::msg::Surface>& surfaces,
+                                              const std::string& field) {
+  using R = Result<robot::Environment>;
+  robot::Environment env;
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ece::msg::Surface& s = surfaces[i];
+    const std::string f = indexed(field, i);
+    if (s.name().empty()) return R::fail(f + ".name is empty");
+    if (s.name().find('/') != std::string::npos) {
+      return R::fail(f + ".name '" + s.name() + "' contains '/' (reserved for box faces, e.g. 'table/+z')");
+    }
+    if (auto [it, fresh] = names.emplace(s.name(), i); !fresh) {
+      return R::fail(f + ".name '" + s.name() + "' duplicates " + indexed(field, it->second) + ".name");
+    }
+    auto box = fromMsg(s.box(), f + ".box");
+    if (!box) return R::fail(box.error);
+    const ece::msg::Vector3& h = s.box().half_extents();
+    if (!(h.x() > 0 && h.y() > 0)) return R::fail(f + ".box.half_extents: x and y must be positive");
+    robot::Obstacle o;
+    o.name = s.name();
+    o.kind = h.z() > 0 ? robot::Obstacle::Kind::kBox : robot::Obstacle::Kind::kPlane;
+    auto pose = fromMsg(s.box().pose(), f + ".box.pose");
+    if (!pose) return R::fail(pose.error);
+    o.X_WO = *pose;
+    o.size = Eigen::Vector3d(2 * h.x(), 2 * h.y(), 2 * h.z());
+    env.obstacles.push_back(std::move(o));
+  }
+  return R::ok(std::move(env));
+}
+
+// ---- plan request ---------------------------------------------------------------------
+
+std::vector<std::string> planParameterNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, setter] : scalarParams()) names.push_back(name);
+  for (const char* s : {"sigma_init", "sigma_init[i]", "sigma_motion", "sigma_motion[i]"}) names.push_back(s);
+  for (const auto& row : kWorkspaceNames)
+    for (const char* s : row) names.push_back(s);
+  return names;
+}
+
+ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
+  ece::msg::PlanRequest m;
+  std::string urdf = r.robot_urdf;
+  if (urdf.empty() && !r.robot_urdf_path.empty()) {
+    std::ifstream in(r.robot_urdf_path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    urdf = ss.str();
+  }
+  m.robot_urdf(urdf);
+  m.sensing_links(r.sensing_links);
+  m.tool_frame(r.tool_link);
+  m.surfaces(toSurfaceMsgs(r.environment));
+  m.start(toConfigurationMsg(r.q_start));
+  m.goal(toConfigurationMsg(r.q_goal));
+  const mp::PlannerParams& p = r.params;
+  m.sigma_init(p.sigma_init.size() > 0 ? p.sigma_init[0] : 0.0);
+  m.particles(p.particles > 0 ? static_cast<std::uint32_t>(p.particles) : 0u);
+  m.goal_tolerance(p.epsilon_goal);
+  m.planner(r.planner);
+  auto add = [&m](const std::string& name, double value) {
+    ece::msg::Parameter par;
+    par.name(name);
+    par.value(value);
+    m.parameters().push_back(std::move(par));
+  };
+  add("delta_step", p.delta_step);
+  add("gamma", p.gamma);
+  add("beta_init", p.beta_init);
+  add("alpha", p.alpha);
+  add("contact_tolerance", p.contact_tolerance);
+  add("goal_bias", p.goal_bias);
+  add("range", p.range);
+  add("epsilon_ec", p.epsilon_ec);
+  add("epsilon_position", p.epsilon_position);
+  add("epsilon_angle", p.epsilon_angle);
+  add("singularity_threshold", p.singularity_threshold);
+  add("orientation_weight", p.orientation_weight);
+  add("min_sphere_radius", p.min_sphere_radius);
+  add("robot_radius", p.robot_radius);
+  add("guard_overshoot", p.guard_overshoot);
+  add("acceptance_threshold", p.acceptance_threshold);
+  add("sphere_samples", p.sphere_samples);
+  add("max_steer_steps", p.max_steer_steps);
+  add("acceptance_runs", p.acceptance_runs);
+  add("goal_space", p.goal_in_tool_space ? 1.0 : 0.0);
+  for (Eigen::Index i = 0; i < p.sigma_init.size(); ++i) add("sigma_init[" + std::to_string(i) + "]", p.sigma_init[i]);
+  for (Eigen::Index i = 0; i < p.sigma_motion.size(); ++i)
+    add("sigma_motion[" + std::to_string(i) + "]", p.sigma_motion[i]);
+  for (int axis = 0; axis < 3; ++axis) {
+    add(kWorkspaceNames[0][axis], r.workspace_min[axis]);
+    add(kWorkspaceNames[1][axis], r.workspace_max[axis]);
+  }
+  m.time_limit(r.time_limit_s);
+  m.seed(r.seed);
+  return m;
+}
+
+Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
+                                std::shared_ptr<const robot::RobotModel>* model_out) {
+  using R = Result<mp::PlanRequest>;
+  namespace fs = std::filesystem;
+
+  // Cheap field checks first: a bad request is answered before any file is read.
+  if (msg.planner().empty()) return R::fail("planner is empty (known: " + joinNames(mp::plannerNames()) + ")");
+  const auto known = mp::plannerNames();
+  if (std::find(known.begin(), known.end(), msg.planner()) == known.end()) {
+    return R::fail("planner '" + msg.planner() + "' is not known (known: " + joinNames(known) + ")");
+  }
+  if (auto p = numberProblem(msg.time_limit()); !p.empty()) return R::fail("time_limit " + p);
+  if (!(msg.time_limit() > 0)) return R::fail("time_limit = " + fmt(msg.time_limit()) + " must be positive [s]");
+  // The planner's deadline is a clock duration: keep it far from overflow.
+  if (msg.time_limit() > 1e6) return R::fail("time_limit = " + fmt(msg.time_limit()) + " exceeds 1e6 s");
+  if (msg.particles() == 0) return R::fail("particles = 0: a belief needs at least 1 particle");
+  if (msg.particles() > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
+    return R::fail("particles = " + std::to_string(msg.particles()) + " is too large");
+  }
+  if (auto p = numberProblem(msg.sigma_init()); !p.empty()) return R::fail("sigma_init " + p);
+  if (msg.sigma_init() < 0) return R::fail("sigma_init = " + fmt(msg.sigma_init()) + " must be >= 0");
+  if (auto p = numberProblem(msg.goal_tolerance()); !p.empty()) return R::fail("goal_tolerance " + p);
+  if (msg.goal_tolerance() < 0) return R::fail("goal_tolerance = " + fmt(msg.goal_tolerance()) + " must be >= 0");
+  const bool has_scene = !msg.scene().empty();
+  if (!has_scene && msg.robot_urdf().empty()) return R::fail("robot_urdf is empty and no scene is named");
+  if (has_scene && !msg.surfaces().empty()) {
+    return R::fail("surfaces has " + std::to_string(msg.surfaces().size()) + " entries, but scene '" + msg.scene() +
+                   "' brings its own environment (send one or the other)");
+  }
+
+  mp::PlanRequest req;
+  if (has_scene) {
+    if (!validSceneName(msg.scene())) return R::fail("scene '" + msg.scene() + "' is not a scene name (a folder name)");
+    if (scenes_dir.empty()) return R::fail("scene '" + msg.scene() + "': this service has no scenes directory");
+    const fs::path dir = fs::path(scenes_dir) / msg.scene();
+    std::error_code ec;
+    if (!fs::exists(dir / "problem.yaml", ec)) {
+      return R::fail("scene '" + msg.scene() + "' is not known (known: " + joinNames(sceneNames(scenes_dir)) + ")");
+    }
+    try {
+      req = mp::loadScene(dir.string()).request;
+    } catch (const std::exception& e) {
+      return R::fail("scene '" + msg.scene() + "': " + e.what());
+    }
+  } else {
+    auto env = environmentFromMsg(msg.surfaces());
+    if (!env) return R::fail(env.error);
+    req.environment = std::move(*env);
+    Eigen::Vector3d lo, hi;
+    if (environmentBounds(req.environment, &lo, &hi)) {
+      req.workspace_min = lo;
+      req.workspace_max = hi;
+    }
+  }
+
+  std::shared_ptr<const robot::RobotModel> model;
+  const std::string robot_field = msg.robot_urdf().empty() ? "scene '" + msg.scene() + "' robot" : "robot_urdf";
+  try {
+    if (!msg.robot_urdf().empty()) {
+      req.robot_urdf = msg.robot_urdf();
+      req.robot_urdf_path.clear();
+      model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(req.robot_urdf));
+    } else {
+      model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
+    }
+  } catch (const std::exception& e) {
+    return R::fail(robot_field + " does not load: " + e.what());
+  }
+  const int dof = model->dof();
+  if (dof == 0) return R::fail(robot_field + " has no movable joints");
+
+  if (!msg.tool_frame().empty()) req.tool_link = msg.tool_frame();
+  if (req.tool_link.empty()) return R::fail("tool_frame is empty");
+  if (model->linkIndex(req.tool_link) < 0) {
+    return R::fail(std::string(msg.tool_frame().empty() ? "scene tool_link" : "tool_frame") + " '" + req.tool_link +
+                   "' is not a link of the robot");
+  }
+  if (!msg.sensing_links().empty()) {
+    for (std::size_t i = 0; i < msg.sensing_links().size(); ++i) {
+      if (model->linkIndex(msg.sensing_links()[i]) < 0) {
+        return R::fail(indexed("sensing_links", i) + " '" + msg.sensing_links()[i] + "' is not a link of the robot");
+      }
+    }
+    req.sensing_links = msg.sensing_links();
+  }
+
+  // start / goal: the wire's, or the scene's when the wire leaves them empty.
+  for (const auto& [name, wire, q] :
+       {std::tuple{"start", &msg.start(), &req.q_start}, std::tuple{"goal", &msg.goal(), &req.q_goal}}) {
+    const std::string field = name;
+    if (!wire->q().empty() || !has_scene) {
+      if (wire->q().empty()) return R::fail(field + ".q is empty");
+      auto v = fromMsg(*wire, dof, field);
+      if (!v) return R::fail(v.error);
+      *q = std::move(*v);
+    } else if (q->size() != dof) {
+      return R::fail(field + ".q is empty and the scene's has " + std::to_string(q->size()) +
+                     " values, the robot has " + std::to_string(dof) + " joints");
+    }
+    if (auto e = limitProblem(*q, *model, field); !e.empty()) return R::fail(e);
+  }
+
+  mp::PlannerParams& params = req.params;
+  params.particles = static_cast<int>(msg.particles());
+  if (msg.goal_tolerance() > 0) params.epsilon_goal = msg.goal_tolerance();
+  if (msg.sigma_init() > 0 || !has_scene) params.sigma_init = Eigen::VectorXd::Constant(dof, msg.sigma_init());
+  ParamState st{&params, &req, dof};
+  st.sigma_motion_set = has_scene;
+  if (auto e = applyParameters(msg.parameters(), st); !e.empty()) return R::fail(e);
+  if (!st.sigma_motion_set) return R::fail("parameters: sigma_motion is not set (no scene provides it)");
+  if (auto e = params.validate(dof); !e.empty()) return R::fail("parameters: " + e);
+  if (!req.workspace_min.allFinite() || !req.workspace_max.allFinite() ||
+      (req.workspace_max - req.workspace_min).minCoeff() < 0) {
+    return R::fail("parameters: workspace_min must be <= workspace_max on every axis");
+  }
+
+  req.planner = msg.planner();
+  req.time_limit_s = msg.time_limit();
+  req.seed = msg.seed();
+  if (model_out) *model_out = std::move(model);
+  return R::ok(std::move(req));
+}
+
+// ---- plan result ----------------------------------------------------------------------
+
+ece::msg::PlanResult toMsg(const mp::PlanResult& result, const mp::PlanRequest& request,
+                           const robot::RobotModel& model) {
+  ece::msg::PlanResult m;
+  switch (result.status) {
+    case mp::PlanResult::Status::kSolved:
+      m.success(true);
+      m.policy(toMsg(result.policy, model, request.environment, request.planner));
+      break;
+    case mp::PlanResult::Status::kBadRequest:
+      m = failedPlanResultMsg("invalid request: " + result.error);
+      break;
+    case mp::PlanResult::Status::kNotSolved:
+      m = failedPlanResultMsg("no solution: " + (result.error.empty() ? std::string("planner gave up") : result.error) +
+                              " (" + request.planner + ", " + fmt(result.time_s) + " s)");
+      break;
+  }
+  m.planning_time(result.time_s);
+  m.collision_checks(result.stats.collision_checks);
+  m.tree_nodes(static_cast<std::uint32_t>(
+      std::clamp<long>(result.stats.nodes, 0, static_cast<long>(std::numeric_limits<std::uint32_t>::max()))));
+  return m;
+}
+
+ece::msg::PlanResult failedPlanResultMsg(const std::string& error) {
+  ece::msg::PlanResult m;
+  m.success(false);
+  m.error(error);
+  return m;
+}
+
+}  // namespace ece::convert

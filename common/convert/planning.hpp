@@ -1,0 +1,110 @@
+#pragma once
+// Wire <-> domain for the motion planner: idl/Planning.idl <-> services/motion_planner
+// (PlanRequest, PlanResult), common/policy (Policy), common/belief (Belief) and
+// common/robot (ContactState, Environment). Library ece_convert_planning: kept apart from
+// ece_convert so that only users of the motion planner link its domain library.
+//
+//   std::shared_ptr<const ece::robot::RobotModel> model;
+//   auto req = ece::convert::fromMsg(wire, scenes_dir, &model);  // validates every field
+//   if (!req) return ece::convert::failedPlanResultMsg("invalid request: " + req.error);
+//   ece::motion_planner::PlanResult r = ece::motion_planner::planMotion(*req);
+//   return ece::convert::toMsg(r, *req, *model);
+//
+// Contacts travel by name (robot link, environment surface) while the domain uses link and
+// surface indices, so every conversion that touches a ContactState takes the robot model
+// and the environment the indices refer to.
+
+#include "common/convert/convert.hpp"
+#include "services/motion_planner/motion_planner.hpp"
+
+#include <ece/msg/Planning.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::convert {
+
+// ---- configurations -------------------------------------------------------------------
+ece::msg::Configuration toConfigurationMsg(const Eigen::VectorXd& q);
+// Every entry finite; with dof >= 0 exactly dof entries.
+Result<Eigen::VectorXd> fromMsg(const ece::msg::Configuration& msg, int dof,
+                                const std::string& field = "configuration");
+
+// ---- contact states -------------------------------------------------------------------
+// Surface names as robot::Environment::surfaceName() spells them ("floor/+z", "table").
+ece::msg::ContactState toMsg(const robot::ContactState& contact, const robot::RobotModel& model,
+                             const robot::Environment& env);
+// Link and surface must exist, each (link, surface) pair at most once, and the normal must
+// be the surface's outward unit normal (within 1e-3; the environment's exact normal is
+// kept). Closest points and distances are not on the wire and stay zero.
+Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const robot::RobotModel& model,
+                                    const robot::Environment& env, const std::string& field = "contact_state");
+
+// ---- beliefs --------------------------------------------------------------------------
+// Covariance row-major (DOF x DOF).
+ece::msg::Belief toMsg(const belief::Belief& belief, const robot::RobotModel& model, const robot::Environment& env);
+ece::msg::Belief toBeliefMsg(const policy::PolicyNode& node, const robot::RobotModel& model,
+                             const robot::Environment& env);
+// At least one particle, each with the robot's DOF entries, all finite; mean and covariance
+// must have the right size and be finite (the domain belief recomputes them from the
+// particles); sqrt_trace finite and >= 0.
+Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotModel& model,
+                               const robot::Environment& env, const std::string& field = "belief");
+
+// ---- policies -------------------------------------------------------------------------
+ece::msg::ActionType toMsg(policy::ActionType type);
+Result<policy::ActionType> fromMsg(ece::msg::ActionType type, const std::string& field = "action");
+// header.frame_id = the URDF root link (frame W of the model); the stamp is left to the
+// caller. Edges carry the action's q_target; dq is not on the wire.
+ece::msg::Policy toMsg(const policy::Policy& policy, const robot::RobotModel& model, const robot::Environment& env,
+                       const std::string& planner);
+// joint_names must equal the model's; node ids must equal their index with root 0 (the
+// domain policy is rooted at node 0); edges must name existing, distinct nodes, form no
+// cycle, and edges leaving one node must share one action (the executor runs it once and
+// branches on the observation); probability in [0, 1]. Each action's dq is rebuilt as
+// target - mean of the source node, which is how the planners define it.
+Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotModel& model,
+                               const robot::Environment& env);
+
+// ---- environment ----------------------------------------------------------------------
+// A box obstacle becomes a Surface with its pose and half extents; a plane one with
+// half_extents.z = 0 (normal = +z of the pose).
+std::vector<ece::msg::Surface> toSurfaceMsgs(const robot::Environment& env);
+// Names non-empty, unique and without '/' (box faces are named "<box>/+x", ...); pose
+// checked as by fromMsg(Pose); half extents x, y > 0 and z > 0 (box) or z = 0 (plane).
+Result<robot::Environment> environmentFromMsg(const std::vector<ece::msg::Surface>& surfaces,
+                                              const std::string& field = "surfaces");
+
+// ---- plan request ---------------------------------------------------------------------
+// Names accepted in PlanRequest.parameters (PlannerParams / scene YAML keys, plus
+// sigma_init, sigma_motion (every joint), sigma_init[i], sigma_motion[i] (joint i),
+// goal_space (0 joint, 1 tool) and workspace_{min,max}_{x,y,z}).
+std::vector<std::string> planParameterNames();
+
+// Client side: robot as URDF text (robot_urdf_path is read when robot_urdf is empty; an
+// unreadable file leaves robot_urdf empty, which fromMsg rejects), environment as
+// surfaces, every parameter explicit, so fromMsg(toMsg(r), "") reproduces r. request and
+// header are left to the bus Client.
+ece::msg::PlanRequest toMsg(const motion_planner::PlanRequest& request);
+
+// Service side. `scene` names a folder of scenes_dir with a problem.yaml; it supplies the
+// robot (unless robot_urdf is set), the environment (then surfaces must be empty), the
+// workspace and every field left at its zero value (empty start/goal/tool_frame/
+// sensing_links, sigma_init = 0, goal_tolerance = 0). Without a scene the robot comes from
+// robot_urdf, the environment from surfaces, the workspace from the surfaces' bounding box,
+// and sigma_motion must be given as a parameter. parameters override last. The URDF is
+// parsed here so that sizes, joint limits and link names are checked with wire field names;
+// `model`, when given, receives the parsed robot. particles must be >= 1 and time_limit > 0.
+Result<motion_planner::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
+                                            std::shared_ptr<const robot::RobotModel>* model = nullptr);
+
+// ---- plan result ----------------------------------------------------------------------
+// kSolved: success with the policy (planner = request.planner). kBadRequest: "invalid
+// request: <error>". kNotSolved: "no solution: <why> (<planner>, <time> s)". Statistics
+// are filled in every case. request and header are set by the bus Server.
+ece::msg::PlanResult toMsg(const motion_planner::PlanResult& result, const motion_planner::PlanRequest& request,
+                           const robot::RobotModel& model);
+ece::msg::PlanResult failedPlanResultMsg(const std::string& error);
+
+}  // namespace ece::convert
