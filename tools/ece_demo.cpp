@@ -42,7 +42,7 @@ const char* stepName(ece::msg::StepAction a) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ECE embedded demo driver"};
-  std::string scene_file, object = "tennis_ball", hand = "rbo_hand2", out = "grasp_plan.xml";
+  std::string scene_file, object = "tennis_ball_60g", hand = "rbo_hand2", out = "grasp_plan.xml";
   double timeout_s = 30;
   app.add_option("--scene", scene_file, "scene YAML (default: the built-in bin with a pile of tennis balls)");
   app.add_option("--object", object, "object type to pick");

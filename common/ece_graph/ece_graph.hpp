@@ -46,7 +46,7 @@ struct EceNode {
   // Properties (meaningful for some kinds only; NaN / 0 / "" when not applicable).
   double corner_angle_deg = 0.0;  // corner: 90 concave, 180 single wall, 270 outside corner
   int pile_cardinality = 0;       // pile/object: number of objects (1 for a single object)
-  std::string object_type;        // pile/object: e.g. "tennis_ball" (Table 6.1)
+  std::string object_type;        // pile/object: e.g. "tennis_ball_60g" (Table 6.1)
   double extent_m = 0.0;          // surface/wall/edge: largest side length of the EC
 };
 

@@ -17,7 +17,7 @@ enum class Shape { Spheroid, Cylinder, Box };
 
 struct ObjectSpec {
   ObjectType type;
-  const char* name;  // "tennis_ball", "cylinder", "cube", "apple", "lime"
+  const char* name;  // grasp-model names: "tennis_ball_60g", "cylinder", "cube", "apple", "lime_net_bag"
   Shape shape;
   double radius_m;       // spheroid horizontal semi-axis / cylinder radius / half cube side
   double half_height_m;  // spheroid vertical semi-axis / half cylinder height / half cube side

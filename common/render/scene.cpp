@@ -15,11 +15,11 @@ namespace ece::render {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 const ObjectSpec kCatalog[] = {
-    {ObjectType::TennisBall, "tennis_ball", Shape::Spheroid, 0.027, 0.027, 0.060},
+    {ObjectType::TennisBall, "tennis_ball_60g", Shape::Spheroid, 0.027, 0.027, 0.060},
     {ObjectType::Cylinder, "cylinder", Shape::Cylinder, 0.020, 0.025, 0.045},
     {ObjectType::Cube, "cube", Shape::Box, 0.0225, 0.0225, 0.065},
     {ObjectType::Apple, "apple", Shape::Spheroid, 0.035, 0.032, 0.168},
-    {ObjectType::Lime, "lime", Shape::Spheroid, 0.0245, 0.034, 0.087},
+    {ObjectType::Lime, "lime_net_bag", Shape::Spheroid, 0.0245, 0.034, 0.087},
 };
 }  // namespace
 
@@ -220,7 +220,7 @@ Scene parseScene(const std::string& yaml_text) {
     Object o;
     const std::string type = str(n, "type", "");
     const auto t = objectTypeFromString(type);
-    if (!t) bad(w + ".type", "'" + type + "' is not one of tennis_ball, cylinder, cube, apple, lime");
+    if (!t) bad(w + ".type", "'" + type + "' is not one of tennis_ball_60g, cylinder, cube, apple, lime_net_bag");
     o.type = *t;
     o.X_WO = pose(n["pose"], w + ".pose");
     o.pile = str(n, "pile", "");

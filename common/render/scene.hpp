@@ -15,7 +15,7 @@
 //   bins:   [{name, pose, inner_size: [length, width], wall_height, wall_thickness, floor_thickness}]
 //   tables: [{name, pose, size: [length, width], thickness}]
 //   walls:  [{name, pose, size: [length, height], thickness}]
-//   objects: [{type: tennis_ball|cylinder|cube|apple|lime, pose, pile: name}]
+//   objects: [{type: tennis_ball_60g|cylinder|cube|apple|lime_net_bag, pose, pile: name}]
 // pose: {xyz: [x, y, z], rpy_deg: [r, p, y]} or {xyz: [..], yaw_deg: y}.
 // Bin pose: the top of the floor at the inner centre, x along the length.
 // Table pose: the centre of the top surface. Wall pose: the centre of its bottom, x along

@@ -362,7 +362,7 @@ Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
   need(config.known_bin.inner_length_m >= config.known_bin.inner_width_m && config.known_bin.inner_width_m > 0,
        "known_bin.inner_size: length >= width > 0");
   need(ece::render::objectTypeFromString(config.object_type).has_value() || config.pile_cardinality > 0,
-       "objects.object_type: unknown Table 6.1 type (tennis_ball, cylinder, cube, apple, lime) and no pile_cardinality given");
+       "objects.object_type: unknown Table 6.1 type (tennis_ball_60g, cylinder, cube, apple, lime_net_bag) and no pile_cardinality given");
   impl_->cfg = std::move(config);
 }
 Detector::~Detector() = default;

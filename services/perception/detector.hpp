@@ -84,7 +84,7 @@ struct DetectorConfig {
   double cluster_tolerance_m = 0.02;
   std::size_t min_cluster_points = 12;
   double heightmap_cell_m = 0.006;
-  std::string object_type = "tennis_ball";  // Table 6.1 name; sizes for the cardinality
+  std::string object_type = "tennis_ball_60g";  // Table 6.1 name; sizes for the cardinality
   int pile_cardinality = 0;                 // > 0: given by the order, not estimated
 
   GraphParams graph;

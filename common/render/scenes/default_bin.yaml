@@ -18,10 +18,10 @@ bins:
     wall_thickness: 0.01
     floor_thickness: 0.01
 objects:
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.2105, -0.1180, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.1545, -0.1180, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.2665, -0.1180, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.1825, -0.0695, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.2385, -0.0695, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.1825, -0.1665, 0.0375]}}
-  - {type: tennis_ball, pile: pile, pose: {xyz: [-0.2385, -0.1665, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.2105, -0.1180, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.1545, -0.1180, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.2665, -0.1180, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.1825, -0.0695, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.2385, -0.0695, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.1825, -0.1665, 0.0375]}}
+  - {type: tennis_ball_60g, pile: pile, pose: {xyz: [-0.2385, -0.1665, 0.0375]}}

@@ -140,7 +140,7 @@ TEST(Render, SceneErrorsNameTheField) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(msg("objects: [{type: banana}]"), "objects[0].type: 'banana' is not one of tennis_ball, cylinder, cube, apple, lime");
+  EXPECT_EQ(msg("objects: [{type: banana}]"), "objects[0].type: 'banana' is not one of tennis_ball_60g, cylinder, cube, apple, lime_net_bag");
   EXPECT_EQ(msg("bins: [{inner_size: [1]}]"), "bins[0].inner_size: expected a sequence of 2 numbers");
   EXPECT_EQ(msg("tables: [{thickness: -1}]"), "tables[0].thickness: must be > 0");
   EXPECT_EQ(msg("noise: {dropout: 2}"), "noise.dropout: must be in [0, 1]");
@@ -167,7 +167,7 @@ TEST(Render, CatalogMatchesTable61) {
   EXPECT_DOUBLE_EQ(objectSpec(ObjectType::TennisBall).radius_m, 0.027);
   EXPECT_DOUBLE_EQ(objectSpec(ObjectType::Cylinder).half_height_m, 0.025);
   EXPECT_DOUBLE_EQ(objectSpec(ObjectType::Cube).radius_m * 2, 0.045);
-  EXPECT_EQ(objectTypeFromString("lime"), ObjectType::Lime);
+  EXPECT_EQ(objectTypeFromString("lime_net_bag"), ObjectType::Lime);
   EXPECT_FALSE(objectTypeFromString("pear").has_value());
   EXPECT_NEAR(objectSpec(ObjectType::Cube).volume_m3(), 0.045 * 0.045 * 0.045, 1e-12);
 }

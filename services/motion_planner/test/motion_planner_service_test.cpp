@@ -236,6 +236,9 @@ TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
                                             std::string(ece::bus::topics::kPlanRequest.type),
                                             ece::bus::qosFor(ece::bus::topics::kPlanRequest.qos));
   const std::vector<std::uint8_t> garbage = {0x00, 0x01, 0x00, 0x00, 0xff, 0xff, 0xff, 0x7f, 0x42};
+  // A fresh writer: a volatile sample written before the service's reader matched it is lost.
+  ASSERT_TRUE(ece::bus::waitUntil([&] { return raw->matchedReaders() > 0; }, std::chrono::seconds(5)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_TRUE(raw->write(garbage.data(), garbage.size()));
   const auto h = peer.waitHealth(kRequestSource, "ece/plan/request: ");
   ASSERT_TRUE(h) << service->output();

@@ -47,7 +47,7 @@ objects:
   cluster_tolerance_m: 0.02 # Euclidean clustering
   min_cluster_points: 12
   heightmap_cell_m: 0.006   # cardinality: height-map volume / one object's (Table 6.1)
-  object_type: tennis_ball  # tennis_ball | cylinder | cube | apple | lime
+  object_type: tennis_ball_60g  # tennis_ball_60g | cylinder | cube | apple | lime_net_bag
   pile_cardinality: 0       # > 0: given by the order instead of estimated
 
 graph:                      # end effector and EC regions (Eq. 6.2 connectivity)

@@ -129,7 +129,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   ASSERT_EQ(count(g, ece::EcKind::Pile), 1);
   const ece::EceNode& pile = g.nodes[*g.find("pile_0")];
   EXPECT_NEAR(pile.pile_cardinality, 7, 2);  // height-map estimate of 7 tennis balls
-  EXPECT_EQ(pile.object_type, "tennis_ball");
+  EXPECT_EQ(pile.object_type, "tennis_ball_60g");
   const ece::render::GroundTruth gt = ece::render::groundTruth(s);
   const SceneGeometry truth = test::truthGeometry(gt);
   EXPECT_LT((pile.hand_region.X_WB.translation() - truth.clusters[0].box.X_WB.translation()).norm(), 0.01);

@@ -101,7 +101,7 @@ TEST(Geometry, GraphOfABinWithAPileInACorner) {
   pile.box.X_WB.translation() = Eigen::Vector3d(-0.22, -0.13, 0.03);
   pile.box.half_extents_m = {0.07, 0.06, 0.03};
   pile.cardinality = 7;
-  pile.object_type = "tennis_ball";
+  pile.object_type = "tennis_ball_60g";
   g.clusters.push_back(pile);
   const GraphParams p;
   const ece::EceGraph graph = buildGraph(g, p);
