@@ -1,5 +1,9 @@
 #include "common/convert/point_cloud.hpp"
 
+#include <cmath>
+#include <cstring>
+#include <limits>
+
 namespace ece::convert {
 
 ece::PointCloud2Layout toLayout(ece::msg::PointCloud&& msg) {
@@ -41,6 +45,53 @@ ece::msg::PointCloud toMsg(const ece::PointCloud2Layout& l) {
   m.data(l.data);
   m.is_dense(l.is_dense);
   return m;
+}
+
+Result<DepthMetres> fromMsg(const ece::msg::DepthImage& msg) {
+  using R = Result<DepthMetres>;
+  const std::string& enc = msg.encoding();
+  const std::size_t bytes = enc == "16UC1" ? 2 : enc == "32FC1" ? 4 : 0;
+  if (bytes == 0) return R::fail("encoding '" + enc + "' is not 16UC1 (mm) or 32FC1 (m)");
+  if (msg.width() == 0 || msg.height() == 0) return R::fail("width x height = " + std::to_string(msg.width()) + " x " +
+                                                            std::to_string(msg.height()) + ": empty image");
+  // 16384 x 16384 is far beyond any depth camera; it also keeps the products below in range.
+  if (msg.width() > 16384 || msg.height() > 16384) return R::fail("width x height exceeds 16384 x 16384");
+  if (msg.step() < msg.width() * bytes) {
+    return R::fail("step = " + std::to_string(msg.step()) + " but width * " + std::to_string(bytes) + " = " +
+                   std::to_string(msg.width() * bytes));
+  }
+  if (msg.data().size() != static_cast<std::size_t>(msg.step()) * msg.height()) {
+    return R::fail("data has " + std::to_string(msg.data().size()) + " bytes but step * height = " +
+                   std::to_string(static_cast<std::size_t>(msg.step()) * msg.height()));
+  }
+  for (const auto& [name, v] : {std::pair{"fx", msg.fx()}, {"fy", msg.fy()}}) {
+    if (!std::isfinite(v) || v <= 0) return R::fail(std::string(name) + " = " + std::to_string(v) + " is not a positive focal length");
+  }
+  if (!std::isfinite(msg.cx()) || !std::isfinite(msg.cy())) return R::fail("cx/cy is not finite");
+  DepthMetres d;
+  d.frame_id = msg.header().frame_id();
+  d.stamp_ns = static_cast<std::int64_t>(msg.header().stamp().sec()) * 1000000000 + msg.header().stamp().nanosec();
+  d.width = static_cast<int>(msg.width());
+  d.height = static_cast<int>(msg.height());
+  d.fx = msg.fx(), d.fy = msg.fy(), d.cx = msg.cx(), d.cy = msg.cy();
+  d.depth_m.resize(static_cast<std::size_t>(d.width) * d.height);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < d.height; ++v) {
+    const std::uint8_t* row = msg.data().data() + static_cast<std::size_t>(v) * msg.step();
+    for (int u = 0; u < d.width; ++u) {
+      float z;  // little-endian on the wire (IDL comment), as on every supported host
+      if (bytes == 2) {
+        std::uint16_t mm;
+        std::memcpy(&mm, row + 2 * u, 2);
+        z = mm == 0 ? nan : static_cast<float>(mm) * 1e-3f;
+      } else {
+        std::memcpy(&z, row + 4 * u, 4);
+        if (!std::isfinite(z) || z <= 0) z = nan;
+      }
+      d.depth_m[static_cast<std::size_t>(v) * d.width + u] = z;
+    }
+  }
+  return R::ok(std::move(d));
 }
 
 }  // namespace ece::convert

@@ -1,4 +1,5 @@
-// The perception process: point clouds (ece/points, or a ROS 2 driver's rt/points) -> ECE
+// The perception process: point clouds (ece/points, or a ROS 2 driver's rt/points) or depth
+// images (ece/depth, 16UC1 mm / 32FC1 m with pinhole intrinsics) -> ECE
 // graph on ece/ece_graph (state QoS: late joiners get the latest). Detection runs on a
 // worker thread on the newest cloud only, so a slow detection never blocks the DDS
 // listener and stale clouds are skipped. Every rejected cloud is reported on ece/health
@@ -7,6 +8,7 @@
 #include "common/convert/convert.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/service/runner.hpp"
+#include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
 
 #include <condition_variable>
@@ -16,13 +18,40 @@
 
 namespace {
 
-// The newest input, handed from the listener threads to the worker.
+// The newest input (a point cloud or a depth image), handed from the listener threads to
+// the worker; an input not yet processed when a newer one arrives is skipped.
+struct Input {
+  std::string topic;
+  std::optional<ece::msg::PointCloud> cloud;
+  std::optional<ece::msg::DepthImage> depth;
+};
 struct Latest {
   std::mutex m;
   std::condition_variable cv;
-  std::optional<std::pair<std::string, ece::msg::PointCloud>> cloud;  // (topic, cloud)
+  std::optional<Input> input;
   std::uint64_t dropped = 0;
+
+  void put(Input in) {
+    {
+      std::lock_guard lock(m);
+      if (input) ++dropped;
+      input = std::move(in);
+    }
+    cv.notify_one();
+  }
 };
+
+// Decodes either input to a cloud, or says why not.
+ece::DecodeResult toCloud(Input&& in) {
+  if (in.cloud) return ece::decodePointCloud2(ece::convert::toLayout(std::move(*in.cloud)));
+  const auto d = ece::convert::fromMsg(*in.depth);
+  if (!d) return {std::nullopt, d.error};
+  ece::perception::PinholeIntrinsics K;
+  K.fx = d->fx, K.fy = d->fy, K.cx = d->cx, K.cy = d->cy;
+  auto cloud = ece::perception::depthToCloud(d->depth_m.data(), d->width, d->height, K, {}, d->frame_id);
+  cloud.stamp_ns = d->stamp_ns;
+  return {std::move(cloud), ""};
+}
 
 }  // namespace
 
@@ -43,32 +72,28 @@ int main(int argc, char** argv) {
 
     Latest latest;
     auto on_cloud = [&latest](const char* topic) {
-      return [&latest, topic](ece::msg::PointCloud&& c) {
-        {
-          std::lock_guard lock(latest.m);
-          if (latest.cloud) ++latest.dropped;
-          latest.cloud.emplace(topic, std::move(c));
-        }
-        latest.cv.notify_one();
-      };
+      return [&latest, topic](ece::msg::PointCloud&& c) { latest.put({topic, std::move(c), std::nullopt}); };
     };
     auto on_bad = [&ctx](const std::string& why) { ctx.reportError("input", why); };
     ece::bus::Subscriber<ece::msg::PointCloud> points(bus, ece::bus::topics::kPoints, on_cloud("ece/points"), on_bad);
     ece::bus::Subscriber<ece::msg::PointCloud> ros_points(bus, ece::bus::topics::kRosPoints, on_cloud("rt/points"), on_bad);
+    ece::bus::Subscriber<ece::msg::DepthImage> depth(
+        bus, ece::bus::topics::kDepth,
+        [&latest](ece::msg::DepthImage&& d) { latest.put({"ece/depth", std::nullopt, std::move(d)}); }, on_bad);
 
     std::uint64_t published = 0;
     while (!ctx.shutdownRequested()) {
-      std::pair<std::string, ece::msg::PointCloud> item;
+      Input item;
       {
         std::unique_lock lock(latest.m);
-        latest.cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return latest.cloud.has_value(); });
-        if (!latest.cloud) continue;
-        item = std::move(*latest.cloud);
-        latest.cloud.reset();
+        latest.cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return latest.input.has_value(); });
+        if (!latest.input) continue;
+        item = std::move(*latest.input);
+        latest.input.reset();
       }
-      const std::string source = "input:" + item.first;
-      const auto stamp = item.second.header().stamp();
-      const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(item.second)));
+      const std::string source = "input:" + item.topic;
+      const auto stamp = item.cloud ? item.cloud->header().stamp() : item.depth->header().stamp();
+      const auto decoded = toCloud(std::move(item));
       if (!decoded.ok()) {
         ctx.reportError(source, decoded.error);
         continue;

@@ -39,4 +39,41 @@ TEST(PointCloudMsg, InconsistentSizesAreReportedByTheDecoder) {
   EXPECT_NE(decoded.error.find("row_step"), std::string::npos) << decoded.error;
 }
 
+TEST(DepthImageMsg, MillimetresAndMetresDecodeAndBadLayoutsAreNamed) {
+  ece::msg::DepthImage m;
+  m.encoding("16UC1");
+  m.width(2);
+  m.height(1);
+  m.step(4);
+  m.data({0xe8, 0x03, 0x00, 0x00});  // 1000 mm, 0 (no return)
+  m.fx(500);
+  m.fy(500);
+  m.cx(1);
+  m.cy(0.5);
+  auto d = ece::convert::fromMsg(m);
+  ASSERT_TRUE(d) << d.error;
+  EXPECT_FLOAT_EQ(d->depth_m[0], 1.0f);
+  EXPECT_TRUE(std::isnan(d->depth_m[1]));
+  auto f = m;
+  f.encoding("32FC1");
+  f.step(8);
+  const float z[2] = {0.75f, NAN};
+  f.data().assign(reinterpret_cast<const std::uint8_t*>(z), reinterpret_cast<const std::uint8_t*>(z) + 8);
+  auto df = ece::convert::fromMsg(f);
+  ASSERT_TRUE(df) << df.error;
+  EXPECT_FLOAT_EQ(df->depth_m[0], 0.75f);
+  auto bad = m;
+  bad.encoding("rgb8");
+  EXPECT_NE(ece::convert::fromMsg(bad).error.find("encoding"), std::string::npos);
+  bad = m;
+  bad.step(3);
+  EXPECT_NE(ece::convert::fromMsg(bad).error.find("step"), std::string::npos);
+  bad = m;
+  bad.data().pop_back();
+  EXPECT_NE(ece::convert::fromMsg(bad).error.find("data"), std::string::npos);
+  bad = m;
+  bad.fx(NAN);
+  EXPECT_NE(ece::convert::fromMsg(bad).error.find("fx"), std::string::npos);
+}
+
 }  // namespace

@@ -111,4 +111,43 @@ TEST_F(PerceptionService, BadCloudsAreReportedAndTheServiceKeepsServing) {
   EXPECT_EQ(service_->exitCode(), std::optional<int>(0));
 }
 
+TEST_F(PerceptionService, DepthImagesBecomeGraphsAndBadOnesAreNamed) {
+  bus::Publisher<ece::msg::DepthImage> depth_pub(*participant_, bus::topics::kDepth);
+  ASSERT_TRUE(depth_pub.waitForSubscribers(1, 15s));
+  const auto scene = ece::render::defaultBinScene();
+  const auto img = ece::render::renderDepth(scene.camera, scene, scene.noise);
+  ece::msg::DepthImage msg;
+  msg.header().frame_id(scene.camera.frame_id);
+  msg.width(img.width);
+  msg.height(img.height);
+  msg.encoding("32FC1");
+  msg.step(img.width * 4);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(img.depth_m.data());
+  msg.data().assign(bytes, bytes + img.depth_m.size() * 4);
+  msg.fx(scene.camera.intrinsics.fx);
+  msg.fy(scene.camera.intrinsics.fy);
+  msg.cx(scene.camera.intrinsics.cx);
+  msg.cy(scene.camera.intrinsics.cy);
+
+  auto bad = msg;
+  bad.encoding("rgb8");
+  std::string err;
+  for (int i = 0; i < 20 && err.empty(); ++i) {
+    depth_pub.publish(bad);
+    if (auto h = health_->takeFor(500ms)) err = h->source() + ": " + h->message();
+  }
+  EXPECT_NE(err.find("input:ece/depth"), std::string::npos) << err;
+  EXPECT_NE(err.find("encoding"), std::string::npos) << err;
+
+  std::optional<ece::msg::EceGraph> graph;
+  for (int i = 0; i < 20 && !graph; ++i) {
+    depth_pub.publish(msg);
+    graph = graphs_->takeFor(500ms);
+  }
+  ASSERT_TRUE(graph) << "no ECE graph from a depth image";
+  int piles = 0;
+  for (const auto& n : graph->nodes()) piles += n.kind() == ece::msg::EC_PILE;
+  EXPECT_EQ(piles, 1);
+}
+
 }  // namespace
