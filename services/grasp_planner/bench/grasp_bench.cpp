@@ -10,7 +10,7 @@
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
-#include "services/grasp_planner/test/child_process.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <unistd.h>
 

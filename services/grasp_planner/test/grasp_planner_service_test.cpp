@@ -3,7 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
-#include "services/grasp_planner/test/child_process.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 

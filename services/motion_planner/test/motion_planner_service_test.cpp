@@ -3,7 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 80-99) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/planning.hpp"
-#include "services/grasp_planner/test/child_process.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 

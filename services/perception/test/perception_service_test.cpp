@@ -5,7 +5,7 @@
 #include "common/convert/point_cloud.hpp"
 #include "common/render/depth_camera.hpp"
 #include "common/render/scene.hpp"
-#include "services/grasp_planner/test/child_process.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 
