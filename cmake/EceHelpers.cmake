@@ -52,3 +52,33 @@ function(ece_service name)
     ece_warnings(${exe})
   endforeach()
 endfunction()
+
+# ece_service_test(SERVICE name SOURCES ... LIBS ... DOMAIN_BASE n [TIMEOUT s])
+# Integration tests of a real service process against a client of the other vendor, both
+# ways: <service>_service_test_<client vendor>_client runs with compile definitions
+# ECE_SERVICE_BIN (the other vendor's ece_<service> binary), ECE_SERVICE_VENDOR,
+# ECE_CLIENT_VENDOR and ECE_DOMAIN_BASE (10 domain ids per test binary from there).
+function(ece_service_test)
+  if(NOT ECE_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(A "" "SERVICE;DOMAIN_BASE;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 120)
+  endif()
+  set(domain_base ${A_DOMAIN_BASE})
+  foreach(client IN LISTS ECE_VENDORS)
+    foreach(other IN LISTS ECE_VENDORS)
+      if(NOT other STREQUAL client)
+        set(service_vendor ${other})
+      endif()
+    endforeach()
+    set(test ${A_SERVICE}_service_test_${client}_client)
+    ece_gtest(${test} SOURCES ${A_SOURCES} LIBS ${A_LIBS} ece_bus_${client} LABELS integration TIMEOUT ${A_TIMEOUT})
+    target_compile_definitions(${test} PRIVATE
+      ECE_SERVICE_BIN="$<TARGET_FILE:ece_${A_SERVICE}_${service_vendor}>"
+      ECE_SERVICE_VENDOR="${service_vendor}" ECE_CLIENT_VENDOR="${client}" ECE_DOMAIN_BASE=${domain_base})
+    add_dependencies(${test} ece_${A_SERVICE}_${service_vendor})
+    math(EXPR domain_base "${domain_base} + 10")
+  endforeach()
+endfunction()

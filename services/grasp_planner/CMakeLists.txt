@@ -26,28 +26,9 @@ endif()
 # The grasp_planner process: ece_grasp_planner_fastdds and ece_grasp_planner_cyclonedds.
 ece_service(grasp_planner SOURCES main.cpp LIBS ece_grasp_planner ece_convert_grasp)
 
-if(ECE_BUILD_TESTS)
-  # Integration: each vendor's test client against the other vendor's service process.
-  set(domain_base 60)
-  foreach(client IN LISTS ECE_VENDORS)
-    foreach(other IN LISTS ECE_VENDORS)
-      if(NOT other STREQUAL client)
-        set(service ${other})
-      endif()
-    endforeach()
-    set(test grasp_planner_service_test_${client}_client)
-    ece_gtest(${test}
-      SOURCES test/grasp_planner_service_test.cpp
-      LIBS ece_convert_grasp ece_bus_${client}
-      LABELS integration
-      TIMEOUT 240)
-    target_compile_definitions(${test} PRIVATE
-      ECE_SERVICE_BIN="$<TARGET_FILE:ece_grasp_planner_${service}>"
-      ECE_SERVICE_VENDOR="${service}" ECE_CLIENT_VENDOR="${client}" ECE_DOMAIN_BASE=${domain_base})
-    add_dependencies(${test} ece_grasp_planner_${service})
-    math(EXPR domain_base "${domain_base} + 10")
-  endforeach()
-endif()
+# Integration: each vendor's test client against the other vendor's service process.
+ece_service_test(SERVICE grasp_planner SOURCES test/grasp_planner_service_test.cpp
+  LIBS ece_convert_grasp DOMAIN_BASE 60 TIMEOUT 240)
 
 if(ECE_BUILD_TESTS)
   # In-process selection timing, and with --over-dds the request-to-reply time against a

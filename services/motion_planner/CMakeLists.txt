@@ -30,26 +30,7 @@ if(TARGET ece_convert_planning AND TARGET ece_service_runner)
       ECE_MOTION_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
 
-  if(ECE_BUILD_TESTS)
-    # Integration: each vendor's test client against the other vendor's service process.
-    set(domain_base 80)
-    foreach(client IN LISTS ECE_VENDORS)
-      foreach(other IN LISTS ECE_VENDORS)
-        if(NOT other STREQUAL client)
-          set(service ${other})
-        endif()
-      endforeach()
-      set(test motion_planner_service_test_${client}_client)
-      ece_gtest(${test}
-        SOURCES test/motion_planner_service_test.cpp
-        LIBS ece_convert_planning ece_bus_${client}
-        LABELS integration
-        TIMEOUT 120)
-      target_compile_definitions(${test} PRIVATE
-        ECE_SERVICE_BIN="$<TARGET_FILE:ece_motion_planner_${service}>"
-        ECE_SERVICE_VENDOR="${service}" ECE_CLIENT_VENDOR="${client}" ECE_DOMAIN_BASE=${domain_base})
-      add_dependencies(${test} ece_motion_planner_${service})
-      math(EXPR domain_base "${domain_base} + 10")
-    endforeach()
-  endif()
+  # Integration: each vendor's test client against the other vendor's service process.
+  ece_service_test(SERVICE motion_planner SOURCES test/motion_planner_service_test.cpp
+    LIBS ece_convert_planning DOMAIN_BASE 80 TIMEOUT 120)
 endif()

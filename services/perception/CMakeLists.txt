@@ -45,17 +45,7 @@ if(TARGET ece_service_runner AND TARGET ece_convert)
   foreach(vendor IN LISTS ECE_VENDORS)
     target_compile_definitions(ece_perception_${vendor} PRIVATE ECE_PERCEPTION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
-  # Integration: the service of one vendor, the test client of the other, both ways.
-  set(domain 50)
-  foreach(pair "fastdds;cyclonedds" "cyclonedds;fastdds")
-    list(GET pair 0 service_vendor)
-    list(GET pair 1 client_vendor)
-    set(test perception_service_test_${client_vendor}_client)
-    ece_gtest(${test} SOURCES test/perception_service_test.cpp
-      LIBS ece_bus_${client_vendor} ece_render ece_convert LABELS integration TIMEOUT 120)
-    target_compile_definitions(${test} PRIVATE ECE_TEST_DOMAIN=${domain}
-      ECE_PERCEPTION_SERVICE="$<TARGET_FILE:ece_perception_${service_vendor}>")
-    add_dependencies(${test} ece_perception_${service_vendor})
-    math(EXPR domain "${domain} + 1")
-  endforeach()
+  # Integration: each vendor's test client against the other vendor's service process.
+  ece_service_test(SERVICE perception SOURCES test/perception_service_test.cpp
+    LIBS ece_render ece_convert DOMAIN_BASE 50 TIMEOUT 120)
 endif()

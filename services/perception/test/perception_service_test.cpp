@@ -20,9 +20,10 @@ namespace {
 class PerceptionService : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(ECE_TEST_DOMAIN);
+    static int next_offset = 0;  // a domain of its own per test: no leftovers from the previous one
+    const std::string domain = std::to_string(ECE_DOMAIN_BASE + next_offset++);
     setenv("ECE_DOMAIN_ID", domain.c_str(), 1);
-    service_ = std::make_unique<ece::test::ChildProcess>(ECE_PERCEPTION_SERVICE, std::vector<std::string>{},
+    service_ = std::make_unique<ece::test::ChildProcess>(ECE_SERVICE_BIN, std::vector<std::string>{},
                                                          std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
                                                          std::string(ECE_BINARY_DIR) + "/perception_service_test_" + domain + ".log");
     bus::ParticipantOptions o;
