@@ -1,0 +1,11 @@
+# One image with every ECE process, built with the same script as a developer machine.
+#   docker build -f docker/Dockerfile -t ece .
+#   docker run --rm --ipc=host -e ECE_DOMAIN_ID=42 ece build/services/perception/ece_perception_fastdds
+# --ipc=host: Fast DDS shared memory between containers needs a shared IPC namespace.
+# Not built in CI: no Docker engine runs on the project's machines (see README).
+FROM debian:12
+WORKDIR /opt/ece
+COPY . /opt/ece
+RUN ECE_BUILD_TYPE=Release ./deploy/setup.sh && rm -rf /var/lib/apt/lists/*
+ENV ECE_DDS_PROFILE=local
+CMD ["build/bin/ece", "topic", "list"]
