@@ -1,6 +1,7 @@
 # One image with every ECE process, built with the same script as a developer machine.
 #   docker build -f docker/Dockerfile -t ece .
-#   docker run --rm --ipc=host -e ECE_DOMAIN_ID=42 ece build/services/perception/ece_perception_fastdds
+#   docker run --rm --network host --ipc=host -e ECE_DOMAIN_ID=42 ece build/services/perception/ece_perception_fastdds
+# --network host: the only DDS profile so far ("local") talks over 127.0.0.1 only.
 # --ipc=host: Fast DDS shared memory between containers needs a shared IPC namespace.
 # Not built in CI: no Docker engine runs on the project's machines (see README).
 FROM debian:12
