@@ -3,7 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
-#include "tests/support/child_process.hpp"
+#include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,19 +19,10 @@ using namespace std::chrono_literals;
 using ece::test::ChildProcess;
 using GraspClient = ece::bus::Client<ece::msg::GraspRequest, ece::msg::GraspPlan>;
 
-std::string tempDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("grasp_planner_" + std::string(ECE_CLIENT_VENDOR) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string tempDir(const std::string& name) { return ece::test::freshTempDir("grasp_planner", name); }
 
 std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, std::vector<std::string> args = {}) {
-  args.insert(args.begin(), {"--domain", std::to_string(domain)});
-  auto p = std::make_unique<ChildProcess>(ECE_SERVICE_BIN, args, std::vector<std::string>{},
-                                          tempDir(name + "_log") + "/service.log");
-  EXPECT_TRUE(p->started());
-  return p;
+  return ece::test::startService("grasp_planner", domain, name, std::move(args));
 }
 
 ece::grasp::PlannerConfig plannerConfig() {

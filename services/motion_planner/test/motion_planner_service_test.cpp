@@ -3,7 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 80-99) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/planning.hpp"
-#include "tests/support/child_process.hpp"
+#include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,19 +23,10 @@ using PlanClient = ece::bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult>
 const std::string kScenes = std::string(ECE_SOURCE_DIR) + "/deploy/scenes";
 const std::string kRequestSource = "input:ece/plan/request";
 
-std::string tempDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("motion_planner_" + std::string(ECE_CLIENT_VENDOR) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string tempDir(const std::string& name) { return ece::test::freshTempDir("motion_planner", name); }
 
 std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, std::vector<std::string> args = {}) {
-  args.insert(args.begin(), {"--domain", std::to_string(domain)});
-  auto p = std::make_unique<ChildProcess>(ECE_SERVICE_BIN, args, std::vector<std::string>{},
-                                          tempDir(name + "_log") + "/service.log");
-  EXPECT_TRUE(p->started());
-  return p;
+  return ece::test::startService("motion_planner", domain, name, std::move(args));
 }
 
 // grasping-pomdp by name: Table 3.1 particles, the scene's noise, a generous time limit

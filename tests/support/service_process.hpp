@@ -1,0 +1,34 @@
+#pragma once
+// Helpers for service integration tests built with ece_service_test (cmake/EceHelpers.cmake),
+// which defines ECE_SERVICE_BIN (the service binary under test) and ECE_CLIENT_VENDOR.
+#include "tests/support/child_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::test {
+
+// An empty folder of its own under gtest's temp dir, per service, client vendor and name.
+inline std::string freshTempDir(const std::string& service, const std::string& name) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / (service + "_" + ECE_CLIENT_VENDOR + "_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// Starts ECE_SERVICE_BIN on `domain` with extra flags; its output goes to a log file that
+// ChildProcess::output() returns for failure messages.
+inline std::unique_ptr<ChildProcess> startService(const std::string& service, int domain, const std::string& name,
+                                                  std::vector<std::string> args = {}) {
+  args.insert(args.begin(), {"--domain", std::to_string(domain)});
+  auto p = std::make_unique<ChildProcess>(ECE_SERVICE_BIN, args, std::vector<std::string>{},
+                                          freshTempDir(service, name + "_log") + "/service.log");
+  EXPECT_TRUE(p->started());
+  return p;
+}
+
+}  // namespace ece::test
