@@ -25,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -185,7 +186,9 @@ class Client {
           if (!s || rep.request().client_id() != id) return;  // another client's reply
           {
             std::lock_guard lock(s->mutex);
-            s->replies[rep.request().sequence_number()] = std::move(rep);
+            const std::uint64_t seq = rep.request().sequence_number();
+            if (!s->pending.count(seq)) return;  // a duplicate of a reply already taken
+            s->replies[seq] = std::move(rep);
           }
           s->cv.notify_all();
         }) {}
@@ -196,22 +199,46 @@ class Client {
   }
 
   // Sends the request and waits for its reply. nullopt on timeout (error says why).
+  //
+  // Matching is not symmetric: our writer can see the server's reader before that reader
+  // has seen our writer, and a volatile reader that matches late never gets what was sent
+  // before (measured: Fast DDS client -> Cyclone server lost the first request about once
+  // in fifty runs). So the request is resent, with the same id, after 200 ms, 400 ms, ...
+  // (at most every 2 s) until a reply arrives; the server answers each id once and
+  // repeats its cached reply to duplicates.
   std::optional<Rep> call(Req request, std::chrono::milliseconds timeout, std::string* error = nullptr) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    using clock = std::chrono::steady_clock;
+    const auto deadline = clock::now() + timeout;
     const std::uint64_t seq = ++sequence_;
     request.request().client_id(id_);
     request.request().sequence_number(seq);
-    if (!requests_.publish(request)) {
-      if (error) *error = "request could not be written on '" + requests_.topic() + "'";
-      return std::nullopt;
+    {
+      std::lock_guard lock(state_->mutex);
+      state_->pending.insert(seq);
     }
+    std::chrono::milliseconds resend_after(200);
     std::unique_lock lock(state_->mutex);
-    if (!state_->cv.wait_until(lock, deadline, [&] { return state_->replies.count(seq) > 0; })) {
-      if (error) *error = "no reply on the reply topic within " + std::to_string(timeout.count()) + " ms";
-      return std::nullopt;
+    for (;;) {
+      lock.unlock();
+      const bool written = requests_.publish(request);
+      lock.lock();
+      if (!written) {
+        state_->pending.erase(seq);
+        if (error) *error = "request could not be written on '" + requests_.topic() + "'";
+        return std::nullopt;
+      }
+      const auto until = std::min(deadline, clock::now() + resend_after);
+      if (state_->cv.wait_until(lock, until, [&] { return state_->replies.count(seq) > 0; })) break;
+      if (clock::now() >= deadline) {
+        state_->pending.erase(seq);
+        if (error) *error = "no reply on the reply topic within " + std::to_string(timeout.count()) + " ms";
+        return std::nullopt;
+      }
+      resend_after = std::min(resend_after * 2, std::chrono::milliseconds(2000));
     }
     Rep rep = std::move(state_->replies[seq]);
     state_->replies.erase(seq);
+    state_->pending.erase(seq);
     return rep;
   }
   const std::string& id() const { return id_; }
@@ -220,6 +247,7 @@ class Client {
   struct State {
     std::mutex mutex;
     std::condition_variable cv;
+    std::set<std::uint64_t> pending;  // calls still waiting
     std::map<std::uint64_t, Rep> replies;
   };
   std::string id_;
@@ -257,6 +285,11 @@ class Server {
     while (!stop_) {
       auto req = requests_.takeFor(std::chrono::milliseconds(50));
       if (!req) continue;
+      const Key key{req->request().client_id(), req->request().sequence_number()};
+      if (auto it = answered_.find(key); it != answered_.end()) {
+        send(it->second);  // a client resend: our reply may have been lost, repeat it
+        continue;
+      }
       Rep rep;
       try {
         rep = handler_(*req);
@@ -269,14 +302,29 @@ class Server {
       }
       rep.request(req->request());
       rep.header().stamp(timeNow());
-      // The client waited until it saw our reply writer, but our writer may not have seen
-      // its reader yet, and a volatile reply sent now would be lost. Every client has one
-      // request writer and one reply reader, so wait (bounded) until we match at least as
-      // many reply readers as request writers.
-      waitUntil([&] { return replies_.matchedSubscribers() >= requests_.matchedPublishers(); },
-                std::chrono::milliseconds(1000));
-      replies_.publish(rep);
+      send(rep);
       ++served_;
+      remember(key, std::move(rep));
+    }
+  }
+  void send(const Rep& rep) {
+    // The client waited until it saw our reply writer, but our writer may not have seen
+    // its reader yet, and a volatile reply sent now would be lost. Every client has one
+    // request writer and one reply reader, so wait (bounded) until we match at least as
+    // many reply readers as request writers.
+    waitUntil([&] { return replies_.matchedSubscribers() >= requests_.matchedPublishers(); },
+              std::chrono::milliseconds(1000));
+    replies_.publish(rep);
+  }
+  // The last kRemembered replies answer resends without running the handler twice.
+  using Key = std::pair<std::string, std::uint64_t>;
+  static constexpr std::size_t kRemembered = 64;
+  void remember(const Key& key, Rep&& rep) {
+    answered_.emplace(key, std::move(rep));
+    order_.push_back(key);
+    if (order_.size() > kRemembered) {
+      answered_.erase(order_.front());
+      order_.pop_front();
     }
   }
   Handler handler_;
@@ -284,6 +332,8 @@ class Server {
   Subscriber<Req> requests_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0};
+  std::map<Key, Rep> answered_;  // worker thread only
+  std::deque<Key> order_;
   std::thread worker_;
 };
 

@@ -5,3 +5,13 @@ add_test(NAME vendor_headers_confined
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_vendor_headers.cmake)
 set_tests_properties(vendor_headers_confined PROPERTIES LABELS unit)
 ece_gtest(config_test SOURCES config_test.cpp LIBS ece_service_runner LABELS unit)
+
+# Request/reply semantics per vendor (one process; the cross-vendor pairs are in interop/).
+set(domain 40)
+foreach(vendor fastdds cyclonedds)
+  ece_gtest(bus_request_reply_test_${vendor} SOURCES bus_request_reply_test.cpp LIBS ece_bus_${vendor} LABELS unit TIMEOUT 60)
+  if(TARGET bus_request_reply_test_${vendor})
+    target_compile_definitions(bus_request_reply_test_${vendor} PRIVATE ECE_TEST_DOMAIN=${domain})
+  endif()
+  math(EXPR domain "${domain} + 1")
+endforeach()
