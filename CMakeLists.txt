@@ -55,8 +55,8 @@ set(ECE_FOLDERS
   common/bus
   common/service
   services/perception
-  services/grasp_planner
   services/motion_planner
+  services/grasp_planner
   tools
   tests)
 

@@ -384,7 +384,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   // the first feasible one; Random / Sample need the whole eligible set checked first.
   const auto motionOk = [&](const GraspStrategy& g) {
     if (!request.check_motion || !motion_checker_) return true;
-    const std::string why = motion_checker_(graph, g, toHybridAutomaton(graph, g, request));
+    const std::string why = motion_checker_(graph, g, request);
     if (why.empty()) return true;
     result.rejected.push_back(g.describe() + ": motion infeasible: " + why);
     return false;

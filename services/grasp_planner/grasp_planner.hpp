@@ -70,8 +70,32 @@ struct ControllerTypes {
   std::string control_set = "NakamuraControlSet";
 };
 
+// Motion feasibility (requests with check_motion, Sec. 7.2.3's "motion feasibility" of the
+// Soma GUI). Not in the thesis: our model of the question. The hand is a box translating in
+// x, y, z with the strategy's orientation held fixed; the graph's support surfaces and walls
+// are slabs it must not penetrate (piles and objects are not obstacles: the hand pushes into
+// granular piles and cages single objects by design).
+struct MotionCheckParams {
+  double hand_length_m = 0.16;         // box along the fingers (hand x)
+  double hand_width_m = 0.10;          // across the palm (hand y)
+  double hand_thickness_m = 0.05;      // along the palm normal (hand z)
+  double wall_height_m = 0.30;         // perception gives a wall's foot, not its height
+  double slab_thickness_m = 0.05;      // depth of the surface / wall slabs
+  double approach_clearance_m = 0.02;  // approach goal: this far above the touch-down point
+  double contact_gap_m = 0.002;        // slide: hand this far above the surface (< contact_tolerance_m)
+  double contact_tolerance_m = 0.01;   // the motion planner's contact distance
+  double slide_step_m = 0.005;         // resolution of the straight-slide sweep
+  std::string planner = "rrt_connect"; // any motion_planner planner; belief planners use the sigmas
+  double time_limit_s = 2.0;           // per phase
+  int particles = 1;
+  double sigma_init_m = 0.0;
+  double sigma_motion_m = 0.0;
+  double server_wait_s = 0.5;          // how long the process looks for a motion_planner
+};
+
 struct HardwareConfig {
   StrategyParams strategy;
+  MotionCheckParams motion_check;
   SafetyLimits safety;
   ControllerTypes controllers;
   std::vector<double> home_joint_config_rad;  // empty: no joint move to a home pose first
@@ -167,7 +191,7 @@ struct GraspPlanResult {
 
 // Returns "" when the strategy's motion is feasible, else the reason (e.g. the motion
 // planner's answer). Called only for requests with check_motion.
-using MotionChecker = std::function<std::string(const EceGraph&, const GraspStrategy&, const HybridAutomaton&)>;
+using MotionChecker = std::function<std::string(const EceGraph&, const GraspStrategy&, const GraspRequest&)>;
 
 class GraspPlanner {
  public:

@@ -1,6 +1,8 @@
 // grasp_planner: ECE graph (ece/ece_graph) + GraspRequest (ece/grasp/request) ->
 // GraspPlan (ece/grasp/reply). A thin shell around ece_grasp_planner: messages are
-// converted and validated by ece_convert, planned by GraspPlanner, never trusted.
+// converted and validated by ece_convert, planned by GraspPlanner, never trusted. Requests
+// with check_motion also ask the motion_planner process (ece/plan/request) for each
+// candidate's approach and slide (motion_feasibility.hpp).
 //
 //   ece_grasp_planner_fastdds [--config FILE] [--set key=value] [--pddl DIR] [--domain N]
 //
@@ -14,17 +16,21 @@
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
 #include "common/convert/grasp.hpp"
+#include "common/convert/planning.hpp"
 #include "common/service/runner.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/motion_feasibility.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -135,8 +141,68 @@ std::string checkSize(const ece::msg::EceGraph& msg, const Settings& s) {
   return {};
 }
 
-ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner, const GraphStore& store,
-                           const ece::msg::GraspRequest& msg) {
+// check_motion: the approach and slide phases of a strategy go to the motion_planner process
+// (ece/plan/request) as plans for the translating hand (motion_feasibility.hpp). Without a
+// motion planner on the bus only the geometric checks apply, and Health says so. Used from
+// the server's one worker thread only.
+class MotionFeasibility {
+ public:
+  MotionFeasibility(Context& ctx, const ece::grasp::HardwareConfig& hw)
+      : ctx_(ctx),
+        hw_(hw),
+        client_(ctx.participant(), ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply, "grasp_planner") {}
+
+  void startRequest() {
+    trajectories_.clear();
+    warned_ = false;
+  }
+  std::string check(const ece::EceGraph& graph, const ece::grasp::GraspStrategy& strategy,
+                    const ece::grasp::GraspRequest& request) {
+    ece::grasp::MotionQueries q;
+    try {
+      q = ece::grasp::motionQueries(graph, strategy, request, hw_);
+    } catch (const std::exception& e) {
+      return std::string("motion model: ") + e.what();
+    }
+    if (!q.infeasible.empty()) return q.infeasible;
+    const auto wait = std::chrono::milliseconds(static_cast<long>(hw_.motion_check.server_wait_s * 1000));
+    if (!client_.waitForServer(wait)) {
+      if (!warned_) {
+        ctx_.reportHealth(ece::service::HealthLevel::Warn, "motion_check",
+                          "no motion_planner answers on " + std::string(ece::bus::topics::kPlanRequest.name) +
+                              ": check_motion applied the geometric checks only");
+        warned_ = true;
+      }
+      return {};
+    }
+    std::vector<ece::msg::Policy> policies;
+    for (const ece::grasp::MotionPhase& phase : q.phases) {
+      const auto timeout = std::chrono::milliseconds(static_cast<long>((phase.request.time_limit_s + 5.0) * 1000));
+      std::string error;
+      const auto reply = client_.call(ece::convert::toMsg(phase.request), timeout, &error);
+      if (!reply) return phase.name + ": the motion planner did not answer: " + error;
+      if (!reply->success()) return phase.name + ": " + reply->error();
+      policies.push_back(reply->policy());
+    }
+    trajectories_[strategy.describe()] = std::move(policies);
+    return {};
+  }
+  // The approach and slide plans of a strategy that check() accepted (empty if none).
+  std::vector<ece::msg::Policy> trajectories(const ece::grasp::GraspStrategy& strategy) const {
+    const auto it = trajectories_.find(strategy.describe());
+    return it == trajectories_.end() ? std::vector<ece::msg::Policy>{} : it->second;
+  }
+
+ private:
+  Context& ctx_;
+  ece::grasp::HardwareConfig hw_;
+  ece::bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client_;
+  std::map<std::string, std::vector<ece::msg::Policy>> trajectories_;
+  bool warned_ = false;
+};
+
+ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner, MotionFeasibility& motion,
+                           const GraphStore& store, const ece::msg::GraspRequest& msg) {
   const std::string who = msg.request().client_id() + "#" + std::to_string(msg.request().sequence_number());
   auto request = ece::convert::fromMsg(msg);
   if (!request) {
@@ -150,14 +216,18 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
     ctx.log().warn("request {}: {}", who, why);
     return ece::convert::failedPlanMsg(why);
   }
+  motion.startRequest();
   const ece::grasp::GraspPlanResult r = planner.plan(*graph, *request);
+  for (const std::string& why : r.rejected) ctx.log().debug("request {}: dropped {}", who, why);
   if (!r.success) {
     ctx.log().warn("request {} ({}, {}): {}", who, request->object_type, request->end_effector, r.error);
   } else {
     ctx.log().info("request {} ({}, {}): {} p={:.3f}", who, request->object_type, request->end_effector,
                    r.strategy.describe(), r.strategy.probability);
   }
-  return ece::convert::toMsg(r);
+  ece::msg::GraspPlan plan = ece::convert::toMsg(r);
+  if (r.success && request->check_motion) plan.trajectories(motion.trajectories(r.strategy));
+  return plan;
 }
 
 }  // namespace
@@ -176,7 +246,10 @@ int main(int argc, char** argv) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
     const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
     if (!loaded.config) throw ConfigError(loaded.error);
-    const ece::grasp::GraspPlanner planner(*loaded.config);
+    ece::grasp::GraspPlanner planner(*loaded.config);
+    MotionFeasibility motion(ctx, loaded.config->hardware);
+    planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,
+                                       const ece::grasp::GraspRequest& r) { return motion.check(g, s, r); });
     ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
                    settings.pddl_dir.empty() ? "" : ", PDDL into " + settings.pddl_dir);
 
@@ -190,7 +263,7 @@ int main(int argc, char** argv) {
                                                     });
     ece::bus::Server<ece::msg::GraspRequest, ece::msg::GraspPlan> server(
         ctx.participant(), ece::bus::topics::kGraspRequest, ece::bus::topics::kGraspReply,
-        [&](const ece::msg::GraspRequest& req) { return answer(ctx, planner, store, req); });
+        [&](const ece::msg::GraspRequest& req) { return answer(ctx, planner, motion, store, req); });
 
     std::uint64_t accepted = 0;
     while (!ctx.shutdownRequested()) {

@@ -37,6 +37,14 @@ std::string validate(const HardwareConfig& hw) {
       {"strategy.convergence_epsilon", s.convergence_epsilon},
       {"safety.max_force_l1_n", hw.safety.max_force_l1_n},
       {"safety.max_torque_l1_nm", hw.safety.max_torque_l1_nm},
+      {"motion_check.hand_length_m", hw.motion_check.hand_length_m},
+      {"motion_check.hand_width_m", hw.motion_check.hand_width_m},
+      {"motion_check.hand_thickness_m", hw.motion_check.hand_thickness_m},
+      {"motion_check.wall_height_m", hw.motion_check.wall_height_m},
+      {"motion_check.slab_thickness_m", hw.motion_check.slab_thickness_m},
+      {"motion_check.contact_tolerance_m", hw.motion_check.contact_tolerance_m},
+      {"motion_check.slide_step_m", hw.motion_check.slide_step_m},
+      {"motion_check.time_limit_s", hw.motion_check.time_limit_s},
   };
   for (const auto& [key, v] : positive) {
     if (!std::isfinite(v) || v <= 0.0) return std::string(key) + " must be > 0";
@@ -49,6 +57,11 @@ std::string validate(const HardwareConfig& hw) {
       {"strategy.edge_overhang_m", s.edge_overhang_m},
       {"strategy.connect_pile_retreat_m", s.connect_pile_retreat_m},
       {"wall_clearance_m", hw.wall_clearance_m},
+      {"motion_check.approach_clearance_m", hw.motion_check.approach_clearance_m},
+      {"motion_check.contact_gap_m", hw.motion_check.contact_gap_m},
+      {"motion_check.sigma_init_m", hw.motion_check.sigma_init_m},
+      {"motion_check.sigma_motion_m", hw.motion_check.sigma_motion_m},
+      {"motion_check.server_wait_s", hw.motion_check.server_wait_s},
   };
   for (const auto& [key, v] : non_negative) {
     if (!std::isfinite(v) || v < 0.0) return std::string(key) + " must be >= 0";
@@ -78,10 +91,15 @@ std::string validate(const HardwareConfig& hw) {
       {"controllers.guarded_move", &hw.controllers.guarded_move}, {"controllers.slide", &hw.controllers.slide},
       {"controllers.hand", &hw.controllers.hand}, {"controllers.hold", &hw.controllers.hold},
       {"controllers.control_set", &hw.controllers.control_set}, {"operational_frame", &hw.operational_frame},
-      {"force_frame", &hw.force_frame},
+      {"force_frame", &hw.force_frame}, {"motion_check.planner", &hw.motion_check.planner},
   };
   for (const auto& [key, v] : names) {
     if (v->empty()) return std::string(key) + " is empty";
+  }
+  const MotionCheckParams& m = hw.motion_check;
+  if (m.particles < 1) return "motion_check.particles must be >= 1";
+  if (m.contact_gap_m >= m.contact_tolerance_m) {
+    return "motion_check.contact_gap_m must be < motion_check.contact_tolerance_m (the sliding hand must be in contact)";
   }
   return {};
 }
@@ -144,6 +162,25 @@ HardwareConfigLoad parseHardwareConfig(const std::string& yaml_text, const std::
     str(c, cp, "hand", hw.controllers.hand);
     str(c, cp, "hold", hw.controllers.hold);
     str(c, cp, "control_set", hw.controllers.control_set);
+    const YAML::Node mc = root["motion_check"];
+    const std::string mp = "motion_check.";
+    MotionCheckParams& m = hw.motion_check;
+    num(mc, mp, "hand_length_m", m.hand_length_m);
+    num(mc, mp, "hand_width_m", m.hand_width_m);
+    num(mc, mp, "hand_thickness_m", m.hand_thickness_m);
+    num(mc, mp, "wall_height_m", m.wall_height_m);
+    num(mc, mp, "slab_thickness_m", m.slab_thickness_m);
+    num(mc, mp, "approach_clearance_m", m.approach_clearance_m);
+    num(mc, mp, "contact_gap_m", m.contact_gap_m);
+    num(mc, mp, "contact_tolerance_m", m.contact_tolerance_m);
+    num(mc, mp, "slide_step_m", m.slide_step_m);
+    str(mc, mp, "planner", m.planner);
+    num(mc, mp, "time_limit_s", m.time_limit_s);
+    key = mp + "particles";
+    if (mc && mc["particles"]) m.particles = mc["particles"].as<int>();
+    num(mc, mp, "sigma_init_m", m.sigma_init_m);
+    num(mc, mp, "sigma_motion_m", m.sigma_motion_m);
+    num(mc, mp, "server_wait_s", m.server_wait_s);
     list(root, "", "home_joint_config_rad", hw.home_joint_config_rad);
     num(root, "", "wall_clearance_m", hw.wall_clearance_m);
     str(root, "", "operational_frame", hw.operational_frame);

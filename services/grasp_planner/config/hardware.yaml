@@ -43,3 +43,20 @@ home_joint_config_rad: []      # e.g. [0, 0.7, 0, 1.57, 0, 0, 0]; empty = no hom
 wall_clearance_m: 0.05         # epsilon of the geometric filter (Sec. 7.2.3)
 operational_frame: EE
 force_frame: world
+
+motion_check:                  # requests with check_motion (not in the thesis: our model)
+  hand_length_m: 0.16          # the hand as a box: along the fingers,
+  hand_width_m: 0.10           #   across the palm,
+  hand_thickness_m: 0.05       #   along the palm normal
+  wall_height_m: 0.30          # perception reports a wall's foot, not its height
+  slab_thickness_m: 0.05       # surfaces and walls become slabs this deep
+  approach_clearance_m: 0.02   # approach goal above the touch-down point (the guarded move does the rest)
+  contact_gap_m: 0.002         # sliding hand above the surface (in contact: < contact_tolerance_m)
+  contact_tolerance_m: 0.01
+  slide_step_m: 0.005          # straight-slide sweep resolution
+  planner: rrt_connect         # motion_planner planner per phase; belief planners use the sigmas
+  time_limit_s: 2.0            # per phase
+  particles: 1
+  sigma_init_m: 0.0
+  sigma_motion_m: 0.0
+  server_wait_s: 0.5           # no motion_planner found within this: geometric filter only

@@ -3,6 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
+#include "services/grasp_planner/test/test_graphs.hpp"
 #include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
@@ -280,4 +281,56 @@ TEST(GraspPlannerService, PddlFlagWritesDomainAndProblemPerGraph) {
   EXPECT_NE(text.find("(define (problem"), std::string::npos) << text.substr(0, 200);
 }
 
+// check_motion end to end: without a motion planner only the geometric checks apply (and
+// Health says so); with a real motion_planner process (the client's vendor, so three
+// processes and both vendors talk) the reply carries the approach and slide plans.
+TEST(GraspPlannerService, CheckMotionUsesTheMotionPlannerProcess) {
+  const int domain = ECE_DOMAIN_BASE + 7;
+  auto service = startService(domain, "check_motion");
+  Peer peer(domain);
+  peer.connect(*service);
+  // A pile of 25 beside a wall: the pile-alone grasp would slide into the wall, so
+  // check_motion drops it for the wall grasp (as likely, p = 1, but second on steps).
+  const auto ecUsed = [](const ece::msg::GraspPlan& p) {
+    return p.strategy().steps().empty() ? std::string() : p.strategy().steps().back().to_node();
+  };
+  const ece::EceGraph graph = ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::Beside);
+  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(graph)));
+  ece::msg::GraspPlan unchecked = peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  ASSERT_TRUE(unchecked.success()) << unchecked.error();
+  EXPECT_EQ(ecUsed(unchecked), "P");
+
+  ece::msg::GraspRequest req = defaultRequest();
+  req.check_motion(true);
+  ece::msg::GraspPlan geometric = peer.call(req);
+  ASSERT_TRUE(geometric.success()) << geometric.error() << "\n" << service->output();
+  EXPECT_EQ(ecUsed(geometric), "W");
+  EXPECT_TRUE(geometric.trajectories().empty());
+  EXPECT_TRUE(peer.waitHealth("motion_check", "geometric checks only")) << service->output();
+
+  ChildProcess motion_planner(ECE_MOTION_PLANNER_BIN, {"--domain", std::to_string(domain)}, {},
+                              ece::test::freshTempDir("grasp_planner", "check_motion_mp") + "/service.log");
+  ASSERT_TRUE(motion_planner.started());
+  // Ask until the grasp planner has found the motion planner (it looks for server_wait_s).
+  ece::msg::GraspPlan planned;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  do {
+    planned = peer.call(req);
+  } while (planned.success() && planned.trajectories().empty() && std::chrono::steady_clock::now() < deadline);
+  ASSERT_TRUE(planned.success()) << planned.error() << "\n" << service->output() << "\n" << motion_planner.output();
+  EXPECT_EQ(ecUsed(planned), "W");
+  ASSERT_EQ(planned.trajectories().size(), 2u) << service->output() << "\n" << motion_planner.output();
+  for (const ece::msg::Policy& p : planned.trajectories()) {
+    EXPECT_EQ(p.planner(), "rrt_connect");
+    EXPECT_EQ(p.joint_names(), (std::vector<std::string>{"x", "y", "z"}));
+    EXPECT_GE(p.nodes().size(), 2u);
+  }
+  // The approach ends above the table, the slide moves the hand towards the wall (+x).
+  const auto endOf = [](const ece::msg::Policy& p) { return p.nodes().back().belief().mean().q(); };
+  const auto startOf = [](const ece::msg::Policy& p) { return p.nodes()[p.root()].belief().mean().q(); };
+  EXPECT_LT(endOf(planned.trajectories()[0])[2], startOf(planned.trajectories()[0])[2] - 0.05);
+  EXPECT_GT(endOf(planned.trajectories()[1])[0], startOf(planned.trajectories()[1])[0] + 0.05);
+}
+
 }  // namespace
+

@@ -202,7 +202,7 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
 
 TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   request.check_motion = true;
-  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const HybridAutomaton&) -> std::string {
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) -> std::string {
     return s.kind == StrategyKind::Wall ? "slide collides with the bin rim" : "";
   });
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside), request);
@@ -210,7 +210,7 @@ TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   EXPECT_EQ(r.strategy.kind, StrategyKind::PileAlone);
   ASSERT_FALSE(r.rejected.empty());
   EXPECT_NE(r.rejected[0].find("motion infeasible: slide collides with the bin rim"), std::string::npos);
-  planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const HybridAutomaton&) { return std::string("no IK"); });
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return std::string("no IK"); });
   const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::Beside), request);
   EXPECT_FALSE(none.success);
   EXPECT_NE(none.error.find("every strategy above min_probability is infeasible"), std::string::npos) << none.error;

@@ -1,0 +1,55 @@
+#pragma once
+// Motion feasibility of a grasp strategy (requests with check_motion): the approach and
+// slide phases as motion-planning problems for a translating hand whose orientation the
+// strategy fixes (Sec. 7.2.3: the Soma GUI checked strategies "for motion feasibility").
+// Domain code: builds motion_planner::PlanRequest values; the grasp_planner process sends
+// them to the motion_planner process, tests may run them in-process with planMotion().
+//
+//   MotionQueries q = motionQueries(graph, strategy, request, config.hardware);
+//   if (!q.infeasible.empty()) drop(strategy, q.infeasible);       // decided geometrically
+//   for (const MotionPhase& p : q.phases) ask_motion_planner(p.request);
+//
+// Model (our decision; HardwareConfig::motion_check holds the numbers):
+// - robot: `floatingHandUrdf`, three prismatic joints x, y, z (world frame) carrying one
+//   box link "hand" rotated by the strategy's hand orientation R_WH; q is the box centre.
+//   The hand is the sensing link: touching the support surface or the EC's wall is allowed.
+// - environment: support surfaces as slabs below their plane over the surface's hand-region
+//   footprint; walls as slabs behind their plane, from the support surface up to
+//   wall_height_m, as long as the wall. Piles and objects are not obstacles.
+// - approach: from the pre-approach point to approach_clearance_m above touch-down (the
+//   guarded descent covers the rest).
+// - slide (strategies that slide): a straight sweep from touch-down along the slide
+//   direction decides where the slide ends: at the first wall for wall and corner grasps,
+//   after the strategy's slide distance otherwise; a wall met earlier by a strategy that
+//   does not use one makes it infeasible. The planner is then asked for that segment.
+#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/motion_planner/motion_planner.hpp"
+
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+namespace ece::grasp {
+
+struct MotionPhase {
+  std::string name;  // "approach" or "slide"
+  motion_planner::PlanRequest request;
+};
+
+struct MotionQueries {
+  std::vector<MotionPhase> phases;
+  std::string infeasible;  // non-empty: the strategy fails before any planning, and why
+};
+
+// Support surfaces and walls of the graph as box obstacles named by node id.
+robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& params);
+
+// URDF text of the translating hand; joint limits [lower, upper] per axis.
+std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& params,
+                             const Eigen::Vector3d& lower, const Eigen::Vector3d& upper);
+
+MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
+                            const HardwareConfig& hw);
+
+}  // namespace ece::grasp
