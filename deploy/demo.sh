@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Sets everything up (deploy/setup.sh) and runs the embedded demo on this host:
-#   perception (Fast DDS build) and grasp_planner (Cyclone DDS build) — two vendors on one
-#   bus — fed by the simulated depth camera of ece_demo (a stand-in for hardware).
+#   perception (Fast DDS build), grasp_planner (Cyclone DDS build) and motion_planner (Fast
+#   DDS build) — two vendors on one bus — fed by the simulated depth camera of ece_demo (a
+#   stand-in for hardware). The grasp planner checks the chosen strategy's approach and
+#   slide with the motion planner.
 # The demo's hybrid automaton lands in build/demo/grasp_plan.xml.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,6 +16,7 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 
 trap cleanup EXIT
 "$build/services/perception/ece_perception_fastdds" > "$build/demo/perception.log" 2>&1 & pids+=($!)
 "$build/services/grasp_planner/ece_grasp_planner_cyclonedds" > "$build/demo/grasp_planner.log" 2>&1 & pids+=($!)
-echo "demo: perception (fastdds, pid ${pids[0]}) and grasp_planner (cyclonedds, pid ${pids[1]}) on domain $ECE_DOMAIN_ID"
+"$build/services/motion_planner/ece_motion_planner_fastdds" > "$build/demo/motion_planner.log" 2>&1 & pids+=($!)
+echo "demo: perception (fastdds, pid ${pids[0]}), grasp_planner (cyclonedds, pid ${pids[1]}) and motion_planner (fastdds, pid ${pids[2]}) on domain $ECE_DOMAIN_ID"
 "$build/bin/ece_demo" --out "$build/demo/grasp_plan.xml" "$@"
 echo "demo: logs in $build/demo/; try: $build/bin/ece topic echo ece/ece_graph --count 1 --max-array 8"

@@ -44,11 +44,13 @@ int main(int argc, char** argv) {
   CLI::App app{"ECE embedded demo driver"};
   std::string scene_file, object = "tennis_ball_60g", hand = "rbo_hand2", out = "grasp_plan.xml";
   double timeout_s = 30;
+  bool check_motion = true;
   app.add_option("--scene", scene_file, "scene YAML (default: the built-in bin with a pile of tennis balls)");
   app.add_option("--object", object, "object type to pick");
   app.add_option("--end-effector", hand);
   app.add_option("--out", out, "where to write the hybrid automaton (Soma XML)");
   app.add_option("--timeout", timeout_s);
+  app.add_option("--check-motion", check_motion, "ask the grasp planner to plan approach and slide (motion_planner process)");
   CLI11_PARSE(app, argc, argv);
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
 
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
     req.object_type(object);
     req.end_effector(hand);
     req.mode(ece::msg::SELECT_BEST);
+    req.check_motion(check_motion);
     std::string err;
     std::optional<ece::msg::GraspPlan> plan;
     // The planner may not have taken in the graph we just saw yet: ask again briefly.
@@ -103,6 +106,16 @@ int main(int argc, char** argv) {
     for (const auto& s : plan->strategy().steps()) {
       std::cout << "  " << stepName(s.action()) << "(" << s.from_node() << (s.from_node().empty() ? "" : ", ") << s.to_node() << ")\n";
     }
+    const char* phases[] = {"approach", "slide"};
+    for (std::size_t i = 0; i < plan->trajectories().size(); ++i) {
+      const ece::msg::Policy& t = plan->trajectories()[i];
+      const auto& a = t.nodes().front().belief().mean().q();
+      const auto& b = t.nodes().back().belief().mean().q();
+      std::cout << "motion planner (" << t.planner() << "): " << (i < 2 ? phases[i] : "phase") << " with "
+                << t.edges().size() << " actions, hand (" << a[0] << ", " << a[1] << ", " << a[2] << ") -> (" << b[0]
+                << ", " << b[1] << ", " << b[2] << ") m\n";
+    }
+    if (check_motion && plan->trajectories().empty()) std::cout << "motion planner: not reached (geometric checks only)\n";
     std::cout << "hybrid automaton: " << plan->automaton().modes().size() << " modes, " << plan->automaton().switches().size()
               << " switches -> " << out << "\n";
     std::ofstream(out) << plan->automaton_xml();
