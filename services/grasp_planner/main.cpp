@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -246,6 +247,13 @@ int main(int argc, char** argv) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
     const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
     if (!loaded.config) throw ConfigError(loaded.error);
+    const auto planners = ece::motion_planner::plannerNames();
+    if (std::find(planners.begin(), planners.end(), loaded.config->hardware.motion_check.planner) == planners.end()) {
+      std::string known;
+      for (const std::string& n : planners) known += (known.empty() ? "" : ", ") + n;
+      throw ConfigError(settings.hardware_path + ": motion_check.planner: '" + loaded.config->hardware.motion_check.planner +
+                        "' is not a motion planner (known: " + known + ")");
+    }
     ece::grasp::GraspPlanner planner(*loaded.config);
     MotionFeasibility motion(ctx, loaded.config->hardware);
     planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,

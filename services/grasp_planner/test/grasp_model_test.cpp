@@ -131,6 +131,17 @@ TEST(HardwareConfig, DefaultsAndErrors) {
   EXPECT_NE(type.error.find("hw.yaml: safety.max_joint_speed_rad_s has the wrong type"), std::string::npos) << type.error;
   const HardwareConfigLoad home = parseHardwareConfig("home_joint_config_rad: [0, 1]", "hw.yaml");
   EXPECT_EQ(home.error, "hw.yaml: home_joint_config_rad has 2 joints but safety.max_joint_speed_rad_s has 7");
+  // motion_check section.
+  EXPECT_EQ(empty.config->motion_check.planner, "rrt_connect");
+  EXPECT_EQ(parseHardwareConfig("motion_check: {particles: 0}", "hw.yaml").error,
+            "hw.yaml: motion_check.particles must be >= 1");
+  EXPECT_EQ(parseHardwareConfig("motion_check: {hand_width_m: 0}", "hw.yaml").error,
+            "hw.yaml: motion_check.hand_width_m must be > 0");
+  EXPECT_NE(parseHardwareConfig("motion_check: {contact_gap_m: 0.02}", "hw.yaml")
+                .error.find("motion_check.contact_gap_m must be < motion_check.contact_tolerance_m"),
+            std::string::npos);
+  EXPECT_NE(parseHardwareConfig("motion_check: {particles: many}", "hw.yaml").error.find("motion_check.particles has the wrong type"),
+            std::string::npos);
 }
 
 }  // namespace

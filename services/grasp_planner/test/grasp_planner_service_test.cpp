@@ -235,6 +235,10 @@ TEST(GraspPlannerService, BadConfigExitsTwoNamingTheKey) {
   expectConfigRejected("wrong_type_path", "grasp_model: [a, b]\n", "grasp_model: expected a string");
   expectConfigRejected("bad_limit", "max_graph_nodes: 0\n", "max_graph_nodes: must be >= 1");
   expectConfigRejected("missing_model", "grasp_model: /nonexistent/model.yaml\n", "/nonexistent/model.yaml");
+  const std::string hw = tempDir("bad_motion_planner_hw") + "/hardware.yaml";
+  std::ofstream(hw) << "motion_check: {planner: astar}\n";
+  expectConfigRejected("bad_motion_planner", "hardware: " + hw + "\n",
+                       "motion_check.planner: 'astar' is not a motion planner (known: ");
 }
 
 TEST(GraspPlannerService, RelativeConfigPathsResolveAgainstTheConfigFile) {
