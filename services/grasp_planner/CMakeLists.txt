@@ -55,7 +55,8 @@ if(ECE_BUILD_TESTS)
   add_executable(grasp_bench bench/grasp_bench.cpp)
   target_link_libraries(grasp_bench PRIVATE ece_grasp_planner ece_convert_grasp ece_bus_fastdds)
   target_compile_definitions(grasp_bench PRIVATE
-    ECE_GRASP_PLANNER_SERVICE="$<TARGET_FILE:ece_grasp_planner_fastdds>")
-  add_dependencies(grasp_bench ece_grasp_planner_fastdds)
+    ECE_GRASP_PLANNER_SERVICE="$<TARGET_FILE:ece_grasp_planner_fastdds>"
+    ECE_MOTION_PLANNER_SERVICE="$<TARGET_FILE:ece_motion_planner_fastdds>")
+  add_dependencies(grasp_bench ece_grasp_planner_fastdds ece_motion_planner_fastdds)
   ece_warnings(grasp_bench)
 endif()

@@ -6,6 +6,9 @@
 // grasp_planner process (default: this build's ece_grasp_planner_fastdds), publishes the
 // same graph and times each GraspRequest -> GraspPlan over DDS:
 //   roundtrip_ms: Client::call() from publishing the request to holding the decoded reply
+// --check-motion [--motion-planner PATH] also starts a motion_planner process (default: this
+// build's ece_motion_planner_fastdds) and sets check_motion, so each reply includes the
+// approach/slide planning of the candidates tried ("trajectories": plans in the reply).
 // A median/p99 summary goes to stderr.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
@@ -18,6 +21,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,6 +32,8 @@ struct OverDds {
   std::string service = ECE_GRASP_PLANNER_SERVICE;
   int domain = 78;
   int warmup = 20;
+  bool check_motion = false;
+  std::string motion_planner = ECE_MOTION_PLANNER_SERVICE;
 };
 
 int runOverDds(const OverDds& o, int runs, int cardinality) {
@@ -38,6 +44,16 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
   if (!service.started()) {
     std::fprintf(stderr, "grasp_bench: cannot start %s\n", o.service.c_str());
     return 1;
+  }
+  std::unique_ptr<ece::test::ChildProcess> motion_planner;
+  if (o.check_motion) {
+    motion_planner = std::make_unique<ece::test::ChildProcess>(
+        o.motion_planner, std::vector<std::string>{"--domain", std::to_string(o.domain), "--log-level", "warn"},
+        std::vector<std::string>{}, log + ".motion_planner");
+    if (!motion_planner->started()) {
+      std::fprintf(stderr, "grasp_bench: cannot start %s\n", o.motion_planner.c_str());
+      return 1;
+    }
   }
   auto participant = ece::bus::createParticipant({.domain_id = o.domain, .name = "grasp_bench", .profile_file = ""});
   ece::bus::Publisher<ece::msg::EceGraph> graphs(*participant, ece::bus::topics::kEceGraph);
@@ -50,24 +66,27 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
   }
   const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
   graphs.publish(ece::convert::toMsg(graph));
-  const ece::msg::GraspRequest request = ece::convert::toMsg(ece::grasp::GraspRequest{});
-  // The graph travels on its own topic: wait until the service plans with it.
+  ece::grasp::GraspRequest domain_request;
+  domain_request.check_motion = o.check_motion;
+  const ece::msg::GraspRequest request = ece::convert::toMsg(domain_request);
+  // The graph travels on its own topic: wait until the service plans with it (and, with
+  // --check-motion, until it reaches the motion planner).
   bool ready = false;
-  for (const auto deadline = Clock::now() + 15s; !ready && Clock::now() < deadline;) {
-    auto rep = client.call(request, 2s);
-    ready = rep && rep->success();
+  for (const auto deadline = Clock::now() + 30s; !ready && Clock::now() < deadline;) {
+    auto rep = client.call(request, 10s);
+    ready = rep && rep->success() && (!o.check_motion || !rep->trajectories().empty());
     if (!ready) std::this_thread::sleep_for(20ms);
   }
   if (!ready) {
     std::fprintf(stderr, "grasp_bench: the service never planned with the bin graph (log: %s)\n", log.c_str());
     return 1;
   }
-  for (int i = 0; i < o.warmup; ++i) client.call(request, 2s);
+  for (int i = 0; i < o.warmup; ++i) client.call(request, 10s);
   std::vector<double> times;
   for (int run = 0; run < runs; ++run) {
     std::string error;
     const auto t0 = Clock::now();
-    const auto rep = client.call(request, 5s, &error);
+    const auto rep = client.call(request, 20s, &error);
     const auto t1 = Clock::now();
     const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const bool ok = rep && rep->success();
@@ -75,10 +94,11 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
     std::printf(
         "{\"bench\":\"grasp_roundtrip\",\"scene\":\"bin_picking_fig_6_14\",\"run\":%d,\"client_vendor\":\"%s\","
         "\"service\":\"%s\",\"nodes\":%zu,\"edges\":%zu,\"success\":%s,\"steps\":%zu,\"xml_bytes\":%zu,"
-        "\"roundtrip_ms\":%.6f}\n",
+        "\"check_motion\":%s,\"trajectories\":%zu,\"roundtrip_ms\":%.6f}\n",
         run, participant->vendor(), o.service.substr(o.service.find_last_of('/') + 1).c_str(), graph.nodes.size(),
         graph.edges.size(), ok ? "true" : "false", rep ? rep->strategy().steps().size() : 0,
-        rep ? rep->automaton_xml().size() : 0, rep ? ms : -1.0);
+        rep ? rep->automaton_xml().size() : 0, o.check_motion ? "true" : "false", rep ? rep->trajectories().size() : 0,
+        rep ? ms : -1.0);
     if (!rep) std::fprintf(stderr, "grasp_bench: run %d: %s\n", run, error.c_str());
   }
   std::fflush(stdout);
@@ -125,11 +145,15 @@ int main(int argc, char** argv) {
       dds.domain = std::atoi(next().c_str());
     } else if (a == "--warmup") {
       dds.warmup = std::atoi(next().c_str());
+    } else if (a == "--check-motion") {
+      dds.check_motion = true;
+    } else if (a == "--motion-planner") {
+      dds.motion_planner = next();
     } else {
       std::fprintf(stderr,
                    "usage: grasp_bench [--runs N] [--pile CARDINALITY] [--model YAML] [--hardware YAML]\n"
                    "       grasp_bench --over-dds [--runs N] [--pile CARDINALITY] [--service PATH] [--domain D] "
-                   "[--warmup W]\n");
+                   "[--warmup W] [--check-motion [--motion-planner PATH]]\n");
       return a == "--help" ? 0 : 2;
     }
   }
