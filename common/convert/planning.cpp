@@ -133,6 +133,8 @@ const std::map<std::string, ParamSetter>& scalarParams() {
       {"sphere_samples", intParam(&P::sphere_samples, 10000)},
       {"max_steer_steps", intParam(&P::max_steer_steps, 100000)},
       {"acceptance_runs", intParam(&P::acceptance_runs, 10000)},
+      {"belief_inflation", realParam(&P::belief_inflation)},
+      {"threads", intParam(&P::threads, 64)},  // PlannerParams::validate() has the real bound
       {"goal_space",
        [](P& p, double v) -> std::string {
          if (v != 0 && v != 1) return "must be 0 (joint) or 1 (tool)";
@@ -647,6 +649,8 @@ ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
   add("sphere_samples", p.sphere_samples);
   add("max_steer_steps", p.max_steer_steps);
   add("acceptance_runs", p.acceptance_runs);
+  add("belief_inflation", p.belief_inflation);
+  add("threads", p.threads);
   add("goal_space", p.goal_in_tool_space ? 1.0 : 0.0);
   for (Eigen::Index i = 0; i < p.sigma_init.size(); ++i) add("sigma_init[" + std::to_string(i) + "]", p.sigma_init[i]);
   for (Eigen::Index i = 0; i < p.sigma_motion.size(); ++i)

@@ -76,15 +76,18 @@ ValidationResult validatePolicy(const Policy& policy, PolicySimulator& sim, int 
   ValidationResult r;
   if (policy.empty() || runs <= 0) return r;
   belief::Rng rng(seed);
+  r.edge_failures.assign(policy.edges().size(), 0);
   for (int run = 0; run < runs; ++run) {
     ++r.runs;
     Eigen::VectorXd q = sim.sampleStart(rng);
     int node = policy.root();
     std::string failure;
+    int last_edge = -1;
     for (size_t step = 0; step <= policy.edges().size(); ++step) {
       const auto out = policy.outgoing(node);
       if (out.empty()) break;
       const auto& first = policy.edges()[static_cast<size_t>(out.front())];
+      last_edge = out.front();
       auto outcome = sim.execute(first.action, policy.nodes()[static_cast<size_t>(node)], q, rng);
       if (!outcome.ok) {
         failure = std::string(toString(first.action.type)) + ": " + outcome.failure;
@@ -101,10 +104,12 @@ ValidationResult validatePolicy(const Policy& policy, PolicySimulator& sim, int 
       node = next;
     }
     if (failure.empty() && !sim.reachedGoal(q)) failure = "goal not reached";
-    if (failure.empty())
+    if (failure.empty()) {
       ++r.successes;
-    else
+    } else {
       ++r.failures[failure];
+      if (last_edge >= 0) ++r.edge_failures[static_cast<size_t>(last_edge)];
+    }
   }
   return r;
 }

@@ -87,6 +87,9 @@ struct ValidationResult {
   int successes = 0;
   double success_rate() const { return runs ? static_cast<double>(successes) / runs : 0.0; }
   std::map<std::string, int> failures;  // reason -> count
+  // Failed runs per policy edge (index into Policy::edges()): the edge whose action failed
+  // or whose observation did not match; "goal not reached" counts on the last edge run.
+  std::vector<int> edge_failures;
 };
 
 // Replays the policy `runs` times from fresh start samples with fresh motion noise. At a

@@ -1,6 +1,11 @@
 #include "services/motion_planner/actions.hpp"
 
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
 
 namespace ece::motion_planner {
 
@@ -10,7 +15,9 @@ Eigen::VectorXd dampedSolve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, 
 }
 
 ActionSimulator::ActionSimulator(robot::CollisionChecker& checker, const PlannerParams& params)
-    : checker_(checker), params_(params), motion_{params.sigma_motion} {}
+    : checker_(checker), params_(params), motion_{params.sigma_motion} {
+  if (params_.threads > 1) worker_ = std::make_unique<Worker>(checker_, params_);
+}
 
 bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact) {
   if (contact.empty()) return true;
@@ -71,7 +78,7 @@ void ActionSimulator::bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eig
 
 ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a,
                                                                   const robot::ContactState& start_contact, double start_sqrt_trace,
-                                                                  belief::Rng* rng) {
+                                                                  belief::Rng* rng, double noise_scale) {
   using policy::ActionType;
   ParticleResult r;
   r.q = q0;
@@ -88,13 +95,19 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // Guarded travel cap: the start spread plus the motion noise accumulated over |dq|
   // (variance |dq| sigma_motion^2), times guard_overshoot.
   const double spread = std::sqrt(start_sqrt_trace * start_sqrt_trace + len * params_.sigma_motion.squaredNorm());
-  const double travel = guarded ? len + params_.guard_overshoot * spread + 2.0 * params_.delta_step : len;
+  // The margin covers the inflated belief that the planner checks (belief_inflation): a
+  // sentinel at k times a particle's deviation needs k times its extra travel.
+  const double margin = params_.guard_overshoot * std::max(1.0, params_.belief_inflation) * spread;
+  const double travel = guarded ? len + margin + 2.0 * params_.delta_step : len;
   const int steps = std::max(1, static_cast<int>(std::ceil(travel / params_.delta_step - 1e-9)));
   const double step_len = travel / steps;
   r.state = checker_.check(r.q);
   for (int k = 0; k < steps; ++k) {
     Eigen::VectorXd step = dir * step_len;
-    if (rng) step = motion_.perturb(step, *rng);
+    if (rng) {
+      const Eigen::VectorXd noisy = motion_.perturb(step, *rng);
+      step = noise_scale == 1.0 ? noisy : Eigen::VectorXd(step + noise_scale * (noisy - step));
+    }
     Eigen::VectorXd next = r.q + step;
     // Task projection; where contact cannot be restored (slid off an edge) the contact
     // state check below sees the change.
@@ -132,28 +145,187 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   return r;
 }
 
-ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng) {
-  BeliefResult out;
-  std::vector<Eigen::VectorXd> particles;
-  particles.reserve(static_cast<size_t>(b.size()));
-  std::vector<std::uint64_t> seeds(static_cast<size_t>(b.size()));
-  for (auto& s : seeds) s = rng();
-  robot::ContactState shared;
-  for (int i = 0; i < b.size(); ++i) {
-    belief::Rng prng(seeds[static_cast<size_t>(i)]);
-    auto r = simulateParticle(b.particles()[static_cast<size_t>(i)], a, b.contact(), b.sqrtTrace(), &prng);
-    if (!r.ok) {
-      out.failure = "particle " + std::to_string(i) + ": " + r.failure;
-      return out;
-    }
-    if (i == 0) {
-      shared = r.state.contact;
-    } else if (r.state.contact != shared) {
-      out.failure = "particles end in different contact states";
-      return out;
-    }
-    particles.push_back(std::move(r.q));
+Eigen::VectorXd ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale) {
+  const Eigen::VectorXd& q = b.particles()[static_cast<size_t>(i)];
+  Eigen::VectorXd s = b.mean() + params_.belief_inflation * scale.cwiseProduct(q - b.mean()).eval();
+  // Decision: in contact the spread normal to the surfaces is only the contact band, so the
+  // inflated start is projected back onto the belief's contact manifold (inflating the
+  // tangential spread only). Where that is impossible (the inflated start would lie beyond a
+  // surface's edge or inside another obstacle) the particle itself is used: the action that
+  // led here already checked its own sentinels against such contact changes.
+  if (!b.contact().empty() && !projectToContact(s, b.contact())) return q;
+  const auto st = checker_.check(s);
+  if (!st.valid() || st.contact != b.contact()) return q;
+  return s;
+}
+
+// The second thread of PlannerParams::threads = 2: its own collision checker (FCL objects
+// are not thread-safe) and a serial simulator on it; one job at a time.
+struct ActionSimulator::Worker {
+  robot::CollisionChecker checker;
+  ActionSimulator sim;
+  std::mutex m;
+  std::condition_variable cv;
+  std::function<void(ActionSimulator&)> job;
+  bool posted = false, finished = false, stop = false;
+  std::exception_ptr error;
+  std::thread thread;
+
+  Worker(const robot::CollisionChecker& c, const PlannerParams& p) : checker(c.clone()), sim(checker, serialParams(p)) {
+    thread = std::thread([this] { loop(); });
   }
+  ~Worker() {
+    {
+      std::lock_guard<std::mutex> l(m);
+      stop = true;
+    }
+    cv.notify_all();
+    thread.join();
+  }
+  static PlannerParams serialParams(PlannerParams p) {
+    p.threads = 1;
+    return p;
+  }
+  void loop() {
+    for (;;) {
+      std::function<void(ActionSimulator&)> j;
+      {
+        std::unique_lock<std::mutex> l(m);
+        cv.wait(l, [this] { return posted || stop; });
+        if (stop) return;
+        j = std::move(job);
+        posted = false;
+      }
+      std::exception_ptr e;
+      try {
+        j(sim);
+      } catch (...) {
+        e = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> l(m);
+        error = e;
+        finished = true;
+      }
+      cv.notify_all();
+    }
+  }
+  void post(std::function<void(ActionSimulator&)> j) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      job = std::move(j);
+      posted = true;
+      finished = false;
+    }
+    cv.notify_all();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> l(m);
+    cv.wait(l, [this] { return finished; });
+    if (error) std::rethrow_exception(error);
+  }
+};
+
+ActionSimulator::~ActionSimulator() = default;
+
+std::uint64_t ActionSimulator::workerQueries() const { return worker_ ? worker_->checker.queryCount() : 0; }
+
+void ActionSimulator::forEach(int begin, int end, const std::function<bool(ActionSimulator&, int)>& f) {
+  // Decision (determinism): with two threads the indices are split by parity and each thread
+  // stops only at its own first failure -- never because the other one failed -- so the work
+  // done (and the collision-query count) depends on the seed alone, not on timing.
+  if (!worker_ || end - begin < 2) {
+    for (int i = begin; i < end; ++i)
+      if (!f(*this, i)) return;
+    return;
+  }
+  worker_->post([&f, begin, end](ActionSimulator& s) {
+    for (int i = begin + 1; i < end; i += 2)
+      if (!f(s, i)) return;
+  });
+  std::exception_ptr mine;
+  try {
+    for (int i = begin; i < end; i += 2)
+      if (!f(*this, i)) break;
+  } catch (...) {
+    mine = std::current_exception();
+  }
+  worker_->wait();
+  if (mine) std::rethrow_exception(mine);
+}
+
+ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
+                                                       const Eigen::VectorXd* model_var) {
+  BeliefResult out;
+  const int n = b.size();
+  const bool sentinels = params_.belief_inflation > 1.0;
+  std::vector<std::uint64_t> seeds(static_cast<size_t>(sentinels ? 2 * n : n));
+  for (auto& s : seeds) s = rng();
+  std::vector<ParticleResult> res(static_cast<size_t>(n));
+  std::vector<char> done(static_cast<size_t>(n), 0);
+  // A particle fails the belief if its motion fails or it ends in another contact state than
+  // particle 0 (Alg. 2 validity).
+  auto run = [&](ActionSimulator& s, int i) {
+    belief::Rng prng(seeds[static_cast<size_t>(i)]);
+    auto& r = res[static_cast<size_t>(i)];
+    r = s.simulateParticle(b.particles()[static_cast<size_t>(i)], a, b.contact(), b.sqrtTrace(), &prng);
+    done[static_cast<size_t>(i)] = 1;
+    if (r.ok && i > 0 && r.state.contact != res[0].state.contact) {
+      r.ok = false;
+      r.failure = "contact differs";
+    }
+    return r.ok;
+  };
+  // Particle 0 alone first: most failing expansions fail for every particle, so this is the
+  // cheap reject before the other particles are spread over the threads.
+  run(*this, 0);
+  if (res[0].ok) forEach(1, n, run);
+  for (int i = 0; i < n; ++i) {
+    const auto& r = res[static_cast<size_t>(i)];
+    if (!done[static_cast<size_t>(i)] || r.ok) continue;
+    out.failure = r.failure == "contact differs" ? "particles end in different contact states"
+                                                 : "particle " + std::to_string(i) + ": " + r.failure;
+    return out;
+  }
+  const robot::ContactState shared = res[0].state.contact;
+  if (sentinels) {
+    // Per-joint scale of the particle deviations up to the model variance: the search keeps
+    // the beliefs whose random particle sets happened to fit (a corridor, a slide past an
+    // edge), so a node's sample spread is biased low; the model spread is not. Capped at 3
+    // so that one nearly collapsed joint is not blown up.
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(b.dim());
+    if (model_var && model_var->size() == b.dim())
+      for (int j = 0; j < b.dim(); ++j) {
+        const double v = b.covariance()(j, j);
+        if (v > 1e-12 && (*model_var)[j] > v) scale[j] = std::min(3.0, std::sqrt((*model_var)[j] / v));
+      }
+    std::vector<ParticleResult> sres(static_cast<size_t>(n));
+    std::vector<char> sdone(static_cast<size_t>(n), 0);
+    forEach(0, n, [&](ActionSimulator& s, int i) {
+      belief::Rng prng(seeds[static_cast<size_t>(n + i)]);
+      auto& r = sres[static_cast<size_t>(i)];
+      // Same travel cap as the executor (the node's own sqrt(tr Sigma)): a sentinel that
+      // needs more travel than a replay would get fails the action.
+      r = s.simulateParticle(s.sentinelStart(b, i, scale), a, b.contact(), b.sqrtTrace(), &prng, params_.belief_inflation);
+      sdone[static_cast<size_t>(i)] = 1;
+      if (r.ok && r.state.contact != shared) {
+        r.ok = false;
+        r.failure = "different contact state";
+      }
+      return r.ok;
+    });
+    for (int i = 0; i < n; ++i) {
+      const auto& r = sres[static_cast<size_t>(i)];
+      if (!sdone[static_cast<size_t>(i)] || r.ok) continue;
+      out.failure = "sentinel " + std::to_string(i) + ": " + r.failure;
+      return out;
+    }
+    out.sentinels.reserve(static_cast<size_t>(n));
+    for (auto& r : sres) out.sentinels.push_back(std::move(r.q));
+  }
+  std::vector<Eigen::VectorXd> particles;
+  particles.reserve(static_cast<size_t>(n));
+  for (auto& r : res) particles.push_back(std::move(r.q));
   out.belief = belief::Belief(std::move(particles), shared);
   out.valid = true;
   return out;

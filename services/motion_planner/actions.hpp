@@ -6,8 +6,8 @@
 // - CONNECT: straight joint-space line; any invalid step fails the particle.
 // - GUARDED_MOVE: CONNECT that stops at the first contact state different from the start
 //   (bisection on the penetrating step puts the particle within contact_tolerance). It keeps
-//   going past |dq| up to |dq| + guard_overshoot * sqrt(tr Sigma + |dq| |sigma_motion|^2)
-//   + 2 delta_step, so particles that started farther away still reach the surface: this is
+//   going past |dq| up to |dq| + guard_overshoot * max(1, belief_inflation) *
+//   sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step, so particles that started farther away still reach the surface: this is
 //   what collapses uncertainty. No contact event within that travel fails the particle.
 // - SLIDE: every step is followed by task projection onto the start contact manifold,
 //   q <- q + J_M^+ dx_distance with J_M = n^T J_p (Sec. 2.3); it ends after |dq| or when
@@ -19,13 +19,21 @@
 #include "common/robot/collision.hpp"
 #include "services/motion_planner/params.hpp"
 
+#include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 
 namespace ece::motion_planner {
 
 class ActionSimulator {
  public:
+  // With params.threads > 1 a second thread (with a clone of `checker`) propagates half of
+  // the particles; results are the same as with one thread.
   ActionSimulator(robot::CollisionChecker& checker, const PlannerParams& params);
+  ~ActionSimulator();
+  ActionSimulator(const ActionSimulator&) = delete;
+  ActionSimulator& operator=(const ActionSimulator&) = delete;
 
   struct ParticleResult {
     bool ok = false;
@@ -33,34 +41,50 @@ class ActionSimulator {
     robot::StateCheck state;
     std::string failure;
   };
-  // rng == nullptr simulates the nominal (noise-free) motion.
+  // rng == nullptr simulates the nominal (noise-free) motion. noise_scale multiplies the
+  // motion noise draws (sentinels, see PlannerParams::belief_inflation).
   ParticleResult simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a, const robot::ContactState& start_contact,
-                                  double start_sqrt_trace, belief::Rng* rng);
+                                  double start_sqrt_trace, belief::Rng* rng, double noise_scale = 1.0);
 
   struct BeliefResult {
     bool valid = false;
     belief::Belief belief;
+    // End configurations of the sentinel particles (PlannerParams::belief_inflation > 1).
+    std::vector<Eigen::VectorXd> sentinels;
     std::string failure;
   };
   // Propagates every particle (each with its own stream seeded from `rng`, so the result
   // does not depend on evaluation order) and applies the belief validity test of Alg. 2.
-  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng);
+  // With belief_inflation > 1 the sentinels must pass the same test (same contact state).
+  // model_var (optional, per joint): variance the belief should have at least (see
+  // Planner::TreeNode::model_var); the sentinels' spread is scaled up to it.
+  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng, const Eigen::VectorXd* model_var = nullptr);
 
   // Task projection of q onto the contact manifold of every (link, surface) pair of
   // `contact`; true if all pairs end within (0, contact_tolerance].
   bool projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact);
 
   robot::CollisionChecker& checker() { return checker_; }
+  // Collision queries made by the second thread's checker (0 with one thread).
+  std::uint64_t workerQueries() const;
   const PlannerParams& params() const { return params_; }
 
  private:
+  // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation).
+  Eigen::VectorXd sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale);
   // Bisection between a valid q_lo and an invalid q_hi (optionally re-projecting onto
   // `keep`), returning the last valid configuration and its state.
   void bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eigen::VectorXd q_hi, const robot::ContactState* keep);
 
+  // Calls f(simulator, i) for i in [begin, end) on up to two threads; a thread stops at its
+  // first false.
+  void forEach(int begin, int end, const std::function<bool(ActionSimulator&, int)>& f);
+
   robot::CollisionChecker& checker_;
   PlannerParams params_;
   belief::MotionModel motion_;
+  struct Worker;
+  std::unique_ptr<Worker> worker_;
 };
 
 // Damped least-squares pseudo-inverse solve: dq = A^T (A A^T + lambda^2 I)^-1 b.

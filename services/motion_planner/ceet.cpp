@@ -150,6 +150,7 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   int near = -1;
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < tree_.size(); ++i) {
+    if (tree_[i].pruned) continue;
     const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].p_tool - p).norm();
     if (c < best) {
       best = c;
@@ -159,9 +160,9 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
   const Steered st = steer(nb, p, R);  // line 3
   if (!st.moved) return -1;
-  auto r = sim_->simulate(nb, st.action, rng_);  // line 4
+  auto r = sim_->simulate(nb, st.action, rng_, &tree_[static_cast<size_t>(near)].model_var);  // line 4
   if (!r.valid || (r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
-  return addNode(std::move(r.belief), near, st.action);
+  return addNode(std::move(r.belief), near, st.action, std::move(r.sentinels));
 }
 
 bool CeetPlanner::solve(const Termination& termination) {

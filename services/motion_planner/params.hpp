@@ -34,13 +34,30 @@ struct PlannerParams {
   double robot_radius = 0.0;        // wavefront: clearance for the robot body around the tool point [m]
   int sphere_samples = 24;          // wavefront: candidate children per expanded sphere
   int max_steer_steps = 200;        // STEER iteration cap
-  // Acceptance test (extension, off by default): a candidate plan is replayed this many
-  // times with fresh noise before it is returned, and rejected (search continues) if fewer
-  // than acceptance_threshold of the replays succeed. N = 20 particles under-sample the
-  // tails of a belief, so plans that pass their own belief can still fail under noise.
-  int acceptance_runs = 0;
+  // Acceptance test (extension): a candidate plan is replayed this many times with fresh
+  // start samples and motion noise (the executor's model) before it is returned, and
+  // rejected if fewer than acceptance_threshold of the replays succeed; the search then
+  // continues without the edge where most replays failed (Planner::acceptCandidate). The
+  // belief's own validity test is optimistic twice over: N = 20 samples miss the tails, and
+  // the search keeps exactly those particle sets that happened to fit. 0: off.
+  int acceptance_runs = 100;
   double acceptance_threshold = 0.95;
-  double guard_overshoot = 3.0;     // guarded actions travel |dq| + overshoot * sqrt(tr Sigma) + 2 delta_step at most
+  // Conservative belief (extension, Sec. 3.1 leaves the particle approximation's quality
+  // open): every action is also simulated for "sentinel" particles, the N particles with
+  // their deviation from the mean (start offset and motion noise) scaled by this factor; an
+  // action is valid only if the sentinels are valid too and end in the belief's contact
+  // state, and a goal is reached only if they end in the goal region as well. N = 20
+  // samples under-represent the tails (the largest of 20 normal draws is ~1.9 sigma, a
+  // fresh sample exceeds it with ~3 % probability per direction); scaled by 2 the support
+  // reaches ~3.7 sigma. Sentinels are not part of the belief. <= 1: off.
+  double belief_inflation = 2.0;
+  // Guarded actions travel at most |dq| + overshoot * max(1, belief_inflation) *
+  // sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step.
+  double guard_overshoot = 3.0;
+  // Threads propagating a belief's particles (1 or 2; the CI machines have 2 cores). The
+  // plan does not depend on it (the collision-query count does: each thread stops only at
+  // its own first failure).
+  int threads = 2;
 
   // Returns an empty string when valid, otherwise the first problem, naming the field.
   std::string validate(int dof) const;

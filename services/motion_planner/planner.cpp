@@ -45,7 +45,7 @@ PlannerStats Planner::stats() const {
   PlannerStats s;
   s.iterations = iterations_;
   s.nodes = static_cast<long>(tree_.size());
-  s.collision_checks = checker_ ? checker_->queryCount() : 0;
+  s.collision_checks = (checker_ ? checker_->queryCount() : 0) + (sim_ ? sim_->workerQueries() : 0);
   return s;
 }
 
@@ -53,8 +53,20 @@ Eigen::Vector3d Planner::toolPosition(const Eigen::VectorXd& q) const {
   return problem_.model->linkPose(q, tool_).translation();
 }
 
-int Planner::addNode(belief::Belief b, int parent, policy::Action a) {
+int Planner::addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels) {
   TreeNode n;
+  n.sentinels = std::move(sentinels);
+  const int dof = b.dim();
+  Eigen::VectorXd sample_var(dof);
+  for (int j = 0; j < dof; ++j) sample_var[j] = b.covariance()(j, j);
+  if (parent < 0) {
+    n.model_var = params_.sigma_init.size() == dof ? params_.sigma_init.cwiseAbs2().cwiseMax(sample_var) : sample_var;
+  } else if (b.contact().empty() && a.dq.size() == dof) {
+    const auto& pv = tree_[static_cast<size_t>(parent)].model_var;
+    n.model_var = (pv + a.dq.norm() * params_.sigma_motion.cwiseAbs2()).cwiseMax(sample_var);
+  } else {
+    n.model_var = sample_var;
+  }
   n.p_tool = toolPosition(b.mean());
   n.belief = std::move(b);
   n.parent = parent;
@@ -79,6 +91,18 @@ bool Planner::inGoal(const belief::Belief& b) const {
   return true;
 }
 
+bool Planner::inGoal(const Eigen::VectorXd& q) const {
+  if (!params_.goal_in_tool_space) return (q - problem_.q_goal).norm() <= params_.epsilon_goal;
+  return (toolPosition(q) - toolPosition(problem_.q_goal)).norm() <= params_.epsilon_goal;
+}
+
+bool Planner::nodeInGoal(const TreeNode& n) const {
+  if (!inGoal(n.belief)) return false;
+  for (const auto& q : n.sentinels)
+    if (!inGoal(q)) return false;
+  return true;
+}
+
 double Planner::goalSpread(const belief::Belief& b) const {
   if (!params_.goal_in_tool_space) return b.maxDistanceTo(b.mean());
   const Eigen::Vector3d m = toolPosition(b.mean());
@@ -92,6 +116,7 @@ int Planner::nearestByConfiguration(const Eigen::VectorXd& q) const {
   int best = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < tree_.size(); ++i) {
+    if (tree_[i].pruned) continue;
     const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].belief.mean() - q).norm();
     if (c < best_cost) {
       best_cost = c;
@@ -103,7 +128,7 @@ int Planner::nearestByConfiguration(const Eigen::VectorXd& q) const {
 
 bool Planner::goalConnect(int from) {
   const auto& b = tree_[static_cast<size_t>(from)].belief;
-  if (inGoal(b)) {
+  if (nodeInGoal(tree_[static_cast<size_t>(from)])) {
     buildPolicy(from);
     return acceptCandidate(false);
   }
@@ -116,9 +141,11 @@ bool Planner::goalConnect(int from) {
   if (goalSpread(b) > params_.epsilon_goal) return false;
   const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
   if (!nominal.ok) return false;
-  auto r = sim_->simulate(b, a, rng_);
+  auto r = sim_->simulate(b, a, rng_, &tree_[static_cast<size_t>(from)].model_var);
   if (!r.valid || !inGoal(r.belief)) return false;
-  const int g = addNode(std::move(r.belief), from, a);
+  for (const auto& q : r.sentinels)
+    if (!inGoal(q)) return false;
+  const int g = addNode(std::move(r.belief), from, a, std::move(r.sentinels));
   buildPolicy(g);
   return acceptCandidate(true);
 }
@@ -128,7 +155,22 @@ bool Planner::acceptCandidate(bool goal_node_appended) {
   ProblemSimulator world(problem_);
   const auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
   if (v.success_rate() >= params_.acceptance_threshold) return true;
-  // Not robust enough: drop the goal node and keep searching.
+  // Not robust enough: drop the goal node and keep searching. Decision (extension): the
+  // edge where most replays failed is cut out of the search -- its target node and the
+  // subtree below it are pruned -- so that the planner does not offer the same weak edge
+  // again through another GOAL_CONNECT below it. A failing GOAL_CONNECT edge just goes with
+  // the dropped goal node.
+  int worst = -1;
+  for (size_t e = 0; e < v.edge_failures.size(); ++e)
+    if (worst < 0 || v.edge_failures[e] > v.edge_failures[static_cast<size_t>(worst)]) worst = static_cast<int>(e);
+  const bool worst_is_goal_edge = goal_node_appended && worst + 2 == static_cast<int>(policy_path_.size());
+  if (worst >= 0 && !worst_is_goal_edge) {
+    const int cut = policy_path_[static_cast<size_t>(worst) + 1];  // chain: edge i ends at policy node i + 1
+    tree_[static_cast<size_t>(cut)].pruned = true;
+    // Parents precede their children in tree_, so one pass marks the whole subtree.
+    for (size_t i = static_cast<size_t>(cut) + 1; i < tree_.size(); ++i)
+      if (tree_[i].parent >= 0 && tree_[static_cast<size_t>(tree_[i].parent)].pruned) tree_[i].pruned = true;
+  }
   if (goal_node_appended) tree_.pop_back();
   policy_ = policy::Policy();
   ++rejected_plans_;
@@ -138,6 +180,7 @@ bool Planner::acceptCandidate(bool goal_node_appended) {
 void Planner::buildPolicy(int goal_node) {
   std::vector<int> path;
   for (int n = goal_node; n >= 0; n = tree_[static_cast<size_t>(n)].parent) path.insert(path.begin(), n);
+  policy_path_ = path;
   policy_ = policy::Policy();
   for (size_t i = 0; i < path.size(); ++i) {
     const auto& n = tree_[static_cast<size_t>(path[i])];
@@ -168,16 +211,24 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   if ((a.type == policy::ActionType::kConnect || a.type == policy::ActionType::kSlide) && d > params_.range) dq *= params_.range / d;
   a.dq = dq;
   a.q_target = nb.mean() + dq;
-  auto r = sim_->simulate(nb, a, rng_);
+  auto r = sim_->simulate(nb, a, rng_, &tree_[static_cast<size_t>(near)].model_var);
   if (!r.valid) return -1;
   if ((r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
-  return addNode(std::move(r.belief), near, a);
+  return addNode(std::move(r.belief), near, a, std::move(r.sentinels));
 }
+
+namespace {
+// The executor replays one particle at a time: no second thread.
+PlannerParams serialParams(PlannerParams p) {
+  p.threads = 1;
+  return p;
+}
+}  // namespace
 
 ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
     : problem_(problem),
       checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance),
-      sim_(checker_, problem.params),
+      sim_(checker_, serialParams(problem.params)),
       tool_(problem.model->linkIndex(problem.tool_link)) {}
 
 Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
@@ -196,6 +247,7 @@ policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action&
 }
 
 bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) {
+  // Same metric as Planner::inGoal.
   if (!problem_.params.goal_in_tool_space) return (q - problem_.q_goal).norm() <= problem_.params.epsilon_goal;
   return (problem_.model->linkPose(q, tool_).translation() - problem_.model->linkPose(problem_.q_goal, tool_).translation()).norm() <=
          problem_.params.epsilon_goal;
@@ -221,6 +273,8 @@ std::string PlannerParams::validate(int dof) const {
   if (max_steer_steps < 1) return "max_steer_steps must be at least 1";
   if (!(guard_overshoot >= 0)) return "guard_overshoot must be non-negative";
   if (acceptance_runs < 0) return "acceptance_runs must be non-negative";
+  if (threads < 1 || threads > 2) return "threads must be 1 or 2";
+  if (!(belief_inflation >= 0) || !std::isfinite(belief_inflation)) return "belief_inflation must be non-negative";
   if (!(acceptance_threshold >= 0 && acceptance_threshold <= 1)) return "acceptance_threshold must be in [0, 1]";
   return "";
 }

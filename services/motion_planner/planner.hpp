@@ -75,11 +75,23 @@ class Planner {
     int parent = -1;
     policy::Action action;  // action from parent
     Eigen::Vector3d p_tool = Eigen::Vector3d::Zero();
+    // End configurations of the action's sentinel particles (PlannerParams::belief_inflation).
+    std::vector<Eigen::VectorXd> sentinels;
+    // Per-joint variance the belief has at least by the motion model: sigma_init^2 at the
+    // root, + |dq| sigma_motion^2 for every free-space edge; a contact node restarts from its
+    // sample variance (contact collapses spread in directions the model does not track).
+    Eigen::VectorXd model_var;
+    // Removed from the search: the acceptance test found the edge into this node (or one
+    // above it) unreliable. Nearest-neighbour queries skip pruned nodes.
+    bool pruned = false;
   };
-  int addNode(belief::Belief b, int parent, policy::Action a);
+  int addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels = {});
   Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
   Eigen::VectorXd sampleUniform();
   bool inGoal(const belief::Belief& b) const;
+  bool inGoal(const Eigen::VectorXd& q) const;
+  // inGoal for the node's particles and its sentinels (GOAL_CONNECT with margin).
+  bool nodeInGoal(const TreeNode& n) const;
   // Largest goal-metric distance of any particle from the belief's mean (spread).
   double goalSpread(const belief::Belief& b) const;
   // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
@@ -104,6 +116,7 @@ class Planner {
   long iterations_ = 0;
   std::string failure_;
   int rejected_plans_ = 0;
+  std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
 
  public:
   // Candidate plans rejected by the acceptance test (acceptance_runs > 0).

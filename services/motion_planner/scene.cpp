@@ -107,6 +107,8 @@ PlannerParams paramsFromNode(const YAML::Node& p, int dof_hint) {
   readScalar(p, "guard_overshoot", &out.guard_overshoot);
   readScalar(p, "acceptance_runs", &out.acceptance_runs);
   readScalar(p, "acceptance_threshold", &out.acceptance_threshold);
+  readScalar(p, "belief_inflation", &out.belief_inflation);
+  readScalar(p, "threads", &out.threads);
   // sigma_* may be a list (per joint) or one number for every joint.
   auto sigma = [&](const char* key) -> Eigen::VectorXd {
     const auto n = p[key];

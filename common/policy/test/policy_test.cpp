@@ -82,6 +82,10 @@ TEST(Policy, FailureReasonsAreReported) {
   const auto r = policy::validatePolicy(p, world, 10, 1);
   EXPECT_EQ(r.successes, 0);
   EXPECT_EQ(r.failures.at("goal not reached"), 10);
+  // Failures are also counted per edge ("goal not reached" on the last edge run).
+  EXPECT_EQ(r.edge_failures, std::vector<int>{10});
+  const auto g = policy::validatePolicy(p, world, 0, 1);
+  EXPECT_TRUE(g.edge_failures.empty());
   policy::ActionType t;
   EXPECT_TRUE(policy::actionTypeFromString("GUARDED_SLIDE", &t));
   EXPECT_EQ(t, policy::ActionType::kGuardedSlide);

@@ -64,8 +64,11 @@ int main(int argc, char** argv) {
     if (validate > 0 && r.solved()) {
       const auto v = mp::validatePlan(req, r.policy, validate, req.seed * 7919 + 17);
       j["validated_success"] = v.success_rate();
-      if (verbose)
+      if (verbose) {
         for (const auto& [why, n] : v.failures) std::cerr << "  validation failure x" << n << ": " << why << "\n";
+        for (size_t e = 0; e < v.edge_failures.size(); ++e)
+          if (v.edge_failures[e] > 0) std::cerr << "  failures at edge " << e << ": " << v.edge_failures[e] << "\n";
+      }
     }
     else if (validate > 0)
       j["validated_success"] = 0.0;

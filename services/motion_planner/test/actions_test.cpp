@@ -125,6 +125,62 @@ TEST(Actions, SimulationIsDeterministicForASeed) {
   for (int i = 0; i < 20; ++i) EXPECT_EQ(r0.belief.particles()[static_cast<size_t>(i)], r1.belief.particles()[static_cast<size_t>(i)]);
 }
 
+TEST(Actions, SentinelsRejectAMotionThatOnlyTheSampledParticlesSurvive) {
+  // Three particles 0.06 apart in x beside the wall (-x face at x = 1, tip radius 0.05): a
+  // noise-free 0.05 step right keeps every particle free (outermost tip at 0.96), but the
+  // belief inflated by 2 (outermost at 0.92 + 0.05) touches the wall.
+  World w;
+  w.params.sigma_motion = Eigen::Vector2d::Zero();
+  belief::Belief b({Eigen::Vector2d(0.74, 1.0), Eigen::Vector2d(0.8, 1.0), Eigen::Vector2d(0.86, 1.0)});
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  const auto step = w.action(ActionType::kConnect, 0.05, 0.0);
+  for (int threads : {1, 2}) {
+    w.params.threads = threads;
+    w.params.belief_inflation = 0.0;
+    belief::Rng rng(3);
+    ActionSimulator plain(w.checker, w.params);
+    const auto r0 = plain.simulate(b, step, rng);
+    EXPECT_TRUE(r0.valid) << r0.failure;
+    EXPECT_TRUE(r0.sentinels.empty());
+    w.params.belief_inflation = 2.0;
+    ActionSimulator conservative(w.checker, w.params);
+    const auto r1 = conservative.simulate(b, step, rng);
+    EXPECT_FALSE(r1.valid);
+    EXPECT_NE(r1.failure.find("sentinel"), std::string::npos) << r1.failure;
+    // Away from the wall the sentinels pass and are returned (one per particle).
+    const auto r2 = conservative.simulate(b, w.action(ActionType::kConnect, -0.3, 0.0), rng);
+    ASSERT_TRUE(r2.valid) << r2.failure;
+    ASSERT_EQ(r2.sentinels.size(), 3u);
+    EXPECT_NEAR(r2.sentinels[2][0], 0.8 - 0.3 + 2 * 0.06, 1e-9);
+  }
+}
+
+TEST(Actions, TwoThreadsGiveTheSameBeliefAsOne) {
+  World w;
+  auto b0 = [&] {
+    belief::Rng rng(21);
+    return belief::sampleInitialBelief(Eigen::Vector2d(0.0, 0.6), w.params.sigma_init, 20, rng);
+  }();
+  std::vector<motion_planner::ActionSimulator::BeliefResult> out;
+  std::vector<std::uint64_t> queries;
+  for (int threads : {1, 2}) {
+    auto params = w.params;
+    params.threads = threads;
+    robot::CollisionChecker checker = w.checker.clone();
+    ActionSimulator sim(checker, params);
+    belief::Rng rng(4);
+    out.push_back(sim.simulate(b0, w.action(ActionType::kGuardedMove, 0.0, -0.55), rng));
+    out.push_back(sim.simulate(b0, w.action(ActionType::kConnect, 2.0, 0.0), rng));  // into the wall: fails
+    queries.push_back(checker.queryCount() + sim.workerQueries());
+  }
+  ASSERT_TRUE(out[0].valid && out[2].valid);
+  EXPECT_EQ(out[0].belief.particles(), out[2].belief.particles());
+  EXPECT_EQ(out[0].sentinels, out[2].sentinels);
+  EXPECT_FALSE(out[1].valid);
+  EXPECT_EQ(out[1].failure, out[3].failure);
+  EXPECT_GT(queries[0], 0u);
+}
+
 TEST(Actions, TaskProjectionKeepsContactOnTheRealIiwa) {
   // All iiwa links sense contact here so only the projected pair matters. Place a table just
   // below the lowest point of link 7 at a bent-down configuration, slide the joints a

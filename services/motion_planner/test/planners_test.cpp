@@ -68,6 +68,31 @@ TEST(Planners, BeliefPlansSurviveNoiseAndMeanOnlyPlansDoNot) {
   EXPECT_LE(v_rrt.success_rate(), 0.1);
 }
 
+// Issue 3 acceptance on the small scene: the returned plan succeeds in >= 95 % of 200 fresh
+// replays (new start samples, new motion noise). Without the conservative belief
+// (belief_inflation) and the acceptance test, CERRT plans here replay at ~0.85-0.97.
+TEST(Planners, BeliefPlansValidateAtLeast95PercentUnderTheScenesNoise) {
+  for (const std::string planner : {"cerrt", "ceet_b"})
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      auto req = mp::test::smallGripperRequest(planner, seed);
+      const auto r = mp::planMotion(req);
+      ASSERT_TRUE(r.solved()) << planner << " seed " << seed << ": " << r.error;
+      const auto v = mp::validatePlan(req, r.policy, 200, 1000 + seed);
+      EXPECT_GE(v.success_rate(), 0.95) << planner << " seed " << seed;
+    }
+}
+
+TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
+  auto req = mp::test::smallGripperRequest("ceet_b", 5);
+  req.params.threads = 1;
+  const auto a = mp::planMotion(req);
+  req.params.threads = 2;
+  const auto b = mp::planMotion(req);
+  ASSERT_TRUE(a.solved() && b.solved());
+  ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
+  for (size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+}
+
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
   const auto req = mp::test::smallGripperRequest("cet", 1);
   mp::PlanningProblem p;
@@ -183,6 +208,12 @@ TEST_P(RealArm, PlansAboveATable) {
   req.params.min_sphere_radius = 0.05;
   // Every link may touch the table (the arm only needs to be valid, not to exploit contact).
   for (const auto& l : model.links()) req.sensing_links.push_back(l.name);
+  // Joints with a tiny range (the Panda's 4 cm finger slides) are not moved by these plans:
+  // no noise on them (Table 3.1 likewise gives the WAM's last joint sigma_motion = 0).
+  // With 5 mm noise they would leave their limits in a good share of the replays, which the
+  // acceptance test (on by default) rightly rejects.
+  for (int j = 0; j < n; ++j)
+    if (model.upperLimits()[j] - model.lowerLimits()[j] < 0.1) req.params.sigma_init[j] = req.params.sigma_motion[j] = 0.0;
   const auto r = mp::planMotion(req);
   ASSERT_TRUE(r.solved()) << r.error;
   EXPECT_LE((r.policy.nodes().back().mean - req.q_goal).norm(), req.params.epsilon_goal);
