@@ -42,8 +42,10 @@ class RawType final : public dds::TopicDataType {
  public:
   explicit RawType(const std::string& name) {
     setName(name.c_str());
-    // Initial payload size; PREALLOCATED_WITH_REALLOC lets payloads grow past it.
-    m_typeSize = 4 + 4096;
+    // Initial payload size; PREALLOCATED_WITH_REALLOC lets payloads grow past it. Keep it
+    // small: with 4 + 4096 a 100 B round trip took 14-25 us longer than with fastddsgen's
+    // type support (bus_bench), with 4 + 252 it is within 1-4 % of it.
+    m_typeSize = 4 + 252;
     m_isGetKeyDefined = false;
   }
   bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
