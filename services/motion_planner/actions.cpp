@@ -171,7 +171,7 @@ struct ActionSimulator::Worker {
   std::exception_ptr error;
   std::thread thread;
 
-  Worker(const robot::CollisionChecker& c, const PlannerParams& p) : checker(c.clone()), sim(checker, serialParams(p)) {
+  Worker(const robot::CollisionChecker& c, const PlannerParams& p) : checker(c.clone()), sim(checker, p.serial()) {
     thread = std::thread([this] { loop(); });
   }
   ~Worker() {
@@ -181,10 +181,6 @@ struct ActionSimulator::Worker {
     }
     cv.notify_all();
     thread.join();
-  }
-  static PlannerParams serialParams(PlannerParams p) {
-    p.threads = 1;
-    return p;
   }
   void loop() {
     for (;;) {

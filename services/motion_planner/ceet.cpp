@@ -11,6 +11,8 @@
 //   samples then cover the sphere, which is what Sec. 3.2.3 describes.
 // - A sphere is "unvisited" until a valid belief's mean tool frame lies in it; reaching any
 //   unvisited sphere of the sequence (the next or a later one) moves s there (line 13).
+//   Backtracking from s marks s and the spheres after it unvisited again (see solve()).
+// - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
 #include "services/motion_planner/planners.hpp"
 
 #include <cmath>
@@ -55,7 +57,14 @@ CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen:
   const auto& model = problem_.model;
   const Eigen::VectorXd q_near = near.mean();
   const robot::ContactState& c0 = near.contact();
-  const double eps_pos = params_.epsilon_position > 0 ? params_.epsilon_position : params_.delta_step;
+  // Decision (Table 3.1 gives no epsilon_position): default min(delta_step, min_sphere_radius / 2).
+  // STEER's target is a sample near a sphere of radius >= min_sphere_radius; a stop precision
+  // coarser than that returns without moving whenever a node's tool frame is within
+  // delta_step of the sample (delta_step is a joint step, not a tool distance). On the WAM
+  // (delta_step 0.05, spheres of 3-7 cm at the deepening) 38-74 % of all EXPANDs did nothing,
+  // which only grew beta and drove the backtracking.
+  const double eps_pos = params_.epsilon_position > 0 ? params_.epsilon_position
+                                                      : std::min(params_.delta_step, 0.5 * params_.min_sphere_radius);
   const bool use_rot = params_.orientation_weight > 0;
   std::vector<int> rows;
   for (int i = 0; i < 3; ++i)
@@ -210,6 +219,14 @@ bool CeetPlanner::solve(const Termination& termination) {
       if (r_next * std::pow(1.0 + params_.alpha, k_s) >= r_next + r_s) {
         k_s = 0;
         if (backtrack_) {
+          // Decision: backtracking re-opens s and the spheres after it. After the backtrack
+          // Alg. 2 samples toward s_next = the sphere it was stuck in; if that stayed
+          // "visited", new beliefs entering it would never count as progress, beta would run
+          // out again and the planner cascaded back to the first sphere (WAM: from the
+          // deepening's entrance to sphere 0 within 30 s, thousands of nodes near the start).
+          // Re-entering s with a new belief makes it current again ("combing through the
+          // haystack multiple times", Sec. 3.3.2).
+          for (size_t i = static_cast<size_t>(s); s > 0 && i < visited_.size(); ++i) visited_[i] = false;
           s = std::max(0, s - 1);  // parent of s in the sequence
           ++backtracks_;
         } else {

@@ -26,7 +26,7 @@ struct PlannerParams {
   double goal_bias = 0.1;           // CERRT/CET/RRTConnect: P(sample = q_goal) (thesis: 10 %)
   double range = 1.0;               // max joint-space length of CONNECT / SLIDE extensions
   double epsilon_ec = 0.05;         // wavefront: surfaces within r_s + epsilon_ec of a sphere are its ECs [m]
-  double epsilon_position = 0.0;    // STEER stop precision [m]; 0 -> delta_step
+  double epsilon_position = 0.0;    // STEER stop precision [m]; 0 -> min(delta_step, min_sphere_radius / 2)
   double epsilon_angle = 0.2;       // STEER: |n x potential| below this breaks contact (CONNECT) [-]
   double singularity_threshold = 1e-4;  // STEER: sqrt(det(J J^T)) below this is singular
   double orientation_weight = 0.0;  // STEER: weight of the orientation error (0: position only)
@@ -58,6 +58,13 @@ struct PlannerParams {
   // plan does not depend on it (the collision-query count does: each thread stops only at
   // its own first failure).
   int threads = 2;
+
+  // The same parameters for one thread (the executor, and the second thread's own simulator).
+  PlannerParams serial() const {
+    PlannerParams p = *this;
+    p.threads = 1;
+    return p;
+  }
 
   // Returns an empty string when valid, otherwise the first problem, naming the field.
   std::string validate(int dof) const;

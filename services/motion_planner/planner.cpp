@@ -217,18 +217,10 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   return addNode(std::move(r.belief), near, a, std::move(r.sentinels));
 }
 
-namespace {
-// The executor replays one particle at a time: no second thread.
-PlannerParams serialParams(PlannerParams p) {
-  p.threads = 1;
-  return p;
-}
-}  // namespace
-
 ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
     : problem_(problem),
       checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance),
-      sim_(checker_, serialParams(problem.params)),
+      sim_(checker_, problem.params.serial()),  // the executor replays one particle at a time
       tool_(problem.model->linkIndex(problem.tool_link)) {}
 
 Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
