@@ -1,12 +1,15 @@
 #pragma once
 // Helpers for service integration tests built with ece_service_test (cmake/EceHelpers.cmake),
 // which defines ECE_SERVICE_BIN (the service binary under test) and ECE_CLIENT_VENDOR.
+#include "common/bus/bus.hpp"
 #include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,17 @@ inline std::unique_ptr<ChildProcess> startService(const std::string& service, in
                                           freshTempDir(service, name + "_log") + "/service.log");
   EXPECT_TRUE(p->started());
   return p;
+}
+
+// The service's heartbeat (within 5 s) names `process` and the service's vendor, which is
+// not the client's: the test really crosses vendors.
+inline void expectHeartbeatFromOtherVendor(ece::bus::Subscriber<ece::msg::Heartbeat>& heartbeats,
+                                           const std::string& process, const std::string& client_vendor) {
+  std::optional<ece::msg::Heartbeat> hb;
+  for (int i = 0; i < 50 && !(hb && hb->process() == process); ++i) hb = heartbeats.takeFor(std::chrono::milliseconds(100));
+  ASSERT_TRUE(hb && hb->process() == process);
+  EXPECT_EQ(hb->vendor(), ECE_SERVICE_VENDOR);
+  EXPECT_NE(hb->vendor(), client_vendor);
 }
 
 }  // namespace ece::test

@@ -122,12 +122,7 @@ TEST(GraspPlannerService, CrossVendorPlansTheBinGraph) {
   EXPECT_TRUE(ece::fromXml(rep.automaton_xml()).automaton.has_value());
   EXPECT_EQ(ece::toXml(got->automaton), rep.automaton_xml());
 
-  // The other side really is the other vendor.
-  std::optional<ece::msg::Heartbeat> hb;
-  for (int i = 0; i < 50 && !(hb && hb->process() == "grasp_planner"); ++i) hb = heartbeats.takeFor(100ms);
-  ASSERT_TRUE(hb && hb->process() == "grasp_planner");
-  EXPECT_EQ(hb->vendor(), ECE_SERVICE_VENDOR);
-  EXPECT_NE(hb->vendor(), std::string(peer.participant->vendor()));
+  ece::test::expectHeartbeatFromOtherVendor(heartbeats, "grasp_planner", peer.participant->vendor());
 }
 
 TEST(GraspPlannerService, BadInputGetsReasonsAndServiceKeepsServing) {

@@ -174,12 +174,7 @@ TEST(MotionPlannerService, CrossVendorPlansGraspingPomdpDeterministically) {
   ASSERT_TRUE(other.success()) << other.error();
   EXPECT_NE(other.policy().nodes()[1].belief().mean().q(), p.nodes()[1].belief().mean().q());
 
-  // The other side really is the other vendor.
-  std::optional<ece::msg::Heartbeat> hb;
-  for (int i = 0; i < 50 && !(hb && hb->process() == "motion_planner"); ++i) hb = heartbeats.takeFor(100ms);
-  ASSERT_TRUE(hb && hb->process() == "motion_planner");
-  EXPECT_EQ(hb->vendor(), ECE_SERVICE_VENDOR);
-  EXPECT_NE(hb->vendor(), std::string(peer.participant->vendor()));
+  ece::test::expectHeartbeatFromOtherVendor(heartbeats, "motion_planner", peer.participant->vendor());
 }
 
 TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
