@@ -34,6 +34,27 @@ inline std::unique_ptr<ChildProcess> startService(const std::string& service, in
   return p;
 }
 
+// True once `client` gets any reply to `ping` (20 tries of 500 ms). Matched both ways is not
+// yet "replies reach us": the server's reply writer may match our reader a moment later.
+template <class Req, class Rep>
+bool answersPing(ece::bus::Client<Req, Rep>& client, const Req& ping) {
+  bool answered = false;
+  for (int i = 0; i < 20 && !answered; ++i) answered = client.call(ping, std::chrono::milliseconds(500)).has_value();
+  return answered;
+}
+
+// The next Health message from `source` whose text contains `needle`, within `timeout`.
+inline std::optional<ece::msg::Health> waitHealth(ece::bus::Subscriber<ece::msg::Health>& health,
+                                                  const std::string& source, const std::string& needle,
+                                                  std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto h = health.takeFor(std::chrono::milliseconds(100));
+    if (h && h->source() == source && h->message().find(needle) != std::string::npos) return h;
+  }
+  return std::nullopt;
+}
+
 // The service's heartbeat (within 5 s) names `process` and the service's vendor, which is
 // not the client's: the test really crosses vendors.
 inline void expectHeartbeatFromOtherVendor(ece::bus::Subscriber<ece::msg::Heartbeat>& heartbeats,

@@ -52,9 +52,7 @@ struct Peer {
     ASSERT_TRUE(graphs.waitForSubscribers(1, 20s)) << service.output();
     ece::msg::GraspRequest ping = defaultRequest();
     ping.object_type("connection_check");
-    bool answered = false;
-    for (int i = 0; i < 20 && !answered; ++i) answered = client.call(ping, 500ms).has_value();
-    ASSERT_TRUE(answered) << service.output();
+    ASSERT_TRUE(ece::test::answersPing(client, ping)) << service.output();
   }
   ece::msg::GraspPlan call(const ece::msg::GraspRequest& req) {
     std::string error;
@@ -74,14 +72,8 @@ struct Peer {
     } while (std::chrono::steady_clock::now() < deadline);
     return rep;
   }
-  // The next Health message from `source` whose text contains `needle`.
   std::optional<ece::msg::Health> waitHealth(const std::string& source, const std::string& needle) {
-    const auto deadline = std::chrono::steady_clock::now() + 15s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      auto h = health.takeFor(100ms);
-      if (h && h->source() == source && h->message().find(needle) != std::string::npos) return h;
-    }
-    return std::nullopt;
+    return ece::test::waitHealth(health, source, needle, 15s);
   }
 
   std::shared_ptr<ece::bus::Participant> participant;

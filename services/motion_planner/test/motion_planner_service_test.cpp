@@ -60,10 +60,7 @@ struct Peer {
   // request that is rejected at once until one reply comes back.
   void connect(ChildProcess& service) {
     ASSERT_TRUE(client.waitForServer(20s)) << service.output();
-    ece::msg::PlanRequest ping = sceneRequest("connection_check");
-    bool answered = false;
-    for (int i = 0; i < 20 && !answered; ++i) answered = client.call(ping, 500ms).has_value();
-    ASSERT_TRUE(answered) << service.output();
+    ASSERT_TRUE(ece::test::answersPing(client, sceneRequest("connection_check"))) << service.output();
   }
   ece::msg::PlanResult call(const ece::msg::PlanRequest& req, std::chrono::milliseconds timeout = 30s) {
     std::string error;
@@ -72,12 +69,7 @@ struct Peer {
     return rep.value_or(ece::msg::PlanResult{});
   }
   std::optional<ece::msg::Health> waitHealth(const std::string& source, const std::string& needle) {
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      auto h = health.takeFor(100ms);
-      if (h && h->source() == source && h->message().find(needle) != std::string::npos) return h;
-    }
-    return std::nullopt;
+    return ece::test::waitHealth(health, source, needle, 10s);
   }
 
   std::shared_ptr<ece::bus::Participant> participant;
