@@ -17,21 +17,27 @@
 namespace ece::robot {
 namespace {
 const char* kFaceNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+// How far outside a box's extent along an axis a point may lie and still count as over
+// the face (numerical slack of FCL's nearest points) [m].
+constexpr double kEdgeSlack = 1e-6;
 
 // Face of a box nearest to a point outside (or on) it: the axis along which the point
 // lies farthest outside the box. Robust at edges because it uses the robot-side point.
+// -1 when the point lies outside the box along two or more axes: the robot touches only an
+// edge or a corner of the box (see CollisionChecker::check).
 int boxFace(const Obstacle& o, const Eigen::Vector3d& p_W) {
   const Eigen::Vector3d p_O = o.X_WO.inverse() * p_W;
-  int best = 0;
+  int best = 0, outside = 0;
   double best_out = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     const double out = std::abs(p_O[i]) - 0.5 * o.size[i];
+    if (out > kEdgeSlack) ++outside;
     if (out > best_out) {
       best_out = out;
       best = 2 * i + (p_O[i] < 0 ? 1 : 0);
     }
   }
-  return best;
+  return outside >= 2 ? -1 : best;
 }
 }  // namespace
 
@@ -123,10 +129,12 @@ struct CollisionChecker::Impl {
       auto it = q->hits->find(key);
       if (it == q->hits->end() || it->second.distance > res.min_distance) {
         const Obstacle& o = q->self->env_.obstacles[static_cast<size_t>(obstacle)];
+        const int face = o.kind == Obstacle::Kind::kPlane ? 4 : boxFace(o, res.nearest_points[0]);
+        if (face < 0) return false;  // edge or corner touch: not a contact (see check())
         Contact c;
         c.link = q->link;
         c.p_robot_W = res.nearest_points[0];
-        c.surface = obstacle * 6 + (o.kind == Obstacle::Kind::kPlane ? 4 : boxFace(o, c.p_robot_W));
+        c.surface = obstacle * 6 + face;
         c.normal_W = q->self->env_.surfaceNormal(c.surface);
         c.distance = res.min_distance;
         (*q->hits)[key] = c;

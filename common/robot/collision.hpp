@@ -82,6 +82,11 @@ class CollisionChecker {
   CollisionChecker& operator=(const CollisionChecker&) = delete;
   CollisionChecker clone() const;
 
+  // Validity and contact state of q. A link within the contact tolerance of a box only at
+  // its edge or corner (the link's closest point lies outside the box along two or more
+  // axes) is not in contact: such a touch has no face normal to exploit, and which face it
+  // would be labelled with flips with tolerance-sized noise (a finger sliding off a shelf's
+  // edge). Penetration is still penetration.
   StateCheck check(const Eigen::VectorXd& q);
   bool isValid(const Eigen::VectorXd& q) { return check(q).valid(); }
   // Signed-free distance (clamped at 0 on penetration, then *penetrating = true) from `link`

@@ -19,6 +19,16 @@ ActionSimulator::ActionSimulator(robot::CollisionChecker& checker, const Planner
   if (params_.threads > 1) worker_ = std::make_unique<Worker>(checker_, params_);
 }
 
+namespace {
+// True when the separation from the surface's closest point to the link's closest point is
+// not along the face normal: the link lies beyond the face's edge, not above the face.
+bool leftFace(const Eigen::Vector3d& p_robot, const Eigen::Vector3d& p_env, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d sep = p_robot - p_env;
+  const double len = sep.norm();
+  return len > 1e-9 && std::abs(sep.dot(n)) < 0.9 * len;
+}
+}  // namespace
+
 bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact) {
   if (contact.empty()) return true;
   const double tol = checker_.contactTolerance();
@@ -36,6 +46,14 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
       bool pen = false;
       Eigen::Vector3d pr, pe;
       const double d = checker_.linkSurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen);
+      const Eigen::Vector3d n = checker_.environment().surfaceNormal(c.surface);
+      if (!pen && leftFace(pr, pe, n)) {
+        // The link has moved past the face's edge (slid off): this pair cannot be restored
+        // by moving along the normal, so it no longer constrains the projection.
+        A.row(i).setZero();
+        dg[i] = 0.0;
+        continue;
+      }
       if (!pen) p_robot[static_cast<size_t>(i)] = pr;
       // Desired change of the gap along the outward normal: out of a penetration by one
       // tolerance, otherwise onto the middle of the contact band.
@@ -44,7 +62,6 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
       dg[i] = pen ? tol * std::pow(2.0, pen_count[static_cast<size_t>(i)]++) : target_gap - d;
       if (!pen) pen_count[static_cast<size_t>(i)] = 0;
       if (pen || d > tol) converged = false;
-      const Eigen::Vector3d n = checker_.environment().surfaceNormal(c.surface);
       const Eigen::MatrixXd J = checker_.model().jacobianAtPoint(q, c.link, p_robot[static_cast<size_t>(i)]);
       A.row(i) = n.transpose() * J.topRows<3>();
     }
@@ -55,8 +72,10 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
   }
   for (const auto& c : contact.contacts) {
     bool pen = false;
-    const double d = checker_.linkSurfaceDistance(q, c.link, c.surface, nullptr, nullptr, &pen);
-    if (pen || d > tol) return false;
+    Eigen::Vector3d pr, pe;
+    const double d = checker_.linkSurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen);
+    if (pen) return false;
+    if (d > tol && !leftFace(pr, pe, checker_.environment().surfaceNormal(c.surface))) return false;
   }
   return true;
 }
@@ -101,14 +120,21 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   const double travel = guarded ? len + margin + 2.0 * params_.delta_step : len;
   const int steps = std::max(1, static_cast<int>(std::ceil(travel / params_.delta_step - 1e-9)));
   const double step_len = travel / steps;
+  // Decision (motion model): the noise of thesis Sec. 2.5 is drawn once per action, for the
+  // commanded displacement: dq_hat = dq + N(0, sqrt(|dq|) sigma_motion). The particle then
+  // moves along the straight line of dq_hat (guarded actions keep that direction and rate
+  // beyond |dq|), simulated in steps of delta_step for collisions and contact events. Drawing
+  // per delta_step instead gives the same end variance but a random walk whose step noise
+  // (sqrt(delta_step) sigma = 0.045 for the 2-DOF scenes) is as large as the step itself:
+  // no particle could leave a surface at less than ~45 degrees without penetrating it.
+  Eigen::VectorXd rate = dir;  // displacement per unit of commanded travel
+  if (rng) {
+    const Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;
+    rate = dir + (noise_scale * noise) / len;
+  }
   r.state = checker_.check(r.q);
   for (int k = 0; k < steps; ++k) {
-    Eigen::VectorXd step = dir * step_len;
-    if (rng) {
-      const Eigen::VectorXd noisy = motion_.perturb(step, *rng);
-      step = noise_scale == 1.0 ? noisy : Eigen::VectorXd(step + noise_scale * (noisy - step));
-    }
-    Eigen::VectorXd next = r.q + step;
+    Eigen::VectorXd next = r.q + rate * step_len;
     // Task projection; where contact cannot be restored (slid off an edge) the contact
     // state check below sees the change.
     if (sliding) projectToContact(next, start_contact);
@@ -145,18 +171,31 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   return r;
 }
 
-Eigen::VectorXd ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale) {
+bool ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out) {
   const Eigen::VectorXd& q = b.particles()[static_cast<size_t>(i)];
   Eigen::VectorXd s = b.mean() + params_.belief_inflation * scale.cwiseProduct(q - b.mean()).eval();
-  // Decision: in contact the spread normal to the surfaces is only the contact band, so the
-  // inflated start is projected back onto the belief's contact manifold (inflating the
-  // tangential spread only). Where that is impossible (the inflated start would lie beyond a
-  // surface's edge or inside another obstacle) the particle itself is used: the action that
-  // led here already checked its own sentinels against such contact changes.
-  if (!b.contact().empty() && !projectToContact(s, b.contact())) return q;
-  const auto st = checker_.check(s);
-  if (!st.valid() || st.contact != b.contact()) return q;
-  return s;
+  if (b.contact().empty()) {
+    // Decision: an inflated free-space start inside an obstacle (or in contact) means the
+    // belief is too close to it for its spread -- a fresh sample lies there with the
+    // probability the sentinels stand for -- so every action from it fails.
+    const auto st = checker_.check(s);
+    if (!st.valid() || !st.contact.empty()) return false;
+    *out = std::move(s);
+    return true;
+  }
+  // In contact the spread normal to the surfaces is only the contact band, so the inflated
+  // start is projected back onto the belief's contact manifold (inflating the tangential
+  // spread only). Where that is impossible (the inflated start would lie beyond a surface's
+  // edge or inside another obstacle) the particle itself is used: the action that led here
+  // already checked its own sentinels against such contact changes.
+  *out = s;
+  if (!projectToContact(*out, b.contact())) {
+    *out = q;
+    return true;
+  }
+  const auto st = checker_.check(*out);
+  if (!st.valid() || st.contact != b.contact()) *out = q;
+  return true;
 }
 
 // The second thread of PlannerParams::threads = 2: its own collision checker (FCL objects
@@ -302,7 +341,14 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
       auto& r = sres[static_cast<size_t>(i)];
       // Same travel cap as the executor (the node's own sqrt(tr Sigma)): a sentinel that
       // needs more travel than a replay would get fails the action.
-      r = s.simulateParticle(s.sentinelStart(b, i, scale), a, b.contact(), b.sqrtTrace(), &prng, params_.belief_inflation);
+      Eigen::VectorXd start;
+      if (!s.sentinelStart(b, i, scale, &start)) {
+        r.ok = false;
+        r.failure = "inflated start invalid";
+        sdone[static_cast<size_t>(i)] = 1;
+        return false;
+      }
+      r = s.simulateParticle(start, a, b.contact(), b.sqrtTrace(), &prng, params_.belief_inflation);
       sdone[static_cast<size_t>(i)] = 1;
       if (r.ok && r.state.contact != shared) {
         r.ok = false;

@@ -1,7 +1,8 @@
 #pragma once
 // Action simulation (thesis Sec. 2.3, 2.5.1, 3.1): CONNECT, GUARDED_MOVE, SLIDE and
 // GUARDED_SLIDE, each simulated per particle in steps of delta_step with the noisy motion
-// model. Actions are open-loop joint displacements `dq` applied to every particle.
+// model (noise drawn once per action, see simulateParticle). Actions are open-loop joint
+// displacements `dq` applied to every particle.
 //
 // - CONNECT: straight joint-space line; any invalid step fails the particle.
 // - GUARDED_MOVE: CONNECT that stops at the first contact state different from the start
@@ -61,7 +62,8 @@ class ActionSimulator {
   BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng, const Eigen::VectorXd* model_var = nullptr);
 
   // Task projection of q onto the contact manifold of every (link, surface) pair of
-  // `contact`; true if all pairs end within (0, contact_tolerance].
+  // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved
+  // past its face's edge (slid off) is dropped from the projection and does not count.
   bool projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact);
 
   robot::CollisionChecker& checker() { return checker_; }
@@ -70,8 +72,9 @@ class ActionSimulator {
   const PlannerParams& params() const { return params_; }
 
  private:
-  // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation).
-  Eigen::VectorXd sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale);
+  // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation);
+  // false when it is not a valid configuration in the belief's contact state.
+  bool sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out);
   // Bisection between a valid q_lo and an invalid q_hi (optionally re-projecting onto
   // `keep`), returning the last valid configuration and its state.
   void bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eigen::VectorXd q_hi, const robot::ContactState* keep);

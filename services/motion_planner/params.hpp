@@ -48,9 +48,11 @@ struct PlannerParams {
   // action is valid only if the sentinels are valid too and end in the belief's contact
   // state, and a goal is reached only if they end in the goal region as well. N = 20
   // samples under-represent the tails (the largest of 20 normal draws is ~1.9 sigma, a
-  // fresh sample exceeds it with ~3 % probability per direction); scaled by 2 the support
-  // reaches ~3.7 sigma. Sentinels are not part of the belief. <= 1: off.
-  double belief_inflation = 2.0;
+  // fresh sample exceeds it with ~3 % probability per direction); scaled by 1.5 the support
+  // reaches ~2.8 sigma (0.3 % per direction). 2 (~3.7 sigma) was measured to be slower in
+  // the mazes without better replays (BENCHMARKS.md). Sentinels are not part of the belief.
+  // <= 1: off.
+  double belief_inflation = 1.5;
   // Guarded actions travel at most |dq| + overshoot * max(1, belief_inflation) *
   // sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step.
   double guard_overshoot = 3.0;

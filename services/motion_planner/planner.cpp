@@ -61,11 +61,15 @@ int Planner::addNode(belief::Belief b, int parent, policy::Action a, std::vector
   for (int j = 0; j < dof; ++j) sample_var[j] = b.covariance()(j, j);
   if (parent < 0) {
     n.model_var = params_.sigma_init.size() == dof ? params_.sigma_init.cwiseAbs2().cwiseMax(sample_var) : sample_var;
-  } else if (b.contact().empty() && a.dq.size() == dof) {
+  } else if (a.type != policy::ActionType::kConnect && b.contact() != tree_[static_cast<size_t>(parent)].belief.contact()) {
+    // A contact event ended the action (guarded move onto a surface, slide into a wall or
+    // off an edge): the event localizes the belief, so its sample spread is the new start.
+    n.model_var = sample_var;
+  } else {
+    // Free-space motion or a slide that keeps its contacts: the motion model's variance
+    // accumulates (along the contact normals the sentinels are projected back anyway).
     const auto& pv = tree_[static_cast<size_t>(parent)].model_var;
     n.model_var = (pv + a.dq.norm() * params_.sigma_motion.cwiseAbs2()).cwiseMax(sample_var);
-  } else {
-    n.model_var = sample_var;
   }
   n.p_tool = toolPosition(b.mean());
   n.belief = std::move(b);
@@ -109,6 +113,30 @@ double Planner::goalSpread(const belief::Belief& b) const {
   double spread = 0.0;
   for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
   return spread;
+}
+
+Eigen::VectorXd Planner::tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const {
+  const auto& contacts = b.contact().contacts;
+  if (contacts.empty()) return dq;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(contacts.size()), dq.size());
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const auto& c = contacts[i];
+    const Eigen::Vector3d n = checker_->environment().surfaceNormal(c.surface);
+    A.row(static_cast<Eigen::Index>(i)) = n.transpose() * problem_.model->jacobianAtPoint(b.mean(), c.link, c.p_robot_W).topRows<3>();
+  }
+  return dq - dampedSolve(A, A * dq);
+}
+
+double Planner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {
+  const auto& lo = problem_.model->lowerLimits();
+  const auto& hi = problem_.model->upperLimits();
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < q.size(); ++i) {
+    if (dir[i] > 1e-12) t = std::min(t, (hi[i] - q[i]) / dir[i]);
+    if (dir[i] < -1e-12) t = std::min(t, (lo[i] - q[i]) / dir[i]);
+  }
+  // Continuous joints have infinite limits: one full turn at most.
+  return std::isfinite(t) ? std::max(t, 0.0) : 2.0 * M_PI;
 }
 
 int Planner::nearestByConfiguration(const Eigen::VectorXd& q) const {
@@ -193,8 +221,7 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   const int near = nearestByConfiguration(q_rand);
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
   Eigen::VectorXd dq = q_rand - nb.mean();
-  const double d = dq.norm();
-  if (d < 1e-9) return -1;
+  if (dq.norm() < 1e-9) return -1;
   // SELECT_ACTION (Alg. 5): with probability gamma a contact-exploiting action: a guarded
   // move from free space, a slide or guarded slide (equally likely) from contact.
   policy::Action a;
@@ -206,9 +233,22 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   } else {
     a.type = std::uniform_int_distribution<int>(0, 1)(rng_) ? policy::ActionType::kSlide : policy::ActionType::kGuardedSlide;
   }
-  // CONNECT and SLIDE extend at most `range` (RRT step); guarded actions run toward the
-  // sample until contact, since their purpose is to reach a surface.
-  if ((a.type == policy::ActionType::kConnect || a.type == policy::ActionType::kSlide) && d > params_.range) dq *= params_.range / d;
+  const bool sliding = a.type == policy::ActionType::kSlide || a.type == policy::ActionType::kGuardedSlide;
+  // Decision: a slide moves along the contact manifold, so the sample direction loses its
+  // components along the contact normals first (otherwise the task projection cancels them
+  // and a sample below a shelf yields a slide that barely moves).
+  if (sliding) dq = tangentialPart(nb, dq);
+  const double len = dq.norm();
+  if (len < 1e-9) return -1;
+  // CONNECT and SLIDE extend at most `range` (RRT step). Guarded actions are defined by the
+  // contact event that ends them (Sieverling et al. 2017: move toward the sample and stop
+  // when contact is gained), not by the sample's distance: they run along the sample's
+  // direction up to the joint limits, so that a surface behind the sample still ends them.
+  if (a.type == policy::ActionType::kConnect || a.type == policy::ActionType::kSlide) {
+    if (len > params_.range) dq *= params_.range / len;
+  } else {
+    dq *= distanceToLimits(nb.mean(), dq / len) / len;
+  }
   a.dq = dq;
   a.q_target = nb.mean() + dq;
   auto r = sim_->simulate(nb, a, rng_, &tree_[static_cast<size_t>(near)].model_var);

@@ -78,8 +78,9 @@ class Planner {
     // End configurations of the action's sentinel particles (PlannerParams::belief_inflation).
     std::vector<Eigen::VectorXd> sentinels;
     // Per-joint variance the belief has at least by the motion model: sigma_init^2 at the
-    // root, + |dq| sigma_motion^2 for every free-space edge; a contact node restarts from its
-    // sample variance (contact collapses spread in directions the model does not track).
+    // root, + |dq| sigma_motion^2 for every CONNECT and every SLIDE that keeps its contacts;
+    // a contact event (a guarded action or a slide ending in another contact state) restarts
+    // it from the sample variance (the event localizes in directions the model does not track).
     Eigen::VectorXd model_var;
     // Removed from the search: the acceptance test found the edge into this node (or one
     // above it) unreliable. Nearest-neighbour queries skip pruned nodes.
@@ -104,6 +105,11 @@ class Planner {
   // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
   int expandToward(const Eigen::VectorXd& q_rand);
   int nearestByConfiguration(const Eigen::VectorXd& q) const;
+  // dq without its components along the contact normals of b (joint space, through the
+  // contact Jacobians n^T J_p at b's mean): the direction a slide can actually take.
+  Eigen::VectorXd tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const;
+  // Joint-space length from q along the unit direction dir to the joint-limit box.
+  double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
 
   PlanningProblem problem_;
   const PlannerParams& params_;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace ece::robot;
 
 namespace {
@@ -63,6 +65,23 @@ TEST(Collision, CornerGivesTwoContacts) {
   ASSERT_EQ(s.contact.contacts.size(), 2u);
   EXPECT_EQ(s.contact.toString(c.model(), c.environment()), "{(tip, table/+z), (tip, wall/-x)}");
   EXPECT_TRUE(c.environment().surfaceNormal(s.contact.contacts[1].surface).isApprox(-Eigen::Vector3d::UnitX()));
+}
+
+TEST(Collision, EdgeOnlyTouchIsNotAContact) {
+  auto c = makeChecker();
+  // Over the wall's top face: a face contact.
+  const auto face = c.check(Eigen::Vector3d(0.6, 0, 0.255));
+  ASSERT_TRUE(face.valid());
+  EXPECT_EQ(face.contact.toString(c.model(), c.environment()), "{(tip, wall/+z)}");
+  // Diagonally off the wall's top edge (x = 0.5, z = 0.2), 4.4 mm from it: within the
+  // tolerance, but neither over the top face nor beside the -x face.
+  const double off = 0.054 / std::sqrt(2.0);
+  const auto edge = c.check(Eigen::Vector3d(0.5 - off, 0, 0.2 + off));
+  ASSERT_TRUE(edge.valid()) << toString(edge.reason);
+  EXPECT_TRUE(edge.contact.empty()) << edge.contact.toString(c.model(), c.environment());
+  // Same distance straight beside the -x face: a contact again.
+  const auto side = c.check(Eigen::Vector3d(0.5 - 0.054, 0, 0.1));
+  EXPECT_EQ(side.contact.toString(c.model(), c.environment()), "{(tip, wall/-x)}");
 }
 
 TEST(Collision, PenetrationAndLimitsAreInvalid) {

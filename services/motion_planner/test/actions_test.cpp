@@ -100,6 +100,56 @@ TEST(Actions, GuardedSlideEndsInTheCornerWhereTheWallIsHit) {
   EXPECT_LT(r.belief.sqrtTrace(), 0.01);
 }
 
+TEST(Actions, GuardedSlideOffAnEdgeLocalizesAlongTheSlide) {
+  // The tip slides right along the wall's top face (z = 2, x in [1, 2]); contact is lost
+  // where the tip passes the edge at x = 2, wherever along the face each particle started.
+  World w;
+  belief::Rng rng(9);
+  std::vector<Eigen::VectorXd> ps;
+  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(1.2 + 0.04 * i, 2.055));
+  belief::Belief b(ps);
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  ASSERT_EQ(b.contact().contacts.size(), 1u);
+  const auto r = w.sim.simulate(b, w.action(ActionType::kGuardedSlide, 1.5, 0.0), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_TRUE(r.belief.contact().empty());  // slid off: the edge itself is not a contact
+  for (const auto& p : r.belief.particles()) {
+    EXPECT_GT(p[0], 2.0 - 1e-6);
+    EXPECT_LT(p[0], 2.0 + 2 * w.params.delta_step);
+    EXPECT_NEAR(p[1], 2.055, 0.01);  // still at the height the face gave it
+  }
+  EXPECT_LT(std::sqrt(r.belief.covariance()(0, 0)), 0.03);
+  EXPECT_GT(std::sqrt(b.covariance()(0, 0)), 0.1);
+}
+
+TEST(Actions, MotionNoiseIsDrawnOncePerActionAlongAStraightLine) {
+  World w;
+  w.params.sigma_motion = Eigen::Vector2d(0.2, 0.2);
+  w.params.threads = 1;
+  w.params.belief_inflation = 0.0;  // the particles' own motion only
+  ActionSimulator sim(w.checker, w.params);
+  // Free-space CONNECT of length 2: end deviation ~ N(0, sqrt(2) * 0.2) per joint.
+  const auto a = w.action(ActionType::kConnect, 2.0, 0.0);
+  belief::Rng rng(10);
+  double sum = 0, sum2 = 0;
+  const int n = 400;
+  for (int i = 0; i < n; ++i) {
+    const auto r = sim.simulateParticle(Eigen::Vector2d(-2.5, 1.5), a, {}, 0.0, &rng);
+    ASSERT_TRUE(r.ok) << r.failure;
+    sum += r.q[1] - 1.5;
+    sum2 += (r.q[1] - 1.5) * (r.q[1] - 1.5);
+  }
+  const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  EXPECT_NEAR(sd, std::sqrt(2.0) * 0.2, 0.03);
+  // Leaving the floor at 45 degrees: per-delta_step noise (0.045 per 0.05 step) would push
+  // about a fifth of the particles into the floor on the first step; a straight noisy line
+  // (deviation 0.28 over 1.41 up) keeps them all out.
+  std::vector<Eigen::VectorXd> ps;
+  for (int i = 0; i < 20; ++i) ps.push_back(Eigen::Vector2d(-2.0 + 0.05 * i, 0.055));
+  const auto r = sim.simulate(belief::Belief(ps), w.action(ActionType::kConnect, 1.0, 1.0), rng);
+  EXPECT_TRUE(r.valid) << r.failure;
+}
+
 TEST(Actions, ConnectIntoTheWallIsInvalidAndMixedOutcomesAreRejected) {
   World w;
   belief::Rng rng(8);
