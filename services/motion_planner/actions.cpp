@@ -290,7 +290,7 @@ void ActionSimulator::forEach(int begin, int end, const std::function<bool(Actio
 }
 
 ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
-                                                       const Eigen::VectorXd* model_var) {
+                                                       const Eigen::VectorXd* model_var, bool given_start) {
   BeliefResult out;
   const int n = b.size();
   const bool sentinels = params_.belief_inflation > 1.0;
@@ -343,10 +343,14 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
       // needs more travel than a replay would get fails the action.
       Eigen::VectorXd start;
       if (!s.sentinelStart(b, i, scale, &start)) {
-        r.ok = false;
-        r.failure = "inflated start invalid";
-        sdone[static_cast<size_t>(i)] = 1;
-        return false;
+        if (given_start) {
+          start = b.particles()[static_cast<size_t>(i)];
+        } else {
+          r.ok = false;
+          r.failure = "inflated start invalid";
+          sdone[static_cast<size_t>(i)] = 1;
+          return false;
+        }
       }
       r = s.simulateParticle(start, a, b.contact(), b.sqrtTrace(), &prng, params_.belief_inflation);
       sdone[static_cast<size_t>(i)] = 1;

@@ -59,7 +59,11 @@ class ActionSimulator {
   // With belief_inflation > 1 the sentinels must pass the same test (same contact state).
   // model_var (optional, per joint): variance the belief should have at least (see
   // Planner::TreeNode::model_var); the sentinels' spread is scaled up to it.
-  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng, const Eigen::VectorXd* model_var = nullptr);
+  // given_start: b is the problem's start belief, not one the search chose; a sentinel whose
+  // inflated start is invalid then uses its particle instead of failing the action (the
+  // planner has to leave the start however close to an obstacle it is).
+  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng, const Eigen::VectorXd* model_var = nullptr,
+                        bool given_start = false);
 
   // Task projection of q onto the contact manifold of every (link, surface) pair of
   // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved

@@ -169,7 +169,7 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
   const Steered st = steer(nb, p, R);  // line 3
   if (!st.moved) return -1;
-  auto r = sim_->simulate(nb, st.action, rng_, &tree_[static_cast<size_t>(near)].model_var);  // line 4
+  auto r = simulateFrom(near, st.action);  // line 4
   if (!r.valid || (r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
   return addNode(std::move(r.belief), near, st.action, std::move(r.sentinels));
 }

@@ -115,6 +115,11 @@ double Planner::goalSpread(const belief::Belief& b) const {
   return spread;
 }
 
+ActionSimulator::BeliefResult Planner::simulateFrom(int node, const policy::Action& a) {
+  const auto& n = tree_[static_cast<size_t>(node)];
+  return sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
+}
+
 Eigen::VectorXd Planner::tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const {
   const auto& contacts = b.contact().contacts;
   if (contacts.empty()) return dq;
@@ -169,7 +174,7 @@ bool Planner::goalConnect(int from) {
   if (goalSpread(b) > params_.epsilon_goal) return false;
   const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
   if (!nominal.ok) return false;
-  auto r = sim_->simulate(b, a, rng_, &tree_[static_cast<size_t>(from)].model_var);
+  auto r = simulateFrom(from, a);
   if (!r.valid || !inGoal(r.belief)) return false;
   for (const auto& q : r.sentinels)
     if (!inGoal(q)) return false;
@@ -251,7 +256,7 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   }
   a.dq = dq;
   a.q_target = nb.mean() + dq;
-  auto r = sim_->simulate(nb, a, rng_, &tree_[static_cast<size_t>(near)].model_var);
+  auto r = simulateFrom(near, a);
   if (!r.valid) return -1;
   if ((r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
   return addNode(std::move(r.belief), near, a, std::move(r.sentinels));

@@ -105,6 +105,8 @@ class Planner {
   // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
   int expandToward(const Eigen::VectorXd& q_rand);
   int nearestByConfiguration(const Eigen::VectorXd& q) const;
+  // SIMULATE from tree node `node` (its model variance; the root is the given start).
+  ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
   // dq without its components along the contact normals of b (joint space, through the
   // contact Jacobians n^T J_p at b's mean): the direction a slide can actually take.
   Eigen::VectorXd tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const;
