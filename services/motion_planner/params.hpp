@@ -40,8 +40,11 @@ struct PlannerParams {
   // continues without the edge where most replays failed (Planner::acceptCandidate). The
   // belief's own validity test is optimistic twice over: N = 20 samples miss the tails, and
   // the search keeps exactly those particle sets that happened to fit. 0: off.
+  // Decision: the threshold sits above the 0.95 target because the search offers candidates
+  // until one passes, so a plan whose true success is 0.92 passes 100 replays at >= 0.95
+  // with ~18 % probability per try; at >= 0.97 with ~4 % (a 0.97 plan still passes ~65 %).
   int acceptance_runs = 100;
-  double acceptance_threshold = 0.95;
+  double acceptance_threshold = 0.97;
   // Conservative belief (extension, Sec. 3.1 leaves the particle approximation's quality
   // open): every action is also simulated for "sentinel" particles, the N particles with
   // their deviation from the mean (start offset and motion noise) scaled by this factor; an
