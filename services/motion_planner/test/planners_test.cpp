@@ -82,6 +82,23 @@ TEST(Planners, BeliefPlansValidateAtLeast95PercentUnderTheScenesNoise) {
     }
 }
 
+// The maze needs localization on the way (guarded moves onto shelves, slides off their
+// edges): unsolvable with per-step motion noise, distance-capped guarded moves or edge
+// touches labelled with a face. CET, seed 3, solves it in ~3 s on the 2-core machine.
+TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
+  auto req = mp::loadScene(mp::test::scenesDir() + "/grasping-maze").request;
+  req.planner = "cet";
+  req.seed = 3;
+  req.time_limit_s = 40.0;
+  const auto r = mp::planMotion(req);
+  ASSERT_TRUE(r.solved()) << r.error;
+  int guarded = 0;
+  for (const auto& e : r.policy.edges())
+    guarded += e.action.type == ece::policy::ActionType::kGuardedMove || e.action.type == ece::policy::ActionType::kGuardedSlide;
+  EXPECT_GE(guarded, 2);
+  EXPECT_GE(mp::validatePlan(req, r.policy, 200, 77).success_rate(), 0.95);
+}
+
 TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   auto req = mp::test::smallGripperRequest("ceet_b", 5);
   req.params.threads = 1;
