@@ -54,6 +54,13 @@ struct World {
   }
 };
 
+// Ten particles in a row along x at height z (a belief spread along a surface).
+belief::Belief rowOfParticles(double x0, double dx, double z) {
+  std::vector<Eigen::VectorXd> ps;
+  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(x0 + dx * i, z));
+  return belief::Belief(ps);
+}
+
 TEST(Actions, GuardedMoveCollapsesUncertaintyOntoTheFloor) {
   World w;
   belief::Rng rng(5);
@@ -70,9 +77,7 @@ TEST(Actions, GuardedMoveCollapsesUncertaintyOntoTheFloor) {
 TEST(Actions, SlideKeepsContactByTaskProjection) {
   World w;
   belief::Rng rng(6);
-  std::vector<Eigen::VectorXd> ps;
-  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(-1.0 + 0.02 * i, 0.055));
-  belief::Belief b(ps);
+  belief::Belief b = rowOfParticles(-1.0, 0.02, 0.055);
   ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
   // Commanded slide also pushes 0.1 into the floor and carries noise on z: projection must
   // keep every particle within the contact band.
@@ -89,9 +94,7 @@ TEST(Actions, SlideKeepsContactByTaskProjection) {
 TEST(Actions, GuardedSlideEndsInTheCornerWhereTheWallIsHit) {
   World w;
   belief::Rng rng(7);
-  std::vector<Eigen::VectorXd> ps;
-  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(0.3 + 0.03 * i, 0.055));
-  belief::Belief b(ps);
+  belief::Belief b = rowOfParticles(0.3, 0.03, 0.055);
   ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
   const auto r = w.sim.simulate(b, w.action(ActionType::kGuardedSlide, 0.5, 0.0), rng);
   ASSERT_TRUE(r.valid) << r.failure;
@@ -105,9 +108,7 @@ TEST(Actions, GuardedSlideOffAnEdgeLocalizesAlongTheSlide) {
   // where the tip passes the edge at x = 2, wherever along the face each particle started.
   World w;
   belief::Rng rng(9);
-  std::vector<Eigen::VectorXd> ps;
-  for (int i = 0; i < 10; ++i) ps.push_back(Eigen::Vector2d(1.2 + 0.04 * i, 2.055));
-  belief::Belief b(ps);
+  belief::Belief b = rowOfParticles(1.2, 0.04, 2.055);
   ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
   ASSERT_EQ(b.contact().contacts.size(), 1u);
   const auto r = w.sim.simulate(b, w.action(ActionType::kGuardedSlide, 1.5, 0.0), rng);
