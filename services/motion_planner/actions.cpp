@@ -29,6 +29,22 @@ bool leftFace(const Eigen::Vector3d& p_robot, const Eigen::Vector3d& p_env, cons
 }
 }  // namespace
 
+Eigen::RowVectorXd ActionSimulator::contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n,
+                                              const Eigen::Vector3d& p_W) const {
+  return n.transpose() * checker_.model().jacobianAtPoint(q, link, p_W).topRows<3>();
+}
+
+Eigen::VectorXd ActionSimulator::tangentialPart(const Eigen::VectorXd& q, const robot::ContactState& contact,
+                                                const Eigen::VectorXd& dq) const {
+  if (contact.empty()) return dq;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(contact.contacts.size()), dq.size());
+  for (size_t i = 0; i < contact.contacts.size(); ++i) {
+    const auto& c = contact.contacts[i];
+    A.row(static_cast<Eigen::Index>(i)) = contactRow(q, c.link, checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
+  }
+  return dq - dampedSolve(A, A * dq);
+}
+
 bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact) {
   if (contact.empty()) return true;
   const double tol = checker_.contactTolerance();
@@ -62,8 +78,7 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
       dg[i] = pen ? tol * std::pow(2.0, pen_count[static_cast<size_t>(i)]++) : target_gap - d;
       if (!pen) pen_count[static_cast<size_t>(i)] = 0;
       if (pen || d > tol) converged = false;
-      const Eigen::MatrixXd J = checker_.model().jacobianAtPoint(q, c.link, p_robot[static_cast<size_t>(i)]);
-      A.row(i) = n.transpose() * J.topRows<3>();
+      A.row(i) = contactRow(q, c.link, n, p_robot[static_cast<size_t>(i)]);
     }
     if (converged) return true;
     const Eigen::VectorXd dq = dampedSolve(A, dg);
@@ -188,13 +203,11 @@ bool ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen:
   // spread only). Where that is impossible (the inflated start would lie beyond a surface's
   // edge or inside another obstacle) the particle itself is used: the action that led here
   // already checked its own sentinels against such contact changes.
-  *out = s;
-  if (!projectToContact(*out, b.contact())) {
-    *out = q;
-    return true;
-  }
-  const auto st = checker_.check(*out);
-  if (!st.valid() || st.contact != b.contact()) *out = q;
+  const bool ok = projectToContact(s, b.contact()) && [&] {
+    const auto st = checker_.check(s);
+    return st.valid() && st.contact == b.contact();
+  }();
+  *out = ok ? s : q;
   return true;
 }
 

@@ -69,6 +69,9 @@ class ActionSimulator {
   // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved
   // past its face's edge (slid off) is dropped from the projection and does not count.
   bool projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact);
+  // dq without its components along the contact normals of `contact` at q (joint space,
+  // through the contact Jacobians n^T J_p): the direction a slide can actually take.
+  Eigen::VectorXd tangentialPart(const Eigen::VectorXd& q, const robot::ContactState& contact, const Eigen::VectorXd& dq) const;
 
   robot::CollisionChecker& checker() { return checker_; }
   // Collision queries made by the second thread's checker (0 with one thread).
@@ -76,6 +79,8 @@ class ActionSimulator {
   const PlannerParams& params() const { return params_; }
 
  private:
+  // Contact Jacobian row n^T J_p of `link` at the world point p_W.
+  Eigen::RowVectorXd contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n, const Eigen::Vector3d& p_W) const;
   // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation);
   // false when it is not a valid configuration in the belief's contact state.
   bool sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out);

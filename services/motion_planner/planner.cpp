@@ -120,18 +120,6 @@ ActionSimulator::BeliefResult Planner::simulateFrom(int node, const policy::Acti
   return sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
 }
 
-Eigen::VectorXd Planner::tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const {
-  const auto& contacts = b.contact().contacts;
-  if (contacts.empty()) return dq;
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(contacts.size()), dq.size());
-  for (size_t i = 0; i < contacts.size(); ++i) {
-    const auto& c = contacts[i];
-    const Eigen::Vector3d n = checker_->environment().surfaceNormal(c.surface);
-    A.row(static_cast<Eigen::Index>(i)) = n.transpose() * problem_.model->jacobianAtPoint(b.mean(), c.link, c.p_robot_W).topRows<3>();
-  }
-  return dq - dampedSolve(A, A * dq);
-}
-
 double Planner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {
   const auto& lo = problem_.model->lowerLimits();
   const auto& hi = problem_.model->upperLimits();
@@ -242,7 +230,7 @@ int Planner::expandToward(const Eigen::VectorXd& q_rand) {
   // Decision: a slide moves along the contact manifold, so the sample direction loses its
   // components along the contact normals first (otherwise the task projection cancels them
   // and a sample below a shelf yields a slide that barely moves).
-  if (sliding) dq = tangentialPart(nb, dq);
+  if (sliding) dq = sim_->tangentialPart(nb.mean(), nb.contact(), dq);
   const double len = dq.norm();
   if (len < 1e-9) return -1;
   // CONNECT and SLIDE extend at most `range` (RRT step). Guarded actions are defined by the

@@ -107,9 +107,6 @@ class Planner {
   int nearestByConfiguration(const Eigen::VectorXd& q) const;
   // SIMULATE from tree node `node` (its model variance; the root is the given start).
   ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
-  // dq without its components along the contact normals of b (joint space, through the
-  // contact Jacobians n^T J_p at b's mean): the direction a slide can actually take.
-  Eigen::VectorXd tangentialPart(const belief::Belief& b, const Eigen::VectorXd& dq) const;
   // Joint-space length from q along the unit direction dir to the joint-limit box.
   double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
 
