@@ -1,6 +1,7 @@
 #include "common/robot/collision.hpp"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -86,6 +87,7 @@ const char* toString(Validity v) {
     case Validity::kJointLimits: return "joint limits violated";
     case Validity::kPenetration: return "penetration";
     case Validity::kNonSensingContact: return "non-sensing link in contact";
+    case Validity::kSelfCollision: return "self-collision";
   }
   return "unknown";
 }
@@ -100,6 +102,21 @@ struct CollisionChecker::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objects;
   std::vector<int> env_index;  // user data targets (stable storage)
   fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::vector<std::pair<int, int>> self_links;   // link pairs checked for self-collision
+  std::vector<std::pair<size_t, size_t>> self_shapes;  // their shape pairs (indices into robot)
+
+  // True if any of the shape pairs overlaps (after place()).
+  bool anyOverlap(const std::vector<std::pair<size_t, size_t>>& pairs) const {
+    for (const auto& [i, j] : pairs) {
+      const auto* a = robot[i].object.get();
+      const auto* b = robot[j].object.get();
+      if (!a->getAABB().overlap(b->getAABB())) continue;
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      if (fcl::collide(a, b, req, res) > 0) return true;
+    }
+    return false;
+  }
 
   struct Query {
     const CollisionChecker* self;
@@ -177,6 +194,7 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
       impl_->robot.push_back({static_cast<int>(l), s.X_LS, std::make_unique<fcl::CollisionObjectd>(g)});
     }
   }
+  initSelfCollisionPairs();
   impl_->env_index.resize(env_.obstacles.size());
   for (size_t i = 0; i < env_.obstacles.size(); ++i) {
     const Obstacle& o = env_.obstacles[i];
@@ -199,6 +217,37 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
   }
   impl_->manager.setup();
 }
+
+void CollisionChecker::initSelfCollisionPairs() {
+  const auto& links = model_->links();
+  const auto& joints = model_->joints();
+  auto hasGeometry = [&](int l) { return !links[static_cast<size_t>(l)].collision.empty(); };
+  // Nearest ancestor with collision geometry (-1: none).
+  auto geometricParent = [&](int l) {
+    for (int j = links[static_cast<size_t>(l)].parent_joint; j >= 0;) {
+      const int p = joints[static_cast<size_t>(j)].parent_link;
+      if (hasGeometry(p)) return p;
+      j = links[static_cast<size_t>(p)].parent_joint;
+    }
+    return -1;
+  };
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_->dof()).cwiseMax(model_->lowerLimits()).cwiseMin(model_->upperLimits());
+  impl_->place(*model_, q0);
+  for (int a = 0; a < static_cast<int>(links.size()); ++a) {
+    for (int b = a + 1; b < static_cast<int>(links.size()); ++b) {
+      if (!hasGeometry(a) || !hasGeometry(b) || geometricParent(a) == b || geometricParent(b) == a) continue;
+      std::vector<std::pair<size_t, size_t>> shapes;
+      for (size_t i = 0; i < impl_->robot.size(); ++i)
+        for (size_t k = 0; k < impl_->robot.size(); ++k)
+          if (impl_->robot[i].link == a && impl_->robot[k].link == b) shapes.emplace_back(i, k);
+      if (impl_->anyOverlap(shapes)) continue;  // touching at the reference configuration
+      impl_->self_links.emplace_back(a, b);
+      impl_->self_shapes.insert(impl_->self_shapes.end(), shapes.begin(), shapes.end());
+    }
+  }
+}
+
+const std::vector<std::pair<int, int>>& CollisionChecker::selfCollisionPairs() const { return impl_->self_links; }
 
 CollisionChecker::~CollisionChecker() = default;
 CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
@@ -236,6 +285,11 @@ StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
       return out;
     }
     out.contact.contacts.push_back(c);
+  }
+  if (impl_->anyOverlap(impl_->self_shapes)) {
+    out.reason = Validity::kSelfCollision;
+    out.contact.contacts.clear();
+    return out;
   }
   std::sort(out.contact.contacts.begin(), out.contact.contacts.end());
   // Two faces of one box touched by one link collapse to the nearer face (one entry per pair).

@@ -5,13 +5,17 @@
 //   StateCheck s = checker.check(q);   // s.valid, s.reason, s.contacts
 //
 // A configuration is valid when it is inside the joint limits, nothing penetrates the
-// environment, and only links that sense contact are within `contact_tolerance` of it.
+// environment, only links that sense contact are within `contact_tolerance` of it, and no
+// two links collide with each other (see self-collision below).
 // The contact state is the set {(robot link, environment surface, outward normal)} of all
 // (sensing) link / surface pairs closer than the tolerance. A box obstacle contributes six
 // surfaces (its faces, named "<box>/+x", "<box>/-x", ...); a plane contributes one
 // ("<plane>"), modelled as a slab of thickness `kPlaneThickness` below the plane.
-// Self-collision is not checked (the planners' robots never fold onto themselves in the
-// scenes we ship; adding an allowed-collision matrix is future work).
+// Self-collision: two links of the robot whose collision shapes overlap make q invalid,
+// except pairs that may always touch -- links adjacent in the kinematic tree (a link and the
+// nearest ancestor that has collision geometry, so links joined through geometry-less frames
+// count as adjacent) and pairs already overlapping at the reference configuration (q = 0
+// clamped to the joint limits), which the model's coarse shapes cannot separate.
 //
 // Not thread-safe: FCL objects carry the current transforms. Use clone() per thread.
 #include "common/robot/robot_model.hpp"
@@ -62,7 +66,7 @@ struct ContactState {
   std::string toString(const RobotModel& model, const Environment& env) const;
 };
 
-enum class Validity { kValid, kNotFinite, kJointLimits, kPenetration, kNonSensingContact };
+enum class Validity { kValid, kNotFinite, kJointLimits, kPenetration, kNonSensingContact, kSelfCollision };
 const char* toString(Validity v);
 
 struct StateCheck {
@@ -100,10 +104,13 @@ class CollisionChecker {
   double contactTolerance() const { return tolerance_; }
   bool isSensing(int link) const { return sensing_[static_cast<size_t>(link)]; }
   const std::vector<std::string>& sensingLinks() const { return sensing_names_; }
+  // Link pairs checked for self-collision (index pairs into model().links()).
+  const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
   // Number of configuration queries (check / linkSurfaceDistance) since construction.
   std::uint64_t queryCount() const { return queries_; }
 
  private:
+  void initSelfCollisionPairs();
   struct Impl;
   std::shared_ptr<const RobotModel> model_;
   Environment env_;

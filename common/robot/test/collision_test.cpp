@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 using namespace ece::robot;
 
@@ -138,3 +139,42 @@ TEST(Collision, BadConstructionArgumentsThrow) {
 }
 
 }  // namespace
+
+// Planar three-link arm (capsules along x, joints about y): folded, the last link crosses the
+// first. "cover" is a sphere on link 2 over the elbow that overlaps link 1 at q = 0.
+const char* kFolderUrdf = R"(<robot name="folder">
+  <link name="base"><collision><origin xyz="0 0 -0.3"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="l1"><collision name="l1_capsule"><origin xyz="0.25 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision></link>
+  <link name="l2"><collision name="l2_capsule"><origin xyz="0.25 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision></link>
+  <link name="cover"><collision><geometry><sphere radius="0.08"/></geometry></collision></link>
+  <link name="l3"><collision name="l3_capsule"><origin xyz="0.25 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="1" velocity="1"/></joint>
+  <joint name="c" type="fixed"><parent link="l2"/><child link="cover"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="1" velocity="1"/></joint>
+</robot>)";
+
+TEST(Collision, FoldedArmIsASelfCollision) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFolderUrdf));
+  CollisionChecker c(model, Environment{}, {}, 0.01);
+  EXPECT_TRUE(c.check(Eigen::Vector3d(0, 0, 0)).valid());
+  EXPECT_TRUE(c.check(Eigen::Vector3d(0, 1.2, 0)).valid());  // bent, links apart
+  const auto folded = c.check(Eigen::Vector3d(0, -2.5, -2.5));
+  EXPECT_EQ(folded.reason, Validity::kSelfCollision) << toString(folded.reason);
+  EXPECT_STREQ(toString(Validity::kSelfCollision), "self-collision");
+}
+
+TEST(Collision, AdjacentAndReferenceTouchingLinksMayTouch) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFolderUrdf));
+  CollisionChecker c(model, Environment{}, {}, 0.01);
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (const auto& [a, b] : c.selfCollisionPairs()) pairs.insert({model->links()[a].name, model->links()[b].name});
+  EXPECT_TRUE(pairs.count({"l1", "l3"}));
+  EXPECT_TRUE(pairs.count({"base", "l2"}));
+  EXPECT_FALSE(pairs.count({"base", "l1"}));   // adjacent
+  EXPECT_FALSE(pairs.count({"l1", "l2"}));     // adjacent (they touch at the elbow)
+  EXPECT_FALSE(pairs.count({"l2", "cover"}));  // adjacent through the fixed joint
+  EXPECT_FALSE(pairs.count({"l1", "cover"}));  // overlaps at q = 0
+  // The cover sits on the elbow whatever j2 does: never a self-collision.
+  EXPECT_TRUE(c.check(Eigen::Vector3d(0, 2.0, 0)).valid());
+}

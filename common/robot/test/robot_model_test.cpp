@@ -1,3 +1,4 @@
+#include "common/robot/collision.hpp"
 #include "common/robot/robot_model.hpp"
 
 #include <gtest/gtest.h>
@@ -88,6 +89,23 @@ TEST_P(RealUrdf, ForwardKinematicsComposesJointTransforms) {
   EXPECT_NEAR((fk0[static_cast<size_t>(tool)].translation() - fk0[1].translation()).norm(),
               (fk1[static_cast<size_t>(tool)].translation() - fk1[1].translation()).norm(), 1e-9);
   EXPECT_FALSE(fk0[static_cast<size_t>(tool)].isApprox(fk1[static_cast<size_t>(tool)], 1e-6));
+}
+
+TEST_P(RealUrdf, RandomConfigurationsSometimesSelfCollide) {
+  // Real arms fold onto themselves in part of their joint range (uniform samples, seed 11:
+  // iiwa ~0.2 %, Panda ~26 %, UR5 ~50 % -- its shoulder lift swings the upper arm through the
+  // base). q = 0 is the reference configuration whose touching pairs are allowed.
+  auto m = std::make_shared<const RobotModel>(RobotModel::fromUrdfFile(kRobots + GetParam().file));
+  ece::robot::CollisionChecker c(m, ece::robot::Environment{}, {}, 0.01);
+  EXPECT_GE(static_cast<int>(c.selfCollisionPairs().size()), m->dof());
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->dof()).cwiseMax(m->lowerLimits()).cwiseMin(m->upperLimits());
+  EXPECT_TRUE(c.check(q0).valid());
+  std::mt19937_64 rng(11);
+  int self = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) self += c.check(randomConfig(*m, rng)).reason == ece::robot::Validity::kSelfCollision;
+  EXPECT_GT(self, 0);
+  EXPECT_LT(self, n * 9 / 10);  // adjacent links, which always touch, are not checked
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedRobots, RealUrdf,
