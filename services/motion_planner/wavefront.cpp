@@ -64,13 +64,22 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
   struct Node {
     WorkspaceSphere s;
     int parent;
+    int hops = 0;  // spheres between the start sphere and this one
   };
   std::vector<Node> tree;
   const double r0 = std::max(params.min_radius, radiusAt(p_start));
-  tree.push_back({{p_start, r0, {}}, -1});
-  auto key = [&](int i) {
-    return (tree[static_cast<size_t>(i)].s.center - p_goal).norm() - tree[static_cast<size_t>(i)].s.radius - params.robot_radius;
+  tree.push_back({{p_start, r0, {}}, -1, 0});
+  // Decision: best-first on hops + remaining / radius, an A* estimate of the number of
+  // spheres to the goal (a sphere's children lie on its surface, so one hop advances about
+  // its radius). Ordering by the remaining distance alone (greedy) follows the straight line
+  // into dead ends and keeps the detour: on uman-windows the sequence went behind the wall
+  // toward window B's closed back and returned through window A's corner (32 spheres, 4.5 cm
+  // ones at the corner). A* on path length hugs the openings' edges instead. Counting hops
+  // prefers large spheres, i.e. the middle of openings, where a belief's spread fits.
+  auto remaining = [&](int i) {
+    return std::max(0.0, (tree[static_cast<size_t>(i)].s.center - p_goal).norm() - tree[static_cast<size_t>(i)].s.radius - params.robot_radius);
   };
+  auto key = [&](int i) { return tree[static_cast<size_t>(i)].hops + remaining(i) / tree[static_cast<size_t>(i)].s.radius; };
   auto cmp = [&](int a, int b) { return key(a) > key(b); };
   std::priority_queue<int, std::vector<int>, decltype(cmp)> open(cmp);
   open.push(0);
@@ -80,7 +89,7 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
     const int cur = open.top();
     open.pop();
     const WorkspaceSphere s = tree[static_cast<size_t>(cur)].s;
-    if (key(cur) < key(closest)) closest = cur;
+    if (remaining(cur) < remaining(closest)) closest = cur;
     // The goal is usually in contact (clearance ~0 < robot_radius): it is reached when it
     // lies within the sphere grown by the robot radius.
     if ((s.center - p_goal).norm() <= s.radius + params.robot_radius) {
@@ -102,7 +111,7 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
       if (covered) continue;
       const double r = radiusAt(c);
       if (r < params.min_radius) continue;
-      tree.push_back({{c, r, {}}, cur});
+      tree.push_back({{c, r, {}}, cur, tree[static_cast<size_t>(cur)].hops + 1});
       open.push(static_cast<int>(tree.size()) - 1);
     }
   }
