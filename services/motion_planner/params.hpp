@@ -43,6 +43,8 @@ struct PlannerParams {
   // Decision: the threshold sits above the 0.95 target because the search offers candidates
   // until one passes, so a plan whose true success is 0.92 passes 100 replays at >= 0.95
   // with ~18 % probability per try; at >= 0.97 with ~4 % (a 0.97 plan still passes ~65 %).
+  // A candidate that passes is replayed acceptance_runs times more and must pass on the
+  // pooled replays (Planner::acceptCandidate).
   int acceptance_runs = 100;
   double acceptance_threshold = 0.97;
   // Conservative belief (extension, Sec. 3.1 leaves the particle approximation's quality

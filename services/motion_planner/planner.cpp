@@ -46,6 +46,7 @@ PlannerStats Planner::stats() const {
   s.iterations = iterations_;
   s.nodes = static_cast<long>(tree_.size());
   s.collision_checks = (checker_ ? checker_->queryCount() : 0) + (sim_ ? sim_->workerQueries() : 0);
+  s.rejected_plans = rejected_plans_;
   return s;
 }
 
@@ -174,8 +175,21 @@ bool Planner::goalConnect(int from) {
 bool Planner::acceptCandidate(bool goal_node_appended) {
   if (params_.acceptance_runs <= 0) return true;
   ProblemSimulator world(problem_);
-  const auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
-  if (v.success_rate() >= params_.acceptance_threshold) return true;
+  auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
+  if (v.success_rate() >= params_.acceptance_threshold) {
+    // Decision (extension): a candidate that passes is replayed once more with fresh samples
+    // and must pass on the pooled runs. The search offers candidates until one passes, so a
+    // single batch is a test repeated many times: a plan whose true rate is 0.92 passes 100
+    // replays at >= 0.97 with p = 0.037 (measured: a 47-edge CEET_b large-maze plan, seed 5,
+    // passed one batch and validated at 0.895 over 200 fresh replays). With the
+    // confirmation batch p = 0.002 for 0.92, while a 0.98 plan still passes with 0.81
+    // (0.86 with one batch).
+    const auto confirm = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
+    v.runs += confirm.runs;
+    v.successes += confirm.successes;
+    for (size_t e = 0; e < v.edge_failures.size() && e < confirm.edge_failures.size(); ++e) v.edge_failures[e] += confirm.edge_failures[e];
+    if (v.success_rate() >= params_.acceptance_threshold) return true;
+  }
   // Not robust enough: drop the goal node and keep searching. Decision (extension): the
   // edge where most replays failed is cut out of the search -- its target node and the
   // subtree below it are pruned -- so that the planner does not offer the same weak edge

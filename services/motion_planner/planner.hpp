@@ -52,6 +52,7 @@ struct PlannerStats {
   long iterations = 0;
   long nodes = 0;
   std::uint64_t collision_checks = 0;
+  int rejected_plans = 0;  // candidates the acceptance test turned down
 };
 
 class Planner {
@@ -122,10 +123,6 @@ class Planner {
   std::string failure_;
   int rejected_plans_ = 0;
   std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
-
- public:
-  // Candidate plans rejected by the acceptance test (acceptance_runs > 0).
-  int rejectedPlans() const { return rejected_plans_; }
 };
 
 // The executor's world model: single particles through the planner's action simulator,
