@@ -1,13 +1,16 @@
-# The rod starts through window A; the goal puts its tip into the lower inner corner of
-# window B (back x = 1.12, sill z = 0.95, side y = 0.35).
+# The rod starts through window A; the goal puts its tip into the lower outer corner of
+# window B (back x = 1.12, sill z = 0.75, side y = 0.90). Decision: the outer corner, because
+# an arm reaching into window B from between the windows leans its rod away from the outer
+# side; toward the inner side (wall_middle) the rod's body met the rim's edge before the tip
+# touched the side face.
 name: uman-windows
 robot: uman10.urdf
 environment: environment.yaml
 tool_link: tip
 sensing_links: [rod, tip]
-workspace: {min: [0.3, -0.9, 0.6], max: [1.4, 0.9, 1.6]}
-q_start: [0.2458, -0.4731, -0.03558, -0.009957, 0.7828, 0.03284, 1.288, -0.04646, -0.4995, 0.01657]
-q_goal: [0.0102, 0.3444, 0.03211, 0.01028, 0.9581, -0.02493, 1.29, 0.04476, -0.6775, -0.01482]
+workspace: {min: [0.3, -1.0, 0.6], max: [1.4, 1.0, 1.6]}
+q_start: [0.171, -0.4857, -0.05217, -0.02425, 0.7738, 0.0253, 1.301, -0.04467, -0.4963, 0.01657]
+q_goal: [-0.01665, 0.4965, 0.1886, 0.1454, 1.114, 0.03929, 1.338, 0.02053, -0.6334, -0.01482]
 parameters:            # Table 3.1, 10-DOF Uman column
   particles: 20
   delta_step: 0.05     # Table 3.1 lists 1.0; see wam-wall-deepening/problem.yaml
@@ -22,4 +25,4 @@ parameters:            # Table 3.1, 10-DOF Uman column
   range: 0.5
   epsilon_ec: 0.05
   min_sphere_radius: 0.03
-  orientation_weight: 0.1
+  orientation_weight: 0.0  # position-only STEER, see wam-wall-deepening/problem.yaml

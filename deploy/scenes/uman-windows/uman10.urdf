@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!-- Uman-like 10-DOF mobile manipulator: a holonomic base (prismatic x, prismatic y,
      revolute yaw) carrying the 7-DOF WAM of wam-wall-deepening/wam7.urdf (same kinematics,
-     limits and collision capsules) mounted 0.5 m above the floor. Only the end-effector rod
-     and tip sense contact. -->
+     limits, collision capsules and 0.24 m sensing rod) mounted 0.5 m above the floor. Only
+     the end-effector rod and tip sense contact. -->
 <robot name="uman10">
   <link name="world"/>
   <link name="base_x"/>
@@ -36,7 +36,7 @@
   </link>
   <link name="wam_link7"/>
   <link name="rod">
-    <collision name="rod_capsule"><origin xyz="0 0 0.07"/><geometry><cylinder radius="0.015" length="0.1"/></geometry></collision>
+    <collision name="rod_capsule"><origin xyz="0 0 0.12"/><geometry><cylinder radius="0.015" length="0.2"/></geometry></collision>
   </link>
   <link name="tip">
     <collision><geometry><sphere radius="0.02"/></geometry></collision>
@@ -74,6 +74,6 @@
     <parent link="wam_link7"/><child link="rod"/><origin xyz="0 0 0.06"/>
   </joint>
   <joint name="rod_tip" type="fixed">
-    <parent link="rod"/><child link="tip"/><origin xyz="0 0 0.14"/>
+    <parent link="rod"/><child link="tip"/><origin xyz="0 0 0.24"/>
   </joint>
 </robot>

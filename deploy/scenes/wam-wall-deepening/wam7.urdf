@@ -5,7 +5,10 @@
      Joint i rotates about z of DH frame i-1; each joint origin is the constant part of the
      previous DH row, Tz(d) Tx(a) Rx(alpha), i.e. xyz = "a 0 d", rpy = "alpha 0 0".
      Collision geometry: capsules ("*_capsule" cylinders) and spheres. Only the end-effector
-     (a force-sensing rod with a spherical tip) senses contact. -->
+     (a force-sensing rod with a spherical tip) senses contact. The rod is 0.24 m from the
+     flange to the tip centre so that the tip reaches the back of a 0.12 m deep opening with
+     the wrist (non-sensing) well outside it; with a 0.14 m rod the wrist sphere was 2.5 cm in
+     front of the opening when the tip touched its back and hit the rim at the slightest tilt. -->
 <robot name="wam7">
   <link name="wam_base">
     <collision name="base_capsule"><origin xyz="0 0 0.12"/><geometry><cylinder radius="0.12" length="0.2"/></geometry></collision>
@@ -28,7 +31,7 @@
   </link>
   <link name="wam_link7"/>
   <link name="rod">
-    <collision name="rod_capsule"><origin xyz="0 0 0.07"/><geometry><cylinder radius="0.015" length="0.1"/></geometry></collision>
+    <collision name="rod_capsule"><origin xyz="0 0 0.12"/><geometry><cylinder radius="0.015" length="0.2"/></geometry></collision>
   </link>
   <link name="tip">
     <collision><geometry><sphere radius="0.02"/></geometry></collision>
@@ -66,6 +69,6 @@
     <parent link="wam_link7"/><child link="rod"/><origin xyz="0 0 0.06"/>
   </joint>
   <joint name="rod_tip" type="fixed">
-    <parent link="rod"/><child link="tip"/><origin xyz="0 0 0.14"/>
+    <parent link="rod"/><child link="tip"/><origin xyz="0 0 0.24"/>
   </joint>
 </robot>

@@ -99,6 +99,27 @@ TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
   EXPECT_GE(mp::validatePlan(req, r.policy, 200, 77).success_rate(), 0.95);
 }
 
+// The arm scenes need contact localization in the opening's corner (three guarded
+// actions at least: onto the back, then the two sides). Unsolved within minutes with the
+// 16 cm deepening / 30 cm windows, uniform-orientation steering or the greedy wavefront
+// order (RESULTS.md). Seeds among the fast ones on the 2-core machine (a few seconds).
+TEST(Planners, CeetBReachesIntoTheWamDeepeningAndUmanWindow) {
+  for (const auto& [scene, seed] : {std::pair<std::string, std::uint64_t>{"wam-wall-deepening", 1}, {"uman-windows", 3}}) {
+    auto req = mp::loadScene(mp::test::scenesDir() + "/" + scene).request;
+    req.planner = "ceet_b";
+    req.seed = seed;
+    req.time_limit_s = 60.0;
+    const auto r = mp::planMotion(req);
+    ASSERT_TRUE(r.solved()) << scene << ": " << r.error;
+    int guarded = 0;
+    for (const auto& e : r.policy.edges())
+      guarded += e.action.type == ece::policy::ActionType::kGuardedMove || e.action.type == ece::policy::ActionType::kGuardedSlide;
+    EXPECT_GE(guarded, 3) << scene;
+    EXPECT_EQ(r.policy.nodes().back().contact.contacts.size(), 3u) << scene << ": the corner localizes x, y and z";
+    EXPECT_GE(mp::validatePlan(req, r.policy, 100, 91).success_rate(), 0.95) << scene;
+  }
+}
+
 TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   auto req = mp::test::smallGripperRequest("ceet_b", 5);
   req.params.threads = 1;
@@ -112,15 +133,7 @@ TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
 
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
   const auto req = mp::test::smallGripperRequest("cet", 1);
-  mp::PlanningProblem p;
-  p.model = std::make_shared<const ece::robot::RobotModel>(ece::robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
-  p.environment = req.environment;
-  p.tool_link = req.tool_link;
-  p.q_start = req.q_start;
-  p.q_goal = req.q_goal;
-  p.workspace_min = req.workspace_min;
-  p.workspace_max = req.workspace_max;
-  p.params = req.params;
+  const auto p = mp::test::problemOf(req);
   ece::belief::Rng rng(1);
   const auto seq = mp::computeSpheres(p, rng);
   ASSERT_TRUE(seq.reaches_goal);
@@ -141,6 +154,30 @@ TEST(Planners, WavefrontSpheresLinkStartToGoal) {
   EXPECT_FALSE(names.count("left_wall/+x"));
   EXPECT_TRUE(names.count("floor/+z"));
   EXPECT_TRUE(names.count("object/-x"));
+}
+
+// Uman starts behind the wall (rod through window A) with the goal in window B, whose back
+// is closed: the sequence must come back out through window A and go around the front. The
+// remaining-distance (greedy) order ran along the back of the wall toward window B first and
+// crossed window A in its corner with 4-5 cm spheres; the hop-count order crosses it with
+// spheres that leave room for the belief.
+TEST(Planners, WavefrontLeavesUmansWindowThroughItsMiddle) {
+  const auto p = mp::test::problemOf(mp::loadScene(mp::test::scenesDir() + "/uman-windows").request);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    ece::belief::Rng rng(seed);
+    const auto seq = mp::computeSpheres(p, rng);
+    const Eigen::Vector3d goal = p.model->linkPose(p.q_goal, p.model->linkIndex(p.tool_link)).translation();
+    EXPECT_LT((seq.spheres.back().center - goal).norm(), 0.1) << "seed " << seed;
+    double smallest_in_window_a = 1e9;
+    int behind_wall = 0;
+    for (size_t i = 1; i < seq.spheres.size(); ++i) {
+      const auto& c = seq.spheres[i].center;
+      if (c.x() > 1.0 && c.x() < 1.15 && c.y() < 0) smallest_in_window_a = std::min(smallest_in_window_a, seq.spheres[i].radius);
+      behind_wall += c.x() >= 1.15;
+    }
+    EXPECT_EQ(behind_wall, 0) << "seed " << seed;
+    EXPECT_GE(smallest_in_window_a, 0.08) << "seed " << seed;
+  }
 }
 
 TEST(Planners, BadRequestsAreRejectedWithTheProblemNamed) {
