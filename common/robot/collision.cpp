@@ -231,15 +231,16 @@ void CollisionChecker::initSelfCollisionPairs() {
     }
     return -1;
   };
+  std::vector<std::vector<size_t>> shapes_of(links.size());  // indices into impl_->robot
+  for (size_t i = 0; i < impl_->robot.size(); ++i) shapes_of[static_cast<size_t>(impl_->robot[i].link)].push_back(i);
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_->dof()).cwiseMax(model_->lowerLimits()).cwiseMin(model_->upperLimits());
   impl_->place(*model_, q0);
   for (int a = 0; a < static_cast<int>(links.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(links.size()); ++b) {
       if (!hasGeometry(a) || !hasGeometry(b) || geometricParent(a) == b || geometricParent(b) == a) continue;
       std::vector<std::pair<size_t, size_t>> shapes;
-      for (size_t i = 0; i < impl_->robot.size(); ++i)
-        for (size_t k = 0; k < impl_->robot.size(); ++k)
-          if (impl_->robot[i].link == a && impl_->robot[k].link == b) shapes.emplace_back(i, k);
+      for (size_t i : shapes_of[static_cast<size_t>(a)])
+        for (size_t k : shapes_of[static_cast<size_t>(b)]) shapes.emplace_back(i, k);
       if (impl_->anyOverlap(shapes)) continue;  // touching at the reference configuration
       impl_->self_links.emplace_back(a, b);
       impl_->self_shapes.insert(impl_->self_shapes.end(), shapes.begin(), shapes.end());
