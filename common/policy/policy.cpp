@@ -72,6 +72,14 @@ double Policy::pathLength() const {
   return len;
 }
 
+void ValidationResult::add(const ValidationResult& other) {
+  runs += other.runs;
+  successes += other.successes;
+  for (const auto& [why, n] : other.failures) failures[why] += n;
+  if (edge_failures.size() < other.edge_failures.size()) edge_failures.resize(other.edge_failures.size(), 0);
+  for (size_t e = 0; e < other.edge_failures.size(); ++e) edge_failures[e] += other.edge_failures[e];
+}
+
 ValidationResult validatePolicy(const Policy& policy, PolicySimulator& sim, int runs, std::uint64_t seed) {
   ValidationResult r;
   if (policy.empty() || runs <= 0) return r;

@@ -90,6 +90,8 @@ struct ValidationResult {
   // Failed runs per policy edge (index into Policy::edges()): the edge whose action failed
   // or whose observation did not match; "goal not reached" counts on the last edge run.
   std::vector<int> edge_failures;
+  // Pools another batch of replays of the same policy into this one.
+  void add(const ValidationResult& other);
 };
 
 // Replays the policy `runs` times from fresh start samples with fresh motion noise. At a

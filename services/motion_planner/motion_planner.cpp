@@ -95,9 +95,14 @@ PlanResult planMotion(const PlanRequest& request) {
   return result;
 }
 
-policy::ValidationResult validatePlan(const PlanRequest& request, const policy::Policy& policy, int runs, std::uint64_t seed) {
+PlanningProblem buildPlanningProblem(const PlanRequest& request) {
   PlanningProblem problem;
   if (auto e = buildProblem(request, &problem); !e.empty()) throw std::invalid_argument(e);
+  return problem;
+}
+
+policy::ValidationResult validatePlan(const PlanRequest& request, const policy::Policy& policy, int runs, std::uint64_t seed) {
+  const PlanningProblem problem = buildPlanningProblem(request);
   ProblemSimulator sim(problem);
   return policy::validatePolicy(policy, sim, runs, seed);
 }

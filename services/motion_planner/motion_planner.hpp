@@ -61,6 +61,10 @@ PlanResult planMotion(const PlanRequest& request);
 // and the final configuration within epsilon_goal of q_goal.
 policy::ValidationResult validatePlan(const PlanRequest& request, const policy::Policy& policy, int runs, std::uint64_t seed);
 
+// The validated planning problem of a request (what planMotion plans on); throws
+// std::invalid_argument with planMotion's kBadRequest message.
+PlanningProblem buildPlanningProblem(const PlanRequest& request);
+
 std::vector<std::string> plannerNames();
 
 class SceneError : public std::runtime_error {

@@ -184,10 +184,7 @@ bool Planner::acceptCandidate(bool goal_node_appended) {
     // passed one batch and validated at 0.895 over 200 fresh replays). With the
     // confirmation batch p = 0.002 for 0.92, while a 0.98 plan still passes with 0.81
     // (0.86 with one batch).
-    const auto confirm = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
-    v.runs += confirm.runs;
-    v.successes += confirm.successes;
-    for (size_t e = 0; e < v.edge_failures.size() && e < confirm.edge_failures.size(); ++e) v.edge_failures[e] += confirm.edge_failures[e];
+    v.add(policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_()));
     if (v.success_rate() >= params_.acceptance_threshold) return true;
   }
   // Not robust enough: drop the goal node and keep searching. Decision (extension): the

@@ -93,3 +93,23 @@ TEST(Policy, FailureReasonsAreReported) {
 }
 
 }  // namespace
+
+TEST(Policy, ValidationBatchesPool) {
+  ece::policy::ValidationResult a;
+  a.runs = 100;
+  a.successes = 97;
+  a.failures["goal not reached"] = 3;
+  a.edge_failures = {1, 2};
+  ece::policy::ValidationResult b;
+  b.runs = 100;
+  b.successes = 90;
+  b.failures["goal not reached"] = 4;
+  b.failures["CONNECT: penetration"] = 6;
+  b.edge_failures = {6, 4};
+  a.add(b);
+  EXPECT_EQ(a.runs, 200);
+  EXPECT_DOUBLE_EQ(a.success_rate(), 187.0 / 200.0);
+  EXPECT_EQ(a.failures["goal not reached"], 7);
+  EXPECT_EQ(a.failures["CONNECT: penetration"], 6);
+  EXPECT_EQ(a.edge_failures, (std::vector<int>{7, 6}));
+}

@@ -133,7 +133,7 @@ TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
 
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
   const auto req = mp::test::smallGripperRequest("cet", 1);
-  const auto p = mp::test::problemOf(req);
+  const auto p = mp::buildPlanningProblem(req);
   ece::belief::Rng rng(1);
   const auto seq = mp::computeSpheres(p, rng);
   ASSERT_TRUE(seq.reaches_goal);
@@ -162,7 +162,7 @@ TEST(Planners, WavefrontSpheresLinkStartToGoal) {
 // crossed window A in its corner with 4-5 cm spheres; the hop-count order crosses it with
 // spheres that leave room for the belief.
 TEST(Planners, WavefrontLeavesUmansWindowThroughItsMiddle) {
-  const auto p = mp::test::problemOf(mp::loadScene(mp::test::scenesDir() + "/uman-windows").request);
+  const auto p = mp::buildPlanningProblem(mp::loadScene(mp::test::scenesDir() + "/uman-windows").request);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     ece::belief::Rng rng(seed);
     const auto seq = mp::computeSpheres(p, rng);

@@ -2,7 +2,6 @@
 // Shared fixtures for the motion planner tests.
 #include "services/motion_planner/motion_planner.hpp"
 
-#include <memory>
 #include <string>
 
 namespace ece::motion_planner::test {
@@ -18,21 +17,6 @@ inline PlanRequest smallGripperRequest(const std::string& planner, std::uint64_t
   r.seed = seed;
   r.time_limit_s = 20.0;
   return r;
-}
-
-// The planning problem of a request (no validation), for tests of planner parts.
-inline PlanningProblem problemOf(const PlanRequest& req) {
-  PlanningProblem p;
-  p.model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
-  p.environment = req.environment;
-  p.sensing_links = req.sensing_links;
-  p.tool_link = req.tool_link;
-  p.q_start = req.q_start;
-  p.q_goal = req.q_goal;
-  p.workspace_min = req.workspace_min;
-  p.workspace_max = req.workspace_max;
-  p.params = req.params;
-  return p;
 }
 
 // A real arm above a table plane; start and goal in free space.
