@@ -132,6 +132,7 @@ const std::map<std::string, ParamSetter>& scalarParams() {
       {"acceptance_threshold", realParam(&P::acceptance_threshold)},
       {"sphere_samples", intParam(&P::sphere_samples, 10000)},
       {"max_steer_steps", intParam(&P::max_steer_steps, 100000)},
+      {"restart_iterations", intParam(&P::restart_iterations, 1000000000)},
       {"acceptance_runs", intParam(&P::acceptance_runs, 10000)},
       {"belief_inflation", realParam(&P::belief_inflation)},
       {"threads", intParam(&P::threads, 64)},  // PlannerParams::validate() has the real bound
@@ -648,6 +649,7 @@ ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
   add("acceptance_threshold", p.acceptance_threshold);
   add("sphere_samples", p.sphere_samples);
   add("max_steer_steps", p.max_steer_steps);
+  add("restart_iterations", p.restart_iterations);
   add("acceptance_runs", p.acceptance_runs);
   add("belief_inflation", p.belief_inflation);
   add("threads", p.threads);

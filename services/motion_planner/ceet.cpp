@@ -13,9 +13,12 @@
 //   unvisited sphere of the sequence (the next or a later one) moves s there (line 13).
 //   Backtracking from s marks s and the spheres after it unvisited again (see solve()).
 // - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
+// - Extension: restarts on a new sphere sequence after Luby multiples of restart_iterations
+//   without progress along the sequence (see PlannerParams::restart_iterations and solve()).
 #include "services/motion_planner/planners.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace ece::motion_planner {
 
@@ -174,13 +177,50 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   return addNode(std::move(r.belief), near, st.action, std::move(r.sentinels));
 }
 
+long lubyTerm(long i) {
+  // i = 2^k - 1 ends a block and has the term 2^(k-1); inside a block the sequence repeats
+  // from its start: term(i) = term(i - (2^(k-1) - 1)) for 2^(k-1) - 1 < i < 2^k - 1.
+  while (true) {
+    int k = 1;
+    while ((1L << k) - 1 < i) ++k;
+    if ((1L << k) - 1 == i) return 1L << (k - 1);
+    i -= (1L << (k - 1)) - 1;
+  }
+}
+
 bool CeetPlanner::solve(const Termination& termination) {
-  if (!ensureStart()) return false;
+  for (long attempt = 1;; ++attempt) {
+    const long patience = params_.restart_iterations > 0 ? params_.restart_iterations * lubyTerm(attempt) : -1;
+    const Attempt a = search(termination, patience);
+    if (a == Attempt::kSolved) return true;
+    if (a == Attempt::kFailed) {
+      // A restart's new start sample can be invalid by chance where the first one was valid
+      // (a start close to contact): sample it again instead of ending the search.
+      if (restarts_ == 0 || start_ready_ || termination(iterations_)) return false;
+      failure_.clear();
+      continue;
+    }
+    // Decision (extension, see PlannerParams::restart_iterations): a new sequence and a new
+    // tree. The old tree is not kept: its nodes sit where the old sequence led, and the
+    // nearest-neighbour rule would keep expanding them toward the new spheres.
+    ++restarts_;
+    tree_.clear();
+    start_ready_ = false;
+    visited_.clear();
+    spheres_ = computeSpheres(problem_, rng_);
+  }
+}
+
+CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long patience) {
+  if (!ensureStart()) return Attempt::kFailed;
   if (spheres_.spheres.empty()) {
     failure_ = "wavefront produced no spheres";
-    return false;
+    return Attempt::kFailed;
   }
-  if (goalConnect(0)) return true;
+  if (goalConnect(0)) return Attempt::kSolved;
+  // Progress of this attempt: the furthest sphere of the sequence reached, and when.
+  int furthest = 0;
+  long last_progress = iterations_;
   const int last = static_cast<int>(spheres_.spheres.size()) - 1;
   if (visited_.empty()) visited_.assign(spheres_.spheres.size(), false);
   visited_[0] = true;
@@ -189,16 +229,21 @@ bool CeetPlanner::solve(const Termination& termination) {
   int k_s = 0;
   bool random_mode = false;
   while (!termination(iterations_)) {
+    if (patience >= 0 && iterations_ - last_progress >= patience) return Attempt::kOutOfPatience;
     ++iterations_;
     const int s_next = std::min(s + 1, last);
     const int n = random_mode ? expandToward(sampleUniform()) : expandGuided(s, s_next, beta);
     if (n >= 0) {
-      if (goalConnect(n)) return true;
+      if (goalConnect(n)) return Attempt::kSolved;
       const int reached = unvisitedSphereAt(tree_[static_cast<size_t>(n)].p_tool);
       if (reached >= 0) {
         visited_[static_cast<size_t>(reached)] = true;
         s = reached;
         reached_ = std::max(reached_, reached);
+        if (reached > furthest) {
+          furthest = reached;
+          last_progress = iterations_;
+        }
         beta = params_.beta_init;
         k_s = 0;
         random_mode = false;
@@ -237,7 +282,8 @@ bool CeetPlanner::solve(const Termination& termination) {
     }
   }
   failure_ = "time limit reached without a solution";
-  return false;
+  if (restarts_ > 0) failure_ += " (" + std::to_string(restarts_ + 1) + " attempts, see restart_iterations)";
+  return Attempt::kFailed;
 }
 
 }  // namespace ece::motion_planner

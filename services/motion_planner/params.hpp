@@ -34,6 +34,20 @@ struct PlannerParams {
   double robot_radius = 0.0;        // wavefront: clearance for the robot body around the tool point [m]
   int sphere_samples = 24;          // wavefront: candidate children per expanded sphere
   int max_steer_steps = 200;        // STEER iteration cap
+  // CEET restarts (extension, not in Alg. 2): an attempt that has gone this many iterations
+  // without reaching a sphere further along the sequence than before is dropped, and CEET
+  // starts over with a new wavefront sphere sequence, start sample and tree. The k-th
+  // attempt's patience is restart_iterations times the k-th term of the Luby sequence
+  // (1, 1, 2, 1, 1, 2, 4, ...), the schedule within a log factor of the best fixed one for
+  // an unknown run-time distribution (Luby, Sinclair & Zuckerman 1993) that still gives an
+  // attempt any patience eventually. Why: CEET's run time is heavy-tailed in the sampled
+  // sequence -- on uman-windows 5 of 10 seeds solved within 1500 iterations (<= 5 s), the
+  // others needed 21k-220k or did not finish in 120 s, while 12 of the 13 attempts that
+  // succeeded under a fixed 5000-iteration budget needed <= 1500 (bench/RESULTS.md). Measured from the last
+  // progress rather than the attempt's start, so that long sequences (the mazes) are not
+  // cut off while they advance. Counted in iterations, not seconds, so that a seed gives
+  // the same plan on any machine. 0: off.
+  int restart_iterations = 1000;
   // Acceptance test (extension): a candidate plan is replayed this many times with fresh
   // start samples and motion noise (the executor's model) before it is returned, and
   // rejected if fewer than acceptance_threshold of the replays succeed; the search then

@@ -39,6 +39,7 @@ void Planner::clear() {
   policy_ = policy::Policy();
   iterations_ = 0;
   failure_.clear();
+  rejected_plans_ = restarts_ = 0;
 }
 
 PlannerStats Planner::stats() const {
@@ -47,6 +48,7 @@ PlannerStats Planner::stats() const {
   s.nodes = static_cast<long>(tree_.size());
   s.collision_checks = (checker_ ? checker_->queryCount() : 0) + (sim_ ? sim_->workerQueries() : 0);
   s.rejected_plans = rejected_plans_;
+  s.restarts = restarts_;
   return s;
 }
 
@@ -307,6 +309,7 @@ std::string PlannerParams::validate(int dof) const {
   if (!(robot_radius >= 0) || !std::isfinite(robot_radius)) return "robot_radius must be non-negative";
   if (sphere_samples < 4) return "sphere_samples must be at least 4";
   if (max_steer_steps < 1) return "max_steer_steps must be at least 1";
+  if (restart_iterations < 0) return "restart_iterations must be non-negative";
   if (!(guard_overshoot >= 0)) return "guard_overshoot must be non-negative";
   if (acceptance_runs < 0) return "acceptance_runs must be non-negative";
   if (threads < 1 || threads > 2) return "threads must be 1 or 2";

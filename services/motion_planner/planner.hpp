@@ -53,6 +53,7 @@ struct PlannerStats {
   long nodes = 0;
   std::uint64_t collision_checks = 0;
   int rejected_plans = 0;  // candidates the acceptance test turned down
+  int restarts = 0;        // CEET attempts started over (PlannerParams::restart_iterations)
 };
 
 class Planner {
@@ -122,6 +123,7 @@ class Planner {
   long iterations_ = 0;
   std::string failure_;
   int rejected_plans_ = 0;
+  int restarts_ = 0;
   std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
 };
 

@@ -10,6 +10,9 @@ namespace ece::motion_planner {
 // The wavefront sphere sequence for a problem (tool position of q_start to q_goal).
 SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng);
 
+// Term i (1-based) of the Luby restart sequence 1, 1, 2, 1, 1, 2, 4, 1, 1, 2, ...
+long lubyTerm(long i);
+
 class CerrtPlanner : public Planner {
  public:
   CerrtPlanner(const PlanningProblem& problem, std::uint64_t seed, bool restrict_to_spheres);
@@ -47,6 +50,10 @@ class CeetPlanner : public CerrtPlanner {
   Steered steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample);
   int expandGuided(int s, int s_next, double beta);
   int unvisitedSphereAt(const Eigen::Vector3d& p) const;
+  enum class Attempt { kSolved, kFailed, kOutOfPatience };
+  // One CEET search (Alg. 2) on the current sphere sequence. Gives up after `patience`
+  // iterations without reaching a sphere further along it (< 0: never).
+  Attempt search(const Termination& termination, long patience);
 
   bool backtrack_;
   std::vector<bool> visited_;

@@ -104,6 +104,7 @@ PlannerParams paramsFromNode(const YAML::Node& p, int dof_hint) {
   readScalar(p, "robot_radius", &out.robot_radius);
   readScalar(p, "sphere_samples", &out.sphere_samples);
   readScalar(p, "max_steer_steps", &out.max_steer_steps);
+  readScalar(p, "restart_iterations", &out.restart_iterations);
   readScalar(p, "guard_overshoot", &out.guard_overshoot);
   readScalar(p, "acceptance_runs", &out.acceptance_runs);
   readScalar(p, "acceptance_threshold", &out.acceptance_threshold);

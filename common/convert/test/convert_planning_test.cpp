@@ -76,6 +76,7 @@ void expectParamsEq(const mp::PlannerParams& a, const mp::PlannerParams& b) {
   EXPECT_EQ(a.min_sphere_radius, b.min_sphere_radius);
   EXPECT_EQ(a.robot_radius, b.robot_radius);
   EXPECT_EQ(a.sphere_samples, b.sphere_samples);
+  EXPECT_EQ(a.restart_iterations, b.restart_iterations);
   EXPECT_EQ(a.max_steer_steps, b.max_steer_steps);
   EXPECT_EQ(a.acceptance_runs, b.acceptance_runs);
   EXPECT_EQ(a.acceptance_threshold, b.acceptance_threshold);
@@ -438,6 +439,7 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   r.params.sigma_motion = Eigen::Vector2d(0.2, 0.05);
   r.params.goal_in_tool_space = true;
   r.params.acceptance_runs = 10;
+  r.params.restart_iterations = 777;
   r.planner = "cet";
   r.time_limit_s = 2.5;
   r.seed = 0xfeedbeefcafeULL;

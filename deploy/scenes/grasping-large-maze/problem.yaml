@@ -9,6 +9,10 @@ workspace: {min: [0.3, 0.0, 0.4], max: [51.7, 0.0, 35.7]}
 q_start: [6.0, 13.2]
 q_goal: [19.495, 0.605]
 parameters:            # Table 3.1, 2-DOF gripper column
+  # CEET restarts off here: measured, CEET_b seeds 1-10 in 20 s solve 6/10 without and 3/10
+  # with the default patience of 1000 iterations (~1.7 s here): between two spheres of this
+  # maze's long sequence the search often needs longer than that, and a restart loses it.
+  restart_iterations: 0
   particles: 20
   delta_step: 0.05
   epsilon_goal: 0.1

@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
     j["path_length"] = r.solved() ? nlohmann::json(r.policy.pathLength()) : nlohmann::json(nullptr);
     j["final_sqrt_trace"] = r.solved() ? nlohmann::json(r.policy.nodes().back().sqrt_trace) : nlohmann::json(nullptr);
     if (verbose && !r.solved()) std::cerr << "not solved: " << r.error << "\n";
-    if (verbose) std::cerr << "candidates rejected by the acceptance test: " << r.stats.rejected_plans << "\n";
+    if (verbose)
+      std::cerr << "iterations: " << r.stats.iterations << ", restarts: " << r.stats.restarts
+                << ", candidates rejected by the acceptance test: " << r.stats.rejected_plans << "\n";
     if (verbose && r.solved()) {
       for (const auto& e : r.policy.edges()) {
         const auto& to = r.policy.nodes()[static_cast<size_t>(e.to)];

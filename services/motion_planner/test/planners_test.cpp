@@ -120,6 +120,41 @@ TEST(Planners, CeetBReachesIntoTheWamDeepeningAndUmanWindow) {
   }
 }
 
+TEST(Planners, LubyRestartSequence) {
+  std::vector<long> terms;
+  for (long i = 1; i <= 15; ++i) terms.push_back(mp::lubyTerm(i));
+  EXPECT_EQ(terms, (std::vector<long>{1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8}));
+  EXPECT_EQ(mp::lubyTerm(1023), 512);
+}
+
+// A CEET attempt that goes restart_iterations without progress along its sphere sequence
+// starts over on a new one; patience counts iterations, so a seed still gives one plan.
+TEST(Planners, CeetRestartsStayDeterministicForASeed) {
+  for (const std::string planner : {"ceet_b", "ceet_e"}) {
+    auto req = mp::test::smallGripperRequest(planner, 9);
+    req.params.restart_iterations = 2;
+    const auto a = mp::planMotion(req);
+    const auto b = mp::planMotion(req);
+    ASSERT_TRUE(a.solved() && b.solved()) << planner << ": " << a.error << " / " << b.error;
+    EXPECT_GT(a.stats.restarts, 0) << planner;
+    EXPECT_EQ(a.stats.restarts, b.stats.restarts) << planner;
+    ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size()) << planner;
+    for (size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+    EXPECT_GE(mp::validatePlan(req, a.policy, 100, 5).success_rate(), 0.95) << planner;
+    req.params.restart_iterations = 0;
+    EXPECT_EQ(mp::planMotion(req).stats.restarts, 0) << planner;
+  }
+  // Out of time after restarts: the reason says so.
+  auto req = mp::loadScene(mp::test::scenesDir() + "/uman-windows").request;
+  req.planner = "ceet_b";
+  req.params.restart_iterations = 1;
+  req.time_limit_s = 1.0;
+  const auto r = mp::planMotion(req);
+  ASSERT_FALSE(r.solved()) << "attempts of a few iterations cannot reach window B";
+  EXPECT_GT(r.stats.restarts, 0);
+  EXPECT_NE(r.error.find("attempts, see restart_iterations"), std::string::npos) << r.error;
+}
+
 TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   auto req = mp::test::smallGripperRequest("ceet_b", 5);
   req.params.threads = 1;
