@@ -43,9 +43,10 @@ struct PlannerParams {
   // attempt any patience eventually. Why: CEET's run time is heavy-tailed in the sampled
   // sequence -- on uman-windows 5 of 10 seeds solved within 1500 iterations (<= 5 s), the
   // others needed 21k-220k or did not finish in 120 s, while 12 of the 13 attempts that
-  // succeeded under a fixed 5000-iteration budget needed <= 1500 (bench/RESULTS.md). Measured from the last
-  // progress rather than the attempt's start, so that long sequences (the mazes) are not
-  // cut off while they advance. Counted in iterations, not seconds, so that a seed gives
+  // succeeded under a fixed 5000-iteration budget needed <= 1500 (bench/RESULTS.md).
+  // Measured from the last progress rather than the attempt's start, so that long
+  // sequences are not cut off while they advance (grasping-large-maze still does better
+  // without restarts and sets 0). Counted in iterations, not seconds, so that a seed gives
   // the same plan on any machine. 0: off.
   int restart_iterations = 1000;
   // Acceptance test (extension): a candidate plan is replayed this many times with fresh
