@@ -218,8 +218,8 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
     return Attempt::kFailed;
   }
   if (goalConnect(0)) return Attempt::kSolved;
-  // Progress of this attempt: the furthest sphere of the sequence reached, and when.
-  int furthest = 0;
+  // Progress of this attempt: the furthest sphere of its sequence reached (reached_), and when.
+  reached_ = 0;
   long last_progress = iterations_;
   const int last = static_cast<int>(spheres_.spheres.size()) - 1;
   if (visited_.empty()) visited_.assign(spheres_.spheres.size(), false);
@@ -239,9 +239,8 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       if (reached >= 0) {
         visited_[static_cast<size_t>(reached)] = true;
         s = reached;
-        reached_ = std::max(reached_, reached);
-        if (reached > furthest) {
-          furthest = reached;
+        if (reached > reached_) {
+          reached_ = reached;
           last_progress = iterations_;
         }
         beta = params_.beta_init;

@@ -40,7 +40,7 @@ class CeetPlanner : public CerrtPlanner {
   // Counters exposed for tests and benchmarks.
   int backtracks() const { return backtracks_; }
   int randomPhases() const { return random_phases_; }
-  int reachedSphere() const { return reached_; }
+  int reachedSphere() const { return reached_; }  // furthest sphere of the current sequence
 
  private:
   struct Steered {
