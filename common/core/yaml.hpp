@@ -1,0 +1,46 @@
+#pragma once
+// Typed reads from YAML with errors that name the key path ("parameters.delta_step: expected
+// a number, got 'fast'"). Every reader throws ece::Error; a loader catches it at its boundary
+// and returns Result (see result.hpp). `where` is the key path of `node` itself.
+#include "common/core/result.hpp"
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+namespace ece::yaml {
+
+[[noreturn]] void fail(const std::string& where, const std::string& what);
+
+// "<where>.<key>" (or "<key>" when where is empty); "<where>[i]" for sequences.
+std::string child(const std::string& where, const std::string& key);
+std::string item(const std::string& where, std::size_t i);
+
+// A file's document. Fails with the file name, and the line for syntax errors.
+YAML::Node loadFile(const std::string& path);
+YAML::Node load(const std::string& text, const std::string& source);
+
+// Scalars: a finite number, an integer, a bool, a string.
+double number(const YAML::Node& node, const std::string& where);
+long integer(const YAML::Node& node, const std::string& where);
+bool boolean(const YAML::Node& node, const std::string& where);
+std::string text(const YAML::Node& node, const std::string& where);
+
+// A sequence of finite numbers; with size >= 0 exactly that many.
+std::vector<double> numbers(const YAML::Node& node, const std::string& where, int size = -1);
+Eigen::VectorXd vector(const YAML::Node& node, const std::string& where, int size = -1);
+Eigen::Vector3d vector3(const YAML::Node& node, const std::string& where);
+std::vector<std::string> texts(const YAML::Node& node, const std::string& where);
+
+// parent[key] read into *out when present (out unchanged otherwise). Returns whether it was.
+bool read(const YAML::Node& parent, const std::string& where, const char* key, double* out);
+bool read(const YAML::Node& parent, const std::string& where, const char* key, int* out);
+bool read(const YAML::Node& parent, const std::string& where, const char* key, bool* out);
+bool read(const YAML::Node& parent, const std::string& where, const char* key, std::string* out);
+
+// parent[key], which must be present.
+YAML::Node required(const YAML::Node& parent, const std::string& where, const char* key);
+
+}  // namespace ece::yaml
