@@ -27,6 +27,17 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(EceHelpers)
+include(GNUInstallDirs)
+
+# The build tree has the layout of an install tree (common/core/paths.hpp): executables in
+# bin/, data in share/ece/, so binaries find their data relative to themselves and bake in
+# no source path.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(ECE_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/ece)
+ece_data_link(dds deploy/dds)
+ece_data_link(scenes deploy/scenes)
+ece_data_link(camera_scenes common/render/scenes)
+ece_data_link(idl idl)
 
 enable_testing()
 find_package(Threads REQUIRED)
@@ -39,7 +50,8 @@ if(ECE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
-# Order matters: libraries before their users.
+# Order matters: libraries before their users (a library links only folders above it; the
+# layering test tests/unit/check_layering.cmake fails on an include the other way).
 set(ECE_FOLDERS
   idl
   common/core
@@ -50,6 +62,7 @@ set(ECE_FOLDERS
   common/robot
   common/belief
   common/policy
+  common/planning
   common/convert
   common/idl
   common/bus
@@ -67,3 +80,10 @@ foreach(folder IN LISTS ECE_FOLDERS)
     endif()
   endif()
 endforeach()
+
+# Data every installed binary looks up under <prefix>/share/ece (service configs are
+# installed by their folders).
+install(DIRECTORY deploy/dds/ DESTINATION ${ECE_DATA_SUBDIR}/dds)
+install(DIRECTORY deploy/scenes/ DESTINATION ${ECE_DATA_SUBDIR}/scenes)
+install(DIRECTORY common/render/scenes/ DESTINATION ${ECE_DATA_SUBDIR}/camera_scenes)
+install(DIRECTORY idl/ DESTINATION ${ECE_DATA_SUBDIR}/idl FILES_MATCHING PATTERN "*.idl")

@@ -9,12 +9,58 @@ function(ece_warnings target)
   endif()
 endfunction()
 
-# ece_library(NAME SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
-# A domain library: built once, never links a DDS vendor.
+# ece_data_link(NAME SOURCE_FOLDER): <build>/share/ece/NAME -> the source folder, so that the
+# build tree finds its data where an install tree has it (common/core/paths.hpp).
+function(ece_data_link name folder)
+  set(link ${CMAKE_BINARY_DIR}/share/ece/${name})
+  get_filename_component(parent ${link} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(IS_SYMLINK ${link} OR EXISTS ${link})
+    file(REMOVE ${link})
+  endif()
+  get_filename_component(target ${folder} ABSOLUTE BASE_DIR ${CMAKE_SOURCE_DIR})
+  file(CREATE_LINK ${target} ${link} SYMBOLIC)
+endfunction()
+
+# ece_service_config(SERVICE): the folder's config/ is the service's default configuration,
+# at share/ece/config/SERVICE in the build and the install tree.
+function(ece_service_config service)
+  ece_data_link(config/${service} ${CMAKE_CURRENT_SOURCE_DIR}/config)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/config/ DESTINATION ${ECE_DATA_SUBDIR}/config/${service})
+endfunction()
+
+# ece_include_interface(TARGET [HEADERS h.hpp ...] [INTERFACE])
+# Each library's own include interface: its headers (default: every *.hpp of the current
+# folder) are linked into <build>/include/<TARGET>/<folder>/, and only that directory goes
+# on the include path of the library and of what links it. A target that does not link a
+# library cannot include its headers, so the build enforces the layering (CONTRIBUTING.md).
+function(ece_include_interface target)
+  cmake_parse_arguments(A "INTERFACE" "" "HEADERS" ${ARGN})
+  if(NOT A_HEADERS)
+    file(GLOB A_HEADERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  endif()
+  file(RELATIVE_PATH folder ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(REMOVE_RECURSE ${root})
+  foreach(h IN LISTS A_HEADERS)
+    get_filename_component(dir ${root}/${folder}/${h} DIRECTORY)
+    file(MAKE_DIRECTORY ${dir})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${h} ${root}/${folder}/${h} SYMBOLIC)
+  endforeach()
+  if(A_INTERFACE)
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
+# ece_library(NAME SOURCES ... [HEADERS ...] PUBLIC_LIBS ... PRIVATE_LIBS ...)
+# A domain library: built once, never links a DDS vendor. HEADERS: its include interface
+# (default: every *.hpp of the folder; list them where a folder holds two libraries).
 function(ece_library name)
-  cmake_parse_arguments(A "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  cmake_parse_arguments(A "" "" "SOURCES;HEADERS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(${name} STATIC ${A_SOURCES})
-  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  ece_include_interface(${name} HEADERS ${A_HEADERS})
   target_link_libraries(${name} PUBLIC ${A_PUBLIC_LIBS} PRIVATE ${A_PRIVATE_LIBS})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   ece_warnings(${name})
@@ -22,12 +68,18 @@ endfunction()
 
 # ece_gtest(NAME SOURCES ... LIBS ... LABELS ... [TIMEOUT s])
 # One gtest executable registered as one CTest test (gtest filters stay usable by hand).
+# Besides what it links, a test sees the headers of its folder's test/ (shared test helpers).
 function(ece_gtest name)
   if(NOT ECE_BUILD_TESTS)
     return()
   endif()
   cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
+  file(GLOB test_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/test/*.hpp)
+  if(test_headers)
+    ece_include_interface(${name} HEADERS ${test_headers})
+  endif()
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     ECE_SHARED_DIR="${ECE_SHARED_DIR}" ECE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ECE_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -50,6 +102,7 @@ function(ece_service name)
     # The runner references the bus API; the vendor library after it resolves it.
     target_link_libraries(${exe} PRIVATE ${A_LIBS} ece_service_runner ece_bus_${vendor})
     ece_warnings(${exe})
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
 endfunction()
 
@@ -74,7 +127,7 @@ function(ece_service_test)
       endif()
     endforeach()
     set(test ${A_SERVICE}_service_test_${client}_client)
-    ece_gtest(${test} SOURCES ${A_SOURCES} LIBS ${A_LIBS} ece_bus_${client} LABELS integration TIMEOUT ${A_TIMEOUT})
+    ece_gtest(${test} SOURCES ${A_SOURCES} LIBS ${A_LIBS} ece_bus_${client} ece_test_support LABELS integration TIMEOUT ${A_TIMEOUT})
     target_compile_definitions(${test} PRIVATE
       ECE_SERVICE_BIN="$<TARGET_FILE:ece_${A_SERVICE}_${service_vendor}>"
       ECE_SERVICE_VENDOR="${service_vendor}" ECE_CLIENT_VENDOR="${client}" ECE_DOMAIN_BASE=${domain_base})

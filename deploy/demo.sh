@@ -14,9 +14,9 @@ mkdir -p "$build/demo"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
-"$build/services/perception/ece_perception_fastdds" > "$build/demo/perception.log" 2>&1 & pids+=($!)
-"$build/services/grasp_planner/ece_grasp_planner_cyclonedds" > "$build/demo/grasp_planner.log" 2>&1 & pids+=($!)
-"$build/services/motion_planner/ece_motion_planner_fastdds" > "$build/demo/motion_planner.log" 2>&1 & pids+=($!)
+"$build/bin/ece_perception_fastdds" > "$build/demo/perception.log" 2>&1 & pids+=($!)
+"$build/bin/ece_grasp_planner_cyclonedds" > "$build/demo/grasp_planner.log" 2>&1 & pids+=($!)
+"$build/bin/ece_motion_planner_fastdds" > "$build/demo/motion_planner.log" 2>&1 & pids+=($!)
 echo "demo: perception (fastdds, pid ${pids[0]}), grasp_planner (cyclonedds, pid ${pids[1]}) and motion_planner (fastdds, pid ${pids[2]}) on domain $ECE_DOMAIN_ID"
 "$build/bin/ece_demo" --out "$build/demo/grasp_plan.xml" "$@"
 echo "demo: logs in $build/demo/; try: $build/bin/ece topic echo ece/ece_graph --count 1 --max-array 8"

@@ -64,9 +64,8 @@ add_library(ece_msgs_c STATIC ${cyc_sources})
 target_include_directories(ece_msgs_c SYSTEM PUBLIC ${CMAKE_BINARY_DIR}/gen/cyclonedds)
 target_link_libraries(ece_msgs_c PUBLIC CycloneDDS::ddsc)
 
-# The IDL text is also read at run time (ece topic echo/pub, logger schemas).
-add_library(ece_idl_path INTERFACE)
-target_compile_definitions(ece_idl_path INTERFACE ECE_IDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The IDL text is also read at run time (ece topic echo/pub, logger schemas), from
+# share/ece/idl (ece::dataPath("idl")).
 
 # Fast DDS's own type support for the bench probe: bus_bench's "raw" baseline uses the
 # vendor API directly, as a user without our bus would.

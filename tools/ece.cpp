@@ -6,6 +6,7 @@
 // Types come from the topic registry (common/bus/topics.hpp) or --type; decoding uses the
 // IDL at run time, so every message type works without per-type code.
 #include "common/bus/bus.hpp"
+#include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,7 +28,7 @@ struct Common {
 };
 
 const ece::idl::TypeRegistry& registry() {
-  static auto reg = ece::idl::TypeRegistry::fromDirectory(ECE_IDL_DIR);
+  static auto reg = ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"));
   return reg;
 }
 
@@ -106,7 +107,7 @@ int echo(const Common& c, const std::string& topic, int count, std::size_t max_a
     if (count > 0 && seen >= count) return;
     try {
       std::cout << ece::idl::decode(*type, s.data, s.size, max_array).dump() << std::endl;
-    } catch (const ece::idl::CodecError& e) {
+    } catch (const ece::Error& e) {
       std::cerr << "undecodable sample on " << topic << ": " << e.what() << "\n";
     }
     ++seen;

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
 
   try {
-    const auto scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file);
+    const auto scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
     auto cloud = ece::render::renderCloud(scene);
     cloud.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     const auto cloud_msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));

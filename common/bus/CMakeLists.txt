@@ -5,14 +5,17 @@
 find_package(fastrtps REQUIRED)
 find_package(CycloneDDS REQUIRED)
 
-set(ECE_DDS_CONFIG_DIR "${CMAKE_SOURCE_DIR}/deploy/dds" CACHE PATH "Folder with the DDS profiles (<profile>/fastdds.xml, cyclonedds.xml)")
 set(bus_common qos_topics.cpp participant_common.cpp bus.cpp)
+
+# The vendor-neutral API (headers only): what the service runner compiles against before an
+# executable picks its vendor by linking one backend.
+add_library(ece_bus_api INTERFACE)
+ece_include_interface(ece_bus_api INTERFACE HEADERS bus.hpp cdr.hpp messages.hpp participant.hpp qos.hpp topics.hpp)
+target_link_libraries(ece_bus_api INTERFACE ece_core ece_msgs ece_idl Threads::Threads)
 
 foreach(vendor IN LISTS ECE_VENDORS)
   add_library(ece_bus_${vendor} STATIC ${bus_common} ${vendor}/backend.cpp)
-  target_include_directories(ece_bus_${vendor} PUBLIC ${CMAKE_SOURCE_DIR})
-  target_link_libraries(ece_bus_${vendor} PUBLIC ece_msgs ece_idl Threads::Threads)
-  target_compile_definitions(ece_bus_${vendor} PRIVATE ECE_DDS_CONFIG_DIR="${ECE_DDS_CONFIG_DIR}")
+  target_link_libraries(ece_bus_${vendor} PUBLIC ece_bus_api)
   ece_warnings(ece_bus_${vendor})
 endforeach()
 target_link_libraries(ece_bus_fastdds PRIVATE fastrtps)

@@ -1,5 +1,6 @@
 #include "common/bus/bus.hpp"
 
+#include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
 
 #include <unistd.h>
@@ -31,7 +32,7 @@ std::string checkWire(std::string_view type_name, const std::uint8_t* data, std:
   // reason rather than decoded unchecked.
   static const auto registry = []() -> std::pair<std::unique_ptr<ece::idl::TypeRegistry>, std::string> {
     try {
-      return {std::make_unique<ece::idl::TypeRegistry>(ece::idl::TypeRegistry::fromDirectory(ECE_IDL_DIR)), ""};
+      return {std::make_unique<ece::idl::TypeRegistry>(ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"))), ""};
     } catch (const std::exception& e) {
       return {nullptr, std::string("cannot load the IDL to check samples: ") + e.what()};
     }

@@ -1,13 +1,11 @@
 #include "common/bus/participant.hpp"
 
+#include "common/core/paths.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
-
-#ifndef ECE_DDS_CONFIG_DIR
-#error "ECE_DDS_CONFIG_DIR must point at deploy/dds"
-#endif
 
 namespace ece::bus {
 
@@ -56,9 +54,10 @@ std::string defaultProfilePath(const ParticipantOptions& options, const char* ve
   if (const char* e = std::getenv(vendor_env); e && *e) return "";
   std::string profile = "local";
   if (const char* p = std::getenv("ECE_DDS_PROFILE"); p && *p) profile = p;
-  std::string path = std::string(ECE_DDS_CONFIG_DIR) + "/" + profile + "/" + file_name;
+  const std::string dir = ece::dataPath("dds");
+  std::string path = dir + "/" + profile + "/" + file_name;
   if (!std::filesystem::exists(path)) {
-    throw std::runtime_error("ECE_DDS_PROFILE='" + profile + "': no " + file_name + " in " + ECE_DDS_CONFIG_DIR);
+    throw std::runtime_error("ECE_DDS_PROFILE='" + profile + "': no " + file_name + " in " + dir);
   }
   return path;
 }

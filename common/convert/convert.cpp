@@ -114,9 +114,9 @@ ece::msg::Pose toMsg(const Eigen::Isometry3d& X) {
 
 Result<Eigen::Isometry3d> fromMsg(const ece::msg::Pose& msg, const std::string& field) {
   auto p = fromMsg(msg.position(), field + ".position");
-  if (!p) return fail<Eigen::Isometry3d>(p.error);
+  if (!p) return fail<Eigen::Isometry3d>(p.error());
   auto q = fromMsg(msg.orientation(), field + ".orientation");
-  if (!q) return fail<Eigen::Isometry3d>(q.error);
+  if (!q) return fail<Eigen::Isometry3d>(q.error());
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = q->toRotationMatrix();
   X.translation() = *p;
@@ -132,9 +132,9 @@ ece::msg::OrientedBox toMsg(const ece::OrientedBox& box) {
 
 Result<ece::OrientedBox> fromMsg(const ece::msg::OrientedBox& msg, const std::string& field) {
   auto X = fromMsg(msg.pose(), field + ".pose");
-  if (!X) return fail<ece::OrientedBox>(X.error);
+  if (!X) return fail<ece::OrientedBox>(X.error());
   auto h = fromMsg(msg.half_extents(), field + ".half_extents");
-  if (!h) return fail<ece::OrientedBox>(h.error);
+  if (!h) return fail<ece::OrientedBox>(h.error());
   const char* axes[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
     if ((*h)[i] < 0.0) {
@@ -192,13 +192,13 @@ Result<ece::EceNode> fromMsg(const ece::msg::EceNode& msg, const std::string& fi
   ece::EceNode n;
   n.id = msg.id();
   auto kind = fromMsg(msg.kind(), field + ".kind");
-  if (!kind) return fail<ece::EceNode>(kind.error);
+  if (!kind) return fail<ece::EceNode>(kind.error());
   n.kind = *kind;
   auto frame = fromMsg(msg.frame(), field + ".frame");
-  if (!frame) return fail<ece::EceNode>(frame.error);
+  if (!frame) return fail<ece::EceNode>(frame.error());
   n.X_WN = *frame;
   auto region = fromMsg(msg.hand_region(), field + ".hand_region");
-  if (!region) return fail<ece::EceNode>(region.error);
+  if (!region) return fail<ece::EceNode>(region.error());
   n.hand_region = *region;
   n.orientations_deg.assign(msg.orientations_deg().begin(), msg.orientations_deg().end());
   // NaN means "not applicable" for the kind-specific numbers (ece_graph.hpp), so only the
@@ -231,12 +231,12 @@ Result<ece::EceGraph> fromMsg(const ece::msg::EceGraph& msg) {
   if (msg.header().frame_id().empty()) return fail<ece::EceGraph>("header.frame_id is empty");
   g.frame_id = msg.header().frame_id();
   auto stamp = fromTimeMsg(msg.header().stamp(), "header.stamp");
-  if (!stamp) return fail<ece::EceGraph>(stamp.error);
+  if (!stamp) return fail<ece::EceGraph>(stamp.error());
   g.stamp_ns = *stamp;
   g.nodes.reserve(msg.nodes().size());
   for (std::size_t i = 0; i < msg.nodes().size(); ++i) {
     auto n = fromMsg(msg.nodes()[i], indexed("nodes", i));
-    if (!n) return fail<ece::EceGraph>(n.error);
+    if (!n) return fail<ece::EceGraph>(n.error());
     g.nodes.push_back(std::move(*n));
   }
   // Indices checked here under their wire names (validate() would call them from/to).
@@ -252,7 +252,7 @@ Result<ece::EceGraph> fromMsg(const ece::msg::EceGraph& msg) {
     }
     g.edges.push_back({me.from_node(), me.to_node()});
   }
-  if (std::string err = ece::validate(g); !err.empty()) return fail<ece::EceGraph>(err);
+  if (Status err = ece::validate(g); !err) return fail<ece::EceGraph>(err.error());
   return Result<ece::EceGraph>::ok(std::move(g));
 }
 
@@ -369,7 +369,7 @@ Result<ece::HaController> fromMsg(const ece::msg::Controller& msg, const std::st
   c.name = msg.name();
   c.type = msg.type();
   auto goal = fromMsg(msg.goal(), field + ".goal");
-  if (!goal) return fail<ece::HaController>(goal.error);
+  if (!goal) return fail<ece::HaController>(goal.error());
   c.goal = std::move(*goal);
   c.goal_is_relative = msg.goal_is_relative();
   if (auto e = checkNames(msg.parameters(), field + ".parameters"); !e.empty()) return fail<ece::HaController>(e);
@@ -383,7 +383,7 @@ Result<ece::HaController> fromMsg(const ece::msg::Controller& msg, const std::st
   if (auto e = checkNames(msg.matrices(), field + ".matrices"); !e.empty()) return fail<ece::HaController>(e);
   for (std::size_t i = 0; i < msg.matrices().size(); ++i) {
     auto v = fromMsg(msg.matrices()[i].value(), indexed(field + ".matrices", i) + ".value");
-    if (!v) return fail<ece::HaController>(v.error);
+    if (!v) return fail<ece::HaController>(v.error());
     c.matrices.emplace(msg.matrices()[i].name(), std::move(*v));
   }
   if (auto e = checkNames(msg.attributes(), field + ".attributes"); !e.empty()) return fail<ece::HaController>(e);
@@ -407,7 +407,7 @@ Result<ece::HaControlMode> fromMsg(const ece::msg::ControlMode& msg, const std::
   mode.control_set_name = msg.control_set_name();
   for (std::size_t i = 0; i < msg.controllers().size(); ++i) {
     auto c = fromMsg(msg.controllers()[i], indexed(field + ".controllers", i));
-    if (!c) return fail<ece::HaControlMode>(c.error);
+    if (!c) return fail<ece::HaControlMode>(c.error());
     mode.controllers.push_back(std::move(*c));
   }
   return Result<ece::HaControlMode>::ok(std::move(mode));
@@ -432,15 +432,15 @@ Result<ece::HaJumpCondition> fromMsg(const ece::msg::JumpCondition& msg, const s
   c.sensor_type = msg.sensor_type();
   c.sensor_frame = msg.sensor_frame();
   auto criterion = fromMsg(msg.criterion(), field + ".criterion");
-  if (!criterion) return fail<ece::HaJumpCondition>(criterion.error);
+  if (!criterion) return fail<ece::HaJumpCondition>(criterion.error());
   c.criterion = *criterion;
   auto goal = fromMsg(msg.goal(), field + ".goal");
-  if (!goal) return fail<ece::HaJumpCondition>(goal.error);
+  if (!goal) return fail<ece::HaJumpCondition>(goal.error());
   c.goal = std::move(*goal);
   c.goal_is_relative = msg.goal_is_relative();
   c.controller = msg.controller();
   auto w = fromMsg(msg.norm_weights(), field + ".norm_weights");
-  if (!w) return fail<ece::HaJumpCondition>(w.error);
+  if (!w) return fail<ece::HaJumpCondition>(w.error());
   c.norm_weights = std::move(*w);
   if (auto p = numberProblem(msg.epsilon()); !p.empty()) return fail<ece::HaJumpCondition>(field + ".epsilon " + p);
   c.epsilon = msg.epsilon();
@@ -465,7 +465,7 @@ Result<ece::HaControlSwitch> fromMsg(const ece::msg::ControlSwitch& msg, const s
   sw.target = msg.target();
   for (std::size_t i = 0; i < msg.conditions().size(); ++i) {
     auto c = fromMsg(msg.conditions()[i], indexed(field + ".conditions", i));
-    if (!c) return fail<ece::HaControlSwitch>(c.error);
+    if (!c) return fail<ece::HaControlSwitch>(c.error());
     sw.conditions.push_back(std::move(*c));
   }
   sw.is_safety = msg.is_safety();
@@ -487,15 +487,15 @@ Result<ece::HybridAutomaton> fromMsg(const ece::msg::HybridAutomaton& msg) {
   ha.initial_mode = msg.initial_mode();
   for (std::size_t i = 0; i < msg.modes().size(); ++i) {
     auto m = fromMsg(msg.modes()[i], indexed("modes", i));
-    if (!m) return fail<ece::HybridAutomaton>(m.error);
+    if (!m) return fail<ece::HybridAutomaton>(m.error());
     ha.modes.push_back(std::move(*m));
   }
   for (std::size_t i = 0; i < msg.switches().size(); ++i) {
     auto s = fromMsg(msg.switches()[i], indexed("switches", i));
-    if (!s) return fail<ece::HybridAutomaton>(s.error);
+    if (!s) return fail<ece::HybridAutomaton>(s.error());
     ha.switches.push_back(std::move(*s));
   }
-  if (std::string err = ece::validate(ha); !err.empty()) return fail<ece::HybridAutomaton>(err);
+  if (Status err = ece::validate(ha); !err) return fail<ece::HybridAutomaton>(err.error());
   return Result<ece::HybridAutomaton>::ok(std::move(ha));
 }
 

@@ -4,7 +4,7 @@
 //
 //   ece::msg::EceGraph wire = ece::convert::toMsg(graph);          // never fails
 //   auto g = ece::convert::fromMsg(wire);                          // validates
-//   if (!g) report(g.error);   // e.g. "nodes[3].frame.orientation is not a unit quaternion (norm 0.5)"
+//   if (!g) report(g.error());   // e.g. "nodes[3].frame.orientation is not a unit quaternion (norm 0.5)"
 //   else use(*g);
 //
 // toMsg() trusts its (domain, already valid) input. fromMsg() trusts nothing: every number,
@@ -12,6 +12,7 @@
 // wire path. Where a domain validate() exists (graph, automaton) it runs last, so a
 // successful fromMsg() always yields a value the domain code accepts.
 
+#include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
 #include "common/hybrid_automaton/hybrid_automaton.hpp"
 
@@ -28,21 +29,6 @@
 #include <utility>
 
 namespace ece::convert {
-
-// A converted value or the reason it could not be converted.
-template <class T>
-struct Result {
-  std::optional<T> value;
-  std::string error;  // "" on success; else "<field path> <what is wrong>"
-
-  static Result ok(T v) { return Result{std::move(v), {}}; }
-  static Result fail(std::string why) { return Result{std::nullopt, std::move(why)}; }
-  explicit operator bool() const { return value.has_value(); }
-  const T& operator*() const& { return *value; }
-  T& operator*() & { return *value; }
-  T&& operator*() && { return std::move(*value); }
-  const T* operator->() const { return &*value; }
-};
 
 // A quaternion counts as unit when | |q| - 1 | <= this; it is normalised on the way in.
 inline constexpr double kUnitQuaternionTolerance = 1e-4;

@@ -1,10 +1,11 @@
 #include "common/convert/planning.hpp"
 
+#include "common/core/file.hpp"
+#include "common/planning/scene.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -13,7 +14,6 @@
 
 namespace ece::convert {
 
-namespace mp = ece::motion_planner;
 
 namespace {
 
@@ -58,20 +58,6 @@ std::map<std::string, int> surfaceIds(const robot::Environment& env) {
   return ids;
 }
 
-// Joint-limit check per entry, so the error names the joint (continuous joints never violate).
-std::string limitProblem(const Eigen::VectorXd& q, const robot::RobotModel& model, const std::string& field) {
-  const auto names = model.jointNames();
-  for (int i = 0; i < q.size(); ++i) {
-    if (model.isContinuous(i)) continue;
-    const double lo = model.lowerLimits()[i], hi = model.upperLimits()[i];
-    if (q[i] < lo - 1e-9 || q[i] > hi + 1e-9) {
-      return indexed(field + ".q", static_cast<std::size_t>(i)) + " = " + fmt(q[i]) + " is outside the joint limits [" +
-             fmt(lo) + ", " + fmt(hi) + "] of joint '" + names[static_cast<std::size_t>(i)] + "'";
-    }
-  }
-  return {};
-}
-
 // Tool-frame box spanned by the obstacles (a default workspace when no scene gives one).
 bool environmentBounds(const robot::Environment& env, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
   if (env.obstacles.empty()) return false;
@@ -87,64 +73,6 @@ bool environmentBounds(const robot::Environment& env, Eigen::Vector3d* lo, Eigen
 }
 
 // ---- parameters ----------------------------------------------------------------------
-
-// Setter for one named parameter: "" or what is wrong with the value (the caller adds the
-// parameter's field path).
-using ParamSetter = std::function<std::string(mp::PlannerParams&, double)>;
-
-ParamSetter realParam(double mp::PlannerParams::*member, double minimum = -std::numeric_limits<double>::infinity()) {
-  return [member, minimum](mp::PlannerParams& p, double v) -> std::string {
-    if (v < minimum) return "is below " + fmt(minimum) + " (planning would not finish in useful time)";
-    p.*member = v;
-    return {};
-  };
-}
-
-// Integer parameters arrive as doubles; bounded so that one request cannot keep the
-// service busy inside a loop that does not look at the time limit.
-ParamSetter intParam(int mp::PlannerParams::*member, int maximum) {
-  return [member, maximum](mp::PlannerParams& p, double v) -> std::string {
-    if (v != std::floor(v)) return "must be an integer";
-    if (v < 0 || v > maximum) return "must be in [0, " + std::to_string(maximum) + "]";
-    p.*member = static_cast<int>(v);
-    return {};
-  };
-}
-
-const std::map<std::string, ParamSetter>& scalarParams() {
-  using P = mp::PlannerParams;
-  static const std::map<std::string, ParamSetter> table = {
-      {"delta_step", realParam(&P::delta_step, 1e-4)},
-      {"gamma", realParam(&P::gamma)},
-      {"beta_init", realParam(&P::beta_init)},
-      {"alpha", realParam(&P::alpha)},
-      {"contact_tolerance", realParam(&P::contact_tolerance)},
-      {"goal_bias", realParam(&P::goal_bias)},
-      {"range", realParam(&P::range)},
-      {"epsilon_ec", realParam(&P::epsilon_ec)},
-      {"epsilon_position", realParam(&P::epsilon_position)},
-      {"epsilon_angle", realParam(&P::epsilon_angle)},
-      {"singularity_threshold", realParam(&P::singularity_threshold)},
-      {"orientation_weight", realParam(&P::orientation_weight)},
-      {"min_sphere_radius", realParam(&P::min_sphere_radius, 1e-3)},
-      {"robot_radius", realParam(&P::robot_radius)},
-      {"guard_overshoot", realParam(&P::guard_overshoot)},
-      {"acceptance_threshold", realParam(&P::acceptance_threshold)},
-      {"sphere_samples", intParam(&P::sphere_samples, 10000)},
-      {"max_steer_steps", intParam(&P::max_steer_steps, 100000)},
-      {"restart_iterations", intParam(&P::restart_iterations, 1000000000)},
-      {"acceptance_runs", intParam(&P::acceptance_runs, 10000)},
-      {"belief_inflation", realParam(&P::belief_inflation)},
-      {"threads", intParam(&P::threads, 64)},  // PlannerParams::validate() has the real bound
-      {"goal_space",
-       [](P& p, double v) -> std::string {
-         if (v != 0 && v != 1) return "must be 0 (joint) or 1 (tool)";
-         p.goal_in_tool_space = v == 1;
-         return {};
-       }},
-  };
-  return table;
-}
 
 const char* const kWorkspaceNames[2][3] = {{"workspace_min_x", "workspace_min_y", "workspace_min_z"},
                                            {"workspace_max_x", "workspace_max_y", "workspace_max_z"}};
@@ -162,15 +90,17 @@ bool splitIndexed(const std::string& name, std::string* base, long* index) {
 }
 
 struct ParamState {
-  mp::PlannerParams* params;
-  mp::PlanRequest* request;
+  planning::PlanRequest* request;
   int dof;
   bool sigma_motion_set = false;
 };
 
-// Applies the wire's parameter list: names checked, duplicates rejected, whole-vector sigmas
-// before per-joint ones so the result does not depend on the list order.
+// Applies the wire's parameter list through planning::paramFields(): names checked,
+// duplicates rejected, bounds as every other reader applies them, whole-vector sigmas before
+// per-joint ones so the result does not depend on the list order.
 std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamState& st) {
+  using Kind = planning::ParamField::Kind;
+  planning::PlannerParams& params = st.request->params;
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string f = indexed("parameters", i);
@@ -179,8 +109,9 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
     if (auto [it, fresh] = seen.emplace(name, i); !fresh) {
       return f + ".name '" + name + "' duplicates " + indexed("parameters", it->second) + ".name";
     }
-    if (name == "particles") return f + ".name 'particles': set the particles field instead";
-    if (name == "epsilon_goal") return f + ".name 'epsilon_goal': set the goal_tolerance field instead";
+    if (const planning::ParamField* pf = planning::findParamField(name); pf && !pf->wire_field.empty()) {
+      return f + ".name '" + name + "': set the " + pf->wire_field + " field instead";
+    }
     if (auto p = numberProblem(list[i].value()); !p.empty()) return f + ".value " + p + " (" + name + ")";
   }
   for (int pass = 0; pass < 2; ++pass) {
@@ -191,11 +122,11 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
       std::string base;
       long index = -1;
       const bool has_index = splitIndexed(name, &base, &index);
-      const std::string sigma_name = has_index ? base : name;
-      if (sigma_name == "sigma_init" || sigma_name == "sigma_motion") {
+      const planning::ParamField* pf = planning::findParamField(has_index ? base : name);
+      if (pf && pf->kind == Kind::kJointVector) {
         if (has_index != (pass == 1)) continue;
         if (v < 0) return f + ".value = " + fmt(v) + " (" + name + ") must be >= 0";
-        Eigen::VectorXd& sigma = sigma_name == "sigma_init" ? st.params->sigma_init : st.params->sigma_motion;
+        Eigen::VectorXd& sigma = params.*(pf->vector);
         if (!has_index) {
           sigma = Eigen::VectorXd::Constant(st.dof, v);
         } else {
@@ -207,12 +138,12 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
           // another robot is not silently resized.
           if (sigma.size() == 0) sigma = Eigen::VectorXd::Zero(st.dof);
           if (sigma.size() != st.dof) {
-            return f + ".name '" + name + "': " + sigma_name + " has " + std::to_string(sigma.size()) +
-                   " values, the robot has " + std::to_string(st.dof) + " joints (set " + sigma_name + " first)";
+            return f + ".name '" + name + "': " + pf->name + " has " + std::to_string(sigma.size()) +
+                   " values, the robot has " + std::to_string(st.dof) + " joints (set " + pf->name + " first)";
           }
           sigma[index] = v;
         }
-        if (sigma_name == "sigma_motion") st.sigma_motion_set = true;
+        if (pf->name == "sigma_motion") st.sigma_motion_set = true;
         continue;
       }
       if (pass == 1) continue;
@@ -225,11 +156,11 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
         }
       }
       if (workspace) continue;
-      const auto it = scalarParams().find(name);
-      if (it == scalarParams().end()) {
+      if (!pf || has_index) {
         return f + ".name '" + name + "' is not a known parameter (known: " + joinNames(planParameterNames()) + ")";
       }
-      if (auto e = it->second(*st.params, v); !e.empty()) return f + ".value = " + fmt(v) + " (" + name + ") " + e;
+      if (auto e = pf->problem(v); !e.empty()) return f + ".value = " + fmt(v) + " (" + name + ") " + e;
+      pf->set(params, v);
     }
   }
   return {};
@@ -304,7 +235,7 @@ Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const rob
     if (s == surfaces.end()) return R::fail(f + ".surface '" + mc.surface() + "' is not a surface of the environment");
     c.surface = s->second;
     auto n = fromMsg(mc.normal(), f + ".normal");
-    if (!n) return R::fail(n.error);
+    if (!n) return R::fail(n.error());
     c.normal_W = env.surfaceNormal(c.surface);
     if ((*n - c.normal_W).norm() > 1e-3) {
       return R::fail(f + ".normal (" + fmt((*n)[0]) + ", " + fmt((*n)[1]) + ", " + fmt((*n)[2]) +
@@ -357,11 +288,11 @@ Result<BeliefParts> beliefParts(const ece::msg::Belief& msg, const robot::RobotM
   if (msg.particles().empty()) return R::fail(field + ".particles is empty");
   for (std::size_t i = 0; i < msg.particles().size(); ++i) {
     auto q = fromMsg(msg.particles()[i], dof, indexed(field + ".particles", i));
-    if (!q) return R::fail(q.error);
+    if (!q) return R::fail(q.error());
     b.particles.push_back(std::move(*q));
   }
   auto mean = fromMsg(msg.mean(), dof, field + ".mean");
-  if (!mean) return R::fail(mean.error);
+  if (!mean) return R::fail(mean.error());
   b.mean = std::move(*mean);
   const std::size_t n = static_cast<std::size_t>(dof) * static_cast<std::size_t>(dof);
   if (msg.covariance().size() != n) {
@@ -378,7 +309,7 @@ Result<BeliefParts> beliefParts(const ece::msg::Belief& msg, const robot::RobotM
   if (msg.sqrt_trace() < 0) return R::fail(field + ".sqrt_trace = " + fmt(msg.sqrt_trace()) + " is negative");
   b.sqrt_trace = msg.sqrt_trace();
   auto contact = fromMsg(msg.contact_state(), model, env, field + ".contact_state");
-  if (!contact) return R::fail(contact.error);
+  if (!contact) return R::fail(contact.error());
   b.contact = std::move(*contact);
   return R::ok(std::move(b));
 }
@@ -397,7 +328,7 @@ ece::msg::Belief toBeliefMsg(const policy::PolicyNode& n, const robot::RobotMode
 Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotModel& model,
                                const robot::Environment& env, const std::string& field) {
   auto parts = beliefParts(msg, model, env, field);
-  if (!parts) return fail<belief::Belief>(parts.error);
+  if (!parts) return fail<belief::Belief>(parts.error());
   return Result<belief::Belief>::ok(belief::Belief(std::move(parts->particles), std::move(parts->contact)));
 }
 
@@ -478,7 +409,7 @@ Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotMo
     const std::string f = indexed("nodes", i);
     if (mn.id() != i) return R::fail(f + ".id = " + std::to_string(mn.id()) + " is not its index " + std::to_string(i));
     auto parts = beliefParts(mn.belief(), model, env, f + ".belief");
-    if (!parts) return R::fail(parts.error);
+    if (!parts) return R::fail(parts.error());
     policy::PolicyNode node;
     node.particles = std::move(parts->particles);
     node.mean = std::move(parts->mean);
@@ -505,14 +436,14 @@ Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotMo
     e.from = static_cast<int>(me.from_node());
     e.to = static_cast<int>(me.to_node());
     auto type = fromMsg(me.action(), f + ".action");
-    if (!type) return R::fail(type.error);
+    if (!type) return R::fail(type.error());
     e.action.type = *type;
     auto target = fromMsg(me.target(), model.dof(), f + ".target");
-    if (!target) return R::fail(target.error);
+    if (!target) return R::fail(target.error());
     e.action.q_target = std::move(*target);
     e.action.dq = e.action.q_target - out.nodes()[static_cast<std::size_t>(e.from)].mean;
     auto observation = fromMsg(me.expected_contact(), model, env, f + ".expected_contact");
-    if (!observation) return R::fail(observation.error);
+    if (!observation) return R::fail(observation.error());
     e.observation = std::move(*observation);
     if (!(me.probability() >= 0.0 && me.probability() <= 1.0)) {
       return R::fail(f + ".probability = " + fmt(me.probability()) + " is not in [0, 1]");
@@ -579,14 +510,14 @@ Result<robot::Environment> environmentFromMsg(const std::vector<ece::msg::Surfac
       return R::fail(f + ".name '" + s.name() + "' duplicates " + indexed(field, it->second) + ".name");
     }
     auto box = fromMsg(s.box(), f + ".box");
-    if (!box) return R::fail(box.error);
+    if (!box) return R::fail(box.error());
     const ece::msg::Vector3& h = s.box().half_extents();
     if (!(h.x() > 0 && h.y() > 0)) return R::fail(f + ".box.half_extents: x and y must be positive");
     robot::Obstacle o;
     o.name = s.name();
     o.kind = h.z() > 0 ? robot::Obstacle::Kind::kBox : robot::Obstacle::Kind::kPlane;
     auto pose = fromMsg(s.box().pose(), f + ".box.pose");
-    if (!pose) return R::fail(pose.error);
+    if (!pose) return R::fail(pose.error());
     o.X_WO = *pose;
     o.size = Eigen::Vector3d(2 * h.x(), 2 * h.y(), 2 * h.z());
     env.obstacles.push_back(std::move(o));
@@ -598,21 +529,22 @@ Result<robot::Environment> environmentFromMsg(const std::vector<ece::msg::Surfac
 
 std::vector<std::string> planParameterNames() {
   std::vector<std::string> names;
-  for (const auto& [name, setter] : scalarParams()) names.push_back(name);
-  for (const char* s : {"sigma_init", "sigma_init[i]", "sigma_motion", "sigma_motion[i]"}) names.push_back(s);
+  for (const planning::ParamField& f : planning::paramFields()) {
+    if (!f.wire_field.empty()) continue;
+    names.push_back(f.name);
+    if (f.kind == planning::ParamField::Kind::kJointVector) names.push_back(f.name + "[i]");
+  }
   for (const auto& row : kWorkspaceNames)
     for (const char* s : row) names.push_back(s);
   return names;
 }
 
-ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
+ece::msg::PlanRequest toMsg(const planning::PlanRequest& r) {
   ece::msg::PlanRequest m;
   std::string urdf = r.robot_urdf;
   if (urdf.empty() && !r.robot_urdf_path.empty()) {
-    std::ifstream in(r.robot_urdf_path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    urdf = ss.str();
+    // An unreadable file leaves robot_urdf empty, which the motion planner rejects.
+    if (auto text = readFile(r.robot_urdf_path)) urdf = std::move(*text);
   }
   m.robot_urdf(urdf);
   m.sensing_links(r.sensing_links);
@@ -620,7 +552,7 @@ ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
   m.surfaces(toSurfaceMsgs(r.environment));
   m.start(toConfigurationMsg(r.q_start));
   m.goal(toConfigurationMsg(r.q_goal));
-  const mp::PlannerParams& p = r.params;
+  const planning::PlannerParams& p = r.params;
   m.sigma_init(p.sigma_init.size() > 0 ? p.sigma_init[0] : 0.0);
   m.particles(p.particles > 0 ? static_cast<std::uint32_t>(p.particles) : 0u);
   m.goal_tolerance(p.epsilon_goal);
@@ -631,32 +563,16 @@ ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
     par.value(value);
     m.parameters().push_back(std::move(par));
   };
-  add("delta_step", p.delta_step);
-  add("gamma", p.gamma);
-  add("beta_init", p.beta_init);
-  add("alpha", p.alpha);
-  add("contact_tolerance", p.contact_tolerance);
-  add("goal_bias", p.goal_bias);
-  add("range", p.range);
-  add("epsilon_ec", p.epsilon_ec);
-  add("epsilon_position", p.epsilon_position);
-  add("epsilon_angle", p.epsilon_angle);
-  add("singularity_threshold", p.singularity_threshold);
-  add("orientation_weight", p.orientation_weight);
-  add("min_sphere_radius", p.min_sphere_radius);
-  add("robot_radius", p.robot_radius);
-  add("guard_overshoot", p.guard_overshoot);
-  add("acceptance_threshold", p.acceptance_threshold);
-  add("sphere_samples", p.sphere_samples);
-  add("max_steer_steps", p.max_steer_steps);
-  add("restart_iterations", p.restart_iterations);
-  add("acceptance_runs", p.acceptance_runs);
-  add("belief_inflation", p.belief_inflation);
-  add("threads", p.threads);
-  add("goal_space", p.goal_in_tool_space ? 1.0 : 0.0);
-  for (Eigen::Index i = 0; i < p.sigma_init.size(); ++i) add("sigma_init[" + std::to_string(i) + "]", p.sigma_init[i]);
-  for (Eigen::Index i = 0; i < p.sigma_motion.size(); ++i)
-    add("sigma_motion[" + std::to_string(i) + "]", p.sigma_motion[i]);
+  // Every parameter explicit, so that the server's defaults do not matter.
+  for (const planning::ParamField& f : planning::paramFields()) {
+    if (!f.wire_field.empty()) continue;
+    if (f.kind == planning::ParamField::Kind::kJointVector) {
+      const Eigen::VectorXd& v = p.*(f.vector);
+      for (Eigen::Index i = 0; i < v.size(); ++i) add(f.name + "[" + std::to_string(i) + "]", v[i]);
+    } else {
+      add(f.name, f.get(p));
+    }
+  }
   for (int axis = 0; axis < 3; ++axis) {
     add(kWorkspaceNames[0][axis], r.workspace_min[axis]);
     add(kWorkspaceNames[1][axis], r.workspace_max[axis]);
@@ -666,22 +582,14 @@ ece::msg::PlanRequest toMsg(const mp::PlanRequest& r) {
   return m;
 }
 
-Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
-                                std::shared_ptr<const robot::RobotModel>* model_out) {
-  using R = Result<mp::PlanRequest>;
+Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir) {
+  using R = Result<planning::PlanRequest>;
   namespace fs = std::filesystem;
 
-  // Cheap field checks first: a bad request is answered before any file is read.
-  if (msg.planner().empty()) return R::fail("planner is empty (known: " + joinNames(mp::plannerNames()) + ")");
-  const auto known = mp::plannerNames();
-  if (std::find(known.begin(), known.end(), msg.planner()) == known.end()) {
-    return R::fail("planner '" + msg.planner() + "' is not known (known: " + joinNames(known) + ")");
-  }
+  // What only the wire can get wrong; the request's content is makePlanningProblem's to
+  // check (once, in planMotion). Cheap checks first: a bad request is answered before any
+  // file is read.
   if (auto p = numberProblem(msg.time_limit()); !p.empty()) return R::fail("time_limit " + p);
-  if (!(msg.time_limit() > 0)) return R::fail("time_limit = " + fmt(msg.time_limit()) + " must be positive [s]");
-  // The planner's deadline is a clock duration: keep it far from overflow.
-  if (msg.time_limit() > 1e6) return R::fail("time_limit = " + fmt(msg.time_limit()) + " exceeds 1e6 s");
-  if (msg.particles() == 0) return R::fail("particles = 0: a belief needs at least 1 particle");
   if (msg.particles() > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
     return R::fail("particles = " + std::to_string(msg.particles()) + " is too large");
   }
@@ -696,7 +604,7 @@ Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::str
                    "' brings its own environment (send one or the other)");
   }
 
-  mp::PlanRequest req;
+  planning::PlanRequest req;
   if (has_scene) {
     if (!validSceneName(msg.scene())) return R::fail("scene '" + msg.scene() + "' is not a scene name (a folder name)");
     if (scenes_dir.empty()) return R::fail("scene '" + msg.scene() + "': this service has no scenes directory");
@@ -705,14 +613,12 @@ Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::str
     if (!fs::exists(dir / "problem.yaml", ec)) {
       return R::fail("scene '" + msg.scene() + "' is not known (known: " + joinNames(sceneNames(scenes_dir)) + ")");
     }
-    try {
-      req = mp::loadScene(dir.string()).request;
-    } catch (const std::exception& e) {
-      return R::fail("scene '" + msg.scene() + "': " + e.what());
-    }
+    auto scene = planning::loadScene(dir.string());
+    if (!scene) return R::fail("scene '" + msg.scene() + "': " + scene.error());
+    req = std::move(scene->request);
   } else {
     auto env = environmentFromMsg(msg.surfaces());
-    if (!env) return R::fail(env.error);
+    if (!env) return R::fail(env.error());
     req.environment = std::move(*env);
     Eigen::Vector3d lo, hi;
     if (environmentBounds(req.environment, &lo, &hi)) {
@@ -721,36 +627,25 @@ Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::str
     }
   }
 
-  std::shared_ptr<const robot::RobotModel> model;
+  // The robot is parsed here, once: the parameters need its joint count, and the request
+  // carries the model on to makePlanningProblem.
   const std::string robot_field = msg.robot_urdf().empty() ? "scene '" + msg.scene() + "' robot" : "robot_urdf";
   try {
     if (!msg.robot_urdf().empty()) {
       req.robot_urdf = msg.robot_urdf();
       req.robot_urdf_path.clear();
-      model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(req.robot_urdf));
+      req.robot = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(req.robot_urdf));
     } else {
-      model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
+      req.robot = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
     }
   } catch (const std::exception& e) {
     return R::fail(robot_field + " does not load: " + e.what());
   }
-  const int dof = model->dof();
+  const int dof = req.robot->dof();
   if (dof == 0) return R::fail(robot_field + " has no movable joints");
 
   if (!msg.tool_frame().empty()) req.tool_link = msg.tool_frame();
-  if (req.tool_link.empty()) return R::fail("tool_frame is empty");
-  if (model->linkIndex(req.tool_link) < 0) {
-    return R::fail(std::string(msg.tool_frame().empty() ? "scene tool_link" : "tool_frame") + " '" + req.tool_link +
-                   "' is not a link of the robot");
-  }
-  if (!msg.sensing_links().empty()) {
-    for (std::size_t i = 0; i < msg.sensing_links().size(); ++i) {
-      if (model->linkIndex(msg.sensing_links()[i]) < 0) {
-        return R::fail(indexed("sensing_links", i) + " '" + msg.sensing_links()[i] + "' is not a link of the robot");
-      }
-    }
-    req.sensing_links = msg.sensing_links();
-  }
+  if (!msg.sensing_links().empty()) req.sensing_links = msg.sensing_links();
 
   // start / goal: the wire's, or the scene's when the wire leaves them empty.
   for (const auto& [name, wire, q] :
@@ -759,50 +654,40 @@ Result<mp::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::str
     if (!wire->q().empty() || !has_scene) {
       if (wire->q().empty()) return R::fail(field + ".q is empty");
       auto v = fromMsg(*wire, dof, field);
-      if (!v) return R::fail(v.error);
+      if (!v) return R::fail(v.error());
       *q = std::move(*v);
-    } else if (q->size() != dof) {
-      return R::fail(field + ".q is empty and the scene's has " + std::to_string(q->size()) +
-                     " values, the robot has " + std::to_string(dof) + " joints");
     }
-    if (auto e = limitProblem(*q, *model, field); !e.empty()) return R::fail(e);
   }
 
-  mp::PlannerParams& params = req.params;
+  planning::PlannerParams& params = req.params;
   params.particles = static_cast<int>(msg.particles());
   if (msg.goal_tolerance() > 0) params.epsilon_goal = msg.goal_tolerance();
   if (msg.sigma_init() > 0 || !has_scene) params.sigma_init = Eigen::VectorXd::Constant(dof, msg.sigma_init());
-  ParamState st{&params, &req, dof};
+  ParamState st{&req, dof};
   st.sigma_motion_set = has_scene;
   if (auto e = applyParameters(msg.parameters(), st); !e.empty()) return R::fail(e);
   if (!st.sigma_motion_set) return R::fail("parameters: sigma_motion is not set (no scene provides it)");
-  if (auto e = params.validate(dof); !e.empty()) return R::fail("parameters: " + e);
-  if (!req.workspace_min.allFinite() || !req.workspace_max.allFinite() ||
-      (req.workspace_max - req.workspace_min).minCoeff() < 0) {
-    return R::fail("parameters: workspace_min must be <= workspace_max on every axis");
-  }
 
   req.planner = msg.planner();
   req.time_limit_s = msg.time_limit();
   req.seed = msg.seed();
-  if (model_out) *model_out = std::move(model);
   return R::ok(std::move(req));
 }
 
 // ---- plan result ----------------------------------------------------------------------
 
-ece::msg::PlanResult toMsg(const mp::PlanResult& result, const mp::PlanRequest& request,
+ece::msg::PlanResult toMsg(const planning::PlanResult& result, const planning::PlanRequest& request,
                            const robot::RobotModel& model) {
   ece::msg::PlanResult m;
   switch (result.status) {
-    case mp::PlanResult::Status::kSolved:
+    case planning::PlanResult::Status::kSolved:
       m.success(true);
       m.policy(toMsg(result.policy, model, request.environment, request.planner));
       break;
-    case mp::PlanResult::Status::kBadRequest:
+    case planning::PlanResult::Status::kBadRequest:
       m = failedPlanResultMsg("invalid request: " + result.error);
       break;
-    case mp::PlanResult::Status::kNotSolved:
+    case planning::PlanResult::Status::kNotSolved:
       m = failedPlanResultMsg("no solution: " + (result.error.empty() ? std::string("planner gave up") : result.error) +
                               " (" + request.planner + ", " + fmt(result.time_s) + " s)");
       break;

@@ -1,21 +1,20 @@
 #pragma once
-// Wire <-> domain for the motion planner: idl/Planning.idl <-> services/motion_planner
-// (PlanRequest, PlanResult), common/policy (Policy), common/belief (Belief) and
-// common/robot (ContactState, Environment). Library ece_convert_planning: kept apart from
-// ece_convert so that only users of the motion planner link its domain library.
+// Wire <-> domain for motion planning: idl/Planning.idl <-> common/planning (PlanRequest,
+// PlanResult), common/policy (Policy), common/belief (Belief) and common/robot
+// (ContactState, Environment). Library ece_convert_planning: clients of the motion planner
+// (grasp planner, executor) and the motion planner itself link it; no planner code.
 //
-//   std::shared_ptr<const ece::robot::RobotModel> model;
-//   auto req = ece::convert::fromMsg(wire, scenes_dir, &model);  // validates every field
-//   if (!req) return ece::convert::failedPlanResultMsg("invalid request: " + req.error);
-//   ece::motion_planner::PlanResult r = ece::motion_planner::planMotion(*req);
-//   return ece::convert::toMsg(r, *req, *model);
+//   auto req = ece::convert::fromMsg(wire, scenes_dir);   // decodes; parses the URDF once
+//   if (!req) return ece::convert::failedPlanResultMsg("invalid request: " + req.error());
+//   ece::planning::PlanResult r = planMotion(*req);        // validates (makePlanningProblem)
+//   return ece::convert::toMsg(r, *req, *req->robot);
 //
 // Contacts travel by name (robot link, environment surface) while the domain uses link and
 // surface indices, so every conversion that touches a ContactState takes the robot model
 // and the environment the indices refer to.
 
 #include "common/convert/convert.hpp"
-#include "services/motion_planner/motion_planner.hpp"
+#include "common/planning/request.hpp"
 
 #include <ece/msg/Planning.h>
 
@@ -77,33 +76,34 @@ Result<robot::Environment> environmentFromMsg(const std::vector<ece::msg::Surfac
                                               const std::string& field = "surfaces");
 
 // ---- plan request ---------------------------------------------------------------------
-// Names accepted in PlanRequest.parameters (PlannerParams / scene YAML keys, plus
-// sigma_init, sigma_motion (every joint), sigma_init[i], sigma_motion[i] (joint i),
-// goal_space (0 joint, 1 tool) and workspace_{min,max}_{x,y,z}).
+// Names accepted in PlanRequest.parameters: every planning::paramFields() entry without a
+// dedicated wire field (sigma_init and sigma_motion also as sigma_init[i] for joint i;
+// goal_space as the index of its choice, 0 joint, 1 tool), and workspace_{min,max}_{x,y,z}.
 std::vector<std::string> planParameterNames();
 
 // Client side: robot as URDF text (robot_urdf_path is read when robot_urdf is empty; an
-// unreadable file leaves robot_urdf empty, which fromMsg rejects), environment as
+// unreadable file leaves robot_urdf empty, which the motion planner rejects), environment as
 // surfaces, every parameter explicit, so fromMsg(toMsg(r), "") reproduces r. request and
 // header are left to the bus Client.
-ece::msg::PlanRequest toMsg(const motion_planner::PlanRequest& request);
+ece::msg::PlanRequest toMsg(const planning::PlanRequest& request);
 
-// Service side. `scene` names a folder of scenes_dir with a problem.yaml; it supplies the
-// robot (unless robot_urdf is set), the environment (then surfaces must be empty), the
-// workspace and every field left at its zero value (empty start/goal/tool_frame/
-// sensing_links, sigma_init = 0, goal_tolerance = 0). Without a scene the robot comes from
-// robot_urdf, the environment from surfaces, the workspace from the surfaces' bounding box,
-// and sigma_motion must be given as a parameter. parameters override last. The URDF is
-// parsed here so that sizes, joint limits and link names are checked with wire field names;
-// `model`, when given, receives the parsed robot. particles must be >= 1 and time_limit > 0.
-Result<motion_planner::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
-                                            std::shared_ptr<const robot::RobotModel>* model = nullptr);
+// Service side: decodes what only the wire can get wrong (non-finite or negative wire
+// numbers, unknown, duplicate or out-of-bounds parameters, a scene that is not a folder name
+// or not known, surfaces next to a scene, a URDF that does not parse); the content is
+// checked once, by planning::makePlanningProblem. `scene` names a folder of scenes_dir with
+// a problem.yaml; it supplies the robot (unless robot_urdf is set), the environment (then
+// surfaces must be empty), the workspace and every field left at its zero value (empty
+// start/goal/tool_frame/sensing_links, sigma_init = 0, goal_tolerance = 0). Without a scene
+// the robot comes from robot_urdf, the environment from surfaces, the workspace from the
+// surfaces' bounding box, and sigma_motion must be given as a parameter. parameters
+// override last. The parsed robot is in the result's `robot`.
+Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir);
 
 // ---- plan result ----------------------------------------------------------------------
 // kSolved: success with the policy (planner = request.planner). kBadRequest: "invalid
 // request: <error>". kNotSolved: "no solution: <why> (<planner>, <time> s)". Statistics
 // are filled in every case. request and header are set by the bus Server.
-ece::msg::PlanResult toMsg(const motion_planner::PlanResult& result, const motion_planner::PlanRequest& request,
+ece::msg::PlanResult toMsg(const planning::PlanResult& result, const planning::PlanRequest& request,
                            const robot::RobotModel& model);
 ece::msg::PlanResult failedPlanResultMsg(const std::string& error);
 

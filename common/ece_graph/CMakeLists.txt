@@ -1,6 +1,6 @@
 ece_library(ece_ece_graph
   SOURCES ece_graph.cpp
-  PUBLIC_LIBS Eigen3::Eigen)
+  PUBLIC_LIBS ece_core Eigen3::Eigen)
 
 ece_gtest(ece_graph_test
   SOURCES test/ece_graph_test.cpp

@@ -122,7 +122,10 @@ void buildEdges(EceGraph& graph, const HandParams& hand) {
   }
 }
 
-std::string validate(const EceGraph& graph) {
+namespace {
+
+// The first problem of `graph`, or "".
+std::string problemOf(const EceGraph& graph) {
   if (graph.frame_id.empty()) return "frame_id is empty";
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
     const EceNode& n = graph.nodes[i];
@@ -191,6 +194,13 @@ std::string validate(const EceGraph& graph) {
     }
   }
   return {};
+}
+
+}  // namespace
+
+Status validate(const EceGraph& graph) {
+  const std::string p = problemOf(graph);
+  return p.empty() ? Status::ok() : Status::fail(p);
 }
 
 }  // namespace ece

@@ -6,6 +6,8 @@
 // Frames: everything is expressed in the world frame W (z up, against gravity), metres
 // and radians unless a name says otherwise.
 
+#include "common/core/result.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cstdint>
@@ -77,9 +79,9 @@ struct HandParams {
 // Replaces graph.edges.
 void buildEdges(EceGraph& graph, const HandParams& hand);
 
-// Validation at the boundary: returns an empty string when the graph is well-formed,
+// Validation at the boundary: ok when the graph is well-formed,
 // otherwise a message naming the first offending field (e.g. "nodes[3].X_WN is not finite",
 // "edges[2].to = 9 refers to a missing node (graph has 4 nodes)").
-std::string validate(const EceGraph& graph);
+Status validate(const EceGraph& graph);
 
 }  // namespace ece

@@ -3,7 +3,7 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
 ece_library(ece_hybrid_automaton
   SOURCES hybrid_automaton.cpp
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS ece_core Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::TINYXML2)
 
 ece_gtest(hybrid_automaton_test

@@ -112,7 +112,10 @@ std::vector<std::string> HybridAutomaton::terminalModes() const {
   return out;
 }
 
-std::string validate(const HybridAutomaton& ha) {
+namespace {
+
+// The first problem of `ha`, or "".
+std::string problemOf(const HybridAutomaton& ha) {
   if (ha.name.empty()) return "name is empty";
   if (ha.modes.empty()) return "modes is empty";
   std::set<std::string> names;
@@ -169,6 +172,13 @@ std::string validate(const HybridAutomaton& ha) {
     }
   }
   return {};
+}
+
+}  // namespace
+
+Status validate(const HybridAutomaton& ha) {
+  const std::string p = problemOf(ha);
+  return p.empty() ? Status::ok() : Status::fail(p);
 }
 
 std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor, const Eigen::MatrixXd& goal) {
@@ -322,17 +332,15 @@ std::string toXml(const HybridAutomaton& ha) {
   return printer.CStr();
 }
 
-HaParseResult fromXml(const std::string& xml) {
-  HaParseResult result;
+Result<HybridAutomaton> fromXml(const std::string& xml) {
+  using R = Result<HybridAutomaton>;
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    result.error = std::string("XML parse error: ") + (doc.ErrorStr() ? doc.ErrorStr() : "unknown");
-    return result;
+    return R::fail(std::string("XML parse error: ") + (doc.ErrorStr() ? doc.ErrorStr() : "unknown"));
   }
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "HybridAutomaton") {
-    result.error = "root element is not <HybridAutomaton>";
-    return result;
+    return R::fail("root element is not <HybridAutomaton>");
   }
   const auto attr = [](const tinyxml2::XMLElement* e, const char* key) -> std::string {
     const char* v = e->Attribute(key);
@@ -376,8 +384,7 @@ HaParseResult fromXml(const std::string& xml) {
       mode.name = attr(e, "name");
       const tinyxml2::XMLElement* set = e->FirstChildElement("ControlSet");
       if (!set) {
-        result.error = where + " has no <ControlSet>";
-        return result;
+        return R::fail(where + " has no <ControlSet>");
       }
       mode.control_set_type = attr(set, "type");
       mode.control_set_name = attr(set, "name");
@@ -388,8 +395,7 @@ HaParseResult fromXml(const std::string& xml) {
         ctrl.name = attr(c, "name");
         ctrl.type = attr(c, "type");
         if (!matrixAttr(c, "goal", cw, ctrl.goal) || !boolAttr(c, "goal_is_relative", cw, ctrl.goal_is_relative)) {
-          result.error = error;
-          return result;
+          return R::fail(error);
         }
         for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) {
           const std::string key = a->Name();
@@ -398,8 +404,7 @@ HaParseResult fromXml(const std::string& xml) {
           if (!value.empty() && value.front() == '[') {
             auto m = parseMatrix(value);
             if (!m) {
-              result.error = cw + " attribute " + key + "=\"" + value + "\" is not a [r,c] matrix";
-              return result;
+              return R::fail(cw + " attribute " + key + "=\"" + value + "\" is not a [r,c] matrix");
             }
             ctrl.matrices[key] = *m;
           } else if (auto d = parseDouble(value)) {
@@ -418,8 +423,7 @@ HaParseResult fromXml(const std::string& xml) {
       sw.source = attr(e, "source");
       sw.target = attr(e, "target");
       if (!boolAttr(e, "is_safety", where, sw.is_safety)) {
-        result.error = error;
-        return result;
+        return R::fail(error);
       }
       std::size_t ji = 0;
       for (const tinyxml2::XMLElement* j = e->FirstChildElement("JumpCondition"); j; j = j->NextSiblingElement("JumpCondition")) {
@@ -427,28 +431,24 @@ HaParseResult fromXml(const std::string& xml) {
         HaJumpCondition jc;
         const auto crit = jumpCriterionFromString(attr(j, "jump_criterion"));
         if (!crit) {
-          result.error = jw + " jump_criterion=\"" + attr(j, "jump_criterion") + "\" is unknown";
-          return result;
+          return R::fail(jw + " jump_criterion=\"" + attr(j, "jump_criterion") + "\" is unknown");
         }
         jc.criterion = *crit;
         if (j->Attribute("epsilon")) {
           const auto eps = parseDouble(attr(j, "epsilon"));
           if (!eps) {
-            result.error = jw + " epsilon=\"" + attr(j, "epsilon") + "\" is not a number";
-            return result;
+            return R::fail(jw + " epsilon=\"" + attr(j, "epsilon") + "\" is not a number");
           }
           jc.epsilon = *eps;
         }
         if (!boolAttr(j, "negate", jw, jc.negate) || !boolAttr(j, "goal_is_relative", jw, jc.goal_is_relative) ||
             !matrixAttr(j, "goal", jw, jc.goal) || !matrixAttr(j, "norm_weights", jw, jc.norm_weights)) {
-          result.error = error;
-          return result;
+          return R::fail(error);
         }
         jc.controller = attr(j, "controller");
         const tinyxml2::XMLElement* sensor = j->FirstChildElement("Sensor");
         if (!sensor) {
-          result.error = jw + " has no <Sensor>";
-          return result;
+          return R::fail(jw + " has no <Sensor>");
         }
         jc.sensor_type = attr(sensor, "type");
         jc.sensor_frame = attr(sensor, "frame_id");
@@ -458,12 +458,8 @@ HaParseResult fromXml(const std::string& xml) {
     }
     // Other elements (comments, vendor extensions) are ignored, like the Soma reader does.
   }
-  if (std::string v = validate(ha); !v.empty()) {
-    result.error = "invalid hybrid automaton: " + v;
-    return result;
-  }
-  result.automaton = std::move(ha);
-  return result;
+  if (Status v = validate(ha); !v) return R::fail("invalid hybrid automaton: " + v.error());
+  return R::ok(std::move(ha));
 }
 
 }  // namespace ece

@@ -17,6 +17,8 @@
 //
 // Matrices are written as "[r,c]a,b;c,d" (rows separated by ';', columns by ',').
 
+#include "common/core/result.hpp"
+
 #include <Eigen/Core>
 
 #include <map>
@@ -108,10 +110,10 @@ struct HybridAutomaton {
   std::vector<std::string> terminalModes() const;
 };
 
-// Empty when well-formed, else the first problem naming the field (unique non-empty mode
+// Ok when well-formed, else the first problem naming the field (unique non-empty mode
 // names, initial mode exists, switch endpoints exist, condition controller refers to a
 // controller of the source mode, finite matrices, epsilon >= 0).
-std::string validate(const HybridAutomaton& ha);
+Status validate(const HybridAutomaton& ha);
 
 // Soma matrix text "[r,c]a,b;c,d" <-> Eigen. Numbers are written in shortest round-trip
 // form, so toXml(fromXml(x)) reproduces every value exactly.
@@ -122,10 +124,7 @@ std::optional<Eigen::MatrixXd> parseMatrix(const std::string& text);
 // attributes are ignored by the Soma deserializer); everything else uses the Soma names.
 std::string toXml(const HybridAutomaton& ha);
 
-struct HaParseResult {
-  std::optional<HybridAutomaton> automaton;
-  std::string error;  // "" on success, else what is wrong and where
-};
-HaParseResult fromXml(const std::string& xml);
+// The automaton, or what is wrong and where.
+Result<HybridAutomaton> fromXml(const std::string& xml);
 
 }  // namespace ece

@@ -38,7 +38,7 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
         auto q1 = directive.find('"');
         auto q2 = directive.rfind('"');
         if (q1 == std::string::npos || q2 <= q1) {
-          throw ParseError(file + ":" + std::to_string(line) + ": only #include \"file.idl\" is supported");
+          throw Error(file + ":" + std::to_string(line) + ": only #include \"file.idl\" is supported");
         }
         includes.push_back(directive.substr(q1 + 1, q2 - q1 - 1));
       }
@@ -49,7 +49,7 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
     if (c == '/' && i + 1 < n && src[i + 1] == '/') { while (i < n && src[i] != '\n') ++i; continue; }
     if (c == '/' && i + 1 < n && src[i + 1] == '*') {
       std::size_t e = src.find("*/", i + 2);
-      if (e == std::string::npos) throw ParseError(file + ":" + std::to_string(line) + ": unterminated comment");
+      if (e == std::string::npos) throw Error(file + ":" + std::to_string(line) + ": unterminated comment");
       for (std::size_t k = i; k < e; ++k) line += src[k] == '\n';
       i = e + 2;
       continue;
@@ -104,7 +104,7 @@ class Parser {
   const Token& peek(std::size_t k = 0) const { return toks_[std::min(pos_ + k, toks_.size() - 1)]; }
   Token next() { return toks_[std::min(pos_++, toks_.size() - 1)]; }
   [[noreturn]] void fail(const std::string& what) const {
-    throw ParseError(file_ + ":" + std::to_string(peek().line) + ": " + what + " (at '" + peek().text + "')");
+    throw Error(file_ + ":" + std::to_string(peek().line) + ": " + what + " (at '" + peek().text + "')");
   }
   bool accept(const std::string& s) {
     if (peek().text == s && peek().kind != Token::End) { ++pos_; return true; }
@@ -312,7 +312,7 @@ TypeRegistry TypeRegistry::fromDirectory(const std::string& dir) {
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     if (e.path().extension() == ".idl") files.push_back(e.path().string());
   }
-  if (ec) throw ParseError("cannot read IDL directory '" + dir + "': " + ec.message());
+  if (ec) throw Error("cannot read IDL directory '" + dir + "': " + ec.message());
   std::sort(files.begin(), files.end());
   for (const auto& f : files) reg.parseFile(f, dir);
   return reg;
@@ -323,7 +323,7 @@ void TypeRegistry::parseFile(const std::string& path, const std::string& include
   if (parsed_files_.count(canon)) return;
   parsed_files_.insert(canon);
   std::ifstream in(path);
-  if (!in) throw ParseError("cannot open IDL file '" + path + "'");
+  if (!in) throw Error("cannot open IDL file '" + path + "'");
   std::stringstream ss;
   ss << in.rdbuf();
   parseText(ss.str(), canon, include_dir);
@@ -379,8 +379,8 @@ std::size_t primitiveSize(Kind k) {
 class Reader {
  public:
   Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {
-    if (size < 4) throw CodecError("sample of " + std::to_string(size) + " bytes has no encapsulation header");
-    if (data[0] != 0 || data[1] > 1) throw CodecError("unsupported encapsulation (expected plain CDR / XCDR1)");
+    if (size < 4) throw Error("sample of " + std::to_string(size) + " bytes has no encapsulation header");
+    if (data[0] != 0 || data[1] > 1) throw Error("unsupported encapsulation (expected plain CDR / XCDR1)");
     swap_ = (data[1] == 1) != (std::endian::native == std::endian::little);
     pos_ = 4;
   }
@@ -390,7 +390,7 @@ class Reader {
   }
   void need(std::size_t n, const std::string& path) const {
     if (n > size_ - pos_) {
-      throw CodecError((path.empty() ? std::string("sample") : path) + ": needs " + std::to_string(n) +
+      throw Error((path.empty() ? std::string("sample") : path) + ": needs " + std::to_string(n) +
                        " bytes, " + std::to_string(size_ - pos_) + " left");
     }
   }
@@ -428,7 +428,7 @@ nlohmann::json readPrimitive(Reader& r, const Type& t, const std::string& path) 
   switch (t.kind) {
     case Kind::Bool: {
       auto v = r.read<std::uint8_t>(path);
-      if (v > 1) throw CodecError(path + ": boolean byte " + std::to_string(v) + " is neither 0 nor 1");
+      if (v > 1) throw Error(path + ": boolean byte " + std::to_string(v) + " is neither 0 nor 1");
       return v == 1;
     }
     case Kind::Octet: case Kind::UInt8: return r.read<std::uint8_t>(path);
@@ -451,16 +451,16 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
   switch (t.kind) {
     case Kind::String: {
       const auto len = r.read<std::uint32_t>(path);
-      if (len == 0) throw CodecError(path + ": string length 0 (CDR strings include their NUL)");
+      if (len == 0) throw Error(path + ": string length 0 (CDR strings include their NUL)");
       r.need(len, path);
-      if (t.bound && len - 1 > t.bound) throw CodecError(path + ": string of " + std::to_string(len - 1) + " exceeds bound " + std::to_string(t.bound));
+      if (t.bound && len - 1 > t.bound) throw Error(path + ": string of " + std::to_string(len - 1) + " exceeds bound " + std::to_string(t.bound));
       std::string s(reinterpret_cast<const char*>(r.here()), len - 1);
       r.skip(len, path);
       return build ? nlohmann::json(s) : nlohmann::json();
     }
     case Kind::Enum: {
       const auto v = r.read<std::uint32_t>(path);
-      if (v >= t.enumerators.size()) throw CodecError(path + ": enum value " + std::to_string(v) + " is not a " + t.name);
+      if (v >= t.enumerators.size()) throw Error(path + ": enum value " + std::to_string(v) + " is not a " + t.name);
       return build ? nlohmann::json(t.enumerators[v]) : nlohmann::json();
     }
     case Kind::Struct: {
@@ -476,14 +476,14 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       std::uint32_t n = t.bound;
       if (t.kind == Kind::Sequence) {
         n = r.read<std::uint32_t>(path);
-        if (t.bound && n > t.bound) throw CodecError(path + ": sequence of " + std::to_string(n) + " exceeds bound " + std::to_string(t.bound));
+        if (t.bound && n > t.bound) throw Error(path + ": sequence of " + std::to_string(n) + " exceeds bound " + std::to_string(t.bound));
       }
       const std::size_t psize = primitiveSize(t.element->kind);
       if (psize > 0 && t.element->kind != Kind::Enum) {
         // Primitive run: one bounds check instead of n reads when not building JSON.
         if (n > 0) r.align(psize, path);
         if (static_cast<std::uint64_t>(n) * psize > r.left()) {
-          throw CodecError(path + ": " + std::to_string(n) + " elements of " + std::to_string(psize) + " bytes exceed the " +
+          throw Error(path + ": " + std::to_string(n) + " elements of " + std::to_string(psize) + " bytes exceed the " +
                            std::to_string(r.left()) + " bytes left");
         }
         if (!build) {
@@ -496,7 +496,7 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
         }
       } else if (n > r.left()) {
         // Every element takes at least one byte: a cheap sanity bound against huge lengths.
-        throw CodecError(path + ": sequence length " + std::to_string(n) + " exceeds the " + std::to_string(r.left()) + " bytes left");
+        throw Error(path + ": sequence length " + std::to_string(n) + " exceeds the " + std::to_string(r.left()) + " bytes left");
       }
       nlohmann::json a = build ? nlohmann::json::array() : nlohmann::json();
       for (std::uint32_t i = 0; i < n; ++i) {
@@ -538,7 +538,7 @@ class Writer {
 };
 
 [[noreturn]] void wrongJson(const std::string& path, const char* expected, const nlohmann::json& v) {
-  throw CodecError((path.empty() ? std::string("value") : path) + ": expected " + expected + ", got " + std::string(v.type_name()));
+  throw Error((path.empty() ? std::string("value") : path) + ": expected " + expected + ", got " + std::string(v.type_name()));
 }
 
 template <class T>
@@ -547,13 +547,13 @@ T integer(const nlohmann::json& v, const std::string& path) {
   if (!v.is_number_integer()) wrongJson(path, "an integer", v);
   if (v.is_number_unsigned()) {
     auto u = v.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw CodecError(path + ": " + std::to_string(u) + " is out of range");
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw Error(path + ": " + std::to_string(u) + " is out of range");
     return static_cast<T>(u);
   }
   auto s = v.get<std::int64_t>();
   if (s < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
       (s > 0 && static_cast<std::uint64_t>(s) > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))) {
-    throw CodecError(path + ": " + std::to_string(s) + " is out of range");
+    throw Error(path + ": " + std::to_string(s) + " is out of range");
   }
   return static_cast<T>(s);
 }
@@ -587,7 +587,7 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
     case Kind::String: {
       if (!v.is_null() && !v.is_string()) wrongJson(path, "a string", v);
       const std::string s = v.is_string() ? v.get<std::string>() : "";
-      if (t.bound && s.size() > t.bound) throw CodecError(path + ": string longer than its bound " + std::to_string(t.bound));
+      if (t.bound && s.size() > t.bound) throw Error(path + ": string longer than its bound " + std::to_string(t.bound));
       w.write(static_cast<std::uint32_t>(s.size() + 1));
       w.bytes(s.c_str(), s.size() + 1);
       return;
@@ -596,11 +596,11 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       std::uint32_t idx = 0;
       if (v.is_string()) {
         auto it = std::find(t.enumerators.begin(), t.enumerators.end(), v.get<std::string>());
-        if (it == t.enumerators.end()) throw CodecError(path + ": '" + v.get<std::string>() + "' is not a " + t.name);
+        if (it == t.enumerators.end()) throw Error(path + ": '" + v.get<std::string>() + "' is not a " + t.name);
         idx = static_cast<std::uint32_t>(it - t.enumerators.begin());
       } else if (!v.is_null()) {
         idx = integer<std::uint32_t>(v, path);
-        if (idx >= t.enumerators.size()) throw CodecError(path + ": " + std::to_string(idx) + " is not a " + t.name);
+        if (idx >= t.enumerators.size()) throw Error(path + ": " + std::to_string(idx) + " is not a " + t.name);
       }
       w.write(idx);
       return;
@@ -610,7 +610,7 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       if (v.is_object()) {
         for (const auto& [key, _] : v.items()) {
           if (std::none_of(t.members.begin(), t.members.end(), [&](const Member& m) { return m.name == key; })) {
-            throw CodecError(join(path, key) + ": " + t.name + " has no member '" + key + "'");
+            throw Error(join(path, key) + ": " + t.name + " has no member '" + key + "'");
           }
         }
       }
@@ -625,10 +625,10 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       if (!v.is_null() && !v.is_array()) wrongJson(path, "an array", v);
       const std::size_t n = v.is_array() ? v.size() : 0;
       if (t.kind == Kind::Array && n != t.bound && !v.is_null()) {
-        throw CodecError(path + ": array needs exactly " + std::to_string(t.bound) + " elements, got " + std::to_string(n));
+        throw Error(path + ": array needs exactly " + std::to_string(t.bound) + " elements, got " + std::to_string(n));
       }
       if (t.kind == Kind::Sequence) {
-        if (t.bound && n > t.bound) throw CodecError(path + ": more than " + std::to_string(t.bound) + " elements");
+        if (t.bound && n > t.bound) throw Error(path + ": more than " + std::to_string(t.bound) + " elements");
         w.write(static_cast<std::uint32_t>(n));
       }
       static const nlohmann::json kNull;
@@ -650,7 +650,7 @@ std::string validate(const Type& type, const std::uint8_t* data, std::size_t siz
   try {
     Reader r(data, size);
     readValue(r, type, "", false, 0);
-  } catch (const CodecError& e) {
+  } catch (const Error& e) {
     return e.what();
   }
   return "";

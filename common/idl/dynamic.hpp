@@ -5,6 +5,8 @@
 // so that tools need no per-type code and every type is covered the moment it is in idl/.
 // No DDS headers: this is plain CDR.
 
+#include "common/core/result.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -39,12 +41,6 @@ struct Type {
   std::uint32_t bound = 0;                // Sequence/String bound (0: unbounded); Array length
 };
 
-struct ParseError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-struct CodecError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 class TypeRegistry {
  public:
@@ -73,7 +69,7 @@ class TypeRegistry {
   std::set<std::string> parsed_files_;
 };
 
-// Decodes one sample (encapsulation header + CDR body). Throws CodecError naming the
+// Decodes one sample (encapsulation header + CDR body). Throws Error naming the
 // field path ("particles[2].q: sequence length 1000000 exceeds the 16 bytes left").
 // Sequences longer than max_array become the string "<N elements>" when max_array > 0.
 nlohmann::json decode(const Type& type, const std::uint8_t* data, std::size_t size, std::size_t max_array = 0);
@@ -83,7 +79,7 @@ nlohmann::json decode(const Type& type, const std::uint8_t* data, std::size_t si
 std::string validate(const Type& type, const std::uint8_t* data, std::size_t size);
 
 // Encodes JSON to a sample (little-endian XCDR1, with header). Missing members take their
-// zero value; wrong JSON types throw CodecError naming the field.
+// zero value; wrong JSON types throw Error naming the field.
 std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value);
 
 // A random value of the type (for tests): sequences get up to max_sequence elements.

@@ -2,7 +2,7 @@
 # noise, and the scene's ground truth. Shared by perception tests/benchmarks and the simulator.
 ece_library(ece_render
   SOURCES scene.cpp depth_camera.cpp ground_truth.cpp
-  PUBLIC_LIBS ece_pointcloud Eigen3::Eigen
+  PUBLIC_LIBS ece_core ece_pointcloud Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)
 
 ece_gtest(ece_render_test

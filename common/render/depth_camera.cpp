@@ -111,7 +111,7 @@ std::vector<Primitive> compile(const Scene& scene, const Eigen::Vector3d& eye) {
   for (const Object& o : scene.objects) {
     const ObjectSpec& spec = objectSpec(o.type);
     const Eigen::Vector3d size(spec.radius_m, spec.radius_m, spec.half_height_m);
-    const Primitive::Kind k = spec.shape == Shape::Box ? Primitive::Box : spec.shape == Shape::Cylinder ? Primitive::Cylinder : Primitive::Spheroid;
+    const Primitive::Kind k = spec.shape == ObjectShape::kBox ? Primitive::Box : spec.shape == ObjectShape::kCylinder ? Primitive::Cylinder : Primitive::Spheroid;
     out.push_back(make(k, o.X_WO, size, eye));
   }
   return out;

@@ -18,12 +18,12 @@ double topZ(const Object& o) {
   const Eigen::Matrix3d& R = o.X_WO.linear();
   const double c = o.X_WO.translation().z();
   switch (s.shape) {
-    case Shape::Spheroid: {
+    case ObjectShape::kSpheroid: {
       const Eigen::Vector3d a(s.radius_m, s.radius_m, s.half_height_m);
       return c + R.row(2).transpose().cwiseProduct(a).norm();
     }
-    case Shape::Box: return c + std::abs(R(2, 0)) * s.radius_m + std::abs(R(2, 1)) * s.radius_m + std::abs(R(2, 2)) * s.half_height_m;
-    case Shape::Cylinder: {
+    case ObjectShape::kBox: return c + std::abs(R(2, 0)) * s.radius_m + std::abs(R(2, 1)) * s.radius_m + std::abs(R(2, 2)) * s.half_height_m;
+    case ObjectShape::kCylinder: {
       const double az = std::abs(R(2, 2));
       return c + az * s.half_height_m + std::sqrt(std::max(0.0, 1 - az * az)) * s.radius_m;
     }
@@ -35,14 +35,14 @@ void footprint(const Object& o, std::vector<Eigen::Vector2d>& out) {
   const ObjectSpec& s = objectSpec(o.type);
   auto add = [&](const Eigen::Vector3d& p_L) { out.push_back((o.X_WO * p_L).head<2>()); };
   switch (s.shape) {
-    case Shape::Spheroid:  // the outline seen from above: the equator (upright spheroid)
+    case ObjectShape::kSpheroid:  // the outline seen from above: the equator (upright spheroid)
       for (int i = 0; i < 64; ++i) add({s.radius_m * std::cos(2 * kPi * i / 64), s.radius_m * std::sin(2 * kPi * i / 64), 0});
       break;
-    case Shape::Cylinder:
+    case ObjectShape::kCylinder:
       for (double z : {-s.half_height_m, s.half_height_m})
         for (int i = 0; i < 48; ++i) add({s.radius_m * std::cos(2 * kPi * i / 48), s.radius_m * std::sin(2 * kPi * i / 48), z});
       break;
-    case Shape::Box:
+    case ObjectShape::kBox:
       for (int i = 0; i < 8; ++i)
         add({(i & 1 ? 1 : -1) * s.radius_m, (i & 2 ? 1 : -1) * s.radius_m, (i & 4 ? 1 : -1) * s.half_height_m});
       break;

@@ -43,7 +43,7 @@ struct EdgeTruth {
 
 struct PileTruth {
   std::string name;  // pile name, or "object_<i>" for an ungrouped object
-  ObjectType type = ObjectType::TennisBall;
+  ObjectType type = ObjectType::kTennisBall;
   int count = 0;
   std::vector<Eigen::Vector2d> footprint_xy;  // points on the objects' outline (world xy)
   double bottom_z = 0, top_z = 0;

@@ -1,5 +1,9 @@
 #include "common/render/scene.hpp"
 
+#include "common/core/file.hpp"
+#include "common/core/pose.hpp"
+#include "common/core/yaml.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,35 +14,9 @@
 
 namespace ece::render {
 
-// ---- Table 6.1 ---------------------------------------------------------------------
-
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-const ObjectSpec kCatalog[] = {
-    {ObjectType::TennisBall, "tennis_ball_60g", Shape::Spheroid, 0.027, 0.027, 0.060},
-    {ObjectType::Cylinder, "cylinder", Shape::Cylinder, 0.020, 0.025, 0.045},
-    {ObjectType::Cube, "cube", Shape::Box, 0.0225, 0.0225, 0.065},
-    {ObjectType::Apple, "apple", Shape::Spheroid, 0.035, 0.032, 0.168},
-    {ObjectType::Lime, "lime_net_bag", Shape::Spheroid, 0.0245, 0.034, 0.087},
-};
 }  // namespace
-
-double ObjectSpec::volume_m3() const {
-  switch (shape) {
-    case Shape::Spheroid: return 4.0 / 3.0 * kPi * radius_m * radius_m * half_height_m;
-    case Shape::Cylinder: return kPi * radius_m * radius_m * 2.0 * half_height_m;
-    case Shape::Box: return 8.0 * radius_m * radius_m * half_height_m;
-  }
-  return 0.0;
-}
-
-const ObjectSpec& objectSpec(ObjectType type) { return kCatalog[static_cast<int>(type)]; }
-
-std::optional<ObjectType> objectTypeFromString(const std::string& name) {
-  for (const auto& s : kCatalog)
-    if (name == s.name) return s.type;
-  return std::nullopt;
-}
 
 // ---- camera helpers ------------------------------------------------------------------
 
@@ -62,17 +40,9 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 
 namespace {
 
-[[noreturn]] void bad(const std::string& where, const std::string& what) { throw SceneError(where + ": " + what); }
+[[noreturn]] void bad(const std::string& where, const std::string& what) { ece::yaml::fail(where, what); }
 
-double num(const YAML::Node& n, const std::string& where) {
-  try {
-    const double v = n.as<double>();
-    if (!std::isfinite(v)) bad(where, "not a finite number");
-    return v;
-  } catch (const YAML::Exception&) {
-    bad(where, "expected a number");
-  }
-}
+double num(const YAML::Node& n, const std::string& where) { return ece::yaml::number(n, where); }
 
 double numOr(const YAML::Node& parent, const char* key, double def, const std::string& where, bool positive = false) {
   const YAML::Node n = parent[key];
@@ -82,12 +52,7 @@ double numOr(const YAML::Node& parent, const char* key, double def, const std::s
   return v;
 }
 
-Eigen::VectorXd vec(const YAML::Node& n, int size, const std::string& where) {
-  if (!n.IsSequence() || int(n.size()) != size) bad(where, "expected a sequence of " + std::to_string(size) + " numbers");
-  Eigen::VectorXd v(size);
-  for (int i = 0; i < size; ++i) v[i] = num(n[i], where + "[" + std::to_string(i) + "]");
-  return v;
-}
+Eigen::VectorXd vec(const YAML::Node& n, int size, const std::string& where) { return ece::yaml::vector(n, where, size); }
 
 Eigen::Isometry3d pose(const YAML::Node& n, const std::string& where) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -98,9 +63,7 @@ Eigen::Isometry3d pose(const YAML::Node& n, const std::string& where) {
   if (n["rpy_deg"]) rpy = vec(n["rpy_deg"], 3, where + ".rpy_deg");
   if (n["yaw_deg"]) rpy.z() = num(n["yaw_deg"], where + ".yaw_deg");
   rpy *= kPi / 180.0;
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  X.linear() = rotationFromRpy(rpy);
   return X;
 }
 
@@ -136,14 +99,11 @@ std::string str(const YAML::Node& n, const char* key, const std::string& def) {
 
 }  // namespace
 
-Scene parseScene(const std::string& yaml_text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(std::string("scene YAML: ") + e.what());
-  }
-  if (!root.IsMap()) throw SceneError("scene: expected a YAML map at the top level");
+namespace {
+
+Scene sceneFromYaml(const std::string& yaml_text) {
+  const YAML::Node root = ece::yaml::load(yaml_text, "scene YAML");
+  if (!root.IsMap()) bad("scene", "expected a YAML map at the top level");
   Scene s;
   if (const YAML::Node c = root["camera"]) {
     Intrinsics& k = s.camera.intrinsics;
@@ -220,7 +180,7 @@ Scene parseScene(const std::string& yaml_text) {
     Object o;
     const std::string type = str(n, "type", "");
     const auto t = objectTypeFromString(type);
-    if (!t) bad(w + ".type", "'" + type + "' is not one of tennis_ball_60g, cylinder, cube, apple, lime_net_bag");
+    if (!t) bad(w + ".type", "'" + type + "' is not one of " + objectTypeNames());
     o.type = *t;
     o.X_WO = pose(n["pose"], w + ".pose");
     o.pile = str(n, "pile", "");
@@ -229,16 +189,22 @@ Scene parseScene(const std::string& yaml_text) {
   return s;
 }
 
-Scene loadSceneFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError("cannot open scene file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+}  // namespace
+
+Result<Scene> parseScene(const std::string& yaml_text) {
   try {
-    return parseScene(ss.str());
-  } catch (const SceneError& e) {
-    throw SceneError(path + ": " + e.what());
+    return Result<Scene>::ok(sceneFromYaml(yaml_text));
+  } catch (const Error& e) {
+    return Result<Scene>::fail(e.what());
   }
+}
+
+Result<Scene> loadSceneFile(const std::string& path) {
+  auto text = readFile(path);
+  if (!text) return Result<Scene>::fail("cannot open scene file: " + text.error());
+  auto s = parseScene(*text);
+  if (!s) return Result<Scene>::fail(path + ": " + s.error());
+  return s;
 }
 
 std::string toYaml(const Scene& s) {
@@ -308,7 +274,7 @@ std::vector<Eigen::Vector2d> packedFootprint(const ObjectSpec& spec, int count) 
   std::vector<Eigen::Vector2d> lattice;
   for (int i = -4; i <= 4; ++i)
     for (int j = -4; j <= 4; ++j) {
-      if (spec.shape == Shape::Box)
+      if (spec.shape == ObjectShape::kBox)
         lattice.emplace_back(i * pitch, j * pitch);
       else
         lattice.emplace_back((i + 0.5 * (j & 1)) * pitch, j * pitch * std::sqrt(3.0) / 2.0);
@@ -443,7 +409,7 @@ Scene defaultBinScene() {
   b.name = "bin";
   b.X_WB = planar(0, 0, b.floor_thickness, 0);
   s.bins.push_back(b);
-  const ObjectSpec& spec = objectSpec(ObjectType::TennisBall);
+  const ObjectSpec& spec = objectSpec(ObjectType::kTennisBall);
   const std::vector<Eigen::Vector2d> fp = packedFootprint(spec, 7);
   double rx = 0, ry = 0;
   for (const auto& p : fp) {
@@ -454,7 +420,7 @@ Scene defaultBinScene() {
   const Eigen::Vector2d at(-b.inner_length / 2 + 0.004 + rx, -b.inner_width / 2 + 0.004 + ry);
   for (const auto& p : fp) {
     Object o;
-    o.type = ObjectType::TennisBall;
+    o.type = ObjectType::kTennisBall;
     o.pile = "pile";
     o.X_WO = planar(at.x() + p.x(), at.y() + p.y(), b.floor_thickness + spec.half_height_m + 0.0005, 0);
     s.objects.push_back(o);

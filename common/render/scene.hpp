@@ -1,7 +1,7 @@
 #pragma once
 // Scene description for the depth-camera model (bins, tables, walls, Table 6.1 objects).
 //
-//   Scene s = loadSceneFile("bin.yaml");            // throws SceneError naming the field
+//   Scene s = loadSceneFile("bin.yaml").value();    // or its error, naming the field
 //   DepthImage d = renderDepth(s.camera, s, s.noise); // depth_camera.hpp
 //   GroundTruth gt = groundTruth(s);                // ground_truth.hpp
 //
@@ -15,13 +15,14 @@
 //   bins:   [{name, pose, inner_size: [length, width], wall_height, wall_thickness, floor_thickness}]
 //   tables: [{name, pose, size: [length, width], thickness}]
 //   walls:  [{name, pose, size: [length, height], thickness}]
-//   objects: [{type: tennis_ball_60g|cylinder|cube|apple|lime_net_bag, pose, pile: name}]
+//   objects: [{type: a name of the object catalog (common/core/object_catalog.hpp), pose, pile: name}]
 // pose: {xyz: [x, y, z], rpy_deg: [r, p, y]} or {xyz: [..], yaw_deg: y}.
 // Bin pose: the top of the floor at the inner centre, x along the length.
 // Table pose: the centre of the top surface. Wall pose: the centre of its bottom, x along
 // its length, y through its thickness. Object pose: its centre (cylinder axis along z).
 
-#include "common/render/object_catalog.hpp"
+#include "common/core/object_catalog.hpp"
+#include "common/core/result.hpp"
 
 #include <Eigen/Geometry>
 
@@ -32,10 +33,6 @@
 #include <vector>
 
 namespace ece::render {
-
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct Intrinsics {
   std::uint32_t width = 640;
@@ -82,7 +79,7 @@ struct Wall {
 };
 
 struct Object {
-  ObjectType type = ObjectType::TennisBall;
+  ObjectType type = ObjectType::kTennisBall;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::string pile;  // objects sharing a name form one pile; empty = a single object
 };
@@ -97,8 +94,8 @@ struct Scene {
   std::vector<Object> objects;
 };
 
-Scene loadSceneFile(const std::string& path);
-Scene parseScene(const std::string& yaml_text);
+Result<Scene> loadSceneFile(const std::string& path);
+Result<Scene> parseScene(const std::string& yaml_text);
 std::string toYaml(const Scene& scene);  // round-trips through parseScene
 
 // Random scenes for accuracy tests and benchmarks: a bin or a table (optionally with a

@@ -3,7 +3,7 @@ find_package(fcl REQUIRED)
 
 ece_library(ece_robot
   SOURCES robot_model.cpp collision.cpp
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS ece_core Eigen3::Eigen
   PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl)
 target_include_directories(ece_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 

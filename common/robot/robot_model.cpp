@@ -1,5 +1,7 @@
 #include "common/robot/robot_model.hpp"
 
+#include "common/core/file.hpp"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -77,19 +79,17 @@ urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string& xml, std::
 }  // namespace
 
 RobotModel RobotModel::fromUrdfFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw RobotModelError("cannot read URDF file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return fromUrdfString(ss.str());
+  auto text = readFile(path);
+  if (!text) throw Error("cannot read URDF file '" + path + "': " + text.error());
+  return fromUrdfString(*text);
 }
 
 RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
-  if (urdf_xml.find("<robot") == std::string::npos) throw RobotModelError("URDF has no <robot> element");
+  if (urdf_xml.find("<robot") == std::string::npos) throw ece::Error("URDF has no <robot> element");
   std::string parse_error;
   urdf::ModelInterfaceSharedPtr urdf_model = parseCapturingErrors(urdf_xml, &parse_error);
-  if (!urdf_model) throw RobotModelError("URDF does not parse: " + (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
-  if (!urdf_model->getRoot()) throw RobotModelError("URDF has no root link");
+  if (!urdf_model) throw ece::Error("URDF does not parse: " + (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
+  if (!urdf_model->getRoot()) throw ece::Error("URDF has no root link");
 
   RobotModel m;
   m.name_ = urdf_model->getName();
@@ -124,10 +124,10 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
         case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
         case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
         default:
-          throw RobotModelError("joint '" + uj->name + "': unsupported type (only revolute, continuous, prismatic, fixed)");
+          throw ece::Error("joint '" + uj->name + "': unsupported type (only revolute, continuous, prismatic, fixed)");
       }
       if (j.type != JointType::kFixed) {
-        if (axis.norm() < 1e-12) throw RobotModelError("joint '" + uj->name + "': zero axis");
+        if (axis.norm() < 1e-12) throw ece::Error("joint '" + uj->name + "': zero axis");
         j.axis = axis.normalized();
       }
       const int joint_index = static_cast<int>(m.joints_.size());
@@ -139,11 +139,11 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
         dof_of_joint[j.name] = j.dof;
         double lo = -M_PI, hi = M_PI;
         if (j.type != JointType::kContinuous) {
-          if (!uj->limits) throw RobotModelError("joint '" + uj->name + "': missing <limit>");
+          if (!uj->limits) throw ece::Error("joint '" + uj->name + "': missing <limit>");
           lo = uj->limits->lower;
           hi = uj->limits->upper;
           if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi))
-            throw RobotModelError("joint '" + uj->name + "': invalid limits");
+            throw ece::Error("joint '" + uj->name + "': invalid limits");
         }
         m.continuous_.push_back(j.type == JointType::kContinuous);
         const auto n = m.lower_.size();
@@ -154,7 +154,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
       }
       m.joints_.push_back(j);
       const auto child = urdf_model->getLink(uj->child_link_name);
-      if (!child) throw RobotModelError("joint '" + uj->name + "': child link missing");
+      if (!child) throw ece::Error("joint '" + uj->name + "': child link missing");
       visit(child, joint_index);
     }
   };
@@ -163,7 +163,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
   for (const auto& [joint_index, mimic] : mimics) {
     auto it = dof_of_joint.find(mimic->joint_name);
     if (it == dof_of_joint.end())
-      throw RobotModelError("joint '" + m.joints_[static_cast<size_t>(joint_index)].name + "': mimics unknown or passive joint '" + mimic->joint_name + "'");
+      throw ece::Error("joint '" + m.joints_[static_cast<size_t>(joint_index)].name + "': mimics unknown or passive joint '" + mimic->joint_name + "'");
     auto& j = m.joints_[static_cast<size_t>(joint_index)];
     j.mimic_dof = it->second;
     j.mimic_multiplier = mimic->multiplier;

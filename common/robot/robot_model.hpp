@@ -2,13 +2,15 @@
 // RobotModel: a kinematic tree loaded from URDF (urdfdom) with forward kinematics and the
 // geometric Jacobian of any link frame.
 //
-//   auto model = ece::robot::RobotModel::fromUrdfFile(path);   // throws RobotModelError
+//   auto model = ece::robot::RobotModel::fromUrdfFile(path);   // throws ece::Error
 //   std::vector<Eigen::Isometry3d> X_WL = model.forwardKinematics(q);  // one pose per link
 //   Eigen::MatrixXd J = model.jacobian(q, model.linkIndex("tool0"));   // 6 x dof, [v_W; w_W]
 //
 // Units: metres and radians. Frames: X_AB is the pose of B in A; W is the URDF root link.
 // Active joints (revolute, continuous, prismatic without <mimic>) define the configuration
 // vector q in depth-first URDF order; mimic joints follow their master joint.
+#include "common/core/result.hpp"
+
 #include <Eigen/Geometry>
 
 #include <stdexcept>
@@ -17,10 +19,6 @@
 
 namespace ece::robot {
 
-class RobotModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 

@@ -21,12 +21,12 @@ Config Config::fromFile(const std::string& path) {
   try {
     c.root_ = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw ConfigError("cannot read config file '" + path + "'");
+    throw ece::Error("cannot read config file '" + path + "'");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": " + e.what());
+    throw ece::Error(path + ": " + e.what());
   }
   if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
-  if (!c.root_.IsMap()) throw ConfigError(path + ": the top level must be a map of keys");
+  if (!c.root_.IsMap()) throw ece::Error(path + ": the top level must be a map of keys");
   return c;
 }
 
@@ -36,24 +36,24 @@ Config Config::fromString(const std::string& yaml, const std::string& source) {
   try {
     c.root_ = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ": " + e.what());
+    throw ece::Error(source + ": " + e.what());
   }
   if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
-  if (!c.root_.IsMap()) throw ConfigError(source + ": the top level must be a map of keys");
+  if (!c.root_.IsMap()) throw ece::Error(source + ": the top level must be a map of keys");
   return c;
 }
 
 void Config::applyOverride(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set '" + assignment + "': expected key.path=value");
+    throw ece::Error("--set '" + assignment + "': expected key.path=value");
   }
   const auto parts = split(assignment.substr(0, eq));
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set '" + assignment + "': " + e.what());
+    throw ece::Error("--set '" + assignment + "': " + e.what());
   }
   // yaml-cpp nodes are handles: walk with fresh handles so the tree itself is edited.
   std::function<void(YAML::Node, std::size_t)> set = [&](YAML::Node node, std::size_t i) {
@@ -97,7 +97,7 @@ void Config::rejectUnknown(const std::vector<std::string>& known) const {
           continue;
         }
       }
-      throw ConfigError(source_ + ": unknown key '" + key + "'");
+      throw ece::Error(source_ + ": unknown key '" + key + "'");
     }
   };
   walk(root_, "");

@@ -2,6 +2,8 @@
 // Service configuration: one YAML file per service, overridable from the command line with
 // --set key.path=value. Typed getters name the offending key in their errors.
 
+#include "common/core/result.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <stdexcept>
@@ -10,14 +12,11 @@
 
 namespace ece::service {
 
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 class Config {
  public:
   Config() = default;
-  // Throws ConfigError naming the file and line on a YAML syntax error.
+  // Throws ece::Error naming the file and line on a YAML syntax error.
   static Config fromFile(const std::string& path);
   static Config fromString(const std::string& yaml, const std::string& source = "<string>");
 
@@ -25,7 +24,7 @@ class Config {
   void applyOverride(const std::string& assignment);
 
   bool has(const std::string& path) const;
-  // Value at a dotted path, or `fallback` when absent. Throws ConfigError when present but
+  // Value at a dotted path, or `fallback` when absent. Throws ece::Error when present but
   // not convertible, e.g. "perception.yaml: voxel_size_m: expected a number, got 'fine'".
   template <class T>
   T get(const std::string& path, const T& fallback) const {
@@ -36,7 +35,7 @@ class Config {
   template <class T>
   T require(const std::string& path) const {
     YAML::Node n = lookup(path);
-    if (!n) throw ConfigError(source_ + ": missing required key '" + path + "'");
+    if (!n) throw ece::Error(source_ + ": missing required key '" + path + "'");
     return convert<T>(n, path);
   }
   // Keys present in the file but not in `known` (dotted paths of leaves or maps), so that a
@@ -53,7 +52,7 @@ class Config {
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(source_ + ": " + path + ": expected " + expected<T>() + ", got '" +
+      throw ece::Error(source_ + ": " + path + ": expected " + expected<T>() + ", got '" +
                         (n.IsScalar() ? n.Scalar() : std::string(n.IsMap() ? "a map" : "a list")) + "'");
     }
   }

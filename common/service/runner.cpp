@@ -140,7 +140,7 @@ int run(const ServiceInfo& info, int argc, char** argv, const Body& body) {
     if (!config_path.empty()) config = Config::fromFile(config_path);
     for (const auto& o : overrides) config.applyOverride(o);
     if (!info.known_keys.empty()) config.rejectUnknown(info.known_keys);
-  } catch (const ConfigError& e) {
+  } catch (const ece::Error& e) {
     log->error("bad configuration: {}", e.what());
     log->flush();
     return 2;
@@ -182,7 +182,7 @@ int run(const ServiceInfo& info, int argc, char** argv, const Body& body) {
     std::thread heartbeat_thread([&] { ctx.heartbeatLoop(); });
     try {
       rc = body(ctx);
-    } catch (const ConfigError& e) {
+    } catch (const ece::Error& e) {
       log->error("bad configuration: {}", e.what());
       rc = 2;
     } catch (const std::exception& e) {

@@ -1,4 +1,4 @@
-# Grasp planner domain library (no DDS). The lead's service main links ece_grasp_planner.
+# Grasp planner domain library (no DDS, no motion planner).
 ece_library(ece_grasp_planner
   SOURCES
     grasp_model.cpp
@@ -7,56 +7,67 @@ ece_library(ece_grasp_planner
     automaton_builder.cpp
     pddl_export.cpp
     bin_picking.cpp
-  PUBLIC_LIBS ece_ece_graph ece_hybrid_automaton Eigen3::Eigen
+  HEADERS grasp_planner.hpp grasp_model.hpp strategy_geometry.hpp
+  PUBLIC_LIBS ece_core ece_ece_graph ece_hybrid_automaton Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)
-target_compile_definitions(ece_grasp_planner PUBLIC
-  ECE_GRASP_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
-# Motion feasibility (check_motion): approach/slide phases as motion_planner requests.
-# Apart from ece_grasp_planner so that the symbolic planner does not pull in OMPL and FCL.
-if(TARGET ece_motion_planner)
-  ece_library(ece_grasp_motion
-    SOURCES motion_feasibility.cpp
-    PUBLIC_LIBS ece_grasp_planner ece_motion_planner)
-endif()
+# Motion feasibility (check_motion): approach/slide phases as motion-planning requests,
+# built with common/planning; the motion_planner process plans them.
+ece_library(ece_grasp_motion
+  SOURCES motion_feasibility.cpp
+  HEADERS motion_feasibility.hpp
+  PUBLIC_LIBS ece_grasp_planner ece_planning ece_robot)
 
-if(ECE_BUILD_TESTS)
-  if(TARGET ece_grasp_motion)
-    ece_gtest(grasp_motion_test SOURCES test/motion_feasibility_test.cpp LIBS ece_grasp_motion LABELS unit TIMEOUT 120)
-  endif()
-  ece_gtest(grasp_planner_test
-    SOURCES
-      test/grasp_model_test.cpp
-      test/grasp_search_test.cpp
-      test/automaton_builder_test.cpp
-      test/pddl_export_test.cpp
-    LIBS ece_grasp_planner
-    LABELS unit)
-endif()
+# The service's wire adapter (GraspRequest, GraspPlan).
+ece_library(ece_grasp_wire
+  SOURCES wire.cpp
+  HEADERS wire.hpp
+  PUBLIC_LIBS ece_grasp_planner ece_convert)
+
+# The test graphs (Fig. 6.14 tables and bins), for this folder's tests and tests/integration.
+add_library(ece_grasp_test_graphs INTERFACE)
+ece_include_interface(ece_grasp_test_graphs INTERFACE HEADERS test/test_graphs.hpp)
+target_link_libraries(ece_grasp_test_graphs INTERFACE ece_grasp_planner)
+
+ece_gtest(grasp_planner_test
+  SOURCES
+    test/grasp_model_test.cpp
+    test/grasp_search_test.cpp
+    test/automaton_builder_test.cpp
+    test/pddl_export_test.cpp
+  LIBS ece_grasp_planner ece_grasp_test_graphs
+  LABELS unit)
+ece_gtest(grasp_planner_wire_test
+  SOURCES test/wire_test.cpp
+  LIBS ece_grasp_wire ece_grasp_test_graphs
+  LABELS unit)
 
 # The grasp_planner process: ece_grasp_planner_fastdds and ece_grasp_planner_cyclonedds.
-ece_service(grasp_planner SOURCES main.cpp LIBS ece_grasp_motion ece_convert_grasp ece_convert_planning)
+if(TARGET ece_convert_planning AND TARGET ece_service_runner)
+  ece_service(grasp_planner SOURCES main.cpp motion_client.cpp LIBS ece_grasp_motion ece_grasp_wire ece_convert_planning)
+  ece_service_config(grasp_planner)
 
-# Integration: each vendor's test client against the other vendor's service process.
-ece_service_test(SERVICE grasp_planner SOURCES test/grasp_planner_service_test.cpp
-  LIBS ece_convert_grasp DOMAIN_BASE 60 TIMEOUT 240)
-# check_motion's test also starts a motion_planner process of the client's vendor.
-foreach(client IN LISTS ECE_VENDORS)
-  if(TARGET grasp_planner_service_test_${client}_client AND TARGET ece_motion_planner_${client})
-    target_compile_definitions(grasp_planner_service_test_${client}_client PRIVATE
-      ECE_MOTION_PLANNER_BIN="$<TARGET_FILE:ece_motion_planner_${client}>")
-    add_dependencies(grasp_planner_service_test_${client}_client ece_motion_planner_${client})
+  # Integration: each vendor's test client against the other vendor's service process.
+  ece_service_test(SERVICE grasp_planner SOURCES test/grasp_planner_service_test.cpp
+    LIBS ece_grasp_wire ece_grasp_test_graphs DOMAIN_BASE 60 TIMEOUT 240)
+  # check_motion's test also starts a motion_planner process of the client's vendor.
+  foreach(client IN LISTS ECE_VENDORS)
+    if(TARGET grasp_planner_service_test_${client}_client AND TARGET ece_motion_planner_${client})
+      target_compile_definitions(grasp_planner_service_test_${client}_client PRIVATE
+        ECE_MOTION_PLANNER_BIN="$<TARGET_FILE:ece_motion_planner_${client}>")
+      add_dependencies(grasp_planner_service_test_${client}_client ece_motion_planner_${client})
+    endif()
+  endforeach()
+
+  if(ECE_BUILD_TESTS)
+    # In-process selection timing, and with --over-dds the request-to-reply time against a
+    # real ece_grasp_planner_fastdds process (hence the bus).
+    add_executable(grasp_bench bench/grasp_bench.cpp)
+    target_link_libraries(grasp_bench PRIVATE ece_grasp_wire ece_grasp_test_graphs ece_bus_fastdds ece_test_support)
+    target_compile_definitions(grasp_bench PRIVATE
+      ECE_GRASP_PLANNER_SERVICE="$<TARGET_FILE:ece_grasp_planner_fastdds>"
+      ECE_MOTION_PLANNER_SERVICE="$<TARGET_FILE:ece_motion_planner_fastdds>")
+    add_dependencies(grasp_bench ece_grasp_planner_fastdds ece_motion_planner_fastdds)
+    ece_warnings(grasp_bench)
   endif()
-endforeach()
-
-if(ECE_BUILD_TESTS)
-  # In-process selection timing, and with --over-dds the request-to-reply time against a
-  # real ece_grasp_planner_fastdds process (hence the bus).
-  add_executable(grasp_bench bench/grasp_bench.cpp)
-  target_link_libraries(grasp_bench PRIVATE ece_grasp_planner ece_convert_grasp ece_bus_fastdds)
-  target_compile_definitions(grasp_bench PRIVATE
-    ECE_GRASP_PLANNER_SERVICE="$<TARGET_FILE:ece_grasp_planner_fastdds>"
-    ECE_MOTION_PLANNER_SERVICE="$<TARGET_FILE:ece_motion_planner_fastdds>")
-  add_dependencies(grasp_bench ece_grasp_planner_fastdds ece_motion_planner_fastdds)
-  ece_warnings(grasp_bench)
 endif()

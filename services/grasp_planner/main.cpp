@@ -1,8 +1,8 @@
 // grasp_planner: ECE graph (ece/ece_graph) + GraspRequest (ece/grasp/request) ->
 // GraspPlan (ece/grasp/reply). A thin shell around ece_grasp_planner: messages are
-// converted and validated by ece_convert, planned by GraspPlanner, never trusted. Requests
+// converted and validated by wire.hpp, planned by GraspPlanner, never trusted. Requests
 // with check_motion also ask the motion_planner process (ece/plan/request) for each
-// candidate's approach and slide (motion_feasibility.hpp).
+// candidate's approach and slide (motion_client.hpp).
 //
 //   ece_grasp_planner_fastdds [--config FILE] [--set key=value] [--pddl DIR] [--domain N]
 //
@@ -15,20 +15,18 @@
 //   pddl_end_effector: NAME    end-effector whose probabilities the PDDL problems use
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
-#include "common/convert/grasp.hpp"
-#include "common/convert/planning.hpp"
+#include "common/core/paths.hpp"
 #include "common/service/runner.hpp"
+#include "graph_store.hpp"
+#include "motion_client.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
-#include "services/grasp_planner/motion_feasibility.hpp"
+#include "services/grasp_planner/wire.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <filesystem>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
@@ -36,7 +34,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using ece::service::ConfigError;
+using ece::grasp::GraphStore;
+using ece::grasp::MotionClient;
 using ece::service::Context;
 
 const std::vector<std::string> kKnownKeys = {"grasp_model",     "hardware", "max_graph_nodes", "max_graph_edges",
@@ -59,43 +58,19 @@ std::string resolvePath(const ece::service::Config& config, const std::string& p
 
 Settings readSettings(const ece::service::Config& config, const std::string& pddl_flag) {
   Settings s;
-  const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
+  const std::string dir = ece::dataPath("config/grasp_planner");
   s.model_path = config.has("grasp_model") ? resolvePath(config, config.get<std::string>("grasp_model", ""))
                                            : dir + "/grasp_model.yaml";
   s.hardware_path = config.has("hardware") ? resolvePath(config, config.get<std::string>("hardware", ""))
                                            : dir + "/hardware.yaml";
   s.max_graph_nodes = config.get<int>("max_graph_nodes", s.max_graph_nodes);
   s.max_graph_edges = config.get<int>("max_graph_edges", s.max_graph_edges);
-  if (s.max_graph_nodes < 1) throw ConfigError(config.source() + ": max_graph_nodes: must be >= 1");
-  if (s.max_graph_edges < 0) throw ConfigError(config.source() + ": max_graph_edges: must be >= 0");
+  if (s.max_graph_nodes < 1) throw ece::Error(config.source() + ": max_graph_nodes: must be >= 1");
+  if (s.max_graph_edges < 0) throw ece::Error(config.source() + ": max_graph_edges: must be >= 0");
   s.pddl_dir = pddl_flag.empty() ? config.get<std::string>("pddl_dir", "") : pddl_flag;
   s.pddl_end_effector = config.get<std::string>("pddl_end_effector", s.pddl_end_effector);
   return s;
 }
-
-// The graph the planner works on: the latest valid one, plus why the latest received one
-// was rejected (so a request made before any valid graph arrived can say so).
-class GraphStore {
- public:
-  void accept(std::shared_ptr<const ece::EceGraph> g) {
-    std::lock_guard lock(mutex_);
-    graph_ = std::move(g);
-    last_rejection_.clear();
-  }
-  void reject(const std::string& why) {
-    std::lock_guard lock(mutex_);
-    last_rejection_ = why;
-  }
-  std::pair<std::shared_ptr<const ece::EceGraph>, std::string> get() const {
-    std::lock_guard lock(mutex_);
-    return {graph_, last_rejection_};
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::shared_ptr<const ece::EceGraph> graph_;
-  std::string last_rejection_;
-};
 
 // --pddl: the domain once per graph (it is fixed) and one problem per object type in the
 // graph that the model knows, named problem_<graph#>_<type>.pddl.
@@ -142,80 +117,20 @@ std::string checkSize(const ece::msg::EceGraph& msg, const Settings& s) {
   return {};
 }
 
-// check_motion: the approach and slide phases of a strategy go to the motion_planner process
-// (ece/plan/request) as plans for the translating hand (motion_feasibility.hpp). Without a
-// motion planner on the bus only the geometric checks apply, and Health says so. Used from
-// the server's one worker thread only.
-class MotionFeasibility {
- public:
-  MotionFeasibility(Context& ctx, const ece::grasp::HardwareConfig& hw)
-      : ctx_(ctx),
-        hw_(hw),
-        client_(ctx.participant(), ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply, "grasp_planner") {}
-
-  void startRequest() {
-    trajectories_.clear();
-    warned_ = false;
-  }
-  std::string check(const ece::EceGraph& graph, const ece::grasp::GraspStrategy& strategy,
-                    const ece::grasp::GraspRequest& request) {
-    ece::grasp::MotionQueries q;
-    try {
-      q = ece::grasp::motionQueries(graph, strategy, request, hw_);
-    } catch (const std::exception& e) {
-      return std::string("motion model: ") + e.what();
-    }
-    if (!q.infeasible.empty()) return q.infeasible;
-    const auto wait = std::chrono::milliseconds(static_cast<long>(hw_.motion_check.server_wait_s * 1000));
-    if (!client_.waitForServer(wait)) {
-      if (!warned_) {
-        ctx_.reportHealth(ece::service::HealthLevel::Warn, "motion_check",
-                          "no motion_planner answers on " + std::string(ece::bus::topics::kPlanRequest.name) +
-                              ": check_motion applied the geometric checks only");
-        warned_ = true;
-      }
-      return {};
-    }
-    std::vector<ece::msg::Policy> policies;
-    for (const ece::grasp::MotionPhase& phase : q.phases) {
-      const auto timeout = std::chrono::milliseconds(static_cast<long>((phase.request.time_limit_s + 5.0) * 1000));
-      std::string error;
-      const auto reply = client_.call(ece::convert::toMsg(phase.request), timeout, &error);
-      if (!reply) return phase.name + ": the motion planner did not answer: " + error;
-      if (!reply->success()) return phase.name + ": " + reply->error();
-      policies.push_back(reply->policy());
-    }
-    trajectories_[strategy.describe()] = std::move(policies);
-    return {};
-  }
-  // The approach and slide plans of a strategy that check() accepted (empty if none).
-  std::vector<ece::msg::Policy> trajectories(const ece::grasp::GraspStrategy& strategy) const {
-    const auto it = trajectories_.find(strategy.describe());
-    return it == trajectories_.end() ? std::vector<ece::msg::Policy>{} : it->second;
-  }
-
- private:
-  Context& ctx_;
-  ece::grasp::HardwareConfig hw_;
-  ece::bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client_;
-  std::map<std::string, std::vector<ece::msg::Policy>> trajectories_;
-  bool warned_ = false;
-};
-
-ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner, MotionFeasibility& motion,
+ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner, MotionClient& motion,
                            const GraphStore& store, const ece::msg::GraspRequest& msg) {
   const std::string who = msg.request().client_id() + "#" + std::to_string(msg.request().sequence_number());
-  auto request = ece::convert::fromMsg(msg);
+  auto request = ece::grasp::fromMsg(msg);
   if (!request) {
-    ctx.reportError("input:" + std::string(ece::bus::topics::kGraspRequest.name), who + ": " + request.error);
-    return ece::convert::failedPlanMsg("invalid request: " + request.error);
+    ctx.reportError("input:" + std::string(ece::bus::topics::kGraspRequest.name), who + ": " + request.error());
+    return ece::grasp::failedPlanMsg("invalid request: " + request.error());
   }
   const auto [graph, rejection] = store.get();
   if (!graph) {
     std::string why = "no ECE graph received yet on " + std::string(ece::bus::topics::kEceGraph.name);
     if (!rejection.empty()) why = "no valid ECE graph yet; the last one was rejected: " + rejection;
     ctx.log().warn("request {}: {}", who, why);
-    return ece::convert::failedPlanMsg(why);
+    return ece::grasp::failedPlanMsg(why);
   }
   motion.startRequest();
   const ece::grasp::GraspPlanResult r = planner.plan(*graph, *request);
@@ -226,7 +141,7 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
     ctx.log().info("request {} ({}, {}): {} p={:.3f}", who, request->object_type, request->end_effector,
                    r.strategy.describe(), r.strategy.probability);
   }
-  ece::msg::GraspPlan plan = ece::convert::toMsg(r);
+  ece::msg::GraspPlan plan = ece::grasp::toMsg(r);
   if (r.success && request->check_motion) plan.trajectories(motion.trajectories(r.strategy));
   return plan;
 }
@@ -237,7 +152,7 @@ int main(int argc, char** argv) {
   std::string pddl_flag;
   ece::service::ServiceInfo info;
   info.process = "grasp_planner";
-  info.default_config = "";  // defaults: the shipped YAMLs in ECE_GRASP_PLANNER_CONFIG_DIR
+  info.default_config = "";  // defaults: the shipped YAMLs in <prefix>/share/ece/config/grasp_planner
   info.known_keys = kKnownKeys;
   info.add_flags = [&pddl_flag](CLI::App& app) {
     app.add_option("--pddl", pddl_flag, "write the PDDL domain and problems of every received ECE graph into DIR")
@@ -246,16 +161,9 @@ int main(int argc, char** argv) {
   return ece::service::run(info, argc, argv, [&pddl_flag](Context& ctx) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
     const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
-    if (!loaded.config) throw ConfigError(loaded.error);
-    const auto planners = ece::motion_planner::plannerNames();
-    if (std::find(planners.begin(), planners.end(), loaded.config->hardware.motion_check.planner) == planners.end()) {
-      std::string known;
-      for (const std::string& n : planners) known += (known.empty() ? "" : ", ") + n;
-      throw ConfigError(settings.hardware_path + ": motion_check.planner: '" + loaded.config->hardware.motion_check.planner +
-                        "' is not a motion planner (known: " + known + ")");
-    }
+    if (!loaded.config) throw ece::Error(loaded.error);
     ece::grasp::GraspPlanner planner(*loaded.config);
-    MotionFeasibility motion(ctx, loaded.config->hardware);
+    MotionClient motion(ctx, loaded.config->hardware);
     planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,
                                        const ece::grasp::GraspRequest& r) { return motion.check(g, s, r); });
     ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
@@ -278,10 +186,10 @@ int main(int argc, char** argv) {
       std::optional<ece::msg::EceGraph> msg = graphs.takeFor(std::chrono::milliseconds(100));
       if (!msg) continue;
       std::string why = checkSize(*msg, settings);
-      ece::convert::Result<ece::EceGraph> graph;
+      ece::Result<ece::EceGraph> graph = ece::Result<ece::EceGraph>::fail(why.empty() ? "unset" : why);
       if (why.empty()) {
         graph = ece::convert::fromMsg(*msg);
-        why = graph.error;
+        if (!graph) why = graph.error();
       }
       if (!why.empty()) {
         store.reject(why);

@@ -143,7 +143,7 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
   auto phase = [&](const std::string& name, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     MotionPhase ph;
     ph.name = name;
-    motion_planner::PlanRequest& r = ph.request;
+    planning::PlanRequest& r = ph.request;
     r.robot_urdf = urdf;
     r.sensing_links = {"hand"};
     r.tool_link = "hand";

@@ -2,8 +2,8 @@
 // Motion feasibility of a grasp strategy (requests with check_motion): the approach and
 // slide phases as motion-planning problems for a translating hand whose orientation the
 // strategy fixes (Sec. 7.2.3: the Soma GUI checked strategies "for motion feasibility").
-// Domain code: builds motion_planner::PlanRequest values; the grasp_planner process sends
-// them to the motion_planner process, tests may run them in-process with planMotion().
+// Domain code: builds planning::PlanRequest values; the grasp_planner process sends
+// them to the motion_planner process (tests/integration plans them in-process).
 //
 //   MotionQueries q = motionQueries(graph, strategy, request, config.hardware);
 //   if (!q.infeasible.empty()) drop(strategy, q.infeasible);       // decided geometrically
@@ -23,7 +23,7 @@
 //   after the strategy's slide distance otherwise; a wall met earlier by a strategy that
 //   does not use one makes it infeasible. The planner is then asked for that segment.
 #include "services/grasp_planner/grasp_planner.hpp"
-#include "services/motion_planner/motion_planner.hpp"
+#include "common/planning/request.hpp"
 
 #include <Eigen/Geometry>
 
@@ -34,7 +34,7 @@ namespace ece::grasp {
 
 struct MotionPhase {
   std::string name;  // "approach" or "slide"
-  motion_planner::PlanRequest request;
+  planning::PlanRequest request;
 };
 
 struct MotionQueries {

@@ -1,22 +1,28 @@
 find_package(ompl REQUIRED)
 
+# The planners (OMPL, FCL). Requests, parameters and scenes come from common/planning.
 ece_library(ece_motion_planner
   SOURCES actions.cpp planner.cpp wavefront.cpp cerrt.cpp ceet.cpp rrt_connect.cpp ompl_rrt_connect.cpp
-          motion_planner.cpp scene.cpp
-  PUBLIC_LIBS ece_policy ece_belief ece_robot Eigen3::Eigen
-  PRIVATE_LIBS ${OMPL_LIBRARIES} yaml-cpp)
+          motion_planner.cpp
+  PUBLIC_LIBS ece_planning ece_policy ece_belief ece_robot Eigen3::Eigen
+  PRIVATE_LIBS ${OMPL_LIBRARIES})
 target_include_directories(ece_motion_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 if(ECE_BUILD_TESTS)
   add_executable(planner_bench bench/planner_bench.cpp)
   target_link_libraries(planner_bench PRIVATE ece_motion_planner CLI11::CLI11 nlohmann_json::nlohmann_json)
-  target_compile_definitions(planner_bench PRIVATE ECE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   ece_warnings(planner_bench)
 endif()
 
 ece_gtest(ece_motion_planner_test
-  SOURCES test/actions_test.cpp test/planners_test.cpp test/scene_test.cpp
+  SOURCES test/actions_test.cpp test/planners_test.cpp
   LIBS ece_motion_planner
+  LABELS unit TIMEOUT 120)
+
+# The wire adapter (common/convert/planning) against real plans of this library.
+ece_gtest(motion_planner_wire_test
+  SOURCES test/wire_test.cpp
+  LIBS ece_motion_planner ece_convert_planning
   LABELS unit TIMEOUT 120)
 
 # The motion_planner process: ece_motion_planner_fastdds and ece_motion_planner_cyclonedds.
@@ -24,13 +30,9 @@ ece_gtest(ece_motion_planner_test
 # (ECE_ONLY without those folders) still builds and tests the library above.
 if(TARGET ece_convert_planning AND TARGET ece_service_runner)
   ece_service(motion_planner SOURCES main.cpp LIBS ece_motion_planner ece_convert_planning)
-  foreach(vendor IN LISTS ECE_VENDORS)
-    target_compile_definitions(ece_motion_planner_${vendor} PRIVATE
-      ECE_MOTION_PLANNER_SCENES_DIR="${CMAKE_SOURCE_DIR}/deploy/scenes"
-      ECE_MOTION_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
-  endforeach()
+  ece_service_config(motion_planner)
 
   # Integration: each vendor's test client against the other vendor's service process.
   ece_service_test(SERVICE motion_planner SOURCES test/motion_planner_service_test.cpp
-    LIBS ece_convert_planning DOMAIN_BASE 80 TIMEOUT 120)
+    LIBS ece_motion_planner ece_convert_planning DOMAIN_BASE 80 TIMEOUT 120)
 endif()

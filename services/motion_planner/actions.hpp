@@ -18,7 +18,7 @@
 #include "common/belief/belief.hpp"
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
-#include "services/motion_planner/params.hpp"
+#include "common/planning/params.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -26,6 +26,8 @@
 #include <string>
 
 namespace ece::motion_planner {
+
+using planning::PlannerParams;
 
 class ActionSimulator {
  public:

@@ -5,12 +5,13 @@
 //   ece_motion_planner_fastdds [--config FILE] [--set key=value] [--scenes-dir DIR] [--domain N]
 //
 // Config keys (all optional; see config/motion_planner.yaml and README.md):
-//   scenes_dir: DIR         scenes a request may name (default: the source tree's deploy/scenes;
+//   scenes_dir: DIR         scenes a request may name (default: <prefix>/share/ece/scenes;
 //                           relative to the config file)
 //   max_time_limit_s: S     longer request time limits are clamped to S
 //   max_particles: N        requests with more particles are rejected
 #include "common/bus/bus.hpp"
 #include "common/convert/planning.hpp"
+#include "common/core/paths.hpp"
 #include "common/service/runner.hpp"
 #include "services/motion_planner/motion_planner.hpp"
 
@@ -26,7 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace mp = ece::motion_planner;
-using ece::service::ConfigError;
 using ece::service::Context;
 
 const std::vector<std::string> kKnownKeys = {"scenes_dir", "max_time_limit_s", "max_particles"};
@@ -49,21 +49,21 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
   s.max_time_limit_s = config.get<double>("max_time_limit_s", s.max_time_limit_s);
   // planMotion's deadline is a clock duration; fromMsg accepts up to 1e6 s.
   if (!(s.max_time_limit_s > 0 && s.max_time_limit_s <= 1e6)) {
-    throw ConfigError(config.source() + ": max_time_limit_s: must be in (0, 1e6]");
+    throw ece::Error(config.source() + ": max_time_limit_s: must be in (0, 1e6]");
   }
   s.max_particles = config.get<int>("max_particles", s.max_particles);
-  if (s.max_particles < 1) throw ConfigError(config.source() + ": max_particles: must be >= 1");
+  if (s.max_particles < 1) throw ece::Error(config.source() + ": max_particles: must be >= 1");
 
   std::error_code ec;
   if (!scenes_flag.empty() || config.has("scenes_dir")) {
     s.scenes_dir = scenes_flag.empty() ? resolvePath(config, config.get<std::string>("scenes_dir", "")) : scenes_flag;
     if (!fs::is_directory(s.scenes_dir, ec)) {
-      throw ConfigError((scenes_flag.empty() ? config.source() + ": scenes_dir: " : std::string("--scenes-dir: ")) +
+      throw ece::Error((scenes_flag.empty() ? config.source() + ": scenes_dir: " : std::string("--scenes-dir: ")) +
                         s.scenes_dir + " is not a directory");
     }
   } else {
-    // The compiled-in default may be gone (a relocated binary): still serve explicit requests.
-    s.scenes_dir = ECE_MOTION_PLANNER_SCENES_DIR;
+    // The installed scenes may be missing (a partial install): still serve explicit requests.
+    s.scenes_dir = ece::dataPath("scenes");
     if (!fs::is_directory(s.scenes_dir, ec)) {
       ctx.reportHealth(ece::service::HealthLevel::Warn, "config",
                        "default scenes directory " + s.scenes_dir + " is missing; requests naming a scene will fail");
@@ -85,9 +85,8 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
     return reject("particles = " + std::to_string(msg.particles()) +
                   " exceeds max_particles = " + std::to_string(s.max_particles));
   }
-  std::shared_ptr<const ece::robot::RobotModel> model;
-  auto converted = ece::convert::fromMsg(msg, s.scenes_dir, &model);
-  if (!converted) return reject(converted.error);
+  auto converted = ece::convert::fromMsg(msg, s.scenes_dir);
+  if (!converted) return reject(converted.error());
   mp::PlanRequest request = std::move(*converted);
   if (request.time_limit_s > s.max_time_limit_s) {
     ctx.log().info("request {}: time_limit {} s clamped to max_time_limit_s = {} s", who, request.time_limit_s,
@@ -98,7 +97,7 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
   request.cancel = [&ctx] { return ctx.shutdownRequested(); };
 
   const mp::PlanResult result = mp::planMotion(request);
-  ece::msg::PlanResult reply = ece::convert::toMsg(result, request, *model);
+  ece::msg::PlanResult reply = ece::convert::toMsg(result, request, *request.robot);
   switch (result.status) {
     case mp::PlanResult::Status::kSolved:
       reply.policy().header().stamp(ece::bus::timeNow());
@@ -122,7 +121,7 @@ int main(int argc, char** argv) {
   std::string scenes_flag;
   ece::service::ServiceInfo info;
   info.process = "motion_planner";
-  info.default_config = std::string(ECE_MOTION_PLANNER_CONFIG_DIR) + "/motion_planner.yaml";
+  info.default_config = ece::dataPath("config/motion_planner/motion_planner.yaml");
   info.known_keys = kKnownKeys;
   info.add_flags = [&scenes_flag](CLI::App& app) {
     app.add_option("--scenes-dir", scenes_flag, "scenes a request may name (overrides scenes_dir)")->type_name("DIR");

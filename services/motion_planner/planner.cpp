@@ -91,7 +91,7 @@ Eigen::VectorXd Planner::sampleUniform() {
 }
 
 bool Planner::inGoal(const belief::Belief& b) const {
-  if (!params_.goal_in_tool_space) return b.maxDistanceTo(problem_.q_goal) <= params_.epsilon_goal;
+  if (!params_.goalInToolSpace()) return b.maxDistanceTo(problem_.q_goal) <= params_.epsilon_goal;
   const Eigen::Vector3d g = toolPosition(problem_.q_goal);
   for (const auto& p : b.particles())
     if ((toolPosition(p) - g).norm() > params_.epsilon_goal) return false;
@@ -99,7 +99,7 @@ bool Planner::inGoal(const belief::Belief& b) const {
 }
 
 bool Planner::inGoal(const Eigen::VectorXd& q) const {
-  if (!params_.goal_in_tool_space) return (q - problem_.q_goal).norm() <= params_.epsilon_goal;
+  if (!params_.goalInToolSpace()) return (q - problem_.q_goal).norm() <= params_.epsilon_goal;
   return (toolPosition(q) - toolPosition(problem_.q_goal)).norm() <= params_.epsilon_goal;
 }
 
@@ -111,7 +111,7 @@ bool Planner::nodeInGoal(const TreeNode& n) const {
 }
 
 double Planner::goalSpread(const belief::Belief& b) const {
-  if (!params_.goal_in_tool_space) return b.maxDistanceTo(b.mean());
+  if (!params_.goalInToolSpace()) return b.maxDistanceTo(b.mean());
   const Eigen::Vector3d m = toolPosition(b.mean());
   double spread = 0.0;
   for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
@@ -286,36 +286,9 @@ policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action&
 
 bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) {
   // Same metric as Planner::inGoal.
-  if (!problem_.params.goal_in_tool_space) return (q - problem_.q_goal).norm() <= problem_.params.epsilon_goal;
+  if (!problem_.params.goalInToolSpace()) return (q - problem_.q_goal).norm() <= problem_.params.epsilon_goal;
   return (problem_.model->linkPose(q, tool_).translation() - problem_.model->linkPose(problem_.q_goal, tool_).translation()).norm() <=
          problem_.params.epsilon_goal;
-}
-
-std::string PlannerParams::validate(int dof) const {
-  if (particles <= 0) return "particles must be positive";
-  if (!(delta_step > 0) || !std::isfinite(delta_step)) return "delta_step must be positive";
-  if (!(epsilon_goal > 0) || !std::isfinite(epsilon_goal)) return "epsilon_goal must be positive";
-  if (!(gamma >= 0 && gamma <= 1)) return "gamma must be in [0, 1]";
-  if (!(beta_init > 0 && beta_init <= 1)) return "beta_init must be in (0, 1]";
-  if (!(alpha >= 0) || !std::isfinite(alpha)) return "alpha must be non-negative";
-  if (sigma_init.size() != dof) return "sigma_init must have one value per joint (" + std::to_string(dof) + ")";
-  if (sigma_motion.size() != dof) return "sigma_motion must have one value per joint (" + std::to_string(dof) + ")";
-  if (!sigma_init.allFinite() || (sigma_init.array() < 0).any()) return "sigma_init must be finite and non-negative";
-  if (!sigma_motion.allFinite() || (sigma_motion.array() < 0).any()) return "sigma_motion must be finite and non-negative";
-  if (!(contact_tolerance > 0) || !std::isfinite(contact_tolerance)) return "contact_tolerance must be positive";
-  if (!(goal_bias >= 0 && goal_bias <= 1)) return "goal_bias must be in [0, 1]";
-  if (!(range > 0) || !std::isfinite(range)) return "range must be positive";
-  if (!(min_sphere_radius > 0)) return "min_sphere_radius must be positive";
-  if (!(robot_radius >= 0) || !std::isfinite(robot_radius)) return "robot_radius must be non-negative";
-  if (sphere_samples < 4) return "sphere_samples must be at least 4";
-  if (max_steer_steps < 1) return "max_steer_steps must be at least 1";
-  if (restart_iterations < 0) return "restart_iterations must be non-negative";
-  if (!(guard_overshoot >= 0)) return "guard_overshoot must be non-negative";
-  if (acceptance_runs < 0) return "acceptance_runs must be non-negative";
-  if (threads < 1 || threads > 2) return "threads must be 1 or 2";
-  if (!(belief_inflation >= 0) || !std::isfinite(belief_inflation)) return "belief_inflation must be non-negative";
-  if (!(acceptance_threshold >= 0 && acceptance_threshold <= 1)) return "acceptance_threshold must be in [0, 1]";
-  return "";
 }
 
 }  // namespace ece::motion_planner

@@ -7,7 +7,7 @@
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
 #include "services/motion_planner/actions.hpp"
-#include "services/motion_planner/params.hpp"
+#include "common/planning/request.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -19,19 +19,9 @@
 
 namespace ece::motion_planner {
 
-struct PlanningProblem {
-  std::shared_ptr<const robot::RobotModel> model;
-  robot::Environment environment;
-  std::vector<std::string> sensing_links;
-  std::string tool_link;
-  Eigen::VectorXd q_start;  // mean of the start belief N(q_start, sigma_init)
-  Eigen::VectorXd q_goal;   // goal: every particle within epsilon_goal
-  // Workspace box for the tool point (wavefront bounds, CET sampling). An axis with
-  // min == max is not explored (planar robots).
-  Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
-  Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
-  PlannerParams params;
-};
+// The validated request (common/planning) and the statistics every planner reports.
+using planning::PlannerStats;
+using planning::PlanningProblem;
 
 class Termination {
  public:
@@ -46,14 +36,6 @@ class Termination {
   std::chrono::steady_clock::time_point start_, deadline_;
   long max_iterations_;
   std::function<bool()> stop_;
-};
-
-struct PlannerStats {
-  long iterations = 0;
-  long nodes = 0;
-  std::uint64_t collision_checks = 0;
-  int rejected_plans = 0;  // candidates the acceptance test turned down
-  int restarts = 0;        // CEET attempts started over (PlannerParams::restart_iterations)
 };
 
 class Planner {

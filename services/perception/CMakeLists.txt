@@ -16,6 +16,7 @@ add_executable(ece-detect tools/ece_detect.cpp)
 target_link_libraries(ece-detect PRIVATE ece_perception CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(ece-detect SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 ece_warnings(ece-detect)
+install(TARGETS ece-detect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(ECE_BUILD_TESTS)
   add_executable(perception_bench tools/perception_bench.cpp)
@@ -42,9 +43,7 @@ ece_gtest(ece_perception_accuracy_test
 # build (ECE_ONLY without common/bus, common/service, common/convert) still configures.
 if(TARGET ece_service_runner AND TARGET ece_convert)
   ece_service(perception SOURCES main.cpp LIBS ece_perception ece_convert)
-  foreach(vendor IN LISTS ECE_VENDORS)
-    target_compile_definitions(ece_perception_${vendor} PRIVATE ECE_PERCEPTION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
-  endforeach()
+  ece_service_config(perception)
   # Integration: each vendor's test client against the other vendor's service process.
   ece_service_test(SERVICE perception SOURCES test/perception_service_test.cpp
     LIBS ece_render ece_convert DOMAIN_BASE 50 TIMEOUT 120)

@@ -7,6 +7,7 @@
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
 #include "common/convert/point_cloud.hpp"
+#include "common/core/paths.hpp"
 #include "common/service/runner.hpp"
 #include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
@@ -45,7 +46,7 @@ struct Latest {
 ece::DecodeResult toCloud(Input&& in) {
   if (in.cloud) return ece::decodePointCloud2(ece::convert::toLayout(std::move(*in.cloud)));
   const auto d = ece::convert::fromMsg(*in.depth);
-  if (!d) return {std::nullopt, d.error};
+  if (!d) return {std::nullopt, d.error()};
   ece::perception::PinholeIntrinsics K;
   K.fx = d->fx, K.fy = d->fy, K.cx = d->cx, K.cy = d->cy;
   auto cloud = ece::perception::depthToCloud(d->depth_m.data(), d->width, d->height, K, {}, d->frame_id);
@@ -58,7 +59,7 @@ ece::DecodeResult toCloud(Input&& in) {
 int main(int argc, char** argv) {
   ece::service::ServiceInfo info;
   info.process = "perception";
-  info.default_config = ECE_PERCEPTION_CONFIG_DIR "/perception.yaml";
+  info.default_config = ece::dataPath("config/perception/perception.yaml");
   return ece::service::run(info, argc, argv, [](ece::service::Context& ctx) {
     ece::perception::DetectorConfig cfg;
     try {

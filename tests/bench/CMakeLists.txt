@@ -1,10 +1,9 @@
 # Benchmarks print JSON; BENCHMARKS.md records their figures. bench-smoke tests only check
 # that they run end to end and produce well-formed output on tiny inputs.
 add_executable(bench_peer_fastdds bench_peer.cpp)
-target_compile_definitions(bench_peer_fastdds PRIVATE ECE_BENCH_FASTDDS ECE_DDS_CONFIG_DIR="${ECE_DDS_CONFIG_DIR}")
+target_compile_definitions(bench_peer_fastdds PRIVATE ECE_BENCH_FASTDDS)
 target_link_libraries(bench_peer_fastdds PRIVATE ece_bus_fastdds ece_bench_fastdds_types fastrtps CLI11::CLI11)
 add_executable(bench_peer_cyclonedds bench_peer.cpp)
-target_compile_definitions(bench_peer_cyclonedds PRIVATE ECE_DDS_CONFIG_DIR="${ECE_DDS_CONFIG_DIR}")
 target_link_libraries(bench_peer_cyclonedds PRIVATE ece_bus_cyclonedds ece_msgs_c CLI11::CLI11)
 add_executable(bus_bench bus_bench.cpp)
 target_link_libraries(bus_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 // Both modes use the same QoS (the bus's "command" profile: reliable, volatile, keep all)
 // and the same deploy/dds profile.
 #include "common/bus/bus.hpp"
+#include "common/core/paths.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -74,7 +75,7 @@ class RawLink final : public Link, public fdds::DataReaderListener {
  public:
   RawLink(const std::string& out, const std::string& in, std::size_t size) {
     auto* f = fdds::DomainParticipantFactory::get_instance();
-    f->load_XML_profiles_file(std::string(ECE_DDS_CONFIG_DIR) + "/local/fastdds.xml");
+    f->load_XML_profiles_file(ece::dataPath("dds/local/fastdds.xml"));
     fdds::DomainParticipantQos pq;
     f->get_participant_qos_from_profile("ece_participant", pq);
     p_ = f->create_participant(static_cast<fdds::DomainId_t>(ece::bus::resolveDomainId(-1)), pq);
@@ -134,7 +135,7 @@ class RawLink final : public Link {
  public:
   RawLink(const std::string& out, const std::string& in, std::size_t size) : payload_(size, 0x5a) {
     const dds_domainid_t d = static_cast<dds_domainid_t>(ece::bus::resolveDomainId(-1));
-    const std::string uri = "file://" + std::string(ECE_DDS_CONFIG_DIR) + "/local/cyclonedds.xml";
+    const std::string uri = "file://" + ece::dataPath("dds/local/cyclonedds.xml");
     domain_ = dds_create_domain(d, uri.c_str());
     p_ = dds_create_participant(d, nullptr, nullptr);
     dds_qos_t* q = dds_create_qos();

@@ -122,7 +122,7 @@ int receiveAll(bus::Participant& p, std::uint64_t seed, int count, std::chrono::
       nlohmann::json received;
       try {
         received = ece::idl::decode(*ty, g.data(), g.size());
-      } catch (const ece::idl::CodecError& e) {
+      } catch (const ece::Error& e) {
         std::cerr << t << " sample " << i << " does not decode: " << e.what() << "\n";
         ++failures;
         continue;

@@ -4,6 +4,16 @@ ece_gtest(wire_roundtrip_test SOURCES wire_roundtrip_test.cpp LIBS ece_bus_fastd
 add_test(NAME vendor_headers_confined
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_vendor_headers.cmake)
 set_tests_properties(vendor_headers_confined PROPERTIES LABELS unit)
+# common/ never includes services/, no service includes another (CONTRIBUTING.md). The
+# self-test feeds it a tree with one wrong-way include and expects the failure.
+add_test(NAME layering
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+add_test(NAME layering_detects_a_wrong_way_include
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering_fixture -DMIN_FILES=2
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(layering PROPERTIES LABELS unit)
+set_tests_properties(layering_detects_a_wrong_way_include PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "common/geometry/wrong.cpp: common/ includes services/alpha/alpha.hpp.*services/alpha/alpha.cpp: service alpha includes services/beta/beta.hpp")
 ece_gtest(config_test SOURCES config_test.cpp LIBS ece_service_runner LABELS unit)
 
 # Request/reply semantics per vendor (one process; the cross-vendor pairs are in interop/).

@@ -4,14 +4,13 @@
 #include <gtest/gtest.h>
 
 using ece::service::Config;
-using ece::service::ConfigError;
 
 namespace {
 
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const ConfigError& e) {
+  } catch (const ece::Error& e) {
     return e.what();
   }
   return "";

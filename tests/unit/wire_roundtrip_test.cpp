@@ -98,7 +98,7 @@ TEST(WireRoundTrip, HugeSequenceLengthIsRejectedWithTheFieldNamed) {
   std::vector<std::uint8_t> bytes = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff};
   const std::string err = ece::idl::validate(*type, bytes.data(), bytes.size());
   EXPECT_NE(err.find("particles"), std::string::npos) << err;
-  EXPECT_THROW(ece::idl::decode(*type, bytes.data(), bytes.size()), ece::idl::CodecError);
+  EXPECT_THROW(ece::idl::decode(*type, bytes.data(), bytes.size()), ece::Error);
 }
 
 TEST(WireRoundTrip, EncodeRejectsWrongJsonNamingTheField) {
@@ -107,13 +107,13 @@ TEST(WireRoundTrip, EncodeRejectsWrongJsonNamingTheField) {
   try {
     ece::idl::encode(*type, nlohmann::json{{"count", "four"}});
     FAIL() << "accepted a string for uint32";
-  } catch (const ece::idl::CodecError& e) {
+  } catch (const ece::Error& e) {
     EXPECT_NE(std::string(e.what()).find("count"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(ece::idl::encode(*type, nlohmann::json{{"cuont", 4}}), ece::idl::CodecError);
-  EXPECT_THROW(ece::idl::encode(*type, nlohmann::json{{"count", -1}}), ece::idl::CodecError);
+  EXPECT_THROW(ece::idl::encode(*type, nlohmann::json{{"cuont", 4}}), ece::Error);
+  EXPECT_THROW(ece::idl::encode(*type, nlohmann::json{{"count", -1}}), ece::Error);
   const auto* status = registry().find("ece::msg::TaskStatus");
-  EXPECT_THROW(ece::idl::encode(*status, nlohmann::json{{"state", "TASK_SLEEPING"}}), ece::idl::CodecError);
+  EXPECT_THROW(ece::idl::encode(*status, nlohmann::json{{"state", "TASK_SLEEPING"}}), ece::Error);
 }
 
 TEST(WireRoundTrip, BadEncapsulationIsRejected) {
@@ -128,10 +128,10 @@ TEST(IdlParser, ReportsFileAndLineForUnsupportedInput) {
   try {
     reg.parseText("module m {\n struct S { map<string, long> x; };\n};\n", "bad.idl");
     FAIL();
-  } catch (const ece::idl::ParseError& e) {
+  } catch (const ece::Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.idl:2"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(reg.parseText("module m { struct T { Unknown u; }; };", "u.idl"), ece::idl::ParseError);
+  EXPECT_THROW(reg.parseText("module m { struct T { Unknown u; }; };", "u.idl"), ece::Error);
 }
 
 }  // namespace

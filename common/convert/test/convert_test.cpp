@@ -123,7 +123,7 @@ TEST(ConvertTime, RoundTripsIncludingNegativeAndSaturates) {
     const ece::msg::Time t = toTimeMsg(ns);
     EXPECT_LT(t.nanosec(), 1'000'000'000u);
     auto back = fromTimeMsg(t);
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(*back, ns);
   }
   const ece::msg::Time big = toTimeMsg(std::numeric_limits<std::int64_t>::max());
@@ -136,7 +136,7 @@ TEST(ConvertTime, RejectsNanosecOutOfRange) {
   t.nanosec(1'000'000'000u);
   auto r = fromTimeMsg(t, "header.stamp");
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error, "header.stamp.nanosec = 1000000000 is not in [0, 1e9)");
+  EXPECT_EQ(r.error(), "header.stamp.nanosec = 1000000000 is not in [0, 1e9)");
 }
 
 TEST(ConvertGeometry, VectorRoundTripAndNaN) {
@@ -148,10 +148,10 @@ TEST(ConvertGeometry, VectorRoundTripAndNaN) {
   m.y(kNaN);
   auto r = fromMsg(m, "p");
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error, "p.y is NaN");
+  EXPECT_EQ(r.error(), "p.y is NaN");
   m.y(0);
   m.z(std::numeric_limits<double>::infinity());
-  EXPECT_EQ(fromMsg(m, "p").error, "p.z is not finite (inf)");
+  EXPECT_EQ(fromMsg(m, "p").error(), "p.z is not finite (inf)");
 }
 
 TEST(ConvertGeometry, PoseRoundTripsRandom) {
@@ -160,7 +160,7 @@ TEST(ConvertGeometry, PoseRoundTripsRandom) {
     const Eigen::Isometry3d X = randomPose(rng);
     const ece::msg::Pose m = toMsg(X);
     auto back = fromMsg(m);
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     expectPoseNear(X, *back);
     // msg -> domain -> msg: the same rotation (q and -q are the same rotation).
     const ece::msg::Pose m2 = toMsg(*back);
@@ -176,15 +176,15 @@ TEST(ConvertGeometry, QuaternionMustBeUnit) {
   m.orientation().w(0.5);
   auto r = fromMsg(m, "frame");
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error, "frame.orientation is not a unit quaternion (norm 0.5)");
+  EXPECT_EQ(r.error(), "frame.orientation is not a unit quaternion (norm 0.5)");
   m.orientation().w(0.0);  // the all-zero quaternion a forgotten field gives
-  EXPECT_NE(fromMsg(m, "frame").error.find("not a unit quaternion (norm 0)"), std::string::npos);
+  EXPECT_NE(fromMsg(m, "frame").error().find("not a unit quaternion (norm 0)"), std::string::npos);
   m.orientation().w(1.0 + 0.5 * kUnitQuaternionTolerance);  // within tolerance: normalised
   auto ok = fromMsg(m, "frame");
-  ASSERT_TRUE(ok) << ok.error;
+  ASSERT_TRUE(ok) << ok.error();
   EXPECT_TRUE(ok->linear().isApprox(Eigen::Matrix3d::Identity(), kTol));
   m.orientation().x(kNaN);
-  EXPECT_EQ(fromMsg(m, "frame").error, "frame.orientation.x is NaN");
+  EXPECT_EQ(fromMsg(m, "frame").error(), "frame.orientation.x is NaN");
 }
 
 TEST(ConvertGeometry, OrientedBoxRoundTripAndNegativeExtent) {
@@ -193,12 +193,12 @@ TEST(ConvertGeometry, OrientedBoxRoundTripAndNegativeExtent) {
   b.X_WB = randomPose(rng);
   b.half_extents_m = {0.1, 0.2, 0.0};
   auto back = fromMsg(toMsg(b));
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   expectPoseNear(b.X_WB, back->X_WB);
   EXPECT_EQ(b.half_extents_m, back->half_extents_m);
   ece::msg::OrientedBox m = toMsg(b);
   m.half_extents().y(-0.1);
-  EXPECT_EQ(fromMsg(m, "obb").error, "obb.half_extents.y = -0.1 is negative");
+  EXPECT_EQ(fromMsg(m, "obb").error(), "obb.half_extents.y = -0.1 is negative");
 }
 
 TEST(ConvertGraph, EcKindEveryValueAndUnknown) {
@@ -211,12 +211,12 @@ TEST(ConvertGraph, EcKindEveryValueAndUnknown) {
   EXPECT_EQ(toMsg(EcKind::Object), ece::msg::EC_OBJECT);
   auto r = fromMsg(static_cast<ece::msg::EcKind>(9), "nodes[0].kind");
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error, "nodes[0].kind = 9 is not a known EcKind (0..5)");
+  EXPECT_EQ(r.error(), "nodes[0].kind = 9 is not a known EcKind (0..5)");
 }
 
 TEST(ConvertGraph, HandBuiltRoundTrip) {
   const EceGraph g = handBuiltGraph();
-  ASSERT_EQ(validate(g), "");
+  ASSERT_TRUE(validate(g)) << validate(g).error();
   const ece::msg::EceGraph m = toMsg(g);
   EXPECT_EQ(m.header().frame_id(), "world");
   EXPECT_EQ(m.header().stamp().sec(), 1'700'000'000);
@@ -227,7 +227,7 @@ TEST(ConvertGraph, HandBuiltRoundTrip) {
   EXPECT_EQ(m.nodes()[0].extent(), 0.6);
   EXPECT_EQ(m.edges()[2].to_node(), 2u);
   auto back = fromMsg(m);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   expectGraphEq(g, *back);
 }
 
@@ -235,9 +235,9 @@ TEST(ConvertGraph, RandomRoundTrips) {
   std::mt19937 rng(3);
   for (int i = 0; i < 50; ++i) {
     const EceGraph g = randomGraph(rng, 1 + i % 12);
-    ASSERT_EQ(validate(g), "");
+    ASSERT_TRUE(validate(g)) << validate(g).error();
     auto back = fromMsg(toMsg(g));
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     expectGraphEq(g, *back);
   }
 }
@@ -247,58 +247,58 @@ TEST(ConvertGraph, RejectsBadValuesNamingTheField) {
   {
     auto m = good;
     m.nodes()[2].frame().position().x(kNaN);
-    EXPECT_EQ(fromMsg(m).error, "nodes[2].frame.position.x is NaN");
+    EXPECT_EQ(fromMsg(m).error(), "nodes[2].frame.position.x is NaN");
   }
   {
     auto m = good;
     m.nodes()[1].hand_region().pose().orientation().w(2.0);
-    EXPECT_EQ(fromMsg(m).error.rfind("nodes[1].hand_region.pose.orientation is not a unit quaternion", 0), 0u)
-        << fromMsg(m).error;
+    EXPECT_EQ(fromMsg(m).error().rfind("nodes[1].hand_region.pose.orientation is not a unit quaternion", 0), 0u)
+        << fromMsg(m).error();
   }
   {
     auto m = good;
     m.edges()[3].to_node(99);
-    EXPECT_EQ(fromMsg(m).error, "edges[3].to_node = 99 refers to a missing node (graph has 3 nodes)");
+    EXPECT_EQ(fromMsg(m).error(), "edges[3].to_node = 99 refers to a missing node (graph has 3 nodes)");
   }
   {
     auto m = good;
     m.edges()[0].from_node(3);
-    EXPECT_EQ(fromMsg(m).error, "edges[0].from_node = 3 refers to a missing node (graph has 3 nodes)");
+    EXPECT_EQ(fromMsg(m).error(), "edges[0].from_node = 3 refers to a missing node (graph has 3 nodes)");
   }
   {
     auto m = good;
     m.nodes()[0].kind(static_cast<ece::msg::EcKind>(6));
-    EXPECT_EQ(fromMsg(m).error, "nodes[0].kind = 6 is not a known EcKind (0..5)");
+    EXPECT_EQ(fromMsg(m).error(), "nodes[0].kind = 6 is not a known EcKind (0..5)");
   }
   {
     auto m = good;
     m.header().frame_id("");
-    EXPECT_EQ(fromMsg(m).error, "header.frame_id is empty");
+    EXPECT_EQ(fromMsg(m).error(), "header.frame_id is empty");
   }
   {
     auto m = good;
     m.header().stamp().nanosec(2'000'000'000u);
-    EXPECT_EQ(fromMsg(m).error, "header.stamp.nanosec = 2000000000 is not in [0, 1e9)");
+    EXPECT_EQ(fromMsg(m).error(), "header.stamp.nanosec = 2000000000 is not in [0, 1e9)");
   }
   {  // graph-level rules come from ece::validate()
     auto m = good;
     m.nodes()[2].id("S");
-    EXPECT_NE(fromMsg(m).error.find("nodes[2].id \"S\" duplicates nodes[0].id"), std::string::npos) << fromMsg(m).error;
+    EXPECT_NE(fromMsg(m).error().find("nodes[2].id \"S\" duplicates nodes[0].id"), std::string::npos) << fromMsg(m).error();
   }
   {
     auto m = good;
     m.nodes()[2].pile_cardinality(0);
-    EXPECT_NE(fromMsg(m).error.find("nodes[2].pile_cardinality"), std::string::npos) << fromMsg(m).error;
+    EXPECT_NE(fromMsg(m).error().find("nodes[2].pile_cardinality"), std::string::npos) << fromMsg(m).error();
   }
   {
     auto m = good;
     m.nodes()[0].orientations_deg({0, 400});
-    EXPECT_NE(fromMsg(m).error.find("nodes[0].orientations_deg[1]"), std::string::npos) << fromMsg(m).error;
+    EXPECT_NE(fromMsg(m).error().find("nodes[0].orientations_deg[1]"), std::string::npos) << fromMsg(m).error();
   }
   {
     auto m = good;
     m.edges()[0].to_node(0);
-    EXPECT_NE(fromMsg(m).error.find("edges[0] is a self-loop"), std::string::npos) << fromMsg(m).error;
+    EXPECT_NE(fromMsg(m).error().find("edges[0] is a self-loop"), std::string::npos) << fromMsg(m).error();
   }
 }
 
@@ -316,7 +316,7 @@ TEST(ConvertMatrix, RowMajorAndRoundTrips) {
     Eigen::MatrixXd x(r, c);
     for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = u(rng);
     auto back = fromMsg(toMsg(x));
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(back->rows(), r);
     EXPECT_EQ(back->cols(), c);
     EXPECT_TRUE(*back == x);
@@ -328,14 +328,14 @@ TEST(ConvertMatrix, RejectsMismatchedSizeAndNaN) {
   w.rows(2);
   w.cols(2);
   w.data({1, 2, 3});
-  EXPECT_EQ(fromMsg(w, "goal").error, "goal.data has 3 values, rows x cols = 2 x 2 needs 4");
+  EXPECT_EQ(fromMsg(w, "goal").error(), "goal.data has 3 values, rows x cols = 2 x 2 needs 4");
   w.rows(0xffffffffu);  // rows * cols must not overflow into a match
   w.cols(0xffffffffu);
   EXPECT_FALSE(fromMsg(w, "goal"));
   w.rows(2);
   w.cols(2);
   w.data({1, 2, kNaN, 4});
-  EXPECT_EQ(fromMsg(w, "goal").error, "goal.data[2] is NaN");
+  EXPECT_EQ(fromMsg(w, "goal").error(), "goal.data[2] is NaN");
 }
 
 ece::HybridAutomaton handBuiltAutomaton() {
@@ -434,7 +434,7 @@ void expectAutomatonEq(const ece::HybridAutomaton& a, const ece::HybridAutomaton
 
 TEST(ConvertAutomaton, HandBuiltRoundTrip) {
   const ece::HybridAutomaton ha = handBuiltAutomaton();
-  ASSERT_EQ(validate(ha), "");
+  ASSERT_TRUE(validate(ha)) << validate(ha).error();
   const ece::msg::HybridAutomaton m = toMsg(ha);
   ASSERT_EQ(m.modes().size(), 2u);
   const ece::msg::Controller& c = m.modes()[0].controllers()[0];
@@ -445,7 +445,7 @@ TEST(ConvertAutomaton, HandBuiltRoundTrip) {
   EXPECT_EQ(m.switches()[1].conditions()[0].criterion(), ece::msg::JUMP_NORM_L1);
   EXPECT_TRUE(m.switches()[1].is_safety());
   auto back = fromMsg(m);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   expectAutomatonEq(ha, *back);
 }
 
@@ -490,9 +490,9 @@ TEST(ConvertAutomaton, RandomRoundTrips) {
       sw.conditions.push_back(c);
       ha.switches.push_back(sw);
     }
-    ASSERT_EQ(validate(ha), "");
+    ASSERT_TRUE(validate(ha)) << validate(ha).error();
     auto back = fromMsg(toMsg(ha));
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     expectAutomatonEq(ha, *back);
   }
 }
@@ -502,48 +502,48 @@ TEST(ConvertAutomaton, RejectsBadValuesNamingTheField) {
   {
     auto m = good;
     m.modes()[0].controllers()[0].matrices()[0].value().data().pop_back();
-    EXPECT_EQ(fromMsg(m).error, "modes[0].controllers[0].matrices[0].value.data has 5 values, rows x cols = 6 x 1 needs 6");
+    EXPECT_EQ(fromMsg(m).error(), "modes[0].controllers[0].matrices[0].value.data has 5 values, rows x cols = 6 x 1 needs 6");
   }
   {
     auto m = good;
     m.modes()[0].controllers()[0].goal().rows(3);
-    EXPECT_EQ(fromMsg(m).error.rfind("modes[0].controllers[0].goal.data has 16 values", 0), 0u) << fromMsg(m).error;
+    EXPECT_EQ(fromMsg(m).error().rfind("modes[0].controllers[0].goal.data has 16 values", 0), 0u) << fromMsg(m).error();
   }
   {
     auto m = good;
     m.modes()[0].controllers()[0].parameters()[1].name("completion_time");
-    EXPECT_EQ(fromMsg(m).error,
+    EXPECT_EQ(fromMsg(m).error(),
               "modes[0].controllers[0].parameters[1].name \"completion_time\" duplicates modes[0].controllers[0].parameters[0].name");
   }
   {
     auto m = good;
     m.modes()[0].controllers()[0].attributes()[0].name("");
-    EXPECT_EQ(fromMsg(m).error, "modes[0].controllers[0].attributes[0].name is empty");
+    EXPECT_EQ(fromMsg(m).error(), "modes[0].controllers[0].attributes[0].name is empty");
   }
   {
     auto m = good;
     m.modes()[0].controllers()[0].parameters()[0].value(kNaN);
-    EXPECT_EQ(fromMsg(m).error, "modes[0].controllers[0].parameters[0].value (completion_time) is NaN");
+    EXPECT_EQ(fromMsg(m).error(), "modes[0].controllers[0].parameters[0].value (completion_time) is NaN");
   }
   {
     auto m = good;
     m.switches()[1].conditions()[0].criterion(static_cast<ece::msg::JumpCriterion>(42));
-    EXPECT_EQ(fromMsg(m).error, "switches[1].conditions[0].criterion = 42 is not a known JumpCriterion (0..6)");
+    EXPECT_EQ(fromMsg(m).error(), "switches[1].conditions[0].criterion = 42 is not a known JumpCriterion (0..6)");
   }
   {
     auto m = good;
     m.switches()[0].conditions()[0].epsilon(kNaN);
-    EXPECT_EQ(fromMsg(m).error, "switches[0].conditions[0].epsilon is NaN");
+    EXPECT_EQ(fromMsg(m).error(), "switches[0].conditions[0].epsilon is NaN");
   }
   {  // structural rules come from ece::validate()
     auto m = good;
     m.switches()[0].target("nowhere");
-    EXPECT_EQ(fromMsg(m).error, "switches[0].target \"nowhere\" is not a mode");
+    EXPECT_EQ(fromMsg(m).error(), "switches[0].target \"nowhere\" is not a mode");
   }
   {
     auto m = good;
     m.initial_mode("missing");
-    EXPECT_EQ(fromMsg(m).error, "initial_mode \"missing\" is not a mode");
+    EXPECT_EQ(fromMsg(m).error(), "initial_mode \"missing\" is not a mode");
   }
 }
 

@@ -51,7 +51,7 @@ TEST(DepthImageMsg, MillimetresAndMetresDecodeAndBadLayoutsAreNamed) {
   m.cx(1);
   m.cy(0.5);
   auto d = ece::convert::fromMsg(m);
-  ASSERT_TRUE(d) << d.error;
+  ASSERT_TRUE(d) << d.error();
   EXPECT_FLOAT_EQ(d->depth_m[0], 1.0f);
   EXPECT_TRUE(std::isnan(d->depth_m[1]));
   auto f = m;
@@ -60,20 +60,20 @@ TEST(DepthImageMsg, MillimetresAndMetresDecodeAndBadLayoutsAreNamed) {
   const float z[2] = {0.75f, NAN};
   f.data().assign(reinterpret_cast<const std::uint8_t*>(z), reinterpret_cast<const std::uint8_t*>(z) + 8);
   auto df = ece::convert::fromMsg(f);
-  ASSERT_TRUE(df) << df.error;
+  ASSERT_TRUE(df) << df.error();
   EXPECT_FLOAT_EQ(df->depth_m[0], 0.75f);
   auto bad = m;
   bad.encoding("rgb8");
-  EXPECT_NE(ece::convert::fromMsg(bad).error.find("encoding"), std::string::npos);
+  EXPECT_NE(ece::convert::fromMsg(bad).error().find("encoding"), std::string::npos);
   bad = m;
   bad.step(3);
-  EXPECT_NE(ece::convert::fromMsg(bad).error.find("step"), std::string::npos);
+  EXPECT_NE(ece::convert::fromMsg(bad).error().find("step"), std::string::npos);
   bad = m;
   bad.data().pop_back();
-  EXPECT_NE(ece::convert::fromMsg(bad).error.find("data"), std::string::npos);
+  EXPECT_NE(ece::convert::fromMsg(bad).error().find("data"), std::string::npos);
   bad = m;
   bad.fx(NAN);
-  EXPECT_NE(ece::convert::fromMsg(bad).error.find("fx"), std::string::npos);
+  EXPECT_NE(ece::convert::fromMsg(bad).error().find("fx"), std::string::npos);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(BuildEdges, Eq62NeedsBoxAndOrientationOverlap) {
   EXPECT_FALSE(g.hasEdge(0, 3));  // boxes overlap, but no common orientation
   EXPECT_FALSE(g.hasEdge(0, 0));
   EXPECT_EQ(g.edges.size(), 2u);
-  EXPECT_EQ(validate(g), "");
+  EXPECT_TRUE(validate(g)) << validate(g).error();
 }
 
 TEST(BuildEdges, HandWidthDecidesConnectivity) {
@@ -136,75 +136,75 @@ class Validate : public ::testing::Test {
     g.nodes.push_back(node("corner", EcKind::Corner, box({0.3, 0.3, 0.1}, {0.05, 0.05, 0.1})));
     g.nodes[2].corner_angle_deg = 90.0;
     g.edges.push_back({0, 1});
-    ASSERT_EQ(validate(g), "");
+    ASSERT_TRUE(validate(g)) << validate(g).error();
   }
   EceGraph g;
 };
 
 TEST_F(Validate, MissingNodeNamesEdgeAndCount) {
   g.edges.push_back({0, 9});
-  EXPECT_EQ(validate(g), "edges[1].to = 9 refers to a missing node (graph has 3 nodes)");
+  EXPECT_EQ(validate(g).error(), "edges[1].to = 9 refers to a missing node (graph has 3 nodes)");
 }
 
 TEST_F(Validate, SelfLoop) {
   g.edges.push_back({1, 1});
-  EXPECT_NE(validate(g).find("edges[1] is a self-loop"), std::string::npos);
+  EXPECT_NE(validate(g).error().find("edges[1] is a self-loop"), std::string::npos);
 }
 
 TEST_F(Validate, NanFrame) {
   g.nodes[1].X_WN.translation().y() = std::nan("");
-  EXPECT_EQ(validate(g), "nodes[1].X_WN is not finite");
+  EXPECT_EQ(validate(g).error(), "nodes[1].X_WN is not finite");
 }
 
 TEST_F(Validate, NonRigidFrame) {
   g.nodes[0].hand_region.X_WB.linear() *= 2.0;
-  EXPECT_EQ(validate(g), "nodes[0].hand_region.X_WB rotation is not orthonormal");
+  EXPECT_EQ(validate(g).error(), "nodes[0].hand_region.X_WB rotation is not orthonormal");
 }
 
 TEST_F(Validate, DuplicateAndEmptyIds) {
   g.nodes[2].id = "surface";
-  EXPECT_EQ(validate(g), "nodes[2].id \"surface\" duplicates nodes[0].id");
+  EXPECT_EQ(validate(g).error(), "nodes[2].id \"surface\" duplicates nodes[0].id");
   g.nodes[2].id = "";
-  EXPECT_EQ(validate(g), "nodes[2].id is empty");
+  EXPECT_EQ(validate(g).error(), "nodes[2].id is empty");
 }
 
 TEST_F(Validate, OrientationsRangeAndOrder) {
   g.nodes[0].orientations_deg = {0, 360};
-  EXPECT_EQ(validate(g), "nodes[0].orientations_deg[1] = 360 is outside [0, 360)");
+  EXPECT_EQ(validate(g).error(), "nodes[0].orientations_deg[1] = 360 is outside [0, 360)");
   g.nodes[0].orientations_deg = {90, 0};
-  EXPECT_EQ(validate(g), "nodes[0].orientations_deg is not sorted and unique");
+  EXPECT_EQ(validate(g).error(), "nodes[0].orientations_deg is not sorted and unique");
 }
 
 TEST_F(Validate, PileFields) {
   g.nodes[1].pile_cardinality = 0;
-  EXPECT_EQ(validate(g), "nodes[1].pile_cardinality must be >= 1 for a pile");
+  EXPECT_EQ(validate(g).error(), "nodes[1].pile_cardinality must be >= 1 for a pile");
   g.nodes[1].pile_cardinality = 3;
   g.nodes[1].object_type.clear();
-  EXPECT_EQ(validate(g), "nodes[1].object_type is empty for a pile");
+  EXPECT_EQ(validate(g).error(), "nodes[1].object_type is empty for a pile");
 }
 
 TEST_F(Validate, CornerAngleAndExtentAndHalfExtents) {
   g.nodes[2].corner_angle_deg = 0.0;
-  EXPECT_EQ(validate(g), "nodes[2].corner_angle_deg must be in (0, 360) for a corner");
+  EXPECT_EQ(validate(g).error(), "nodes[2].corner_angle_deg must be in (0, 360) for a corner");
   g.nodes[2].corner_angle_deg = 90.0;
   g.nodes[0].extent_m = -1.0;
-  EXPECT_EQ(validate(g), "nodes[0].extent_m must be finite and >= 0 for a surface");
+  EXPECT_EQ(validate(g).error(), "nodes[0].extent_m must be finite and >= 0 for a surface");
   g.nodes[0].extent_m = 0.5;
   g.nodes[0].hand_region.half_extents_m.z() = -0.1;
-  EXPECT_EQ(validate(g), "nodes[0].hand_region.half_extents_m has a negative component");
+  EXPECT_EQ(validate(g).error(), "nodes[0].hand_region.half_extents_m has a negative component");
 }
 
 TEST_F(Validate, NotApplicablePropertiesMayBeNan) {
   g.nodes[0].corner_angle_deg = std::nan("");  // a surface has no corner angle
   g.nodes[1].extent_m = std::nan("");          // a pile has no extent
-  EXPECT_EQ(validate(g), "");
+  EXPECT_TRUE(validate(g)) << validate(g).error();
   g.nodes[2].corner_angle_deg = std::nan("");
-  EXPECT_EQ(validate(g), "nodes[2].corner_angle_deg must be in (0, 360) for a corner");
+  EXPECT_EQ(validate(g).error(), "nodes[2].corner_angle_deg must be in (0, 360) for a corner");
 }
 
 TEST_F(Validate, UnknownKind) {
   g.nodes[0].kind = static_cast<EcKind>(17);
-  EXPECT_EQ(validate(g), "nodes[0].kind = 17 is not a known EC kind");
+  EXPECT_EQ(validate(g).error(), "nodes[0].kind = 17 is not a known EC kind");
 }
 
 }  // namespace

@@ -160,7 +160,7 @@ TEST(Criterion, NamesAreTheSomaOnes) {
 
 TEST(HybridAutomaton, QueriesAndValidation) {
   const HybridAutomaton ha = sample();
-  EXPECT_EQ(validate(ha), "");
+  EXPECT_TRUE(validate(ha)) << validate(ha).error();
   EXPECT_EQ(ha.switchesFrom("approach").size(), 2u);
   EXPECT_EQ(ha.terminalModes(), (std::vector<std::string>{"grasp", "safety_stop"}));
   ASSERT_NE(ha.findMode("grasp"), nullptr);
@@ -171,22 +171,22 @@ TEST(HybridAutomaton, QueriesAndValidation) {
 TEST(HybridAutomaton, ValidationNamesTheField) {
   HybridAutomaton ha = sample();
   ha.initial_mode = "nowhere";
-  EXPECT_EQ(validate(ha), "initial_mode \"nowhere\" is not a mode");
+  EXPECT_EQ(validate(ha).error(), "initial_mode \"nowhere\" is not a mode");
   ha = sample();
   ha.switches[1].target = "gone";
-  EXPECT_EQ(validate(ha), "switches[1].target \"gone\" is not a mode");
+  EXPECT_EQ(validate(ha).error(), "switches[1].target \"gone\" is not a mode");
   ha = sample();
   ha.switches[0].conditions[0].controller = "ghost";
-  EXPECT_EQ(validate(ha), "switches[0].conditions[0].controller \"ghost\" is not a controller of mode \"approach\"");
+  EXPECT_EQ(validate(ha).error(), "switches[0].conditions[0].controller \"ghost\" is not a controller of mode \"approach\"");
   ha = sample();
   ha.modes[1].name = "approach";
-  EXPECT_EQ(validate(ha), "modes[1].name \"approach\" is not unique");
+  EXPECT_EQ(validate(ha).error(), "modes[1].name \"approach\" is not unique");
   ha = sample();
   ha.modes[0].controllers[0].goal(0, 0) = std::nan("");
-  EXPECT_EQ(validate(ha), "modes[0].controllers[0].goal is not finite");
+  EXPECT_EQ(validate(ha).error(), "modes[0].controllers[0].goal is not finite");
   ha = sample();
   ha.switches[1].conditions[0].epsilon = -1;
-  EXPECT_EQ(validate(ha), "switches[1].conditions[0].epsilon must be finite and >= 0");
+  EXPECT_EQ(validate(ha).error(), "switches[1].conditions[0].epsilon must be finite and >= 0");
 }
 
 TEST(ConditionHolds, NormsThresholdsAndNegate) {
@@ -278,10 +278,10 @@ TEST(Xml, UsesSomaElementAndAttributeNames) {
 TEST(Xml, RoundTripIsExact) {
   const HybridAutomaton ha = sample();
   const std::string xml = toXml(ha);
-  const HaParseResult back = fromXml(xml);
-  ASSERT_TRUE(back.automaton.has_value()) << back.error;
-  expectEqual(ha, *back.automaton);
-  EXPECT_EQ(toXml(*back.automaton), xml);
+  const auto back = fromXml(xml);
+  ASSERT_TRUE(back) << back.error();
+  expectEqual(ha, *back);
+  EXPECT_EQ(toXml(*back), xml);
 }
 
 // Written in the style of the Soma planner's output (attributes it uses that we do not
@@ -302,9 +302,9 @@ TEST(Xml, ReadsSomaStyleFile) {
   </ControlSwitch>
   <ControlMode name="m1"><ControlSet type="rxControlSet"></ControlSet></ControlMode>
 </HybridAutomaton>)";
-  const HaParseResult r = fromXml(xml);
-  ASSERT_TRUE(r.automaton.has_value()) << r.error;
-  const HybridAutomaton& ha = *r.automaton;
+  const auto r = fromXml(xml);
+  ASSERT_TRUE(r) << r.error();
+  const HybridAutomaton& ha = *r;
   EXPECT_EQ(ha.initial_mode, "m0");
   ASSERT_EQ(ha.modes.size(), 2u);
   const HaController& c = ha.modes[0].controllers.at(0);
@@ -324,24 +324,24 @@ TEST(Xml, ReadsSomaStyleFile) {
 }
 
 TEST(Xml, BadInputNamesTheProblem) {
-  EXPECT_NE(fromXml("<HybridAutomaton").error.find("XML parse error"), std::string::npos);
-  EXPECT_EQ(fromXml("<Foo/>").error, "root element is not <HybridAutomaton>");
-  EXPECT_EQ(fromXml(R"(<HybridAutomaton name="x" current_control_mode="a"><ControlMode name="a"/></HybridAutomaton>)").error,
+  EXPECT_NE(fromXml("<HybridAutomaton").error().find("XML parse error"), std::string::npos);
+  EXPECT_EQ(fromXml("<Foo/>").error(), "root element is not <HybridAutomaton>");
+  EXPECT_EQ(fromXml(R"(<HybridAutomaton name="x" current_control_mode="a"><ControlMode name="a"/></HybridAutomaton>)").error(),
             "ControlMode[0] has no <ControlSet>");
   const std::string bad_criterion = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"/></ControlMode>
     <ControlSwitch name="s" source="a" target="a"><JumpCondition jump_criterion="NORM_FOO" epsilon="0" negate="0">
     <Sensor type="ClockSensor"/></JumpCondition></ControlSwitch></HybridAutomaton>)";
-  EXPECT_EQ(fromXml(bad_criterion).error, "ControlSwitch[0].JumpCondition[0] jump_criterion=\"NORM_FOO\" is unknown");
+  EXPECT_EQ(fromXml(bad_criterion).error(), "ControlSwitch[0].JumpCondition[0] jump_criterion=\"NORM_FOO\" is unknown");
   const std::string bad_matrix = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"><Controller name="c" type="T" goal="[2,1]1"/></ControlSet></ControlMode>
     </HybridAutomaton>)";
-  EXPECT_EQ(fromXml(bad_matrix).error, "ControlMode[0].Controller[0] attribute goal=\"[2,1]1\" is not a [r,c] matrix");
+  EXPECT_EQ(fromXml(bad_matrix).error(), "ControlMode[0].Controller[0] attribute goal=\"[2,1]1\" is not a [r,c] matrix");
   const std::string dangling = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"/></ControlMode>
     <ControlSwitch name="s" source="a" target="b"><JumpCondition jump_criterion="THRESH_UPPER_BOUND" goal="[1,1]1" epsilon="0" negate="0">
     <Sensor type="ClockSensor"/></JumpCondition></ControlSwitch></HybridAutomaton>)";
-  EXPECT_EQ(fromXml(dangling).error, "invalid hybrid automaton: switches[0].target \"b\" is not a mode");
+  EXPECT_EQ(fromXml(dangling).error(), "invalid hybrid automaton: switches[0].target \"b\" is not a mode");
 }
 
 }  // namespace

@@ -71,16 +71,16 @@ TEST(Render, PrimitivesHitAtTheRightDepth) {
   Scene s = flatGround(1.0);
   s.camera.intrinsics = {65, 65, 100, 100, 32, 32};
   Object ball;
-  ball.type = ObjectType::TennisBall;
+  ball.type = ObjectType::kTennisBall;
   ball.X_WO.translation() = Eigen::Vector3d(0, 0, 0.027);
   s.objects.push_back(ball);
   DepthImage d = renderDepth(s.camera, s, s.noise);
   EXPECT_NEAR(d.at(32, 32), 1.0 - 0.054, 1e-6);
-  s.objects[0].type = ObjectType::Cylinder;
+  s.objects[0].type = ObjectType::kCylinder;
   s.objects[0].X_WO.translation().z() = 0.025;
   d = renderDepth(s.camera, s, s.noise);
   EXPECT_NEAR(d.at(32, 32), 1.0 - 0.05, 1e-6);
-  s.objects[0].type = ObjectType::Cube;
+  s.objects[0].type = ObjectType::kCube;
   s.objects[0].X_WO.translation().z() = 0.0225;
   d = renderDepth(s.camera, s, s.noise);
   EXPECT_NEAR(d.at(32, 32), 1.0 - 0.045, 1e-6);
@@ -88,7 +88,7 @@ TEST(Render, PrimitivesHitAtTheRightDepth) {
 }
 
 TEST(Render, DefaultBinSceneFileMatchesBuiltIn) {
-  const Scene f = loadSceneFile(kScenes + "default_bin.yaml");
+  const Scene f = loadSceneFile(kScenes + "default_bin.yaml").value();
   const Scene b = defaultBinScene();
   ASSERT_EQ(f.objects.size(), b.objects.size());
   for (std::size_t i = 0; i < f.objects.size(); ++i) {
@@ -117,7 +117,7 @@ TEST(Render, DefaultBinSceneFileMatchesBuiltIn) {
 }
 
 TEST(Render, TableSceneGroundTruth) {
-  const Scene s = loadSceneFile(kScenes + "table_wall.yaml");
+  const Scene s = loadSceneFile(kScenes + "table_wall.yaml").value();
   const GroundTruth gt = groundTruth(s);
   EXPECT_EQ(gt.support.source, "table:table");
   ASSERT_EQ(gt.walls.size(), 1u);
@@ -128,31 +128,27 @@ TEST(Render, TableSceneGroundTruth) {
   ASSERT_EQ(gt.piles.size(), 2u);
   EXPECT_EQ(gt.piles[0].count, 1);
   EXPECT_EQ(gt.piles[1].count, 5);
-  EXPECT_EQ(gt.piles[1].type, ObjectType::Cube);
+  EXPECT_EQ(gt.piles[1].type, ObjectType::kCube);
 }
 
 TEST(Render, SceneErrorsNameTheField) {
   auto msg = [](const std::string& y) {
-    try {
-      parseScene(y);
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    auto s = parseScene(y);
+    return s ? std::string("no error") : s.error();
   };
-  EXPECT_EQ(msg("objects: [{type: banana}]"), "objects[0].type: 'banana' is not one of tennis_ball_60g, cylinder, cube, apple, lime_net_bag");
-  EXPECT_EQ(msg("bins: [{inner_size: [1]}]"), "bins[0].inner_size: expected a sequence of 2 numbers");
+  EXPECT_EQ(msg("objects: [{type: banana}]"), "objects[0].type: 'banana' is not one of " + objectTypeNames());
+  EXPECT_EQ(msg("bins: [{inner_size: [1]}]"), "bins[0].inner_size: expected 2 numbers, got 1");
   EXPECT_EQ(msg("tables: [{thickness: -1}]"), "tables[0].thickness: must be > 0");
   EXPECT_EQ(msg("noise: {dropout: 2}"), "noise.dropout: must be in [0, 1]");
   EXPECT_EQ(msg("camera: {look_at: {eye: [0,0,1], target: [0,0,1]}}"), "camera.look_at: eye == target");
-  EXPECT_EQ(msg("walls: [{pose: {xyz: [0, a, 0]}}]"), "walls[0].pose.xyz[1]: expected a number");
-  EXPECT_THROW(loadSceneFile("/nonexistent.yaml"), SceneError);
+  EXPECT_EQ(msg("walls: [{pose: {xyz: [0, a, 0]}}]"), "walls[0].pose.xyz[1]: expected a number, got 'a'");
+  EXPECT_NE(loadSceneFile("/nonexistent.yaml").error().find("/nonexistent.yaml: cannot read"), std::string::npos);
 }
 
 TEST(Render, YamlRoundTripAndRandomScenesAreDeterministic) {
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     const Scene a = randomScene(seed);
-    const Scene b = parseScene(toYaml(a));
+    const Scene b = parseScene(toYaml(a)).value();
     EXPECT_TRUE(a.camera.X_WC.isApprox(b.camera.X_WC, 1e-6));
     ASSERT_EQ(a.objects.size(), b.objects.size());
     for (std::size_t i = 0; i < a.objects.size(); ++i) EXPECT_TRUE(a.objects[i].X_WO.isApprox(b.objects[i].X_WO, 1e-6));
@@ -164,12 +160,12 @@ TEST(Render, YamlRoundTripAndRandomScenesAreDeterministic) {
 }
 
 TEST(Render, CatalogMatchesTable61) {
-  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::TennisBall).radius_m, 0.027);
-  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::Cylinder).half_height_m, 0.025);
-  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::Cube).radius_m * 2, 0.045);
-  EXPECT_EQ(objectTypeFromString("lime_net_bag"), ObjectType::Lime);
+  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::kTennisBall).radius_m, 0.027);
+  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::kCylinder).half_height_m, 0.025);
+  EXPECT_DOUBLE_EQ(objectSpec(ObjectType::kCube).radius_m * 2, 0.045);
+  EXPECT_EQ(objectTypeFromString("lime_net_bag"), ObjectType::kLime);
   EXPECT_FALSE(objectTypeFromString("pear").has_value());
-  EXPECT_NEAR(objectSpec(ObjectType::Cube).volume_m3(), 0.045 * 0.045 * 0.045, 1e-12);
+  EXPECT_NEAR(objectSpec(ObjectType::kCube).volume_m3(), 0.045 * 0.045 * 0.045, 1e-12);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <string>
 
 using ece::robot::RobotModel;
-using ece::robot::RobotModelError;
+using ece::robot::ece::Error;
 
 namespace {
 const std::string kRobots = std::string(ECE_SHARED_DIR) + "/data/robots/";
@@ -144,15 +144,15 @@ TEST(RobotModel, PrismaticContinuousFixedChain) {
 }
 
 TEST(RobotModel, BadInputsNameTheProblem) {
-  EXPECT_THROW(RobotModel::fromUrdfString("not xml at all"), RobotModelError);
+  EXPECT_THROW(RobotModel::fromUrdfString("not xml at all"), ece::Error);
   EXPECT_THROW(RobotModel::fromUrdfString("<robot name=\"x\"><link name=\"a\"/><joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"),
-               RobotModelError);
-  EXPECT_THROW(RobotModel::fromUrdfFile("/nonexistent/robot.urdf"), RobotModelError);
+               ece::Error);
+  EXPECT_THROW(RobotModel::fromUrdfFile("/nonexistent/robot.urdf"), ece::Error);
   try {
     RobotModel::fromUrdfString(R"(<robot name="r"><link name="a"/><link name="b"/>
       <joint name="nolimit" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/></joint></robot>)");
     FAIL() << "prismatic joint without limits must be rejected";
-  } catch (const RobotModelError& e) {
+  } catch (const ece::Error& e) {
     EXPECT_NE(std::string(e.what()).find("nolimit"), std::string::npos) << e.what();
   }
   const auto m = RobotModel::fromUrdfString(kPlanarUrdf);

@@ -11,7 +11,9 @@
 // approach/slide planning of the candidates tried ("trajectories": plans in the reply).
 // A median/p99 summary goes to stderr.
 #include "common/bus/bus.hpp"
-#include "common/convert/grasp.hpp"
+#include "common/convert/convert.hpp"
+#include "common/core/paths.hpp"
+#include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "tests/support/child_process.hpp"
 
@@ -68,7 +70,7 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
   graphs.publish(ece::convert::toMsg(graph));
   ece::grasp::GraspRequest domain_request;
   domain_request.check_motion = o.check_motion;
-  const ece::msg::GraspRequest request = ece::convert::toMsg(domain_request);
+  const ece::msg::GraspRequest request = ece::grasp::toMsg(domain_request);
   // The graph travels on its own topic: wait until the service plans with it (and, with
   // --check-motion, until it reaches the motion planner).
   bool ready = false;
@@ -115,8 +117,8 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
 
 int main(int argc, char** argv) {
   int runs = 100;
-  std::string model = std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/grasp_model.yaml";
-  std::string hardware = std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/hardware.yaml";
+  std::string model = ece::dataPath("config/grasp_planner/grasp_model.yaml");
+  std::string hardware = ece::dataPath("config/grasp_planner/hardware.yaml");
   int cardinality = 10;
   bool over_dds = false;
   OverDds dds;

@@ -234,11 +234,11 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"approach\">"), std::string::npos);
   EXPECT_NE(xml.find("<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\" is_safety=\"1\">"),
             std::string::npos);
-  const HaParseResult back = fromXml(xml);
-  ASSERT_TRUE(back.automaton.has_value()) << back.error;
-  EXPECT_EQ(toXml(*back.automaton), xml);
-  EXPECT_EQ(back.automaton->modes.size(), r.automaton.modes.size());
-  EXPECT_EQ(back.automaton->switches.size(), r.automaton.switches.size());
+  const auto back = fromXml(xml);
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(toXml(*back), xml);
+  EXPECT_EQ(back->modes.size(), r.automaton.modes.size());
+  EXPECT_EQ(back->switches.size(), r.automaton.switches.size());
 }
 
 }  // namespace

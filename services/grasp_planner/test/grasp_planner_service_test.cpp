@@ -2,7 +2,8 @@
 // test client linked with the other vendor's bus. Each test picks its own ECE domain
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
-#include "common/convert/grasp.hpp"
+#include "common/convert/convert.hpp"
+#include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 #include "tests/support/service_process.hpp"
 
@@ -27,13 +28,13 @@ std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, 
 }
 
 ece::grasp::PlannerConfig plannerConfig() {
-  const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
+  const std::string dir = ece::grasp::test::configDir();
   auto c = ece::grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
   EXPECT_TRUE(c.config) << c.error;
   return *c.config;
 }
 
-ece::msg::GraspRequest defaultRequest() { return ece::convert::toMsg(ece::grasp::GraspRequest{}); }
+ece::msg::GraspRequest defaultRequest() { return ece::grasp::toMsg(ece::grasp::GraspRequest{}); }
 
 // The client side of one test: participant of the client vendor, graph publisher, grasp
 // client, health listener, all on `domain`.
@@ -103,15 +104,15 @@ TEST(GraspPlannerService, CrossVendorPlansTheBinGraph) {
   const ece::grasp::GraspPlanner planner(plannerConfig());
   const ece::grasp::GraspPlanResult expected = planner.plan(graph, ece::grasp::GraspRequest{});
   ASSERT_TRUE(expected.success) << expected.error;
-  auto got = ece::convert::fromMsg(rep, &graph);
-  ASSERT_TRUE(got) << got.error;
+  auto got = ece::grasp::fromMsg(rep, &graph);
+  ASSERT_TRUE(got) << got.error();
   EXPECT_EQ(got->strategy.describe(), expected.strategy.describe());
   EXPECT_EQ(got->strategy.kind, expected.strategy.kind);
   EXPECT_EQ(got->strategy.probability, expected.strategy.probability);
   EXPECT_EQ(got->strategy.hand_yaw_deg, expected.strategy.hand_yaw_deg);
   ASSERT_FALSE(rep.automaton_xml().empty());
   EXPECT_EQ(rep.automaton_xml(), ece::toXml(expected.automaton));
-  EXPECT_TRUE(ece::fromXml(rep.automaton_xml()).automaton.has_value());
+  EXPECT_TRUE(ece::fromXml(rep.automaton_xml()));
   EXPECT_EQ(ece::toXml(got->automaton), rep.automaton_xml());
 
   ece::test::expectHeartbeatFromOtherVendor(heartbeats, "grasp_planner", peer.participant->vendor());
@@ -222,18 +223,14 @@ TEST(GraspPlannerService, BadConfigExitsTwoNamingTheKey) {
   expectConfigRejected("wrong_type_path", "grasp_model: [a, b]\n", "grasp_model: expected a string");
   expectConfigRejected("bad_limit", "max_graph_nodes: 0\n", "max_graph_nodes: must be >= 1");
   expectConfigRejected("missing_model", "grasp_model: /nonexistent/model.yaml\n", "/nonexistent/model.yaml");
-  const std::string hw = tempDir("bad_motion_planner_hw") + "/hardware.yaml";
-  std::ofstream(hw) << "motion_check: {planner: astar}\n";
-  expectConfigRejected("bad_motion_planner", "hardware: " + hw + "\n",
-                       "motion_check.planner: 'astar' is not a motion planner (known: ");
 }
 
 TEST(GraspPlannerService, RelativeConfigPathsResolveAgainstTheConfigFile) {
   const int domain = ECE_DOMAIN_BASE + 6;
   const std::string dir = tempDir("relative_config");
   fs::create_directories(dir + "/models");
-  fs::copy_file(std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/grasp_model.yaml", dir + "/models/model.yaml");
-  fs::copy_file(std::string(ECE_GRASP_PLANNER_CONFIG_DIR) + "/hardware.yaml", dir + "/models/hw.yaml");
+  fs::copy_file(ece::grasp::test::configDir() + "/grasp_model.yaml", dir + "/models/model.yaml");
+  fs::copy_file(ece::grasp::test::configDir() + "/hardware.yaml", dir + "/models/hw.yaml");
   std::ofstream(dir + "/grasp_planner.yaml") << "grasp_model: models/model.yaml\nhardware: models/hw.yaml\n";
   auto service = startService(domain, "relative_config", {"--config", dir + "/grasp_planner.yaml"});
   Peer peer(domain);
@@ -323,5 +320,31 @@ TEST(GraspPlannerService, CheckMotionUsesTheMotionPlannerProcess) {
   EXPECT_GT(endOf(planned.trajectories()[1])[0], startOf(planned.trajectories()[1])[0] + 0.05);
 }
 
-}  // namespace
+// Which planners exist is the motion planner's answer, not the grasp planner's config: a
+// planner name the motion planner does not know comes back in its reply, passed on.
+TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
+  const int domain = ECE_DOMAIN_BASE + 8;
+  const std::string dir = tempDir("unknown_motion_planner");
+  std::ofstream(dir + "/hardware.yaml") << "motion_check: {planner: astar}\n";
+  std::ofstream(dir + "/grasp_planner.yaml") << "hardware: hardware.yaml\n";
+  auto service = startService(domain, "unknown_motion_planner", {"--config", dir + "/grasp_planner.yaml"});
+  ChildProcess motion_planner(ECE_MOTION_PLANNER_BIN, {"--domain", std::to_string(domain)}, {},
+                              ece::test::freshTempDir("grasp_planner", "unknown_motion_planner_mp") + "/service.log");
+  ASSERT_TRUE(motion_planner.started());
+  Peer peer(domain);
+  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::Beside))));
+  ece::msg::GraspRequest req = defaultRequest();
+  req.check_motion(true);
+  peer.callOnceGraphArrived(req, "no ECE graph");
+  ece::msg::GraspPlan rep;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  do {
+    rep = peer.call(req);
+  } while (rep.error().find("is not known") == std::string::npos && std::chrono::steady_clock::now() < deadline);
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("motion infeasible: approach: invalid request: planner 'astar' is not known (known: "),
+            std::string::npos)
+      << rep.error() << "\n" << service->output();
+}
 
+}  // namespace

@@ -10,7 +10,7 @@
 
 namespace ece::grasp::test {
 
-inline std::string configDir() { return ECE_GRASP_PLANNER_CONFIG_DIR; }
+inline std::string configDir() { return std::string(ECE_SOURCE_DIR) + "/services/grasp_planner/config"; }
 
 inline PlannerConfig defaultConfig() {
   PlannerConfigLoad c = loadPlannerConfig(configDir() + "/grasp_model.yaml", configDir() + "/hardware.yaml");

@@ -1,5 +1,7 @@
 // planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M]
 // Prints one JSON object per run (fields as in issue 3). Run i uses seed K + i.
+#include "common/core/paths.hpp"
+#include "common/planning/scene.hpp"
 #include "services/motion_planner/motion_planner.hpp"
 
 #include <CLI/CLI.hpp>
@@ -9,7 +11,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Belief-space planner benchmark"};
-  std::string scene_name, planner, scenes_dir = std::string(ECE_SOURCE_DIR) + "/deploy/scenes";
+  std::string scene_name, planner, scenes_dir = ece::dataPath("scenes");
   int runs = 1, validate = 0;
   bool verbose = false;
   double time_limit = 10.0;
@@ -25,13 +27,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   namespace mp = ece::motion_planner;
-  mp::Scene scene;
-  try {
-    scene = mp::loadScene(scenes_dir + "/" + scene_name);
-  } catch (const std::exception& e) {
-    std::cerr << "planner_bench: " << e.what() << "\n";
+  auto loaded = ece::planning::loadScene(scenes_dir + "/" + scene_name);
+  if (!loaded) {
+    std::cerr << "planner_bench: " << loaded.error() << "\n";
     return 2;
   }
+  const ece::planning::Scene scene = std::move(*loaded);
   for (int run = 0; run < runs; ++run) {
     mp::PlanRequest req = scene.request;
     req.planner = planner;

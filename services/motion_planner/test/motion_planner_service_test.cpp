@@ -138,7 +138,7 @@ TEST(MotionPlannerService, CrossVendorPlansGraspingPomdpDeterministically) {
   EXPECT_EQ(p.nodes().front().belief().particles().size(), 20u);
 
   // The policy decodes against the scene's robot and environment ...
-  const mp::Scene scene = mp::loadScene(kScenes + "/grasping-pomdp");
+  const ece::planning::Scene scene = ece::planning::loadScene(kScenes + "/grasping-pomdp").value();
   const auto model = ece::robot::RobotModel::fromUrdfFile(scene.request.robot_urdf_path);
   EXPECT_EQ(p.joint_names(), model.jointNames());
   auto policy = ece::convert::fromMsg(p, model, scene.request.environment);
@@ -185,14 +185,14 @@ TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
   expectRejected(sceneRequest("rrt_star"), "invalid request: planner 'rrt_star' is not known (known: ");
   ece::msg::PlanRequest m = sceneRequest();
   m.particles(0);
-  expectRejected(m, "invalid request: particles = 0: a belief needs at least 1 particle");
+  expectRejected(m, "invalid request: parameters: particles = 0 must be in [1, 1e+06]");
   ASSERT_TRUE(peer.waitHealth(kRequestSource, "particles = 0")) << service->output();
   m = sceneRequest();
   m.start(ece::convert::toConfigurationMsg(Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 4.0)));
   expectRejected(m, "invalid request: start.q[0] is NaN");
   m = sceneRequest();
   m.goal(ece::convert::toConfigurationMsg(Eigen::Vector2d(6.5, 99.0)));
-  expectRejected(m, "invalid request: goal.q[1] = 99 is outside the joint limits");
+  expectRejected(m, "invalid request: q_goal[1] = 99 is outside the joint limits");
   m = sceneRequest();
   m.robot_urdf("<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/>");
   expectRejected(m, "invalid request: robot_urdf does not load: ");
@@ -227,7 +227,7 @@ TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
 
   // Still serving: a scene request, and an explicit one (URDF text + surfaces over the wire).
   EXPECT_TRUE(peer.call(sceneRequest()).success());
-  mp::PlanRequest explicit_request = mp::loadScene(kScenes + "/grasping-pomdp").request;
+  mp::PlanRequest explicit_request = ece::planning::loadScene(kScenes + "/grasping-pomdp").value().request;
   explicit_request.planner = "ceet_b";
   explicit_request.time_limit_s = 15;
   const ece::msg::PlanRequest wire = ece::convert::toMsg(explicit_request);

@@ -86,7 +86,7 @@ TEST(Planners, BeliefPlansValidateAtLeast95PercentUnderTheScenesNoise) {
 // edges): unsolvable with per-step motion noise, distance-capped guarded moves or edge
 // touches labelled with a face. CET, seed 3, solves it in ~3 s on the 2-core machine.
 TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
-  auto req = mp::loadScene(mp::test::scenesDir() + "/grasping-maze").request;
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/grasping-maze").value().request;
   req.planner = "cet";
   req.seed = 3;
   req.time_limit_s = 40.0;
@@ -105,7 +105,7 @@ TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
 // order (RESULTS.md). Seeds among the fast ones on the 2-core machine (a few seconds).
 TEST(Planners, CeetBReachesIntoTheWamDeepeningAndUmanWindow) {
   for (const auto& [scene, seed] : {std::pair<std::string, std::uint64_t>{"wam-wall-deepening", 1}, {"uman-windows", 3}}) {
-    auto req = mp::loadScene(mp::test::scenesDir() + "/" + scene).request;
+    auto req = ece::planning::loadScene(mp::test::scenesDir() + "/" + scene).value().request;
     req.planner = "ceet_b";
     req.seed = seed;
     req.time_limit_s = 60.0;
@@ -145,7 +145,7 @@ TEST(Planners, CeetRestartsStayDeterministicForASeed) {
     EXPECT_EQ(mp::planMotion(req).stats.restarts, 0) << planner;
   }
   // Out of time after restarts: the reason says so.
-  auto req = mp::loadScene(mp::test::scenesDir() + "/uman-windows").request;
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/uman-windows").value().request;
   req.planner = "ceet_b";
   req.params.restart_iterations = 1;
   req.time_limit_s = 1.0;
@@ -168,7 +168,7 @@ TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
 
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
   const auto req = mp::test::smallGripperRequest("cet", 1);
-  const auto p = mp::buildPlanningProblem(req);
+  const auto p = ece::planning::makePlanningProblem(req).value();
   ece::belief::Rng rng(1);
   const auto seq = mp::computeSpheres(p, rng);
   ASSERT_TRUE(seq.reaches_goal);
@@ -197,7 +197,7 @@ TEST(Planners, WavefrontSpheresLinkStartToGoal) {
 // crossed window A in its corner with 4-5 cm spheres; the hop-count order crosses it with
 // spheres that leave room for the belief.
 TEST(Planners, WavefrontLeavesUmansWindowThroughItsMiddle) {
-  const auto p = mp::buildPlanningProblem(mp::loadScene(mp::test::scenesDir() + "/uman-windows").request);
+  const auto p = ece::planning::makePlanningProblem(ece::planning::loadScene(mp::test::scenesDir() + "/uman-windows").value().request).value();
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     ece::belief::Rng rng(seed);
     const auto seq = mp::computeSpheres(p, rng);

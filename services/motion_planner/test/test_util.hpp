@@ -11,7 +11,7 @@ inline std::string robotsDir() { return std::string(ECE_SHARED_DIR) + "/data/rob
 
 // grasping-pomdp with the start moved closer to the goal corner: small enough for unit tests.
 inline PlanRequest smallGripperRequest(const std::string& planner, std::uint64_t seed) {
-  PlanRequest r = loadScene(scenesDir() + "/grasping-pomdp").request;
+  PlanRequest r = ece::planning::loadScene(scenesDir() + "/grasping-pomdp").value().request;
   r.q_start = Eigen::Vector2d(4.5, 2.0);
   r.planner = planner;
   r.seed = seed;

@@ -153,7 +153,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
 }
 
 TEST(Detector, TableAgainstAWall) {
-  const ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml");
+  const ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml").value();
   DetectOptions opt;
   opt.object_type = "cube";
   const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
@@ -221,7 +221,7 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
 }
 
 TEST(Detector, KnownBinWithoutBinFails) {
-  ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml");
+  ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml").value();
   s.walls.clear();
   DetectorConfig cfg;
   cfg.known_bin.enabled = true;

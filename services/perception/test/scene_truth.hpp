@@ -50,7 +50,7 @@ inline SceneGeometry truthGeometry(const ece::render::GroundTruth& gt) {
     c.box.X_WB.translation() = Eigen::Vector3d(r.centre.x(), r.centre.y(), (p.bottom_z + p.top_z) / 2);
     c.box.half_extents_m = Eigen::Vector3d(r.size.x() / 2, r.size.y() / 2, (p.top_z - p.bottom_z) / 2);
     c.cardinality = p.count;
-    c.object_type = ece::render::objectSpec(p.type).name;
+    c.object_type = ece::objectSpec(p.type).name;
     g.clusters.push_back(c);
   }
   return g;

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_flag("--baseline", baseline, "also time plain PCL RANSAC on the same cloud");
   CLI11_PARSE(app, argc, argv);
   try {
-    const ece::render::Scene scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file);
+    const ece::render::Scene scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
     ece::perception::DetectorConfig cfg = config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
     if (known_bin) {
       cfg.known_bin.enabled = true;

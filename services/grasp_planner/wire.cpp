@@ -1,8 +1,11 @@
-#include "common/convert/grasp.hpp"
+#include "services/grasp_planner/wire.hpp"
 
 #include <cmath>
 
-namespace ece::convert {
+namespace ece::grasp {
+
+using convert::fromMsg;
+using convert::toMsg;
 
 namespace {
 
@@ -65,7 +68,7 @@ ece::msg::StrategyStep toMsg(const ece::grasp::StrategyStep& step) {
 
 Result<ece::grasp::StrategyStep> fromMsg(const ece::msg::StrategyStep& msg, const std::string& field) {
   auto action = fromMsg(msg.action(), field + ".action");
-  if (!action) return fail<ece::grasp::StrategyStep>(action.error);
+  if (!action) return fail<ece::grasp::StrategyStep>(action.error());
   ece::grasp::StrategyStep s{*action, msg.from_node(), msg.to_node()};
   // MoveHand may start in free space (""); every other endpoint names a node.
   if (s.to_node.empty()) return fail<ece::grasp::StrategyStep>(field + ".to_node is empty");
@@ -97,7 +100,7 @@ Result<ece::grasp::GraspRequest> fromMsg(const ece::msg::GraspRequest& msg) {
   r.object_type = msg.object_type();
   r.end_effector = msg.end_effector();
   auto mode = fromMsg(msg.mode(), "mode");
-  if (!mode) return R::fail(mode.error);
+  if (!mode) return R::fail(mode.error());
   r.mode = *mode;
   if (!(msg.min_probability() >= 0.0 && msg.min_probability() <= 1.0)) {  // also catches NaN
     return R::fail("min_probability = " + std::to_string(msg.min_probability()) + " is not in [0, 1]");
@@ -130,7 +133,7 @@ Result<ece::grasp::GraspStrategy> fromMsg(const ece::msg::GraspStrategy& msg, co
   if (msg.steps().empty()) return R::fail(field + ".steps is empty");
   for (std::size_t i = 0; i < msg.steps().size(); ++i) {
     auto step = fromMsg(msg.steps()[i], indexed(field + ".steps", i));
-    if (!step) return R::fail(step.error);
+    if (!step) return R::fail(step.error());
     const bool last = i + 1 == msg.steps().size();
     if ((step->action == StepAction::GraspObject) != last) {
       return R::fail(indexed(field + ".steps", i) + ".action: a strategy ends with its only GraspObject");
@@ -212,16 +215,16 @@ Result<ece::grasp::GraspPlanResult> fromMsg(const ece::msg::GraspPlan& msg, cons
   }
   if (!r.error.empty()) return R::fail("error is set although success is true: " + r.error);
   auto strategy = fromMsg(msg.strategy(), graph, "strategy");
-  if (!strategy) return R::fail(strategy.error);
+  if (!strategy) return R::fail(strategy.error());
   r.strategy = std::move(*strategy);
   auto ha = fromMsg(msg.automaton());
-  if (!ha) return R::fail("automaton." + ha.error);
+  if (!ha) return R::fail("automaton." + ha.error());
   r.automaton = std::move(*ha);
   if (!msg.automaton_xml().empty()) {
-    const ece::HaParseResult parsed = ece::fromXml(msg.automaton_xml());
-    if (!parsed.automaton) return R::fail("automaton_xml: " + parsed.error);
+    const auto parsed = ece::fromXml(msg.automaton_xml());
+    if (!parsed) return R::fail("automaton_xml: " + parsed.error());
   }
   return R::ok(std::move(r));
 }
 
-}  // namespace ece::convert
+}  // namespace ece::grasp

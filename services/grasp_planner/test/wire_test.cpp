@@ -1,19 +1,24 @@
 // Grasp request / strategy / plan conversions, on the planner's own output for the
 // bin-picking graph of Fig. 6.14.
-#include "common/convert/grasp.hpp"
+#include "services/grasp_planner/wire.hpp"
+#include "services/grasp_planner/test/test_graphs.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 #include <random>
 
-namespace ece::convert {
+namespace ece::grasp {
+
+using convert::fromMsg;
+using convert::toMsg;
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 grasp::PlannerConfig plannerConfig() {
-  const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
+  const std::string dir = ece::grasp::test::configDir();
   grasp::PlannerConfigLoad c = grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
   EXPECT_TRUE(c.config) << c.error;
   return c.config ? *c.config : grasp::PlannerConfig{};
@@ -38,8 +43,8 @@ TEST(ConvertGrasp, EnumsEveryValueAndUnknown) {
   }
   EXPECT_EQ(toMsg(grasp::SelectionMode::Sample), ece::msg::SELECT_SAMPLE);
   EXPECT_EQ(toMsg(grasp::StepAction::ConnectPile), ece::msg::STEP_CONNECT_PILE);
-  EXPECT_EQ(fromMsg(static_cast<ece::msg::SelectionMode>(3)).error, "mode = 3 is not a known SelectionMode (0..2)");
-  EXPECT_EQ(fromMsg(static_cast<ece::msg::StepAction>(7), "steps[0].action").error,
+  EXPECT_EQ(fromMsg(static_cast<ece::msg::SelectionMode>(3)).error(), "mode = 3 is not a known SelectionMode (0..2)");
+  EXPECT_EQ(fromMsg(static_cast<ece::msg::StepAction>(7), "steps[0].action").error(),
             "steps[0].action = 7 is not a known StepAction (0..2)");
 }
 
@@ -58,7 +63,7 @@ TEST(ConvertGrasp, RequestRoundTripsRandom) {
     r.beta_deg = 90 * u(rng) - 45;
     r.seed = rng();
     auto back = fromMsg(toMsg(r));
-    ASSERT_TRUE(back) << back.error;
+    ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(back->object_type, r.object_type);
     EXPECT_EQ(back->end_effector, r.end_effector);
     EXPECT_EQ(back->mode, r.mode);
@@ -76,21 +81,21 @@ TEST(ConvertGrasp, RequestRejectsBadFields) {
   ASSERT_TRUE(fromMsg(good));
   auto m = good;
   m.object_type("");
-  EXPECT_EQ(fromMsg(m).error, "object_type is empty");
+  EXPECT_EQ(fromMsg(m).error(), "object_type is empty");
   m = good;
   m.end_effector("");
-  EXPECT_EQ(fromMsg(m).error, "end_effector is empty");
+  EXPECT_EQ(fromMsg(m).error(), "end_effector is empty");
   m = good;
   m.mode(static_cast<ece::msg::SelectionMode>(5));
-  EXPECT_EQ(fromMsg(m).error, "mode = 5 is not a known SelectionMode (0..2)");
+  EXPECT_EQ(fromMsg(m).error(), "mode = 5 is not a known SelectionMode (0..2)");
   m = good;
   m.min_probability(1.5);
-  EXPECT_EQ(fromMsg(m).error.rfind("min_probability = 1.5", 0), 0u) << fromMsg(m).error;
+  EXPECT_EQ(fromMsg(m).error().rfind("min_probability = 1.5", 0), 0u) << fromMsg(m).error();
   m.min_probability(kNaN);
-  EXPECT_NE(fromMsg(m).error.find("min_probability"), std::string::npos);
+  EXPECT_NE(fromMsg(m).error().find("min_probability"), std::string::npos);
   m = good;
   m.beta_deg(kNaN);
-  EXPECT_EQ(fromMsg(m).error, "beta_deg is not finite");
+  EXPECT_EQ(fromMsg(m).error(), "beta_deg is not finite");
 }
 
 TEST(ConvertGrasp, StrategiesOfTheBinGraphRoundTrip) {
@@ -105,10 +110,10 @@ TEST(ConvertGrasp, StrategiesOfTheBinGraphRoundTrip) {
     ASSERT_EQ(m.steps().size(), s.steps.size());
     EXPECT_EQ(m.steps().back().action(), ece::msg::STEP_GRASP_OBJECT);
     auto with_graph = fromMsg(m, &graph);
-    ASSERT_TRUE(with_graph) << with_graph.error;
+    ASSERT_TRUE(with_graph) << with_graph.error();
     expectStrategyEq(s, *with_graph);
     auto alone = fromMsg(m);  // no graph: ids only
-    ASSERT_TRUE(alone) << alone.error;
+    ASSERT_TRUE(alone) << alone.error();
     EXPECT_EQ(alone->target_node, s.target_node);
     EXPECT_EQ(alone->ec_node, s.ec_node);
     EXPECT_EQ(alone->describe(), s.describe());
@@ -124,23 +129,23 @@ TEST(ConvertGrasp, StrategyRejectsBadFields) {
   const std::size_t last = good.steps().size() - 1;
   auto m = good;
   m.steps()[0].to_node("nowhere");
-  EXPECT_EQ(fromMsg(m, &graph).error, "strategy.steps[0].to_node \"nowhere\" is not a node of the graph");
+  EXPECT_EQ(fromMsg(m, &graph).error(), "strategy.steps[0].to_node \"nowhere\" is not a node of the graph");
   EXPECT_TRUE(fromMsg(m));  // without a graph ids cannot be checked
   m = good;
   m.steps()[last].action(ece::msg::STEP_MOVE_HAND);
-  EXPECT_NE(fromMsg(m).error.find("ends with its only GraspObject"), std::string::npos) << fromMsg(m).error;
+  EXPECT_NE(fromMsg(m).error().find("ends with its only GraspObject"), std::string::npos) << fromMsg(m).error();
   m = good;
   m.probability(1.2);
-  EXPECT_EQ(fromMsg(m).error.rfind("strategy.probability = 1.2", 0), 0u) << fromMsg(m).error;
+  EXPECT_EQ(fromMsg(m).error().rfind("strategy.probability = 1.2", 0), 0u) << fromMsg(m).error();
   m = good;
   m.hand_yaw_deg(400);
-  EXPECT_EQ(fromMsg(m).error, "strategy.hand_yaw_deg = 400 is not in [0, 360)");
+  EXPECT_EQ(fromMsg(m).error(), "strategy.hand_yaw_deg = 400 is not in [0, 360)");
   m = good;
   m.steps().clear();
-  EXPECT_EQ(fromMsg(m).error, "strategy.steps is empty");
+  EXPECT_EQ(fromMsg(m).error(), "strategy.steps is empty");
   m = good;
   m.steps()[last].from_node("");
-  EXPECT_EQ(fromMsg(m).error, "strategy.steps[" + std::to_string(last) + "].from_node is empty for GraspObject");
+  EXPECT_EQ(fromMsg(m).error(), "strategy.steps[" + std::to_string(last) + "].from_node is empty for GraspObject");
 }
 
 TEST(ConvertGrasp, PlanCarriesStrategyAutomatonAndXml) {
@@ -154,17 +159,17 @@ TEST(ConvertGrasp, PlanCarriesStrategyAutomatonAndXml) {
   EXPECT_EQ(m.automaton_xml(), ece::toXml(r.automaton));
   EXPECT_EQ(m.automaton().modes().size(), r.automaton.modes.size());
   auto back = fromMsg(m, &graph);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   EXPECT_TRUE(back->success);
   expectStrategyEq(r.strategy, back->strategy);
   EXPECT_EQ(ece::toXml(back->automaton), m.automaton_xml());
 
   auto broken = m;
   broken.automaton().switches()[0].source("nowhere");
-  EXPECT_EQ(fromMsg(broken).error, "automaton.switches[0].source \"nowhere\" is not a mode");
+  EXPECT_EQ(fromMsg(broken).error(), "automaton.switches[0].source \"nowhere\" is not a mode");
   broken = m;
   broken.automaton_xml("<HybridAutomaton");
-  EXPECT_EQ(fromMsg(broken).error.rfind("automaton_xml: ", 0), 0u) << fromMsg(broken).error;
+  EXPECT_EQ(fromMsg(broken).error.rfind("automaton_xml: ", 0), 0u) << fromMsg(broken).error();
 }
 
 TEST(ConvertGrasp, FailedPlan) {
@@ -176,13 +181,13 @@ TEST(ConvertGrasp, FailedPlan) {
   EXPECT_EQ(m.error(), r.error);
   EXPECT_TRUE(m.automaton_xml().empty());
   auto back = fromMsg(m);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   EXPECT_FALSE(back->success);
   EXPECT_EQ(back->error, r.error);
   ece::msg::GraspPlan silent;
   silent.success(false);
-  EXPECT_EQ(fromMsg(silent).error, "error is empty although success is false");
+  EXPECT_EQ(fromMsg(silent).error(), "error is empty although success is false");
 }
 
 }  // namespace
-}  // namespace ece::convert
+}  // namespace ece::grasp

@@ -1,14 +1,14 @@
 #pragma once
-// Wire <-> domain for the grasp planner's request and reply (idl/Grasp.idl <->
-// services/grasp_planner/grasp_planner.hpp). Library ece_convert_grasp: kept apart from
-// ece_convert so that only users of the grasp planner link its domain library.
+// The grasp planner's wire adapter: its request and reply (idl/Grasp.idl) <-> its domain
+// types (grasp_planner.hpp). Library ece_grasp_wire, used by the service and its tests; a
+// client (the task manager) speaks the wire messages. Conventions as common/convert.
 
 #include "common/convert/convert.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 
 #include <ece/msg/Grasp.h>
 
-namespace ece::convert {
+namespace ece::grasp {
 
 ece::msg::SelectionMode toMsg(ece::grasp::SelectionMode mode);
 Result<ece::grasp::SelectionMode> fromMsg(ece::msg::SelectionMode mode, const std::string& field = "mode");
@@ -41,4 +41,4 @@ ece::msg::GraspPlan failedPlanMsg(const std::string& error);
 // candidates / rejected are not on the wire.
 Result<ece::grasp::GraspPlanResult> fromMsg(const ece::msg::GraspPlan& msg, const ece::EceGraph* graph = nullptr);
 
-}  // namespace ece::convert
+}  // namespace ece::grasp

@@ -1,9 +1,12 @@
 // Motion planning conversions (common/convert/planning.hpp): round trips on the scenes we
 // ship and on a real plan, and rejection of every bad field with its wire path named.
 #include "common/convert/planning.hpp"
+#include "common/planning/scene.hpp"
+#include "services/motion_planner/motion_planner.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -13,9 +16,9 @@ namespace {
 
 namespace mp = ece::motion_planner;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const std::string kScenes = ECE_SCENES_DIR;
+const std::string kScenes = std::string(ECE_SOURCE_DIR) + "/deploy/scenes";
 
-mp::Scene pomdp() { return mp::loadScene(kScenes + "/grasping-pomdp"); }
+ece::planning::Scene pomdp() { return ece::planning::loadScene(kScenes + "/grasping-pomdp").value(); }
 
 std::shared_ptr<const robot::RobotModel> modelOf(const mp::PlanRequest& r) {
   return std::make_shared<const robot::RobotModel>(r.robot_urdf.empty()
@@ -48,18 +51,24 @@ ece::msg::Parameter param(const std::string& name, double value) {
   return p;
 }
 
-// fromMsg's error for `m`, with the scenes directory of the repository.
+// Why the motion planner rejects `m` (scenes directory of the repository): the wire
+// decoding's error, else the registry's, else makePlanningProblem's -- what planMotion
+// answers, without planning.
 std::string errorOf(const ece::msg::PlanRequest& m) {
   auto r = fromMsg(m, kScenes);
-  EXPECT_FALSE(r) << "accepted a bad request";
-  return r.error;
+  if (!r) return r.error();
+  const auto names = mp::plannerNames();
+  if (std::find(names.begin(), names.end(), r->planner) == names.end()) return mp::planMotion(*r).error;
+  auto p = ece::planning::makePlanningProblem(*r);
+  EXPECT_FALSE(p) << "accepted a bad request";
+  return p ? std::string() : p.error();
 }
 
 void expectParamsEq(const mp::PlannerParams& a, const mp::PlannerParams& b) {
   EXPECT_EQ(a.particles, b.particles);
   EXPECT_EQ(a.delta_step, b.delta_step);
   EXPECT_EQ(a.epsilon_goal, b.epsilon_goal);
-  EXPECT_EQ(a.goal_in_tool_space, b.goal_in_tool_space);
+  EXPECT_EQ(a.goal_space, b.goal_space);
   EXPECT_EQ(a.gamma, b.gamma);
   EXPECT_EQ(a.beta_init, b.beta_init);
   EXPECT_EQ(a.alpha, b.alpha);
@@ -99,25 +108,25 @@ TEST(ConvertPlanning, ActionTypesEveryValueAndUnknown) {
     EXPECT_EQ(*fromMsg(toMsg(t)), t);
   }
   EXPECT_EQ(toMsg(policy::ActionType::kGuardedSlide), ece::msg::ACTION_GUARDED_SLIDE);
-  EXPECT_EQ(fromMsg(static_cast<ece::msg::ActionType>(4), "edges[2].action").error,
+  EXPECT_EQ(fromMsg(static_cast<ece::msg::ActionType>(4), "edges[2].action").error(),
             "edges[2].action = 4 is not a known ActionType (0..3)");
 }
 
 TEST(ConvertPlanning, ConfigurationChecksSizeAndNumbers) {
   const Eigen::Vector3d q(0.5, -1, 2);
   auto back = fromMsg(toConfigurationMsg(q), 3, "start");
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(*back, Eigen::VectorXd(q));
-  EXPECT_EQ(fromMsg(toConfigurationMsg(q), 2, "start").error, "start.q has 3 values, the robot has 2 joints");
+  EXPECT_EQ(fromMsg(toConfigurationMsg(q), 2, "start").error(), "start.q has 3 values, the robot has 2 joints");
   ece::msg::Configuration bad = toConfigurationMsg(q);
   bad.q()[1] = kNaN;
-  EXPECT_EQ(fromMsg(bad, 3, "goal").error, "goal.q[1] is NaN");
+  EXPECT_EQ(fromMsg(bad, 3, "goal").error(), "goal.q[1] is NaN");
   bad.q()[1] = -std::numeric_limits<double>::infinity();
-  EXPECT_EQ(fromMsg(bad, -1, "goal").error, "goal.q[1] is not finite (-inf)");
+  EXPECT_EQ(fromMsg(bad, -1, "goal").error(), "goal.q[1] is not finite (-inf)");
 }
 
 TEST(ConvertPlanning, ContactStateRoundTripsAndRejectsUnknownNames) {
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   const auto model = modelOf(s.request);
   const robot::Environment& env = s.request.environment;
   // Right finger on the floor and against the object's left side (the goal corner).
@@ -138,7 +147,7 @@ TEST(ConvertPlanning, ContactStateRoundTripsAndRejectsUnknownNames) {
   ASSERT_EQ(m.contacts().size(), 3u);
   EXPECT_EQ(m.contacts()[0].robot_link(), model->links()[static_cast<std::size_t>(c.contacts[0].link)].name);
   auto back = fromMsg(m, *model, env);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(*back, c);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(back->contacts[i].normal_W, c.contacts[i].normal_W);
 
@@ -149,26 +158,26 @@ TEST(ConvertPlanning, ContactStateRoundTripsAndRejectsUnknownNames) {
 
   ece::msg::ContactState bad = m;
   bad.contacts()[1].robot_link("palm_typo");
-  EXPECT_EQ(fromMsg(bad, *model, env, "nodes[2].belief.contact_state").error,
+  EXPECT_EQ(fromMsg(bad, *model, env, "nodes[2].belief.contact_state").error(),
             "nodes[2].belief.contact_state.contacts[1].robot_link 'palm_typo' is not a link of the robot");
   bad = m;
   bad.contacts()[0].surface("ceiling/-z");
-  EXPECT_EQ(fromMsg(bad, *model, env).error,
+  EXPECT_EQ(fromMsg(bad, *model, env).error(),
             "contact_state.contacts[0].surface 'ceiling/-z' is not a surface of the environment");
   bad = m;
   std::size_t on_floor = 0;
   while (on_floor < 3 && bad.contacts()[on_floor].surface() != "floor/+z") ++on_floor;
   ASSERT_LT(on_floor, 3u);
   bad.contacts()[on_floor].normal().z(-1);
-  EXPECT_EQ(fromMsg(bad, *model, env).error,
+  EXPECT_EQ(fromMsg(bad, *model, env).error(),
             "contact_state.contacts[" + std::to_string(on_floor) +
                 "].normal (0, 0, -1) is not the outward normal of 'floor/+z' (0, 0, 1)");
   bad = m;
   bad.contacts()[0].normal().x(kNaN);
-  EXPECT_EQ(fromMsg(bad, *model, env).error, "contact_state.contacts[0].normal.x is NaN");
+  EXPECT_EQ(fromMsg(bad, *model, env).error(), "contact_state.contacts[0].normal.x is NaN");
   bad = m;
   bad.contacts().push_back(m.contacts()[0]);
-  EXPECT_NE(fromMsg(bad, *model, env).error.find("contact_state.contacts[3]: ("), std::string::npos);
+  EXPECT_NE(fromMsg(bad, *model, env).error().find("contact_state.contacts[3]: ("), std::string::npos);
 }
 
 TEST(ConvertPlanning, EnvironmentRoundTripsBoxesAndPlanes) {
@@ -191,38 +200,38 @@ TEST(ConvertPlanning, EnvironmentRoundTripsBoxesAndPlanes) {
   EXPECT_EQ(wire.back().box().half_extents().z(), 0.0);
   EXPECT_EQ(wire.back().box().half_extents().x(), 0.75);
   auto back = environmentFromMsg(wire);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   expectEnvironmentEq(*back, env);
   EXPECT_EQ(back->surfaceCount(), env.surfaceCount());
 
   auto bad = wire;
   bad[1].name("");
-  EXPECT_EQ(environmentFromMsg(bad).error, "surfaces[1].name is empty");
+  EXPECT_EQ(environmentFromMsg(bad).error(), "surfaces[1].name is empty");
   bad = wire;
   bad[2].name(wire[0].name());
-  EXPECT_EQ(environmentFromMsg(bad).error, "surfaces[2].name 'floor' duplicates surfaces[0].name");
+  EXPECT_EQ(environmentFromMsg(bad).error(), "surfaces[2].name 'floor' duplicates surfaces[0].name");
   bad = wire;
   bad[0].name("floor/+z");
-  EXPECT_NE(environmentFromMsg(bad).error.find("surfaces[0].name 'floor/+z' contains '/'"), std::string::npos);
+  EXPECT_NE(environmentFromMsg(bad).error().find("surfaces[0].name 'floor/+z' contains '/'"), std::string::npos);
   bad = wire;
   bad[3].box().half_extents().y(0);
-  EXPECT_EQ(environmentFromMsg(bad).error, "surfaces[3].box.half_extents: x and y must be positive");
+  EXPECT_EQ(environmentFromMsg(bad).error(), "surfaces[3].box.half_extents: x and y must be positive");
   bad = wire;
   bad[3].box().half_extents().z(-1);
-  EXPECT_NE(environmentFromMsg(bad).error.find("surfaces[3].box.half_extents.z"), std::string::npos)
-      << environmentFromMsg(bad).error;
+  EXPECT_NE(environmentFromMsg(bad).error().find("surfaces[3].box.half_extents.z"), std::string::npos)
+      << environmentFromMsg(bad).error();
   bad = wire;
   bad[4].box().pose().orientation().w(3);
-  EXPECT_NE(environmentFromMsg(bad).error.find("surfaces[4].box.pose.orientation is not a unit quaternion"),
+  EXPECT_NE(environmentFromMsg(bad).error().find("surfaces[4].box.pose.orientation is not a unit quaternion"),
             std::string::npos)
-      << environmentFromMsg(bad).error;
+      << environmentFromMsg(bad).error();
   bad = wire;
   bad[0].box().pose().position().y(kNaN);
-  EXPECT_EQ(environmentFromMsg(bad).error, "surfaces[0].box.pose.position.y is NaN");
+  EXPECT_EQ(environmentFromMsg(bad).error(), "surfaces[0].box.pose.position.y is NaN");
 }
 
 TEST(ConvertPlanning, BeliefRoundTripsAndRejectsBadShapes) {
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   const auto model = modelOf(s.request);
   belief::Rng rng(5);
   const belief::Belief b = belief::sampleInitialBelief(s.request.q_start, s.request.params.sigma_init, 20, rng);
@@ -233,7 +242,7 @@ TEST(ConvertPlanning, BeliefRoundTripsAndRejectsBadShapes) {
   EXPECT_EQ(m.covariance()[2], b.covariance()(1, 0));
   EXPECT_EQ(m.sqrt_trace(), b.sqrtTrace());
   auto back = fromMsg(m, *model, s.request.environment);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   ASSERT_EQ(back->size(), b.size());
   for (int i = 0; i < b.size(); ++i)
     EXPECT_EQ(back->particles()[static_cast<std::size_t>(i)], b.particles()[static_cast<std::size_t>(i)]);
@@ -242,21 +251,21 @@ TEST(ConvertPlanning, BeliefRoundTripsAndRejectsBadShapes) {
 
   ece::msg::Belief bad = m;
   bad.particles().clear();
-  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error, "belief.particles is empty");
+  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error(), "belief.particles is empty");
   bad = m;
   bad.particles()[7].q().push_back(1.0);
-  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error,
+  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error(),
             "belief.particles[7].q has 3 values, the robot has 2 joints");
   bad = m;
   bad.particles()[3].q()[0] = kNaN;
-  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error, "belief.particles[3].q[0] is NaN");
+  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error(), "belief.particles[3].q[0] is NaN");
   bad = m;
   bad.covariance().pop_back();
-  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error,
+  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error(),
             "belief.covariance has 3 values, DOF x DOF = 2 x 2 needs 4");
   bad = m;
   bad.sqrt_trace(-1);
-  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error, "belief.sqrt_trace = -1 is negative");
+  EXPECT_EQ(fromMsg(bad, *model, s.request.environment).error(), "belief.sqrt_trace = -1 is negative");
 }
 
 // One real plan, shared by the policy tests (planning takes a fraction of a second).
@@ -272,11 +281,11 @@ const mp::PlanResult& pomdpPlan() {
 }
 
 TEST(ConvertPlanning, PolicyOfARealPlanRoundTripsAndReplaysTheSame) {
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   const auto model = modelOf(s.request);
   const robot::Environment& env = s.request.environment;
   const mp::PlanResult& plan = pomdpPlan();
-  ASSERT_TRUE(plan.solved()) << plan.error;
+  ASSERT_TRUE(plan.solved()) << plan.error();
   const policy::Policy& p = plan.policy;
   ASSERT_GE(p.nodes().size(), 2u);
 
@@ -293,7 +302,7 @@ TEST(ConvertPlanning, PolicyOfARealPlanRoundTripsAndReplaysTheSame) {
   EXPECT_TRUE(some_contact) << "a CEET plan into a corner should expect contact somewhere";
 
   auto back = fromMsg(m, *model, env);
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   ASSERT_EQ(back->nodes().size(), p.nodes().size());
   for (std::size_t i = 0; i < p.nodes().size(); ++i) {
     const auto& a = back->nodes()[i];
@@ -324,7 +333,7 @@ TEST(ConvertPlanning, PolicyOfARealPlanRoundTripsAndReplaysTheSame) {
 }
 
 TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   const auto model = modelOf(s.request);
   const robot::Environment& env = s.request.environment;
   ASSERT_TRUE(pomdpPlan().solved()) << pomdpPlan().error;
@@ -333,7 +342,7 @@ TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
   auto err = [&](const ece::msg::Policy& m) {
     auto r = fromMsg(m, *model, env);
     EXPECT_FALSE(r);
-    return r.error;
+    return r.error();
   };
   ece::msg::Policy m = good;
   m.joint_names({"z", "x"});
@@ -384,16 +393,15 @@ TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
   // The same action with another observation is a legal branch (contingent planners).
   branch.action(good.edges()[0].action());
   m.edges().back() = branch;
-  EXPECT_TRUE(fromMsg(m, *model, env)) << fromMsg(m, *model, env).error;
+  EXPECT_TRUE(fromMsg(m, *model, env)) << fromMsg(m, *model, env).error();
 }
 
 TEST(ConvertPlanning, SceneRequestTakesTheSceneForUnsetFields) {
-  std::shared_ptr<const robot::RobotModel> model;
-  auto r = fromMsg(sceneMsg(), kScenes, &model);
-  ASSERT_TRUE(r) << r.error;
-  ASSERT_TRUE(model);
+  auto r = fromMsg(sceneMsg(), kScenes);
+  ASSERT_TRUE(r) << r.error();
+  ASSERT_TRUE(r->robot);  // parsed once, carried to makePlanningProblem
   EXPECT_EQ(model->dof(), 2);
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   EXPECT_EQ(r->robot_urdf_path, s.request.robot_urdf_path);
   EXPECT_EQ(r->tool_link, s.request.tool_link);
   EXPECT_EQ(r->sensing_links, s.request.sensing_links);
@@ -420,7 +428,7 @@ TEST(ConvertPlanning, SceneRequestTakesTheSceneForUnsetFields) {
   m.parameters().push_back(param("workspace_max_z", 6));
   m.parameters().push_back(param("sigma_motion", 0.1));  // whole vector first, whatever the order
   r = fromMsg(m, kScenes);
-  ASSERT_TRUE(r) << r.error;
+  ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(r->q_start, Eigen::Vector2d(4.5, 2.0));
   EXPECT_EQ(r->params.sigma_init, Eigen::Vector2d(0.05, 0.05));
   EXPECT_EQ(r->params.sigma_motion, Eigen::Vector2d(0.1, 0.01));
@@ -428,7 +436,7 @@ TEST(ConvertPlanning, SceneRequestTakesTheSceneForUnsetFields) {
   EXPECT_EQ(r->params.particles, 7);
   EXPECT_EQ(r->params.gamma, 0.5);
   EXPECT_EQ(r->params.sphere_samples, 12);
-  EXPECT_TRUE(r->params.goal_in_tool_space);
+  EXPECT_EQ(r->params.goal_space, ece::planning::GoalSpace::kTool);
   EXPECT_EQ(r->workspace_max.z(), 6);
   EXPECT_EQ(r->planner, "cerrt");
 }
@@ -437,7 +445,7 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   mp::PlanRequest r = pomdp().request;
   r.q_start = Eigen::Vector2d(4.5, 2.0);
   r.params.sigma_motion = Eigen::Vector2d(0.2, 0.05);
-  r.params.goal_in_tool_space = true;
+  r.params.goal_space = ece::planning::GoalSpace::kTool;
   r.params.acceptance_runs = 10;
   r.params.restart_iterations = 777;
   r.planner = "cet";
@@ -446,9 +454,8 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   const ece::msg::PlanRequest m = toMsg(r);
   EXPECT_TRUE(m.scene().empty());
   EXPECT_EQ(m.robot_urdf(), readFile(r.robot_urdf_path));
-  std::shared_ptr<const robot::RobotModel> model;
-  auto back = fromMsg(m, "", &model);
-  ASSERT_TRUE(back) << back.error;
+  auto back = fromMsg(m, "");
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(back->robot_urdf, m.robot_urdf());
   EXPECT_TRUE(back->robot_urdf_path.empty());
   EXPECT_EQ(back->tool_link, r.tool_link);
@@ -468,11 +475,11 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   r.planner = via_wire.planner = "ceet_b";
   r.time_limit_s = via_wire.time_limit_s = 30;
   r.params.acceptance_runs = via_wire.params.acceptance_runs = 0;
-  r.params.goal_in_tool_space = via_wire.params.goal_in_tool_space = false;
+  r.params.goal_space = via_wire.params.goal_space = ece::planning::GoalSpace::kJoint;
   const mp::PlanResult a = mp::planMotion(r);
   const mp::PlanResult b = mp::planMotion(via_wire);
-  ASSERT_TRUE(a.solved()) << a.error;
-  ASSERT_TRUE(b.solved()) << b.error;
+  ASSERT_TRUE(a.solved()) << a.error();
+  ASSERT_TRUE(b.solved()) << b.error();
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
   for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
     EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
@@ -486,7 +493,7 @@ TEST(ConvertPlanning, ExplicitRequestWithoutWorkspaceUsesTheSurfacesBounds) {
                           [](const ece::msg::Parameter& p) { return p.name().rfind("workspace_", 0) == 0; }),
            ps.end());
   auto back = fromMsg(m, "");
-  ASSERT_TRUE(back) << back.error;
+  ASSERT_TRUE(back) << back.error();
   // Floor [-1, 11] x [-1, 1] x [-1, 0]; walls up to z = 7.
   EXPECT_TRUE(back->workspace_min.isApprox(Eigen::Vector3d(-1, -1, -1), 1e-12)) << back->workspace_min.transpose();
   EXPECT_TRUE(back->workspace_max.isApprox(Eigen::Vector3d(11, 1, 7), 1e-12)) << back->workspace_max.transpose();
@@ -496,22 +503,22 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
   ASSERT_TRUE(fromMsg(sceneMsg(), kScenes));
   ece::msg::PlanRequest m = sceneMsg();
   m.planner("");
-  EXPECT_NE(errorOf(m).find("planner is empty (known: "), std::string::npos);
+  EXPECT_NE(errorOf(m).find("planner '' is not known (known: "), std::string::npos) << errorOf(m);
   m = sceneMsg("rrt_star");
   EXPECT_NE(errorOf(m).find("planner 'rrt_star' is not known (known: "), std::string::npos) << errorOf(m);
   EXPECT_NE(errorOf(m).find("ceet_b"), std::string::npos);
   m = sceneMsg();
   m.particles(0);
-  EXPECT_EQ(errorOf(m), "particles = 0: a belief needs at least 1 particle");
+  EXPECT_EQ(errorOf(m), "parameters: particles = 0 must be in [1, 1e+06]");
   m = sceneMsg();
   m.time_limit(-1);
-  EXPECT_EQ(errorOf(m), "time_limit = -1 must be positive [s]");
+  EXPECT_EQ(errorOf(m), "time_limit_s = -1 must be positive");
   m.time_limit(0);
-  EXPECT_EQ(errorOf(m), "time_limit = 0 must be positive [s]");
+  EXPECT_EQ(errorOf(m), "time_limit_s = 0 must be positive");
   m.time_limit(kNaN);
   EXPECT_EQ(errorOf(m), "time_limit is NaN");
   m.time_limit(1e300);
-  EXPECT_EQ(errorOf(m), "time_limit = 1e+300 exceeds 1e6 s");
+  EXPECT_EQ(errorOf(m), "time_limit_s = 1e+300 exceeds 1e6 s");
   m = sceneMsg();
   m.sigma_init(-0.1);
   EXPECT_EQ(errorOf(m), "sigma_init = -0.1 must be >= 0");
@@ -530,7 +537,7 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
   EXPECT_EQ(errorOf(m), "scene '../scenes/grasping-pomdp' is not a scene name (a folder name)");
   m.scene("..");
   EXPECT_EQ(errorOf(m), "scene '..' is not a scene name (a folder name)");
-  EXPECT_EQ(fromMsg(sceneMsg(), "").error, "scene 'grasping-pomdp': this service has no scenes directory");
+  EXPECT_EQ(fromMsg(sceneMsg(), "").error(), "scene 'grasping-pomdp': this service has no scenes directory");
   m = sceneMsg();
   m.surfaces(toSurfaceMsgs(pomdp().request.environment));
   EXPECT_NE(errorOf(m).find("surfaces has 4 entries, but scene 'grasping-pomdp' brings its own environment"),
@@ -546,7 +553,7 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
   EXPECT_EQ(errorOf(m), "start.q has 3 values, the robot has 2 joints");
   m = sceneMsg();
   m.goal(toConfigurationMsg(Eigen::Vector2d(6.5, 99)));
-  EXPECT_NE(errorOf(m).find("goal.q[1] = 99 is outside the joint limits ["), std::string::npos) << errorOf(m);
+  EXPECT_NE(errorOf(m).find("q_goal[1] = 99 is outside the joint limits ["), std::string::npos) << errorOf(m);
   EXPECT_NE(errorOf(m).find("of joint '"), std::string::npos) << errorOf(m);
 
   // Robot and links.
@@ -560,7 +567,7 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
   EXPECT_EQ(errorOf(m), "robot_urdf is empty and no scene is named");
   m = sceneMsg();
   m.tool_frame("wrist");
-  EXPECT_EQ(errorOf(m), "tool_frame 'wrist' is not a link of the robot");
+  EXPECT_EQ(errorOf(m), "tool_link 'wrist' is not a link of the robot");
   m = sceneMsg();
   m.sensing_links({"finger_left", "thumb"});
   EXPECT_EQ(errorOf(m), "sensing_links[1] 'thumb' is not a link of the robot");
@@ -581,16 +588,17 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
             "parameters[1].name 'epsilon_goal': set the goal_tolerance field instead");
   EXPECT_EQ(errorOf(withParam("sphere_samples", 2.5)), "parameters[1].value = 2.5 (sphere_samples) must be an integer");
   EXPECT_EQ(errorOf(withParam("max_steer_steps", 1e9)),
-            "parameters[1].value = 1e+09 (max_steer_steps) must be in [0, 100000]");
-  EXPECT_EQ(errorOf(withParam("goal_space", 2)), "parameters[1].value = 2 (goal_space) must be 0 (joint) or 1 (tool)");
+            "parameters[1].value = 1e+09 (max_steer_steps) must be in [1, 100000]");
+  EXPECT_EQ(errorOf(withParam("goal_space", 2)),
+            "parameters[1].value = 2 (goal_space) must be one of 0 (joint), 1 (tool)");
   EXPECT_EQ(errorOf(withParam("sigma_motion[2]", 0.1)),
             "parameters[1].name 'sigma_motion[2]': the robot has 2 joints (0..1)");
   EXPECT_EQ(errorOf(withParam("sigma_init", -1)), "parameters[1].value = -1 (sigma_init) must be >= 0");
-  EXPECT_NE(errorOf(withParam("delta_step", 1e-9)).find("parameters[1].value = 1e-09 (delta_step) is below 0.0001"),
+  EXPECT_NE(errorOf(withParam("delta_step", 1e-9)).find("parameters[1].value = 1e-09 (delta_step) must be >= 0.0001"),
             std::string::npos);
-  EXPECT_EQ(errorOf(withParam("beta_init", 2)), "parameters: beta_init must be in (0, 1]");
+  EXPECT_EQ(errorOf(withParam("beta_init", 2)), "parameters[1].value = 2 (beta_init) must be in (0, 1]");
   EXPECT_EQ(errorOf(withParam("workspace_min_x", 50)),
-            "parameters: workspace_min must be <= workspace_max on every axis");
+            "workspace_min must be <= workspace_max on every axis, and both finite");
   m = sceneMsg();
   m.parameters().push_back(param("", 1));
   EXPECT_EQ(errorOf(m), "parameters[0].name is empty");
@@ -608,14 +616,14 @@ TEST(ConvertPlanning, BadRequestsAreRejectedNamingTheField) {
   EXPECT_EQ(errorOf(e), "parameters: sigma_motion is not set (no scene provides it)");
   e = toMsg(explicit_request);
   e.tool_frame("");
-  EXPECT_EQ(errorOf(e), "tool_frame is empty");
+  EXPECT_EQ(errorOf(e), "tool_link is empty");
   e = toMsg(explicit_request);
   e.goal().q().clear();
   EXPECT_EQ(errorOf(e), "goal.q is empty");
 }
 
 TEST(ConvertPlanning, PlanResultCarriesPolicyOrReason) {
-  const mp::Scene s = pomdp();
+  const ece::planning::Scene s = pomdp();
   const auto model = modelOf(s.request);
   mp::PlanRequest req = s.request;
   req.planner = "ceet_b";
@@ -632,7 +640,7 @@ TEST(ConvertPlanning, PlanResultCarriesPolicyOrReason) {
 
   mp::PlanResult bad;
   bad.status = mp::PlanResult::Status::kBadRequest;
-  bad.error = "q_goal is outside the joint limits";
+  bad.error() = "q_goal is outside the joint limits";
   m = toMsg(bad, req, *model);
   EXPECT_FALSE(m.success());
   EXPECT_EQ(m.error(), "invalid request: q_goal is outside the joint limits");
@@ -640,7 +648,7 @@ TEST(ConvertPlanning, PlanResultCarriesPolicyOrReason) {
 
   mp::PlanResult unsolved;
   unsolved.status = mp::PlanResult::Status::kNotSolved;
-  unsolved.error = "time limit reached without a solution";
+  unsolved.error() = "time limit reached without a solution";
   unsolved.time_s = 0.5;
   unsolved.stats.nodes = 40;
   m = toMsg(unsolved, req, *model);

@@ -1,0 +1,88 @@
+#pragma once
+// The motion-planning API that is not the planners: what a client asks (PlanRequest), what
+// the motion planner answers (PlanResult), and the validated problem the planners work on.
+// The grasp planner, the executor and the simulator build requests with it without linking
+// any planner; services/motion_planner implements planMotion() on top of it.
+//
+//   PlanRequest req = loadScene("deploy/scenes/grasping-pomdp").value().request;
+//   req.planner = "ceet_b"; req.time_limit_s = 10; req.seed = 1;
+//   Result<PlanningProblem> problem = makePlanningProblem(req);   // the one validation
+//   if (!problem) report(problem.error());                        // names the field
+#include "common/core/result.hpp"
+#include "common/planning/params.hpp"
+#include "common/policy/policy.hpp"
+#include "common/robot/collision.hpp"
+#include "common/robot/robot_model.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::planning {
+
+struct PlanRequest {
+  std::string robot_urdf;  // URDF XML text; when empty, robot_urdf_path is read
+  std::string robot_urdf_path;
+  // The parsed robot, when the caller has parsed robot_urdf already (the motion planner's
+  // wire decoding does, to check joint names): makePlanningProblem then uses it instead of
+  // parsing the URDF a second time.
+  std::shared_ptr<const robot::RobotModel> robot;
+  std::vector<std::string> sensing_links;
+  std::string tool_link;
+  robot::Environment environment;
+  Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
+  Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
+  Eigen::VectorXd q_start;  // start belief N(q_start, sigma_init) (sigma_init in params)
+  Eigen::VectorXd q_goal;
+  std::string planner = "ceet_b";
+  PlannerParams params;
+  double time_limit_s = 10.0;
+  std::uint64_t seed = 1;
+  // Optional: polled while planning; returning true ends the plan as kNotSolved
+  // ("cancelled"), so a service can shut down without waiting out the time limit.
+  std::function<bool()> cancel;
+};
+
+struct PlannerStats {
+  long iterations = 0;
+  long nodes = 0;
+  std::uint64_t collision_checks = 0;
+  int rejected_plans = 0;  // candidates the acceptance test turned down
+  int restarts = 0;        // CEET attempts started over (PlannerParams::restart_iterations)
+};
+
+struct PlanResult {
+  enum class Status { kSolved, kNotSolved, kBadRequest };
+  Status status = Status::kBadRequest;
+  std::string error;  // kBadRequest: what is wrong; kNotSolved: why planning stopped
+  policy::Policy policy;
+  double time_s = 0.0;
+  PlannerStats stats;
+  bool solved() const { return status == Status::kSolved; }
+};
+
+// What the planners plan on: a request that passed makePlanningProblem.
+struct PlanningProblem {
+  std::shared_ptr<const robot::RobotModel> model;
+  robot::Environment environment;
+  std::vector<std::string> sensing_links;
+  std::string tool_link;
+  Eigen::VectorXd q_start;  // mean of the start belief N(q_start, sigma_init)
+  Eigen::VectorXd q_goal;   // goal: every particle within epsilon_goal
+  // Workspace box for the tool point (wavefront bounds, CET sampling). An axis with
+  // min == max is not explored (planar robots).
+  Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
+  Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
+  PlannerParams params;
+};
+
+// The one validation of a request: the robot (request.robot, else the URDF parsed once),
+// start and goal sizes, finiteness and joint limits, tool and sensing links, every parameter
+// within its bounds (validate(params)), the obstacles and the workspace box, and the time
+// limit. The planner name is the motion planner's to check (its registry). Errors name the
+// request field: "q_goal[1] = 99 is outside the joint limits [0.4, 5] of joint 'z'".
+Result<PlanningProblem> makePlanningProblem(const PlanRequest& request);
+
+}  // namespace ece::planning

@@ -1,0 +1,123 @@
+#include "common/planning/scene.hpp"
+
+#include "common/core/pose.hpp"
+#include "common/core/yaml.hpp"
+
+#include <filesystem>
+
+namespace ece::planning {
+
+namespace {
+
+robot::Environment environmentFromNode(const YAML::Node& root) {
+  robot::Environment env;
+  const YAML::Node obstacles = ece::yaml::required(root, "", "obstacles");
+  if (!obstacles.IsSequence()) ece::yaml::fail("obstacles", "expected a list");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const YAML::Node o = obstacles[i];
+    const std::string where = ece::yaml::item("obstacles", i);
+    robot::Obstacle ob;
+    ob.name = ece::yaml::text(ece::yaml::required(o, where, "name"), where + ".name");
+    std::string type = "box";
+    ece::yaml::read(o, where, "type", &type);
+    if (type == "box") {
+      ob.kind = robot::Obstacle::Kind::kBox;
+      ob.size = ece::yaml::vector3(o["size"], where + ".size");
+    } else if (type == "plane") {
+      ob.kind = robot::Obstacle::Kind::kPlane;
+      const Eigen::VectorXd e = ece::yaml::vector(o["extent"], where + ".extent", 2);
+      ob.size = Eigen::Vector3d(e[0], e[1], 0.0);
+    } else {
+      ece::yaml::fail(where + ".type", "'" + type + "' (expected box or plane)");
+    }
+    ob.X_WO.translation() = ece::yaml::vector3(o["position"], where + ".position");
+    if (o["rpy"]) ob.X_WO.linear() = rotationFromRpy(ece::yaml::vector3(o["rpy"], where + ".rpy"));
+    if (ob.size.head<2>().minCoeff() <= 0 || (ob.kind == robot::Obstacle::Kind::kBox && ob.size[2] <= 0)) {
+      ece::yaml::fail(where + ".size", "must be positive");
+    }
+    env.obstacles.push_back(ob);
+  }
+  return env;
+}
+
+// Every key of `parameters` through its ParamField; a joint vector may be one number for
+// every joint (dof from q_start).
+PlannerParams paramsFromNode(const YAML::Node& node, int dof) {
+  PlannerParams out;
+  if (!node) return out;
+  if (!node.IsMap()) ece::yaml::fail("parameters", "expected a map");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string where = "parameters." + key;
+    const ParamField* f = findParamField(key);
+    if (!f) ece::yaml::fail(where, "not a known parameter (known: " + paramNames() + ")");
+    const YAML::Node v = kv.second;
+    switch (f->kind) {
+      case ParamField::Kind::kJointVector:
+        out.*(f->vector) =
+            v.IsScalar() ? Eigen::VectorXd::Constant(dof, ece::yaml::number(v, where)) : ece::yaml::vector(v, where);
+        break;
+      case ParamField::Kind::kChoice: {
+        const std::string name = ece::yaml::text(v, where);
+        std::size_t index = 0;
+        while (index < f->choices.size() && f->choices[index] != name) ++index;
+        if (index == f->choices.size()) ece::yaml::fail(where, "'" + name + "' (expected " + f->bounds() + ")");
+        f->set(out, static_cast<double>(index));
+        break;
+      }
+      case ParamField::Kind::kInteger:
+      case ParamField::Kind::kReal: {
+        const double x = f->kind == ParamField::Kind::kInteger ? static_cast<double>(ece::yaml::integer(v, where))
+                                                               : ece::yaml::number(v, where);
+        if (auto p = f->problem(x); !p.empty()) ece::yaml::fail(where, p);
+        f->set(out, x);
+        break;
+      }
+    }
+  }
+  for (const char* key : {"sigma_init", "sigma_motion"}) ece::yaml::required(node, "parameters", key);
+  return out;
+}
+
+}  // namespace
+
+Result<robot::Environment> parseEnvironmentYaml(const std::string& yaml_text) {
+  try {
+    return Result<robot::Environment>::ok(environmentFromNode(ece::yaml::load(yaml_text, "environment YAML")));
+  } catch (const Error& e) {
+    return Result<robot::Environment>::fail(e.what());
+  }
+}
+
+Result<Scene> loadScene(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir);
+  const std::string problem_file = (root / "problem.yaml").string();
+  Scene scene;
+  scene.name = root.filename().string();
+  std::string file = problem_file;  // the file an error is about
+  try {
+    const YAML::Node p = ece::yaml::loadFile(problem_file);
+    PlanRequest& r = scene.request;
+    r.robot_urdf_path = (root / ece::yaml::text(ece::yaml::required(p, "", "robot"), "robot")).string();
+    const std::string env_file = (root / ece::yaml::text(ece::yaml::required(p, "", "environment"), "environment")).string();
+    file = env_file;
+    r.environment = environmentFromNode(ece::yaml::loadFile(env_file));
+    file = problem_file;
+    r.tool_link = ece::yaml::text(ece::yaml::required(p, "", "tool_link"), "tool_link");
+    if (p["sensing_links"]) r.sensing_links = ece::yaml::texts(p["sensing_links"], "sensing_links");
+    const YAML::Node ws = ece::yaml::required(p, "", "workspace");
+    r.workspace_min = ece::yaml::vector3(ws["min"], "workspace.min");
+    r.workspace_max = ece::yaml::vector3(ws["max"], "workspace.max");
+    r.q_start = ece::yaml::vector(p["q_start"], "q_start");
+    r.q_goal = ece::yaml::vector(p["q_goal"], "q_goal");
+    r.params = paramsFromNode(p["parameters"], static_cast<int>(r.q_start.size()));
+    if (p["name"]) scene.name = ece::yaml::text(p["name"], "name");
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    return Result<Scene>::fail(what.rfind(file, 0) == 0 ? what : file + ": " + what);  // loadFile names it already
+  }
+  return Result<Scene>::ok(std::move(scene));
+}
+
+}  // namespace ece::planning
