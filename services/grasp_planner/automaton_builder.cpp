@@ -188,129 +188,32 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   return g;
 }
 
-HybridAutomaton GraspPlanner::toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,
-                                                const GraspRequest& request) const {
-  const HardwareConfig& hw = config_.hardware;
-  const StrategyParams& sp = hw.strategy;
-  const StrategyGeometry geo = computeGeometry(graph, strategy, request, hw);
-  const double speed = strategy.heavy ? sp.heavy_hand_speed_m_s : sp.hand_speed_m_s;
-  const double f_grasp = strategy.heavy ? sp.heavy_grasp_force_n : sp.grasp_force_n;
-  const Eigen::Vector3d& up = geo.up_W;
-  const Eigen::Vector3d& d = geo.slide_dir_W;
-  const std::size_t n_joints = hw.safety.max_joint_speed_rad_s.size();
+namespace {
 
-  HybridAutomaton ha;
-  ha.name = std::string("grasp_") + toString(strategy.kind) + "_" + strategy.target_node;
+// The modes of one automaton as they are built: each mode with its regular exits. Safety
+// switches and the safe mode are added by finish(), because every mode needs them.
+// CONVERT maps each ECE of the strategy to a set of controllers and each transition
+// between ECEs to a contact event (Sec. 6.2.2, line 8 of Alg. 8); the add* functions
+// below are those mode groups, in execution order.
+class AutomatonBuilder {
+ public:
+  AutomatonBuilder(const HardwareConfig& hw, const GraspStrategy& strategy, const StrategyGeometry& geo)
+      : hw_(hw),
+        sp_(hw.strategy),
+        strategy_(strategy),
+        geo_(geo),
+        speed_(strategy.heavy ? sp_.heavy_hand_speed_m_s : sp_.hand_speed_m_s),
+        f_grasp_(strategy.heavy ? sp_.heavy_grasp_force_n : sp_.grasp_force_n),
+        n_joints_(hw.safety.max_joint_speed_rad_s.size()),
+        palm_up_(strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge) {}
 
-  // --- controller factories (role attribute: what the controller does, for executors
-  // that do not know the Soma class names; the Soma reader ignores it).
-  const auto controller = [&](const std::string& name, const std::string& type, const std::string& role) {
-    HaController c;
-    c.name = name;
-    c.type = type;
-    c.attributes["role"] = role;
-    return c;
-  };
-  const auto cartesianMove = [&](const std::string& name, const Eigen::Matrix4d& X_goal, double v) {
-    HaController c = controller(name, hw.controllers.cartesian_move, "cartesian_move");
-    c.goal = X_goal;
-    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
-    c.attributes["operational_frame"] = hw.operational_frame;
-    c.attributes["interpolation_type"] = "cubic";
-    return c;
-  };
-  // Relative goals are world-frame displacements (and rotations about the hand origin)
-  // applied to the hand pose when the mode starts.
-  const auto relative = [&](HaController c, const Eigen::Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
-    c.goal = pose(R, t);
-    c.goal_is_relative = true;
-    return c;
-  };
-  const auto guardedMove = [&](const std::string& name, const Eigen::Vector3d& t, double v) {
-    HaController c = controller(name, hw.controllers.guarded_move, "guarded_move");
-    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
-    c.attributes["operational_frame"] = hw.operational_frame;
-    c.attributes["interpolation_type"] = "linear";
-    return relative(c, t);
-  };
-  const auto slide = [&](const std::string& name, const Eigen::Vector3d& t, double v) {
-    // Sliding in contact: move along the surface while an impedance term keeps pressing
-    // the hand onto it with slide_press_force_n (Sec. 6.1.4: the shovel needed it).
-    HaController c = controller(name, hw.controllers.slide, "slide");
-    c.matrices["v_max"] = column({v, sp.rotation_speed_rad_s});
-    c.matrices["desired_force"] = wrench(-up * sp.slide_press_force_n);
-    c.attributes["operational_frame"] = hw.operational_frame;
-    c.attributes["interpolation_type"] = "linear";
-    return relative(c, t);
-  };
-  const auto hand = [&](const std::string& name, bool close) {
-    HaController c = controller(name, hw.controllers.hand, close ? "hand_close" : "hand_open");
-    c.goal = column({close ? 1.0 : 0.0});  // synergy activation: 0 open, 1 closed
-    c.parameters["duration"] = sp.hand_close_time_s;
-    return c;
-  };
-  const auto hold = [&](const std::string& name) {
-    HaController c = controller(name, hw.controllers.hold, "hold");
-    c.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints), 1);
-    c.goal_is_relative = true;  // stay where the mode started
-    return c;
-  };
-
-  // --- jump conditions
-  const auto converged = [&](const std::string& controller_name) {
-    HaJumpCondition j;
-    j.sensor_type = "FramePoseSensor";
-    j.sensor_frame = hw.operational_frame;
-    j.criterion = JumpCriterion::NormTransform;
-    j.controller = controller_name;
-    j.norm_weights = column({1.0, 0.1});  // translation [m], rotation [rad]
-    j.epsilon = sp.convergence_epsilon;
-    return j;
-  };
-  // Contact event: the reaction force on the hand along unit u exceeds f (projection
-  // w.s > w.goal with w = u; for an axis-aligned u exactly Soma's one-component check).
-  const auto forceAlong = [&](const Eigen::Vector3d& u, double f) {
-    HaJumpCondition j;
-    j.sensor_type = "ForceTorqueSensor";
-    j.sensor_frame = hw.force_frame;
-    j.criterion = JumpCriterion::ThreshUpperBound;
-    j.goal = wrench(u * f);
-    j.norm_weights = wrench(u);
-    return j;
-  };
-  const auto elapsed = [&](double seconds) {
-    HaJumpCondition j;
-    j.sensor_type = "ClockSensor";
-    j.criterion = JumpCriterion::ThreshUpperBound;
-    j.goal = column({seconds});
-    j.goal_is_relative = true;  // time since the mode started
-    return j;
-  };
-
-  // --- modes in sequence; each gets its regular exits, safety switches come last.
-  struct Exit {
-    std::string name;
-    std::string target;
-    HaJumpCondition condition;
-  };
-  std::vector<std::pair<HaControlMode, std::vector<Exit>>> seq;
-  const auto addMode = [&](const std::string& name, std::vector<HaController> cs, std::vector<Exit> exits) {
-    HaControlMode m;
-    m.name = name;
-    m.control_set_type = hw.controllers.control_set;
-    m.control_set_name = name + "_set";
-    m.controllers = std::move(cs);
-    seq.emplace_back(std::move(m), std::move(exits));
-  };
-
-  const Eigen::Matrix4d X_pre = pose(geo.R_WH, geo.p_pre_W);
-  const bool palm_up = strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge;
-  const std::string after_descent = strategy.usesConnectPile() ? "push_pile" : (palm_up || strategy.kind == StrategyKind::Edge ? "slide" : "grasp");
-
-  if (!hw.home_joint_config_rad.empty()) {
-    HaController home = controller("go_home", hw.controllers.joint_move, "joint_move");
-    home.goal = Eigen::Map<const Eigen::VectorXd>(hw.home_joint_config_rad.data(),
-                                                   static_cast<Eigen::Index>(hw.home_joint_config_rad.size()));
+  // Optional joint move to a configured home pose, so that every grasp starts from the
+  // same arm configuration (Soma's first mode).
+  void addHome() {
+    if (hw_.home_joint_config_rad.empty()) return;
+    HaController home = controller("go_home", hw_.controllers.joint_move, "joint_move");
+    home.goal = Eigen::Map<const Eigen::VectorXd>(hw_.home_joint_config_rad.data(),
+                                                   static_cast<Eigen::Index>(hw_.home_joint_config_rad.size()));
     home.matrices["v_max"] = Eigen::MatrixXd::Constant(home.goal.rows(), 1, 0.2);
     home.attributes["interpolation_type"] = "cubic";
     HaJumpCondition at_home;
@@ -320,94 +223,256 @@ HybridAutomaton GraspPlanner::toHybridAutomaton(const EceGraph& graph, const Gra
     at_home.epsilon = 0.05;
     addMode("home", {home}, {{"home_reached", "approach", at_home}});
   }
-  addMode("approach", {cartesianMove("go_to_pre_approach", X_pre, sp.hand_speed_m_s), hand("open_hand", false)},
-          {{"pre_approach_reached", "descend", converged("go_to_pre_approach")}});
-  // Guarded move: down until the support (or the object, palm down) pushes back.
-  addMode("descend", {guardedMove("guarded_descent", -up * geo.descent_m, speed)},
-          {{"support_contact", after_descent, forceAlong(up, sp.contact_force_n)}});
-  if (strategy.usesConnectPile()) {
-    // ConnectPile: push the pile portion against the wall / into the corner, back off
-    // so the fingers are outside the pushed objects, then the normal supported slide.
-    addMode("push_pile", {slide("push_to_support", d * geo.push_m, speed)},
-            {{"push_contact", "retreat", forceAlong(-d, f_grasp)}, {"push_done", "retreat", converged("push_to_support")}});
-    addMode("retreat", {guardedMove("back_off", -d * sp.connect_pile_retreat_m, speed)},
+
+  // MoveHand(free, surface), the approach of Sec. 6.1.2: a free-space move to the
+  // pre-approach pose above the touch-down point, opening the hand on the way.
+  void addApproach() {
+    addMode("approach",
+            {cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s), hand("open_hand", false)},
+            {{"pre_approach_reached", "descend", converged("go_to_pre_approach")}});
+  }
+
+  // Going down to the support: a guarded move until the support (or, palm down, the
+  // object) pushes back. Contact, not the planned height, ends it: that is what removes
+  // the height uncertainty. The contact leads to the ConnectPile push, the slide, or
+  // straight to the grasp (surface grasp).
+  void addDescent() {
+    const std::string after_descent =
+        strategy_.usesConnectPile() ? "push_pile" : (palm_up_ || strategy_.kind == StrategyKind::Edge ? "slide" : "grasp");
+    addMode("descend", {guardedMove("guarded_descent", -geo_.up_W * geo_.descent_m, speed_)},
+            {{"support_contact", after_descent, forceAlong(geo_.up_W, sp_.contact_force_n)}});
+  }
+
+  // ConnectPile(pile, support): push the pile portion against the wall / into the corner,
+  // back off so the fingers are outside the pushed objects, then the normal supported slide.
+  void addConnectPile() {
+    if (!strategy_.usesConnectPile()) return;
+    const Eigen::Vector3d& d = geo_.slide_dir_W;
+    addMode("push_pile", {slide("push_to_support", d * geo_.push_m, speed_)},
+            {{"push_contact", "retreat", forceAlong(-d, f_grasp_)}, {"push_done", "retreat", converged("push_to_support")}});
+    addMode("retreat", {guardedMove("back_off", -d * sp_.connect_pile_retreat_m, speed_)},
             {{"retreat_done", "slide", converged("back_off")}});
   }
-  if (palm_up) {
-    // Slide ends when the pile or wall pushes back with F_grasp or after the slide length.
-    addMode("slide", {slide("slide_into_pile", d * geo.slide_m, speed)},
-            {{"grasp_force", "grasp", forceAlong(-d, f_grasp)}, {"slide_distance", "grasp", converged("slide_into_pile")}});
-  } else if (strategy.kind == StrategyKind::Edge) {
-    addMode("slide", {slide("push_over_edge", d * geo.slide_m, speed)},
-            {{"over_edge", "grasp", converged("push_over_edge")}});
-  }
-  std::vector<HaController> grasp_set{hand("close_hand", true)};
-  if (strategy.kind == StrategyKind::Wall || strategy.kind == StrategyKind::Corner) {
-    // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close.
-    const Eigen::Vector3d axis = geo.R_WH.col(1);
-    const Eigen::Matrix3d R_rel = Eigen::AngleAxisd(sp.wrist_pitch_deg * kDeg, axis).toRotationMatrix();
-    HaController wrist = controller("rotate_wrist", hw.controllers.cartesian_move, "wrist_rotation");
-    wrist.matrices["v_max"] = column({0.0, sp.rotation_speed_rad_s});
-    wrist.attributes["operational_frame"] = hw.operational_frame;
-    grasp_set.push_back(relative(wrist, Eigen::Vector3d::Zero(), R_rel));
-  }
-  addMode("grasp", grasp_set, {{"hand_closed", "lift", elapsed(sp.hand_close_time_s)}});
-  addMode("lift", {guardedMove("lift_up", up * sp.lift_height_m, sp.hand_speed_m_s)},
-          {{"lifted", "finished", converged("lift_up")}});
-  addMode("finished", {hold("hold_pose")}, {});
 
-  // --- safety switches (Sec. 7.2.3): every working mode -> safety_stop on a hardware limit.
-  HaJumpCondition joint_speed;
-  joint_speed.sensor_type = "JointVelocitySensor";
-  joint_speed.criterion = JumpCriterion::NormLInf;
-  joint_speed.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints), 1);
-  joint_speed.norm_weights = Eigen::MatrixXd(static_cast<Eigen::Index>(n_joints), 1);
-  for (std::size_t i = 0; i < n_joints; ++i) {
-    joint_speed.norm_weights(static_cast<Eigen::Index>(i), 0) = 1.0 / hw.safety.max_joint_speed_rad_s[i];
+  // MoveHand(surface, ECE) of the granular strategies: slide along the surface into the
+  // pile towards the wall / corner (Sec. 6.1.3). It ends when the pile or wall pushes back
+  // with F_grasp, or after the slide length (unsupported piles, Sec. 6.1.4). An edge grasp
+  // instead pushes the flat object over the edge (Sec. 7.1.3); a surface grasp has no slide.
+  void addSlide() {
+    const Eigen::Vector3d& d = geo_.slide_dir_W;
+    if (palm_up_) {
+      addMode("slide", {slide("slide_into_pile", d * geo_.slide_m, speed_)},
+              {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)}, {"slide_distance", "grasp", converged("slide_into_pile")}});
+    } else if (strategy_.kind == StrategyKind::Edge) {
+      addMode("slide", {slide("push_over_edge", d * geo_.slide_m, speed_)},
+              {{"over_edge", "grasp", converged("push_over_edge")}});
+    }
   }
-  joint_speed.epsilon = 1.0;  // max_i |qdot_i| / limit_i >= 1
-  joint_speed.negate = true;  // fire when the norm is NOT below epsilon
-  HaJumpCondition force;
-  force.sensor_type = "ForceTorqueSensor";
-  force.sensor_frame = hw.operational_frame;
-  force.criterion = JumpCriterion::NormL1;
-  force.goal = Eigen::MatrixXd::Zero(6, 1);
-  force.norm_weights = column({1, 1, 1, 0, 0, 0});
-  force.epsilon = hw.safety.max_force_l1_n;
-  force.negate = true;
-  HaJumpCondition torque = force;
-  torque.norm_weights = column({0, 0, 0, 1, 1, 1});
-  torque.epsilon = hw.safety.max_torque_l1_nm;
 
-  ha.initial_mode = seq.front().first.name;
-  for (auto& [mode, exits] : seq) {
-    for (Exit& e : exits) {
-      HaControlSwitch s;
-      s.name = e.name;
-      s.source = mode.name;
-      s.target = e.target;
-      s.conditions.push_back(std::move(e.condition));
-      ha.switches.push_back(std::move(s));
+  // GraspObject: close the hand for a fixed time (the hand has no grasp sensor), lift, and
+  // hold in the final mode.
+  void addGraspAndLift() {
+    std::vector<HaController> grasp_set{hand("close_hand", true)};
+    if (strategy_.kind == StrategyKind::Wall || strategy_.kind == StrategyKind::Corner) {
+      // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close.
+      const Eigen::Vector3d axis = geo_.R_WH.col(1);
+      const Eigen::Matrix3d R_rel = Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, axis).toRotationMatrix();
+      HaController wrist = controller("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation");
+      wrist.matrices["v_max"] = column({0.0, sp_.rotation_speed_rad_s});
+      wrist.attributes["operational_frame"] = hw_.operational_frame;
+      grasp_set.push_back(relative(wrist, Eigen::Vector3d::Zero(), R_rel));
     }
-    for (const auto& [suffix, cond] : {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
-                                       std::pair{"torque_limit", &torque}}) {
-      HaControlSwitch s;
-      s.name = mode.name + "_" + suffix;
-      s.source = mode.name;
-      s.target = "safety_stop";
-      s.is_safety = true;
-      s.conditions.push_back(*cond);
-      ha.switches.push_back(std::move(s));
-    }
-    ha.modes.push_back(std::move(mode));
+    addMode("grasp", grasp_set, {{"hand_closed", "lift", elapsed(sp_.hand_close_time_s)}});
+    addMode("lift", {guardedMove("lift_up", geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s)},
+            {{"lifted", "finished", converged("lift_up")}});
+    addMode("finished", {hold("hold_pose")}, {});
   }
-  // The safe mode: hold still until the task manager takes over (Idle mode, Sec. 7.2.1).
-  HaControlMode safe;
-  safe.name = "safety_stop";
-  safe.control_set_type = hw.controllers.control_set;
-  safe.control_set_name = "safety_stop_set";
-  safe.controllers.push_back(hold("stop"));
-  ha.modes.push_back(std::move(safe));
+
+  // Sec. 7.2.3: every working mode gets one switch to safety_stop per hardware limit (one
+  // switch each, because the conditions of one switch are ANDed), listed after the mode's
+  // regular exits as in the Soma files; then the safe mode itself.
+  void finish(HybridAutomaton& ha) {
+    HaJumpCondition joint_speed;
+    joint_speed.sensor_type = "JointVelocitySensor";
+    joint_speed.criterion = JumpCriterion::NormLInf;
+    joint_speed.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
+    joint_speed.norm_weights = Eigen::MatrixXd(static_cast<Eigen::Index>(n_joints_), 1);
+    for (std::size_t i = 0; i < n_joints_; ++i) {
+      joint_speed.norm_weights(static_cast<Eigen::Index>(i), 0) = 1.0 / hw_.safety.max_joint_speed_rad_s[i];
+    }
+    joint_speed.epsilon = 1.0;  // max_i |qdot_i| / limit_i >= 1
+    joint_speed.negate = true;  // fire when the norm is NOT below epsilon
+    HaJumpCondition force;
+    force.sensor_type = "ForceTorqueSensor";
+    force.sensor_frame = hw_.operational_frame;
+    force.criterion = JumpCriterion::NormL1;
+    force.goal = Eigen::MatrixXd::Zero(6, 1);
+    force.norm_weights = column({1, 1, 1, 0, 0, 0});
+    force.epsilon = hw_.safety.max_force_l1_n;
+    force.negate = true;
+    HaJumpCondition torque = force;
+    torque.norm_weights = column({0, 0, 0, 1, 1, 1});
+    torque.epsilon = hw_.safety.max_torque_l1_nm;
+
+    ha.initial_mode = seq_.front().first.name;
+    for (auto& [mode, exits] : seq_) {
+      for (Exit& e : exits) {
+        HaControlSwitch s;
+        s.name = e.name;
+        s.source = mode.name;
+        s.target = e.target;
+        s.conditions.push_back(std::move(e.condition));
+        ha.switches.push_back(std::move(s));
+      }
+      for (const auto& [suffix, cond] : {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
+                                         std::pair{"torque_limit", &torque}}) {
+        HaControlSwitch s;
+        s.name = mode.name + "_" + suffix;
+        s.source = mode.name;
+        s.target = "safety_stop";
+        s.is_safety = true;
+        s.conditions.push_back(*cond);
+        ha.switches.push_back(std::move(s));
+      }
+      ha.modes.push_back(std::move(mode));
+    }
+    // The safe mode: hold still until the task manager takes over (Idle mode, Sec. 7.2.1).
+    HaControlMode safe;
+    safe.name = "safety_stop";
+    safe.control_set_type = hw_.controllers.control_set;
+    safe.control_set_name = "safety_stop_set";
+    safe.controllers.push_back(hold("stop"));
+    ha.modes.push_back(std::move(safe));
+  }
+
+ private:
+  struct Exit {
+    std::string name;
+    std::string target;
+    HaJumpCondition condition;
+  };
+
+  void addMode(const std::string& name, std::vector<HaController> cs, std::vector<Exit> exits) {
+    HaControlMode m;
+    m.name = name;
+    m.control_set_type = hw_.controllers.control_set;
+    m.control_set_name = name + "_set";
+    m.controllers = std::move(cs);
+    seq_.emplace_back(std::move(m), std::move(exits));
+  }
+
+  // --- controllers. The role attribute says what a controller does, for executors that
+  // do not know the Soma class names (the Soma reader ignores it).
+  static HaController controller(const std::string& name, const std::string& type, const std::string& role) {
+    HaController c;
+    c.name = name;
+    c.type = type;
+    c.attributes["role"] = role;
+    return c;
+  }
+  HaController cartesianMove(const std::string& name, const Eigen::Matrix4d& X_goal, double v) const {
+    HaController c = controller(name, hw_.controllers.cartesian_move, "cartesian_move");
+    c.goal = X_goal;
+    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
+    c.attributes["operational_frame"] = hw_.operational_frame;
+    c.attributes["interpolation_type"] = "cubic";
+    return c;
+  }
+  // Relative goals are world-frame displacements (and rotations about the hand origin)
+  // applied to the hand pose when the mode starts.
+  static HaController relative(HaController c, const Eigen::Vector3d& t,
+                               const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+    c.goal = pose(R, t);
+    c.goal_is_relative = true;
+    return c;
+  }
+  HaController guardedMove(const std::string& name, const Eigen::Vector3d& t, double v) const {
+    HaController c = controller(name, hw_.controllers.guarded_move, "guarded_move");
+    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
+    c.attributes["operational_frame"] = hw_.operational_frame;
+    c.attributes["interpolation_type"] = "linear";
+    return relative(c, t);
+  }
+  // Sliding in contact: move along the surface while an impedance term keeps pressing the
+  // hand onto it with slide_press_force_n (Sec. 6.1.4: the shovel needed it).
+  HaController slide(const std::string& name, const Eigen::Vector3d& t, double v) const {
+    HaController c = controller(name, hw_.controllers.slide, "slide");
+    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
+    c.matrices["desired_force"] = wrench(-geo_.up_W * sp_.slide_press_force_n);
+    c.attributes["operational_frame"] = hw_.operational_frame;
+    c.attributes["interpolation_type"] = "linear";
+    return relative(c, t);
+  }
+  HaController hand(const std::string& name, bool close) const {
+    HaController c = controller(name, hw_.controllers.hand, close ? "hand_close" : "hand_open");
+    c.goal = column({close ? 1.0 : 0.0});  // synergy activation: 0 open, 1 closed
+    c.parameters["duration"] = sp_.hand_close_time_s;
+    return c;
+  }
+  HaController hold(const std::string& name) const {
+    HaController c = controller(name, hw_.controllers.hold, "hold");
+    c.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
+    c.goal_is_relative = true;  // stay where the mode started
+    return c;
+  }
+
+  // --- jump conditions
+  HaJumpCondition converged(const std::string& controller_name) const {
+    HaJumpCondition j;
+    j.sensor_type = "FramePoseSensor";
+    j.sensor_frame = hw_.operational_frame;
+    j.criterion = JumpCriterion::NormTransform;
+    j.controller = controller_name;
+    j.norm_weights = column({1.0, 0.1});  // translation [m], rotation [rad]
+    j.epsilon = sp_.convergence_epsilon;
+    return j;
+  }
+  // Contact event: the reaction force on the hand along unit u exceeds f (projection
+  // w.s > w.goal with w = u; for an axis-aligned u exactly Soma's one-component check).
+  HaJumpCondition forceAlong(const Eigen::Vector3d& u, double f) const {
+    HaJumpCondition j;
+    j.sensor_type = "ForceTorqueSensor";
+    j.sensor_frame = hw_.force_frame;
+    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.goal = wrench(u * f);
+    j.norm_weights = wrench(u);
+    return j;
+  }
+  static HaJumpCondition elapsed(double seconds) {
+    HaJumpCondition j;
+    j.sensor_type = "ClockSensor";
+    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.goal = column({seconds});
+    j.goal_is_relative = true;  // time since the mode started
+    return j;
+  }
+
+  const HardwareConfig& hw_;
+  const StrategyParams& sp_;
+  const GraspStrategy& strategy_;
+  const StrategyGeometry& geo_;
+  const double speed_;    // v_hand, heavy or light (Sec. 6.1.4)
+  const double f_grasp_;  // F_grasp, heavy or light
+  const std::size_t n_joints_;
+  const bool palm_up_;    // granular strategies; surface and edge grasps are palm down
+  std::vector<std::pair<HaControlMode, std::vector<Exit>>> seq_;
+};
+
+}  // namespace
+
+HybridAutomaton GraspPlanner::toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,
+                                                const GraspRequest& request) const {
+  const StrategyGeometry geo = computeGeometry(graph, strategy, request, config_.hardware);
+  AutomatonBuilder b(config_.hardware, strategy, geo);
+  b.addHome();
+  b.addApproach();
+  b.addDescent();
+  b.addConnectPile();
+  b.addSlide();
+  b.addGraspAndLift();
+  HybridAutomaton ha;
+  ha.name = std::string("grasp_") + toString(strategy.kind) + "_" + strategy.target_node;
+  b.finish(ha);
   return ha;
 }
 
