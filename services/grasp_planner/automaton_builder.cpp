@@ -1,6 +1,7 @@
 // CONVERT(pi) of Alg. 8: a symbolic strategy becomes a hybrid automaton (Sec. 6.1.2
 // phases approach / slide / grasp, Sec. 6.1.3 parameters, Sec. 7.2.3 safety switches,
 // Sec. 7.2.4 control sets).
+#include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/strategy_geometry.hpp"
 
 #include <algorithm>

@@ -1,9 +1,11 @@
 // The bin-picking ECE graph of Fig. 6.14 (Sec. 6.2.3, Ocado use case), built in code:
 // the figure shows wall (W), corner (C), surface (S) and pile (P) nodes of one bin with
 // the pile beside one wall (the bin was tilted 5 deg so the pile stays there).
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ece::grasp {
 

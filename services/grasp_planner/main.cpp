@@ -20,6 +20,7 @@
 #include "common/service/runner.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/motion_feasibility.hpp"
+#include "services/grasp_planner/pddl_export.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>

@@ -1,5 +1,5 @@
 // PDDL 2.1 export of the symbolic grasp problem (Sec. 6.2.2, Alg. 8 line 7).
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/pddl_export.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 // Hardware YAML (config/hardware.yaml) and the combined planner configuration.
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/config.hpp"
 
 #include <yaml-cpp/yaml.h>
 

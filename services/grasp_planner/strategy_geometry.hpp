@@ -2,7 +2,9 @@
 // Internal: where and how the hand moves for a symbolic strategy (shared by the hybrid
 // automaton conversion and the search, which records the chosen hand yaw).
 
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "common/ece_graph/ece_graph.hpp"
+#include "services/grasp_planner/config.hpp"
+#include "services/grasp_planner/strategy.hpp"
 
 #include <Eigen/Geometry>
 

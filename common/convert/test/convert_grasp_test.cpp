@@ -1,6 +1,7 @@
 // Grasp request / strategy / plan conversions, on the planner's own output for the
 // bin-picking graph of Fig. 6.14.
 #include "common/convert/grasp.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 
 #include <gtest/gtest.h>
 

@@ -12,6 +12,7 @@
 // A median/p99 summary goes to stderr.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "tests/support/child_process.hpp"
 

@@ -3,6 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/grasp.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 #include "tests/support/service_process.hpp"
 

@@ -1,3 +1,4 @@
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 

@@ -3,6 +3,7 @@
 // STRIPS + numeric-fluent subset we emit. The interpreter replays the planner's plan and
 // also searches the exported problem exhaustively: its optimum must equal the planner's.
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/pddl_export.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
 #include <gtest/gtest.h>

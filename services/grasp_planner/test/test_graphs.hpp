@@ -2,7 +2,8 @@
 // Hand-built ECE graphs whose right answer is known (edges set explicitly, not by
 // buildEdges, so each test controls connectivity exactly).
 
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "common/ece_graph/ece_graph.hpp"
+#include "services/grasp_planner/config.hpp"
 
 #include <gtest/gtest.h>
 

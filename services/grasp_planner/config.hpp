@@ -1,0 +1,106 @@
+#pragma once
+// Configuration of the grasp planner: the hardware / application parameters of
+// config/hardware.yaml (Sec. 6.1.3, 6.1.4, 6.2.3, 7.2.3) and, with the grasp-success model
+// of config/grasp_model.yaml, the whole PlannerConfig. Every hardware key is optional; the
+// defaults below are the thesis and Soma values (README.md "Hybrid automaton").
+
+#include "services/grasp_planner/grasp_model.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ece::grasp {
+
+struct StrategyParams {
+  double hand_speed_m_s = 0.1;         // |v_hand|, Sec. 6.1.3
+  double heavy_hand_speed_m_s = 0.25;  // Sec. 6.1.4, heavy objects
+  double grasp_force_n = 17.0;         // F_grasp, Sec. 6.1.3
+  double heavy_grasp_force_n = 25.0;   // Sec. 6.1.4, heavy objects
+  double slide_distance_m = 0.30;      // Sec. 6.1.3
+  double finger_slope_deg = 15.0;      // theta, Sec. 6.1.3
+  double finger_slope_bin_deg = 30.0;  // theta in a bin, Sec. 6.2.3
+  double contact_force_n = 5.0;        // guarded descent stops on this support reaction
+  double slide_press_force_n = 3.0;    // normal force kept while sliding
+  double approach_height_m = 0.10;     // pre-approach height above the support surface
+  double approach_standoff_m = 0.05;   // horizontal gap between hand and pile at touch-down
+  double descent_overshoot_m = 0.05;   // guarded move target below the surface
+  double wall_overshoot_m = 0.02;      // slide target beyond a wall, so F_grasp can fire
+  double edge_overhang_m = 0.03;       // how far a flat object is pushed over an edge
+  double connect_pile_retreat_m = 0.10;
+  double hand_close_time_s = 2.0;
+  double wrist_pitch_deg = 15.0;       // wrist roll of wall/corner grasps (Sec. 7.2.4, 7.3.3)
+  double lift_height_m = 0.15;
+  double rotation_speed_rad_s = 0.5;
+  double convergence_epsilon = 0.005;  // pose convergence (NORM_TRANSFORM) threshold
+};
+
+struct SafetyLimits {
+  std::vector<double> max_joint_speed_rad_s = {3, 3, 3, 3, 3, 3, 4};  // Soma defaults
+  double max_force_l1_n = 35.0;
+  double max_torque_l1_nm = 2.0;
+};
+
+// Controller class names written into the XML (what the executing manager instantiates).
+struct ControllerTypes {
+  std::string joint_move = "InterpolatedJointController";
+  std::string cartesian_move = "InterpolatedHTransformController";
+  std::string guarded_move = "InterpolatedHTransformController";
+  std::string slide = "ForceHTransformController";
+  std::string hand = "RBOHandController";
+  std::string hold = "InterpolatedJointController";
+  std::string control_set = "NakamuraControlSet";
+};
+
+// Motion feasibility (requests with check_motion, Sec. 7.2.3's "motion feasibility" of the
+// Soma GUI). Not in the thesis: our model of the question. The hand is a box translating in
+// x, y, z with the strategy's orientation held fixed; the graph's support surfaces and walls
+// are slabs it must not penetrate (piles and objects are not obstacles: the hand pushes into
+// granular piles and cages single objects by design).
+struct MotionCheckParams {
+  double hand_length_m = 0.16;         // box along the fingers (hand x)
+  double hand_width_m = 0.10;          // across the palm (hand y)
+  double hand_thickness_m = 0.05;      // along the palm normal (hand z)
+  double wall_height_m = 0.30;         // perception gives a wall's foot, not its height
+  double slab_thickness_m = 0.05;      // depth of the surface / wall slabs
+  double approach_clearance_m = 0.02;  // approach goal: this far above the touch-down point
+  double contact_gap_m = 0.002;        // slide: hand this far above the surface (< contact_tolerance_m)
+  double contact_tolerance_m = 0.01;   // the motion planner's contact distance
+  double slide_step_m = 0.005;         // resolution of the straight-slide sweep
+  std::string planner = "rrt_connect"; // any motion_planner planner; belief planners use the sigmas
+  double time_limit_s = 2.0;           // per phase
+  int particles = 1;
+  double sigma_init_m = 0.0;
+  double sigma_motion_m = 0.0;
+  double server_wait_s = 0.5;          // how long the process looks for a motion_planner
+};
+
+struct HardwareConfig {
+  StrategyParams strategy;
+  MotionCheckParams motion_check;
+  SafetyLimits safety;
+  ControllerTypes controllers;
+  std::vector<double> home_joint_config_rad;  // empty: no joint move to a home pose first
+  double wall_clearance_m = 0.05;             // epsilon of the geometric feasibility filter
+  std::string operational_frame = "EE";
+  std::string force_frame = "world";          // frame of force goals in jump conditions
+};
+
+struct PlannerConfig {
+  GraspModel model;
+  HardwareConfig hardware;
+};
+
+struct PlannerConfigLoad {
+  std::optional<PlannerConfig> config;
+  std::string error;
+};
+PlannerConfigLoad loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path);
+struct HardwareConfigLoad {
+  std::optional<HardwareConfig> config;
+  std::string error;
+};
+HardwareConfigLoad parseHardwareConfig(const std::string& yaml_text, const std::string& source_name = "<string>");
+std::string validate(const HardwareConfig& hw);
+
+}  // namespace ece::grasp

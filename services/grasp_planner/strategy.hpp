@@ -1,0 +1,86 @@
+#pragma once
+// What the grasp planner is asked (GraspRequest) and what it answers: the symbolic
+// strategy of MoveHand / ConnectPile / GraspObject steps (Sec. 6.2.2) and the plan result
+// with its hybrid automaton. The wire types of Grasp.idl carry the same names.
+
+#include "common/hybrid_automaton/hybrid_automaton.hpp"
+#include "services/grasp_planner/grasp_model.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ece::grasp {
+
+enum class SelectionMode {
+  Best,    // highest probability, then fewest steps (Sec. 6.2.2)
+  Random,  // uniformly among strategies at or above min_probability
+  Sample,  // at random, proportional to probability, among those at or above min_probability
+};
+const char* toString(SelectionMode mode);
+std::optional<SelectionMode> selectionModeFromString(const std::string& name);
+
+struct GraspRequest {
+  std::string object_type = "tennis_ball_60g";
+  std::string end_effector = "rbo_hand2";
+  SelectionMode mode = SelectionMode::Best;
+  double min_probability = 0.0;
+  std::string start_node;           // node id the hand starts at; "" = free space
+  bool check_motion = false;        // geometric filter + motion checker (if one is set)
+  double alpha_deg = 0.0;           // hand vs wall normal / corner bisector, Sec. 6.1.2
+  double beta_deg = 0.0;            // fingers vs direction of motion, Sec. 6.1.2
+  std::uint64_t seed = 0;           // for Random / Sample
+};
+
+// Checks the request against the model: "" or e.g. "object_type \"banana\" is not in the grasp model".
+std::string validateRequest(const GraspModel& model, const GraspRequest& request);
+
+enum class StepAction { MoveHand, ConnectPile, GraspObject };
+const char* toString(StepAction action);
+
+// MoveHand: from -> to ("" from = free space). ConnectPile: from = pile, to = wall/corner.
+// GraspObject: from = target pile/object, to = the ECE used (the pile itself when alone).
+struct StrategyStep {
+  StepAction action = StepAction::MoveHand;
+  std::string from_node;
+  std::string to_node;
+};
+
+enum class StrategyKind {
+  PileAlone,  // granular EC alone
+  Wall,       // granular + wall (pile-centred strategy with alpha/beta relative to the wall)
+  Corner,     // granular + corner (slide along the bisector)
+  Surface,    // surface grasp of a single object
+  Edge,       // edge grasp of a single flat object
+};
+const char* toString(StrategyKind kind);
+
+struct GraspStrategy {
+  StrategyKind kind = StrategyKind::PileAlone;
+  std::string target_node;  // the pile / object grasped
+  std::string ec_node;      // the ECE used for the grasp (== target for PileAlone)
+  std::string surface_node; // the support surface the hand slides on
+  std::vector<StrategyStep> steps;
+  double probability = 0.0;
+  int hand_yaw_deg = 0;     // chosen hand yaw from the ECE's R set
+  bool heavy = false;       // heavy strategy parameters in use
+  double expected_objects = 1.0;  // 1 + multi-object rate (Sec. 6.1.4)
+
+  int stepCount() const { return static_cast<int>(steps.size()); }
+  bool usesConnectPile() const;
+  // "MoveHand(free,surface) MoveHand(surface,pile) GraspObject(pile,pile)"
+  std::string describe() const;
+};
+
+// Not a Result: a failed plan still reports what was considered (candidates, rejected).
+struct GraspPlanResult {
+  bool success = false;
+  std::string error;                      // why no plan; "" on success
+  GraspStrategy strategy;
+  HybridAutomaton automaton;
+  std::vector<GraspStrategy> candidates;  // feasible, best first (probability, then steps)
+  std::vector<std::string> rejected;      // "<strategy>: <reason>" for filtered candidates
+};
+
+}  // namespace ece::grasp
