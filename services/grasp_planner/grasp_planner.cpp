@@ -94,33 +94,32 @@ std::string GraspStrategy::describe() const {
   return out;
 }
 
-std::string validateRequest(const GraspModel& model, const GraspRequest& request) {
+Status validateRequest(const GraspModel& model, const GraspRequest& request) {
   if (!model.objectType(request.object_type)) {
-    return "object_type \"" + request.object_type + "\" is not in the grasp model";
+    return Status::fail("object_type \"" + request.object_type + "\" is not in the grasp model");
   }
   if (!model.endEffector(request.end_effector)) {
-    return "end_effector \"" + request.end_effector + "\" is not in the grasp model";
+    return Status::fail("end_effector \"" + request.end_effector + "\" is not in the grasp model");
   }
   if (!std::isfinite(request.min_probability) || request.min_probability < 0.0 || request.min_probability > 1.0) {
-    return "min_probability must be in [0, 1]";
+    return Status::fail("min_probability must be in [0, 1]");
   }
-  if (!std::isfinite(request.alpha_deg) || std::abs(request.alpha_deg) >= 90.0) return "alpha_deg must be in (-90, 90)";
-  if (!std::isfinite(request.beta_deg) || std::abs(request.beta_deg) >= 90.0) return "beta_deg must be in (-90, 90)";
-  return {};
+  if (!std::isfinite(request.alpha_deg) || std::abs(request.alpha_deg) >= 90.0) {
+    return Status::fail("alpha_deg must be in (-90, 90)");
+  }
+  if (!std::isfinite(request.beta_deg) || std::abs(request.beta_deg) >= 90.0) {
+    return Status::fail("beta_deg must be in (-90, 90)");
+  }
+  return Status::ok();
 }
 
 GraspPlanner::GraspPlanner(PlannerConfig config) : config_(std::move(config)) {}
 
-std::vector<GraspStrategy> GraspPlanner::enumerate(const EceGraph& graph, const GraspRequest& request,
-                                                   std::string* error) const {
-  const auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    return std::vector<GraspStrategy>{};
-  };
-  if (error) error->clear();
+Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph, const GraspRequest& request) const {
+  const auto fail = [](const std::string& why) { return Result<std::vector<GraspStrategy>>::fail(why); };
   if (graph.nodes.empty()) return fail("empty ECE graph: no nodes");
   if (std::string v = validate(graph); !v.empty()) return fail("invalid ECE graph: " + v);
-  if (std::string v = validateRequest(config_.model, request); !v.empty()) return fail("invalid request: " + v);
+  if (Status v = validateRequest(config_.model, request); !v) return fail("invalid request: " + v.error());
 
   const GraspModel& model = config_.model;
   const ObjectType& type = *model.objectType(request.object_type);
@@ -301,17 +300,17 @@ std::vector<GraspStrategy> GraspPlanner::enumerate(const EceGraph& graph, const 
     // candidate carries the one its hybrid automaton will use.
     g.hand_yaw_deg = computeGeometry(graph, g, request, config_.hardware).hand_yaw_deg;
   }
-  return out;
+  return Result<std::vector<GraspStrategy>>::ok(std::move(out));
 }
 
-std::string GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const {
+Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const {
   // Sec. 7.2.3: "surface-grasp strategies were filtered out for objects within epsilon
   // distance from a wall of the bin". We apply the same rule to edge grasps, whose palm-down
   // approach has the same clearance problem; granular strategies push through piles
   // next to walls on purpose and are not filtered.
-  if (strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge) return {};
+  if (strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge) return Status::ok();
   const auto ti = graph.find(strategy.target_node);
-  if (!ti) return "target " + strategy.target_node + " is not in the graph";
+  if (!ti) return Status::fail("target " + strategy.target_node + " is not in the graph");
   const EceNode& t = graph.nodes[*ti];
   const Eigen::Vector3d c = t.hand_region.X_WB.translation();
   const double eps = config_.hardware.wall_clearance_m;
@@ -338,25 +337,24 @@ std::string GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrat
       os.precision(3);
       os << toString(strategy.kind) << " grasp of " << t.id << " is within " << eps << " m of " << toString(w.kind) << ' '
          << w.id << " (gap " << gap << " m)";
-      return os.str();
+      return Status::fail(os.str());
     }
   }
-  return {};
+  return Status::ok();
 }
 
 GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& request) const {
   GraspPlanResult result;
-  std::string error;
-  std::vector<GraspStrategy> all = enumerate(graph, request, &error);
-  if (all.empty()) {
-    result.error = error;
+  Result<std::vector<GraspStrategy>> all = enumerate(graph, request);
+  if (!all) {
+    result.error = all.error();
     return result;
   }
   std::vector<GraspStrategy> feasible;
-  for (GraspStrategy& g : all) {
+  for (GraspStrategy& g : *all) {
     if (request.check_motion) {
-      if (std::string why = geometricCheck(graph, g); !why.empty()) {
-        result.rejected.push_back(g.describe() + ": " + why);
+      if (Status kept = geometricCheck(graph, g); !kept) {
+        result.rejected.push_back(g.describe() + ": " + kept.error());
         continue;
       }
     }

@@ -19,6 +19,7 @@
 // strategy, result), grasp_model.hpp (success model), pddl_export.hpp (the same problem in
 // PDDL 2.1 for external planners), bin_picking.hpp (the Fig. 6.14 graph of tests and bench).
 
+#include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
 #include "common/hybrid_automaton/hybrid_automaton.hpp"
 #include "services/grasp_planner/config.hpp"
@@ -45,12 +46,13 @@ class GraspPlanner {
   GraspPlanResult plan(const EceGraph& graph, const GraspRequest& request) const;
 
   // Every grasp strategy the symbolic search reaches (best path per (ECE, target)),
-  // sorted best first. Empty with *error set on bad input.
-  std::vector<GraspStrategy> enumerate(const EceGraph& graph, const GraspRequest& request, std::string* error) const;
+  // sorted best first; never empty on success. Fails on bad input or when nothing is
+  // reachable, with the message plan() reports.
+  Result<std::vector<GraspStrategy>> enumerate(const EceGraph& graph, const GraspRequest& request) const;
 
-  // Sec. 7.2.3 geometric filter: "" if kept, else why not (e.g. a surface grasp of an
+  // Sec. 7.2.3 geometric filter: ok if kept, else why not (e.g. a surface grasp of an
   // object within wall_clearance_m of a wall it does not use).
-  std::string geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const;
+  Status geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const;
 
   // CONVERT(pi) of Alg. 8.
   HybridAutomaton toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,

@@ -121,10 +121,10 @@ void writePddl(Context& ctx, const Settings& s, const ece::grasp::GraspModel& mo
     const std::string problem =
         (fs::path(s.pddl_dir) / ("problem_" + std::to_string(graph_number) + "_" + ece::grasp::pddlName(type) + ".pddl"))
             .string();
-    const std::string err =
+    const ece::Status written =
         ece::grasp::writePddlFiles((fs::path(s.pddl_dir) / "domain.pddl").string(), problem, graph, model, req);
-    if (!err.empty()) {
-      ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "object_type \"" + type + "\": " + err);
+    if (!written) {
+      ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "object_type \"" + type + "\": " + written.error());
     } else {
       ctx.log().debug("wrote {}", problem);
     }

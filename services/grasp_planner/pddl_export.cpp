@@ -92,16 +92,11 @@ std::string exportPddlDomain() {
 )PDDL";
 }
 
-std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request,
-                              std::string* error) {
-  const auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    return std::string();
-  };
-  if (error) error->clear();
+Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request) {
+  const auto fail = [](const std::string& why) { return Result<std::string>::fail(why); };
   if (graph.nodes.empty()) return fail("empty ECE graph: no nodes");
   if (std::string v = validate(graph); !v.empty()) return fail("invalid ECE graph: " + v);
-  if (std::string v = validateRequest(model, request); !v.empty()) return fail("invalid request: " + v);
+  if (Status v = validateRequest(model, request); !v) return fail("invalid request: " + v.error());
   const ObjectType& type = *model.objectType(request.object_type);
   const double factor = model.objectFactor(*model.endEffector(request.end_effector), type);
 
@@ -173,20 +168,19 @@ std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, co
   os << "    (= (grasp-score) 0)\n    (= (total-steps) 0))\n";
   os << "  (:goal (and (object-grasped) (>= (grasp-score) " << num(request.min_probability) << ")))\n";
   os << "  (:metric maximize (- (grasp-score) (* 0.0001 (total-steps)))))\n";
-  return os.str();
+  return Result<std::string>::ok(os.str());
 }
 
-std::string writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
-                           const GraspModel& model, const GraspRequest& request) {
-  std::string error;
-  const std::string problem = exportPddlProblem(graph, model, request, &error);
-  if (problem.empty()) return error;
-  for (const auto& [path, text] : {std::pair{domain_path, exportPddlDomain()}, std::pair{problem_path, problem}}) {
+Status writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
+                      const GraspModel& model, const GraspRequest& request) {
+  const Result<std::string> problem = exportPddlProblem(graph, model, request);
+  if (!problem) return problem.status();
+  for (const auto& [path, text] : {std::pair{domain_path, exportPddlDomain()}, std::pair{problem_path, *problem}}) {
     std::ofstream out(path);
     out << text;
-    if (!out) return path + ": cannot write";
+    if (!out) return Status::fail(path + ": cannot write");
   }
-  return {};
+  return Status::ok();
 }
 
 }  // namespace ece::grasp

@@ -3,6 +3,7 @@
 // graph plus the model's probabilities for this request. Node ids are sanitised into PDDL
 // names. See README.md "PDDL 2.1 export".
 
+#include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 #include "services/grasp_planner/strategy.hpp"
@@ -12,12 +13,11 @@
 namespace ece::grasp {
 
 std::string exportPddlDomain();
-// Empty string with *error set on bad input.
-std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request,
-                              std::string* error = nullptr);
+// Fails on bad input with the message plan() would give ("empty ECE graph: no nodes", ...).
+Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request);
 std::string pddlName(const std::string& node_id);
-// What a `--pddl` flag does: writes both files; "" on success, else the reason.
-std::string writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
-                           const GraspModel& model, const GraspRequest& request);
+// What a `--pddl` flag does: writes both files, or fails with the reason.
+Status writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
+                      const GraspModel& model, const GraspRequest& request);
 
 }  // namespace ece::grasp

@@ -3,6 +3,7 @@
 // strategy of MoveHand / ConnectPile / GraspObject steps (Sec. 6.2.2) and the plan result
 // with its hybrid automaton. The wire types of Grasp.idl carry the same names.
 
+#include "common/core/result.hpp"
 #include "common/hybrid_automaton/hybrid_automaton.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 
@@ -33,8 +34,8 @@ struct GraspRequest {
   std::uint64_t seed = 0;           // for Random / Sample
 };
 
-// Checks the request against the model: "" or e.g. "object_type \"banana\" is not in the grasp model".
-std::string validateRequest(const GraspModel& model, const GraspRequest& request);
+// Checks the request against the model: fails with e.g. "object_type \"banana\" is not in the grasp model".
+Status validateRequest(const GraspModel& model, const GraspRequest& request);
 
 enum class StepAction { MoveHand, ConnectPile, GraspObject };
 const char* toString(StepAction action);

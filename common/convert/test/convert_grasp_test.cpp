@@ -97,10 +97,9 @@ TEST(ConvertGrasp, RequestRejectsBadFields) {
 TEST(ConvertGrasp, StrategiesOfTheBinGraphRoundTrip) {
   const grasp::GraspPlanner planner(plannerConfig());
   const EceGraph graph = grasp::makeBinPickingGraph(10);
-  std::string error;
-  const auto all = planner.enumerate(graph, grasp::GraspRequest{}, &error);
-  ASSERT_FALSE(all.empty()) << error;
-  for (const grasp::GraspStrategy& s : all) {
+  const auto all = planner.enumerate(graph, grasp::GraspRequest{});
+  ASSERT_TRUE(all) << all.error();
+  for (const grasp::GraspStrategy& s : *all) {
     SCOPED_TRACE(s.describe());
     const ece::msg::GraspStrategy m = toMsg(s);
     ASSERT_EQ(m.steps().size(), s.steps.size());

@@ -182,8 +182,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const ece::grasp::GraspPlanResult r = planner.plan(graph, request);
     const auto t1 = Clock::now();
-    std::string error;
-    const auto all = planner.enumerate(graph, request, &error);
+    const auto all = planner.enumerate(graph, request);
     const auto t2 = Clock::now();
     const double select_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const double search_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
@@ -192,7 +191,7 @@ int main(int argc, char** argv) {
         "\"success\":%s,\"strategy\":\"%s\",\"probability\":%.4f,\"steps\":%d,\"candidates\":%zu,\"modes\":%zu,"
         "\"select_ms\":%.6f,\"search_ms\":%.6f}\n",
         run, graph.nodes.size(), graph.edges.size(), r.success ? "true" : "false", r.strategy.describe().c_str(),
-        r.strategy.probability, r.strategy.stepCount(), all.size(), r.automaton.modes.size(), select_ms, search_ms);
+        r.strategy.probability, r.strategy.stepCount(), all ? all->size() : 0, r.automaton.modes.size(), select_ms, search_ms);
   }
   return 0;
 }

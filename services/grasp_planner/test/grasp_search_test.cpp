@@ -116,14 +116,15 @@ TEST_F(Search, EdgeGraspForFlatObjects) {
   g.nodes.push_back(test::makeNode("E", EcKind::Edge, {0.5, 0, 0}, {0.02, 0.5, 0.02}));
   connect(g, "S", "E");
   connect(g, "P", "E");
-  const std::vector<GraspStrategy> all = planner.enumerate(g, request, nullptr);
+  const std::vector<GraspStrategy> all = planner.enumerate(g, request).value();
   bool edge = false;
   for (const GraspStrategy& s : all) edge |= s.kind == StrategyKind::Edge;
   EXPECT_TRUE(edge);
   // A round object is never edge-grasped.
   request.object_type = "tennis_ball_60g";
   g.nodes[1].object_type = "tennis_ball_60g";
-  for (const GraspStrategy& s : planner.enumerate(g, request, nullptr)) EXPECT_NE(s.kind, StrategyKind::Edge);
+  const std::vector<GraspStrategy> round = planner.enumerate(g, request).value();
+  for (const GraspStrategy& s : round) EXPECT_NE(s.kind, StrategyKind::Edge);
 }
 
 TEST_F(Search, StartNodeShortensThePlan) {

@@ -31,10 +31,9 @@ class MotionFeasibility : public ::testing::Test {
   GraspRequest request;
 
   GraspStrategy strategy(const EceGraph& g, StrategyKind kind) {
-    std::string err;
-    const auto all = planner.enumerate(g, request, &err);
-    const GraspStrategy* s = findKind(all, kind);
-    EXPECT_TRUE(s) << "no " << toString(kind) << " strategy; " << err;
+    const auto all = planner.enumerate(g, request);
+    const GraspStrategy* s = all ? findKind(*all, kind) : nullptr;
+    EXPECT_TRUE(s) << "no " << toString(kind) << " strategy; " << all.error();
     return s ? *s : GraspStrategy{};
   }
 };

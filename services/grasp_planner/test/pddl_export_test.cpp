@@ -256,11 +256,10 @@ class Pddl : public ::testing::Test {
   void crossCheck(const EceGraph& g) {
     const GraspPlanResult r = planner.plan(g, request);
     ASSERT_TRUE(r.success) << r.error;
-    std::string error;
-    const std::string problem_text = exportPddlProblem(g, config.model, request, &error);
-    ASSERT_EQ(error, "");
+    const Result<std::string> problem_text = exportPddlProblem(g, config.model, request);
+    ASSERT_TRUE(problem_text) << problem_text.error();
     const SExpr domain = parse(exportPddlDomain());
-    const SExpr problem = parse(problem_text);
+    const SExpr problem = parse(*problem_text);
     Interpreter in(domain, problem);
     State s = in.initial;
     const auto name = [&](const std::string& id) { return id.empty() ? std::string("free-space") : pddlName(id); };
@@ -344,9 +343,9 @@ TEST_F(Pddl, DomainDeclaresTheThesisActionsAndNumericFluent) {
 
 TEST_F(Pddl, ProblemListsEveryNodeEdgeAndCardinality) {
   const EceGraph g = tableScene(5, WallSetup::Reachable);
-  std::string error;
-  const SExpr p = parse(exportPddlProblem(g, config.model, request, &error));
-  ASSERT_EQ(error, "");
+  const Result<std::string> text = exportPddlProblem(g, config.model, request);
+  ASSERT_TRUE(text) << text.error();
+  const SExpr p = parse(*text);
   EXPECT_EQ(ground(*p.find(":domain"), {}), "(:domain ece-grasp)");
   std::set<std::string> objects;
   for (const SExpr& o : p.find(":objects")->list) objects.insert(o.atom);
@@ -375,18 +374,18 @@ TEST_F(Pddl, NamesAreSanitisedAndBadInputReported) {
   EXPECT_EQ(pddlName("Wall 0"), "wall_0");
   EXPECT_EQ(pddlName("0pile"), "n_0pile");
   EXPECT_EQ(pddlName(""), "n_");
-  std::string error;
-  EXPECT_EQ(exportPddlProblem(EceGraph{}, config.model, request, &error), "");
-  EXPECT_EQ(error, "empty ECE graph: no nodes");
+  const Result<std::string> empty = exportPddlProblem(EceGraph{}, config.model, request);
+  EXPECT_FALSE(empty);
+  EXPECT_EQ(empty.error(), "empty ECE graph: no nodes");
   GraspRequest bad = request;
   bad.object_type = "banana";
-  exportPddlProblem(tableScene(5, WallSetup::None), config.model, bad, &error);
-  EXPECT_EQ(error, "invalid request: object_type \"banana\" is not in the grasp model");
+  EXPECT_EQ(exportPddlProblem(tableScene(5, WallSetup::None), config.model, bad).error(),
+            "invalid request: object_type \"banana\" is not in the grasp model");
   // Ids that sanitise to the same name stay distinct.
   EceGraph g = tableScene(5, WallSetup::None);
   g.nodes[0].id = "a b";
   g.nodes[1].id = "a_b";
-  const std::string text = exportPddlProblem(g, config.model, request, &error);
+  const std::string text = exportPddlProblem(g, config.model, request).value();
   EXPECT_NE(text.find("a_b_1"), std::string::npos);
 }
 
@@ -394,7 +393,8 @@ TEST_F(Pddl, WritesBothFiles) {
   const std::string dir = ECE_BINARY_DIR;
   const std::string domain = dir + "/grasp_test_domain.pddl";
   const std::string problem = dir + "/grasp_test_problem.pddl";
-  ASSERT_EQ(writePddlFiles(domain, problem, tableScene(5, WallSetup::Beside), config.model, request), "");
+  const Status written = writePddlFiles(domain, problem, tableScene(5, WallSetup::Beside), config.model, request);
+  ASSERT_TRUE(written) << written.error();
   std::ifstream d(domain);
   std::stringstream ds;
   ds << d.rdbuf();
@@ -403,9 +403,10 @@ TEST_F(Pddl, WritesBothFiles) {
   std::stringstream ps;
   ps << p.rdbuf();
   parse(ps.str());
-  EXPECT_EQ(writePddlFiles("/nonexistent/dir/d.pddl", problem, tableScene(5, WallSetup::Beside), config.model, request),
+  EXPECT_EQ(writePddlFiles("/nonexistent/dir/d.pddl", problem, tableScene(5, WallSetup::Beside), config.model, request)
+                .error(),
             "/nonexistent/dir/d.pddl: cannot write");
-  EXPECT_EQ(writePddlFiles(domain, problem, EceGraph{}, config.model, request), "empty ECE graph: no nodes");
+  EXPECT_EQ(writePddlFiles(domain, problem, EceGraph{}, config.model, request).error(), "empty ECE graph: no nodes");
 }
 
 }  // namespace
