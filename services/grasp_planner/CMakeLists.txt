@@ -7,7 +7,7 @@ ece_library(ece_grasp_planner
     automaton_builder.cpp
     pddl_export.cpp
     bin_picking.cpp
-  PUBLIC_LIBS ece_ece_graph ece_hybrid_automaton Eigen3::Eigen
+  PUBLIC_LIBS ece_core ece_ece_graph ece_hybrid_automaton Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)
 target_compile_definitions(ece_grasp_planner PUBLIC
   ECE_GRASP_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")

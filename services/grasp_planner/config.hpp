@@ -4,9 +4,9 @@
 // of config/grasp_model.yaml, the whole PlannerConfig. Every hardware key is optional; the
 // defaults below are the thesis and Soma values (README.md "Hybrid automaton").
 
+#include "common/core/result.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,16 +91,10 @@ struct PlannerConfig {
   HardwareConfig hardware;
 };
 
-struct PlannerConfigLoad {
-  std::optional<PlannerConfig> config;
-  std::string error;
-};
-PlannerConfigLoad loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path);
-struct HardwareConfigLoad {
-  std::optional<HardwareConfig> config;
-  std::string error;
-};
-HardwareConfigLoad parseHardwareConfig(const std::string& yaml_text, const std::string& source_name = "<string>");
-std::string validate(const HardwareConfig& hw);
+// Both YAML files; the error names the file and key ("hw.yaml: strategy.grasp_force_n must be > 0").
+Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path);
+Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const std::string& source_name = "<string>");
+// The first out-of-range value, by key ("strategy.grasp_force_n must be > 0").
+Status validate(const HardwareConfig& hw);
 
 }  // namespace ece::grasp

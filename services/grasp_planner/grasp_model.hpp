@@ -11,6 +11,8 @@
 // h and g are piecewise linear through the YAML breakpoints and clamped at both ends;
 // a wall counts as a 180 deg corner (Sec. 6.2.2).
 
+#include "common/core/result.hpp"
+
 #include <map>
 #include <optional>
 #include <string>
@@ -66,15 +68,12 @@ struct GraspModel {
   double supported(double corner_angle_deg, int cardinality) const;
 };
 
-struct GraspModelLoad {
-  std::optional<GraspModel> model;
-  std::string error;  // names the file and key on failure
-};
-GraspModelLoad loadGraspModel(const std::string& path);
-GraspModelLoad parseGraspModel(const std::string& yaml_text, const std::string& source_name = "<string>");
+// The error names the file and key ("model.yaml: heavy_mass_g: expected a number, got 'heavy'").
+Result<GraspModel> loadGraspModel(const std::string& path);
+Result<GraspModel> parseGraspModel(const std::string& yaml_text, const std::string& source_name = "<string>");
 
-// Empty when the model is usable, else the first problem (breakpoints sorted, values in
+// Ok when the model is usable, else the first problem (breakpoints sorted, values in
 // [0, 1], every end-effector factor names a known object type, ...).
-std::string validate(const GraspModel& model);
+Status validate(const GraspModel& model);
 
 }  // namespace ece::grasp

@@ -246,17 +246,18 @@ int main(int argc, char** argv) {
   };
   return ece::service::run(info, argc, argv, [&pddl_flag](Context& ctx) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
-    const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
-    if (!loaded.config) throw ConfigError(loaded.error);
+    const ece::Result<ece::grasp::PlannerConfig> loaded =
+        ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
+    if (!loaded) throw ConfigError(loaded.error());
     const auto planners = ece::motion_planner::plannerNames();
-    if (std::find(planners.begin(), planners.end(), loaded.config->hardware.motion_check.planner) == planners.end()) {
+    if (std::find(planners.begin(), planners.end(), loaded->hardware.motion_check.planner) == planners.end()) {
       std::string known;
       for (const std::string& n : planners) known += (known.empty() ? "" : ", ") + n;
-      throw ConfigError(settings.hardware_path + ": motion_check.planner: '" + loaded.config->hardware.motion_check.planner +
+      throw ConfigError(settings.hardware_path + ": motion_check.planner: '" + loaded->hardware.motion_check.planner +
                         "' is not a motion planner (known: " + known + ")");
     }
-    ece::grasp::GraspPlanner planner(*loaded.config);
-    MotionFeasibility motion(ctx, loaded.config->hardware);
+    ece::grasp::GraspPlanner planner(*loaded);
+    MotionFeasibility motion(ctx, loaded->hardware);
     planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,
                                        const ece::grasp::GraspRequest& r) { return motion.check(g, s, r); });
     ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
@@ -293,7 +294,7 @@ int main(int argc, char** argv) {
       auto shared = std::make_shared<const ece::EceGraph>(std::move(*graph));
       ctx.log().info("ECE graph #{}: {} nodes, {} edges, frame {}", accepted, shared->nodes.size(),
                      shared->edges.size(), shared->frame_id);
-      if (!settings.pddl_dir.empty()) writePddl(ctx, settings, loaded.config->model, *shared, accepted);
+      if (!settings.pddl_dir.empty()) writePddl(ctx, settings, loaded->model, *shared, accepted);
       store.accept(std::move(shared));
     }
     return 0;

@@ -15,9 +15,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 grasp::PlannerConfig plannerConfig() {
   const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
-  grasp::PlannerConfigLoad c = grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
-  EXPECT_TRUE(c.config) << c.error;
-  return c.config ? *c.config : grasp::PlannerConfig{};
+  ece::Result<grasp::PlannerConfig> c = grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
+  EXPECT_TRUE(c) << c.error();
+  return c ? *c : grasp::PlannerConfig{};
 }
 
 void expectStrategyEq(const grasp::GraspStrategy& a, const grasp::GraspStrategy& b) {

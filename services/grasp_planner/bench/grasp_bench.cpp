@@ -169,12 +169,12 @@ int main(int argc, char** argv) {
     }
     return runOverDds(dds, runs, cardinality);
   }
-  const ece::grasp::PlannerConfigLoad cfg = ece::grasp::loadPlannerConfig(model, hardware);
-  if (!cfg.config) {
-    std::fprintf(stderr, "grasp_bench: %s\n", cfg.error.c_str());
+  const ece::Result<ece::grasp::PlannerConfig> cfg = ece::grasp::loadPlannerConfig(model, hardware);
+  if (!cfg) {
+    std::fprintf(stderr, "grasp_bench: %s\n", cfg.error().c_str());
     return 1;
   }
-  const ece::grasp::GraspPlanner planner(*cfg.config);
+  const ece::grasp::GraspPlanner planner(*cfg);
   const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
   ece::grasp::GraspRequest request;  // light tennis ball, RBO Hand 2, best (Sec. 6.2.3)
   using Clock = std::chrono::steady_clock;

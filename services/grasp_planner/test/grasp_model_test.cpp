@@ -9,9 +9,9 @@ namespace ece::grasp {
 namespace {
 
 GraspModel loadDefault() {
-  GraspModelLoad m = loadGraspModel(test::configDir() + "/grasp_model.yaml");
-  EXPECT_TRUE(m.model.has_value()) << m.error;
-  return m.model ? *m.model : GraspModel{};
+  Result<GraspModel> m = loadGraspModel(test::configDir() + "/grasp_model.yaml");
+  EXPECT_TRUE(m) << m.error();
+  return m ? *m : GraspModel{};
 }
 
 TEST(GraspModel, DefaultYamlFollowsTheThesis) {
@@ -90,23 +90,28 @@ end_effectors:
 )";
 
 TEST(GraspModel, ParsesMinimalYaml) {
-  const GraspModelLoad m = parseGraspModel(kMinimal);
-  ASSERT_TRUE(m.model.has_value()) << m.error;
-  EXPECT_EQ(m.model->end_effectors.at("hand").object_factor.at("ball"), 1.0);
+  const Result<GraspModel> m = parseGraspModel(kMinimal);
+  ASSERT_TRUE(m) << m.error();
+  EXPECT_EQ(m->end_effectors.at("hand").object_factor.at("ball"), 1.0);
 }
 
 void expectError(std::string yaml, const std::string& from, const std::string& to, const std::string& message) {
   const auto pos = yaml.find(from);
   ASSERT_NE(pos, std::string::npos) << from;
   yaml.replace(pos, from.size(), to);
-  const GraspModelLoad m = parseGraspModel(yaml, "model.yaml");
-  EXPECT_FALSE(m.model.has_value());
-  EXPECT_EQ(m.error, message);
+  const Result<GraspModel> m = parseGraspModel(yaml, "model.yaml");
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.error(), message);
 }
 
+// Reading errors are ece::yaml's ("<key>: <problem>", with the offending value shown);
+// range errors are validate()'s ("<key> must be ...").
 TEST(GraspModel, BadYamlNamesTheKey) {
-  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy", "model.yaml: heavy_mass_g is not a number");
-  expectError(kMinimal, "heavy_mass_g: 120", "", "model.yaml: heavy_mass_g is missing");
+  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy", "model.yaml: heavy_mass_g: expected a number, got 'heavy'");
+  expectError(kMinimal, "heavy_mass_g: 120", "", "model.yaml: heavy_mass_g: missing");
+  expectError(kMinimal, "[20, 1.0]", "[20, 1.0, 3]", "model.yaml: pile_alone[1]: expected 2 numbers, got 3");
+  expectError(kMinimal, "single_object: {surface: 0.8, edge: 0.7}", "single_object: 0.8",
+              "model.yaml: single_object: expected a map");
   expectError(kMinimal, "[20, 1.0]", "[20, 1.5]", "model.yaml: pile_alone[1] probability must be in [0, 1]");
   expectError(kMinimal, "[[90, 1.0], [270, 0.9]]", "[[270, 1.0], [90, 0.9]]",
               "model.yaml: supported_by_angle[1] x must be strictly increasing");
@@ -114,34 +119,46 @@ TEST(GraspModel, BadYamlNamesTheKey) {
   expectError(kMinimal, "shape: sphere", "shape: blob",
               "model.yaml: object_types.ball.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
   expectError(kMinimal, "mass_g: 60,", "mass_g: -1,", "model.yaml: object_types.ball.mass_g must be > 0");
-  const GraspModelLoad syntax = parseGraspModel("pile_alone: [[1, 0", "x.yaml");
-  EXPECT_NE(syntax.error.find("x.yaml: YAML syntax error"), std::string::npos) << syntax.error;
-  EXPECT_EQ(loadGraspModel("/nonexistent/model.yaml").error, "/nonexistent/model.yaml: cannot open file");
+  const Result<GraspModel> syntax = parseGraspModel("pile_alone: [[1, 0", "x.yaml");
+  EXPECT_NE(syntax.error().find("x.yaml: YAML syntax error"), std::string::npos) << syntax.error();
+  // ece::readFile says why the file cannot be read.
+  EXPECT_EQ(loadGraspModel("/nonexistent/model.yaml").error(), "/nonexistent/model.yaml: cannot read (no such file)");
+  EXPECT_EQ(loadGraspModel("/").error(), "/: cannot read (a directory, not a file)");
 }
 
 TEST(HardwareConfig, DefaultsAndErrors) {
-  const HardwareConfigLoad empty = parseHardwareConfig("{}");
-  ASSERT_TRUE(empty.config.has_value()) << empty.error;
-  EXPECT_DOUBLE_EQ(empty.config->strategy.grasp_force_n, 17.0);
-  EXPECT_DOUBLE_EQ(empty.config->strategy.slide_distance_m, 0.30);
-  EXPECT_EQ(empty.config->safety.max_joint_speed_rad_s.back(), 4.0);
-  const HardwareConfigLoad bad = parseHardwareConfig("strategy: {grasp_force_n: -3}", "hw.yaml");
-  EXPECT_EQ(bad.error, "hw.yaml: strategy.grasp_force_n must be > 0");
-  const HardwareConfigLoad type = parseHardwareConfig("safety: {max_joint_speed_rad_s: fast}", "hw.yaml");
-  EXPECT_NE(type.error.find("hw.yaml: safety.max_joint_speed_rad_s has the wrong type"), std::string::npos) << type.error;
-  const HardwareConfigLoad home = parseHardwareConfig("home_joint_config_rad: [0, 1]", "hw.yaml");
-  EXPECT_EQ(home.error, "hw.yaml: home_joint_config_rad has 2 joints but safety.max_joint_speed_rad_s has 7");
+  const Result<HardwareConfig> empty = parseHardwareConfig("{}");
+  ASSERT_TRUE(empty) << empty.error();
+  EXPECT_DOUBLE_EQ(empty->strategy.grasp_force_n, 17.0);
+  EXPECT_DOUBLE_EQ(empty->strategy.slide_distance_m, 0.30);
+  EXPECT_EQ(empty->safety.max_joint_speed_rad_s.back(), 4.0);
+  EXPECT_TRUE(parseHardwareConfig("", "hw.yaml")) << "an empty file means all defaults";
+  const Result<HardwareConfig> bad = parseHardwareConfig("strategy: {grasp_force_n: -3}", "hw.yaml");
+  EXPECT_EQ(bad.error(), "hw.yaml: strategy.grasp_force_n must be > 0");
+  // Wrong types: ece::yaml names the key and shows the value (it used to append yaml-cpp's
+  // "bad conversion" instead).
+  EXPECT_EQ(parseHardwareConfig("safety: {max_joint_speed_rad_s: fast}", "hw.yaml").error(),
+            "hw.yaml: safety.max_joint_speed_rad_s: expected a list of numbers, got 'fast'");
+  EXPECT_EQ(parseHardwareConfig("strategy: 5", "hw.yaml").error(), "hw.yaml: strategy: expected a map");
+  EXPECT_EQ(parseHardwareConfig("operational_frame: [a, b]", "hw.yaml").error(),
+            "hw.yaml: operational_frame: expected a string, got a sequence");
+  const Result<HardwareConfig> home = parseHardwareConfig("home_joint_config_rad: [0, 1]", "hw.yaml");
+  EXPECT_EQ(home.error(), "hw.yaml: home_joint_config_rad has 2 joints but safety.max_joint_speed_rad_s has 7");
   // motion_check section.
-  EXPECT_EQ(empty.config->motion_check.planner, "rrt_connect");
-  EXPECT_EQ(parseHardwareConfig("motion_check: {particles: 0}", "hw.yaml").error,
+  EXPECT_EQ(empty->motion_check.planner, "rrt_connect");
+  EXPECT_EQ(parseHardwareConfig("motion_check: {particles: 0}", "hw.yaml").error(),
             "hw.yaml: motion_check.particles must be >= 1");
-  EXPECT_EQ(parseHardwareConfig("motion_check: {hand_width_m: 0}", "hw.yaml").error,
+  EXPECT_EQ(parseHardwareConfig("motion_check: {hand_width_m: 0}", "hw.yaml").error(),
             "hw.yaml: motion_check.hand_width_m must be > 0");
   EXPECT_NE(parseHardwareConfig("motion_check: {contact_gap_m: 0.02}", "hw.yaml")
-                .error.find("motion_check.contact_gap_m must be < motion_check.contact_tolerance_m"),
+                .error()
+                .find("motion_check.contact_gap_m must be < motion_check.contact_tolerance_m"),
             std::string::npos);
-  EXPECT_NE(parseHardwareConfig("motion_check: {particles: many}", "hw.yaml").error.find("motion_check.particles has the wrong type"),
-            std::string::npos);
+  EXPECT_EQ(parseHardwareConfig("motion_check: {particles: many}", "hw.yaml").error(),
+            "hw.yaml: motion_check.particles: expected an integer, got 'many'");
+  // The hardware file of a planner configuration is read with ece::readFile too.
+  EXPECT_EQ(loadPlannerConfig(test::configDir() + "/grasp_model.yaml", "/nonexistent/hw.yaml").error(),
+            "/nonexistent/hw.yaml: cannot read (no such file)");
 }
 
 }  // namespace

@@ -30,8 +30,8 @@ std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, 
 ece::grasp::PlannerConfig plannerConfig() {
   const std::string dir = ECE_GRASP_PLANNER_CONFIG_DIR;
   auto c = ece::grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
-  EXPECT_TRUE(c.config) << c.error;
-  return *c.config;
+  EXPECT_TRUE(c) << c.error();
+  return *c;
 }
 
 ece::msg::GraspRequest defaultRequest() { return ece::convert::toMsg(ece::grasp::GraspRequest{}); }

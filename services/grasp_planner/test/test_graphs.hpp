@@ -14,9 +14,9 @@ namespace ece::grasp::test {
 inline std::string configDir() { return ECE_GRASP_PLANNER_CONFIG_DIR; }
 
 inline PlannerConfig defaultConfig() {
-  PlannerConfigLoad c = loadPlannerConfig(configDir() + "/grasp_model.yaml", configDir() + "/hardware.yaml");
-  EXPECT_TRUE(c.config.has_value()) << c.error;
-  return c.config ? *c.config : PlannerConfig{};
+  Result<PlannerConfig> c = loadPlannerConfig(configDir() + "/grasp_model.yaml", configDir() + "/hardware.yaml");
+  EXPECT_TRUE(c) << c.error();
+  return c ? *c : PlannerConfig{};
 }
 
 inline std::vector<int> allYaws() {
