@@ -1,6 +1,7 @@
 #include "services/grasp_planner/grasp_model.hpp"
 
 #include "common/core/file.hpp"
+#include "common/core/object_catalog.hpp"
 #include "common/core/yaml.hpp"
 
 #include <algorithm>
@@ -55,12 +56,25 @@ PiecewiseLinear breakpoints(const YAML::Node& root, const char* key) {
   return f;
 }
 
+// Mass and size come from the object catalog (common/core/object_catalog.hpp), the one copy
+// that perception and the simulator use too. The YAML adds only what is grasp-model
+// specific: the shape class, which the catalog's spheroid / cylinder / box cannot give (a
+// ball and an apple are both spheroids, a cube and a ticket both boxes). A YAML type the
+// catalog lacks has no size, so it is an error; mass_g or size_mm in the YAML would be
+// ignored overrides, so they are errors too. Size is the catalog's size_m(), the largest
+// extent along the object's axes.
 ObjectType objectType(const std::string& name, const YAML::Node& node, const std::string& where) {
+  const std::optional<ece::ObjectType> id = ece::objectTypeFromString(name);
+  if (!id) yaml::fail(where, "not in the object catalog (common/core/object_catalog.hpp: " + ece::objectTypeNames() + ")");
   if (!node.IsMap()) yaml::fail(where, "expected a map");
+  for (const char* key : {"mass_g", "size_mm"}) {
+    if (node[key]) yaml::fail(yaml::child(where, key), "comes from the object catalog (common/core/object_catalog.hpp); remove it");
+  }
+  const ece::ObjectSpec& spec = ece::objectSpec(*id);
   ObjectType t;
   t.name = name;
-  t.mass_g = number(node, where, "mass_g");
-  t.size_mm = number(node, where, "size_mm");
+  t.mass_g = 1000.0 * spec.mass_kg;
+  t.size_mm = 1000.0 * spec.size_m();
   const std::string shape = yaml::text(yaml::required(node, where, "shape"), yaml::child(where, "shape"));
   const std::optional<ObjectShape> s = objectShapeFromString(shape);
   if (!s) throw Error(where + ".shape \"" + shape + "\" is not one of sphere, cylinder, cube, irregular, flat");

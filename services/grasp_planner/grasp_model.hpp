@@ -24,10 +24,12 @@ enum class ObjectShape { Sphere, Cylinder, Cube, Irregular, Flat };
 const char* toString(ObjectShape shape);
 std::optional<ObjectShape> objectShapeFromString(const std::string& name);
 
+// The grasp model's view of an object type. Loading takes mass and size from the object
+// catalog (common/core/object_catalog.hpp, Table 6.1) and the shape class from the YAML.
 struct ObjectType {
   std::string name;
-  double mass_g = 0.0;            // Table 6.1
-  double size_mm = 0.0;           // largest dimension (diameter, length), Table 6.1
+  double mass_g = 0.0;            // catalog mass_kg
+  double size_mm = 0.0;           // catalog size_m(): largest extent along the object's axes
   ObjectShape shape = ObjectShape::Sphere;
 };
 

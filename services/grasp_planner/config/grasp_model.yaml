@@ -36,17 +36,21 @@ single_object:
 # heavy against 60 g light; 120 g is our midpoint.
 heavy_mass_g: 120
 
-# Table 6.1: mass [g] and size [mm] (size = largest dimension: 2r for round objects).
+# Object types the model knows. Mass and size are not here: they come from the object
+# catalog (common/core/object_catalog.hpp, Table 6.1), the one copy that perception and
+# the simulator use too, and a type the catalog lacks is an error. Size is the catalog's
+# largest extent along the object's axes: 54 mm for the tennis balls, 50 cylinder, 45
+# cube, 80 ticket, and 70 / 68 mm for apple / lime, because the catalog reads Table 6.1's
+# apple "r = 70" and lime "r = 49, h = 68" as a width (an earlier copy here said 140 and
+# 98 mm). Only the shape class is the grasp model's own: edge grasps need `flat`.
 object_types:
-  tennis_ball_60g:  {mass_g: 60,  size_mm: 54,  shape: sphere}     # r = 27 mm
-  tennis_ball_180g: {mass_g: 180, size_mm: 54,  shape: sphere}     # sand-filled, r = 27 mm
-  cylinder:         {mass_g: 45,  size_mm: 50,  shape: cylinder}   # r = 20 mm, h = 50 mm
-  cube:             {mass_g: 65,  size_mm: 45,  shape: cube}       # l = 45 mm
-  apple:            {mass_g: 168, size_mm: 140, shape: irregular}  # r = 70 mm, h = 64 mm
-  lime_net_bag:     {mass_g: 87,  size_mm: 98,  shape: irregular}  # r = 49 mm, h = 68 mm
-  # Sec. 7.1.3 lists a ticket among the handover objects (edge grasp). Mass and size are
-  # not in the thesis: our estimate for a paper ticket.
-  ticket:           {mass_g: 2,   size_mm: 80,  shape: flat}
+  tennis_ball_60g:  {shape: sphere}
+  tennis_ball_180g: {shape: sphere}     # sand-filled
+  cylinder:         {shape: cylinder}
+  cube:             {shape: cube}
+  apple:            {shape: irregular}
+  lime_net_bag:     {shape: irregular}
+  ticket:           {shape: flat}       # Sec. 7.1.3: a handover object (edge grasp)
 
 # f(end-effector, object type): success relative to the reference condition (light
 # tennis balls next to a wall with the RBO Hand 2) that h and g describe.
@@ -55,7 +59,8 @@ end_effectors:
     hand_width_m: 0.10        # palm width of the RBO Hand 2 (our measurement estimate)
     finger_length_m: 0.10     # RBO Hand 2 finger length (our estimate; the thesis gives none)
     # Fig. 6.13: success depends on the object/end-effector size ratio; the thesis gives
-    # no cut-off. 150 mm admits every Table 6.1 object (the apple is 140 mm).
+    # no cut-off. 150 mm admits every catalog object (the largest, the ticket, is 80 mm;
+    # it would also admit the 140 mm reading of the apple).
     max_object_size_mm: 150
     multi_object_rate: 0.15   # Sec. 6.1.4: > 1 object in 15 % of 600 successful grasps
     object_factor:
@@ -74,7 +79,9 @@ end_effectors:
   shovel:
     hand_width_m: 0.12        # the rigid shovel of Fig. 6.6 (our estimate)
     finger_length_m: 0.12     # shovel blade length (our estimate)
-    max_object_size_mm: 120   # our estimate: a shovel cannot scoop an apple
+    # Our estimate. With the catalog's sizes every object is below it; the shovel still
+    # never takes an apple or a lime because it has no factor for them (factor 0).
+    max_object_size_mm: 120
     multi_object_rate: 0.0875 # Sec. 6.1.4: 8.75 % of 160 successful shovel grasps
     object_factor:
       tennis_ball_60g: 0.85   # Fig. 6.10: the real shovel scooped light balls in 85 %

@@ -1,3 +1,4 @@
+#include "common/core/object_catalog.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
@@ -37,10 +38,41 @@ TEST(GraspModel, DefaultYamlFollowsTheThesis) {
   EXPECT_LT(m.objectFactor(hand, *m.objectType("cube")), 0.5);
   EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("tennis_ball_60g")), 0.85);
   EXPECT_LT(m.objectFactor(shovel, *m.objectType("tennis_ball_180g")), 0.5);
-  // Fig. 6.13 size limit: the shovel cannot take an apple.
+  // The shovel cannot take an apple: it has no factor for it (Fig. 6.10: light balls only).
+  // Its 120 mm size limit (Fig. 6.13) no longer decides that, with the catalog's 70 mm apple.
   EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("apple")), 0.0);
+  EXPECT_LT(m.objectType("apple")->size_mm, shovel.max_object_size_mm);
+  // ... but the size limit still applies: a hand for objects up to 60 mm gets nothing.
+  EndEffector small = hand;
+  small.max_object_size_mm = 60.0;
+  EXPECT_DOUBLE_EQ(m.objectFactor(small, *m.objectType("apple")), 0.0);
+  EXPECT_DOUBLE_EQ(m.objectFactor(small, *m.objectType("tennis_ball_60g")), 1.0);
   EXPECT_TRUE(m.isHeavy(*m.objectType("tennis_ball_180g")));
   EXPECT_FALSE(m.isHeavy(*m.objectType("tennis_ball_60g")));
+}
+
+// Mass and size come from the object catalog (common/core/object_catalog.hpp), not the YAML.
+TEST(GraspModel, MassAndSizeComeFromTheObjectCatalog) {
+  const GraspModel m = loadDefault();
+  EXPECT_EQ(m.object_types.size(), 7u);
+  for (const auto& [name, t] : m.object_types) {
+    const auto id = ece::objectTypeFromString(name);
+    ASSERT_TRUE(id) << name;
+    EXPECT_DOUBLE_EQ(t.mass_g, 1000.0 * ece::objectSpec(*id).mass_kg) << name;
+    EXPECT_DOUBLE_EQ(t.size_mm, 1000.0 * ece::objectSpec(*id).size_m()) << name;
+  }
+  EXPECT_NEAR(m.objectType("tennis_ball_60g")->size_mm, 54.0, 1e-9);
+  EXPECT_NEAR(m.objectType("cylinder")->size_mm, 50.0, 1e-9);  // its height
+  EXPECT_NEAR(m.objectType("cube")->size_mm, 45.0, 1e-9);      // a side, not the diagonal
+  // The catalog reads Table 6.1's apple / lime "r" as a width: 70 and 68 mm (not 140 and 98).
+  EXPECT_NEAR(m.objectType("apple")->size_mm, 70.0, 1e-9);
+  EXPECT_NEAR(m.objectType("lime_net_bag")->size_mm, 68.0, 1e-9);
+  EXPECT_NEAR(m.objectType("apple")->mass_g, 168.0, 1e-9);
+  EXPECT_EQ(m.objectType("ticket")->shape, ObjectShape::Flat);  // the shape class stays in the YAML
+  // Neither reading of the apple and lime sizes reaches the RBO Hand 2's 150 mm limit.
+  const EndEffector& hand = *m.endEffector("rbo_hand2");
+  EXPECT_DOUBLE_EQ(m.objectFactor(hand, *m.objectType("apple")), 0.57);
+  EXPECT_DOUBLE_EQ(m.objectFactor(hand, *m.objectType("lime_net_bag")), 0.77);
 }
 
 // Review rule: every number in the model YAML says where it comes from, on its line or in
@@ -81,18 +113,19 @@ supported_by_angle: [[90, 1.0], [270, 0.9]]
 single_object: {surface: 0.8, edge: 0.7}
 heavy_mass_g: 120
 object_types:
-  ball: {mass_g: 60, size_mm: 54, shape: sphere}
+  tennis_ball_60g: {shape: sphere}
 end_effectors:
   hand:
     hand_width_m: 0.1
     finger_length_m: 0.1
-    object_factor: {ball: 1.0}
+    object_factor: {tennis_ball_60g: 1.0}
 )";
 
 TEST(GraspModel, ParsesMinimalYaml) {
   const Result<GraspModel> m = parseGraspModel(kMinimal);
   ASSERT_TRUE(m) << m.error();
-  EXPECT_EQ(m->end_effectors.at("hand").object_factor.at("ball"), 1.0);
+  EXPECT_EQ(m->end_effectors.at("hand").object_factor.at("tennis_ball_60g"), 1.0);
+  EXPECT_NEAR(m->object_types.at("tennis_ball_60g").mass_g, 60.0, 1e-9);
 }
 
 void expectError(std::string yaml, const std::string& from, const std::string& to, const std::string& message) {
@@ -115,10 +148,23 @@ TEST(GraspModel, BadYamlNamesTheKey) {
   expectError(kMinimal, "[20, 1.0]", "[20, 1.5]", "model.yaml: pile_alone[1] probability must be in [0, 1]");
   expectError(kMinimal, "[[90, 1.0], [270, 0.9]]", "[[270, 1.0], [90, 0.9]]",
               "model.yaml: supported_by_angle[1] x must be strictly increasing");
-  expectError(kMinimal, "{ball: 1.0}", "{bal: 1.0}", "model.yaml: end_effectors.hand.object_factor.bal names an unknown object type");
+  // cube is in the catalog but not in this model.
+  expectError(kMinimal, "{tennis_ball_60g: 1.0}", "{cube: 1.0}",
+              "model.yaml: end_effectors.hand.object_factor.cube names an unknown object type");
   expectError(kMinimal, "shape: sphere", "shape: blob",
-              "model.yaml: object_types.ball.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
-  expectError(kMinimal, "mass_g: 60,", "mass_g: -1,", "model.yaml: object_types.ball.mass_g must be > 0");
+              "model.yaml: object_types.tennis_ball_60g.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
+  // Object types come from the catalog: one it lacks is an error naming it, and mass or size
+  // in the YAML would be an ignored second copy.
+  expectError(kMinimal, "tennis_ball_60g: {shape: sphere}", "banana: {shape: sphere}",
+              "model.yaml: object_types.banana: not in the object catalog (common/core/object_catalog.hpp: "
+              "tennis_ball_60g, tennis_ball_180g, cylinder, cube, apple, lime_net_bag, ticket)");
+  expectError(kMinimal, "{shape: sphere}", "{mass_g: 60, shape: sphere}",
+              "model.yaml: object_types.tennis_ball_60g.mass_g: comes from the object catalog "
+              "(common/core/object_catalog.hpp); remove it");
+  expectError(kMinimal, "{shape: sphere}", "{size_mm: 54, shape: sphere}",
+              "model.yaml: object_types.tennis_ball_60g.size_mm: comes from the object catalog "
+              "(common/core/object_catalog.hpp); remove it");
+  expectError(kMinimal, "{shape: sphere}", "{}", "model.yaml: object_types.tennis_ball_60g.shape: missing");
   const Result<GraspModel> syntax = parseGraspModel("pile_alone: [[1, 0", "x.yaml");
   EXPECT_NE(syntax.error().find("x.yaml: YAML syntax error"), std::string::npos) << syntax.error();
   // ece::readFile says why the file cannot be read.

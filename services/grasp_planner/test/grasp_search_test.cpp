@@ -278,7 +278,7 @@ TEST_F(Search, BadInputNamesTheProblem) {
   EXPECT_EQ(planner.plan(isolated, request).error,
             "no graspable node: no ECE sequence from free space reaches a grasp of P with non-zero probability");
 
-  // The shovel cannot take apples at all (size, Fig. 6.13).
+  // The shovel cannot take apples at all (no object factor for them, Fig. 6.10).
   GraspRequest apple = request;
   apple.object_type = "apple";
   apple.end_effector = "shovel";
