@@ -20,6 +20,7 @@
 #include "graph_store.hpp"
 #include "motion_client.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/pddl_export.hpp"
 #include "services/grasp_planner/wire.hpp"
 
 #include <CLI/CLI.hpp>
@@ -72,37 +73,16 @@ Settings readSettings(const ece::service::Config& config, const std::string& pdd
   return s;
 }
 
-// --pddl: the domain once per graph (it is fixed) and one problem per object type in the
-// graph that the model knows, named problem_<graph#>_<type>.pddl.
+// --pddl: the problems of every received graph (pddl_export.hpp); failures are warnings.
 void writePddl(Context& ctx, const Settings& s, const ece::grasp::GraspModel& model, const ece::EceGraph& graph,
                std::uint64_t graph_number) {
-  std::set<std::string> types;
-  for (const ece::EceNode& n : graph.nodes) {
-    if ((n.kind == ece::EcKind::Pile || n.kind == ece::EcKind::Object) && !n.object_type.empty()) {
-      types.insert(n.object_type);
-    }
-  }
-  std::error_code ec;
-  fs::create_directories(s.pddl_dir, ec);
-  if (ec) {
-    ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "cannot create " + s.pddl_dir + ": " + ec.message());
+  const auto r = ece::grasp::writePddlForGraph(s.pddl_dir, graph, model, s.pddl_end_effector, graph_number);
+  if (!r) {
+    ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", r.error());
     return;
   }
-  for (const std::string& type : types) {
-    ece::grasp::GraspRequest req;
-    req.object_type = type;
-    req.end_effector = s.pddl_end_effector;
-    const std::string problem =
-        (fs::path(s.pddl_dir) / ("problem_" + std::to_string(graph_number) + "_" + ece::grasp::pddlName(type) + ".pddl"))
-            .string();
-    const std::string err =
-        ece::grasp::writePddlFiles((fs::path(s.pddl_dir) / "domain.pddl").string(), problem, graph, model, req);
-    if (!err.empty()) {
-      ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", "object_type \"" + type + "\": " + err);
-    } else {
-      ctx.log().debug("wrote {}", problem);
-    }
-  }
+  for (const std::string& why : r->failed) ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", why);
+  for (const std::string& path : r->written) ctx.log().debug("wrote {}", path);
 }
 
 std::string checkSize(const ece::msg::EceGraph& msg, const Settings& s) {
@@ -160,10 +140,11 @@ int main(int argc, char** argv) {
   };
   return ece::service::run(info, argc, argv, [&pddl_flag](Context& ctx) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
-    const ece::grasp::PlannerConfigLoad loaded = ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
-    if (!loaded.config) throw ece::Error(loaded.error);
-    ece::grasp::GraspPlanner planner(*loaded.config);
-    MotionClient motion(ctx, loaded.config->hardware);
+    const ece::Result<ece::grasp::PlannerConfig> loaded =
+        ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
+    if (!loaded) throw ece::Error(loaded.error());
+    ece::grasp::GraspPlanner planner(*loaded);
+    MotionClient motion(ctx, loaded->hardware);
     planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,
                                        const ece::grasp::GraspRequest& r) { return motion.check(g, s, r); });
     ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
@@ -200,7 +181,7 @@ int main(int argc, char** argv) {
       auto shared = std::make_shared<const ece::EceGraph>(std::move(*graph));
       ctx.log().info("ECE graph #{}: {} nodes, {} edges, frame {}", accepted, shared->nodes.size(),
                      shared->edges.size(), shared->frame_id);
-      if (!settings.pddl_dir.empty()) writePddl(ctx, settings, loaded.config->model, *shared, accepted);
+      if (!settings.pddl_dir.empty()) writePddl(ctx, settings, loaded->model, *shared, accepted);
       store.accept(std::move(shared));
     }
     return 0;

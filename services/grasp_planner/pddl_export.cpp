@@ -1,10 +1,11 @@
 // PDDL 2.1 export of the symbolic grasp problem (Sec. 6.2.2, Alg. 8 line 7).
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/pddl_export.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -92,16 +93,11 @@ std::string exportPddlDomain() {
 )PDDL";
 }
 
-std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request,
-                              std::string* error) {
-  const auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    return std::string();
-  };
-  if (error) error->clear();
+Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& model, const GraspRequest& request) {
+  const auto fail = [](const std::string& why) { return Result<std::string>::fail(why); };
   if (graph.nodes.empty()) return fail("empty ECE graph: no nodes");
-  if (std::string v = validate(graph); !v.empty()) return fail("invalid ECE graph: " + v);
-  if (std::string v = validateRequest(model, request); !v.empty()) return fail("invalid request: " + v);
+  if (Status v = validate(graph); !v) return fail("invalid ECE graph: " + v.error());
+  if (Status v = validateRequest(model, request); !v) return fail("invalid request: " + v.error());
   const ObjectType& type = *model.objectType(request.object_type);
   const double factor = model.objectFactor(*model.endEffector(request.end_effector), type);
 
@@ -173,20 +169,46 @@ std::string exportPddlProblem(const EceGraph& graph, const GraspModel& model, co
   os << "    (= (grasp-score) 0)\n    (= (total-steps) 0))\n";
   os << "  (:goal (and (object-grasped) (>= (grasp-score) " << num(request.min_probability) << ")))\n";
   os << "  (:metric maximize (- (grasp-score) (* 0.0001 (total-steps)))))\n";
-  return os.str();
+  return Result<std::string>::ok(os.str());
 }
 
-std::string writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
-                           const GraspModel& model, const GraspRequest& request) {
-  std::string error;
-  const std::string problem = exportPddlProblem(graph, model, request, &error);
-  if (problem.empty()) return error;
-  for (const auto& [path, text] : {std::pair{domain_path, exportPddlDomain()}, std::pair{problem_path, problem}}) {
+Status writePddlFiles(const std::string& domain_path, const std::string& problem_path, const EceGraph& graph,
+                      const GraspModel& model, const GraspRequest& request) {
+  const Result<std::string> problem = exportPddlProblem(graph, model, request);
+  if (!problem) return problem.status();
+  for (const auto& [path, text] : {std::pair{domain_path, exportPddlDomain()}, std::pair{problem_path, *problem}}) {
     std::ofstream out(path);
     out << text;
-    if (!out) return path + ": cannot write";
+    if (!out) return Status::fail(path + ": cannot write");
   }
-  return {};
+  return Status::ok();
+}
+
+Result<PddlWrite> writePddlForGraph(const std::string& dir, const EceGraph& graph, const GraspModel& model,
+                                    const std::string& end_effector, std::uint64_t graph_number) {
+  namespace fs = std::filesystem;
+  std::set<std::string> types;
+  for (const EceNode& n : graph.nodes) {
+    if ((n.kind == EcKind::Pile || n.kind == EcKind::Object) && !n.object_type.empty()) types.insert(n.object_type);
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return Result<PddlWrite>::fail("cannot create " + dir + ": " + ec.message());
+  PddlWrite out;
+  for (const std::string& type : types) {
+    GraspRequest req;
+    req.object_type = type;
+    req.end_effector = end_effector;
+    const std::string problem =
+        (fs::path(dir) / ("problem_" + std::to_string(graph_number) + "_" + pddlName(type) + ".pddl")).string();
+    const Status s = writePddlFiles((fs::path(dir) / "domain.pddl").string(), problem, graph, model, req);
+    if (s) {
+      out.written.push_back(problem);
+    } else {
+      out.failed.push_back("object_type \"" + type + "\": " + s.error());
+    }
+  }
+  return Result<PddlWrite>::ok(std::move(out));
 }
 
 }  // namespace ece::grasp

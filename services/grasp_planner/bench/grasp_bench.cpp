@@ -13,6 +13,7 @@
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
 #include "common/core/paths.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "tests/support/child_process.hpp"
@@ -170,12 +171,12 @@ int main(int argc, char** argv) {
     }
     return runOverDds(dds, runs, cardinality);
   }
-  const ece::grasp::PlannerConfigLoad cfg = ece::grasp::loadPlannerConfig(model, hardware);
-  if (!cfg.config) {
-    std::fprintf(stderr, "grasp_bench: %s\n", cfg.error.c_str());
+  const ece::Result<ece::grasp::PlannerConfig> cfg = ece::grasp::loadPlannerConfig(model, hardware);
+  if (!cfg) {
+    std::fprintf(stderr, "grasp_bench: %s\n", cfg.error().c_str());
     return 1;
   }
-  const ece::grasp::GraspPlanner planner(*cfg.config);
+  const ece::grasp::GraspPlanner planner(*cfg);
   const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
   ece::grasp::GraspRequest request;  // light tennis ball, RBO Hand 2, best (Sec. 6.2.3)
   using Clock = std::chrono::steady_clock;
@@ -183,8 +184,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const ece::grasp::GraspPlanResult r = planner.plan(graph, request);
     const auto t1 = Clock::now();
-    std::string error;
-    const auto all = planner.enumerate(graph, request, &error);
+    const auto all = planner.enumerate(graph, request);
     const auto t2 = Clock::now();
     const double select_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const double search_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
         "\"success\":%s,\"strategy\":\"%s\",\"probability\":%.4f,\"steps\":%d,\"candidates\":%zu,\"modes\":%zu,"
         "\"select_ms\":%.6f,\"search_ms\":%.6f}\n",
         run, graph.nodes.size(), graph.edges.size(), r.success ? "true" : "false", r.strategy.describe().c_str(),
-        r.strategy.probability, r.strategy.stepCount(), all.size(), r.automaton.modes.size(), select_ms, search_ms);
+        r.strategy.probability, r.strategy.stepCount(), all ? all->size() : 0, r.automaton.modes.size(), select_ms, search_ms);
   }
   return 0;
 }

@@ -1,3 +1,4 @@
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
@@ -35,7 +36,7 @@ const HaControlSwitch& switchNamed(const HybridAutomaton& ha, const std::string&
 
 // Structure every generated automaton must have.
 void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
-  ASSERT_EQ(validate(ha), "");
+  ASSERT_TRUE(validate(ha)) << validate(ha).error();
   ASSERT_NE(ha.findMode("safety_stop"), nullptr);
   EXPECT_TRUE(ha.switchesFrom("safety_stop").empty());
   for (const HaControlMode& m : ha.modes) {

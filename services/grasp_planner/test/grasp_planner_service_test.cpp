@@ -3,6 +3,7 @@
 // (ECE_DOMAIN_BASE + n, within 60-79) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 #include "tests/support/service_process.hpp"
@@ -30,8 +31,8 @@ std::unique_ptr<ChildProcess> startService(int domain, const std::string& name, 
 ece::grasp::PlannerConfig plannerConfig() {
   const std::string dir = ece::grasp::test::configDir();
   auto c = ece::grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
-  EXPECT_TRUE(c.config) << c.error;
-  return *c.config;
+  EXPECT_TRUE(c) << c.error();
+  return *c;
 }
 
 ece::msg::GraspRequest defaultRequest() { return ece::grasp::toMsg(ece::grasp::GraspRequest{}); }

@@ -1,3 +1,4 @@
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
@@ -115,14 +116,15 @@ TEST_F(Search, EdgeGraspForFlatObjects) {
   g.nodes.push_back(test::makeNode("E", EcKind::Edge, {0.5, 0, 0}, {0.02, 0.5, 0.02}));
   connect(g, "S", "E");
   connect(g, "P", "E");
-  const std::vector<GraspStrategy> all = planner.enumerate(g, request, nullptr);
+  const std::vector<GraspStrategy> all = planner.enumerate(g, request).value();
   bool edge = false;
   for (const GraspStrategy& s : all) edge |= s.kind == StrategyKind::Edge;
   EXPECT_TRUE(edge);
   // A round object is never edge-grasped.
   request.object_type = "tennis_ball_60g";
   g.nodes[1].object_type = "tennis_ball_60g";
-  for (const GraspStrategy& s : planner.enumerate(g, request, nullptr)) EXPECT_NE(s.kind, StrategyKind::Edge);
+  const std::vector<GraspStrategy> round = planner.enumerate(g, request).value();
+  for (const GraspStrategy& s : round) EXPECT_NE(s.kind, StrategyKind::Edge);
 }
 
 TEST_F(Search, StartNodeShortensThePlan) {
@@ -218,7 +220,7 @@ TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
 
 TEST_F(Search, BinPickingGraphOfFig614) {
   const EceGraph g = makeBinPickingGraph(10);
-  EXPECT_EQ(validate(g), "");
+  EXPECT_TRUE(validate(g)) << validate(g).error();
   EXPECT_EQ(g.nodes.size(), 10u);  // S, W0-3, C0-3, P
   const auto P = *g.find("P");
   EXPECT_TRUE(g.hasEdge(P, *g.find("W0")));
@@ -276,7 +278,7 @@ TEST_F(Search, BadInputNamesTheProblem) {
   EXPECT_EQ(planner.plan(isolated, request).error,
             "no graspable node: no ECE sequence from free space reaches a grasp of P with non-zero probability");
 
-  // The shovel cannot take apples at all (size, Fig. 6.13).
+  // The shovel cannot take apples at all (no object factor for them, Fig. 6.10).
   GraspRequest apple = request;
   apple.object_type = "apple";
   apple.end_effector = "shovel";

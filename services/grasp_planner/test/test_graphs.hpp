@@ -2,7 +2,8 @@
 // Hand-built ECE graphs whose right answer is known (edges set explicitly, not by
 // buildEdges, so each test controls connectivity exactly).
 
-#include "services/grasp_planner/grasp_planner.hpp"
+#include "common/ece_graph/ece_graph.hpp"
+#include "services/grasp_planner/config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +14,9 @@ namespace ece::grasp::test {
 inline std::string configDir() { return std::string(ECE_SOURCE_DIR) + "/services/grasp_planner/config"; }
 
 inline PlannerConfig defaultConfig() {
-  PlannerConfigLoad c = loadPlannerConfig(configDir() + "/grasp_model.yaml", configDir() + "/hardware.yaml");
-  EXPECT_TRUE(c.config.has_value()) << c.error;
-  return c.config ? *c.config : PlannerConfig{};
+  Result<PlannerConfig> c = loadPlannerConfig(configDir() + "/grasp_model.yaml", configDir() + "/hardware.yaml");
+  EXPECT_TRUE(c) << c.error();
+  return c ? *c : PlannerConfig{};
 }
 
 inline std::vector<int> allYaws() {

@@ -1,7 +1,8 @@
 // Grasp request / strategy / plan conversions, on the planner's own output for the
 // bin-picking graph of Fig. 6.14.
-#include "services/grasp_planner/wire.hpp"
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
+#include "services/grasp_planner/wire.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,9 +20,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 grasp::PlannerConfig plannerConfig() {
   const std::string dir = ece::grasp::test::configDir();
-  grasp::PlannerConfigLoad c = grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
-  EXPECT_TRUE(c.config) << c.error;
-  return c.config ? *c.config : grasp::PlannerConfig{};
+  ece::Result<grasp::PlannerConfig> c = grasp::loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml");
+  EXPECT_TRUE(c) << c.error();
+  return c ? *c : grasp::PlannerConfig{};
 }
 
 void expectStrategyEq(const grasp::GraspStrategy& a, const grasp::GraspStrategy& b) {
@@ -101,10 +102,9 @@ TEST(ConvertGrasp, RequestRejectsBadFields) {
 TEST(ConvertGrasp, StrategiesOfTheBinGraphRoundTrip) {
   const grasp::GraspPlanner planner(plannerConfig());
   const EceGraph graph = grasp::makeBinPickingGraph(10);
-  std::string error;
-  const auto all = planner.enumerate(graph, grasp::GraspRequest{}, &error);
-  ASSERT_FALSE(all.empty()) << error;
-  for (const grasp::GraspStrategy& s : all) {
+  const auto all = planner.enumerate(graph, grasp::GraspRequest{});
+  ASSERT_TRUE(all) << all.error();
+  for (const grasp::GraspStrategy& s : *all) {
     SCOPED_TRACE(s.describe());
     const ece::msg::GraspStrategy m = toMsg(s);
     ASSERT_EQ(m.steps().size(), s.steps.size());

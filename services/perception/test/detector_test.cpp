@@ -119,7 +119,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   const Result r = det.detect(*in.cloud);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::EceGraph& g = *r.graph;
-  EXPECT_EQ(ece::validate(g), "");
+  EXPECT_TRUE(ece::validate(g)) << ece::validate(g).error();
   EXPECT_EQ(g.frame_id, "world");
   EXPECT_EQ(g.stamp_ns, in.cloud->stamp_ns);
   EXPECT_EQ(count(g, ece::EcKind::Surface), 1);

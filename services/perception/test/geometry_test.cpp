@@ -105,7 +105,7 @@ TEST(Geometry, GraphOfABinWithAPileInACorner) {
   g.clusters.push_back(pile);
   const GraphParams p;
   const ece::EceGraph graph = buildGraph(g, p);
-  EXPECT_EQ(ece::validate(graph), "");
+  EXPECT_TRUE(ece::validate(graph)) << ece::validate(graph).error();
   ASSERT_EQ(graph.nodes.size(), 1u + 4 + 4 + 1);
   const auto s = *graph.find("surface"), pl = *graph.find("pile_0");
   EXPECT_EQ(graph.nodes[pl].kind, ece::EcKind::Pile);
