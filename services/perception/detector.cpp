@@ -339,10 +339,10 @@ void sortClusters(std::vector<ObjectCluster>& c) {
 struct Detector::Impl {
   DetectorConfig cfg;
 
-  Result run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const;
+  Detection run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const;
   bool estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why) const;
-  void general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Result& r) const;
-  void knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Result& r) const;
+  void general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const;
+  void knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Detection& r) const;
 };
 
 Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
@@ -370,14 +370,14 @@ Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 const DetectorConfig& Detector::config() const { return impl_->cfg; }
 
-Result Detector::detect(const ece::PointCloud& cloud, const DetectOptions& options) const {
+Detection Detector::detect(const ece::PointCloud& cloud, const DetectOptions& options) const {
   const DetectorConfig& cfg = impl_->cfg;
   if (cfg.gravity == DetectorConfig::Gravity::Scene) return impl_->run(cloud, Eigen::Isometry3d::Identity(), options);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (cloud.frame_id != cfg.world_frame) {
     const auto it = cfg.frames.find(cloud.frame_id);
     if (it == cfg.frames.end()) {
-      Result r;
+      Detection r;
       r.error = DetectError::UnknownFrame;
       r.reason = "unknown frame_id '" + cloud.frame_id + "': not the world frame '" + cfg.world_frame +
                  "' and not listed under frames in the perception config";
@@ -389,13 +389,13 @@ Result Detector::detect(const ece::PointCloud& cloud, const DetectOptions& optio
   return impl_->run(cloud, X, options);
 }
 
-Result Detector::detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options) const {
+Detection Detector::detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options) const {
   return impl_->run(cloud, X_W_sensor, options);
 }
 
-Result Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const {
+Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const {
   const auto t0 = Clock::now();
-  Result r;
+  Detection r;
   r.input_points = cloud.size();
   Eigen::Isometry3d X_WS = X_WS_in;
   if (cloud.points.size() != std::size_t(cloud.width) * cloud.height) {
@@ -459,7 +459,7 @@ bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d&
   return false;
 }
 
-void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Result& r) const {
+void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const {
   const double thr = cfg.plane_distance_m;
   std::vector<int> all(pts.size());
   std::iota(all.begin(), all.end(), 0);
@@ -661,7 +661,7 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
 // Sec. 7.2.2 task-tailored detector: the bin's geometry is known, only its pose is measured
 // from two perpendicular vertical planes (two of its walls); the graph is the predefined
 // bin graph (Fig. 6.14): surface, four walls, four corners, the pile.
-void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Result& r) const {
+void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Detection& r) const {
   const KnownBinConfig& kb = cfg.known_bin;
   const Points pts = prepare(cloud, X_WS, kb.stride, cfg);
   r.used_points = pts.size();

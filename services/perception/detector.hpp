@@ -7,7 +7,7 @@
 //   Detector det(cfg);
 //   DecodeResult in = decodePointCloud2(msg_fields);     // common/pointcloud
 //   if (!in.ok()) -> report in.error
-//   Result r = det.detect(*in.cloud);                   // thread-safe: const, no shared state
+//   Detection r = det.detect(*in.cloud);                // thread-safe: const, no shared state
 //   if (r.ok()) publish(*r.graph); else report(r.reason);  // r.error says which failure
 //
 // Frames: the cloud's frame_id is looked up in cfg.frames (X_W<frame>, world z up); the world
@@ -103,7 +103,8 @@ struct DetectOptions {
   std::optional<std::string> object_type;
 };
 
-struct Result {
+// What detect() found: the graph and its geometry, or why there is none (error, reason).
+struct Detection {
   DetectError error = DetectError::None;
   std::string reason;                 // human-readable, empty on success
   std::optional<ece::EceGraph> graph;  // set whenever a support surface was found
@@ -123,9 +124,9 @@ class Detector {
 
   const DetectorConfig& config() const;
   // Cloud in a frame listed in config().frames (or the world frame).
-  Result detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
+  Detection detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
   // Cloud with an explicit sensor pose (ignores frame_id).
-  Result detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
+  Detection detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
 
  private:
   struct Impl;

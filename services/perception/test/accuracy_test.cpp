@@ -65,7 +65,7 @@ Eval evaluate(std::uint64_t seed, const Detector& det) {
   const ece::PointCloud cloud = ece::render::renderCloud(scene);
   DetectOptions opt;  // the order names the object type (Table 6.1) for the cardinality estimate
   if (!gt.piles.empty()) opt.object_type = ece::render::objectSpec(gt.piles.front().type).name;
-  const Result r = det.detect(cloud, scene.camera.X_WC, opt);
+  const Detection r = det.detect(cloud, scene.camera.X_WC, opt);
   Eval e;
   if (!r.graph) {
     failIf(e, true, std::string("no graph: ") + r.reason);

@@ -59,7 +59,7 @@ TEST(Detector, BadInputGivesAClearErrorAndNoGraph) {
   const Detector det(DetectorConfig{});
   ece::PointCloud empty;
   empty.frame_id = "world";
-  Result r = det.detect(empty);
+  Detection r = det.detect(empty);
   EXPECT_EQ(r.error, DetectError::EmptyCloud);
   EXPECT_EQ(r.reason, "empty cloud");
   EXPECT_FALSE(r.graph);
@@ -94,7 +94,7 @@ TEST(Detector, NoSupportSurface) {
   w.height = 2;
   s.walls.push_back(w);
   s.camera.X_WC = ece::render::lookAt({0, -1, 1}, {0, 0, 1});
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoSupportSurface);
   EXPECT_NE(r.reason.find("no support surface"), std::string::npos) << r.reason;
 }
@@ -102,7 +102,7 @@ TEST(Detector, NoSupportSurface) {
 TEST(Detector, EmptyBinHasAGraphButNoObject) {
   ece::render::Scene s = ece::render::defaultBinScene();
   s.objects.clear();
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoObject) << r.reason;
   ASSERT_TRUE(r.graph);
   EXPECT_EQ(count(*r.graph, ece::EcKind::Wall), 4);
@@ -116,7 +116,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   const ece::DecodeResult in = ece::decodePointCloud2(msg);
   ASSERT_TRUE(in.ok()) << in.error;
   const Detector det(loadDetectorConfig(kConfig));
-  const Result r = det.detect(*in.cloud);
+  const Detection r = det.detect(*in.cloud);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::EceGraph& g = *r.graph;
   EXPECT_EQ(ece::validate(g), "");
@@ -156,7 +156,7 @@ TEST(Detector, TableAgainstAWall) {
   const ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml");
   DetectOptions opt;
   opt.object_type = "cube";
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::render::GroundTruth gt = ece::render::groundTruth(s);
   EXPECT_NEAR(r.geometry.support.height(), 0.72, 0.005);
@@ -190,7 +190,7 @@ TEST(Detector, OutsideCornerOnATable) {
   s.walls = {a, b};
   s.noise = {0.001, 0.0, 0.01, 3};
   s.camera.X_WC = ece::render::lookAt({-0.35, -0.45, 1.9}, {0.0, 0.0, 0.72});
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   ASSERT_TRUE(r.graph) << r.reason;
   ASSERT_GE(r.geometry.walls.size(), 2u);
   bool found = false;
@@ -207,7 +207,7 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
     for (auto& o : s.objects) o.X_WO = X * o.X_WO;
     DetectorConfig cfg;
     cfg.known_bin.enabled = true;
-    const Result r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
+    const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
     ASSERT_TRUE(r.ok()) << yaw_deg << ": " << r.reason;
     const SupportSurface& S = r.geometry.support;
     EXPECT_LT((S.X_WS.translation() - s.bins[0].X_WB.translation()).norm(), 0.005) << yaw_deg;
@@ -226,7 +226,7 @@ TEST(Detector, KnownBinWithoutBinFails) {
   DetectorConfig cfg;
   cfg.known_bin.enabled = true;
   cfg.known_bin.floor_height_m = 0.72;
-  const Result r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoBin);
   EXPECT_NE(r.reason.find("known bin:"), std::string::npos) << r.reason;
 }

@@ -34,7 +34,7 @@ TEST(DepthImage, PngMillimetresRoundTripAndDetect) {
   EXPECT_GT(checked, 2000u);
   DetectorConfig cfg;
   cfg.frames["camera_depth_optical_frame"] = s.camera.X_WC;
-  const Result r = Detector(cfg).detect(c);
+  const Detection r = Detector(cfg).detect(c);
   EXPECT_TRUE(r.ok()) << r.reason;
   ASSERT_TRUE(r.graph);
   EXPECT_EQ(r.graph->nodes.size(), 10u);

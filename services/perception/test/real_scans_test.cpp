@@ -15,7 +15,7 @@ namespace {
 const std::string kData = std::string(ECE_SHARED_DIR) + "/data/pointclouds/";
 
 struct Scan {
-  Result result;
+  Detection result;
   Eigen::Vector3d normal_sensor;  // support normal in the sensor frame
   double distance_m = 0;          // sensor to support plane
   int count(ece::EcKind k) const {

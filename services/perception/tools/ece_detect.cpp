@@ -28,7 +28,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 // Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
 // object/pile boxes, yellow along convex edges.
-void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Result& r,
+void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Detection& r,
                   const ece::perception::DetectorConfig& cfg) {
   if (!cloud.organized()) throw std::runtime_error("--overlay needs an organized cloud (an image)");
   cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
     ece::perception::DetectOptions opt;
     if (!object_type.empty()) opt.object_type = object_type;
     if (cardinality > 0) opt.pile_cardinality = cardinality;
-    const ece::perception::Result r = det.detect(cloud, opt);
+    const ece::perception::Detection r = det.detect(cloud, opt);
     nlohmann::json out = r.graph ? nlohmann::json::parse(ece::perception::toJson(*r.graph)) : nlohmann::json::object();
     out["ok"] = r.ok();
     out["error"] = ece::perception::toString(r.error);

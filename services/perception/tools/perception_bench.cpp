@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     std::vector<double> t, tb, tc, tbc;
     for (int i = 0; i < runs; ++i) {
       const double c0 = threadCpuMs();
-      const ece::perception::Result r = det.detect(cloud, scene.camera.X_WC);
+      const ece::perception::Detection r = det.detect(cloud, scene.camera.X_WC);
       const double cpu = threadCpuMs() - c0;
       nlohmann::json j{{"run", i},
                        {"scene", name},
