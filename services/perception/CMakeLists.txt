@@ -6,7 +6,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 ece_library(ece_perception
   SOURCES detector.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
-  PUBLIC_LIBS ece_ece_graph ece_pointcloud Eigen3::Eigen
+  PUBLIC_LIBS ece_core ece_ece_graph ece_pointcloud Eigen3::Eigen
   PRIVATE_LIBS ece_render pcl_common pcl_io pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_segmentation
                opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
 # PCL/OpenCV/Boost headers warn under -Wpedantic -Wshadow: include them as system headers.

@@ -1,65 +1,56 @@
+#include "common/core/file.hpp"
+#include "common/core/pose.hpp"
+#include "common/core/yaml.hpp"
 #include "services/perception/detector.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace ece::perception {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-[[noreturn]] void bad(const std::string& key, const std::string& what) { throw ConfigError(key + ": " + what); }
+[[noreturn]] void bad(const std::string& key, const std::string& what) { ece::yaml::fail(key, what); }
 
 // Reads parent[key] into v if present; the error names "section.key".
 template <typename T>
 void get(const YAML::Node& parent, const std::string& section, const char* key, T& v) {
-  const YAML::Node n = parent[key];
-  if (!n) return;
-  try {
-    v = n.as<T>();
-  } catch (const YAML::Exception&) {
-    bad(section + "." + key, "wrong type");
-  }
+  ece::yaml::read(parent, section, key, &v);
+}
+
+// Counts: ece::yaml reads ints; a count may not be negative.
+void get(const YAML::Node& parent, const std::string& section, const char* key, std::size_t& v) {
+  int n = 0;
+  if (!ece::yaml::read(parent, section, key, &n)) return;
+  if (n < 0) bad(ece::yaml::child(section, key), "must be >= 0");
+  v = std::size_t(n);
+}
+
+// A section of the file: absent, empty or a map.
+YAML::Node section(const YAML::Node& root, const char* key) {
+  YAML::Node n = root[key];
+  if (n && !n.IsNull() && !n.IsMap()) bad(key, "expected a map");
+  return n;
 }
 
 void positive(double v, const std::string& key) {
   if (!(v > 0) || !std::isfinite(v)) bad(key, "must be > 0");
 }
 
-Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key) {
-  if (!n.IsSequence() || n.size() != 3) bad(key, "expected [x, y, z]");
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) {
-    try {
-      v[i] = n[i].as<double>();
-    } catch (const YAML::Exception&) {
-      bad(key, "expected numbers");
-    }
-  }
-  return v;
-}
-
 Eigen::Isometry3d pose(const YAML::Node& n, const std::string& key) {
   if (!n.IsMap()) bad(key, "expected {xyz: [..], rpy_deg: [..]} or {xyz: [..], quat_wxyz: [..]}");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (n["xyz"]) X.translation() = vec3(n["xyz"], key + ".xyz");
+  if (n["xyz"]) X.translation() = ece::yaml::vector3(n["xyz"], key + ".xyz");
   if (n["rpy_deg"]) {
-    const Eigen::Vector3d r = vec3(n["rpy_deg"], key + ".rpy_deg") * kPi / 180;
-    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() = ece::rotationFromRpy(ece::yaml::vector3(n["rpy_deg"], key + ".rpy_deg") * kPi / 180);
   } else if (n["quat_wxyz"]) {
-    const YAML::Node q = n["quat_wxyz"];
-    if (!q.IsSequence() || q.size() != 4) bad(key + ".quat_wxyz", "expected [w, x, y, z]");
-    Eigen::Quaterniond qq(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(), q[3].as<double>());
+    const std::vector<double> q = ece::yaml::numbers(n["quat_wxyz"], key + ".quat_wxyz", 4);
+    Eigen::Quaterniond qq(q[0], q[1], q[2], q[3]);
     if (qq.norm() < 1e-9) bad(key + ".quat_wxyz", "zero quaternion");
     X.linear() = qq.normalized().toRotationMatrix();
   } else if (n["look_at"]) {
     // Optical frame looking from xyz at the target (z forward, x right, y down).
-    const Eigen::Vector3d target = vec3(n["look_at"], key + ".look_at");
+    const Eigen::Vector3d target = ece::yaml::vector3(n["look_at"], key + ".look_at");
     const Eigen::Vector3d z = (target - X.translation()).normalized();
     Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
     if (x.norm() < 1e-6) x = z.cross(Eigen::Vector3d::UnitY());
@@ -71,46 +62,38 @@ Eigen::Isometry3d pose(const YAML::Node& n, const std::string& key) {
   return X;
 }
 
-}  // namespace
-
-DetectorConfig parseDetectorConfig(const std::string& text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string("perception config YAML: ") + e.what());
-  }
+DetectorConfig parse(const YAML::Node& root) {
   DetectorConfig c;
   if (root.IsNull()) return c;
-  if (!root.IsMap()) throw ConfigError("perception config: expected a map at the top level");
+  if (!root.IsMap()) bad("perception config", "expected a map at the top level");
   get(root, "", "world_frame", c.world_frame);
   if (const YAML::Node f = root["frames"]) {
     if (!f.IsMap()) bad("frames", "expected a map frame_id -> pose");
     for (const auto& kv : f) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = ece::yaml::text(kv.first, "frames");
       c.frames[name] = pose(kv.second, "frames." + name);
     }
   }
   if (root["gravity"]) {
-    const std::string g = root["gravity"].as<std::string>();
+    const std::string g = ece::yaml::text(root["gravity"], "gravity");
     if (g == "frame") c.gravity = DetectorConfig::Gravity::Frame;
     else if (g == "scene") c.gravity = DetectorConfig::Gravity::Scene;
     else bad("gravity", "'" + g + "' is not 'frame' or 'scene'");
   }
-  if (root["up_hint"]) c.up_hint = vec3(root["up_hint"], "up_hint");
+  if (root["up_hint"]) c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");
   if (c.up_hint.norm() < 1e-9) bad("up_hint", "zero vector");
-  if (const YAML::Node n = root["input"]) {
+  if (const YAML::Node n = section(root, "input")) {
     get(n, "input", "organized_stride", c.organized_stride);
     get(n, "input", "voxel_leaf_m", c.voxel_leaf_m);
     get(n, "input", "max_range_m", c.max_range_m);
-    if (n["crop_min"]) c.crop_min_W = vec3(n["crop_min"], "input.crop_min");
-    if (n["crop_max"]) c.crop_max_W = vec3(n["crop_max"], "input.crop_max");
+    if (n["crop_min"]) c.crop_min_W = ece::yaml::vector3(n["crop_min"], "input.crop_min");
+    if (n["crop_max"]) c.crop_max_W = ece::yaml::vector3(n["crop_max"], "input.crop_max");
     if (c.organized_stride < 1) bad("input.organized_stride", "must be >= 1");
     if (c.voxel_leaf_m < 0) bad("input.voxel_leaf_m", "must be >= 0");
     positive(c.max_range_m, "input.max_range_m");
     if ((c.crop_min_W.array() >= c.crop_max_W.array()).any()) bad("input.crop_min", "must be below crop_max in every axis");
   }
-  if (const YAML::Node n = root["planes"]) {
+  if (const YAML::Node n = section(root, "planes")) {
     const std::string s = "planes";
     get(n, s, "ransac_points", c.ransac_points);
     get(n, s, "ransac_iterations", c.ransac_iterations);
@@ -136,7 +119,7 @@ DetectorConfig parseDetectorConfig(const std::string& text) {
     if (c.ransac_points < 10) bad("planes.ransac_points", "must be >= 10");
     if (c.ransac_iterations < 1) bad("planes.ransac_iterations", "must be >= 1");
   }
-  if (const YAML::Node n = root["objects"]) {
+  if (const YAML::Node n = section(root, "objects")) {
     const std::string s = "objects";
     get(n, s, "min_height_m", c.object_min_height_m);
     get(n, s, "max_height_m", c.max_object_height_m);
@@ -150,7 +133,7 @@ DetectorConfig parseDetectorConfig(const std::string& text) {
     positive(c.heightmap_cell_m, "objects.heightmap_cell_m");
     if (c.pile_cardinality < 0) bad("objects.pile_cardinality", "must be >= 0 (0 = estimate)");
   }
-  if (const YAML::Node n = root["graph"]) {
+  if (const YAML::Node n = section(root, "graph")) {
     const std::string s = "graph";
     get(n, s, "hand_width_m", c.graph.hand.hand_width_m);
     get(n, s, "finger_length_m", c.graph.hand.finger_length_m);
@@ -165,15 +148,14 @@ DetectorConfig parseDetectorConfig(const std::string& text) {
     if (c.graph.orientation_step_deg <= 0 || 360 % c.graph.orientation_step_deg != 0)
       bad("graph.orientation_step_deg", "must divide 360");
   }
-  if (const YAML::Node n = root["known_bin"]) {
+  if (const YAML::Node n = section(root, "known_bin")) {
     const std::string s = "known_bin";
     KnownBinConfig& k = c.known_bin;
     get(n, s, "enabled", k.enabled);
     if (n["inner_size"]) {
-      const YAML::Node v = n["inner_size"];
-      if (!v.IsSequence() || v.size() != 2) bad("known_bin.inner_size", "expected [length, width]");
-      k.inner_length_m = v[0].as<double>();
-      k.inner_width_m = v[1].as<double>();
+      const std::vector<double> v = ece::yaml::numbers(n["inner_size"], "known_bin.inner_size", 2);  // [length, width]
+      k.inner_length_m = v[0];
+      k.inner_width_m = v[1];
       if (!(k.inner_length_m >= k.inner_width_m && k.inner_width_m > 0)) bad("known_bin.inner_size", "need length >= width > 0");
     }
     get(n, s, "wall_height_m", k.wall_height_m);
@@ -186,15 +168,18 @@ DetectorConfig parseDetectorConfig(const std::string& text) {
   return c;
 }
 
+}  // namespace
+
+DetectorConfig parseDetectorConfig(const std::string& text) { return parse(ece::yaml::load(text, "perception config")); }
+
 DetectorConfig loadDetectorConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot open perception config '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const ece::Result<std::string> text = ece::readFile(path);
+  if (!text) throw ece::Error(text.error());
+  const YAML::Node root = ece::yaml::load(*text, path);
   try {
-    return parseDetectorConfig(ss.str());
-  } catch (const ConfigError& e) {
-    throw ConfigError(path + ": " + e.what());
+    return parse(root);
+  } catch (const ece::Error& e) {
+    throw ece::Error(path + ": " + e.what());
   }
 }
 

@@ -347,7 +347,7 @@ struct Detector::Impl {
 
 Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
   auto need = [](bool ok, const char* what) {
-    if (!ok) throw ConfigError(what);
+    if (!ok) throw ece::Error(what);
   };
   need(config.organized_stride >= 1, "input.organized_stride: must be >= 1");
   need(config.plane_distance_m > 0, "planes.distance_m: must be > 0");

@@ -17,6 +17,7 @@
 // (cfg.known_bin.enabled: only the bin pose from two perpendicular walls, then the
 // predefined bin graph; Sec. 7.2.2's task-tailored detector).
 
+#include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
 #include "common/pointcloud/point_cloud.hpp"
 #include "services/perception/geometry.hpp"
@@ -26,14 +27,9 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 namespace ece::perception {
-
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct KnownBinConfig {
   bool enabled = false;
@@ -91,7 +87,8 @@ struct DetectorConfig {
   KnownBinConfig known_bin;
 };
 
-// Throws ConfigError naming the key ("planes.plane_distance_m: must be > 0").
+// Throw ece::Error naming the key ("planes.distance_m: must be > 0"); loadDetectorConfig
+// puts the file name first.
 DetectorConfig parseDetectorConfig(const std::string& yaml_text);
 DetectorConfig loadDetectorConfig(const std::string& path);
 
@@ -117,7 +114,7 @@ struct Detection {
 
 class Detector {
  public:
-  explicit Detector(DetectorConfig config);  // throws ConfigError on inconsistent values
+  explicit Detector(DetectorConfig config);  // throws ece::Error on inconsistent values
   ~Detector();
   Detector(Detector&&) noexcept;
   Detector& operator=(Detector&&) noexcept;

@@ -38,21 +38,23 @@ TEST(Detector, ConfigErrorsNameTheKey) {
   auto msg = [](const std::string& y) {
     try {
       parseDetectorConfig(y);
-    } catch (const ConfigError& e) {
+    } catch (const ece::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
   EXPECT_EQ(msg("planes: {distance_m: -1}"), "planes.distance_m: must be > 0");
-  EXPECT_EQ(msg("planes: {distance_m: abc}"), "planes.distance_m: wrong type");
+  EXPECT_EQ(msg("planes: {distance_m: abc}"), "planes.distance_m: expected a number, got 'abc'");
+  EXPECT_EQ(msg("planes: {min_wall_points: -3}"), "planes.min_wall_points: must be >= 0");
+  EXPECT_EQ(msg("planes: 5"), "planes: expected a map");
   EXPECT_EQ(msg("gravity: sideways"), "gravity: 'sideways' is not 'frame' or 'scene'");
   EXPECT_EQ(msg("graph: {orientation_step_deg: 7}"), "graph.orientation_step_deg: must divide 360");
-  EXPECT_EQ(msg("frames: {cam: {xyz: [1, 2]}}"), "frames.cam.xyz: expected [x, y, z]");
+  EXPECT_EQ(msg("frames: {cam: {xyz: [1, 2]}}"), "frames.cam.xyz: expected 3 numbers, got 2");
   EXPECT_EQ(msg("known_bin: {inner_size: [0.3, 0.5]}"), "known_bin.inner_size: need length >= width > 0");
-  EXPECT_THROW(loadDetectorConfig("/nonexistent.yaml"), ConfigError);
+  EXPECT_THROW(loadDetectorConfig("/nonexistent.yaml"), ece::Error);
   DetectorConfig bad;
   bad.object_type = "banana";
-  EXPECT_THROW(Detector{bad}, ConfigError);
+  EXPECT_THROW(Detector{bad}, ece::Error);
 }
 
 TEST(Detector, BadInputGivesAClearErrorAndNoGraph) {
