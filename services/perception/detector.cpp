@@ -2,7 +2,7 @@
 // voxel grid, the RANSAC baseline); pcd_io.cpp holds the PCD reader for the tool.
 #include "services/perception/detector.hpp"
 
-#include "common/render/object_catalog.hpp"
+#include "common/core/object_catalog.hpp"
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -286,7 +286,7 @@ ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const 
   }
   for (const auto& [k, v] : cells) c.volume_m3 += v * cell * cell;
   c.object_type = opt.object_type.value_or(cfg.object_type);
-  const auto type = ece::render::objectTypeFromString(c.object_type);
+  const auto type = ece::objectTypeFromString(c.object_type);
   if (opt.pile_cardinality) {
     c.cardinality = *opt.pile_cardinality;
   } else if (cfg.pile_cardinality > 0) {
@@ -294,9 +294,9 @@ ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const 
   } else if (type) {
     // Height-map volume of one resting object: a spheroid shows its upper half over a
     // cylinder of its lower half's height, (5/3) pi a^2 c; a cylinder or cube its full volume.
-    const ece::render::ObjectSpec& spec = ece::render::objectSpec(*type);
-    const double one = spec.shape == ece::render::Shape::Spheroid ? 5.0 / 3.0 * kPi * spec.radius_m * spec.radius_m * spec.half_height_m
-                                                                  : spec.volume_m3();
+    const ece::ObjectSpec& spec = ece::objectSpec(*type);
+    const double one = spec.shape == ece::ObjectShape::kSpheroid ? 5.0 / 3.0 * kPi * spec.radius_m * spec.radius_m * spec.half_height_m
+                                                                 : spec.volume_m3();
     c.cardinality = std::max(1, int(std::lround(c.volume_m3 / one)));
   }
   return c;
@@ -346,7 +346,7 @@ struct Detector::Impl {
 };
 
 Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
-  auto need = [](bool ok, const char* what) {
+  auto need = [](bool ok, const std::string& what) {
     if (!ok) throw ece::Error(what);
   };
   need(config.organized_stride >= 1, "input.organized_stride: must be >= 1");
@@ -361,8 +361,8 @@ Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
   need(config.known_bin.stride >= 1 && config.known_bin.pile_stride >= 1, "known_bin.stride/pile_stride: must be >= 1");
   need(config.known_bin.inner_length_m >= config.known_bin.inner_width_m && config.known_bin.inner_width_m > 0,
        "known_bin.inner_size: length >= width > 0");
-  need(ece::render::objectTypeFromString(config.object_type).has_value() || config.pile_cardinality > 0,
-       "objects.object_type: unknown Table 6.1 type (tennis_ball_60g, cylinder, cube, apple, lime_net_bag) and no pile_cardinality given");
+  need(ece::objectTypeFromString(config.object_type).has_value() || config.pile_cardinality > 0,
+       "objects.object_type: unknown Table 6.1 type (" + ece::objectTypeNames() + ") and no pile_cardinality given");
   impl_->cfg = std::move(config);
 }
 Detector::~Detector() = default;

@@ -6,6 +6,7 @@
 // looked up under `frames:` in the config; when it is not there the tool estimates gravity
 // from the scene (gravity: scene), as recorded scans carry no extrinsics.
 // Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config.
+#include "common/core/object_catalog.hpp"
 #include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
 #include "services/perception/graph_json.hpp"
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
   app.add_option("--fy", K.fy, "depth image focal length y [px]");
   app.add_option("--cx", K.cx, "depth image principal point x [px]");
   app.add_option("--cy", K.cy, "depth image principal point y [px]");
-  app.add_option("--object-type", object_type, "Table 6.1 type of the order (tennis_ball_60g, cylinder, cube, apple, lime_net_bag)");
+  app.add_option("--object-type", object_type, "Table 6.1 type of the order (" + ece::objectTypeNames() + ")");
   app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)");
   std::vector<double> up_hint;
   app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")->expected(3);
