@@ -1,13 +1,14 @@
-# ece_perception: EC detection -> ECE graph (no DDS). PCL is confined to detector.cpp and
-# pcd_io.cpp (and only the PCL components used, not PCL_LIBRARIES, which drags in VTK);
-# OpenCV to depth_image.cpp and the tool's overlay. Object sizes come from ece_core's
-# catalog: the production library does not link the simulated camera (ece_render); only
-# the tests and perception_bench do, to render scenes.
+# ece_perception: EC detection -> ECE graph (no DDS). PCL is confined to the detector's
+# translation units (detector*.cpp) and pcd_io.cpp, and only the PCL components used, not
+# PCL_LIBRARIES, which drags in VTK; OpenCV to depth_image.cpp and the tool's overlay.
+# Object sizes come from ece_core's catalog: the production library does not link the
+# simulated camera (ece_render); only the tests and perception_bench do, to render scenes.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters search kdtree sample_consensus segmentation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 ece_library(ece_perception
-  SOURCES detector.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
+  SOURCES detector.cpp detector_planes.cpp detector_support.cpp detector_walls.cpp detector_objects.cpp
+          detector_known_bin.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
   PUBLIC_LIBS ece_core ece_ece_graph ece_pointcloud Eigen3::Eigen
   PRIVATE_LIBS pcl_common pcl_io pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_segmentation
                opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
