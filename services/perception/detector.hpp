@@ -7,7 +7,7 @@
 //   Detector det(cfg);
 //   DecodeResult in = decodePointCloud2(msg_fields);     // common/pointcloud
 //   if (!in.ok()) -> report in.error
-//   Result r = det.detect(*in.cloud);                   // thread-safe: const, no shared state
+//   Detection r = det.detect(*in.cloud);                // thread-safe: const, no shared state
 //   if (r.ok()) publish(*r.graph); else report(r.reason);  // r.error says which failure
 //
 // Frames: the cloud's frame_id is looked up in cfg.frames (X_W<frame>, world z up); the world
@@ -17,6 +17,7 @@
 // (cfg.known_bin.enabled: only the bin pose from two perpendicular walls, then the
 // predefined bin graph; Sec. 7.2.2's task-tailored detector).
 
+#include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
 #include "common/pointcloud/point_cloud.hpp"
 #include "services/perception/geometry.hpp"
@@ -26,14 +27,9 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 namespace ece::perception {
-
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct KnownBinConfig {
   bool enabled = false;
@@ -91,7 +87,8 @@ struct DetectorConfig {
   KnownBinConfig known_bin;
 };
 
-// Throws ConfigError naming the key ("planes.plane_distance_m: must be > 0").
+// Throw ece::Error naming the key ("planes.distance_m: must be > 0"); loadDetectorConfig
+// puts the file name first.
 DetectorConfig parseDetectorConfig(const std::string& yaml_text);
 DetectorConfig loadDetectorConfig(const std::string& path);
 
@@ -103,7 +100,8 @@ struct DetectOptions {
   std::optional<std::string> object_type;
 };
 
-struct Result {
+// What detect() found: the graph and its geometry, or why there is none (error, reason).
+struct Detection {
   DetectError error = DetectError::None;
   std::string reason;                 // human-readable, empty on success
   std::optional<ece::EceGraph> graph;  // set whenever a support surface was found
@@ -116,16 +114,16 @@ struct Result {
 
 class Detector {
  public:
-  explicit Detector(DetectorConfig config);  // throws ConfigError on inconsistent values
+  explicit Detector(DetectorConfig config);  // throws ece::Error on inconsistent values
   ~Detector();
   Detector(Detector&&) noexcept;
   Detector& operator=(Detector&&) noexcept;
 
   const DetectorConfig& config() const;
   // Cloud in a frame listed in config().frames (or the world frame).
-  Result detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
+  Detection detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
   // Cloud with an explicit sensor pose (ignores frame_id).
-  Result detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
+  Detection detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
 
  private:
   struct Impl;

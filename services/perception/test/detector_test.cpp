@@ -38,28 +38,30 @@ TEST(Detector, ConfigErrorsNameTheKey) {
   auto msg = [](const std::string& y) {
     try {
       parseDetectorConfig(y);
-    } catch (const ConfigError& e) {
+    } catch (const ece::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
   EXPECT_EQ(msg("planes: {distance_m: -1}"), "planes.distance_m: must be > 0");
-  EXPECT_EQ(msg("planes: {distance_m: abc}"), "planes.distance_m: wrong type");
+  EXPECT_EQ(msg("planes: {distance_m: abc}"), "planes.distance_m: expected a number, got 'abc'");
+  EXPECT_EQ(msg("planes: {min_wall_points: -3}"), "planes.min_wall_points: must be >= 0");
+  EXPECT_EQ(msg("planes: 5"), "planes: expected a map");
   EXPECT_EQ(msg("gravity: sideways"), "gravity: 'sideways' is not 'frame' or 'scene'");
   EXPECT_EQ(msg("graph: {orientation_step_deg: 7}"), "graph.orientation_step_deg: must divide 360");
-  EXPECT_EQ(msg("frames: {cam: {xyz: [1, 2]}}"), "frames.cam.xyz: expected [x, y, z]");
+  EXPECT_EQ(msg("frames: {cam: {xyz: [1, 2]}}"), "frames.cam.xyz: expected 3 numbers, got 2");
   EXPECT_EQ(msg("known_bin: {inner_size: [0.3, 0.5]}"), "known_bin.inner_size: need length >= width > 0");
-  EXPECT_THROW(loadDetectorConfig("/nonexistent.yaml"), ConfigError);
+  EXPECT_THROW(loadDetectorConfig("/nonexistent.yaml"), ece::Error);
   DetectorConfig bad;
   bad.object_type = "banana";
-  EXPECT_THROW(Detector{bad}, ConfigError);
+  EXPECT_THROW(Detector{bad}, ece::Error);
 }
 
 TEST(Detector, BadInputGivesAClearErrorAndNoGraph) {
   const Detector det(DetectorConfig{});
   ece::PointCloud empty;
   empty.frame_id = "world";
-  Result r = det.detect(empty);
+  Detection r = det.detect(empty);
   EXPECT_EQ(r.error, DetectError::EmptyCloud);
   EXPECT_EQ(r.reason, "empty cloud");
   EXPECT_FALSE(r.graph);
@@ -94,7 +96,7 @@ TEST(Detector, NoSupportSurface) {
   w.height = 2;
   s.walls.push_back(w);
   s.camera.X_WC = ece::render::lookAt({0, -1, 1}, {0, 0, 1});
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoSupportSurface);
   EXPECT_NE(r.reason.find("no support surface"), std::string::npos) << r.reason;
 }
@@ -102,7 +104,7 @@ TEST(Detector, NoSupportSurface) {
 TEST(Detector, EmptyBinHasAGraphButNoObject) {
   ece::render::Scene s = ece::render::defaultBinScene();
   s.objects.clear();
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoObject) << r.reason;
   ASSERT_TRUE(r.graph);
   EXPECT_EQ(count(*r.graph, ece::EcKind::Wall), 4);
@@ -116,7 +118,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   const ece::DecodeResult in = ece::decodePointCloud2(msg);
   ASSERT_TRUE(in.ok()) << in.error;
   const Detector det(loadDetectorConfig(kConfig));
-  const Result r = det.detect(*in.cloud);
+  const Detection r = det.detect(*in.cloud);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::EceGraph& g = *r.graph;
   EXPECT_TRUE(ece::validate(g)) << ece::validate(g).error();
@@ -156,7 +158,7 @@ TEST(Detector, TableAgainstAWall) {
   const ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml").value();
   DetectOptions opt;
   opt.object_type = "cube";
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::render::GroundTruth gt = ece::render::groundTruth(s);
   EXPECT_NEAR(r.geometry.support.height(), 0.72, 0.005);
@@ -190,7 +192,7 @@ TEST(Detector, OutsideCornerOnATable) {
   s.walls = {a, b};
   s.noise = {0.001, 0.0, 0.01, 3};
   s.camera.X_WC = ece::render::lookAt({-0.35, -0.45, 1.9}, {0.0, 0.0, 0.72});
-  const Result r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
   ASSERT_TRUE(r.graph) << r.reason;
   ASSERT_GE(r.geometry.walls.size(), 2u);
   bool found = false;
@@ -207,7 +209,7 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
     for (auto& o : s.objects) o.X_WO = X * o.X_WO;
     DetectorConfig cfg;
     cfg.known_bin.enabled = true;
-    const Result r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
+    const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
     ASSERT_TRUE(r.ok()) << yaw_deg << ": " << r.reason;
     const SupportSurface& S = r.geometry.support;
     EXPECT_LT((S.X_WS.translation() - s.bins[0].X_WB.translation()).norm(), 0.005) << yaw_deg;
@@ -226,7 +228,7 @@ TEST(Detector, KnownBinWithoutBinFails) {
   DetectorConfig cfg;
   cfg.known_bin.enabled = true;
   cfg.known_bin.floor_height_m = 0.72;
-  const Result r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
   EXPECT_EQ(r.error, DetectError::NoBin);
   EXPECT_NE(r.reason.find("known bin:"), std::string::npos) << r.reason;
 }

@@ -1,6 +1,6 @@
 // The public PCL sample scans in shared/data/pointclouds (no extrinsics: gravity from the
 // scene with a per-sensor up hint). Expected values were measured once with this detector
-// and checked against the overlays (ece-detect --overlay): the table plane is found, its
+// and checked against the overlays (ece_detect --overlay): the table plane is found, its
 // pose in the sensor frame is stable to a few millimetres / a fraction of a degree.
 #include "services/perception/detector.hpp"
 
@@ -15,7 +15,7 @@ namespace {
 const std::string kData = std::string(ECE_SHARED_DIR) + "/data/pointclouds/";
 
 struct Scan {
-  Result result;
+  Detection result;
   Eigen::Vector3d normal_sensor;  // support normal in the sensor frame
   double distance_m = 0;          // sensor to support plane
   int count(ece::EcKind k) const {

@@ -1,4 +1,4 @@
-// ece-detect FILE.pcd|depth.png [--config FILE] [--json] [--overlay out.png]
+// ece_detect FILE.pcd|depth.png [--config FILE] [--json] [--overlay out.png]
 //            [--fx F --fy F --cx C --cy C] [--object-type T] [--cardinality N] [--up-hint X Y Z]
 // Offline EC detection. Prints the ECE graph as JSON (nodes with "kind" among surface,
 // wall, corner, edge, pile, object) plus "ok", "error", "reason", "time_ms".
@@ -6,6 +6,7 @@
 // looked up under `frames:` in the config; when it is not there the tool estimates gravity
 // from the scene (gravity: scene), as recorded scans carry no extrinsics.
 // Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config.
+#include "common/core/object_catalog.hpp"
 #include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
 #include "services/perception/graph_json.hpp"
@@ -28,7 +29,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 // Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
 // object/pile boxes, yellow along convex edges.
-void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Result& r,
+void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Detection& r,
                   const ece::perception::DetectorConfig& cfg) {
   if (!cloud.organized()) throw std::runtime_error("--overlay needs an organized cloud (an image)");
   cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
@@ -73,7 +74,7 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ece-detect: environmental constraints and the ECE graph from a PCD file or a depth image"};
+  CLI::App app{"ece_detect: environmental constraints and the ECE graph from a PCD file or a depth image"};
   std::string input, config_file, overlay, object_type;
   bool json = false;
   int cardinality = 0;
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
   app.add_option("--fy", K.fy, "depth image focal length y [px]");
   app.add_option("--cx", K.cx, "depth image principal point x [px]");
   app.add_option("--cy", K.cy, "depth image principal point y [px]");
-  app.add_option("--object-type", object_type, "Table 6.1 type of the order (tennis_ball_60g, cylinder, cube, apple, lime_net_bag)");
+  app.add_option("--object-type", object_type, "Table 6.1 type of the order (" + ece::objectTypeNames() + ")");
   app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)");
   std::vector<double> up_hint;
   app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")->expected(3);
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
     ece::perception::DetectOptions opt;
     if (!object_type.empty()) opt.object_type = object_type;
     if (cardinality > 0) opt.pile_cardinality = cardinality;
-    const ece::perception::Result r = det.detect(cloud, opt);
+    const ece::perception::Detection r = det.detect(cloud, opt);
     nlohmann::json out = r.graph ? nlohmann::json::parse(ece::perception::toJson(*r.graph)) : nlohmann::json::object();
     out["ok"] = r.ok();
     out["error"] = ece::perception::toString(r.error);
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
     if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
     return r.ok() ? 0 : 2;
   } catch (const std::exception& e) {
-    std::cerr << "ece-detect: " << e.what() << "\n";
+    std::cerr << "ece_detect: " << e.what() << "\n";
     return 1;
   }
 }
