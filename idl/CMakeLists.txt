@@ -12,7 +12,6 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 find_program(IDLC idlc REQUIRED)
 
 set(ECE_IDL_FILES Common ros2 EceGraph Planning Grasp Execution Task Health Bench)
-set(ECE_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
 set(fast_dir ${CMAKE_BINARY_DIR}/gen/fastdds/ece/msg)
 set(cyc_dir ${CMAKE_BINARY_DIR}/gen/cyclonedds/ece/msg_c)
 file(MAKE_DIRECTORY ${fast_dir} ${cyc_dir})

@@ -420,8 +420,8 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   }
   result.strategy = *chosen;
   result.automaton = toHybridAutomaton(graph, result.strategy, request);
-  if (std::string v = validate(result.automaton); !v.empty()) {
-    result.error = "internal error: generated hybrid automaton is invalid: " + v;
+  if (Status v = validate(result.automaton); !v) {
+    result.error = "internal error: generated hybrid automaton is invalid: " + v.error();
     return result;
   }
   result.success = true;

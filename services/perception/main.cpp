@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     try {
       cfg = ece::perception::parseDetectorConfig(YAML::Dump(ctx.config().root()));
     } catch (const std::exception& e) {
-      throw ece::service::ConfigError(ctx.config().source() + ": " + e.what());
+      throw ece::Error(ctx.config().source() + ": " + e.what());
     }
     const ece::perception::Detector detector(cfg);
     auto& bus = ctx.participant();

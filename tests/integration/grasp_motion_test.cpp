@@ -2,6 +2,7 @@
 // strategy geometry, solved in-process by the motion planner (the service sends the same
 // requests over DDS).
 #include "services/grasp_planner/motion_feasibility.hpp"
+#include "services/motion_planner/motion_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
 #include "common/robot/collision.hpp"

@@ -3,6 +3,7 @@
 // (run_pair.sh) starts a pair of peers of any two vendors. Expected values are regenerated
 // from the shared seed, so the receiver checks every field of every sample.
 #include "common/bus/bus.hpp"
+#include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
 
 #include <CLI/CLI.hpp>
@@ -17,7 +18,7 @@ namespace bus = ece::bus;
 namespace {
 
 const ece::idl::TypeRegistry& registry() {
-  static auto reg = ece::idl::TypeRegistry::fromDirectory(ECE_IDL_DIR);
+  static auto reg = ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"));
   return reg;
 }
 

@@ -2,6 +2,7 @@
 // fastddsgen classes (used by services) produce and accept the same bytes, and bad bytes
 // are rejected with the field named.
 #include "common/bus/bus.hpp"
+#include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
 
 #include <gtest/gtest.h>
@@ -11,7 +12,7 @@
 namespace {
 
 const ece::idl::TypeRegistry& registry() {
-  static auto reg = ece::idl::TypeRegistry::fromDirectory(ECE_IDL_DIR);
+  static auto reg = ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"));
   return reg;
 }
 

@@ -7,7 +7,6 @@
 #include <string>
 
 using ece::robot::RobotModel;
-using ece::robot::ece::Error;
 
 namespace {
 const std::string kRobots = std::string(ECE_SHARED_DIR) + "/data/robots/";

@@ -169,7 +169,7 @@ TEST(ConvertGrasp, PlanCarriesStrategyAutomatonAndXml) {
   EXPECT_EQ(fromMsg(broken).error(), "automaton.switches[0].source \"nowhere\" is not a mode");
   broken = m;
   broken.automaton_xml("<HybridAutomaton");
-  EXPECT_EQ(fromMsg(broken).error.rfind("automaton_xml: ", 0), 0u) << fromMsg(broken).error();
+  EXPECT_EQ(fromMsg(broken).error().rfind("automaton_xml: ", 0), 0u) << fromMsg(broken).error();
 }
 
 TEST(ConvertGrasp, FailedPlan) {

@@ -3,6 +3,8 @@
 // (ECE_DOMAIN_BASE + n, within 80-99) and reaps every process it starts by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/planning.hpp"
+#include "common/planning/scene.hpp"
+#include "services/motion_planner/motion_planner.hpp"
 #include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
@@ -142,7 +144,7 @@ TEST(MotionPlannerService, CrossVendorPlansGraspingPomdpDeterministically) {
   const auto model = ece::robot::RobotModel::fromUrdfFile(scene.request.robot_urdf_path);
   EXPECT_EQ(p.joint_names(), model.jointNames());
   auto policy = ece::convert::fromMsg(p, model, scene.request.environment);
-  ASSERT_TRUE(policy) << policy.error;
+  ASSERT_TRUE(policy) << policy.error();
   // ... ends where the scene's goal is and expects contact on the way (the corner).
   EXPECT_LT((policy->nodes().back().mean - scene.request.q_goal).norm(), scene.request.params.epsilon_goal);
   bool contact = false;

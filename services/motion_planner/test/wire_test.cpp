@@ -285,7 +285,7 @@ TEST(ConvertPlanning, PolicyOfARealPlanRoundTripsAndReplaysTheSame) {
   const auto model = modelOf(s.request);
   const robot::Environment& env = s.request.environment;
   const mp::PlanResult& plan = pomdpPlan();
-  ASSERT_TRUE(plan.solved()) << plan.error();
+  ASSERT_TRUE(plan.solved()) << plan.error;
   const policy::Policy& p = plan.policy;
   ASSERT_GE(p.nodes().size(), 2u);
 
@@ -400,7 +400,7 @@ TEST(ConvertPlanning, SceneRequestTakesTheSceneForUnsetFields) {
   auto r = fromMsg(sceneMsg(), kScenes);
   ASSERT_TRUE(r) << r.error();
   ASSERT_TRUE(r->robot);  // parsed once, carried to makePlanningProblem
-  EXPECT_EQ(model->dof(), 2);
+  EXPECT_EQ(r->robot->dof(), 2);
   const ece::planning::Scene s = pomdp();
   EXPECT_EQ(r->robot_urdf_path, s.request.robot_urdf_path);
   EXPECT_EQ(r->tool_link, s.request.tool_link);
@@ -478,8 +478,8 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   r.params.goal_space = via_wire.params.goal_space = ece::planning::GoalSpace::kJoint;
   const mp::PlanResult a = mp::planMotion(r);
   const mp::PlanResult b = mp::planMotion(via_wire);
-  ASSERT_TRUE(a.solved()) << a.error();
-  ASSERT_TRUE(b.solved()) << b.error();
+  ASSERT_TRUE(a.solved()) << a.error;
+  ASSERT_TRUE(b.solved()) << b.error;
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
   for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
     EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
@@ -640,7 +640,7 @@ TEST(ConvertPlanning, PlanResultCarriesPolicyOrReason) {
 
   mp::PlanResult bad;
   bad.status = mp::PlanResult::Status::kBadRequest;
-  bad.error() = "q_goal is outside the joint limits";
+  bad.error = "q_goal is outside the joint limits";
   m = toMsg(bad, req, *model);
   EXPECT_FALSE(m.success());
   EXPECT_EQ(m.error(), "invalid request: q_goal is outside the joint limits");
@@ -648,7 +648,7 @@ TEST(ConvertPlanning, PlanResultCarriesPolicyOrReason) {
 
   mp::PlanResult unsolved;
   unsolved.status = mp::PlanResult::Status::kNotSolved;
-  unsolved.error() = "time limit reached without a solution";
+  unsolved.error = "time limit reached without a solution";
   unsolved.time_s = 0.5;
   unsolved.stats.nodes = 40;
   m = toMsg(unsolved, req, *model);
