@@ -49,11 +49,11 @@ Resolved resolve(bus::Participant& p, const std::string& topic, const Common& c)
   Resolved r;
   // A best-effort volatile reader matches every writer; registry topics use their profile so
   // that state topics deliver their latest value.
-  r.qos = {bus::Reliability::BestEffort, bus::Durability::Volatile, bus::History::KeepLast, 100};
+  r.qos = {bus::Reliability::kBestEffort, bus::Durability::kVolatile, bus::History::kKeepLast, 100};
   if (const auto* spec = bus::findTopic(topic)) {
     r.type = std::string(spec->type);
     r.qos = bus::qosFor(spec->qos);
-    if (r.qos.history == bus::History::KeepLast) r.qos.depth = std::max(r.qos.depth, 100);
+    if (r.qos.history == bus::History::kKeepLast) r.qos.depth = std::max(r.qos.depth, 100);
   }
   if (!c.type.empty()) r.type = c.type;
   if (r.type.empty()) {

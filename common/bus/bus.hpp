@@ -101,7 +101,7 @@ class Subscriber {
     state_->on_sample = std::move(on_sample);
     state_->on_error = std::move(on_error);
     // Polling queue bound: the history depth, or a large cap for keep-all topics.
-    state_->max_queue = qos.history == History::KeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
+    state_->max_queue = qos.history == History::kKeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
     std::weak_ptr<State> weak = state_;
     reader_ = participant.createReader(state_->topic, std::string(spec.type), qos,
                                        [weak](const RawView& v) {

@@ -11,20 +11,20 @@
 namespace ece::bus {
 
 enum class QosProfile : std::uint8_t {
-  Sensor,   // best effort, volatile, keep last 1: the newest sample is all that matters
-  State,    // reliable, transient local, keep last 1: late joiners get the latest value
-  Command,  // reliable, volatile, keep all: requests, replies, commands
-  Event,    // reliable, transient local, keep last 1000: events a late logger still sees
+  kSensor,   // best effort, volatile, keep last 1: the newest sample is all that matters
+  kState,    // reliable, transient local, keep last 1: late joiners get the latest value
+  kCommand,  // reliable, volatile, keep all: requests, replies, commands
+  kEvent,    // reliable, transient local, keep last 1000: events a late logger still sees
 };
 
-enum class Reliability : std::uint8_t { BestEffort, Reliable };
-enum class Durability : std::uint8_t { Volatile, TransientLocal };
-enum class History : std::uint8_t { KeepLast, KeepAll };
+enum class Reliability : std::uint8_t { kBestEffort, kReliable };
+enum class Durability : std::uint8_t { kVolatile, kTransientLocal };
+enum class History : std::uint8_t { kKeepLast, kKeepAll };
 
 struct Qos {
-  Reliability reliability = Reliability::Reliable;
-  Durability durability = Durability::Volatile;
-  History history = History::KeepLast;
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  History history = History::kKeepLast;
   std::int32_t depth = 1;  // for KeepLast
 };
 

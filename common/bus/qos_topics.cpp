@@ -7,30 +7,30 @@ namespace ece::bus {
 
 Qos qosFor(QosProfile profile) {
   switch (profile) {
-    case QosProfile::Sensor:
-      return {Reliability::BestEffort, Durability::Volatile, History::KeepLast, 1};
-    case QosProfile::State:
-      return {Reliability::Reliable, Durability::TransientLocal, History::KeepLast, 1};
-    case QosProfile::Command:
-      return {Reliability::Reliable, Durability::Volatile, History::KeepAll, 1};
-    case QosProfile::Event:
-      return {Reliability::Reliable, Durability::TransientLocal, History::KeepLast, kEventDepth};
+    case QosProfile::kSensor:
+      return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 1};
+    case QosProfile::kState:
+      return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1};
+    case QosProfile::kCommand:
+      return {Reliability::kReliable, Durability::kVolatile, History::kKeepAll, 1};
+    case QosProfile::kEvent:
+      return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, kEventDepth};
   }
   return {};
 }
 
 const char* toString(QosProfile profile) {
   switch (profile) {
-    case QosProfile::Sensor: return "sensor";
-    case QosProfile::State: return "state";
-    case QosProfile::Command: return "command";
-    case QosProfile::Event: return "event";
+    case QosProfile::kSensor: return "sensor";
+    case QosProfile::kState: return "state";
+    case QosProfile::kCommand: return "command";
+    case QosProfile::kEvent: return "event";
   }
   return "?";
 }
 
 std::optional<QosProfile> qosProfileFromString(std::string_view name) {
-  for (auto p : {QosProfile::Sensor, QosProfile::State, QosProfile::Command, QosProfile::Event}) {
+  for (auto p : {QosProfile::kSensor, QosProfile::kState, QosProfile::kCommand, QosProfile::kEvent}) {
     if (name == toString(p)) return p;
   }
   return std::nullopt;

@@ -151,24 +151,24 @@ Result<ece::OrientedBox> fromMsg(const ece::msg::OrientedBox& msg, const std::st
 
 ece::msg::EcKind toMsg(ece::EcKind kind) {
   switch (kind) {
-    case ece::EcKind::Surface: return ece::msg::EC_SURFACE;
-    case ece::EcKind::Wall: return ece::msg::EC_WALL;
-    case ece::EcKind::Corner: return ece::msg::EC_CORNER;
-    case ece::EcKind::Edge: return ece::msg::EC_EDGE;
-    case ece::EcKind::Pile: return ece::msg::EC_PILE;
-    case ece::EcKind::Object: return ece::msg::EC_OBJECT;
+    case ece::EcKind::kSurface: return ece::msg::EC_SURFACE;
+    case ece::EcKind::kWall: return ece::msg::EC_WALL;
+    case ece::EcKind::kCorner: return ece::msg::EC_CORNER;
+    case ece::EcKind::kEdge: return ece::msg::EC_EDGE;
+    case ece::EcKind::kPile: return ece::msg::EC_PILE;
+    case ece::EcKind::kObject: return ece::msg::EC_OBJECT;
   }
   return ece::msg::EC_SURFACE;  // unreachable for valid enumerators
 }
 
 Result<ece::EcKind> fromMsg(ece::msg::EcKind kind, const std::string& field) {
   switch (kind) {
-    case ece::msg::EC_SURFACE: return Result<ece::EcKind>::ok(ece::EcKind::Surface);
-    case ece::msg::EC_WALL: return Result<ece::EcKind>::ok(ece::EcKind::Wall);
-    case ece::msg::EC_CORNER: return Result<ece::EcKind>::ok(ece::EcKind::Corner);
-    case ece::msg::EC_EDGE: return Result<ece::EcKind>::ok(ece::EcKind::Edge);
-    case ece::msg::EC_PILE: return Result<ece::EcKind>::ok(ece::EcKind::Pile);
-    case ece::msg::EC_OBJECT: return Result<ece::EcKind>::ok(ece::EcKind::Object);
+    case ece::msg::EC_SURFACE: return Result<ece::EcKind>::ok(ece::EcKind::kSurface);
+    case ece::msg::EC_WALL: return Result<ece::EcKind>::ok(ece::EcKind::kWall);
+    case ece::msg::EC_CORNER: return Result<ece::EcKind>::ok(ece::EcKind::kCorner);
+    case ece::msg::EC_EDGE: return Result<ece::EcKind>::ok(ece::EcKind::kEdge);
+    case ece::msg::EC_PILE: return Result<ece::EcKind>::ok(ece::EcKind::kPile);
+    case ece::msg::EC_OBJECT: return Result<ece::EcKind>::ok(ece::EcKind::kObject);
   }
   return fail<ece::EcKind>(field + " = " + std::to_string(static_cast<std::uint32_t>(kind)) +
                            " is not a known EcKind (0..5)");
@@ -292,13 +292,13 @@ Result<Eigen::MatrixXd> fromMsg(const ece::msg::Matrix& msg, const std::string& 
 
 ece::msg::JumpCriterion toMsg(ece::JumpCriterion criterion) {
   switch (criterion) {
-    case ece::JumpCriterion::NormL1: return ece::msg::JUMP_NORM_L1;
-    case ece::JumpCriterion::NormL2: return ece::msg::JUMP_NORM_L2;
-    case ece::JumpCriterion::NormLInf: return ece::msg::JUMP_NORM_LINF;
-    case ece::JumpCriterion::NormRotation: return ece::msg::JUMP_NORM_ROTATION;
-    case ece::JumpCriterion::NormTransform: return ece::msg::JUMP_NORM_TRANSFORM;
-    case ece::JumpCriterion::ThreshUpperBound: return ece::msg::JUMP_THRESH_UPPER_BOUND;
-    case ece::JumpCriterion::ThreshLowerBound: return ece::msg::JUMP_THRESH_LOWER_BOUND;
+    case ece::JumpCriterion::kNormL1: return ece::msg::JUMP_NORM_L1;
+    case ece::JumpCriterion::kNormL2: return ece::msg::JUMP_NORM_L2;
+    case ece::JumpCriterion::kNormLInf: return ece::msg::JUMP_NORM_LINF;
+    case ece::JumpCriterion::kNormRotation: return ece::msg::JUMP_NORM_ROTATION;
+    case ece::JumpCriterion::kNormTransform: return ece::msg::JUMP_NORM_TRANSFORM;
+    case ece::JumpCriterion::kThreshUpperBound: return ece::msg::JUMP_THRESH_UPPER_BOUND;
+    case ece::JumpCriterion::kThreshLowerBound: return ece::msg::JUMP_THRESH_LOWER_BOUND;
   }
   return ece::msg::JUMP_NORM_L1;  // unreachable for valid enumerators
 }
@@ -306,13 +306,13 @@ ece::msg::JumpCriterion toMsg(ece::JumpCriterion criterion) {
 Result<ece::JumpCriterion> fromMsg(ece::msg::JumpCriterion criterion, const std::string& field) {
   using R = Result<ece::JumpCriterion>;
   switch (criterion) {
-    case ece::msg::JUMP_NORM_L1: return R::ok(ece::JumpCriterion::NormL1);
-    case ece::msg::JUMP_NORM_L2: return R::ok(ece::JumpCriterion::NormL2);
-    case ece::msg::JUMP_NORM_LINF: return R::ok(ece::JumpCriterion::NormLInf);
-    case ece::msg::JUMP_NORM_ROTATION: return R::ok(ece::JumpCriterion::NormRotation);
-    case ece::msg::JUMP_NORM_TRANSFORM: return R::ok(ece::JumpCriterion::NormTransform);
-    case ece::msg::JUMP_THRESH_UPPER_BOUND: return R::ok(ece::JumpCriterion::ThreshUpperBound);
-    case ece::msg::JUMP_THRESH_LOWER_BOUND: return R::ok(ece::JumpCriterion::ThreshLowerBound);
+    case ece::msg::JUMP_NORM_L1: return R::ok(ece::JumpCriterion::kNormL1);
+    case ece::msg::JUMP_NORM_L2: return R::ok(ece::JumpCriterion::kNormL2);
+    case ece::msg::JUMP_NORM_LINF: return R::ok(ece::JumpCriterion::kNormLInf);
+    case ece::msg::JUMP_NORM_ROTATION: return R::ok(ece::JumpCriterion::kNormRotation);
+    case ece::msg::JUMP_NORM_TRANSFORM: return R::ok(ece::JumpCriterion::kNormTransform);
+    case ece::msg::JUMP_THRESH_UPPER_BOUND: return R::ok(ece::JumpCriterion::kThreshUpperBound);
+    case ece::msg::JUMP_THRESH_LOWER_BOUND: return R::ok(ece::JumpCriterion::kThreshLowerBound);
   }
   return fail<ece::JumpCriterion>(field + " = " + std::to_string(static_cast<std::uint32_t>(criterion)) +
                                   " is not a known JumpCriterion (0..6)");

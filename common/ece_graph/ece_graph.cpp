@@ -159,17 +159,17 @@ std::string problemOf(const EceGraph& graph) {
     }
     // Kind-specific properties are checked only where they mean something: the header
     // allows NaN / 0 for "not applicable".
-    if (n.kind == EcKind::Corner &&
+    if (n.kind == EcKind::kCorner &&
         (!std::isfinite(n.corner_angle_deg) || n.corner_angle_deg <= 0.0 || n.corner_angle_deg >= 360.0)) {
       return fieldError(i, "corner_angle_deg", "must be in (0, 360) for a corner");
     }
-    const bool has_extent = n.kind == EcKind::Surface || n.kind == EcKind::Wall || n.kind == EcKind::Edge;
+    const bool has_extent = n.kind == EcKind::kSurface || n.kind == EcKind::kWall || n.kind == EcKind::kEdge;
     if (has_extent && (!std::isfinite(n.extent_m) || n.extent_m < 0.0)) {
       return fieldError(i, "extent_m", "must be finite and >= 0 for a " + std::string(toString(n.kind)));
     }
-    if (n.kind == EcKind::Pile || n.kind == EcKind::Object) {
+    if (n.kind == EcKind::kPile || n.kind == EcKind::kObject) {
       if (n.pile_cardinality < 1) return fieldError(i, "pile_cardinality", "must be >= 1 for a " + std::string(toString(n.kind)));
-      if (n.kind == EcKind::Object && n.pile_cardinality != 1) {
+      if (n.kind == EcKind::kObject && n.pile_cardinality != 1) {
         return fieldError(i, "pile_cardinality", "must be 1 for a single object");
       }
       if (n.object_type.empty()) return fieldError(i, "object_type", "is empty for a " + std::string(toString(n.kind)));

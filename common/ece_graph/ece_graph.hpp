@@ -18,7 +18,7 @@
 namespace ece {
 
 // The kinds of approximated ECE a node can stand for (Sec. 6.2.1, Fig. 6.14).
-enum class EcKind : std::uint8_t { Surface = 0, Wall = 1, Corner = 2, Edge = 3, Pile = 4, Object = 5 };
+enum class EcKind : std::uint8_t { kSurface = 0, kWall = 1, kCorner = 2, kEdge = 3, kPile = 4, kObject = 5 };
 
 // "surface", "wall", "corner", "edge", "pile", "object" (the names used in JSON and docs).
 const char* toString(EcKind kind);
@@ -36,7 +36,7 @@ bool intersects(const OrientedBox& a, const OrientedBox& b);
 // One approximated ECE  ~Y = {obb, R} (Sec. 6.2.1).
 struct EceNode {
   std::string id;                 // unique within a graph, e.g. "wall_0"
-  EcKind kind = EcKind::Surface;
+  EcKind kind = EcKind::kSurface;
   // X_WN: the EC's frame; its z axis is the EC normal (pointing into free space:
   // up for a support surface, into the bin for a wall, along the bisector for a corner).
   Eigen::Isometry3d X_WN = Eigen::Isometry3d::Identity();

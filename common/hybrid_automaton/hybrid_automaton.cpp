@@ -15,13 +15,13 @@ namespace ece {
 namespace {
 
 constexpr std::array<std::pair<JumpCriterion, const char*>, 7> kCriteria = {{
-    {JumpCriterion::NormL1, "NORM_L1"},
-    {JumpCriterion::NormL2, "NORM_L2"},
-    {JumpCriterion::NormLInf, "NORM_L_INF"},
-    {JumpCriterion::NormRotation, "NORM_ROTATION"},
-    {JumpCriterion::NormTransform, "NORM_TRANSFORM"},
-    {JumpCriterion::ThreshUpperBound, "THRESH_UPPER_BOUND"},
-    {JumpCriterion::ThreshLowerBound, "THRESH_LOWER_BOUND"},
+    {JumpCriterion::kNormL1, "NORM_L1"},
+    {JumpCriterion::kNormL2, "NORM_L2"},
+    {JumpCriterion::kNormLInf, "NORM_L_INF"},
+    {JumpCriterion::kNormRotation, "NORM_ROTATION"},
+    {JumpCriterion::kNormTransform, "NORM_TRANSFORM"},
+    {JumpCriterion::kThreshUpperBound, "THRESH_UPPER_BOUND"},
+    {JumpCriterion::kThreshLowerBound, "THRESH_LOWER_BOUND"},
 }};
 
 std::string formatDouble(double v) {
@@ -183,11 +183,11 @@ Status validate(const HybridAutomaton& ha) {
 
 std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor, const Eigen::MatrixXd& goal) {
   bool holds = false;
-  if (c.criterion == JumpCriterion::NormRotation || c.criterion == JumpCriterion::NormTransform) {
+  if (c.criterion == JumpCriterion::kNormRotation || c.criterion == JumpCriterion::kNormTransform) {
     if (sensor.rows() != 4 || sensor.cols() != 4 || goal.rows() != 4 || goal.cols() != 4) return std::nullopt;
     const Eigen::Matrix3d R = sensor.topLeftCorner<3, 3>().transpose() * goal.topLeftCorner<3, 3>();
     const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
-    if (c.criterion == JumpCriterion::NormRotation) {
+    if (c.criterion == JumpCriterion::kNormRotation) {
       holds = angle < c.epsilon;
     } else {
       const double wt = c.norm_weights.size() >= 2 ? c.norm_weights(0) : 1.0;
@@ -206,11 +206,11 @@ std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::Matrix
     const Eigen::VectorXd g = goal.col(0);
     const Eigen::VectorXd e = w.cwiseProduct(s - g);
     switch (c.criterion) {
-      case JumpCriterion::NormL1: holds = e.lpNorm<1>() < c.epsilon; break;
-      case JumpCriterion::NormL2: holds = e.norm() < c.epsilon; break;
-      case JumpCriterion::NormLInf: holds = e.lpNorm<Eigen::Infinity>() < c.epsilon; break;
-      case JumpCriterion::ThreshUpperBound: holds = w.dot(s) > w.dot(g); break;
-      case JumpCriterion::ThreshLowerBound: holds = w.dot(s) < w.dot(g); break;
+      case JumpCriterion::kNormL1: holds = e.lpNorm<1>() < c.epsilon; break;
+      case JumpCriterion::kNormL2: holds = e.norm() < c.epsilon; break;
+      case JumpCriterion::kNormLInf: holds = e.lpNorm<Eigen::Infinity>() < c.epsilon; break;
+      case JumpCriterion::kThreshUpperBound: holds = w.dot(s) > w.dot(g); break;
+      case JumpCriterion::kThreshLowerBound: holds = w.dot(s) < w.dot(g); break;
       default: return std::nullopt;
     }
   }

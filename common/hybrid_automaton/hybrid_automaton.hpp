@@ -53,16 +53,16 @@ struct HaControlMode {
 
 // The criteria of the Soma JumpCondition ("jump_criterion" attribute).
 enum class JumpCriterion {
-  NormL1,            // "NORM_L1":   ||w .* (sensor - goal)||_1 < epsilon
-  NormL2,            // "NORM_L2":   ||w .* (sensor - goal)||_2 < epsilon
-  NormLInf,          // "NORM_L_INF": max_i |w_i (sensor_i - goal_i)| < epsilon
-  NormRotation,      // "NORM_ROTATION": rotation angle between sensor and goal < epsilon
-  NormTransform,     // "NORM_TRANSFORM": w0 * |translation error| + w1 * |rotation angle| < epsilon
+  kNormL1,            // "NORM_L1":   ||w .* (sensor - goal)||_1 < epsilon
+  kNormL2,            // "NORM_L2":   ||w .* (sensor - goal)||_2 < epsilon
+  kNormLInf,          // "NORM_L_INF": max_i |w_i (sensor_i - goal_i)| < epsilon
+  kNormRotation,      // "NORM_ROTATION": rotation angle between sensor and goal < epsilon
+  kNormTransform,     // "NORM_TRANSFORM": w0 * |translation error| + w1 * |rotation angle| < epsilon
   // Thresholds compare the weighted projection: w . sensor > w . goal (resp. <). With a
   // one-hot w this is Soma's one-component test; with a unit direction u as w it is the
   // sensor value along u (a contact force against a wall at any yaw).
-  ThreshUpperBound,  // "THRESH_UPPER_BOUND"
-  ThreshLowerBound,  // "THRESH_LOWER_BOUND"
+  kThreshUpperBound,  // "THRESH_UPPER_BOUND"
+  kThreshLowerBound,  // "THRESH_LOWER_BOUND"
 };
 // norm_weights of 0x0 mean all ones; negate inverts the whole condition.
 const char* toString(JumpCriterion criterion);
@@ -74,7 +74,7 @@ std::optional<JumpCriterion> jumpCriterionFromString(const std::string& name);
 struct HaJumpCondition {
   std::string sensor_type;          // "ForceTorqueSensor", "JointVelocitySensor", "ClockSensor", ...
   std::string sensor_frame;         // Sensor frame_id attribute; "" = none
-  JumpCriterion criterion = JumpCriterion::ThreshUpperBound;
+  JumpCriterion criterion = JumpCriterion::kThreshUpperBound;
   Eigen::MatrixXd goal;             // 0x0 when `controller` supplies it
   bool goal_is_relative = false;    // goal relative to the sensor value when the mode started
   std::string controller;           // "" unless the condition tests a controller's goal

@@ -16,7 +16,7 @@ namespace ece::idl {
 namespace {
 
 struct Token {
-  enum Kind { Ident, Number, Symbol, End } kind;
+  enum Kind { kIdent, kNumber, kSymbol, kEnd } kind;
   std::string text;
   int line;
 };
@@ -57,35 +57,35 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       std::size_t s = i;
       while (i < n && (std::isalnum(static_cast<unsigned char>(src[i])) || src[i] == '_')) ++i;
-      out.push_back({Token::Ident, src.substr(s, i - s), line});
+      out.push_back({Token::kIdent, src.substr(s, i - s), line});
       continue;
     }
     if (std::isdigit(static_cast<unsigned char>(c))) {
       std::size_t s = i;
       while (i < n && std::isalnum(static_cast<unsigned char>(src[i]))) ++i;
-      out.push_back({Token::Number, src.substr(s, i - s), line});
+      out.push_back({Token::kNumber, src.substr(s, i - s), line});
       continue;
     }
-    if (c == ':' && i + 1 < n && src[i + 1] == ':') { out.push_back({Token::Symbol, "::", line}); i += 2; continue; }
+    if (c == ':' && i + 1 < n && src[i + 1] == ':') { out.push_back({Token::kSymbol, "::", line}); i += 2; continue; }
     if (c == '"') {  // string literal inside an annotation argument
       std::size_t e = src.find('"', i + 1);
-      out.push_back({Token::Symbol, "\"", line});
+      out.push_back({Token::kSymbol, "\"", line});
       i = e == std::string::npos ? n : e + 1;
       continue;
     }
-    out.push_back({Token::Symbol, std::string(1, c), line});
+    out.push_back({Token::kSymbol, std::string(1, c), line});
     ++i;
   }
-  out.push_back({Token::End, "", line});
+  out.push_back({Token::kEnd, "", line});
   return out;
 }
 
 const std::map<std::string, Kind>& primitiveKeywords() {
   static const std::map<std::string, Kind> k = {
-      {"boolean", Kind::Bool},  {"octet", Kind::Octet},   {"char", Kind::Char},      {"int8", Kind::Int8},
-      {"uint8", Kind::UInt8},   {"int16", Kind::Int16},   {"uint16", Kind::UInt16},  {"int32", Kind::Int32},
-      {"uint32", Kind::UInt32}, {"int64", Kind::Int64},   {"uint64", Kind::UInt64},  {"float", Kind::Float32},
-      {"double", Kind::Float64}, {"short", Kind::Int16},  {"string", Kind::String}};
+      {"boolean", Kind::kBool},  {"octet", Kind::kOctet},   {"char", Kind::kChar},      {"int8", Kind::kInt8},
+      {"uint8", Kind::kUInt8},   {"int16", Kind::kInt16},   {"uint16", Kind::kUInt16},  {"int32", Kind::kInt32},
+      {"uint32", Kind::kUInt32}, {"int64", Kind::kInt64},   {"uint64", Kind::kUInt64},  {"float", Kind::kFloat32},
+      {"double", Kind::kFloat64}, {"short", Kind::kInt16},  {"string", Kind::kString}};
   return k;
 }
 
@@ -97,7 +97,7 @@ class Parser {
       : reg_(reg), toks_(std::move(toks)), file_(std::move(file)) {}
 
   void parseDefinitions() {
-    while (peek().kind != Token::End) definition();
+    while (peek().kind != Token::kEnd) definition();
   }
 
  private:
@@ -107,18 +107,18 @@ class Parser {
     throw Error(file_ + ":" + std::to_string(peek().line) + ": " + what + " (at '" + peek().text + "')");
   }
   bool accept(const std::string& s) {
-    if (peek().text == s && peek().kind != Token::End) { ++pos_; return true; }
+    if (peek().text == s && peek().kind != Token::kEnd) { ++pos_; return true; }
     return false;
   }
   void expect(const std::string& s) {
     if (!accept(s)) fail("expected '" + s + "'");
   }
   std::string ident() {
-    if (peek().kind != Token::Ident) fail("expected an identifier");
+    if (peek().kind != Token::kIdent) fail("expected an identifier");
     return next().text;
   }
   std::uint32_t number() {
-    if (peek().kind != Token::Number) fail("expected a number");
+    if (peek().kind != Token::kNumber) fail("expected a number");
     return static_cast<std::uint32_t>(std::stoul(next().text, nullptr, 0));
   }
   std::string scope() const {
@@ -131,7 +131,7 @@ class Parser {
       ident();
       if (accept("(")) {
         int depth = 1;
-        while (depth > 0 && peek().kind != Token::End) {
+        while (depth > 0 && peek().kind != Token::kEnd) {
           if (peek().text == "(") ++depth;
           if (peek().text == ")") --depth;
           next();
@@ -171,7 +171,7 @@ class Parser {
     if (accept(";")) return;  // forward declaration
     if (accept(":")) fail("struct inheritance is not supported");
     Type t;
-    t.kind = Kind::Struct;
+    t.kind = Kind::kStruct;
     t.name = scope() + name;
     expect("{");
     while (!accept("}")) {
@@ -195,7 +195,7 @@ class Parser {
 
   void enumDef() {
     Type t;
-    t.kind = Kind::Enum;
+    t.kind = Kind::kEnum;
     t.name = scope() + ident();
     expect("{");
     do {
@@ -218,7 +218,7 @@ class Parser {
     // int a[2][3] is an array of 2 arrays of 3.
     for (auto it = dims.rbegin(); it != dims.rend(); ++it) {
       Type a;
-      a.kind = Kind::Array;
+      a.kind = Kind::kArray;
       a.name = "array";
       a.element = t;
       a.bound = *it;
@@ -239,7 +239,7 @@ class Parser {
     if (w == "sequence") {
       expect("<");
       Type s;
-      s.kind = Kind::Sequence;
+      s.kind = Kind::kSequence;
       s.name = "sequence";
       s.element = typeSpec();
       if (accept(",")) s.bound = number();
@@ -248,7 +248,7 @@ class Parser {
     }
     if (w == "string") {
       Type s;
-      s.kind = Kind::String;
+      s.kind = Kind::kString;
       s.name = "string";
       if (accept("<")) {
         s.bound = number();
@@ -258,17 +258,17 @@ class Parser {
     }
     if (w == "unsigned") {
       const std::string w2 = ident();
-      if (w2 == "short") return primitive(Kind::UInt16, "uint16");
+      if (w2 == "short") return primitive(Kind::kUInt16, "uint16");
       if (w2 == "long") {
-        if (accept("long")) return primitive(Kind::UInt64, "uint64");
-        return primitive(Kind::UInt32, "uint32");
+        if (accept("long")) return primitive(Kind::kUInt64, "uint64");
+        return primitive(Kind::kUInt32, "uint32");
       }
       fail("unsupported type 'unsigned " + w2 + "'");
     }
     if (w == "long") {
-      if (accept("long")) return primitive(Kind::Int64, "int64");
+      if (accept("long")) return primitive(Kind::kInt64, "int64");
       if (peek().text == "double") fail("long double is not supported");
-      return primitive(Kind::Int32, "int32");
+      return primitive(Kind::kInt32, "int32");
     }
     if (auto it = primitiveKeywords().find(w); it != primitiveKeywords().end()) return primitive(it->second, w);
     // scoped name
@@ -348,7 +348,7 @@ const Type* TypeRegistry::find(const std::string& scoped_name) const {
 std::vector<std::string> TypeRegistry::structNames() const {
   std::vector<std::string> out;
   for (const auto& [name, t] : named_) {
-    if (t->kind == Kind::Struct && t->name == name) out.push_back(name);
+    if (t->kind == Kind::kStruct && t->name == name) out.push_back(name);
   }
   return out;
 }
@@ -368,10 +368,10 @@ namespace {
 
 std::size_t primitiveSize(Kind k) {
   switch (k) {
-    case Kind::Bool: case Kind::Octet: case Kind::Char: case Kind::Int8: case Kind::UInt8: return 1;
-    case Kind::Int16: case Kind::UInt16: return 2;
-    case Kind::Int32: case Kind::UInt32: case Kind::Float32: case Kind::Enum: return 4;
-    case Kind::Int64: case Kind::UInt64: case Kind::Float64: return 8;
+    case Kind::kBool: case Kind::kOctet: case Kind::kChar: case Kind::kInt8: case Kind::kUInt8: return 1;
+    case Kind::kInt16: case Kind::kUInt16: return 2;
+    case Kind::kInt32: case Kind::kUInt32: case Kind::kFloat32: case Kind::kEnum: return 4;
+    case Kind::kInt64: case Kind::kUInt64: case Kind::kFloat64: return 8;
     default: return 0;
   }
 }
@@ -426,22 +426,22 @@ std::string index(const std::string& path, std::size_t i) { return path + "[" + 
 
 nlohmann::json readPrimitive(Reader& r, const Type& t, const std::string& path) {
   switch (t.kind) {
-    case Kind::Bool: {
+    case Kind::kBool: {
       auto v = r.read<std::uint8_t>(path);
       if (v > 1) throw Error(path + ": boolean byte " + std::to_string(v) + " is neither 0 nor 1");
       return v == 1;
     }
-    case Kind::Octet: case Kind::UInt8: return r.read<std::uint8_t>(path);
-    case Kind::Char: return std::string(1, static_cast<char>(r.read<std::uint8_t>(path)));
-    case Kind::Int8: return r.read<std::int8_t>(path);
-    case Kind::Int16: return r.read<std::int16_t>(path);
-    case Kind::UInt16: return r.read<std::uint16_t>(path);
-    case Kind::Int32: return r.read<std::int32_t>(path);
-    case Kind::UInt32: return r.read<std::uint32_t>(path);
-    case Kind::Int64: return r.read<std::int64_t>(path);
-    case Kind::UInt64: return r.read<std::uint64_t>(path);
-    case Kind::Float32: return r.read<float>(path);
-    case Kind::Float64: return r.read<double>(path);
+    case Kind::kOctet: case Kind::kUInt8: return r.read<std::uint8_t>(path);
+    case Kind::kChar: return std::string(1, static_cast<char>(r.read<std::uint8_t>(path)));
+    case Kind::kInt8: return r.read<std::int8_t>(path);
+    case Kind::kInt16: return r.read<std::int16_t>(path);
+    case Kind::kUInt16: return r.read<std::uint16_t>(path);
+    case Kind::kInt32: return r.read<std::int32_t>(path);
+    case Kind::kUInt32: return r.read<std::uint32_t>(path);
+    case Kind::kInt64: return r.read<std::int64_t>(path);
+    case Kind::kUInt64: return r.read<std::uint64_t>(path);
+    case Kind::kFloat32: return r.read<float>(path);
+    case Kind::kFloat64: return r.read<double>(path);
     default: return nullptr;
   }
 }
@@ -449,7 +449,7 @@ nlohmann::json readPrimitive(Reader& r, const Type& t, const std::string& path) 
 // build == false: validate only.
 nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool build, std::size_t max_array) {
   switch (t.kind) {
-    case Kind::String: {
+    case Kind::kString: {
       const auto len = r.read<std::uint32_t>(path);
       if (len == 0) throw Error(path + ": string length 0 (CDR strings include their NUL)");
       r.need(len, path);
@@ -458,12 +458,12 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       r.skip(len, path);
       return build ? nlohmann::json(s) : nlohmann::json();
     }
-    case Kind::Enum: {
+    case Kind::kEnum: {
       const auto v = r.read<std::uint32_t>(path);
       if (v >= t.enumerators.size()) throw Error(path + ": enum value " + std::to_string(v) + " is not a " + t.name);
       return build ? nlohmann::json(t.enumerators[v]) : nlohmann::json();
     }
-    case Kind::Struct: {
+    case Kind::kStruct: {
       nlohmann::json o = build ? nlohmann::json::object() : nlohmann::json();
       for (const auto& m : t.members) {
         auto v = readValue(r, *m.type, join(path, m.name), build, max_array);
@@ -471,15 +471,15 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       }
       return o;
     }
-    case Kind::Sequence:
-    case Kind::Array: {
+    case Kind::kSequence:
+    case Kind::kArray: {
       std::uint32_t n = t.bound;
-      if (t.kind == Kind::Sequence) {
+      if (t.kind == Kind::kSequence) {
         n = r.read<std::uint32_t>(path);
         if (t.bound && n > t.bound) throw Error(path + ": sequence of " + std::to_string(n) + " exceeds bound " + std::to_string(t.bound));
       }
       const std::size_t psize = primitiveSize(t.element->kind);
-      if (psize > 0 && t.element->kind != Kind::Enum) {
+      if (psize > 0 && t.element->kind != Kind::kEnum) {
         // Primitive run: one bounds check instead of n reads when not building JSON.
         if (n > 0) r.align(psize, path);
         if (static_cast<std::uint64_t>(n) * psize > r.left()) {
@@ -500,8 +500,8 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       }
       nlohmann::json a = build ? nlohmann::json::array() : nlohmann::json();
       for (std::uint32_t i = 0; i < n; ++i) {
-        auto v = t.element->kind == Kind::String || t.element->kind == Kind::Struct || t.element->kind == Kind::Enum ||
-                         t.element->kind == Kind::Sequence || t.element->kind == Kind::Array
+        auto v = t.element->kind == Kind::kString || t.element->kind == Kind::kStruct || t.element->kind == Kind::kEnum ||
+                         t.element->kind == Kind::kSequence || t.element->kind == Kind::kArray
                      ? readValue(r, *t.element, index(path, i), build, max_array)
                      : readPrimitive(r, *t.element, index(path, i));
         if (build) a.push_back(std::move(v));
@@ -566,25 +566,25 @@ double real(const nlohmann::json& v, const std::string& path) {
 
 void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::string& path) {
   switch (t.kind) {
-    case Kind::Bool:
+    case Kind::kBool:
       if (!v.is_null() && !v.is_boolean()) wrongJson(path, "a boolean", v);
       w.write<std::uint8_t>(v.is_boolean() && v.get<bool>() ? 1 : 0);
       return;
-    case Kind::Char:
+    case Kind::kChar:
       if (v.is_string() && v.get<std::string>().size() == 1) { w.write<std::uint8_t>(static_cast<std::uint8_t>(v.get<std::string>()[0])); return; }
       w.write<std::uint8_t>(integer<std::uint8_t>(v, path));
       return;
-    case Kind::Octet: case Kind::UInt8: w.write(integer<std::uint8_t>(v, path)); return;
-    case Kind::Int8: w.write(integer<std::int8_t>(v, path)); return;
-    case Kind::Int16: w.write(integer<std::int16_t>(v, path)); return;
-    case Kind::UInt16: w.write(integer<std::uint16_t>(v, path)); return;
-    case Kind::Int32: w.write(integer<std::int32_t>(v, path)); return;
-    case Kind::UInt32: w.write(integer<std::uint32_t>(v, path)); return;
-    case Kind::Int64: w.write(integer<std::int64_t>(v, path)); return;
-    case Kind::UInt64: w.write(integer<std::uint64_t>(v, path)); return;
-    case Kind::Float32: w.write(static_cast<float>(real(v, path))); return;
-    case Kind::Float64: w.write(real(v, path)); return;
-    case Kind::String: {
+    case Kind::kOctet: case Kind::kUInt8: w.write(integer<std::uint8_t>(v, path)); return;
+    case Kind::kInt8: w.write(integer<std::int8_t>(v, path)); return;
+    case Kind::kInt16: w.write(integer<std::int16_t>(v, path)); return;
+    case Kind::kUInt16: w.write(integer<std::uint16_t>(v, path)); return;
+    case Kind::kInt32: w.write(integer<std::int32_t>(v, path)); return;
+    case Kind::kUInt32: w.write(integer<std::uint32_t>(v, path)); return;
+    case Kind::kInt64: w.write(integer<std::int64_t>(v, path)); return;
+    case Kind::kUInt64: w.write(integer<std::uint64_t>(v, path)); return;
+    case Kind::kFloat32: w.write(static_cast<float>(real(v, path))); return;
+    case Kind::kFloat64: w.write(real(v, path)); return;
+    case Kind::kString: {
       if (!v.is_null() && !v.is_string()) wrongJson(path, "a string", v);
       const std::string s = v.is_string() ? v.get<std::string>() : "";
       if (t.bound && s.size() > t.bound) throw Error(path + ": string longer than its bound " + std::to_string(t.bound));
@@ -592,7 +592,7 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       w.bytes(s.c_str(), s.size() + 1);
       return;
     }
-    case Kind::Enum: {
+    case Kind::kEnum: {
       std::uint32_t idx = 0;
       if (v.is_string()) {
         auto it = std::find(t.enumerators.begin(), t.enumerators.end(), v.get<std::string>());
@@ -605,7 +605,7 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       w.write(idx);
       return;
     }
-    case Kind::Struct: {
+    case Kind::kStruct: {
       if (!v.is_null() && !v.is_object()) wrongJson(path, "an object", v);
       if (v.is_object()) {
         for (const auto& [key, _] : v.items()) {
@@ -620,19 +620,19 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       }
       return;
     }
-    case Kind::Sequence:
-    case Kind::Array: {
+    case Kind::kSequence:
+    case Kind::kArray: {
       if (!v.is_null() && !v.is_array()) wrongJson(path, "an array", v);
       const std::size_t n = v.is_array() ? v.size() : 0;
-      if (t.kind == Kind::Array && n != t.bound && !v.is_null()) {
+      if (t.kind == Kind::kArray && n != t.bound && !v.is_null()) {
         throw Error(path + ": array needs exactly " + std::to_string(t.bound) + " elements, got " + std::to_string(n));
       }
-      if (t.kind == Kind::Sequence) {
+      if (t.kind == Kind::kSequence) {
         if (t.bound && n > t.bound) throw Error(path + ": more than " + std::to_string(t.bound) + " elements");
         w.write(static_cast<std::uint32_t>(n));
       }
       static const nlohmann::json kNull;
-      const std::size_t count = t.kind == Kind::Array ? t.bound : n;
+      const std::size_t count = t.kind == Kind::kArray ? t.bound : n;
       for (std::size_t i = 0; i < count; ++i) writeValue(w, *t.element, i < n ? v[i] : kNull, index(path, i));
       return;
     }
@@ -665,33 +665,33 @@ std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value) 
 nlohmann::json randomValue(const Type& t, std::mt19937_64& rng, std::size_t max_sequence) {
   auto uni = [&](std::int64_t lo, std::int64_t hi) { return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng); };
   switch (t.kind) {
-    case Kind::Bool: return uni(0, 1) == 1;
-    case Kind::Octet: case Kind::UInt8: return uni(0, 255);
-    case Kind::Char: return std::string(1, static_cast<char>(uni('a', 'z')));
-    case Kind::Int8: return uni(-128, 127);
-    case Kind::Int16: return uni(-32768, 32767);
-    case Kind::UInt16: return uni(0, 65535);
-    case Kind::Int32: return uni(std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max());
-    case Kind::UInt32: return uni(0, std::numeric_limits<std::uint32_t>::max());
-    case Kind::Int64: return uni(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
-    case Kind::UInt64: return static_cast<std::uint64_t>(rng());
-    case Kind::Float32: return static_cast<double>(static_cast<float>(std::uniform_real_distribution<double>(-1e3, 1e3)(rng)));
-    case Kind::Float64: return std::uniform_real_distribution<double>(-1e6, 1e6)(rng);
-    case Kind::String: {
+    case Kind::kBool: return uni(0, 1) == 1;
+    case Kind::kOctet: case Kind::kUInt8: return uni(0, 255);
+    case Kind::kChar: return std::string(1, static_cast<char>(uni('a', 'z')));
+    case Kind::kInt8: return uni(-128, 127);
+    case Kind::kInt16: return uni(-32768, 32767);
+    case Kind::kUInt16: return uni(0, 65535);
+    case Kind::kInt32: return uni(std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max());
+    case Kind::kUInt32: return uni(0, std::numeric_limits<std::uint32_t>::max());
+    case Kind::kInt64: return uni(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+    case Kind::kUInt64: return static_cast<std::uint64_t>(rng());
+    case Kind::kFloat32: return static_cast<double>(static_cast<float>(std::uniform_real_distribution<double>(-1e3, 1e3)(rng)));
+    case Kind::kFloat64: return std::uniform_real_distribution<double>(-1e6, 1e6)(rng);
+    case Kind::kString: {
       std::string s(static_cast<std::size_t>(uni(0, 12)), 'x');
       for (auto& c : s) c = static_cast<char>(uni('a', 'z'));
       return s;
     }
-    case Kind::Enum: return t.enumerators[static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(t.enumerators.size()) - 1))];
-    case Kind::Struct: {
+    case Kind::kEnum: return t.enumerators[static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(t.enumerators.size()) - 1))];
+    case Kind::kStruct: {
       nlohmann::json o = nlohmann::json::object();
       for (const auto& m : t.members) o[m.name] = randomValue(*m.type, rng, max_sequence);
       return o;
     }
-    case Kind::Sequence:
-    case Kind::Array: {
-      std::size_t n = t.kind == Kind::Array ? t.bound : static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(max_sequence)));
-      if (t.kind == Kind::Sequence && t.bound) n = std::min<std::size_t>(n, t.bound);
+    case Kind::kSequence:
+    case Kind::kArray: {
+      std::size_t n = t.kind == Kind::kArray ? t.bound : static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(max_sequence)));
+      if (t.kind == Kind::kSequence && t.bound) n = std::min<std::size_t>(n, t.bound);
       nlohmann::json a = nlohmann::json::array();
       for (std::size_t i = 0; i < n; ++i) a.push_back(randomValue(*t.element, rng, max_sequence));
       return a;

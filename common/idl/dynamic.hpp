@@ -21,8 +21,8 @@
 namespace ece::idl {
 
 enum class Kind : std::uint8_t {
-  Bool, Octet, Char, Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64,
-  String, Enum, Struct, Sequence, Array
+  kBool, kOctet, kChar, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64, kFloat32, kFloat64,
+  kString, kEnum, kStruct, kSequence, kArray
 };
 
 struct Type;
@@ -33,7 +33,7 @@ struct Member {
 };
 
 struct Type {
-  Kind kind = Kind::Struct;
+  Kind kind = Kind::kStruct;
   std::string name;                       // scoped name for structs/enums, keyword for primitives
   std::vector<Member> members;            // Struct
   std::vector<std::string> enumerators;   // Enum

@@ -41,25 +41,22 @@ T readScalar(const std::uint8_t* p, bool swap) {
 
 }  // namespace
 
-DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits& limits) {
-  DecodeResult r;
+Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits& limits) {
+  using R = Result<PointCloud>;
   std::ostringstream e;
   const std::uint64_t n = std::uint64_t(msg.width) * msg.height;
   if (n == 0) {
     e << "empty cloud: width = " << msg.width << ", height = " << msg.height;
-    r.error = e.str();
-    return r;
+    return R::fail(e.str());
   }
   // Checked before anything proportional to n is touched, so a hostile header cannot make
   // us allocate.
   if (n > limits.max_points) {
     e << "width * height = " << n << " points exceeds the limit of " << limits.max_points;
-    r.error = e.str();
-    return r;
+    return R::fail(e.str());
   }
   if (msg.point_step == 0) {
-    r.error = "point_step = 0";
-    return r;
+    return R::fail("point_step = 0");
   }
   const PointField* xyz[3] = {nullptr, nullptr, nullptr};
   const char* names[3] = {"x", "y", "z"};
@@ -68,26 +65,22 @@ DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits&
     const std::uint32_t sz = pointFieldSize(f.datatype);
     if (sz == 0) {
       e << "fields[" << i << "] ('" << f.name << "').datatype = " << int(f.datatype) << " is not a PointField type (1..8)";
-      r.error = e.str();
-      return r;
+      return R::fail(e.str());
     }
     if (f.count == 0) {
       e << "fields[" << i << "] ('" << f.name << "').count = 0";
-      r.error = e.str();
-      return r;
+      return R::fail(e.str());
     }
     if (std::uint64_t(f.offset) + std::uint64_t(sz) * f.count > msg.point_step) {
       e << "fields[" << i << "] ('" << f.name << "') ends at byte " << std::uint64_t(f.offset) + std::uint64_t(sz) * f.count
         << ", beyond point_step = " << msg.point_step;
-      r.error = e.str();
-      return r;
+      return R::fail(e.str());
     }
     for (int k = 0; k < 3; ++k) {
       if (f.name == names[k]) {
         if (xyz[k]) {
           e << "field '" << f.name << "' appears twice (fields[" << i << "])";
-          r.error = e.str();
-          return r;
+          return R::fail(e.str());
         }
         xyz[k] = &f;
       }
@@ -96,13 +89,11 @@ DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits&
   for (int k = 0; k < 3; ++k) {
     if (!xyz[k]) {
       e << "fields has no '" << names[k] << "' field";
-      r.error = e.str();
-      return r;
+      return R::fail(e.str());
     }
     if (xyz[k]->datatype != 7 && xyz[k]->datatype != 8) {
       e << "field '" << names[k] << "' has datatype " << int(xyz[k]->datatype) << "; only FLOAT32 (7) or FLOAT64 (8) is supported for coordinates";
-      r.error = e.str();
-      return r;
+      return R::fail(e.str());
     }
   }
   for (int a = 0; a < 3; ++a) {
@@ -111,20 +102,17 @@ DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits&
       const std::uint32_t b0 = xyz[b]->offset, b1 = b0 + pointFieldSize(xyz[b]->datatype);
       if (a0 < b1 && b0 < a1) {
         e << "fields '" << names[a] << "' (offset " << a0 << ") and '" << names[b] << "' (offset " << b0 << ") overlap";
-        r.error = e.str();
-        return r;
+        return R::fail(e.str());
       }
     }
   }
   if (std::uint64_t(msg.row_step) != std::uint64_t(msg.width) * msg.point_step) {
     e << "row_step = " << msg.row_step << " but width * point_step = " << std::uint64_t(msg.width) * msg.point_step;
-    r.error = e.str();
-    return r;
+    return R::fail(e.str());
   }
   if (std::uint64_t(msg.data.size()) != std::uint64_t(msg.row_step) * msg.height) {
     e << "data has " << msg.data.size() << " bytes but height * row_step = " << std::uint64_t(msg.row_step) * msg.height;
-    r.error = e.str();
-    return r;
+    return R::fail(e.str());
   }
 
   const bool host_big = std::endian::native == std::endian::big;
@@ -153,11 +141,9 @@ DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits&
   }
   if (finite == 0 && limits.reject_all_invalid) {
     e << "all " << n << " points are NaN/Inf (no valid x, y, z)";
-    r.error = e.str();
-    return r;
+    return R::fail(e.str());
   }
-  r.cloud = std::move(c);
-  return r;
+  return R::ok(std::move(c));
 }
 
 PointCloud2Layout encodePointCloud2(const PointCloud& cloud) {

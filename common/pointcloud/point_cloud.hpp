@@ -2,13 +2,15 @@
 // Vendor-neutral XYZ point cloud and the sensor_msgs/PointCloud2 byte layout.
 //
 //   PointCloud2Layout msg = ...;              // copy the wire message's fields verbatim
-//   DecodeResult r = decodePointCloud2(msg);  // validates everything, never throws
+//   Result<PointCloud> r = decodePointCloud2(msg);  // validates everything, never throws
 //   if (!r.ok()) report(r.error);             // error names the offending field
 //   const PointCloud& cloud = *r.cloud;
 //
 // No DDS or ROS headers: the bus layer copies the message fields into PointCloud2Layout.
 // Units: metres, frame given by frame_id; invalid points are NaN (never dropped in an
 // organized cloud so that pixel (u, v) stays at index v * width + u).
+
+#include "common/core/result.hpp"
 
 #include <Eigen/Core>
 
@@ -35,7 +37,7 @@ struct PointCloud {
 
 // sensor_msgs/PointField datatype codes (the values used on the wire).
 enum class PointFieldType : std::uint8_t {
-  Int8 = 1, UInt8 = 2, Int16 = 3, UInt16 = 4, Int32 = 5, UInt32 = 6, Float32 = 7, Float64 = 8
+  kInt8 = 1, kUInt8 = 2, kInt16 = 3, kUInt16 = 4, kInt32 = 5, kUInt32 = 6, kFloat32 = 7, kFloat64 = 8
 };
 // Size in bytes of a datatype code, 0 for a code outside 1..8.
 std::uint32_t pointFieldSize(std::uint8_t datatype);
@@ -66,17 +68,12 @@ struct DecodeLimits {
   bool reject_all_invalid = true;         // a cloud without a single finite point is an error
 };
 
-struct DecodeResult {
-  std::optional<PointCloud> cloud;
-  std::string error;  // empty on success; otherwise names the field, e.g. "row_step = 10 ..."
-  bool ok() const { return cloud.has_value(); }
-};
-
 // Validates the layout (height/width, x/y/z fields present, float32/float64, count >= 1,
 // offsets inside point_step, no overlapping xyz, row_step == width * point_step,
 // data.size() == height * row_step, size limit) and converts to PointCloud.
 // is_bigendian is honoured (bytes swapped when it differs from the host).
-DecodeResult decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits& limits = {});
+// The error names the field, e.g. "row_step = 10 ...".
+Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeLimits& limits = {});
 
 // The inverse: float32 x, y, z at offsets 0, 4, 8, point_step 16 (PCL's padded XYZ
 // layout, which ROS tools display), little-endian host order, is_dense when no NaN.

@@ -9,7 +9,7 @@ namespace {
 
 // A primitive in its own frame L; rays are transformed into L once per pixel.
 struct Primitive {
-  enum Kind { Box, Spheroid, Cylinder } kind;
+  enum Kind { kBox, kSpheroid, kCylinder } kind;
   Eigen::Matrix3d R_LW;          // rotation world -> local
   Eigen::Vector3d p_L_origin;    // the camera centre in L (rays all start there)
   Eigen::Vector3d size;          // Box: half extents; Spheroid: semi-axes; Cylinder: (r, r, half h)
@@ -36,7 +36,7 @@ double intersect(const Primitive& p, const Eigen::Vector3d& d_W) {
   const Eigen::Vector3d& o = p.p_L_origin;
   const Eigen::Vector3d& s = p.size;
   switch (p.kind) {
-    case Primitive::Box: {
+    case Primitive::kBox: {
       double t0 = -inf, t1 = inf;
       for (int k = 0; k < 3; ++k) {
         if (std::abs(d[k]) < 1e-15) {
@@ -52,7 +52,7 @@ double intersect(const Primitive& p, const Eigen::Vector3d& d_W) {
       if (t0 > eps) return t0;
       return t1 > eps ? t1 : inf;
     }
-    case Primitive::Spheroid: {
+    case Primitive::kSpheroid: {
       const Eigen::Vector3d os = o.cwiseQuotient(s), ds = d.cwiseQuotient(s);
       const double A = ds.squaredNorm(), B = 2 * os.dot(ds), C = os.squaredNorm() - 1;
       const double disc = B * B - 4 * A * C;
@@ -62,7 +62,7 @@ double intersect(const Primitive& p, const Eigen::Vector3d& d_W) {
       if (ta > eps) return ta;
       return tb > eps ? tb : inf;
     }
-    case Primitive::Cylinder: {
+    case Primitive::kCylinder: {
       double best = inf;
       const double r = s.x(), h = s.z();
       const double A = d.x() * d.x() + d.y() * d.y();
@@ -96,7 +96,7 @@ double intersect(const Primitive& p, const Eigen::Vector3d& d_W) {
 
 std::vector<Primitive> compile(const Scene& scene, const Eigen::Vector3d& eye) {
   std::vector<Primitive> out;
-  auto box = [&](const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& half) { out.push_back(make(Primitive::Box, X_WL, half, eye)); };
+  auto box = [&](const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& half) { out.push_back(make(Primitive::kBox, X_WL, half, eye)); };
   for (const Bin& b : scene.bins) {
     const double L = b.inner_length / 2, W = b.inner_width / 2, t = b.wall_thickness, h = b.wall_height;
     box(b.X_WB * Eigen::Translation3d(0, 0, -b.floor_thickness / 2), {L + t, W + t, b.floor_thickness / 2});
@@ -111,7 +111,7 @@ std::vector<Primitive> compile(const Scene& scene, const Eigen::Vector3d& eye) {
   for (const Object& o : scene.objects) {
     const ObjectSpec& spec = objectSpec(o.type);
     const Eigen::Vector3d size(spec.radius_m, spec.radius_m, spec.half_height_m);
-    const Primitive::Kind k = spec.shape == ObjectShape::kBox ? Primitive::Box : spec.shape == ObjectShape::kCylinder ? Primitive::Cylinder : Primitive::Spheroid;
+    const Primitive::Kind k = spec.shape == ObjectShape::kBox ? Primitive::kBox : spec.shape == ObjectShape::kCylinder ? Primitive::kCylinder : Primitive::kSpheroid;
     out.push_back(make(k, o.X_WO, size, eye));
   }
   return out;

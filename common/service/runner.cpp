@@ -36,16 +36,16 @@ class ContextImpl final : public Context {
   const std::string& instance() const override { return instance_; }
 
   void reportHealth(HealthLevel level, const std::string& source, const std::string& message) override {
-    const auto lvl = level == HealthLevel::Error ? spdlog::level::err
-                     : level == HealthLevel::Warn ? spdlog::level::warn
+    const auto lvl = level == HealthLevel::kError ? spdlog::level::err
+                     : level == HealthLevel::kWarn ? spdlog::level::warn
                                                   : spdlog::level::info;
     log_->log(lvl, "health source={} message=\"{}\"", source, message);
     ece::msg::Health h;
     h.header().stamp(bus::timeNow());
     h.process(process_);
     h.instance(instance_);
-    h.level(level == HealthLevel::Error ? ece::msg::HEALTH_ERROR
-            : level == HealthLevel::Warn ? ece::msg::HEALTH_WARN
+    h.level(level == HealthLevel::kError ? ece::msg::HEALTH_ERROR
+            : level == HealthLevel::kWarn ? ece::msg::HEALTH_WARN
                                          : ece::msg::HEALTH_OK);
     h.source(source);
     h.message(message);

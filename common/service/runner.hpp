@@ -33,7 +33,7 @@ class App;
 
 namespace ece::service {
 
-enum class HealthLevel { Ok, Warn, Error };
+enum class HealthLevel { kOk, kWarn, kError };
 
 class Context {
  public:
@@ -45,7 +45,7 @@ class Context {
   virtual const std::string& instance() const = 0;
   // Logs and publishes on ece/health. `source` names the part ("input:ece/points", "config").
   virtual void reportHealth(HealthLevel level, const std::string& source, const std::string& message) = 0;
-  void reportError(const std::string& source, const std::string& message) { reportHealth(HealthLevel::Error, source, message); }
+  void reportError(const std::string& source, const std::string& message) { reportHealth(HealthLevel::kError, source, message); }
   // Blocks until SIGINT/SIGTERM (or requestShutdown()).
   virtual void waitForShutdown() = 0;
   // Waits up to `d`; true when shutdown was requested.

@@ -79,23 +79,23 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   // Direction of motion d (horizontal).
   Eigen::Vector3d d;
   switch (strategy.kind) {
-    case StrategyKind::Wall:
+    case StrategyKind::kWall:
       d = horizontal(-n_E, o_E - c_t);  // into the wall: alpha is measured from its normal
       break;
-    case StrategyKind::Corner:
+    case StrategyKind::kCorner:
       // Along the interior bisector (Sec. 6.1.4). A pile pushed into the corner by
       // ConnectPile travels on the line pile -> corner; the grasp keeps that line.
       d = pushed ? horizontal(o_E - c_t, -n_E) : horizontal(-n_E, o_E - c_t);
       break;
-    case StrategyKind::PileAlone:
-    case StrategyKind::Surface:
+    case StrategyKind::kPileAlone:
+    case StrategyKind::kSurface:
       d = horizontal(x_t, Eigen::Vector3d::UnitX());  // the target frame's x: perception's approach direction
       break;
-    case StrategyKind::Edge:
+    case StrategyKind::kEdge:
       d = horizontal(o_E - c_t, x_t);  // push towards the edge
       break;
   }
-  if (strategy.kind == StrategyKind::Wall || strategy.kind == StrategyKind::Corner) {
+  if (strategy.kind == StrategyKind::kWall || strategy.kind == StrategyKind::kCorner) {
     d = Eigen::AngleAxisd(request.alpha_deg * kDeg, g.up_W) * d;
   }
 
@@ -130,12 +130,12 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     const auto si = graph.find(surface->id);
     int walls = 0;
     for (const EceEdge& e : graph.edges) {
-      if (e.from == *si && graph.nodes[e.to].kind == EcKind::Wall) ++walls;
+      if (e.from == *si && graph.nodes[e.to].kind == EcKind::kWall) ++walls;
     }
     g.in_bin = walls >= 3;
   }
 
-  const bool palm_up = strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge;
+  const bool palm_up = strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge;
   if (palm_up) {
     g.finger_slope_deg = g.in_bin ? sp.finger_slope_bin_deg : sp.finger_slope_deg;
     Eigen::Matrix3d R0;
@@ -159,13 +159,13 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     g.descent_m = sp.approach_height_m + sp.descent_overshoot_m;
     // Distance along d from the touch-down point to the wall plane / corner point.
     double to_support = -1.0;
-    if (strategy.kind == StrategyKind::Wall) {
+    if (strategy.kind == StrategyKind::kWall) {
       const double den = d.dot(n_E);
       if (den < -1e-3) to_support = (g.p_touch_W - o_E).dot(n_E) / -den;
-    } else if (strategy.kind == StrategyKind::Corner) {
+    } else if (strategy.kind == StrategyKind::kCorner) {
       to_support = (onSurface(o_E) - g.p_touch_W).dot(d);
     }
-    if (strategy.kind == StrategyKind::PileAlone) {
+    if (strategy.kind == StrategyKind::kPileAlone) {
       // Through the pile: the max-distance trigger of Sec. 6.1.4 for unsupported piles.
       g.slide_m = std::max(sp.slide_distance_m, 2.0 * r_t + sp.approach_standoff_m);
     } else if (pushed && to_support > 0.0) {
@@ -180,7 +180,7 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     g.p_touch_W = c_t + g.up_W * h_t;
     g.p_pre_W = g.p_touch_W + g.up_W * sp.approach_height_m;
     g.descent_m = sp.approach_height_m + h_t + sp.descent_overshoot_m;
-    if (strategy.kind == StrategyKind::Edge) {
+    if (strategy.kind == StrategyKind::kEdge) {
       Eigen::Vector3d to_edge = o_E - c_t;
       to_edge -= g.up_W * g.up_W.dot(to_edge);
       g.slide_m = to_edge.norm() + sp.edge_overhang_m;
@@ -206,7 +206,7 @@ class AutomatonBuilder {
         speed_(strategy.heavy ? sp_.heavy_hand_speed_m_s : sp_.hand_speed_m_s),
         f_grasp_(strategy.heavy ? sp_.heavy_grasp_force_n : sp_.grasp_force_n),
         n_joints_(hw.safety.max_joint_speed_rad_s.size()),
-        palm_up_(strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge) {}
+        palm_up_(strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) {}
 
   // Optional joint move to a configured home pose, so that every grasp starts from the
   // same arm configuration (Soma's first mode).
@@ -219,7 +219,7 @@ class AutomatonBuilder {
     home.attributes["interpolation_type"] = "cubic";
     HaJumpCondition at_home;
     at_home.sensor_type = "JointConfigurationSensor";
-    at_home.criterion = JumpCriterion::NormLInf;
+    at_home.criterion = JumpCriterion::kNormLInf;
     at_home.controller = "go_home";
     at_home.epsilon = 0.05;
     addMode("home", {home}, {{"home_reached", "approach", at_home}});
@@ -239,7 +239,7 @@ class AutomatonBuilder {
   // straight to the grasp (surface grasp).
   void addDescent() {
     const std::string after_descent =
-        strategy_.usesConnectPile() ? "push_pile" : (palm_up_ || strategy_.kind == StrategyKind::Edge ? "slide" : "grasp");
+        strategy_.usesConnectPile() ? "push_pile" : (palm_up_ || strategy_.kind == StrategyKind::kEdge ? "slide" : "grasp");
     addMode("descend", {guardedMove("guarded_descent", -geo_.up_W * geo_.descent_m, speed_)},
             {{"support_contact", after_descent, forceAlong(geo_.up_W, sp_.contact_force_n)}});
   }
@@ -264,7 +264,7 @@ class AutomatonBuilder {
     if (palm_up_) {
       addMode("slide", {slide("slide_into_pile", d * geo_.slide_m, speed_)},
               {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)}, {"slide_distance", "grasp", converged("slide_into_pile")}});
-    } else if (strategy_.kind == StrategyKind::Edge) {
+    } else if (strategy_.kind == StrategyKind::kEdge) {
       addMode("slide", {slide("push_over_edge", d * geo_.slide_m, speed_)},
               {{"over_edge", "grasp", converged("push_over_edge")}});
     }
@@ -274,7 +274,7 @@ class AutomatonBuilder {
   // hold in the final mode.
   void addGraspAndLift() {
     std::vector<HaController> grasp_set{hand("close_hand", true)};
-    if (strategy_.kind == StrategyKind::Wall || strategy_.kind == StrategyKind::Corner) {
+    if (strategy_.kind == StrategyKind::kWall || strategy_.kind == StrategyKind::kCorner) {
       // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close.
       const Eigen::Vector3d axis = geo_.R_WH.col(1);
       const Eigen::Matrix3d R_rel = Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, axis).toRotationMatrix();
@@ -295,7 +295,7 @@ class AutomatonBuilder {
   void finish(HybridAutomaton& ha) {
     HaJumpCondition joint_speed;
     joint_speed.sensor_type = "JointVelocitySensor";
-    joint_speed.criterion = JumpCriterion::NormLInf;
+    joint_speed.criterion = JumpCriterion::kNormLInf;
     joint_speed.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
     joint_speed.norm_weights = Eigen::MatrixXd(static_cast<Eigen::Index>(n_joints_), 1);
     for (std::size_t i = 0; i < n_joints_; ++i) {
@@ -306,7 +306,7 @@ class AutomatonBuilder {
     HaJumpCondition force;
     force.sensor_type = "ForceTorqueSensor";
     force.sensor_frame = hw_.operational_frame;
-    force.criterion = JumpCriterion::NormL1;
+    force.criterion = JumpCriterion::kNormL1;
     force.goal = Eigen::MatrixXd::Zero(6, 1);
     force.norm_weights = column({1, 1, 1, 0, 0, 0});
     force.epsilon = hw_.safety.max_force_l1_n;
@@ -422,7 +422,7 @@ class AutomatonBuilder {
     HaJumpCondition j;
     j.sensor_type = "FramePoseSensor";
     j.sensor_frame = hw_.operational_frame;
-    j.criterion = JumpCriterion::NormTransform;
+    j.criterion = JumpCriterion::kNormTransform;
     j.controller = controller_name;
     j.norm_weights = column({1.0, 0.1});  // translation [m], rotation [rad]
     j.epsilon = sp_.convergence_epsilon;
@@ -434,7 +434,7 @@ class AutomatonBuilder {
     HaJumpCondition j;
     j.sensor_type = "ForceTorqueSensor";
     j.sensor_frame = hw_.force_frame;
-    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.criterion = JumpCriterion::kThreshUpperBound;
     j.goal = wrench(u * f);
     j.norm_weights = wrench(u);
     return j;
@@ -442,7 +442,7 @@ class AutomatonBuilder {
   static HaJumpCondition elapsed(double seconds) {
     HaJumpCondition j;
     j.sensor_type = "ClockSensor";
-    j.criterion = JumpCriterion::ThreshUpperBound;
+    j.criterion = JumpCriterion::kThreshUpperBound;
     j.goal = column({seconds});
     j.goal_is_relative = true;  // time since the mode started
     return j;

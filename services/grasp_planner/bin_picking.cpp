@@ -58,7 +58,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
 
   EceNode s;
   s.id = "S";
-  s.kind = EcKind::Surface;
+  s.kind = EcKind::kSurface;
   s.hand_region = axisBox({0, 0, 0.03}, {hx, hy, 0.03});
   s.orientations_deg = allYaws();
   s.extent_m = 2 * hx;
@@ -70,7 +70,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
   for (int i = 0; i < 4; ++i) {
     EceNode w;
     w.id = "W" + std::to_string(i);
-    w.kind = EcKind::Wall;
+    w.kind = EcKind::kWall;
     w.X_WN = horizontalNormalFrame(wall_points[i], wall_normals[i]);
     const bool along_y = std::abs(wall_normals[i].x()) > 0.5;
     const Eigen::Vector3d half = along_y ? Eigen::Vector3d(band / 2, hy, band) : Eigen::Vector3d(hx, band / 2, band);
@@ -84,7 +84,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
   for (int i = 0; i < 4; ++i) {
     EceNode c;
     c.id = "C" + std::to_string(i);
-    c.kind = EcKind::Corner;
+    c.kind = EcKind::kCorner;
     // Interior bisector of the two walls meeting there (45 deg to each wall normal).
     const Eigen::Vector3d bisector =
         Eigen::Vector3d(corner_points[i].x() < 0 ? 1 : -1, corner_points[i].y() < 0 ? 1 : -1, 0).normalized();
@@ -99,7 +99,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
   // 6.1.3 (0.77 |Pile| + 11.15 cm side).
   EceNode p;
   p.id = "P";
-  p.kind = EcKind::Pile;
+  p.kind = EcKind::kPile;
   const double side = std::min((0.77 * pile_cardinality + 11.15) / 100.0, 2 * hy);
   p.X_WN.translation() = Eigen::Vector3d(-hx + side / 2, 0, 0.03);
   p.hand_region = axisBox(p.X_WN.translation(), {side / 2, side / 2, 0.03});

@@ -13,11 +13,11 @@ namespace ece::grasp {
 namespace {
 
 constexpr std::array<std::pair<ObjectShape, const char*>, 5> kShapes = {{
-    {ObjectShape::Sphere, "sphere"},
-    {ObjectShape::Cylinder, "cylinder"},
-    {ObjectShape::Cube, "cube"},
-    {ObjectShape::Irregular, "irregular"},
-    {ObjectShape::Flat, "flat"},
+    {ObjectShape::kSphere, "sphere"},
+    {ObjectShape::kCylinder, "cylinder"},
+    {ObjectShape::kCube, "cube"},
+    {ObjectShape::kIrregular, "irregular"},
+    {ObjectShape::kFlat, "flat"},
 }};
 
 bool inUnit(double p) { return std::isfinite(p) && p >= 0.0 && p <= 1.0; }

@@ -20,7 +20,7 @@
 
 namespace ece::grasp {
 
-enum class ObjectShape { Sphere, Cylinder, Cube, Irregular, Flat };
+enum class ObjectShape { kSphere, kCylinder, kCube, kIrregular, kFlat };
 const char* toString(ObjectShape shape);
 std::optional<ObjectShape> objectShapeFromString(const std::string& name);
 
@@ -30,7 +30,7 @@ struct ObjectType {
   std::string name;
   double mass_g = 0.0;            // catalog mass_kg
   double size_mm = 0.0;           // catalog size_m(): largest extent along the object's axes
-  ObjectShape shape = ObjectShape::Sphere;
+  ObjectShape shape = ObjectShape::kSphere;
 };
 
 struct EndEffector {

@@ -16,11 +16,11 @@ namespace {
 
 constexpr int kFree = -1;  // the hand in free space, before the approach
 
-bool isTarget(const EceNode& n) { return n.kind == EcKind::Pile || n.kind == EcKind::Object; }
-bool isSupport(const EceNode& n) { return n.kind == EcKind::Wall || n.kind == EcKind::Corner; }
+bool isTarget(const EceNode& n) { return n.kind == EcKind::kPile || n.kind == EcKind::kObject; }
+bool isSupport(const EceNode& n) { return n.kind == EcKind::kWall || n.kind == EcKind::kCorner; }
 
 // A wall is a 180 deg corner (Sec. 6.2.2).
-double cornerAngle(const EceNode& n) { return n.kind == EcKind::Wall ? 180.0 : n.corner_angle_deg; }
+double cornerAngle(const EceNode& n) { return n.kind == EcKind::kWall ? 180.0 : n.corner_angle_deg; }
 
 std::string fmtProbability(double p) {
   std::ostringstream os;
@@ -41,15 +41,15 @@ bool better(const GraspStrategy& a, const GraspStrategy& b) {
 
 const char* toString(SelectionMode mode) {
   switch (mode) {
-    case SelectionMode::Best: return "best";
-    case SelectionMode::Random: return "random";
-    case SelectionMode::Sample: return "sample";
+    case SelectionMode::kBest: return "best";
+    case SelectionMode::kRandom: return "random";
+    case SelectionMode::kSample: return "sample";
   }
   return "unknown";
 }
 
 std::optional<SelectionMode> selectionModeFromString(const std::string& name) {
-  for (SelectionMode m : {SelectionMode::Best, SelectionMode::Random, SelectionMode::Sample}) {
+  for (SelectionMode m : {SelectionMode::kBest, SelectionMode::kRandom, SelectionMode::kSample}) {
     if (name == toString(m)) return m;
   }
   return std::nullopt;
@@ -57,26 +57,26 @@ std::optional<SelectionMode> selectionModeFromString(const std::string& name) {
 
 const char* toString(StepAction action) {
   switch (action) {
-    case StepAction::MoveHand: return "MoveHand";
-    case StepAction::ConnectPile: return "ConnectPile";
-    case StepAction::GraspObject: return "GraspObject";
+    case StepAction::kMoveHand: return "MoveHand";
+    case StepAction::kConnectPile: return "ConnectPile";
+    case StepAction::kGraspObject: return "GraspObject";
   }
   return "unknown";
 }
 
 const char* toString(StrategyKind kind) {
   switch (kind) {
-    case StrategyKind::PileAlone: return "pile";
-    case StrategyKind::Wall: return "wall";
-    case StrategyKind::Corner: return "corner";
-    case StrategyKind::Surface: return "surface";
-    case StrategyKind::Edge: return "edge";
+    case StrategyKind::kPileAlone: return "pile";
+    case StrategyKind::kWall: return "wall";
+    case StrategyKind::kCorner: return "corner";
+    case StrategyKind::kSurface: return "surface";
+    case StrategyKind::kEdge: return "edge";
   }
   return "unknown";
 }
 
 bool GraspStrategy::usesConnectPile() const {
-  return std::any_of(steps.begin(), steps.end(), [](const StrategyStep& s) { return s.action == StepAction::ConnectPile; });
+  return std::any_of(steps.begin(), steps.end(), [](const StrategyStep& s) { return s.action == StepAction::kConnectPile; });
 }
 
 std::string GraspStrategy::describe() const {
@@ -85,7 +85,7 @@ std::string GraspStrategy::describe() const {
     if (!out.empty()) out += ' ';
     out += toString(s.action);
     out += '(';
-    if (s.action != StepAction::ConnectPile || !s.from_node.empty()) {
+    if (s.action != StepAction::kConnectPile || !s.from_node.empty()) {
       out += s.from_node.empty() ? "free" : s.from_node;
       out += ',';
     }
@@ -137,7 +137,7 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   for (int i = 0; i < n; ++i) {
     const EceNode& node = graph.nodes[static_cast<std::size_t>(i)];
     if (isTarget(node) && node.object_type == request.object_type) targets.push_back(i);
-    if (node.kind == EcKind::Surface) surfaces.push_back(i);
+    if (node.kind == EcKind::kSurface) surfaces.push_back(i);
   }
   if (targets.empty()) {
     return fail("no graspable node: the graph has no pile or object of type \"" + request.object_type + "\"");
@@ -204,13 +204,13 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
     g.target_node = nodeId(target);
     g.ec_node = nodeId(ec);
     g.steps = pathTo(state);
-    g.steps.push_back({StepAction::GraspObject, g.target_node, g.ec_node});
+    g.steps.push_back({StepAction::kGraspObject, g.target_node, g.ec_node});
     g.probability = std::clamp(p, 0.0, 1.0);
     g.heavy = model.isHeavy(type);
     g.expected_objects = 1.0 + ee.multi_object_rate;
     for (const StrategyStep& s : g.steps) {
       const auto idx = graph.find(s.to_node);
-      if (s.action == StepAction::MoveHand && idx && graph.nodes[*idx].kind == EcKind::Surface) g.surface_node = s.to_node;
+      if (s.action == StepAction::kMoveHand && idx && graph.nodes[*idx].kind == EcKind::kSurface) g.surface_node = s.to_node;
     }
     if (g.surface_node.empty()) {  // started on the surface or beyond it: any surface under the target
       for (int s : surfaces) {
@@ -244,17 +244,17 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
         for (int t : targets) {
           const EceNode& tn = graph.nodes[static_cast<std::size_t>(t)];
           if (t == hand) {  // a granular ECE is connected with itself (Sec. 6.2.2)
-            if (tn.pile_cardinality >= 2) record(state, StrategyKind::PileAlone, t, t, model.pileAlone(tn.pile_cardinality) * factor);
+            if (tn.pile_cardinality >= 2) record(state, StrategyKind::kPileAlone, t, t, model.pileAlone(tn.pile_cardinality) * factor);
             continue;
           }
           if (!linked(t, hand)) continue;
           if (isSupport(h)) {
-            const StrategyKind kind = h.kind == EcKind::Wall ? StrategyKind::Wall : StrategyKind::Corner;
+            const StrategyKind kind = h.kind == EcKind::kWall ? StrategyKind::kWall : StrategyKind::kCorner;
             record(state, kind, hand, t, model.supported(cornerAngle(h), tn.pile_cardinality) * factor);
-          } else if (h.kind == EcKind::Surface && tn.pile_cardinality == 1) {
-            record(state, StrategyKind::Surface, hand, t, model.single_surface * factor);
-          } else if (h.kind == EcKind::Edge && tn.pile_cardinality == 1 && type.shape == ObjectShape::Flat) {
-            record(state, StrategyKind::Edge, hand, t, model.single_edge * factor);
+          } else if (h.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
+            record(state, StrategyKind::kSurface, hand, t, model.single_surface * factor);
+          } else if (h.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
+            record(state, StrategyKind::kEdge, hand, t, model.single_edge * factor);
           }
         }
       }
@@ -268,17 +268,17 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
       };
       if (hand == kFree) {
         // Approach: lower the hand onto a support surface (Sec. 6.1.2).
-        for (int s : surfaces) visit(encode(s, push), {StepAction::MoveHand, "", nodeId(s)});
+        for (int s : surfaces) visit(encode(s, push), {StepAction::kMoveHand, "", nodeId(s)});
         continue;
       }
       for (int j = 0; j < n; ++j) {
-        if (j != hand && linked(hand, j)) visit(encode(j, push), {StepAction::MoveHand, nodeId(hand), nodeId(j)});
+        if (j != hand && linked(hand, j)) visit(encode(j, push), {StepAction::kMoveHand, nodeId(hand), nodeId(j)});
       }
       if (push < 0) {
         for (std::size_t k = 0; k < pushes.size(); ++k) {
           if (pushes[k].pile != hand) continue;
           // The push ends with the hand at the wall or corner, the pile portion in front.
-          visit(encode(pushes[k].support, static_cast<int>(k)), {StepAction::ConnectPile, nodeId(hand), nodeId(pushes[k].support)});
+          visit(encode(pushes[k].support, static_cast<int>(k)), {StepAction::kConnectPile, nodeId(hand), nodeId(pushes[k].support)});
         }
       }
     }
@@ -308,7 +308,7 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   // distance from a wall of the bin". We apply the same rule to edge grasps, whose palm-down
   // approach has the same clearance problem; granular strategies push through piles
   // next to walls on purpose and are not filtered.
-  if (strategy.kind != StrategyKind::Surface && strategy.kind != StrategyKind::Edge) return Status::ok();
+  if (strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) return Status::ok();
   const auto ti = graph.find(strategy.target_node);
   if (!ti) return Status::fail("target " + strategy.target_node + " is not in the graph");
   const EceNode& t = graph.nodes[*ti];
@@ -322,7 +322,7 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
     double support = 0.0;  // half width of the target box along the wall normal
     for (int k = 0; k < 3; ++k) support += std::abs(nrm.dot(R.col(k))) * t.hand_region.half_extents_m[k];
     double gap = 0.0;
-    if (w.kind == EcKind::Wall) {
+    if (w.kind == EcKind::kWall) {
       gap = (c - o).dot(nrm) - support;
       Eigen::Vector3d lateral = (c - o) - nrm * (c - o).dot(nrm);
       lateral.z() = 0.0;
@@ -388,7 +388,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     return false;
   };
   const GraspStrategy* chosen = nullptr;
-  if (request.mode == SelectionMode::Best) {
+  if (request.mode == SelectionMode::kBest) {
     for (const GraspStrategy* g : eligible) {
       if (motionOk(*g)) {
         chosen = g;
@@ -402,7 +402,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     }
     if (!ok.empty()) {
       std::mt19937_64 rng(request.seed);
-      if (request.mode == SelectionMode::Random) {
+      if (request.mode == SelectionMode::kRandom) {
         std::uniform_int_distribution<std::size_t> pick(0, ok.size() - 1);
         chosen = ok[pick(rng)];
       } else {

@@ -78,10 +78,10 @@ void writePddl(Context& ctx, const Settings& s, const ece::grasp::GraspModel& mo
                std::uint64_t graph_number) {
   const auto r = ece::grasp::writePddlForGraph(s.pddl_dir, graph, model, s.pddl_end_effector, graph_number);
   if (!r) {
-    ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", r.error());
+    ctx.reportHealth(ece::service::HealthLevel::kWarn, "pddl", r.error());
     return;
   }
-  for (const std::string& why : r->failed) ctx.reportHealth(ece::service::HealthLevel::Warn, "pddl", why);
+  for (const std::string& why : r->failed) ctx.reportHealth(ece::service::HealthLevel::kWarn, "pddl", why);
   for (const std::string& path : r->written) ctx.log().debug("wrote {}", path);
 }
 

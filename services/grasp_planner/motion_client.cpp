@@ -26,7 +26,7 @@ std::string MotionClient::check(const EceGraph& graph, const GraspStrategy& stra
   const auto wait = std::chrono::milliseconds(static_cast<long>(hw_.motion_check.server_wait_s * 1000));
   if (!client_.waitForServer(wait)) {
     if (!warned_) {
-      ctx_.reportHealth(service::HealthLevel::Warn, "motion_check",
+      ctx_.reportHealth(service::HealthLevel::kWarn, "motion_check",
                         "no motion_planner answers on " + std::string(bus::topics::kPlanRequest.name) +
                             ": check_motion applied the geometric checks only");
       warned_ = true;

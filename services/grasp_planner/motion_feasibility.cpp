@@ -18,7 +18,7 @@ constexpr double kLimitPadding = 0.3;  // joint range beyond the obstacles and t
 
 Eigen::Vector3d supportUp(const EceGraph& graph) {
   for (const EceNode& n : graph.nodes) {
-    if (n.kind == EcKind::Surface) return n.X_WN.linear().col(2);
+    if (n.kind == EcKind::kSurface) return n.X_WN.linear().col(2);
   }
   return Eigen::Vector3d::UnitZ();
 }
@@ -44,7 +44,7 @@ robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckPar
   const Eigen::Vector3d up = supportUp(graph);
   const EceNode* support = nullptr;
   for (const EceNode& n : graph.nodes) {
-    if (n.kind != EcKind::Surface) continue;
+    if (n.kind != EcKind::kSurface) continue;
     if (!support) support = &n;
     const Eigen::Vector3d n_up = n.X_WN.linear().col(2);
     robot::Obstacle o;
@@ -63,7 +63,7 @@ robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckPar
   }
   const Eigen::Vector3d o_S = support ? Eigen::Vector3d(support->X_WN.translation()) : Eigen::Vector3d::Zero();
   for (const EceNode& n : graph.nodes) {
-    if (n.kind != EcKind::Wall) continue;
+    if (n.kind != EcKind::kWall) continue;
     Eigen::Vector3d normal = n.X_WN.linear().col(2);  // into free space
     normal -= up * up.dot(normal);
     if (normal.norm() < 1e-6) continue;  // not a wall we can model
@@ -122,7 +122,7 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
   const Eigen::Vector3d q_pre = geo.p_pre_W + up * low;
   const Eigen::Vector3d q_touch = geo.p_touch_W + up * (low + p.approach_clearance_m);
   const Eigen::Vector3d q_slide0 = geo.p_touch_W + up * (low + p.contact_gap_m);
-  const bool slides = geo.slide_m > 0.0 && strategy.kind != StrategyKind::Surface;
+  const bool slides = geo.slide_m > 0.0 && strategy.kind != StrategyKind::kSurface;
   const Eigen::Vector3d q_slide_max = q_slide0 + geo.slide_dir_W * geo.slide_m;
 
   // Joint limits: everything the phases and the obstacles span, padded.
@@ -183,7 +183,7 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
   // The straight slide: sweep until the hand meets a wall (contact or penetration).
   std::set<int> support_obstacles;
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
-    if (graph.nodes[i].kind != EcKind::Surface) continue;
+    if (graph.nodes[i].kind != EcKind::kSurface) continue;
     for (std::size_t k = 0; k < env.obstacles.size(); ++k) {
       if (env.obstacles[k].name == graph.nodes[i].id) support_obstacles.insert(static_cast<int>(k));
     }
@@ -200,7 +200,7 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
     out.infeasible = "slide: the hand cannot rest on the surface at touch-down (" + std::string(robot::toString(start.reason)) + ")";
     return out;
   }
-  if (std::string w = wallMet(start); !w.empty() && strategy.kind != StrategyKind::Wall && strategy.kind != StrategyKind::Corner) {
+  if (std::string w = wallMet(start); !w.empty() && strategy.kind != StrategyKind::kWall && strategy.kind != StrategyKind::kCorner) {
     out.infeasible = "slide: the hand touches " + w + " at touch-down";
     return out;
   }
@@ -218,7 +218,7 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
     met = wallMet(s);
   }
   const double travelled = (end - q_slide0).norm();
-  const bool uses_wall = strategy.kind == StrategyKind::Wall || strategy.kind == StrategyKind::Corner;
+  const bool uses_wall = strategy.kind == StrategyKind::kWall || strategy.kind == StrategyKind::kCorner;
   if (uses_wall && met.empty()) {
     out.infeasible = "slide: no wall within the slide distance of " + fmtM(geo.slide_m);
     return out;

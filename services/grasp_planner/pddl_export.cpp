@@ -111,7 +111,7 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
     names.push_back(nm);
   }
   const auto isTarget = [&](const EceNode& n) {
-    return (n.kind == EcKind::Pile || n.kind == EcKind::Object) && n.object_type == request.object_type;
+    return (n.kind == EcKind::kPile || n.kind == EcKind::kObject) && n.object_type == request.object_type;
   };
 
   std::ostringstream os;
@@ -135,8 +135,8 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
   }
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
     const EceNode& n = graph.nodes[i];
-    if (n.kind == EcKind::Surface) os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
-    if (n.kind == EcKind::Wall || n.kind == EcKind::Corner) os << "    (is-support " << names[i] << ")\n";
+    if (n.kind == EcKind::kSurface) os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
+    if (n.kind == EcKind::kWall || n.kind == EcKind::kCorner) os << "    (is-support " << names[i] << ")\n";
     if (isTarget(n)) {
       os << "    (is-target " << names[i] << ") (connected " << names[i] << ' ' << names[i] << ")\n";
       os << "    (= (pile-cardinality " << names[i] << ") " << n.pile_cardinality << ")\n";
@@ -155,11 +155,11 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
       double p = 0.0;
       if (e == t) {
         if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
-      } else if (en.kind == EcKind::Wall || en.kind == EcKind::Corner) {
-        p = model.supported(en.kind == EcKind::Wall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
-      } else if (en.kind == EcKind::Surface && tn.pile_cardinality == 1) {
+      } else if (en.kind == EcKind::kWall || en.kind == EcKind::kCorner) {
+        p = model.supported(en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
+      } else if (en.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
         p = model.single_surface;
-      } else if (en.kind == EcKind::Edge && tn.pile_cardinality == 1 && type.shape == ObjectShape::Flat) {
+      } else if (en.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
         p = model.single_edge;
       }
       p *= factor;
@@ -189,7 +189,7 @@ Result<PddlWrite> writePddlForGraph(const std::string& dir, const EceGraph& grap
   namespace fs = std::filesystem;
   std::set<std::string> types;
   for (const EceNode& n : graph.nodes) {
-    if ((n.kind == EcKind::Pile || n.kind == EcKind::Object) && !n.object_type.empty()) types.insert(n.object_type);
+    if ((n.kind == EcKind::kPile || n.kind == EcKind::kObject) && !n.object_type.empty()) types.insert(n.object_type);
   }
   std::error_code ec;
   fs::create_directories(dir, ec);

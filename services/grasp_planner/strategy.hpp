@@ -15,9 +15,9 @@
 namespace ece::grasp {
 
 enum class SelectionMode {
-  Best,    // highest probability, then fewest steps (Sec. 6.2.2)
-  Random,  // uniformly among strategies at or above min_probability
-  Sample,  // at random, proportional to probability, among those at or above min_probability
+  kBest,    // highest probability, then fewest steps (Sec. 6.2.2)
+  kRandom,  // uniformly among strategies at or above min_probability
+  kSample,  // at random, proportional to probability, among those at or above min_probability
 };
 const char* toString(SelectionMode mode);
 std::optional<SelectionMode> selectionModeFromString(const std::string& name);
@@ -25,7 +25,7 @@ std::optional<SelectionMode> selectionModeFromString(const std::string& name);
 struct GraspRequest {
   std::string object_type = "tennis_ball_60g";
   std::string end_effector = "rbo_hand2";
-  SelectionMode mode = SelectionMode::Best;
+  SelectionMode mode = SelectionMode::kBest;
   double min_probability = 0.0;
   std::string start_node;           // node id the hand starts at; "" = free space
   bool check_motion = false;        // geometric filter + motion checker (if one is set)
@@ -37,28 +37,28 @@ struct GraspRequest {
 // Checks the request against the model: fails with e.g. "object_type \"banana\" is not in the grasp model".
 Status validateRequest(const GraspModel& model, const GraspRequest& request);
 
-enum class StepAction { MoveHand, ConnectPile, GraspObject };
+enum class StepAction { kMoveHand, kConnectPile, kGraspObject };
 const char* toString(StepAction action);
 
 // MoveHand: from -> to ("" from = free space). ConnectPile: from = pile, to = wall/corner.
 // GraspObject: from = target pile/object, to = the ECE used (the pile itself when alone).
 struct StrategyStep {
-  StepAction action = StepAction::MoveHand;
+  StepAction action = StepAction::kMoveHand;
   std::string from_node;
   std::string to_node;
 };
 
 enum class StrategyKind {
-  PileAlone,  // granular EC alone
-  Wall,       // granular + wall (pile-centred strategy with alpha/beta relative to the wall)
-  Corner,     // granular + corner (slide along the bisector)
-  Surface,    // surface grasp of a single object
-  Edge,       // edge grasp of a single flat object
+  kPileAlone,  // granular EC alone
+  kWall,       // granular + wall (pile-centred strategy with alpha/beta relative to the wall)
+  kCorner,     // granular + corner (slide along the bisector)
+  kSurface,    // surface grasp of a single object
+  kEdge,       // edge grasp of a single flat object
 };
 const char* toString(StrategyKind kind);
 
 struct GraspStrategy {
-  StrategyKind kind = StrategyKind::PileAlone;
+  StrategyKind kind = StrategyKind::kPileAlone;
   std::string target_node;  // the pile / object grasped
   std::string ec_node;      // the ECE used for the grasp (== target for PileAlone)
   std::string surface_node; // the support surface the hand slides on

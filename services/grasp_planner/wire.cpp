@@ -20,9 +20,9 @@ std::string indexed(const std::string& field, std::size_t i) { return field + "[
 
 ece::msg::SelectionMode toMsg(ece::grasp::SelectionMode mode) {
   switch (mode) {
-    case ece::grasp::SelectionMode::Best: return ece::msg::SELECT_BEST;
-    case ece::grasp::SelectionMode::Random: return ece::msg::SELECT_RANDOM;
-    case ece::grasp::SelectionMode::Sample: return ece::msg::SELECT_SAMPLE;
+    case ece::grasp::SelectionMode::kBest: return ece::msg::SELECT_BEST;
+    case ece::grasp::SelectionMode::kRandom: return ece::msg::SELECT_RANDOM;
+    case ece::grasp::SelectionMode::kSample: return ece::msg::SELECT_SAMPLE;
   }
   return ece::msg::SELECT_BEST;
 }
@@ -30,9 +30,9 @@ ece::msg::SelectionMode toMsg(ece::grasp::SelectionMode mode) {
 Result<ece::grasp::SelectionMode> fromMsg(ece::msg::SelectionMode mode, const std::string& field) {
   using R = Result<ece::grasp::SelectionMode>;
   switch (mode) {
-    case ece::msg::SELECT_BEST: return R::ok(ece::grasp::SelectionMode::Best);
-    case ece::msg::SELECT_RANDOM: return R::ok(ece::grasp::SelectionMode::Random);
-    case ece::msg::SELECT_SAMPLE: return R::ok(ece::grasp::SelectionMode::Sample);
+    case ece::msg::SELECT_BEST: return R::ok(ece::grasp::SelectionMode::kBest);
+    case ece::msg::SELECT_RANDOM: return R::ok(ece::grasp::SelectionMode::kRandom);
+    case ece::msg::SELECT_SAMPLE: return R::ok(ece::grasp::SelectionMode::kSample);
   }
   return fail<ece::grasp::SelectionMode>(field + " = " + std::to_string(static_cast<std::uint32_t>(mode)) +
                                          " is not a known SelectionMode (0..2)");
@@ -40,9 +40,9 @@ Result<ece::grasp::SelectionMode> fromMsg(ece::msg::SelectionMode mode, const st
 
 ece::msg::StepAction toMsg(ece::grasp::StepAction action) {
   switch (action) {
-    case ece::grasp::StepAction::MoveHand: return ece::msg::STEP_MOVE_HAND;
-    case ece::grasp::StepAction::ConnectPile: return ece::msg::STEP_CONNECT_PILE;
-    case ece::grasp::StepAction::GraspObject: return ece::msg::STEP_GRASP_OBJECT;
+    case ece::grasp::StepAction::kMoveHand: return ece::msg::STEP_MOVE_HAND;
+    case ece::grasp::StepAction::kConnectPile: return ece::msg::STEP_CONNECT_PILE;
+    case ece::grasp::StepAction::kGraspObject: return ece::msg::STEP_GRASP_OBJECT;
   }
   return ece::msg::STEP_MOVE_HAND;
 }
@@ -50,9 +50,9 @@ ece::msg::StepAction toMsg(ece::grasp::StepAction action) {
 Result<ece::grasp::StepAction> fromMsg(ece::msg::StepAction action, const std::string& field) {
   using R = Result<ece::grasp::StepAction>;
   switch (action) {
-    case ece::msg::STEP_MOVE_HAND: return R::ok(ece::grasp::StepAction::MoveHand);
-    case ece::msg::STEP_CONNECT_PILE: return R::ok(ece::grasp::StepAction::ConnectPile);
-    case ece::msg::STEP_GRASP_OBJECT: return R::ok(ece::grasp::StepAction::GraspObject);
+    case ece::msg::STEP_MOVE_HAND: return R::ok(ece::grasp::StepAction::kMoveHand);
+    case ece::msg::STEP_CONNECT_PILE: return R::ok(ece::grasp::StepAction::kConnectPile);
+    case ece::msg::STEP_GRASP_OBJECT: return R::ok(ece::grasp::StepAction::kGraspObject);
   }
   return fail<ece::grasp::StepAction>(field + " = " + std::to_string(static_cast<std::uint32_t>(action)) +
                                       " is not a known StepAction (0..2)");
@@ -72,7 +72,7 @@ Result<ece::grasp::StrategyStep> fromMsg(const ece::msg::StrategyStep& msg, cons
   ece::grasp::StrategyStep s{*action, msg.from_node(), msg.to_node()};
   // MoveHand may start in free space (""); every other endpoint names a node.
   if (s.to_node.empty()) return fail<ece::grasp::StrategyStep>(field + ".to_node is empty");
-  if (s.action != ece::grasp::StepAction::MoveHand && s.from_node.empty()) {
+  if (s.action != ece::grasp::StepAction::kMoveHand && s.from_node.empty()) {
     return fail<ece::grasp::StrategyStep>(field + ".from_node is empty for " + ece::grasp::toString(s.action));
   }
   return Result<ece::grasp::StrategyStep>::ok(std::move(s));
@@ -135,7 +135,7 @@ Result<ece::grasp::GraspStrategy> fromMsg(const ece::msg::GraspStrategy& msg, co
     auto step = fromMsg(msg.steps()[i], indexed(field + ".steps", i));
     if (!step) return R::fail(step.error());
     const bool last = i + 1 == msg.steps().size();
-    if ((step->action == StepAction::GraspObject) != last) {
+    if ((step->action == StepAction::kGraspObject) != last) {
       return R::fail(indexed(field + ".steps", i) + ".action: a strategy ends with its only GraspObject");
     }
     if (graph) {
@@ -161,23 +161,23 @@ Result<ece::grasp::GraspStrategy> fromMsg(const ece::msg::GraspStrategy& msg, co
     // Derived as GraspPlanner::enumerate() records them.
     const ece::EceNode& ec = graph->nodes[*graph->find(s.ec_node)];
     switch (ec.kind) {
-      case ece::EcKind::Wall: s.kind = StrategyKind::Wall; break;
-      case ece::EcKind::Corner: s.kind = StrategyKind::Corner; break;
-      case ece::EcKind::Surface: s.kind = StrategyKind::Surface; break;
-      case ece::EcKind::Edge: s.kind = StrategyKind::Edge; break;
-      case ece::EcKind::Pile:
-      case ece::EcKind::Object: s.kind = StrategyKind::PileAlone; break;
+      case ece::EcKind::kWall: s.kind = StrategyKind::kWall; break;
+      case ece::EcKind::kCorner: s.kind = StrategyKind::kCorner; break;
+      case ece::EcKind::kSurface: s.kind = StrategyKind::kSurface; break;
+      case ece::EcKind::kEdge: s.kind = StrategyKind::kEdge; break;
+      case ece::EcKind::kPile:
+      case ece::EcKind::kObject: s.kind = StrategyKind::kPileAlone; break;
     }
     for (const ece::grasp::StrategyStep& step : s.steps) {
       const auto idx = graph->find(step.to_node);
-      if (step.action == StepAction::MoveHand && idx && graph->nodes[*idx].kind == ece::EcKind::Surface) {
+      if (step.action == StepAction::kMoveHand && idx && graph->nodes[*idx].kind == ece::EcKind::kSurface) {
         s.surface_node = step.to_node;
       }
     }
     if (s.surface_node.empty()) {  // started on the surface: any surface connected to the target
       const std::size_t target = *graph->find(s.target_node);
       for (std::size_t i = 0; i < graph->nodes.size(); ++i) {
-        if (graph->nodes[i].kind == ece::EcKind::Surface && (graph->hasEdge(i, target) || graph->hasEdge(target, i))) {
+        if (graph->nodes[i].kind == ece::EcKind::kSurface && (graph->hasEdge(i, target) || graph->hasEdge(target, i))) {
           s.surface_node = graph->nodes[i].id;
           break;
         }

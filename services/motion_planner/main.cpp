@@ -65,7 +65,7 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
     // The installed scenes may be missing (a partial install): still serve explicit requests.
     s.scenes_dir = ece::dataPath("scenes");
     if (!fs::is_directory(s.scenes_dir, ec)) {
-      ctx.reportHealth(ece::service::HealthLevel::Warn, "config",
+      ctx.reportHealth(ece::service::HealthLevel::kWarn, "config",
                        "default scenes directory " + s.scenes_dir + " is missing; requests naming a scene will fail");
       s.scenes_dir.clear();
     }

@@ -76,8 +76,8 @@ DetectorConfig parse(const YAML::Node& root) {
   }
   if (root["gravity"]) {
     const std::string g = ece::yaml::text(root["gravity"], "gravity");
-    if (g == "frame") c.gravity = DetectorConfig::Gravity::Frame;
-    else if (g == "scene") c.gravity = DetectorConfig::Gravity::Scene;
+    if (g == "frame") c.gravity = DetectorConfig::Gravity::kFrame;
+    else if (g == "scene") c.gravity = DetectorConfig::Gravity::kScene;
     else bad("gravity", "'" + g + "' is not 'frame' or 'scene'");
   }
   if (root["up_hint"]) c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");

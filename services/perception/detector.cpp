@@ -28,12 +28,12 @@ using detail::Points;
 
 const char* toString(DetectError e) {
   switch (e) {
-    case DetectError::None: return "none";
-    case DetectError::EmptyCloud: return "empty_cloud";
-    case DetectError::UnknownFrame: return "unknown_frame";
-    case DetectError::NoSupportSurface: return "no_support_surface";
-    case DetectError::NoObject: return "no_object";
-    case DetectError::NoBin: return "no_bin";
+    case DetectError::kNone: return "none";
+    case DetectError::kEmptyCloud: return "empty_cloud";
+    case DetectError::kUnknownFrame: return "unknown_frame";
+    case DetectError::kNoSupportSurface: return "no_support_surface";
+    case DetectError::kNoObject: return "no_object";
+    case DetectError::kNoBin: return "no_bin";
   }
   return "unknown";
 }
@@ -118,13 +118,13 @@ const DetectorConfig& Detector::config() const { return impl_->cfg; }
 
 Detection Detector::detect(const ece::PointCloud& cloud, const DetectOptions& options) const {
   const DetectorConfig& cfg = impl_->cfg;
-  if (cfg.gravity == DetectorConfig::Gravity::Scene) return impl_->run(cloud, Eigen::Isometry3d::Identity(), options);
+  if (cfg.gravity == DetectorConfig::Gravity::kScene) return impl_->run(cloud, Eigen::Isometry3d::Identity(), options);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (cloud.frame_id != cfg.world_frame) {
     const auto it = cfg.frames.find(cloud.frame_id);
     if (it == cfg.frames.end()) {
       Detection r;
-      r.error = DetectError::UnknownFrame;
+      r.error = DetectError::kUnknownFrame;
       r.reason = "unknown frame_id '" + cloud.frame_id + "': not the world frame '" + cfg.world_frame +
                  "' and not listed under frames in the perception config";
       r.input_points = cloud.size();
@@ -145,14 +145,14 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
   r.input_points = cloud.size();
   Eigen::Isometry3d X_WS = X_WS_in;
   if (cloud.points.size() != std::size_t(cloud.width) * cloud.height) {
-    r.error = DetectError::EmptyCloud;
+    r.error = DetectError::kEmptyCloud;
     r.reason = "cloud has " + std::to_string(cloud.points.size()) + " points but width * height = " +
                std::to_string(std::size_t(cloud.width) * cloud.height);
   } else if (cloud.countFinite() == 0) {
-    r.error = DetectError::EmptyCloud;
+    r.error = DetectError::kEmptyCloud;
     r.reason = cloud.points.empty() ? "empty cloud" : "cloud has no finite point";
-  } else if (cfg.gravity == DetectorConfig::Gravity::Scene && !estimateUp(cloud, X_WS, r.reason)) {
-    r.error = DetectError::NoSupportSurface;
+  } else if (cfg.gravity == DetectorConfig::Gravity::kScene && !estimateUp(cloud, X_WS, r.reason)) {
+    r.error = DetectError::kNoSupportSurface;
   } else {
     r.X_W_sensor = X_WS;
     if (cfg.known_bin.enabled) {
@@ -161,7 +161,7 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
       const Points pts = prepare(cloud, X_WS, cloud.organized() ? cfg.organized_stride : 1, cfg);
       r.used_points = pts.size();
       if (pts.size() < 3) {
-        r.error = DetectError::EmptyCloud;
+        r.error = DetectError::kEmptyCloud;
         r.reason = "no points left after range/crop filtering (" + std::to_string(pts.size()) + ")";
       } else {
         general(pts, X_WS.translation(), opt, r);
@@ -211,14 +211,14 @@ bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d&
 void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const {
   detail::HorizontalPlanes horiz = detail::findHorizontalPlanes(pts, cfg);
   if (horiz.planes.empty()) {
-    r.error = DetectError::NoSupportSurface;
+    r.error = DetectError::kNoSupportSurface;
     r.reason = "no support surface: no horizontal plane with at least " + std::to_string(horiz.min_support) + " of " +
                std::to_string(pts.size()) + " points";
     return;
   }
   ece::Result<SupportSurface> support = detail::chooseSupport(pts, std::move(horiz.planes), horiz.off_planes, sensor_W, cfg);
   if (!support) {
-    r.error = DetectError::NoSupportSurface;
+    r.error = DetectError::kNoSupportSurface;
     r.reason = support.error();
     return;
   }
@@ -232,7 +232,7 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
   g.clusters = std::move(objects.clusters);
   r.graph = buildGraph(g, cfg.graph);
   if (g.clusters.empty()) {
-    r.error = DetectError::NoObject;
+    r.error = DetectError::kNoObject;
     r.reason = "no object: " + std::to_string(objects.points) + " points above the support surface, no cluster of at least " +
                std::to_string(cfg.min_cluster_points);
   }
@@ -247,7 +247,7 @@ void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometr
   r.used_points = pts.size();
   ece::Result<SupportSurface> floor = detail::measureBinPose(pts, X_WS, cfg);
   if (!floor) {
-    r.error = DetectError::NoBin;
+    r.error = DetectError::kNoBin;
     r.reason = "known bin: " + floor.error();
     return;
   }
@@ -267,7 +267,7 @@ void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometr
   }
   r.graph = buildGraph(g, cfg.graph);
   if (g.clusters.empty()) {
-    r.error = DetectError::NoObject;
+    r.error = DetectError::kNoObject;
     r.reason = "no object: " + std::to_string(pile_pts.size()) + " points inside the bin above its floor";
   }
 }

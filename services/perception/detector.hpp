@@ -5,9 +5,9 @@
 //   DetectorConfig cfg = loadDetectorConfig("services/perception/config/perception.yaml");
 //   cfg.frames["camera_depth_optical_frame"] = X_WC;   // or in the YAML under `frames:`
 //   Detector det(cfg);
-//   DecodeResult in = decodePointCloud2(msg_fields);     // common/pointcloud
-//   if (!in.ok()) -> report in.error
-//   Detection r = det.detect(*in.cloud);                // thread-safe: const, no shared state
+//   Result<PointCloud> in = decodePointCloud2(msg_fields);  // common/pointcloud
+//   if (!in) -> report in.error()
+//   Detection r = det.detect(*in);                      // thread-safe: const, no shared state
 //   if (r.ok()) publish(*r.graph); else report(r.reason);  // r.error says which failure
 //
 // Frames: the cloud's frame_id is looked up in cfg.frames (X_W<frame>, world z up); the world
@@ -43,7 +43,7 @@ struct DetectorConfig {
   // Frames: X_W<frame_id> for every frame a cloud may arrive in. "world" is implicit.
   std::string world_frame = "world";
   std::map<std::string, Eigen::Isometry3d> frames;
-  enum class Gravity { Frame, Scene } gravity = Gravity::Frame;
+  enum class Gravity { kFrame, kScene } gravity = Gravity::kFrame;
   Eigen::Vector3d up_hint = Eigen::Vector3d(0, -1, 0);  // sensor frame; optical frames: image up
 
   // Input filtering.
@@ -92,7 +92,7 @@ struct DetectorConfig {
 DetectorConfig parseDetectorConfig(const std::string& yaml_text);
 DetectorConfig loadDetectorConfig(const std::string& path);
 
-enum class DetectError { None, EmptyCloud, UnknownFrame, NoSupportSurface, NoObject, NoBin };
+enum class DetectError { kNone, kEmptyCloud, kUnknownFrame, kNoSupportSurface, kNoObject, kNoBin };
 const char* toString(DetectError e);  // "none", "empty_cloud", "unknown_frame", ...
 
 struct DetectOptions {
@@ -102,14 +102,14 @@ struct DetectOptions {
 
 // What detect() found: the graph and its geometry, or why there is none (error, reason).
 struct Detection {
-  DetectError error = DetectError::None;
+  DetectError error = DetectError::kNone;
   std::string reason;                 // human-readable, empty on success
   std::optional<ece::EceGraph> graph;  // set whenever a support surface was found
   SceneGeometry geometry;             // what the graph was built from
   Eigen::Isometry3d X_W_sensor = Eigen::Isometry3d::Identity();
   std::size_t input_points = 0, used_points = 0;
   double time_ms = 0;
-  bool ok() const { return error == DetectError::None; }
+  bool ok() const { return error == DetectError::kNone; }
 };
 
 class Detector {

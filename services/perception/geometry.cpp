@@ -191,7 +191,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
   const double zs = g.support.height();
   const std::vector<int> all = orientationSet(0, 180, p.orientation_step_deg);
 
-  ece::EceNode s = node("surface", ece::EcKind::Surface);
+  ece::EceNode s = node("surface", ece::EcKind::kSurface);
   s.X_WN = g.support.X_WS;
   s.hand_region.X_WB = g.support.X_WS * Eigen::Translation3d(0, 0, h / 2);
   s.hand_region.half_extents_m = Eigen::Vector3d(g.support.size.x() / 2, g.support.size.y() / 2, h / 2);
@@ -201,7 +201,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
 
   for (std::size_t i = 0; i < g.walls.size(); ++i) {
     const WallPlane& w = g.walls[i];
-    ece::EceNode n = node("wall_" + std::to_string(i), ece::EcKind::Wall);
+    ece::EceNode n = node("wall_" + std::to_string(i), ece::EcKind::kWall);
     const Eigen::Vector3d normal = horizontal(w.inward_normal);
     const Eigen::Vector3d foot = (w.p0 + w.p1) / 2;
     n.X_WN = frame(foot, kUp.cross(normal), normal);  // x along the wall, y up, z into free space
@@ -222,7 +222,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
 
   for (std::size_t i = 0; i < g.corners.size(); ++i) {
     const Corner& c = g.corners[i];
-    ece::EceNode n = node("corner_" + std::to_string(i), ece::EcKind::Corner);
+    ece::EceNode n = node("corner_" + std::to_string(i), ece::EcKind::kCorner);
     const Eigen::Vector3d b = horizontal(c.bisector);
     n.X_WN = frame(c.position, kUp.cross(b), b);
     const double sz = p.corner_region_size_m;
@@ -235,7 +235,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
 
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     const ConvexEdge& e = g.edges[i];
-    ece::EceNode n = node("edge_" + std::to_string(i), ece::EcKind::Edge);
+    ece::EceNode n = node("edge_" + std::to_string(i), ece::EcKind::kEdge);
     const Eigen::Vector3d o = horizontal(e.outward);
     const Eigen::Vector3d mid = (e.p0 + e.p1) / 2;
     n.X_WN = frame(mid, kUp.cross(o), o);  // z: off the surface
@@ -255,7 +255,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
   for (std::size_t i = 0; i < g.clusters.size(); ++i) {
     const ObjectCluster& c = g.clusters[i];
     const bool pile = c.cardinality > 1;
-    ece::EceNode n = node((pile ? "pile_" : "object_") + std::to_string(i), pile ? ece::EcKind::Pile : ece::EcKind::Object);
+    ece::EceNode n = node((pile ? "pile_" : "object_") + std::to_string(i), pile ? ece::EcKind::kPile : ece::EcKind::kObject);
     n.X_WN = c.box.X_WB;
     n.hand_region = c.box;
     n.orientations_deg = all;

@@ -28,8 +28,8 @@ std::string toJson(const ece::EceGraph& g, int indent) {
     box["half_extents"] = {h.x(), h.y(), h.z()};
     o["hand_region"] = box;
     o["orientations_deg"] = n.orientations_deg;
-    if (n.kind == ece::EcKind::Corner || n.kind == ece::EcKind::Wall) o["corner_angle_deg"] = n.corner_angle_deg;
-    if (n.kind == ece::EcKind::Pile || n.kind == ece::EcKind::Object) {
+    if (n.kind == ece::EcKind::kCorner || n.kind == ece::EcKind::kWall) o["corner_angle_deg"] = n.corner_angle_deg;
+    if (n.kind == ece::EcKind::kPile || n.kind == ece::EcKind::kObject) {
       o["pile_cardinality"] = n.pile_cardinality;
       o["object_type"] = n.object_type;
     }

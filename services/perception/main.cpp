@@ -43,15 +43,15 @@ struct Latest {
 };
 
 // Decodes either input to a cloud, or says why not.
-ece::DecodeResult toCloud(Input&& in) {
+ece::Result<ece::PointCloud> toCloud(Input&& in) {
   if (in.cloud) return ece::decodePointCloud2(ece::convert::toLayout(std::move(*in.cloud)));
   const auto d = ece::convert::fromMsg(*in.depth);
-  if (!d) return {std::nullopt, d.error()};
+  if (!d) return ece::Result<ece::PointCloud>::fail(d.error());
   ece::perception::PinholeIntrinsics K;
   K.fx = d->fx, K.fy = d->fy, K.cx = d->cx, K.cy = d->cy;
   auto cloud = ece::perception::depthToCloud(d->depth_m.data(), d->width, d->height, K, {}, d->frame_id);
   cloud.stamp_ns = d->stamp_ns;
-  return {std::move(cloud), ""};
+  return ece::Result<ece::PointCloud>::ok(std::move(cloud));
 }
 
 }  // namespace
@@ -95,11 +95,11 @@ int main(int argc, char** argv) {
       const std::string source = "input:" + item.topic;
       const auto stamp = item.cloud ? item.cloud->header().stamp() : item.depth->header().stamp();
       const auto decoded = toCloud(std::move(item));
-      if (!decoded.ok()) {
-        ctx.reportError(source, decoded.error);
+      if (!decoded) {
+        ctx.reportError(source, decoded.error());
         continue;
       }
-      const auto result = detector.detect(*decoded.cloud);
+      const auto result = detector.detect(*decoded);
       if (!result.ok()) {
         ctx.reportError(source, std::string(ece::perception::toString(result.error)) + ": " + result.reason);
         continue;

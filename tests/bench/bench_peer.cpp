@@ -49,8 +49,8 @@ class BusLink final : public Link {
  public:
   BusLink(const std::string& out, const std::string& in, std::size_t size) {
     participant_ = ece::bus::createParticipant({});
-    const ece::bus::TopicSpec out_spec{out, "ece::msg::BenchPing", ece::bus::QosProfile::Command, ""};
-    const ece::bus::TopicSpec in_spec{in, "ece::msg::BenchPing", ece::bus::QosProfile::Command, ""};
+    const ece::bus::TopicSpec out_spec{out, "ece::msg::BenchPing", ece::bus::QosProfile::kCommand, ""};
+    const ece::bus::TopicSpec in_spec{in, "ece::msg::BenchPing", ece::bus::QosProfile::kCommand, ""};
     pub_ = std::make_unique<ece::bus::Publisher<ece::msg::BenchPing>>(*participant_, out_spec);
     sub_ = std::make_unique<ece::bus::Subscriber<ece::msg::BenchPing>>(
         *participant_, in_spec, [this](ece::msg::BenchPing&& m) { if (on_probe) on_probe(m.sequence_number()); });

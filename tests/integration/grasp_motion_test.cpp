@@ -40,8 +40,8 @@ class MotionFeasibility : public ::testing::Test {
 };
 
 TEST_F(MotionFeasibility, WallGraspApproachesAndSlidesIntoTheWall) {
-  const EceGraph g = tableScene(5, WallSetup::Beside);  // wall W at x = 0.1
-  const GraspStrategy s = strategy(g, StrategyKind::Wall);
+  const EceGraph g = tableScene(5, WallSetup::kBeside);  // wall W at x = 0.1
+  const GraspStrategy s = strategy(g, StrategyKind::kWall);
   const MotionQueries q = motionQueries(g, s, request, planner.config().hardware);
   ASSERT_EQ(q.infeasible, "");
   ASSERT_EQ(q.phases.size(), 2u);
@@ -72,8 +72,8 @@ TEST_F(MotionFeasibility, WallGraspApproachesAndSlidesIntoTheWall) {
 }
 
 TEST_F(MotionFeasibility, PileInTheOpenSlidesItsFullDistance) {
-  const EceGraph g = tableScene(25, WallSetup::Reachable);  // wall far away at x = 0.45
-  const GraspStrategy s = strategy(g, StrategyKind::PileAlone);
+  const EceGraph g = tableScene(25, WallSetup::kReachable);  // wall far away at x = 0.45
+  const GraspStrategy s = strategy(g, StrategyKind::kPileAlone);
   const MotionQueries q = motionQueries(g, s, request, planner.config().hardware);
   ASSERT_EQ(q.infeasible, "");
   ASSERT_EQ(q.phases.size(), 2u);
@@ -86,17 +86,17 @@ TEST_F(MotionFeasibility, PileInTheOpenSlidesItsFullDistance) {
 }
 
 TEST_F(MotionFeasibility, SlideThroughAPileIntoAWallIsBlocked) {
-  const EceGraph g = tableScene(25, WallSetup::Beside);  // the 0.30 m slide would cross W
-  const GraspStrategy s = strategy(g, StrategyKind::PileAlone);
+  const EceGraph g = tableScene(25, WallSetup::kBeside);  // the 0.30 m slide would cross W
+  const GraspStrategy s = strategy(g, StrategyKind::kPileAlone);
   const MotionQueries q = motionQueries(g, s, request, planner.config().hardware);
   EXPECT_NE(q.infeasible.find("slide: blocked by W"), std::string::npos) << q.infeasible;
 }
 
 TEST_F(MotionFeasibility, TouchDownBehindAWallIsRejectedBeforePlanning) {
-  EceGraph g = tableScene(25, WallSetup::Beside);
+  EceGraph g = tableScene(25, WallSetup::kBeside);
   // Turn the pile around: the hand now comes down on the far side of the pile, inside W.
   g.nodes[*g.find("P")].X_WN.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const GraspStrategy s = strategy(g, StrategyKind::PileAlone);
+  const GraspStrategy s = strategy(g, StrategyKind::kPileAlone);
   const MotionQueries q = motionQueries(g, s, request, planner.config().hardware);
   EXPECT_TRUE(q.phases.empty());
   EXPECT_NE(q.infeasible.find("approach: the hand at the pre-approach point (0.13"), std::string::npos) << q.infeasible;
@@ -104,7 +104,7 @@ TEST_F(MotionFeasibility, TouchDownBehindAWallIsRejectedBeforePlanning) {
 }
 
 TEST_F(MotionFeasibility, EnvironmentHasTheSurfaceAndWallSlabs) {
-  const EceGraph g = tableScene(5, WallSetup::Beside);
+  const EceGraph g = tableScene(5, WallSetup::kBeside);
   const MotionCheckParams& p = planner.config().hardware.motion_check;
   const robot::Environment env = motionEnvironment(g, p);
   ASSERT_EQ(env.obstacles.size(), 2u);

@@ -63,7 +63,7 @@ std::string topicOf(std::string type) {
   return "interop/" + type;
 }
 
-const bus::Qos kTestQos{bus::Reliability::Reliable, bus::Durability::TransientLocal, bus::History::KeepLast, 1000};
+const bus::Qos kTestQos{bus::Reliability::kReliable, bus::Durability::kTransientLocal, bus::History::kKeepLast, 1000};
 
 int publishAll(bus::Participant& p, std::uint64_t seed, int count, std::chrono::milliseconds linger) {
   std::vector<std::unique_ptr<bus::RawWriter>> writers;
@@ -140,7 +140,7 @@ int receiveAll(bus::Participant& p, std::uint64_t seed, int count, std::chrono::
 }
 
 int publishBig(bus::Participant& p, std::size_t bytes, std::chrono::milliseconds timeout) {
-  bus::Publisher<ece::msg::PointCloud> pub(p, {"interop/big", "ece::msg::PointCloud", bus::QosProfile::State, ""});
+  bus::Publisher<ece::msg::PointCloud> pub(p, {"interop/big", "ece::msg::PointCloud", bus::QosProfile::kState, ""});
   const auto cloud = bigCloud(bytes);
   if (!pub.publish(cloud)) return 1;
   std::this_thread::sleep_for(timeout);
@@ -148,7 +148,7 @@ int publishBig(bus::Participant& p, std::size_t bytes, std::chrono::milliseconds
 }
 
 int receiveBig(bus::Participant& p, std::size_t bytes, std::chrono::milliseconds timeout) {
-  bus::Subscriber<ece::msg::PointCloud> sub(p, {"interop/big", "ece::msg::PointCloud", bus::QosProfile::State, ""});
+  bus::Subscriber<ece::msg::PointCloud> sub(p, {"interop/big", "ece::msg::PointCloud", bus::QosProfile::kState, ""});
   const auto t0 = std::chrono::steady_clock::now();
   auto got = sub.takeFor(timeout);
   if (!got) {

@@ -181,10 +181,10 @@ std::string ret(dds_return_t rc) { return dds_strretcode(rc); }
 
 dds_qos_t* makeQos(const Qos& q) {
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, q.reliability == Reliability::Reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+  dds_qset_reliability(qos, q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_SECS(2));
-  dds_qset_durability(qos, q.durability == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  const dds_history_kind_t hist = q.history == History::KeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
+  dds_qset_durability(qos, q.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  const dds_history_kind_t hist = q.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
   dds_qset_history(qos, hist, q.depth);
   // What a transient-local writer keeps for late joiners is the durability service history
   // (Cyclone's default: keep last 1); make it the writer's own history, as Fast DDS does.

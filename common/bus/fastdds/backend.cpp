@@ -81,11 +81,11 @@ std::string guidToString(const rtps::GUID_t& g) {
 
 void applyQos(const Qos& q, dds::ReliabilityQosPolicy& rel, dds::DurabilityQosPolicy& dur,
               dds::HistoryQosPolicy& hist) {
-  rel.kind = q.reliability == Reliability::Reliable ? dds::RELIABLE_RELIABILITY_QOS
+  rel.kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
                                                     : dds::BEST_EFFORT_RELIABILITY_QOS;
-  dur.kind = q.durability == Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+  dur.kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
                                                         : dds::VOLATILE_DURABILITY_QOS;
-  hist.kind = q.history == History::KeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  hist.kind = q.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   hist.depth = q.depth;
 }
 

@@ -75,12 +75,12 @@ EceGraph randomGraph(std::mt19937& rng, int n_nodes) {
     for (int a = 0; a < 360; a += 15) {
       if (u01(rng) < 0.5) n.orientations_deg.push_back(a);
     }
-    n.corner_angle_deg = n.kind == EcKind::Corner ? 90.0 + 180.0 * u01(rng) : (u01(rng) < 0.5 ? 0.0 : kNaN);
-    if (n.kind == EcKind::Pile || n.kind == EcKind::Object) {
-      n.pile_cardinality = n.kind == EcKind::Object ? 1 : std::uniform_int_distribution<int>(1, 40)(rng);
+    n.corner_angle_deg = n.kind == EcKind::kCorner ? 90.0 + 180.0 * u01(rng) : (u01(rng) < 0.5 ? 0.0 : kNaN);
+    if (n.kind == EcKind::kPile || n.kind == EcKind::kObject) {
+      n.pile_cardinality = n.kind == EcKind::kObject ? 1 : std::uniform_int_distribution<int>(1, 40)(rng);
       n.object_type = "type_" + std::to_string(i % 3);
     }
-    if (n.kind == EcKind::Surface || n.kind == EcKind::Wall || n.kind == EcKind::Edge) n.extent_m = u01(rng);
+    if (n.kind == EcKind::kSurface || n.kind == EcKind::kWall || n.kind == EcKind::kEdge) n.extent_m = u01(rng);
     g.nodes.push_back(std::move(n));
   }
   buildEdges(g, HandParams{});
@@ -94,20 +94,20 @@ EceGraph handBuiltGraph() {
   g.stamp_ns = 1'700'000'000'123'456'789;
   EceNode s;
   s.id = "S";
-  s.kind = EcKind::Surface;
+  s.kind = EcKind::kSurface;
   s.hand_region.half_extents_m = {0.3, 0.2, 0.02};
   s.orientations_deg = {0, 90, 180, 270};
   s.extent_m = 0.6;
   EceNode c = s;
   c.id = "C0";
-  c.kind = EcKind::Corner;
+  c.kind = EcKind::kCorner;
   c.X_WN.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.X_WN.translation() = Eigen::Vector3d(0.3, 0.2, 0.05);
   c.corner_angle_deg = 90;
   c.extent_m = 0;
   EceNode p = s;
   p.id = "P";
-  p.kind = EcKind::Pile;
+  p.kind = EcKind::kPile;
   p.X_WN.translation() = Eigen::Vector3d(0.2, 0.1, 0.03);
   p.pile_cardinality = 12;
   p.object_type = "tennis_ball_60g";
@@ -207,8 +207,8 @@ TEST(ConvertGraph, EcKindEveryValueAndUnknown) {
     ASSERT_TRUE(back);
     EXPECT_EQ(static_cast<int>(*back), k);
   }
-  EXPECT_EQ(toMsg(EcKind::Wall), ece::msg::EC_WALL);
-  EXPECT_EQ(toMsg(EcKind::Object), ece::msg::EC_OBJECT);
+  EXPECT_EQ(toMsg(EcKind::kWall), ece::msg::EC_WALL);
+  EXPECT_EQ(toMsg(EcKind::kObject), ece::msg::EC_OBJECT);
   auto r = fromMsg(static_cast<ece::msg::EcKind>(9), "nodes[0].kind");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error(), "nodes[0].kind = 9 is not a known EcKind (0..5)");
@@ -370,7 +370,7 @@ ece::HybridAutomaton handBuiltAutomaton() {
   ece::HaJumpCondition conv;
   conv.sensor_type = "FramePoseSensor";
   conv.sensor_frame = "EE";
-  conv.criterion = ece::JumpCriterion::NormTransform;
+  conv.criterion = ece::JumpCriterion::kNormTransform;
   conv.controller = "go";
   conv.norm_weights = (Eigen::MatrixXd(2, 1) << 1.0, 0.1).finished();
   conv.epsilon = 0.005;
@@ -382,7 +382,7 @@ ece::HybridAutomaton handBuiltAutomaton() {
   force.is_safety = true;
   ece::HaJumpCondition f;
   f.sensor_type = "ForceTorqueSensor";
-  f.criterion = ece::JumpCriterion::NormL1;
+  f.criterion = ece::JumpCriterion::kNormL1;
   f.goal = Eigen::MatrixXd::Zero(6, 1);
   f.norm_weights = (Eigen::MatrixXd(6, 1) << 1, 1, 1, 0, 0, 0).finished();
   f.epsilon = 35;

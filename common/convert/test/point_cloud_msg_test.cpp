@@ -19,12 +19,12 @@ TEST(PointCloudMsg, CloudSurvivesMessageRoundTrip) {
   EXPECT_EQ(msg.row_step(), msg.width() * msg.point_step());
   auto copy = msg;
   const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(copy)));
-  ASSERT_TRUE(decoded.ok()) << decoded.error;
-  EXPECT_EQ(decoded.cloud->stamp_ns, cloud.stamp_ns);
-  EXPECT_EQ(decoded.cloud->frame_id, cloud.frame_id);
-  ASSERT_EQ(decoded.cloud->points.size(), 6u);
-  EXPECT_TRUE(std::isnan(decoded.cloud->points[4].z()));
-  EXPECT_FLOAT_EQ(decoded.cloud->points[5].x(), 0.5f);
+  ASSERT_TRUE(decoded) << decoded.error();
+  EXPECT_EQ(decoded->stamp_ns, cloud.stamp_ns);
+  EXPECT_EQ(decoded->frame_id, cloud.frame_id);
+  ASSERT_EQ(decoded->points.size(), 6u);
+  EXPECT_TRUE(std::isnan(decoded->points[4].z()));
+  EXPECT_FLOAT_EQ(decoded->points[5].x(), 0.5f);
 }
 
 TEST(PointCloudMsg, InconsistentSizesAreReportedByTheDecoder) {
@@ -35,8 +35,8 @@ TEST(PointCloudMsg, InconsistentSizesAreReportedByTheDecoder) {
   auto msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));
   msg.row_step(msg.row_step() + 4);  // row_step != width * point_step
   const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(msg)));
-  ASSERT_FALSE(decoded.ok());
-  EXPECT_NE(decoded.error.find("row_step"), std::string::npos) << decoded.error;
+  ASSERT_FALSE(decoded);
+  EXPECT_NE(decoded.error().find("row_step"), std::string::npos) << decoded.error();
 }
 
 TEST(DepthImageMsg, MillimetresAndMetresDecodeAndBadLayoutsAreNamed) {

@@ -22,7 +22,7 @@ EceNode node(const std::string& id, EcKind kind, const OrientedBox& region, std:
   n.kind = kind;
   n.hand_region = region;
   n.orientations_deg = std::move(r);
-  if (kind == EcKind::Pile) {
+  if (kind == EcKind::kPile) {
     n.pile_cardinality = 5;
     n.object_type = "tennis_ball_60g";
   }
@@ -30,12 +30,12 @@ EceNode node(const std::string& id, EcKind kind, const OrientedBox& region, std:
 }
 
 TEST(EcKind, NamesRoundTrip) {
-  for (EcKind k : {EcKind::Surface, EcKind::Wall, EcKind::Corner, EcKind::Edge, EcKind::Pile, EcKind::Object}) {
+  for (EcKind k : {EcKind::kSurface, EcKind::kWall, EcKind::kCorner, EcKind::kEdge, EcKind::kPile, EcKind::kObject}) {
     const auto back = ecKindFromString(toString(k));
     ASSERT_TRUE(back.has_value());
     EXPECT_EQ(*back, k);
   }
-  EXPECT_STREQ(toString(EcKind::Corner), "corner");
+  EXPECT_STREQ(toString(EcKind::kCorner), "corner");
   EXPECT_FALSE(ecKindFromString("Wall").has_value());  // names are lower case
   EXPECT_FALSE(ecKindFromString("").has_value());
 }
@@ -85,10 +85,10 @@ TEST(Intersects, NonFiniteNeverIntersects) {
 
 TEST(BuildEdges, Eq62NeedsBoxAndOrientationOverlap) {
   EceGraph g;
-  g.nodes.push_back(node("surface", EcKind::Surface, box({0, 0, 0}, {0.3, 0.3, 0.02})));
-  g.nodes.push_back(node("wall", EcKind::Wall, box({0.35, 0, 0.1}, {0.02, 0.3, 0.1})));
-  g.nodes.push_back(node("far", EcKind::Wall, box({2.0, 0, 0.1}, {0.02, 0.3, 0.1})));
-  g.nodes.push_back(node("rot", EcKind::Wall, box({-0.35, 0, 0.1}, {0.02, 0.3, 0.1}), {45}));
+  g.nodes.push_back(node("surface", EcKind::kSurface, box({0, 0, 0}, {0.3, 0.3, 0.02})));
+  g.nodes.push_back(node("wall", EcKind::kWall, box({0.35, 0, 0.1}, {0.02, 0.3, 0.1})));
+  g.nodes.push_back(node("far", EcKind::kWall, box({2.0, 0, 0.1}, {0.02, 0.3, 0.1})));
+  g.nodes.push_back(node("rot", EcKind::kWall, box({-0.35, 0, 0.1}, {0.02, 0.3, 0.1}), {45}));
   buildEdges(g, HandParams{});
   EXPECT_TRUE(g.hasEdge(0, 1));
   EXPECT_TRUE(g.hasEdge(1, 0));
@@ -102,8 +102,8 @@ TEST(BuildEdges, Eq62NeedsBoxAndOrientationOverlap) {
 TEST(BuildEdges, HandWidthDecidesConnectivity) {
   EceGraph g;
   // 0.06 m gap between the regions.
-  g.nodes.push_back(node("a", EcKind::Surface, box({0, 0, 0}, {0.1, 0.1, 0.1})));
-  g.nodes.push_back(node("b", EcKind::Wall, box({0.26, 0, 0}, {0.1, 0.1, 0.1})));
+  g.nodes.push_back(node("a", EcKind::kSurface, box({0, 0, 0}, {0.1, 0.1, 0.1})));
+  g.nodes.push_back(node("b", EcKind::kWall, box({0.26, 0, 0}, {0.1, 0.1, 0.1})));
   HandParams narrow;
   narrow.hand_width_m = 0.02;  // inflates each box by 0.01: gap stays
   buildEdges(g, narrow);
@@ -119,8 +119,8 @@ TEST(BuildEdges, HandWidthDecidesConnectivity) {
 
 TEST(Graph, FindAndHasEdge) {
   EceGraph g;
-  g.nodes.push_back(node("a", EcKind::Surface, box({0, 0, 0}, {1, 1, 1})));
-  g.nodes.push_back(node("b", EcKind::Wall, box({0, 0, 0}, {1, 1, 1})));
+  g.nodes.push_back(node("a", EcKind::kSurface, box({0, 0, 0}, {1, 1, 1})));
+  g.nodes.push_back(node("b", EcKind::kWall, box({0, 0, 0}, {1, 1, 1})));
   g.edges.push_back({0, 1});
   EXPECT_EQ(g.find("b"), std::optional<std::size_t>(1));
   EXPECT_FALSE(g.find("c").has_value());
@@ -131,9 +131,9 @@ TEST(Graph, FindAndHasEdge) {
 class Validate : public ::testing::Test {
  protected:
   void SetUp() override {
-    g.nodes.push_back(node("surface", EcKind::Surface, box({0, 0, 0}, {0.3, 0.3, 0.02})));
-    g.nodes.push_back(node("pile", EcKind::Pile, box({0, 0, 0.05}, {0.1, 0.1, 0.05})));
-    g.nodes.push_back(node("corner", EcKind::Corner, box({0.3, 0.3, 0.1}, {0.05, 0.05, 0.1})));
+    g.nodes.push_back(node("surface", EcKind::kSurface, box({0, 0, 0}, {0.3, 0.3, 0.02})));
+    g.nodes.push_back(node("pile", EcKind::kPile, box({0, 0, 0.05}, {0.1, 0.1, 0.05})));
+    g.nodes.push_back(node("corner", EcKind::kCorner, box({0.3, 0.3, 0.1}, {0.05, 0.05, 0.1})));
     g.nodes[2].corner_angle_deg = 90.0;
     g.edges.push_back({0, 1});
     ASSERT_TRUE(validate(g)) << validate(g).error();

@@ -53,7 +53,7 @@ HybridAutomaton sample() {
   HaJumpCondition conv;
   conv.sensor_type = "FramePoseSensor";
   conv.sensor_frame = "EE";
-  conv.criterion = JumpCriterion::NormTransform;
+  conv.criterion = JumpCriterion::kNormTransform;
   conv.controller = "go_to_pre_approach";
   conv.epsilon = 0.001;
   conv.norm_weights = Eigen::Vector2d(0.1, 1.0);
@@ -67,7 +67,7 @@ HybridAutomaton sample() {
   force.is_safety = true;
   HaJumpCondition f;
   f.sensor_type = "ForceTorqueSensor";
-  f.criterion = JumpCriterion::NormL1;
+  f.criterion = JumpCriterion::kNormL1;
   f.goal = Eigen::VectorXd::Zero(6);
   f.norm_weights = (Eigen::VectorXd(6) << 1, 1, 1, 0, 0, 0).finished();
   f.epsilon = 35.0;
@@ -152,9 +152,9 @@ TEST(Matrix, ParseAcceptsSomaTextAndRejectsGarbage) {
 }
 
 TEST(Criterion, NamesAreTheSomaOnes) {
-  EXPECT_STREQ(toString(JumpCriterion::NormLInf), "NORM_L_INF");
-  EXPECT_STREQ(toString(JumpCriterion::ThreshUpperBound), "THRESH_UPPER_BOUND");
-  EXPECT_EQ(jumpCriterionFromString("NORM_TRANSFORM"), JumpCriterion::NormTransform);
+  EXPECT_STREQ(toString(JumpCriterion::kNormLInf), "NORM_L_INF");
+  EXPECT_STREQ(toString(JumpCriterion::kThreshUpperBound), "THRESH_UPPER_BOUND");
+  EXPECT_EQ(jumpCriterionFromString("NORM_TRANSFORM"), JumpCriterion::kNormTransform);
   EXPECT_FALSE(jumpCriterionFromString("NORM_L3").has_value());
 }
 
@@ -191,7 +191,7 @@ TEST(HybridAutomaton, ValidationNamesTheField) {
 
 TEST(ConditionHolds, NormsThresholdsAndNegate) {
   HaJumpCondition speed;  // safety: any |qdot_i| >= limit_i
-  speed.criterion = JumpCriterion::NormLInf;
+  speed.criterion = JumpCriterion::kNormLInf;
   speed.norm_weights = Eigen::Vector3d(1.0 / 3.0, 1.0 / 3.0, 1.0 / 4.0);
   speed.epsilon = 1.0;
   speed.negate = true;
@@ -201,23 +201,23 @@ TEST(ConditionHolds, NormsThresholdsAndNegate) {
   EXPECT_EQ(conditionHolds(speed, Eigen::Vector3d(0, 0, 4.1), zero), true);
 
   HaJumpCondition force;  // reaction along u = (-1, 0, 0) above 17 N
-  force.criterion = JumpCriterion::ThreshUpperBound;
+  force.criterion = JumpCriterion::kThreshUpperBound;
   force.norm_weights = Eigen::Vector3d(-1, 0, 0);
   const Eigen::Vector3d goal(-17, 0, 0);
   EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-18, 5, 0), goal), true);
   EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-16, 50, 0), goal), false);
-  force.criterion = JumpCriterion::ThreshLowerBound;
+  force.criterion = JumpCriterion::kThreshLowerBound;
   EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-16, 0, 0), goal), true);
 
   HaJumpCondition l1;
-  l1.criterion = JumpCriterion::NormL1;
+  l1.criterion = JumpCriterion::kNormL1;
   l1.epsilon = 35;
   EXPECT_EQ(conditionHolds(l1, Eigen::Vector3d(10, -10, 10), Eigen::Vector3d::Zero()), true);
-  l1.criterion = JumpCriterion::NormL2;
+  l1.criterion = JumpCriterion::kNormL2;
   EXPECT_EQ(conditionHolds(l1, Eigen::Vector3d(30, 30, 0), Eigen::Vector3d::Zero()), false);
 
   HaJumpCondition pose;
-  pose.criterion = JumpCriterion::NormTransform;
+  pose.criterion = JumpCriterion::kNormTransform;
   pose.norm_weights = Eigen::Vector2d(1.0, 0.1);
   pose.epsilon = 0.01;
   Eigen::Matrix4d a = Eigen::Matrix4d::Identity();
@@ -226,7 +226,7 @@ TEST(ConditionHolds, NormsThresholdsAndNegate) {
   EXPECT_EQ(conditionHolds(pose, a, b), true);
   b(0, 3) = 0.02;
   EXPECT_EQ(conditionHolds(pose, a, b), false);
-  pose.criterion = JumpCriterion::NormRotation;
+  pose.criterion = JumpCriterion::kNormRotation;
   EXPECT_EQ(conditionHolds(pose, a, b), true);  // same orientation
 
   EXPECT_FALSE(conditionHolds(l1, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()).has_value());

@@ -29,16 +29,16 @@ TEST(PointCloud2, RoundTripOrganized) {
   EXPECT_EQ(m.point_step, 16u);
   EXPECT_EQ(m.row_step, 64u);
   EXPECT_FALSE(m.is_dense);
-  const DecodeResult r = decodePointCloud2(m);
-  ASSERT_TRUE(r.ok()) << r.error;
-  EXPECT_EQ(r.cloud->width, 4u);
-  EXPECT_EQ(r.cloud->height, 3u);
-  EXPECT_TRUE(r.cloud->organized());
-  EXPECT_EQ(r.cloud->frame_id, "camera");
-  EXPECT_EQ(r.cloud->stamp_ns, 42);
-  EXPECT_EQ(r.cloud->countFinite(), 11u);
-  EXPECT_FALSE(r.cloud->points[5].allFinite());
-  EXPECT_EQ(r.cloud->at(3, 2), c.at(3, 2));
+  const auto r = decodePointCloud2(m);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->width, 4u);
+  EXPECT_EQ(r->height, 3u);
+  EXPECT_TRUE(r->organized());
+  EXPECT_EQ(r->frame_id, "camera");
+  EXPECT_EQ(r->stamp_ns, 42);
+  EXPECT_EQ(r->countFinite(), 11u);
+  EXPECT_FALSE(r->points[5].allFinite());
+  EXPECT_EQ(r->at(3, 2), c.at(3, 2));
 }
 
 // A ROS 2 XYZRGB layout from a depth camera driver: float64 coordinates in a different
@@ -59,11 +59,11 @@ TEST(PointCloud2, DecodesFloat64BigEndianWithExtraFields) {
   };
   putBE(8, 3.0); putBE(16, 1.0); putBE(24, 2.0);
   putBE(32 + 8, 6.0); putBE(32 + 16, 4.0); putBE(32 + 24, 5.0);
-  const DecodeResult r = decodePointCloud2(m);
-  ASSERT_TRUE(r.ok()) << r.error;
-  EXPECT_FALSE(r.cloud->organized());
-  EXPECT_EQ(r.cloud->points[0], Eigen::Vector3f(1, 2, 3));
-  EXPECT_EQ(r.cloud->points[1], Eigen::Vector3f(4, 5, 6));
+  const auto r = decodePointCloud2(m);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_FALSE(r->organized());
+  EXPECT_EQ(r->points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(r->points[1], Eigen::Vector3f(4, 5, 6));
 }
 
 TEST(PointCloud2, EmptyCloudIsAnError) {
@@ -71,89 +71,89 @@ TEST(PointCloud2, EmptyCloudIsAnError) {
   m.width = 0;
   m.row_step = 0;
   m.data.clear();
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "empty cloud")) << r.error;
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "empty cloud")) << r.error();
 }
 
 TEST(PointCloud2, AllNaNIsAnError) {
   PointCloud c = makeGrid(3, 2);
   for (auto& p : c.points) p.setConstant(std::numeric_limits<float>::quiet_NaN());
-  const DecodeResult r = decodePointCloud2(encodePointCloud2(c));
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "all 6 points are NaN")) << r.error;
+  const auto r = decodePointCloud2(encodePointCloud2(c));
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "all 6 points are NaN")) << r.error();
   DecodeLimits lenient;
   lenient.reject_all_invalid = false;
-  EXPECT_TRUE(decodePointCloud2(encodePointCloud2(c), lenient).ok());
+  EXPECT_TRUE(static_cast<bool>(decodePointCloud2(encodePointCloud2(c), lenient)));
 }
 
 TEST(PointCloud2, InfIsTreatedAsInvalid) {
   PointCloud c = makeGrid(2, 1);
   c.points[0].x() = std::numeric_limits<float>::infinity();
-  const DecodeResult r = decodePointCloud2(encodePointCloud2(c));
-  ASSERT_TRUE(r.ok()) << r.error;
-  EXPECT_TRUE(std::isnan(r.cloud->points[0].y()));
-  EXPECT_EQ(r.cloud->countFinite(), 1u);
+  const auto r = decodePointCloud2(encodePointCloud2(c));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(std::isnan(r->points[0].y()));
+  EXPECT_EQ(r->countFinite(), 1u);
 }
 
 TEST(PointCloud2, MissingFieldIsNamed) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.fields.erase(m.fields.begin() + 1);  // drop y
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error, "fields has no 'y' field");
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_EQ(r.error(), "fields has no 'y' field");
 }
 
 TEST(PointCloud2, FieldBeyondPointStep) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.fields[2].offset = 14;  // z would end at byte 18 > 16
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "fields[2] ('z') ends at byte 18, beyond point_step = 16")) << r.error;
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "fields[2] ('z') ends at byte 18, beyond point_step = 16")) << r.error();
 }
 
 TEST(PointCloud2, WrongPointStep) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.point_step = 8;  // smaller than the xyz fields; row_step/data now disagree as well
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "beyond point_step = 8")) << r.error;
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "beyond point_step = 8")) << r.error();
   m.point_step = 0;
-  EXPECT_EQ(decodePointCloud2(m).error, "point_step = 0");
+  EXPECT_EQ(decodePointCloud2(m).error(), "point_step = 0");
 }
 
 TEST(PointCloud2, OverlappingFields) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.fields[1].offset = 2;
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "overlap")) << r.error;
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "overlap")) << r.error();
 }
 
 TEST(PointCloud2, NonFloatCoordinates) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.fields[0].datatype = 5;  // INT32
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.error, "field 'x' has datatype 5")) << r.error;
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(contains(r.error(), "field 'x' has datatype 5")) << r.error();
   m.fields[0].datatype = 9;
-  EXPECT_TRUE(contains(decodePointCloud2(m).error, "fields[0] ('x').datatype = 9")) << decodePointCloud2(m).error;
+  EXPECT_TRUE(contains(decodePointCloud2(m).error(), "fields[0] ('x').datatype = 9")) << decodePointCloud2(m).error();
 }
 
 TEST(PointCloud2, RowStepMismatch) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(4, 2));
   m.row_step = 60;
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error, "row_step = 60 but width * point_step = 64");
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_EQ(r.error(), "row_step = 60 but width * point_step = 64");
 }
 
 TEST(PointCloud2, DataSizeMismatch) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(4, 2));
   m.data.pop_back();
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error, "data has 127 bytes but height * row_step = 128");
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_EQ(r.error(), "data has 127 bytes but height * row_step = 128");
 }
 
 // 50 M points: the header alone is rejected before any allocation proportional to it.
@@ -164,18 +164,18 @@ TEST(PointCloud2, TooManyPoints) {
   m.point_step = 16;
   m.row_step = 160'000;
   m.fields = {{"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}};
-  const DecodeResult r = decodePointCloud2(m);
-  EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error, "width * height = 50010000 points exceeds the limit of 50000000");
+  const auto r = decodePointCloud2(m);
+  EXPECT_FALSE(r);
+  EXPECT_EQ(r.error(), "width * height = 50010000 points exceeds the limit of 50000000");
   DecodeLimits small;
   small.max_points = 3;
-  EXPECT_FALSE(decodePointCloud2(encodePointCloud2(makeGrid(2, 2)), small).ok());
+  EXPECT_FALSE(static_cast<bool>(decodePointCloud2(encodePointCloud2(makeGrid(2, 2)), small)));
 }
 
 TEST(PointCloud2, DuplicateField) {
   PointCloud2Layout m = encodePointCloud2(makeGrid(2, 2));
   m.fields.push_back({"x", 12, 7, 1});
-  EXPECT_TRUE(contains(decodePointCloud2(m).error, "appears twice")) << decodePointCloud2(m).error;
+  EXPECT_TRUE(contains(decodePointCloud2(m).error(), "appears twice")) << decodePointCloud2(m).error();
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
         ASSERT_EQ(static_cast<std::size_t>(c.norm_weights.rows()), hw.safety.max_joint_speed_rad_s.size());
         EXPECT_DOUBLE_EQ(c.norm_weights(0, 0), 1.0 / 3.0);  // > 3 rad/s
         EXPECT_DOUBLE_EQ(c.norm_weights(c.norm_weights.rows() - 1, 0), 1.0 / 4.0);  // > 4 rad/s for the last joint
-        EXPECT_EQ(c.criterion, JumpCriterion::NormLInf);
+        EXPECT_EQ(c.criterion, JumpCriterion::kNormLInf);
       }
     }
     // joint speed, force L1 > 35 N, torque L1 > 2 Nm on every working mode.
@@ -109,7 +109,7 @@ class Automaton : public ::testing::Test {
 };
 
 TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(r.success) << r.error;
   const HybridAutomaton& ha = r.automaton;
   checkStructure(ha, config.hardware);
@@ -137,7 +137,7 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_NEAR(sl.goal(0, 3), 0.30, 1e-9);  // along +x, into the wall
   EXPECT_NEAR(sl.goal(1, 3), 0.0, 1e-9);
   const HaControlSwitch& grasp_force = switchNamed(ha, "grasp_force");
-  EXPECT_EQ(grasp_force.conditions[0].criterion, JumpCriterion::ThreshUpperBound);
+  EXPECT_EQ(grasp_force.conditions[0].criterion, JumpCriterion::kThreshUpperBound);
   EXPECT_NEAR(grasp_force.conditions[0].goal(0, 0), -17.0, 1e-9);  // reaction against the motion
   Eigen::VectorXd reaction = Eigen::VectorXd::Zero(6);
   reaction << -16.0, 3.0, 8.0, 0, 0, 0;  // the wall pushes back with 16 N: keep sliding
@@ -153,7 +153,7 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
 
 TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   request.object_type = "tennis_ball_180g";
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside, "tennis_ball_180g"), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside, "tennis_ball_180g"), request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_TRUE(r.strategy.heavy);
   checkStructure(r.automaton, config.hardware);
@@ -162,7 +162,7 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
 }
 
 TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Reachable), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success) << r.error;
   ASSERT_TRUE(r.strategy.usesConnectPile());
   checkStructure(r.automaton, config.hardware);
@@ -176,14 +176,14 @@ TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
 }
 
 TEST_F(Automaton, PileAloneAndSurfaceAndBin) {
-  const GraspPlanResult pile = planner.plan(tableScene(25, WallSetup::None), request);
+  const GraspPlanResult pile = planner.plan(tableScene(25, WallSetup::kNone), request);
   ASSERT_TRUE(pile.success);
   checkStructure(pile.automaton, config.hardware);
   EXPECT_EQ(pile.automaton.findMode("grasp")->controllers.size(), 1u);  // no wrist roll without a wall
 
-  const GraspPlanResult surface = planner.plan(tableScene(1, WallSetup::None), request);
+  const GraspPlanResult surface = planner.plan(tableScene(1, WallSetup::kNone), request);
   ASSERT_TRUE(surface.success);
-  ASSERT_EQ(surface.strategy.kind, StrategyKind::Surface);
+  ASSERT_EQ(surface.strategy.kind, StrategyKind::kSurface);
   checkStructure(surface.automaton, config.hardware);
   EXPECT_EQ(surface.automaton.findMode("slide"), nullptr);
   const Eigen::MatrixXd X = controllerIn(surface.automaton, "approach", "cartesian_move").goal;
@@ -203,11 +203,11 @@ TEST_F(Automaton, PileAloneAndSurfaceAndBin) {
 TEST_F(Automaton, AlphaBetaAndOrientationSet) {
   request.alpha_deg = 30;
   request.beta_deg = -10;
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(r.success);
   EXPECT_EQ(r.strategy.hand_yaw_deg, 15);  // 30 - 10 = 20, snapped to the 15 deg grid of R
   // The orientation set rules: restrict the wall to 90 deg only.
-  EceGraph g = tableScene(5, WallSetup::Beside);
+  EceGraph g = tableScene(5, WallSetup::kBeside);
   g.nodes[2].orientations_deg = {90};
   request.alpha_deg = 0;
   request.beta_deg = 0;
@@ -221,7 +221,7 @@ TEST_F(Automaton, HomeJointMoveWhenConfigured) {
   PlannerConfig c = config;
   c.hardware.home_joint_config_rad = {0, 0.7, 0, 1.57, 0, 0, 0};
   GraspPlanner p(c);
-  const GraspPlanResult r = p.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult r = p.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(r.success);
   checkStructure(r.automaton, c.hardware);
   EXPECT_EQ(r.automaton.initial_mode, "home");
@@ -229,7 +229,7 @@ TEST_F(Automaton, HomeJointMoveWhenConfigured) {
 }
 
 TEST_F(Automaton, SomaXmlRoundTrip) {
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Reachable), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success);
   const std::string xml = toXml(r.automaton);
   EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"approach\">"), std::string::npos);

@@ -68,7 +68,7 @@ TEST(GraspModel, MassAndSizeComeFromTheObjectCatalog) {
   EXPECT_NEAR(m.objectType("apple")->size_mm, 70.0, 1e-9);
   EXPECT_NEAR(m.objectType("lime_net_bag")->size_mm, 68.0, 1e-9);
   EXPECT_NEAR(m.objectType("apple")->mass_g, 168.0, 1e-9);
-  EXPECT_EQ(m.objectType("ticket")->shape, ObjectShape::Flat);  // the shape class stays in the YAML
+  EXPECT_EQ(m.objectType("ticket")->shape, ObjectShape::kFlat);  // the shape class stays in the YAML
   // Neither reading of the apple and lime sizes reaches the RBO Hand 2's 150 mm limit.
   const EndEffector& hand = *m.endEffector("rbo_hand2");
   EXPECT_DOUBLE_EQ(m.objectFactor(hand, *m.objectType("apple")), 0.57);

@@ -283,7 +283,7 @@ TEST(GraspPlannerService, CheckMotionUsesTheMotionPlannerProcess) {
   const auto ecUsed = [](const ece::msg::GraspPlan& p) {
     return p.strategy().steps().empty() ? std::string() : p.strategy().steps().back().to_node();
   };
-  const ece::EceGraph graph = ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::Beside);
+  const ece::EceGraph graph = ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside);
   ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(graph)));
   ece::msg::GraspPlan unchecked = peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
   ASSERT_TRUE(unchecked.success()) << unchecked.error();
@@ -333,7 +333,7 @@ TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
                               ece::test::freshTempDir("grasp_planner", "unknown_motion_planner_mp") + "/service.log");
   ASSERT_TRUE(motion_planner.started());
   Peer peer(domain);
-  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::Beside))));
+  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
   ece::msg::GraspRequest req = defaultRequest();
   req.check_motion(true);
   peer.callOnceGraphArrived(req, "no ECE graph");

@@ -21,12 +21,12 @@ class Search : public ::testing::Test {
 };
 
 TEST_F(Search, PileOfFiveBesideAWallBeatsTheSamePileInTheOpen) {
-  const GraspPlanResult open = planner.plan(tableScene(5, WallSetup::None), request);
-  const GraspPlanResult wall = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult open = planner.plan(tableScene(5, WallSetup::kNone), request);
+  const GraspPlanResult wall = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(open.success) << open.error;
   ASSERT_TRUE(wall.success) << wall.error;
-  EXPECT_EQ(open.strategy.kind, StrategyKind::PileAlone);
-  EXPECT_EQ(wall.strategy.kind, StrategyKind::Wall);
+  EXPECT_EQ(open.strategy.kind, StrategyKind::kPileAlone);
+  EXPECT_EQ(wall.strategy.kind, StrategyKind::kWall);
   EXPECT_EQ(wall.strategy.ec_node, "W");
   EXPECT_EQ(wall.strategy.target_node, "P");
   EXPECT_GT(wall.strategy.probability, open.strategy.probability + 0.5);
@@ -38,9 +38,9 @@ TEST_F(Search, PileOfFiveBesideAWallBeatsTheSamePileInTheOpen) {
 }
 
 TEST_F(Search, PileOfTwentyFiveInTheOpenNeedsNoWall) {
-  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::Reachable), request);
+  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_EQ(r.strategy.kind, StrategyKind::PileAlone);
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kPileAlone);
   EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
   EXPECT_FALSE(r.strategy.usesConnectPile());
   EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) GraspObject(P,P)");
@@ -57,26 +57,26 @@ TEST_F(Search, PileOfTwentyFiveInTheOpenNeedsNoWall) {
 }
 
 TEST_F(Search, ConnectPileIsChosenWhenItRaisesProbability) {
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Reachable), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_TRUE(r.strategy.usesConnectPile());
-  EXPECT_EQ(r.strategy.kind, StrategyKind::Wall);
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kWall);
   EXPECT_NEAR(r.strategy.probability, 0.95, 1e-9);
   EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) ConnectPile(P,W) GraspObject(P,W)");
   // Without the wall the same pile only gets h(5).
-  EXPECT_GT(r.strategy.probability, planner.plan(tableScene(5, WallSetup::None), request).strategy.probability);
+  EXPECT_GT(r.strategy.probability, planner.plan(tableScene(5, WallSetup::kNone), request).strategy.probability);
 }
 
 TEST_F(Search, CornerBeatsWallAndFewerStepsBreakTies) {
-  EceGraph g = tableScene(5, WallSetup::Beside);
-  EceNode c = test::makeNode("C", EcKind::Corner, {0.1, 0.1, 0.05}, {0.05, 0.05, 0.05});
+  EceGraph g = tableScene(5, WallSetup::kBeside);
+  EceNode c = test::makeNode("C", EcKind::kCorner, {0.1, 0.1, 0.05}, {0.05, 0.05, 0.05});
   c.corner_angle_deg = 90.0;
   g.nodes.push_back(c);
   connect(g, "W", "C");  // reachable only through the wall: one step more
   connect(g, "P", "C");
   const GraspPlanResult r = planner.plan(g, request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_EQ(r.strategy.kind, StrategyKind::Corner);
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kCorner);
   EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
   EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) MoveHand(P,C) GraspObject(P,C)");
   // The same probability through a longer path never wins.
@@ -89,78 +89,78 @@ TEST_F(Search, CornerBeatsWallAndFewerStepsBreakTies) {
 
 TEST_F(Search, ObjectTypeAndEndEffectorScaleTheProbability) {
   request.object_type = "cube";
-  const GraspPlanResult cube = planner.plan(tableScene(5, WallSetup::Beside, "cube"), request);
+  const GraspPlanResult cube = planner.plan(tableScene(5, WallSetup::kBeside, "cube"), request);
   ASSERT_TRUE(cube.success) << cube.error;
   EXPECT_NEAR(cube.strategy.probability, 0.95 * 0.45, 1e-9);
   request.object_type = "tennis_ball_60g";
   request.end_effector = "shovel";
-  const GraspPlanResult shovel = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult shovel = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(shovel.success) << shovel.error;
   EXPECT_NEAR(shovel.strategy.probability, 0.95 * 0.85, 1e-9);
 }
 
 TEST_F(Search, SingleObjectUsesSurfaceGraspOrWall) {
-  const GraspPlanResult open = planner.plan(tableScene(1, WallSetup::None), request);
+  const GraspPlanResult open = planner.plan(tableScene(1, WallSetup::kNone), request);
   ASSERT_TRUE(open.success) << open.error;
-  EXPECT_EQ(open.strategy.kind, StrategyKind::Surface);
+  EXPECT_EQ(open.strategy.kind, StrategyKind::kSurface);
   EXPECT_EQ(open.strategy.describe(), "MoveHand(free,S) GraspObject(P,S)");
   EXPECT_DOUBLE_EQ(open.strategy.probability, 0.8);
-  const GraspPlanResult wall = planner.plan(tableScene(1, WallSetup::Beside), request);
+  const GraspPlanResult wall = planner.plan(tableScene(1, WallSetup::kBeside), request);
   ASSERT_TRUE(wall.success) << wall.error;
-  EXPECT_EQ(wall.strategy.kind, StrategyKind::Wall);  // Sec. 6.2.1: a wall grasps single objects robustly
+  EXPECT_EQ(wall.strategy.kind, StrategyKind::kWall);  // Sec. 6.2.1: a wall grasps single objects robustly
 }
 
 TEST_F(Search, EdgeGraspForFlatObjects) {
   request.object_type = "ticket";
-  EceGraph g = tableScene(1, WallSetup::None, "ticket");
-  g.nodes.push_back(test::makeNode("E", EcKind::Edge, {0.5, 0, 0}, {0.02, 0.5, 0.02}));
+  EceGraph g = tableScene(1, WallSetup::kNone, "ticket");
+  g.nodes.push_back(test::makeNode("E", EcKind::kEdge, {0.5, 0, 0}, {0.02, 0.5, 0.02}));
   connect(g, "S", "E");
   connect(g, "P", "E");
   const std::vector<GraspStrategy> all = planner.enumerate(g, request).value();
   bool edge = false;
-  for (const GraspStrategy& s : all) edge |= s.kind == StrategyKind::Edge;
+  for (const GraspStrategy& s : all) edge |= s.kind == StrategyKind::kEdge;
   EXPECT_TRUE(edge);
   // A round object is never edge-grasped.
   request.object_type = "tennis_ball_60g";
   g.nodes[1].object_type = "tennis_ball_60g";
   const std::vector<GraspStrategy> round = planner.enumerate(g, request).value();
-  for (const GraspStrategy& s : round) EXPECT_NE(s.kind, StrategyKind::Edge);
+  for (const GraspStrategy& s : round) EXPECT_NE(s.kind, StrategyKind::kEdge);
 }
 
 TEST_F(Search, StartNodeShortensThePlan) {
   request.start_node = "P";
-  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::None), request);
+  const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::kNone), request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_EQ(r.strategy.describe(), "GraspObject(P,P)");
 }
 
 TEST_F(Search, MinProbabilityThresholdFailsWithTheBest) {
   request.min_probability = 0.5;
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::None), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kNone), request);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.error, "no strategy reaches min_probability 0.500 (best: pile grasp of P with P, p = 0.211)");
   request.min_probability = 0.2;
-  EXPECT_TRUE(planner.plan(tableScene(5, WallSetup::None), request).success);
+  EXPECT_TRUE(planner.plan(tableScene(5, WallSetup::kNone), request).success);
 }
 
 TEST_F(Search, RandomAndSampleModesAreSeededAndRespectTheThreshold) {
-  EceGraph g = tableScene(5, WallSetup::Beside);  // pile alone 0.21, wall 0.95
+  EceGraph g = tableScene(5, WallSetup::kBeside);  // pile alone 0.21, wall 0.95
   std::map<StrategyKind, int> random_counts;
   std::map<StrategyKind, int> sample_counts;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
     request.seed = seed;
-    request.mode = SelectionMode::Random;
+    request.mode = SelectionMode::kRandom;
     const GraspPlanResult a = planner.plan(g, request);
     ASSERT_TRUE(a.success);
     ++random_counts[a.strategy.kind];
-    request.mode = SelectionMode::Sample;
+    request.mode = SelectionMode::kSample;
     const GraspPlanResult b = planner.plan(g, request);
     ASSERT_TRUE(b.success);
     ++sample_counts[b.strategy.kind];
   }
   // Uniform: about half each. Proportional: wall about 0.95 / (0.95 + 0.21) = 82 %.
-  EXPECT_NEAR(random_counts[StrategyKind::Wall] / 400.0, 0.5, 0.1);
-  EXPECT_NEAR(sample_counts[StrategyKind::Wall] / 400.0, 0.95 / (0.95 + 4.0 / 19.0), 0.06);
+  EXPECT_NEAR(random_counts[StrategyKind::kWall] / 400.0, 0.5, 0.1);
+  EXPECT_NEAR(sample_counts[StrategyKind::kWall] / 400.0, 0.95 / (0.95 + 4.0 / 19.0), 0.06);
   // Same seed, same answer.
   request.seed = 7;
   EXPECT_EQ(planner.plan(g, request).strategy.describe(), planner.plan(g, request).strategy.describe());
@@ -168,10 +168,10 @@ TEST_F(Search, RandomAndSampleModesAreSeededAndRespectTheThreshold) {
   request.min_probability = 0.5;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     request.seed = seed;
-    request.mode = SelectionMode::Random;
-    EXPECT_EQ(planner.plan(g, request).strategy.kind, StrategyKind::Wall);
+    request.mode = SelectionMode::kRandom;
+    EXPECT_EQ(planner.plan(g, request).strategy.kind, StrategyKind::kWall);
   }
-  EXPECT_EQ(selectionModeFromString("sample"), SelectionMode::Sample);
+  EXPECT_EQ(selectionModeFromString("sample"), SelectionMode::kSample);
   EXPECT_FALSE(selectionModeFromString("greedy").has_value());
 }
 
@@ -179,7 +179,7 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
   // A single object 3 cm from a wall it does not use: the surface grasp is filtered
   // (Sec. 7.2.3), the wall grasp survives.
   EceGraph g;
-  g.nodes.push_back(test::makeNode("S", EcKind::Surface, {0, 0, 0}, {0.5, 0.5, 0.02}));
+  g.nodes.push_back(test::makeNode("S", EcKind::kSurface, {0, 0, 0}, {0.5, 0.5, 0.02}));
   g.nodes.push_back(test::makePile("O", 1, {0, 0, 0.03}));
   g.nodes.back().hand_region.half_extents_m = {0.03, 0.03, 0.03};
   g.nodes.push_back(test::makeWall("W", 0.06));
@@ -189,7 +189,7 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
   request.min_probability = 0.0;
   GraspPlanResult r = planner.plan(g, request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_EQ(r.strategy.kind, StrategyKind::Wall);  // ConnectPile pushes it to the wall
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kWall);  // ConnectPile pushes it to the wall
   ASSERT_EQ(r.rejected.size(), 1u);
   EXPECT_EQ(r.rejected[0], "MoveHand(free,S) GraspObject(O,S): surface grasp of O is within 0.05 m of wall W (gap 0.03 m)");
   // Without the check the surface grasp is a candidate.
@@ -198,22 +198,22 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
   ASSERT_TRUE(r.success);
   EXPECT_TRUE(r.rejected.empty());
   bool has_surface = false;
-  for (const GraspStrategy& c : r.candidates) has_surface |= c.kind == StrategyKind::Surface;
+  for (const GraspStrategy& c : r.candidates) has_surface |= c.kind == StrategyKind::kSurface;
   EXPECT_TRUE(has_surface);
 }
 
 TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   request.check_motion = true;
   planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) -> std::string {
-    return s.kind == StrategyKind::Wall ? "slide collides with the bin rim" : "";
+    return s.kind == StrategyKind::kWall ? "slide collides with the bin rim" : "";
   });
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_EQ(r.strategy.kind, StrategyKind::PileAlone);
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kPileAlone);
   ASSERT_FALSE(r.rejected.empty());
   EXPECT_NE(r.rejected[0].find("motion infeasible: slide collides with the bin rim"), std::string::npos);
   planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return std::string("no IK"); });
-  const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::Beside), request);
+  const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::kBeside), request);
   EXPECT_FALSE(none.success);
   EXPECT_NE(none.error.find("every strategy above min_probability is infeasible"), std::string::npos) << none.error;
 }
@@ -229,7 +229,7 @@ TEST_F(Search, BinPickingGraphOfFig614) {
   EXPECT_FALSE(g.hasEdge(*g.find("W0"), *g.find("W2")));
   const GraspPlanResult r = planner.plan(g, request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_EQ(r.strategy.kind, StrategyKind::Corner);  // 90 deg corner beside the pile
+  EXPECT_EQ(r.strategy.kind, StrategyKind::kCorner);  // 90 deg corner beside the pile
   EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
   EXPECT_EQ(r.strategy.stepCount(), 3);
 }
@@ -238,34 +238,34 @@ TEST_F(Search, BinPickingGraphOfFig614) {
 TEST_F(Search, BadInputNamesTheProblem) {
   EXPECT_EQ(planner.plan(EceGraph{}, request).error, "empty ECE graph: no nodes");
 
-  EceGraph no_pile = tableScene(5, WallSetup::Beside);
+  EceGraph no_pile = tableScene(5, WallSetup::kBeside);
   no_pile.nodes[1].object_type = "apple";
   EXPECT_EQ(planner.plan(no_pile, request).error,
             "no graspable node: the graph has no pile or object of type \"tennis_ball_60g\"");
 
-  EceGraph missing = tableScene(5, WallSetup::None);
+  EceGraph missing = tableScene(5, WallSetup::kNone);
   missing.edges.push_back({0, 7});
   EXPECT_EQ(planner.plan(missing, request).error,
             "invalid ECE graph: edges[2].to = 7 refers to a missing node (graph has 2 nodes)");
 
-  EceGraph nan = tableScene(5, WallSetup::None);
+  EceGraph nan = tableScene(5, WallSetup::kNone);
   nan.nodes[1].X_WN.translation().x() = std::nan("");
   EXPECT_EQ(planner.plan(nan, request).error, "invalid ECE graph: nodes[1].X_WN is not finite");
 
   GraspRequest unknown = request;
   unknown.object_type = "banana";
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error,
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error,
             "invalid request: object_type \"banana\" is not in the grasp model");
   unknown = request;
   unknown.end_effector = "gripper";
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error,
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error,
             "invalid request: end_effector \"gripper\" is not in the grasp model");
   unknown = request;
   unknown.min_probability = std::nan("");
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error, "invalid request: min_probability must be in [0, 1]");
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error, "invalid request: min_probability must be in [0, 1]");
   unknown = request;
   unknown.start_node = "Z";
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::None), unknown).error, "start_node \"Z\" is not a node of the graph");
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error, "start_node \"Z\" is not a node of the graph");
 
   // A single object alone on nothing but a wall: no surface to approach, nothing reachable.
   EceGraph no_surface;
@@ -273,7 +273,7 @@ TEST_F(Search, BadInputNamesTheProblem) {
   EXPECT_EQ(planner.plan(no_surface, request).error, "no support surface to approach from free space (give start_node)");
 
   // A pile no ECE sequence can exploit (not connected to anything, one object).
-  EceGraph isolated = tableScene(1, WallSetup::None);
+  EceGraph isolated = tableScene(1, WallSetup::kNone);
   isolated.edges.clear();
   EXPECT_EQ(planner.plan(isolated, request).error,
             "no graspable node: no ECE sequence from free space reaches a grasp of P with non-zero probability");
@@ -282,7 +282,7 @@ TEST_F(Search, BadInputNamesTheProblem) {
   GraspRequest apple = request;
   apple.object_type = "apple";
   apple.end_effector = "shovel";
-  EXPECT_NE(planner.plan(tableScene(5, WallSetup::None, "apple"), apple).error.find("cannot grasp \"apple\""), std::string::npos);
+  EXPECT_NE(planner.plan(tableScene(5, WallSetup::kNone, "apple"), apple).error.find("cannot grasp \"apple\""), std::string::npos);
 }
 
 }  // namespace

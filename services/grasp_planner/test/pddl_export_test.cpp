@@ -266,10 +266,10 @@ class Pddl : public ::testing::Test {
     for (const StrategyStep& step : r.strategy.steps) {
       std::string act;
       std::vector<std::string> args;
-      if (step.action == StepAction::MoveHand) {
+      if (step.action == StepAction::kMoveHand) {
         act = "move-hand";
         args = {name(step.from_node), name(step.to_node)};
-      } else if (step.action == StepAction::ConnectPile) {
+      } else if (step.action == StepAction::kConnectPile) {
         act = "connect-pile";
         args = {name(step.from_node), name(r.strategy.surface_node), name(step.to_node)};
       } else {
@@ -342,7 +342,7 @@ TEST_F(Pddl, DomainDeclaresTheThesisActionsAndNumericFluent) {
 }
 
 TEST_F(Pddl, ProblemListsEveryNodeEdgeAndCardinality) {
-  const EceGraph g = tableScene(5, WallSetup::Reachable);
+  const EceGraph g = tableScene(5, WallSetup::kReachable);
   const Result<std::string> text = exportPddlProblem(g, config.model, request);
   ASSERT_TRUE(text) << text.error();
   const SExpr p = parse(*text);
@@ -363,11 +363,11 @@ TEST_F(Pddl, ProblemListsEveryNodeEdgeAndCardinality) {
 }
 
 TEST_F(Pddl, PlannerPlansAreOptimalInTheExportedProblem) {
-  crossCheck(tableScene(5, WallSetup::None));
-  crossCheck(tableScene(5, WallSetup::Beside));
-  crossCheck(tableScene(5, WallSetup::Reachable));  // uses connect-pile
-  crossCheck(tableScene(25, WallSetup::Reachable));
-  crossCheck(tableScene(1, WallSetup::None));       // surface grasp
+  crossCheck(tableScene(5, WallSetup::kNone));
+  crossCheck(tableScene(5, WallSetup::kBeside));
+  crossCheck(tableScene(5, WallSetup::kReachable));  // uses connect-pile
+  crossCheck(tableScene(25, WallSetup::kReachable));
+  crossCheck(tableScene(1, WallSetup::kNone));       // surface grasp
 }
 
 TEST_F(Pddl, NamesAreSanitisedAndBadInputReported) {
@@ -379,10 +379,10 @@ TEST_F(Pddl, NamesAreSanitisedAndBadInputReported) {
   EXPECT_EQ(empty.error(), "empty ECE graph: no nodes");
   GraspRequest bad = request;
   bad.object_type = "banana";
-  EXPECT_EQ(exportPddlProblem(tableScene(5, WallSetup::None), config.model, bad).error(),
+  EXPECT_EQ(exportPddlProblem(tableScene(5, WallSetup::kNone), config.model, bad).error(),
             "invalid request: object_type \"banana\" is not in the grasp model");
   // Ids that sanitise to the same name stay distinct.
-  EceGraph g = tableScene(5, WallSetup::None);
+  EceGraph g = tableScene(5, WallSetup::kNone);
   g.nodes[0].id = "a b";
   g.nodes[1].id = "a_b";
   const std::string text = exportPddlProblem(g, config.model, request).value();
@@ -393,7 +393,7 @@ TEST_F(Pddl, WritesBothFiles) {
   const std::string dir = ECE_BINARY_DIR;
   const std::string domain = dir + "/grasp_test_domain.pddl";
   const std::string problem = dir + "/grasp_test_problem.pddl";
-  const Status written = writePddlFiles(domain, problem, tableScene(5, WallSetup::Beside), config.model, request);
+  const Status written = writePddlFiles(domain, problem, tableScene(5, WallSetup::kBeside), config.model, request);
   ASSERT_TRUE(written) << written.error();
   std::ifstream d(domain);
   std::stringstream ds;
@@ -403,7 +403,7 @@ TEST_F(Pddl, WritesBothFiles) {
   std::stringstream ps;
   ps << p.rdbuf();
   parse(ps.str());
-  EXPECT_EQ(writePddlFiles("/nonexistent/dir/d.pddl", problem, tableScene(5, WallSetup::Beside), config.model, request)
+  EXPECT_EQ(writePddlFiles("/nonexistent/dir/d.pddl", problem, tableScene(5, WallSetup::kBeside), config.model, request)
                 .error(),
             "/nonexistent/dir/d.pddl: cannot write");
   EXPECT_EQ(writePddlFiles(domain, problem, EceGraph{}, config.model, request).error(), "empty ECE graph: no nodes");

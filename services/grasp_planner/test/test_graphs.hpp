@@ -38,7 +38,7 @@ inline EceNode makeNode(const std::string& id, EcKind kind, const Eigen::Vector3
 
 // A wall at x = x_wall whose normal points to -x (into the free space where the pile is).
 inline EceNode makeWall(const std::string& id, double x_wall) {
-  EceNode w = makeNode(id, EcKind::Wall, {x_wall, 0, 0}, {0.025, 0.3, 0.05});
+  EceNode w = makeNode(id, EcKind::kWall, {x_wall, 0, 0}, {0.025, 0.3, 0.05});
   w.hand_region.X_WB.translation() = Eigen::Vector3d(x_wall - 0.025, 0, 0.05);
   w.X_WN.linear() << 0, 0, -1,  //
       -1, 0, 0,                 //
@@ -49,10 +49,10 @@ inline EceNode makeWall(const std::string& id, double x_wall) {
 
 inline EceNode makePile(const std::string& id, int n, const Eigen::Vector3d& p,
                         const std::string& type = "tennis_ball_60g") {
-  EceNode pile = makeNode(id, EcKind::Pile, p, {0.08, 0.08, 0.03});
+  EceNode pile = makeNode(id, EcKind::kPile, p, {0.08, 0.08, 0.03});
   pile.pile_cardinality = n;
   pile.object_type = type;
-  if (n == 1) pile.kind = EcKind::Object;
+  if (n == 1) pile.kind = EcKind::kObject;
   return pile;
 }
 
@@ -68,17 +68,17 @@ inline void connect(EceGraph& g, const std::string& a, const std::string& b) {
 //   wall == None:   no wall at all
 //   wall == Beside: wall W at x = 0.1, connected to S and P (the pile touches it)
 //   wall == Reachable: wall W at x = 0.45, connected to S only (ConnectPile can reach it)
-enum class WallSetup { None, Beside, Reachable };
+enum class WallSetup { kNone, kBeside, kReachable };
 inline EceGraph tableScene(int n, WallSetup wall, const std::string& type = "tennis_ball_60g") {
   EceGraph g;
-  g.nodes.push_back(makeNode("S", EcKind::Surface, {0, 0, 0}, {0.5, 0.5, 0.02}));
+  g.nodes.push_back(makeNode("S", EcKind::kSurface, {0, 0, 0}, {0.5, 0.5, 0.02}));
   g.nodes.back().extent_m = 1.0;
   g.nodes.push_back(makePile("P", n, {0, 0, 0.03}, type));
   connect(g, "S", "P");
-  if (wall != WallSetup::None) {
-    g.nodes.push_back(makeWall("W", wall == WallSetup::Beside ? 0.1 : 0.45));
+  if (wall != WallSetup::kNone) {
+    g.nodes.push_back(makeWall("W", wall == WallSetup::kBeside ? 0.1 : 0.45));
     connect(g, "S", "W");
-    if (wall == WallSetup::Beside) connect(g, "P", "W");
+    if (wall == WallSetup::kBeside) connect(g, "P", "W");
   }
   return g;
 }

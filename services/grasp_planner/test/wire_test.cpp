@@ -36,14 +36,14 @@ void expectStrategyEq(const grasp::GraspStrategy& a, const grasp::GraspStrategy&
 }
 
 TEST(ConvertGrasp, EnumsEveryValueAndUnknown) {
-  for (auto m : {grasp::SelectionMode::Best, grasp::SelectionMode::Random, grasp::SelectionMode::Sample}) {
+  for (auto m : {grasp::SelectionMode::kBest, grasp::SelectionMode::kRandom, grasp::SelectionMode::kSample}) {
     EXPECT_EQ(*fromMsg(toMsg(m)), m);
   }
-  for (auto a : {grasp::StepAction::MoveHand, grasp::StepAction::ConnectPile, grasp::StepAction::GraspObject}) {
+  for (auto a : {grasp::StepAction::kMoveHand, grasp::StepAction::kConnectPile, grasp::StepAction::kGraspObject}) {
     EXPECT_EQ(*fromMsg(toMsg(a)), a);
   }
-  EXPECT_EQ(toMsg(grasp::SelectionMode::Sample), ece::msg::SELECT_SAMPLE);
-  EXPECT_EQ(toMsg(grasp::StepAction::ConnectPile), ece::msg::STEP_CONNECT_PILE);
+  EXPECT_EQ(toMsg(grasp::SelectionMode::kSample), ece::msg::SELECT_SAMPLE);
+  EXPECT_EQ(toMsg(grasp::StepAction::kConnectPile), ece::msg::STEP_CONNECT_PILE);
   EXPECT_EQ(fromMsg(static_cast<ece::msg::SelectionMode>(3)).error(), "mode = 3 is not a known SelectionMode (0..2)");
   EXPECT_EQ(fromMsg(static_cast<ece::msg::StepAction>(7), "steps[0].action").error(),
             "steps[0].action = 7 is not a known StepAction (0..2)");

@@ -44,7 +44,7 @@ std::vector<int> matchNodes(const ece::EceGraph& det, const ece::EceGraph& gt) {
       // Walls and edges: compare the frames' normal lines, not the (length-dependent) centres.
       const Eigen::Vector3d a = det.nodes[i].X_WN.translation(), b = gt.nodes[j].X_WN.translation();
       double d = (a - b).norm();
-      if (det.nodes[i].kind == ece::EcKind::Wall || det.nodes[i].kind == ece::EcKind::Edge) {
+      if (det.nodes[i].kind == ece::EcKind::kWall || det.nodes[i].kind == ece::EcKind::kEdge) {
         const Eigen::Vector3d n = gt.nodes[j].X_WN.linear().col(2);
         if (angleDeg(n, det.nodes[i].X_WN.linear().col(2)) > 10) continue;
         d = std::abs(n.dot(a - b));

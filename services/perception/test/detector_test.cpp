@@ -62,7 +62,7 @@ TEST(Detector, BadInputGivesAClearErrorAndNoGraph) {
   ece::PointCloud empty;
   empty.frame_id = "world";
   Detection r = det.detect(empty);
-  EXPECT_EQ(r.error, DetectError::EmptyCloud);
+  EXPECT_EQ(r.error, DetectError::kEmptyCloud);
   EXPECT_EQ(r.reason, "empty cloud");
   EXPECT_FALSE(r.graph);
 
@@ -72,19 +72,19 @@ TEST(Detector, BadInputGivesAClearErrorAndNoGraph) {
   nan.height = 2;
   nan.points.assign(8, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   r = det.detect(nan);
-  EXPECT_EQ(r.error, DetectError::EmptyCloud);
+  EXPECT_EQ(r.error, DetectError::kEmptyCloud);
   EXPECT_EQ(r.reason, "cloud has no finite point");
 
   ece::PointCloud wrong = nan;
   wrong.points.resize(5, Eigen::Vector3f::Zero());
   r = det.detect(wrong);
-  EXPECT_EQ(r.error, DetectError::EmptyCloud);
+  EXPECT_EQ(r.error, DetectError::kEmptyCloud);
   EXPECT_EQ(r.reason, "cloud has 5 points but width * height = 8");
 
   ece::PointCloud unknown = ece::render::renderCloud(ece::render::defaultBinScene());
   unknown.frame_id = "lidar_link";
   r = det.detect(unknown);
-  EXPECT_EQ(r.error, DetectError::UnknownFrame);
+  EXPECT_EQ(r.error, DetectError::kUnknownFrame);
   EXPECT_NE(r.reason.find("unknown frame_id 'lidar_link'"), std::string::npos) << r.reason;
 }
 
@@ -97,7 +97,7 @@ TEST(Detector, NoSupportSurface) {
   s.walls.push_back(w);
   s.camera.X_WC = ece::render::lookAt({0, -1, 1}, {0, 0, 1});
   const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
-  EXPECT_EQ(r.error, DetectError::NoSupportSurface);
+  EXPECT_EQ(r.error, DetectError::kNoSupportSurface);
   EXPECT_NE(r.reason.find("no support surface"), std::string::npos) << r.reason;
 }
 
@@ -105,30 +105,30 @@ TEST(Detector, EmptyBinHasAGraphButNoObject) {
   ece::render::Scene s = ece::render::defaultBinScene();
   s.objects.clear();
   const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
-  EXPECT_EQ(r.error, DetectError::NoObject) << r.reason;
+  EXPECT_EQ(r.error, DetectError::kNoObject) << r.reason;
   ASSERT_TRUE(r.graph);
-  EXPECT_EQ(count(*r.graph, ece::EcKind::Wall), 4);
-  EXPECT_EQ(count(*r.graph, ece::EcKind::Pile) + count(*r.graph, ece::EcKind::Object), 0);
+  EXPECT_EQ(count(*r.graph, ece::EcKind::kWall), 4);
+  EXPECT_EQ(count(*r.graph, ece::EcKind::kPile) + count(*r.graph, ece::EcKind::kObject), 0);
 }
 
 // The embedded demo through the wire format: encode -> decode -> detect by frame_id.
 TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   const ece::render::Scene s = ece::render::defaultBinScene();
   const ece::PointCloud2Layout msg = ece::encodePointCloud2(ece::render::renderCloud(s));
-  const ece::DecodeResult in = ece::decodePointCloud2(msg);
-  ASSERT_TRUE(in.ok()) << in.error;
+  const auto in = ece::decodePointCloud2(msg);
+  ASSERT_TRUE(in) << in.error();
   const Detector det(loadDetectorConfig(kConfig));
-  const Detection r = det.detect(*in.cloud);
+  const Detection r = det.detect(*in);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::EceGraph& g = *r.graph;
   EXPECT_TRUE(ece::validate(g)) << ece::validate(g).error();
   EXPECT_EQ(g.frame_id, "world");
-  EXPECT_EQ(g.stamp_ns, in.cloud->stamp_ns);
-  EXPECT_EQ(count(g, ece::EcKind::Surface), 1);
-  EXPECT_EQ(count(g, ece::EcKind::Wall), 4);
-  EXPECT_EQ(count(g, ece::EcKind::Corner), 4);
-  EXPECT_EQ(count(g, ece::EcKind::Edge), 0);
-  ASSERT_EQ(count(g, ece::EcKind::Pile), 1);
+  EXPECT_EQ(g.stamp_ns, in->stamp_ns);
+  EXPECT_EQ(count(g, ece::EcKind::kSurface), 1);
+  EXPECT_EQ(count(g, ece::EcKind::kWall), 4);
+  EXPECT_EQ(count(g, ece::EcKind::kCorner), 4);
+  EXPECT_EQ(count(g, ece::EcKind::kEdge), 0);
+  ASSERT_EQ(count(g, ece::EcKind::kPile), 1);
   const ece::EceNode& pile = g.nodes[*g.find("pile_0")];
   EXPECT_NEAR(pile.pile_cardinality, 7, 2);  // height-map estimate of 7 tennis balls
   EXPECT_EQ(pile.object_type, "tennis_ball_60g");
@@ -142,8 +142,8 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   int walls = 0, corners = 0;
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
     if (!g.hasEdge(p, i)) continue;
-    walls += g.nodes[i].kind == ece::EcKind::Wall ? 1 : 0;
-    corners += g.nodes[i].kind == ece::EcKind::Corner ? 1 : 0;
+    walls += g.nodes[i].kind == ece::EcKind::kWall ? 1 : 0;
+    corners += g.nodes[i].kind == ece::EcKind::kCorner ? 1 : 0;
   }
   EXPECT_TRUE(g.hasEdge(p, *g.find("surface")));
   EXPECT_EQ(walls, 2);
@@ -151,7 +151,7 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   // The order can fix the cardinality.
   DetectOptions opt;
   opt.pile_cardinality = 12;
-  EXPECT_EQ(det.detect(*in.cloud, opt).graph->nodes[p].pile_cardinality, 12);
+  EXPECT_EQ(det.detect(*in, opt).graph->nodes[p].pile_cardinality, 12);
 }
 
 TEST(Detector, TableAgainstAWall) {
@@ -216,8 +216,8 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
     // The bin is symmetric: its length axis is known up to sign.
     EXPECT_GT(std::abs(S.X_WS.linear().col(0).dot(s.bins[0].X_WB.linear().col(0))), std::cos(1.0 * 3.14159265358979 / 180)) << yaw_deg;
     EXPECT_EQ(r.graph->nodes.size(), 10u);
-    EXPECT_EQ(count(*r.graph, ece::EcKind::Corner), 4);
-    EXPECT_EQ(count(*r.graph, ece::EcKind::Pile), 1);
+    EXPECT_EQ(count(*r.graph, ece::EcKind::kCorner), 4);
+    EXPECT_EQ(count(*r.graph, ece::EcKind::kPile), 1);
     EXPECT_LT(r.time_ms, 50.0);  // generous: timing belongs to perception_bench
   }
 }
@@ -229,7 +229,7 @@ TEST(Detector, KnownBinWithoutBinFails) {
   cfg.known_bin.enabled = true;
   cfg.known_bin.floor_height_m = 0.72;
   const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
-  EXPECT_EQ(r.error, DetectError::NoBin);
+  EXPECT_EQ(r.error, DetectError::kNoBin);
   EXPECT_NE(r.reason.find("known bin:"), std::string::npos) << r.reason;
 }
 

@@ -108,7 +108,7 @@ TEST(Geometry, GraphOfABinWithAPileInACorner) {
   EXPECT_TRUE(ece::validate(graph)) << ece::validate(graph).error();
   ASSERT_EQ(graph.nodes.size(), 1u + 4 + 4 + 1);
   const auto s = *graph.find("surface"), pl = *graph.find("pile_0");
-  EXPECT_EQ(graph.nodes[pl].kind, ece::EcKind::Pile);
+  EXPECT_EQ(graph.nodes[pl].kind, ece::EcKind::kPile);
   EXPECT_TRUE(graph.hasEdge(s, pl) && graph.hasEdge(pl, s));
   // Fig. 6.14: wall <-> corner, never wall <-> wall (orientation sets 90 deg apart).
   for (std::size_t i = 1; i <= 4; ++i) {

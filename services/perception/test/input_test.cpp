@@ -65,7 +65,7 @@ TEST(Pcd, MissingFileThrows) { EXPECT_THROW(loadPcd("/nonexistent.pcd"), std::ru
 TEST(PointCloud2Input, BadLayoutsAreRejectedBeforeDetection) {
   ece::PointCloud2Layout m = ece::encodePointCloud2(ece::render::renderCloud(ece::render::defaultBinScene()));
   m.row_step -= 4;
-  EXPECT_EQ(ece::decodePointCloud2(m).error, "row_step = 10236 but width * point_step = 10240");
+  EXPECT_EQ(ece::decodePointCloud2(m).error(), "row_step = 10236 but width * point_step = 10240");
 }
 
 }  // namespace

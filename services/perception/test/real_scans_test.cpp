@@ -28,7 +28,7 @@ struct Scan {
 
 Scan run(const std::string& file, const Eigen::Vector3d& up_hint, double distance_m = 0.006, double max_range_m = 4.0) {
   DetectorConfig cfg;
-  cfg.gravity = DetectorConfig::Gravity::Scene;
+  cfg.gravity = DetectorConfig::Gravity::kScene;
   cfg.up_hint = up_hint;
   cfg.plane_distance_m = distance_m;
   cfg.max_range_m = max_range_m;
@@ -41,8 +41,8 @@ Scan run(const std::string& file, const Eigen::Vector3d& up_hint, double distanc
   s.normal_sensor = s.result.X_W_sensor.linear().transpose() * S.normal();
   s.distance_m = std::abs(S.height());  // the world origin is the sensor
   std::cout << file << ": " << toString(s.result.error) << " normal_sensor " << s.normal_sensor.transpose() << " distance "
-            << s.distance_m << " size " << S.size.transpose() << " walls " << s.count(ece::EcKind::Wall) << " edges "
-            << s.count(ece::EcKind::Edge) << " objects+piles " << s.count(ece::EcKind::Object) + s.count(ece::EcKind::Pile)
+            << s.distance_m << " size " << S.size.transpose() << " walls " << s.count(ece::EcKind::kWall) << " edges "
+            << s.count(ece::EcKind::kEdge) << " objects+piles " << s.count(ece::EcKind::kObject) + s.count(ece::EcKind::kPile)
             << " time " << s.result.time_ms << " ms\n";
   return s;
 }
@@ -58,7 +58,7 @@ TEST(RealScans, TableSceneMugStereo) {
   EXPECT_LT(angleDeg(s.normal_sensor, Eigen::Vector3d(0.0162, -0.8377, -0.5459)), 1.0);
   EXPECT_NEAR(s.distance_m, 0.529, 0.01);
   EXPECT_NEAR(s.result.geometry.support.size.x(), 0.526, 0.03);
-  EXPECT_GE(s.count(ece::EcKind::Object) + s.count(ece::EcKind::Pile), 1);  // the mug
+  EXPECT_GE(s.count(ece::EcKind::kObject) + s.count(ece::EcKind::kPile), 1);  // the mug
 }
 
 TEST(RealScans, MilkCartonTabletop) {
@@ -67,7 +67,7 @@ TEST(RealScans, MilkCartonTabletop) {
   EXPECT_TRUE(s.result.ok()) << s.result.reason;
   EXPECT_LT(angleDeg(s.normal_sensor, Eigen::Vector3d(0.0069, 0.8222, 0.5691)), 1.0);
   EXPECT_NEAR(s.distance_m, 0.465, 0.01);
-  EXPECT_GE(s.count(ece::EcKind::Object) + s.count(ece::EcKind::Pile), 3);  // carton, bottle, box
+  EXPECT_GE(s.count(ece::EcKind::kObject) + s.count(ece::EcKind::kPile), 3);  // carton, bottle, box
 }
 
 TEST(RealScans, RoomScanFloor) {
@@ -78,7 +78,7 @@ TEST(RealScans, RoomScanFloor) {
   // an empty room floor has no object, which the detector reports.
   EXPECT_LT(angleDeg(s.normal_sensor, Eigen::Vector3d(-0.0214, 0.0051, 0.9998)), 1.0);
   EXPECT_NEAR(s.distance_m, 1.273, 0.02);
-  EXPECT_EQ(s.result.error, DetectError::NoObject);
+  EXPECT_EQ(s.result.error, DetectError::kNoObject);
 }
 
 // Stability: the same scan twice gives the same graph (RANSAC is seeded).

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     ece::perception::DetectorConfig cfg =
         config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
     ece::PointCloud cloud = endsWith(input, ".pcd") ? ece::perception::loadPcd(input) : ece::perception::loadDepthImage(input, K);
-    if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id)) cfg.gravity = ece::perception::DetectorConfig::Gravity::Scene;
+    if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id)) cfg.gravity = ece::perception::DetectorConfig::Gravity::kScene;
     if (up_hint.size() == 3) cfg.up_hint = Eigen::Vector3d(up_hint[0], up_hint[1], up_hint[2]);
     const ece::perception::Detector det(cfg);
     ece::perception::DetectOptions opt;
