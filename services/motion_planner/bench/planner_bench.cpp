@@ -1,5 +1,7 @@
-// planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M]
+// planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M] [--print-policy]
 // Prints one JSON object per run (fields as in issue 3). Run i uses seed K + i.
+// --print-policy adds the stats and the whole policy at full precision, so that two builds'
+// plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
 #include "common/planning/scene.hpp"
 #include "services/motion_planner/motion_planner.hpp"
@@ -9,11 +11,42 @@
 
 #include <iostream>
 
+namespace {
+
+nlohmann::json toJson(const Eigen::VectorXd& v) {
+  std::vector<double> x(v.data(), v.data() + v.size());
+  return x;
+}
+
+nlohmann::json toJson(const ece::robot::ContactState& c) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& k : c.contacts)
+    out.push_back({{"link", k.link}, {"surface", k.surface}, {"normal_W", {k.normal_W[0], k.normal_W[1], k.normal_W[2]}}});
+  return out;
+}
+
+// nlohmann::json writes doubles with round-trip precision.
+nlohmann::json toJson(const ece::policy::Policy& p) {
+  nlohmann::json nodes = nlohmann::json::array(), edges = nlohmann::json::array();
+  for (const auto& n : p.nodes()) {
+    nlohmann::json particles = nlohmann::json::array();
+    for (const auto& q : n.particles) particles.push_back(toJson(q));
+    nodes.push_back({{"mean", toJson(n.mean)}, {"sqrt_trace", n.sqrt_trace}, {"is_goal", n.is_goal}, {"contact", toJson(n.contact)},
+                     {"particles", particles}});
+  }
+  for (const auto& e : p.edges())
+    edges.push_back({{"from", e.from}, {"to", e.to}, {"type", ece::policy::toString(e.action.type)}, {"dq", toJson(e.action.dq)},
+                     {"q_target", toJson(e.action.q_target)}, {"observation", toJson(e.observation)}, {"probability", e.probability}});
+  return {{"nodes", nodes}, {"edges", edges}};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Belief-space planner benchmark"};
   std::string scene_name, planner, scenes_dir = ece::dataPath("scenes");
   int runs = 1, validate = 0;
-  bool verbose = false;
+  bool verbose = false, print_policy = false;
   double time_limit = 10.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
@@ -24,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--validate", validate, "Monte-Carlo validation executions per solved plan")->check(CLI::NonNegativeNumber);
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
+  app.add_flag("--print-policy", print_policy, "add iterations, restarts, rejected plans and the policy (full precision) to the JSON");
   CLI11_PARSE(app, argc, argv);
 
   namespace mp = ece::motion_planner;
@@ -78,6 +112,13 @@ int main(int argc, char** argv) {
       j["validated_success"] = 0.0;
     else
       j["validated_success"] = nullptr;
+    if (print_policy) {
+      j["iterations"] = r.stats.iterations;
+      j["restarts"] = r.stats.restarts;
+      j["rejected_plans"] = r.stats.rejected_plans;
+      j["error"] = r.error;
+      j["policy"] = toJson(r.policy);
+    }
     std::cout << j.dump() << std::endl;
   }
   return 0;
