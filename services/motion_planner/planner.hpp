@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -124,10 +123,5 @@ class ProblemSimulator : public policy::PolicySimulator {
   ActionSimulator sim_;
   int tool_;
 };
-
-using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlanningProblem&, std::uint64_t)>;
-// Finished planners only: rrt_connect, cerrt, cet, ceet_b, ceet_e, ompl_rrt_connect.
-const std::map<std::string, PlannerFactory>& plannerRegistry();
-std::unique_ptr<Planner> makePlanner(const std::string& name, const PlanningProblem& problem, std::uint64_t seed);
 
 }  // namespace ece::motion_planner

@@ -1,6 +1,7 @@
 #pragma once
-// Concrete planners. Construct through makePlanner(name, ...) in planner.hpp.
+// Concrete planners. Construct through makePlanner(name, ...) in registry.hpp.
 #include "services/motion_planner/planner.hpp"
+#include "services/motion_planner/registry.hpp"
 #include "services/motion_planner/wavefront.hpp"
 
 #include <limits>
