@@ -22,20 +22,6 @@
 
 namespace ece::motion_planner {
 
-SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng) {
-  const int tool = problem.model->linkIndex(problem.tool_link);
-  WavefrontParams wp;
-  wp.workspace_min = problem.workspace_min;
-  wp.workspace_max = problem.workspace_max;
-  wp.min_radius = problem.params.min_sphere_radius;
-  wp.robot_radius = problem.params.robot_radius;
-  wp.epsilon_ec = problem.params.epsilon_ec;
-  wp.samples = problem.params.sphere_samples;
-  const Eigen::Vector3d p0 = problem.model->linkPose(problem.q_start, tool).translation();
-  const Eigen::Vector3d pg = problem.model->linkPose(problem.q_goal, tool).translation();
-  return computeWavefront(problem.environment, p0, pg, wp, rng);
-}
-
 CeetPlanner::CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking)
     : CerrtPlanner(problem, seed, true), backtrack_(escape_by_backtracking) {
   for (int i = 0; i < 3; ++i) task_axes_[i] = problem.workspace_max[i] > problem.workspace_min[i];

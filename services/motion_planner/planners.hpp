@@ -8,9 +8,6 @@
 
 namespace ece::motion_planner {
 
-// The wavefront sphere sequence for a problem (tool position of q_start to q_goal).
-SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng);
-
 // Term i (1-based) of the Luby restart sequence 1, 1, 2, 1, 1, 2, 4, 1, 1, 2, ...
 long lubyTerm(long i);
 

@@ -138,4 +138,18 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
   return seq;
 }
 
+SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng) {
+  const int tool = problem.model->linkIndex(problem.tool_link);
+  WavefrontParams wp;
+  wp.workspace_min = problem.workspace_min;
+  wp.workspace_max = problem.workspace_max;
+  wp.min_radius = problem.params.min_sphere_radius;
+  wp.robot_radius = problem.params.robot_radius;
+  wp.epsilon_ec = problem.params.epsilon_ec;
+  wp.samples = problem.params.sphere_samples;
+  const Eigen::Vector3d p0 = problem.model->linkPose(problem.q_start, tool).translation();
+  const Eigen::Vector3d pg = problem.model->linkPose(problem.q_goal, tool).translation();
+  return computeWavefront(problem.environment, p0, pg, wp, rng);
+}
+
 }  // namespace ece::motion_planner

@@ -6,6 +6,7 @@
 // robot_radius + epsilon_ec (with normals) approximate the task-relevant contact space.
 #include "common/belief/belief.hpp"
 #include "common/robot/collision.hpp"
+#include "services/motion_planner/planner.hpp"  // PlanningProblem (computeSpheres)
 
 #include <Eigen/Core>
 
@@ -52,5 +53,9 @@ Eigen::Vector3d closestPointOnSurface(const robot::Environment& env, int surface
 
 SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vector3d& p_start, const Eigen::Vector3d& p_goal,
                                 const WavefrontParams& params, belief::Rng& rng);
+
+// The wavefront sphere sequence of a problem: from the tool position at q_start to the one at
+// q_goal, with the problem's workspace box and sphere parameters (CET and CEET).
+SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng);
 
 }  // namespace ece::motion_planner
