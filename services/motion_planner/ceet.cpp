@@ -23,12 +23,17 @@
 namespace ece::motion_planner {
 
 CeetPlanner::CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking)
-    : CerrtPlanner(problem, seed, true), backtrack_(escape_by_backtracking) {
+    : BeliefTreePlanner(problem, seed), backtrack_(escape_by_backtracking) {
   for (int i = 0; i < 3; ++i) task_axes_[i] = problem.workspace_max[i] > problem.workspace_min[i];
 }
 
+void CeetPlanner::setup() {
+  BeliefTreePlanner::setup();
+  spheres_ = computeSpheres(problem_, rng_);
+}
+
 void CeetPlanner::clear() {
-  CerrtPlanner::clear();
+  BeliefTreePlanner::clear();
   visited_.clear();
   backtracks_ = random_phases_ = reached_ = 0;
 }
@@ -182,7 +187,7 @@ bool CeetPlanner::solve(const Termination& termination) {
     if (a == Attempt::kFailed) {
       // A restart's new start sample can be invalid by chance where the first one was valid
       // (a start close to contact): sample it again instead of ending the search.
-      if (restarts_ == 0 || start_ready_ || termination(iterations_)) return false;
+      if (restarts_ == 0 || !tree_.empty() || termination(iterations_)) return false;
       failure_.clear();
       continue;
     }
@@ -190,8 +195,7 @@ bool CeetPlanner::solve(const Termination& termination) {
     // tree. The old tree is not kept: its nodes sit where the old sequence led, and the
     // nearest-neighbour rule would keep expanding them toward the new spheres.
     ++restarts_;
-    tree_.clear();
-    start_ready_ = false;
+    tree_.clear();  // ensureStart() samples a new root
     visited_.clear();
     spheres_ = computeSpheres(problem_, rng_);
   }

@@ -6,29 +6,11 @@
 namespace ece::motion_planner {
 
 CerrtPlanner::CerrtPlanner(const PlanningProblem& problem, std::uint64_t seed, bool restrict_to_spheres)
-    : Planner(problem, seed), restrict_(restrict_to_spheres) {}
+    : BeliefTreePlanner(problem, seed), restrict_(restrict_to_spheres) {}
 
 void CerrtPlanner::setup() {
-  Planner::setup();
+  BeliefTreePlanner::setup();
   if (restrict_) spheres_ = computeSpheres(problem_, rng_);
-}
-
-void CerrtPlanner::clear() {
-  Planner::clear();
-  start_ready_ = false;
-}
-
-bool CerrtPlanner::ensureStart() {
-  if (start_ready_) return true;
-  auto b0 = belief::sampleInitialBelief(problem_.q_start, params_.sigma_init, params_.particles, rng_);
-  const auto v = belief::checkBelief(b0, *checker_);
-  if (!v.valid) {
-    failure_ = "start belief invalid: " + std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
-    return false;
-  }
-  addNode(std::move(b0), -1, {});
-  start_ready_ = true;
-  return true;
 }
 
 Eigen::VectorXd CerrtPlanner::sample() {

@@ -5,6 +5,8 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include <utility>
+
 namespace ece::motion_planner {
 
 namespace ob = ompl::base;
@@ -18,6 +20,27 @@ class SeededSampler : public ob::RealVectorStateSampler {
   SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) { rng_.setLocalSeed(seed); }
 };
 }  // namespace
+
+OmplRrtConnectPlanner::OmplRrtConnectPlanner(PlanningProblem problem, std::uint64_t seed) : problem_(std::move(problem)), rng_(seed) {}
+
+void OmplRrtConnectPlanner::setup() {
+  checker_ = makeCollisionChecker(problem_);
+  toolLinkIndex(problem_);  // unused here; validated like every planner's
+  clear();
+}
+
+void OmplRrtConnectPlanner::clear() {
+  nodes_ = 0;
+  policy_ = policy::Policy();
+  failure_.clear();
+}
+
+PlannerStats OmplRrtConnectPlanner::stats() const {
+  PlannerStats s;
+  s.nodes = nodes_;  // iterations: OMPL does not report them
+  s.collision_checks = checker_ ? checker_->queryCount() : 0;
+  return s;
+}
 
 bool OmplRrtConnectPlanner::solve(const Termination& termination) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -40,7 +63,7 @@ bool OmplRrtConnectPlanner::solve(const Termination& termination) {
   };
   ss.setStateValidityChecker([&](const ob::State* s) { return checker_->isValid(toEigen(s)); });
   // Same motion resolution as our rrt_connect: one check every delta_step of joint distance.
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(params_.delta_step / space->getMaximumExtent());
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(problem_.params.delta_step / space->getMaximumExtent());
   ob::ScopedState<> start(space), goal(space);
   for (int i = 0; i < n; ++i) {
     start[static_cast<unsigned>(i)] = problem_.q_start[i];
@@ -48,13 +71,13 @@ bool OmplRrtConnectPlanner::solve(const Termination& termination) {
   }
   ss.setStartAndGoalStates(start, goal);
   auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
-  planner->setRange(params_.range);
+  planner->setRange(problem_.params.range);
   ss.setPlanner(planner);
   ss.setup();
   const ob::PlannerStatus status = ss.solve(ob::PlannerTerminationCondition([&] { return termination(0); }));
   ob::PlannerData data(ss.getSpaceInformation());
   ss.getPlannerData(data);
-  tree_.resize(data.numVertices());
+  nodes_ = static_cast<long>(data.numVertices());
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     failure_ = "time limit reached without a solution";
     return false;

@@ -1,8 +1,10 @@
 #pragma once
-// Planner framework shared by every planner (OMPL style): a planner is constructed on a
-// PlanningProblem and a seed, then setup(), solve(termination), policy(), clear().
-// Shared pieces: the termination condition, joint-space sampler, linear nearest-neighbour
-// search, the belief tree, GOAL_CONNECT and policy extraction.
+// Planner framework (OMPL style): a planner is constructed on a PlanningProblem and a seed,
+// then setup(), solve(termination), policy(), clear(). Planners are built from parts instead
+// of one base class: this header holds the problem, the termination condition, the `Planner`
+// interface, the joint-space sampler and the executor's world model (ProblemSimulator);
+// belief_tree_planner.hpp the belief tree shared by CERRT, CET and CEET; registry.hpp the
+// planners by name.
 #include "common/belief/belief.hpp"
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
@@ -37,76 +39,28 @@ class Termination {
   std::function<bool()> stop_;
 };
 
+// The interface every planner implements. setup() builds what the planner needs from its
+// problem (collision checker, simulator, wavefront spheres) and throws std::invalid_argument
+// for an unknown tool link; an invalid start is a solve() failure, reported by failure().
 class Planner {
  public:
-  Planner(PlanningProblem problem, std::uint64_t seed);
-  virtual ~Planner();
+  virtual ~Planner() = default;
   virtual std::string name() const = 0;
-  // Builds the collision checker and simulator (and, for CET/CEET, the wavefront spheres).
-  // Throws std::invalid_argument for an unknown tool link. An invalid start belief is a
-  // solve() failure, reported by failure().
-  virtual void setup();
+  virtual void setup() = 0;
   virtual bool solve(const Termination& termination) = 0;
-  virtual void clear();
-  const policy::Policy& policy() const { return policy_; }
-  PlannerStats stats() const;
-  const std::string& failure() const { return failure_; }
-
- protected:
-  struct TreeNode {
-    belief::Belief belief;
-    int parent = -1;
-    policy::Action action;  // action from parent
-    Eigen::Vector3d p_tool = Eigen::Vector3d::Zero();
-    // End configurations of the action's sentinel particles (PlannerParams::belief_inflation).
-    std::vector<Eigen::VectorXd> sentinels;
-    // Per-joint variance the belief has at least by the motion model: sigma_init^2 at the
-    // root, + |dq| sigma_motion^2 for every CONNECT and every SLIDE that keeps its contacts;
-    // a contact event (a guarded action or a slide ending in another contact state) restarts
-    // it from the sample variance (the event localizes in directions the model does not track).
-    Eigen::VectorXd model_var;
-    // Removed from the search: the acceptance test found the edge into this node (or one
-    // above it) unreliable. Nearest-neighbour queries skip pruned nodes.
-    bool pruned = false;
-  };
-  int addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels = {});
-  Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
-  Eigen::VectorXd sampleUniform();
-  bool inGoal(const belief::Belief& b) const;
-  bool inGoal(const Eigen::VectorXd& q) const;
-  // inGoal for the node's particles and its sentinels (GOAL_CONNECT with margin).
-  bool nodeInGoal(const TreeNode& n) const;
-  // Largest goal-metric distance of any particle from the belief's mean (spread).
-  double goalSpread(const belief::Belief& b) const;
-  // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
-  // node and build the policy. The nominal mean path is checked first (cheap reject).
-  bool goalConnect(int from);
-  void buildPolicy(int goal_node);
-  // Acceptance test of the policy just built (see PlannerParams::acceptance_runs).
-  bool acceptCandidate(bool goal_node_appended);
-  // One Alg. 5 expansion toward q_rand (SELECT_ACTION with gamma, SIMULATE). Returns the new
-  // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
-  int expandToward(const Eigen::VectorXd& q_rand);
-  int nearestByConfiguration(const Eigen::VectorXd& q) const;
-  // SIMULATE from tree node `node` (its model variance; the root is the given start).
-  ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
-  // Joint-space length from q along the unit direction dir to the joint-limit box.
-  double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
-
-  PlanningProblem problem_;
-  const PlannerParams& params_;
-  belief::Rng rng_;
-  std::unique_ptr<robot::CollisionChecker> checker_;
-  std::unique_ptr<ActionSimulator> sim_;
-  int tool_ = -1;
-  std::vector<TreeNode> tree_;
-  policy::Policy policy_;
-  long iterations_ = 0;
-  std::string failure_;
-  int rejected_plans_ = 0;
-  int restarts_ = 0;
-  std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
+  // Drops the search state and the result (setup() calls it).
+  virtual void clear() = 0;
+  virtual const policy::Policy& policy() const = 0;
+  virtual PlannerStats stats() const = 0;
+  virtual const std::string& failure() const = 0;
 };
+
+// The problem's collision checker (validity and contact state of a configuration).
+std::unique_ptr<robot::CollisionChecker> makeCollisionChecker(const PlanningProblem& problem);
+// Index of the problem's tool link; throws std::invalid_argument for an unknown one.
+int toolLinkIndex(const PlanningProblem& problem);
+// Joint-space sampler: uniform within the joint limits, one draw per joint in joint order.
+Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng);
 
 // The executor's world model: single particles through the planner's action simulator,
 // starts from N(q_start, sigma_init), goal test with the problem's goal metric.

@@ -1,5 +1,6 @@
 #pragma once
-// Concrete planners. Construct through makePlanner(name, ...) in registry.hpp.
+// Concrete planners, one file each. Construct through makePlanner(name, ...) in registry.hpp.
+#include "services/motion_planner/belief_tree_planner.hpp"
 #include "services/motion_planner/planner.hpp"
 #include "services/motion_planner/registry.hpp"
 #include "services/motion_planner/wavefront.hpp"
@@ -11,30 +12,33 @@ namespace ece::motion_planner {
 // Term i (1-based) of the Luby restart sequence 1, 1, 2, 1, 1, 2, 4, 1, 1, 2, ...
 long lubyTerm(long i);
 
-class CerrtPlanner : public Planner {
+// CERRT and CET (Alg. 5, cerrt.cpp). restrict_to_spheres: CET (samples inside the wavefront
+// sphere sequence), otherwise CERRT (samples the whole configuration space).
+class CerrtPlanner : public BeliefTreePlanner {
  public:
   CerrtPlanner(const PlanningProblem& problem, std::uint64_t seed, bool restrict_to_spheres);
   std::string name() const override { return restrict_ ? "cet" : "cerrt"; }
+  // CET: also the wavefront sphere sequence.
+  void setup() override;
+  bool solve(const Termination& termination) override;
+  const SphereSequence& spheres() const { return spheres_; }
+
+ private:
+  Eigen::VectorXd sample();
+  bool restrict_;
+  SphereSequence spheres_;
+};
+
+// CEET (Alg. 2-4, ceet.cpp). escape_by_backtracking: CEET_b, otherwise CEET_e (random exploration).
+class CeetPlanner : public BeliefTreePlanner {
+ public:
+  CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking);
+  std::string name() const override { return backtrack_ ? "ceet_b" : "ceet_e"; }
+  // Also the wavefront sphere sequence.
   void setup() override;
   bool solve(const Termination& termination) override;
   void clear() override;
   const SphereSequence& spheres() const { return spheres_; }
-
- protected:
-  bool ensureStart();
-  Eigen::VectorXd sample();
-  bool restrict_;
-  bool start_ready_ = false;
-  SphereSequence spheres_;
-};
-
-// CEET (Alg. 2-4). escape_by_backtracking: CEET_b, otherwise CEET_e (random exploration).
-class CeetPlanner : public CerrtPlanner {
- public:
-  CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking);
-  std::string name() const override { return backtrack_ ? "ceet_b" : "ceet_e"; }
-  bool solve(const Termination& termination) override;
-  void clear() override;
   // Counters exposed for tests and benchmarks.
   int backtracks() const { return backtracks_; }
   int randomPhases() const { return random_phases_; }
@@ -54,19 +58,24 @@ class CeetPlanner : public CerrtPlanner {
   Attempt search(const Termination& termination, long patience);
 
   bool backtrack_;
+  SphereSequence spheres_;
   std::vector<bool> visited_;
   int backtracks_ = 0, random_phases_ = 0, reached_ = 0;
   Eigen::Matrix<bool, 3, 1> task_axes_;
 };
 
-// Uncertainty-unaware baseline: RRT-Connect (Kuffner & LaValle 2000) on the mean
-// configuration; edges are CONNECT actions checked every delta_step.
+// Uncertainty-unaware baseline (rrt_connect.cpp): RRT-Connect (Kuffner & LaValle 2000) on the
+// mean configuration; edges are CONNECT actions checked every delta_step.
 class RrtConnectPlanner : public Planner {
  public:
-  RrtConnectPlanner(const PlanningProblem& problem, std::uint64_t seed) : Planner(problem, seed) {}
+  RrtConnectPlanner(PlanningProblem problem, std::uint64_t seed);
   std::string name() const override { return "rrt_connect"; }
+  void setup() override;
   bool solve(const Termination& termination) override;
   void clear() override;
+  const policy::Policy& policy() const override { return policy_; }
+  PlannerStats stats() const override;
+  const std::string& failure() const override { return failure_; }
 
  private:
   struct Tree {
@@ -76,18 +85,38 @@ class RrtConnectPlanner : public Planner {
   enum class Extend { kTrapped, kAdvanced, kReached };
   Extend extend(Tree& t, const Eigen::VectorXd& target);
   bool motionValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+  PlanningProblem problem_;
+  const PlannerParams& params_;
+  belief::Rng rng_;
+  std::unique_ptr<robot::CollisionChecker> checker_;
   Tree ta_, tb_;
+  long nodes_ = 0;  // of both trees, at the end of solve()
+  long iterations_ = 0;
+  policy::Policy policy_;
+  std::string failure_;
 };
 
-// OMPL's RRTConnect with the same collision checker (validity of the mean configuration).
+// OMPL's RRTConnect with the same collision checker (validity of the mean configuration),
+// ompl_rrt_connect.cpp.
 class OmplRrtConnectPlanner : public Planner {
  public:
-  OmplRrtConnectPlanner(const PlanningProblem& problem, std::uint64_t seed) : Planner(problem, seed) {}
+  OmplRrtConnectPlanner(PlanningProblem problem, std::uint64_t seed);
   std::string name() const override { return "ompl_rrt_connect"; }
+  void setup() override;
   bool solve(const Termination& termination) override;
+  void clear() override;
+  const policy::Policy& policy() const override { return policy_; }
+  PlannerStats stats() const override;
+  const std::string& failure() const override { return failure_; }
 
  private:
-  long ompl_nodes_ = 0;
+  PlanningProblem problem_;
+  belief::Rng rng_;
+  std::unique_ptr<robot::CollisionChecker> checker_;
+  long nodes_ = 0;  // OMPL's planner data vertices
+  policy::Policy policy_;
+  std::string failure_;
 };
 
 // Policy for a mean-only waypoint path: single-particle nodes joined by CONNECT edges.

@@ -24,10 +24,30 @@ policy::Policy waypointPolicy(const std::vector<Eigen::VectorXd>& path, robot::C
   return p;
 }
 
+RrtConnectPlanner::RrtConnectPlanner(PlanningProblem problem, std::uint64_t seed)
+    : problem_(std::move(problem)), params_(problem_.params), rng_(seed) {}
+
+void RrtConnectPlanner::setup() {
+  checker_ = makeCollisionChecker(problem_);
+  toolLinkIndex(problem_);  // unused here; validated like every planner's
+  clear();
+}
+
 void RrtConnectPlanner::clear() {
-  Planner::clear();
   ta_ = {};
   tb_ = {};
+  nodes_ = 0;
+  iterations_ = 0;
+  policy_ = policy::Policy();
+  failure_.clear();
+}
+
+PlannerStats RrtConnectPlanner::stats() const {
+  PlannerStats s;
+  s.iterations = iterations_;
+  s.nodes = nodes_;
+  s.collision_checks = checker_ ? checker_->queryCount() : 0;
+  return s;
 }
 
 bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -89,7 +109,7 @@ bool RrtConnectPlanner::solve(const Termination& termination) {
   while (!termination(iterations_)) {
     ++iterations_;
     const Eigen::VectorXd q_rand =
-        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias ? (a == &ta_ ? problem_.q_goal : problem_.q_start) : sampleUniform();
+        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias ? (a == &ta_ ? problem_.q_goal : problem_.q_start) : sampleUniform(*problem_.model, rng_);
     if (extend(*a, q_rand) != Extend::kTrapped) {
       const Eigen::VectorXd q_new = a->q.back();
       Extend e;
@@ -103,13 +123,13 @@ bool RrtConnectPlanner::solve(const Termination& termination) {
         for (int n = b->parent.back(); n >= 0; n = b->parent[static_cast<size_t>(n)]) path.push_back(b->q[static_cast<size_t>(n)]);
         if (a != &ta_) std::reverse(path.begin(), path.end());
         policy_ = waypointPolicy(path, *checker_);
-        tree_.resize(ta_.q.size() + tb_.q.size());  // node count for stats (no beliefs)
+        nodes_ = static_cast<long>(ta_.q.size() + tb_.q.size());
         return true;
       }
     }
     std::swap(a, b);
   }
-  tree_.resize(ta_.q.size() + tb_.q.size());
+  nodes_ = static_cast<long>(ta_.q.size() + tb_.q.size());
   failure_ = "time limit reached without a solution";
   return false;
 }

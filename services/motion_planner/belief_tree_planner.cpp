@@ -1,0 +1,255 @@
+#include "services/motion_planner/belief_tree_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace ece::motion_planner {
+
+BeliefTreePlanner::BeliefTreePlanner(PlanningProblem problem, std::uint64_t seed)
+    : problem_(std::move(problem)), params_(problem_.params), rng_(seed) {}
+
+void BeliefTreePlanner::setup() {
+  checker_ = makeCollisionChecker(problem_);
+  sim_ = std::make_unique<ActionSimulator>(*checker_, params_);
+  tool_ = toolLinkIndex(problem_);
+  clear();
+}
+
+void BeliefTreePlanner::clear() {
+  tree_.clear();
+  policy_ = policy::Policy();
+  iterations_ = 0;
+  failure_.clear();
+  rejected_plans_ = restarts_ = 0;
+}
+
+PlannerStats BeliefTreePlanner::stats() const {
+  PlannerStats s;
+  s.iterations = iterations_;
+  s.nodes = static_cast<long>(tree_.size());
+  s.collision_checks = (checker_ ? checker_->queryCount() : 0) + (sim_ ? sim_->workerQueries() : 0);
+  s.rejected_plans = rejected_plans_;
+  s.restarts = restarts_;
+  return s;
+}
+
+Eigen::Vector3d BeliefTreePlanner::toolPosition(const Eigen::VectorXd& q) const {
+  return problem_.model->linkPose(q, tool_).translation();
+}
+
+int BeliefTreePlanner::addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels) {
+  TreeNode n;
+  n.sentinels = std::move(sentinels);
+  const int dof = b.dim();
+  Eigen::VectorXd sample_var(dof);
+  for (int j = 0; j < dof; ++j) sample_var[j] = b.covariance()(j, j);
+  if (parent < 0) {
+    n.model_var = params_.sigma_init.size() == dof ? params_.sigma_init.cwiseAbs2().cwiseMax(sample_var) : sample_var;
+  } else if (a.type != policy::ActionType::kConnect && b.contact() != tree_[static_cast<size_t>(parent)].belief.contact()) {
+    // A contact event ended the action (guarded move onto a surface, slide into a wall or
+    // off an edge): the event localizes the belief, so its sample spread is the new start.
+    n.model_var = sample_var;
+  } else {
+    // Free-space motion or a slide that keeps its contacts: the motion model's variance
+    // accumulates (along the contact normals the sentinels are projected back anyway).
+    const auto& pv = tree_[static_cast<size_t>(parent)].model_var;
+    n.model_var = (pv + a.dq.norm() * params_.sigma_motion.cwiseAbs2()).cwiseMax(sample_var);
+  }
+  n.p_tool = toolPosition(b.mean());
+  n.belief = std::move(b);
+  n.parent = parent;
+  n.action = std::move(a);
+  tree_.push_back(std::move(n));
+  return static_cast<int>(tree_.size()) - 1;
+}
+
+Eigen::VectorXd BeliefTreePlanner::sampleUniform() { return motion_planner::sampleUniform(*problem_.model, rng_); }
+
+bool BeliefTreePlanner::ensureStart() {
+  if (!tree_.empty()) return true;
+  auto b0 = belief::sampleInitialBelief(problem_.q_start, params_.sigma_init, params_.particles, rng_);
+  const auto v = belief::checkBelief(b0, *checker_);
+  if (!v.valid) {
+    failure_ = "start belief invalid: " + std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
+    return false;
+  }
+  addNode(std::move(b0), -1, {});
+  return true;
+}
+
+bool BeliefTreePlanner::inGoal(const belief::Belief& b) const {
+  if (!params_.goalInToolSpace()) return b.maxDistanceTo(problem_.q_goal) <= params_.epsilon_goal;
+  const Eigen::Vector3d g = toolPosition(problem_.q_goal);
+  for (const auto& p : b.particles())
+    if ((toolPosition(p) - g).norm() > params_.epsilon_goal) return false;
+  return true;
+}
+
+bool BeliefTreePlanner::inGoal(const Eigen::VectorXd& q) const {
+  if (!params_.goalInToolSpace()) return (q - problem_.q_goal).norm() <= params_.epsilon_goal;
+  return (toolPosition(q) - toolPosition(problem_.q_goal)).norm() <= params_.epsilon_goal;
+}
+
+bool BeliefTreePlanner::nodeInGoal(const TreeNode& n) const {
+  if (!inGoal(n.belief)) return false;
+  for (const auto& q : n.sentinels)
+    if (!inGoal(q)) return false;
+  return true;
+}
+
+double BeliefTreePlanner::goalSpread(const belief::Belief& b) const {
+  if (!params_.goalInToolSpace()) return b.maxDistanceTo(b.mean());
+  const Eigen::Vector3d m = toolPosition(b.mean());
+  double spread = 0.0;
+  for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
+  return spread;
+}
+
+ActionSimulator::BeliefResult BeliefTreePlanner::simulateFrom(int node, const policy::Action& a) {
+  const auto& n = tree_[static_cast<size_t>(node)];
+  return sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
+}
+
+double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {
+  const auto& lo = problem_.model->lowerLimits();
+  const auto& hi = problem_.model->upperLimits();
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < q.size(); ++i) {
+    if (dir[i] > 1e-12) t = std::min(t, (hi[i] - q[i]) / dir[i]);
+    if (dir[i] < -1e-12) t = std::min(t, (lo[i] - q[i]) / dir[i]);
+  }
+  // Continuous joints have infinite limits: one full turn at most.
+  return std::isfinite(t) ? std::max(t, 0.0) : 2.0 * M_PI;
+}
+
+int BeliefTreePlanner::nearestByConfiguration(const Eigen::VectorXd& q) const {
+  // Alg. 5 NEAREST_NEIGHBOUR: gamma * d_Sigma + (1 - gamma) * joint distance.
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < tree_.size(); ++i) {
+    if (tree_[i].pruned) continue;
+    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].belief.mean() - q).norm();
+    if (c < best_cost) {
+      best_cost = c;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+bool BeliefTreePlanner::goalConnect(int from) {
+  const auto& b = tree_[static_cast<size_t>(from)].belief;
+  if (nodeInGoal(tree_[static_cast<size_t>(from)])) {
+    buildPolicy(from);
+    return acceptCandidate(false);
+  }
+  policy::Action a;
+  a.type = policy::ActionType::kConnect;
+  a.dq = problem_.q_goal - b.mean();
+  a.q_target = problem_.q_goal;
+  // Cheap reject: the goal must be reachable within the goal region by every particle, so
+  // the spread alone must already fit (a free-space CONNECT cannot shrink the belief).
+  if (goalSpread(b) > params_.epsilon_goal) return false;
+  const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
+  if (!nominal.ok) return false;
+  auto r = simulateFrom(from, a);
+  if (!r.valid || !inGoal(r.belief)) return false;
+  for (const auto& q : r.sentinels)
+    if (!inGoal(q)) return false;
+  const int g = addNode(std::move(r.belief), from, a, std::move(r.sentinels));
+  buildPolicy(g);
+  return acceptCandidate(true);
+}
+
+bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
+  if (params_.acceptance_runs <= 0) return true;
+  ProblemSimulator world(problem_);
+  auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
+  if (v.success_rate() >= params_.acceptance_threshold) {
+    // Decision (extension): a candidate that passes is replayed once more with fresh samples
+    // and must pass on the pooled runs. The search offers candidates until one passes, so a
+    // single batch is a test repeated many times: a plan whose true rate is 0.92 passes 100
+    // replays at >= 0.97 with p = 0.037 (measured: a 47-edge CEET_b large-maze plan, seed 5,
+    // passed one batch and validated at 0.895 over 200 fresh replays). With the
+    // confirmation batch p = 0.002 for 0.92, while a 0.98 plan still passes with 0.81
+    // (0.86 with one batch).
+    v.add(policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_()));
+    if (v.success_rate() >= params_.acceptance_threshold) return true;
+  }
+  // Not robust enough: drop the goal node and keep searching. Decision (extension): the
+  // edge where most replays failed is cut out of the search -- its target node and the
+  // subtree below it are pruned -- so that the planner does not offer the same weak edge
+  // again through another GOAL_CONNECT below it. A failing GOAL_CONNECT edge just goes with
+  // the dropped goal node.
+  int worst = -1;
+  for (size_t e = 0; e < v.edge_failures.size(); ++e)
+    if (worst < 0 || v.edge_failures[e] > v.edge_failures[static_cast<size_t>(worst)]) worst = static_cast<int>(e);
+  const bool worst_is_goal_edge = goal_node_appended && worst + 2 == static_cast<int>(policy_path_.size());
+  if (worst >= 0 && !worst_is_goal_edge) {
+    const int cut = policy_path_[static_cast<size_t>(worst) + 1];  // chain: edge i ends at policy node i + 1
+    tree_[static_cast<size_t>(cut)].pruned = true;
+    // Parents precede their children in tree_, so one pass marks the whole subtree.
+    for (size_t i = static_cast<size_t>(cut) + 1; i < tree_.size(); ++i)
+      if (tree_[i].parent >= 0 && tree_[static_cast<size_t>(tree_[i].parent)].pruned) tree_[i].pruned = true;
+  }
+  if (goal_node_appended) tree_.pop_back();
+  policy_ = policy::Policy();
+  ++rejected_plans_;
+  return false;
+}
+
+void BeliefTreePlanner::buildPolicy(int goal_node) {
+  std::vector<int> path;
+  for (int n = goal_node; n >= 0; n = tree_[static_cast<size_t>(n)].parent) path.insert(path.begin(), n);
+  policy_path_ = path;
+  policy_ = policy::Policy();
+  for (size_t i = 0; i < path.size(); ++i) {
+    const auto& n = tree_[static_cast<size_t>(path[i])];
+    policy_.addNode(policy::PolicyNode::fromBelief(n.belief, i + 1 == path.size()));
+    if (i > 0) policy_.addEdge({static_cast<int>(i) - 1, static_cast<int>(i), n.action, n.belief.contact(), 1.0});
+  }
+}
+
+int BeliefTreePlanner::expandToward(const Eigen::VectorXd& q_rand) {
+  const int near = nearestByConfiguration(q_rand);
+  const auto& nb = tree_[static_cast<size_t>(near)].belief;
+  Eigen::VectorXd dq = q_rand - nb.mean();
+  if (dq.norm() < 1e-9) return -1;
+  // SELECT_ACTION (Alg. 5): with probability gamma a contact-exploiting action: a guarded
+  // move from free space, a slide or guarded slide (equally likely) from contact.
+  policy::Action a;
+  const bool exploit = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.gamma;
+  if (!exploit) {
+    a.type = policy::ActionType::kConnect;
+  } else if (nb.contact().empty()) {
+    a.type = policy::ActionType::kGuardedMove;
+  } else {
+    a.type = std::uniform_int_distribution<int>(0, 1)(rng_) ? policy::ActionType::kSlide : policy::ActionType::kGuardedSlide;
+  }
+  const bool sliding = a.type == policy::ActionType::kSlide || a.type == policy::ActionType::kGuardedSlide;
+  // Decision: a slide moves along the contact manifold, so the sample direction loses its
+  // components along the contact normals first (otherwise the task projection cancels them
+  // and a sample below a shelf yields a slide that barely moves).
+  if (sliding) dq = sim_->tangentialPart(nb.mean(), nb.contact(), dq);
+  const double len = dq.norm();
+  if (len < 1e-9) return -1;
+  // CONNECT and SLIDE extend at most `range` (RRT step). Guarded actions are defined by the
+  // contact event that ends them (Sieverling et al. 2017: move toward the sample and stop
+  // when contact is gained), not by the sample's distance: they run along the sample's
+  // direction up to the joint limits, so that a surface behind the sample still ends them.
+  if (a.type == policy::ActionType::kConnect || a.type == policy::ActionType::kSlide) {
+    if (len > params_.range) dq *= params_.range / len;
+  } else {
+    dq *= distanceToLimits(nb.mean(), dq / len) / len;
+  }
+  a.dq = dq;
+  a.q_target = nb.mean() + dq;
+  auto r = simulateFrom(near, a);
+  if (!r.valid) return -1;
+  if ((r.belief.mean() - nb.mean()).norm() < 1e-6) return -1;
+  return addNode(std::move(r.belief), near, a, std::move(r.sentinels));
+}
+
+}  // namespace ece::motion_planner

@@ -1,0 +1,87 @@
+#pragma once
+// The belief tree shared by the belief-space planners CERRT, CET and CEET_b/e (thesis Alg. 2
+// and 5): nodes are particle beliefs joined by simulated actions. The base holds the tree and
+// what every belief planner does with it -- the start belief, SIMULATE from a node, one Alg. 5
+// expansion, GOAL_CONNECT, the acceptance test of a candidate plan and policy extraction; the
+// planners add their sampling and search loop. The mean-only baselines (rrt_connect,
+// ompl_rrt_connect) implement the Planner interface directly.
+#include "services/motion_planner/planner.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ece::motion_planner {
+
+class BeliefTreePlanner : public Planner {
+ public:
+  const policy::Policy& policy() const override { return policy_; }
+  PlannerStats stats() const override;
+  const std::string& failure() const override { return failure_; }
+  // Builds the collision checker and the action simulator, then clear().
+  void setup() override;
+  void clear() override;
+
+ protected:
+  BeliefTreePlanner(PlanningProblem problem, std::uint64_t seed);
+
+  struct TreeNode {
+    belief::Belief belief;
+    int parent = -1;
+    policy::Action action;  // action from parent
+    Eigen::Vector3d p_tool = Eigen::Vector3d::Zero();
+    // End configurations of the action's sentinel particles (PlannerParams::belief_inflation).
+    std::vector<Eigen::VectorXd> sentinels;
+    // Per-joint variance the belief has at least by the motion model: sigma_init^2 at the
+    // root, + |dq| sigma_motion^2 for every CONNECT and every SLIDE that keeps its contacts;
+    // a contact event (a guarded action or a slide ending in another contact state) restarts
+    // it from the sample variance (the event localizes in directions the model does not track).
+    Eigen::VectorXd model_var;
+    // Removed from the search: the acceptance test found the edge into this node (or one
+    // above it) unreliable. Nearest-neighbour queries skip pruned nodes.
+    bool pruned = false;
+  };
+  // The root: samples the start belief N(q_start, sigma_init) once per tree (a no-op while
+  // the tree has its root); false with failure() set when the sample is invalid.
+  bool ensureStart();
+  int addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels = {});
+  Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
+  Eigen::VectorXd sampleUniform();
+  bool inGoal(const belief::Belief& b) const;
+  bool inGoal(const Eigen::VectorXd& q) const;
+  // inGoal for the node's particles and its sentinels (GOAL_CONNECT with margin).
+  bool nodeInGoal(const TreeNode& n) const;
+  // Largest goal-metric distance of any particle from the belief's mean (spread).
+  double goalSpread(const belief::Belief& b) const;
+  // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
+  // node and build the policy. The nominal mean path is checked first (cheap reject).
+  bool goalConnect(int from);
+  void buildPolicy(int goal_node);
+  // Acceptance test of the policy just built (see PlannerParams::acceptance_runs).
+  bool acceptCandidate(bool goal_node_appended);
+  // One Alg. 5 expansion toward q_rand (SELECT_ACTION with gamma, SIMULATE). Returns the new
+  // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
+  int expandToward(const Eigen::VectorXd& q_rand);
+  int nearestByConfiguration(const Eigen::VectorXd& q) const;
+  // SIMULATE from tree node `node` (its model variance; the root is the given start).
+  ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
+  // Joint-space length from q along the unit direction dir to the joint-limit box.
+  double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
+
+  PlanningProblem problem_;
+  const PlannerParams& params_;
+  belief::Rng rng_;
+  std::unique_ptr<robot::CollisionChecker> checker_;
+  std::unique_ptr<ActionSimulator> sim_;
+  int tool_ = -1;
+  std::vector<TreeNode> tree_;
+  policy::Policy policy_;
+  long iterations_ = 0;
+  std::string failure_;
+  int rejected_plans_ = 0;
+  int restarts_ = 0;
+  std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
+};
+
+}  // namespace ece::motion_planner
