@@ -126,17 +126,12 @@ double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen
 
 int BeliefTreePlanner::nearestByConfiguration(const Eigen::VectorXd& q) const {
   // Alg. 5 NEAREST_NEIGHBOUR: gamma * d_Sigma + (1 - gamma) * joint distance.
-  int best = -1;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < tree_.size(); ++i) {
-    if (tree_[i].pruned) continue;
-    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].belief.mean() - q).norm();
-    if (c < best_cost) {
-      best_cost = c;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
+  return nearestNode([&](const TreeNode& n) { return (n.belief.mean() - q).norm(); });
+}
+
+int BeliefTreePlanner::nearestByToolPosition(const Eigen::Vector3d& p) const {
+  // Alg. 3 NEAREST_NEIGHBOUR: gamma * d_Sigma + (1 - gamma) * |T_b - T_sample|.
+  return nearestNode([&](const TreeNode& n) { return (n.p_tool - p).norm(); });
 }
 
 bool BeliefTreePlanner::goalConnect(int from) {

@@ -5,9 +5,12 @@
 // expansion, GOAL_CONNECT, the acceptance test of a candidate plan and policy extraction; the
 // planners add their sampling and search loop. The mean-only baselines (rrt_connect,
 // ompl_rrt_connect) implement the Planner interface directly.
+#include "services/motion_planner/nearest_neighbors.hpp"
 #include "services/motion_planner/planner.hpp"
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,11 +66,23 @@ class BeliefTreePlanner : public Planner {
   // One Alg. 5 expansion toward q_rand (SELECT_ACTION with gamma, SIMULATE). Returns the new
   // node id or -1. Shared by CERRT, CET and CEET_e's random exploration.
   int expandToward(const Eigen::VectorXd& q_rand);
+  // Nearest unpruned node by gamma * d_Sigma + (1 - gamma) * distance, the distance between
+  // the mean and q in joint space (Alg. 5) or between the mean's tool position and p (Alg. 3).
   int nearestByConfiguration(const Eigen::VectorXd& q) const;
+  int nearestByToolPosition(const Eigen::Vector3d& p) const;
   // SIMULATE from tree node `node` (its model variance; the root is the given start).
   ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
   // Joint-space length from q along the unit direction dir to the joint-limit box.
   double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
+
+  template <class Distance>
+  int nearestNode(const Distance& distance) const {
+    return nearestLinear(tree_.size(), [&](std::size_t i) {
+      const TreeNode& n = tree_[i];
+      if (n.pruned) return std::numeric_limits<double>::infinity();
+      return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
+    }).index;
+  }
 
   PlanningProblem problem_;
   const PlannerParams& params_;

@@ -149,17 +149,7 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
     const SphereEc* e = ecs[static_cast<size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(ecs.size()) - 1)(rng_))];
     p = closestPointOnSurface(problem_.environment, e->surface, p);
   }
-  // NEAREST_NEIGHBOUR (line 2): gamma d_Sigma + (1 - gamma) |T_b - T_sample|.
-  int near = -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < tree_.size(); ++i) {
-    if (tree_[i].pruned) continue;
-    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].p_tool - p).norm();
-    if (c < best) {
-      best = c;
-      near = static_cast<int>(i);
-    }
-  }
+  const int near = nearestByToolPosition(p);  // NEAREST_NEIGHBOUR (line 2)
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
   const Steered st = steer(nb, p, R);  // line 3
   if (!st.moved) return -1;

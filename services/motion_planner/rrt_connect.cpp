@@ -70,18 +70,11 @@ bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::Vecto
 }
 
 RrtConnectPlanner::Extend RrtConnectPlanner::extend(Tree& t, const Eigen::VectorXd& target) {
-  int near = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < t.q.size(); ++i) {
-    const double d = (t.q[i] - target).squaredNorm();
-    if (d < best) {
-      best = d;
-      near = static_cast<int>(i);
-    }
-  }
+  const Nearest nn = nearestLinear(t.q.size(), [&](std::size_t i) { return (t.q[i] - target).squaredNorm(); });
+  const int near = std::max(nn.index, 0);  // no finite distance (a NaN sample): extend the root
   const Eigen::VectorXd& qn = t.q[static_cast<size_t>(near)];
   Eigen::VectorXd q_new = target;
-  const double d = std::sqrt(best);
+  const double d = std::sqrt(nn.distance);
   bool reached = true;
   if (d > params_.range) {
     q_new = qn + (target - qn) * (params_.range / d);
