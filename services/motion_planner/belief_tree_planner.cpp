@@ -14,6 +14,7 @@ void BeliefTreePlanner::setup() {
   checker_ = makeCollisionChecker(problem_);
   sim_ = std::make_unique<ActionSimulator>(*checker_, params_);
   tool_ = toolLinkIndex(problem_);
+  goal_ = GoalRegion(problem_);
   clear();
 }
 
@@ -79,34 +80,6 @@ bool BeliefTreePlanner::ensureStart() {
   return true;
 }
 
-bool BeliefTreePlanner::inGoal(const belief::Belief& b) const {
-  if (!params_.goalInToolSpace()) return b.maxDistanceTo(problem_.q_goal) <= params_.epsilon_goal;
-  const Eigen::Vector3d g = toolPosition(problem_.q_goal);
-  for (const auto& p : b.particles())
-    if ((toolPosition(p) - g).norm() > params_.epsilon_goal) return false;
-  return true;
-}
-
-bool BeliefTreePlanner::inGoal(const Eigen::VectorXd& q) const {
-  if (!params_.goalInToolSpace()) return (q - problem_.q_goal).norm() <= params_.epsilon_goal;
-  return (toolPosition(q) - toolPosition(problem_.q_goal)).norm() <= params_.epsilon_goal;
-}
-
-bool BeliefTreePlanner::nodeInGoal(const TreeNode& n) const {
-  if (!inGoal(n.belief)) return false;
-  for (const auto& q : n.sentinels)
-    if (!inGoal(q)) return false;
-  return true;
-}
-
-double BeliefTreePlanner::goalSpread(const belief::Belief& b) const {
-  if (!params_.goalInToolSpace()) return b.maxDistanceTo(b.mean());
-  const Eigen::Vector3d m = toolPosition(b.mean());
-  double spread = 0.0;
-  for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
-  return spread;
-}
-
 ActionSimulator::BeliefResult BeliefTreePlanner::simulateFrom(int node, const policy::Action& a) {
   const auto& n = tree_[static_cast<size_t>(node)];
   return sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
@@ -136,7 +109,7 @@ int BeliefTreePlanner::nearestByToolPosition(const Eigen::Vector3d& p) const {
 
 bool BeliefTreePlanner::goalConnect(int from) {
   const auto& b = tree_[static_cast<size_t>(from)].belief;
-  if (nodeInGoal(tree_[static_cast<size_t>(from)])) {
+  if (goal_.contains(b, tree_[static_cast<size_t>(from)].sentinels)) {
     buildPolicy(from);
     return acceptCandidate(false);
   }
@@ -146,13 +119,11 @@ bool BeliefTreePlanner::goalConnect(int from) {
   a.q_target = problem_.q_goal;
   // Cheap reject: the goal must be reachable within the goal region by every particle, so
   // the spread alone must already fit (a free-space CONNECT cannot shrink the belief).
-  if (goalSpread(b) > params_.epsilon_goal) return false;
+  if (goal_.spread(b) > params_.epsilon_goal) return false;
   const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
   if (!nominal.ok) return false;
   auto r = simulateFrom(from, a);
-  if (!r.valid || !inGoal(r.belief)) return false;
-  for (const auto& q : r.sentinels)
-    if (!inGoal(q)) return false;
+  if (!r.valid || !goal_.contains(r.belief, r.sentinels)) return false;
   const int g = addNode(std::move(r.belief), from, a, std::move(r.sentinels));
   buildPolicy(g);
   return acceptCandidate(true);

@@ -51,12 +51,6 @@ class BeliefTreePlanner : public Planner {
   int addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels = {});
   Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
   Eigen::VectorXd sampleUniform();
-  bool inGoal(const belief::Belief& b) const;
-  bool inGoal(const Eigen::VectorXd& q) const;
-  // inGoal for the node's particles and its sentinels (GOAL_CONNECT with margin).
-  bool nodeInGoal(const TreeNode& n) const;
-  // Largest goal-metric distance of any particle from the belief's mean (spread).
-  double goalSpread(const belief::Belief& b) const;
   // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
   // node and build the policy. The nominal mean path is checked first (cheap reject).
   bool goalConnect(int from);
@@ -90,6 +84,7 @@ class BeliefTreePlanner : public Planner {
   std::unique_ptr<robot::CollisionChecker> checker_;
   std::unique_ptr<ActionSimulator> sim_;
   int tool_ = -1;
+  GoalRegion goal_;
   std::vector<TreeNode> tree_;
   policy::Policy policy_;
   long iterations_ = 0;

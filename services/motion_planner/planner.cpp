@@ -1,5 +1,6 @@
 #include "services/motion_planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -41,11 +42,47 @@ Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng) 
   return q;
 }
 
+GoalRegion::GoalRegion(const PlanningProblem& problem)
+    : model_(problem.model),
+      tool_(problem.model->linkIndex(problem.tool_link)),
+      tool_space_(problem.params.goalInToolSpace()),
+      epsilon_(problem.params.epsilon_goal),
+      q_goal_(problem.q_goal) {
+  if (tool_space_ && tool_ >= 0) p_goal_ = toolPosition(q_goal_);
+}
+
+bool GoalRegion::contains(const Eigen::VectorXd& q) const {
+  if (!tool_space_) return (q - q_goal_).norm() <= epsilon_;
+  return (toolPosition(q) - p_goal_).norm() <= epsilon_;
+}
+
+bool GoalRegion::contains(const belief::Belief& b) const {
+  if (!tool_space_) return b.maxDistanceTo(q_goal_) <= epsilon_;
+  for (const auto& p : b.particles())
+    if ((toolPosition(p) - p_goal_).norm() > epsilon_) return false;
+  return true;
+}
+
+bool GoalRegion::contains(const belief::Belief& b, const std::vector<Eigen::VectorXd>& sentinels) const {
+  if (!contains(b)) return false;
+  for (const auto& q : sentinels)
+    if (!contains(q)) return false;
+  return true;
+}
+
+double GoalRegion::spread(const belief::Belief& b) const {
+  if (!tool_space_) return b.maxDistanceTo(b.mean());
+  const Eigen::Vector3d m = toolPosition(b.mean());
+  double spread = 0.0;
+  for (const auto& p : b.particles()) spread = std::max(spread, (toolPosition(p) - m).norm());
+  return spread;
+}
+
 ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
     : problem_(problem),
       checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance),
       sim_(checker_, problem.params.serial()),  // the executor replays one particle at a time
-      tool_(problem.model->linkIndex(problem.tool_link)) {}
+      goal_(problem) {}
 
 Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
   return belief::sampleInitialBelief(problem_.q_start, problem_.params.sigma_init, 1, rng).particles().front();
@@ -62,11 +99,6 @@ policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action&
   return o;
 }
 
-bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) {
-  // Same metric as Planner::inGoal.
-  if (!problem_.params.goalInToolSpace()) return (q - problem_.q_goal).norm() <= problem_.params.epsilon_goal;
-  return (problem_.model->linkPose(q, tool_).translation() - problem_.model->linkPose(problem_.q_goal, tool_).translation()).norm() <=
-         problem_.params.epsilon_goal;
-}
+bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) { return goal_.contains(q); }
 
 }  // namespace ece::motion_planner

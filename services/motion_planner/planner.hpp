@@ -62,6 +62,31 @@ int toolLinkIndex(const PlanningProblem& problem);
 // Joint-space sampler: uniform within the joint limits, one draw per joint in joint order.
 Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng);
 
+// The problem's goal region, one test for the planners (GOAL_CONNECT) and the executor: a
+// configuration is in it within epsilon_goal of q_goal in joint space, or of q_goal's tool
+// position for goal_space: tool (PlannerParams::goalInToolSpace); a belief when every
+// particle is.
+class GoalRegion {
+ public:
+  GoalRegion() = default;
+  explicit GoalRegion(const PlanningProblem& problem);
+  bool contains(const Eigen::VectorXd& q) const;
+  bool contains(const belief::Belief& b) const;
+  // The belief and its sentinel particles (GOAL_CONNECT with margin).
+  bool contains(const belief::Belief& b, const std::vector<Eigen::VectorXd>& sentinels) const;
+  // Largest goal-metric distance of any particle from the belief's mean.
+  double spread(const belief::Belief& b) const;
+
+ private:
+  Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const { return model_->linkPose(q, tool_).translation(); }
+  std::shared_ptr<const robot::RobotModel> model_;
+  int tool_ = -1;
+  bool tool_space_ = false;
+  double epsilon_ = 0.0;
+  Eigen::VectorXd q_goal_;
+  Eigen::Vector3d p_goal_ = Eigen::Vector3d::Zero();  // tool position of q_goal (tool space)
+};
+
 // The executor's world model: single particles through the planner's action simulator,
 // starts from N(q_start, sigma_init), goal test with the problem's goal metric.
 class ProblemSimulator : public policy::PolicySimulator {
@@ -75,7 +100,7 @@ class ProblemSimulator : public policy::PolicySimulator {
   const PlanningProblem& problem_;
   robot::CollisionChecker checker_;
   ActionSimulator sim_;
-  int tool_;
+  GoalRegion goal_;
 };
 
 }  // namespace ece::motion_planner
