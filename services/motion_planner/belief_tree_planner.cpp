@@ -135,12 +135,8 @@ bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
   if (v.success_rate() >= params_.acceptance_threshold) {
     // Decision (extension): a candidate that passes is replayed once more with fresh samples
-    // and must pass on the pooled runs. The search offers candidates until one passes, so a
-    // single batch is a test repeated many times: a plan whose true rate is 0.92 passes 100
-    // replays at >= 0.97 with p = 0.037 (measured: a 47-edge CEET_b large-maze plan, seed 5,
-    // passed one batch and validated at 0.895 over 200 fresh replays). With the
-    // confirmation batch p = 0.002 for 0.92, while a 0.98 plan still passes with 0.81
-    // (0.86 with one batch).
+    // and must pass on the pooled runs: the search offers candidates until one passes, so a
+    // single batch lets weak plans through (numbers: bench/RESULTS.md, "acceptance test").
     v.add(policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_()));
     if (v.success_rate() >= params_.acceptance_threshold) return true;
   }

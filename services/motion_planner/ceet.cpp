@@ -54,9 +54,8 @@ CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen:
   // Decision (Table 3.1 gives no epsilon_position): default min(delta_step, min_sphere_radius / 2).
   // STEER's target is a sample near a sphere of radius >= min_sphere_radius; a stop precision
   // coarser than that returns without moving whenever a node's tool frame is within
-  // delta_step of the sample (delta_step is a joint step, not a tool distance). On the WAM
-  // (delta_step 0.05, spheres of 3-7 cm at the deepening) 38-74 % of all EXPANDs did nothing,
-  // which only grew beta and drove the backtracking.
+  // delta_step of the sample (delta_step is a joint step, not a tool distance), which only
+  // grows beta and drives the backtracking (measured: bench/RESULTS.md, "STEER precision").
   const double eps_pos = params_.epsilon_position > 0 ? params_.epsilon_position
                                                       : std::min(params_.delta_step, 0.5 * params_.min_sphere_radius);
   const bool use_rot = params_.orientation_weight > 0;
