@@ -22,7 +22,7 @@ class BeliefTreePlanner : public Planner {
   const policy::Policy& policy() const override { return policy_; }
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
-  // Builds the collision checker and the action simulator, then clear().
+  // Builds the collision checker, the action simulator and the goal region, then clear().
   void setup() override;
   void clear() override;
 
@@ -69,15 +69,6 @@ class BeliefTreePlanner : public Planner {
   // Joint-space length from q along the unit direction dir to the joint-limit box.
   double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
 
-  template <class Distance>
-  int nearestNode(const Distance& distance) const {
-    return nearestLinear(tree_.size(), [&](std::size_t i) {
-      const TreeNode& n = tree_[i];
-      if (n.pruned) return std::numeric_limits<double>::infinity();
-      return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
-    }).index;
-  }
-
   PlanningProblem problem_;
   const PlannerParams& params_;
   belief::Rng rng_;
@@ -92,6 +83,17 @@ class BeliefTreePlanner : public Planner {
   int rejected_plans_ = 0;
   int restarts_ = 0;
   std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
+
+ private:
+  // nearestLinear over the unpruned nodes with cost gamma * d_Sigma + (1 - gamma) * distance(node).
+  template <class Distance>
+  int nearestNode(const Distance& distance) const {
+    return nearestLinear(tree_.size(), [&](std::size_t i) {
+      const TreeNode& n = tree_[i];
+      if (n.pruned) return std::numeric_limits<double>::infinity();
+      return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
+    }).index;
+  }
 };
 
 }  // namespace ece::motion_planner
