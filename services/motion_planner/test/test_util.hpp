@@ -1,5 +1,6 @@
 #pragma once
 // Shared fixtures for the motion planner tests.
+#include "common/planning/scene.hpp"
 #include "services/motion_planner/motion_planner.hpp"
 
 #include <string>
