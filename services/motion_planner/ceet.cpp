@@ -22,27 +22,18 @@
 
 namespace ece::motion_planner {
 
-SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng) {
-  const int tool = problem.model->linkIndex(problem.tool_link);
-  WavefrontParams wp;
-  wp.workspace_min = problem.workspace_min;
-  wp.workspace_max = problem.workspace_max;
-  wp.min_radius = problem.params.min_sphere_radius;
-  wp.robot_radius = problem.params.robot_radius;
-  wp.epsilon_ec = problem.params.epsilon_ec;
-  wp.samples = problem.params.sphere_samples;
-  const Eigen::Vector3d p0 = problem.model->linkPose(problem.q_start, tool).translation();
-  const Eigen::Vector3d pg = problem.model->linkPose(problem.q_goal, tool).translation();
-  return computeWavefront(problem.environment, p0, pg, wp, rng);
-}
-
 CeetPlanner::CeetPlanner(const PlanningProblem& problem, std::uint64_t seed, bool escape_by_backtracking)
-    : CerrtPlanner(problem, seed, true), backtrack_(escape_by_backtracking) {
+    : BeliefTreePlanner(problem, seed), backtrack_(escape_by_backtracking) {
   for (int i = 0; i < 3; ++i) task_axes_[i] = problem.workspace_max[i] > problem.workspace_min[i];
 }
 
+void CeetPlanner::setup() {
+  BeliefTreePlanner::setup();
+  spheres_ = computeSpheres(problem_, rng_);
+}
+
 void CeetPlanner::clear() {
-  CerrtPlanner::clear();
+  BeliefTreePlanner::clear();
   visited_.clear();
   backtracks_ = random_phases_ = reached_ = 0;
 }
@@ -63,9 +54,8 @@ CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen:
   // Decision (Table 3.1 gives no epsilon_position): default min(delta_step, min_sphere_radius / 2).
   // STEER's target is a sample near a sphere of radius >= min_sphere_radius; a stop precision
   // coarser than that returns without moving whenever a node's tool frame is within
-  // delta_step of the sample (delta_step is a joint step, not a tool distance). On the WAM
-  // (delta_step 0.05, spheres of 3-7 cm at the deepening) 38-74 % of all EXPANDs did nothing,
-  // which only grew beta and drove the backtracking.
+  // delta_step of the sample (delta_step is a joint step, not a tool distance), which only
+  // grows beta and drives the backtracking (measured: bench/RESULTS.md, "STEER precision").
   const double eps_pos = params_.epsilon_position > 0 ? params_.epsilon_position
                                                       : std::min(params_.delta_step, 0.5 * params_.min_sphere_radius);
   const bool use_rot = params_.orientation_weight > 0;
@@ -158,17 +148,7 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
     const SphereEc* e = ecs[static_cast<size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(ecs.size()) - 1)(rng_))];
     p = closestPointOnSurface(problem_.environment, e->surface, p);
   }
-  // NEAREST_NEIGHBOUR (line 2): gamma d_Sigma + (1 - gamma) |T_b - T_sample|.
-  int near = -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < tree_.size(); ++i) {
-    if (tree_[i].pruned) continue;
-    const double c = params_.gamma * tree_[i].belief.sqrtTrace() + (1.0 - params_.gamma) * (tree_[i].p_tool - p).norm();
-    if (c < best) {
-      best = c;
-      near = static_cast<int>(i);
-    }
-  }
+  const int near = nearestByToolPosition(p);  // NEAREST_NEIGHBOUR (line 2)
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
   const Steered st = steer(nb, p, R);  // line 3
   if (!st.moved) return -1;
@@ -196,7 +176,7 @@ bool CeetPlanner::solve(const Termination& termination) {
     if (a == Attempt::kFailed) {
       // A restart's new start sample can be invalid by chance where the first one was valid
       // (a start close to contact): sample it again instead of ending the search.
-      if (restarts_ == 0 || start_ready_ || termination(iterations_)) return false;
+      if (restarts_ == 0 || !tree_.empty() || termination(iterations_)) return false;
       failure_.clear();
       continue;
     }
@@ -204,8 +184,7 @@ bool CeetPlanner::solve(const Termination& termination) {
     // tree. The old tree is not kept: its nodes sit where the old sequence led, and the
     // nearest-neighbour rule would keep expanding them toward the new spheres.
     ++restarts_;
-    tree_.clear();
-    start_ready_ = false;
+    tree_.clear();  // ensureStart() samples a new root
     visited_.clear();
     spheres_ = computeSpheres(problem_, rng_);
   }
