@@ -57,14 +57,17 @@ Resolved resolve(bus::Participant& p, const std::string& topic, const Common& c)
   }
   if (!c.type.empty()) r.type = c.type;
   if (r.type.empty()) {
-    bus::waitUntil([&] {
-      for (const auto& e : p.discoveredEndpoints()) {
-        if (e.topic == topic && e.is_writer) return r.type = e.type, true;
-      }
-      return false;
-    }, 3s);
+    bus::waitUntil(
+        [&] {
+          for (const auto& e : p.discoveredEndpoints()) {
+            if (e.topic == topic && e.is_writer) return r.type = e.type, true;
+          }
+          return false;
+        },
+        3s);
   }
-  if (r.type.empty()) throw std::runtime_error("topic '" + topic + "' is not in the registry and no writer was seen; pass --type");
+  if (r.type.empty())
+    throw std::runtime_error("topic '" + topic + "' is not in the registry and no writer was seen; pass --type");
   if (!registry().find(r.type)) throw std::runtime_error("type '" + r.type + "' is not defined in the IDL");
   return r;
 }
@@ -89,8 +92,8 @@ int list(const Common& c, double wait_s) {
     std::string vendors;
     for (const auto& v : r.vendors) vendors += (vendors.empty() ? "" : ",") + v;
     std::cout << std::left << std::setw(28) << topic << " " << std::setw(40) << r.type << " writers=" << r.writers
-              << " readers=" << r.readers << " vendors=" << vendors << (bus::findTopic(topic) ? "" : " (not in registry)")
-              << "\n";
+              << " readers=" << r.readers << " vendors=" << vendors
+              << (bus::findTopic(topic) ? "" : " (not in registry)") << "\n";
   }
   return 0;
 }
@@ -133,7 +136,8 @@ int hz(const Common& c, const std::string& topic, double duration_s) {
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < duration_s) {
     std::this_thread::sleep_for(1s);
     const int now = n.load();
-    std::cout << "{\"topic\":\"" << topic << "\",\"rate_hz\":" << (now - last) << ",\"total\":" << now << "}" << std::endl;
+    std::cout << "{\"topic\":\"" << topic << "\",\"rate_hz\":" << (now - last) << ",\"total\":" << now << "}"
+              << std::endl;
     last = now;
   }
   return 0;
@@ -152,14 +156,15 @@ int pub(const Common& c, const std::string& topic, const std::string& json, int 
   bus::Qos q = r.qos;
   auto writer = p->createWriter(topic, r.type, q);
   // Give subscribers a moment to match so the first sample is not lost.
-  bus::waitUntil([&] { return writer->matchedReaders() > 0; }, std::chrono::milliseconds(static_cast<int>((c.timeout_s > 0 ? c.timeout_s : 2) * 1000)));
+  bus::waitUntil([&] { return writer->matchedReaders() > 0; },
+                 std::chrono::milliseconds(static_cast<int>((c.timeout_s > 0 ? c.timeout_s : 2) * 1000)));
   std::this_thread::sleep_for(100ms);
   for (int i = 0; i < count; ++i) {
     if (!writer->write(bytes.data(), bytes.size())) throw std::runtime_error("write failed");
     if (i + 1 < count) std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(1e6 / rate_hz)));
   }
-  std::cerr << "published " << count << " sample(s) of " << r.type << " on " << topic << " to " << writer->matchedReaders()
-            << " reader(s)\n";
+  std::cerr << "published " << count << " sample(s) of " << r.type << " on " << topic << " to "
+            << writer->matchedReaders() << " reader(s)\n";
   std::this_thread::sleep_for(300ms);  // reliable writers: let acknowledgements arrive
   return 0;
 }

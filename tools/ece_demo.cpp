@@ -50,14 +50,18 @@ int main(int argc, char** argv) {
   app.add_option("--end-effector", hand);
   app.add_option("--out", out, "where to write the hybrid automaton (Soma XML)");
   app.add_option("--timeout", timeout_s);
-  app.add_option("--check-motion", check_motion, "ask the grasp planner to plan approach and slide (motion_planner process)");
+  app.add_option("--check-motion", check_motion,
+                 "ask the grasp planner to plan approach and slide (motion_planner process)");
   CLI11_PARSE(app, argc, argv);
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
 
   try {
-    const auto scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
+    const auto scene =
+        scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
     auto cloud = ece::render::renderCloud(scene);
-    cloud.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    cloud.stamp_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
     const auto cloud_msg = ece::convert::toMsg(ece::encodePointCloud2(cloud));
     std::cout << "camera (simulated): " << cloud.width << "x" << cloud.height << " cloud in " << cloud.frame_id << ", "
               << cloud_msg.data().size() / 1024 << " KiB\n";
@@ -69,7 +73,8 @@ int main(int argc, char** argv) {
     bus::Subscriber<ece::msg::EceGraph> graphs(*p, bus::topics::kEceGraph);
     bus::Client<ece::msg::GraspRequest, ece::msg::GraspPlan> planner(*p, bus::topics::kGraspRequest,
                                                                      bus::topics::kGraspReply, "demo");
-    if (!camera.waitForSubscribers(1, timeout)) throw std::runtime_error("no perception process subscribed to ece/points");
+    if (!camera.waitForSubscribers(1, timeout))
+      throw std::runtime_error("no perception process subscribed to ece/points");
     // Camera data is best effort: repeat the frame until perception answers.
     std::optional<ece::msg::EceGraph> graph;
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -78,14 +83,17 @@ int main(int argc, char** argv) {
       graph = graphs.takeFor(1s);
     }
     if (!graph) throw std::runtime_error("perception published no ECE graph (see its log / ece/health)");
-    std::cout << "perception: ECE graph with " << graph->nodes().size() << " nodes, " << graph->edges().size() << " edges\n";
+    std::cout << "perception: ECE graph with " << graph->nodes().size() << " nodes, " << graph->edges().size()
+              << " edges\n";
     for (const auto& n : graph->nodes()) {
       std::cout << "  " << n.id() << " (" << kindName(n.kind()) << ")";
-      if (n.kind() == ece::msg::EC_PILE) std::cout << " cardinality " << n.pile_cardinality() << " of " << n.object_type();
+      if (n.kind() == ece::msg::EC_PILE)
+        std::cout << " cardinality " << n.pile_cardinality() << " of " << n.object_type();
       if (n.kind() == ece::msg::EC_CORNER) std::cout << " angle " << n.corner_angle_deg() << " deg";
       std::cout << "\n";
     }
-    if (!planner.waitForServer(timeout)) throw std::runtime_error("no grasp planner process answered on ece/grasp/request");
+    if (!planner.waitForServer(timeout))
+      throw std::runtime_error("no grasp planner process answered on ece/grasp/request");
     ece::msg::GraspRequest req;
     req.object_type(object);
     req.end_effector(hand);
@@ -101,10 +109,11 @@ int main(int argc, char** argv) {
     }
     if (!plan) throw std::runtime_error("grasp planner: " + err);
     if (!plan->success()) throw std::runtime_error("grasp planner refused: " + plan->error());
-    std::cout << "grasp planner: p = " << plan->strategy().probability() << ", hand yaw " << plan->strategy().hand_yaw_deg()
-              << " deg\n";
+    std::cout << "grasp planner: p = " << plan->strategy().probability() << ", hand yaw "
+              << plan->strategy().hand_yaw_deg() << " deg\n";
     for (const auto& s : plan->strategy().steps()) {
-      std::cout << "  " << stepName(s.action()) << "(" << s.from_node() << (s.from_node().empty() ? "" : ", ") << s.to_node() << ")\n";
+      std::cout << "  " << stepName(s.action()) << "(" << s.from_node() << (s.from_node().empty() ? "" : ", ")
+                << s.to_node() << ")\n";
     }
     const char* phases[] = {"approach", "slide"};
     for (std::size_t i = 0; i < plan->trajectories().size(); ++i) {
@@ -115,9 +124,10 @@ int main(int argc, char** argv) {
                 << t.edges().size() << " actions, hand (" << a[0] << ", " << a[1] << ", " << a[2] << ") -> (" << b[0]
                 << ", " << b[1] << ", " << b[2] << ") m\n";
     }
-    if (check_motion && plan->trajectories().empty()) std::cout << "motion planner: not reached (geometric checks only)\n";
-    std::cout << "hybrid automaton: " << plan->automaton().modes().size() << " modes, " << plan->automaton().switches().size()
-              << " switches -> " << out << "\n";
+    if (check_motion && plan->trajectories().empty())
+      std::cout << "motion planner: not reached (geometric checks only)\n";
+    std::cout << "hybrid automaton: " << plan->automaton().modes().size() << " modes, "
+              << plan->automaton().switches().size() << " switches -> " << out << "\n";
     std::ofstream(out) << plan->automaton_xml();
   } catch (const std::exception& e) {
     std::cerr << "demo: " << e.what() << "\n";

@@ -37,7 +37,8 @@ double Belief::maxDistanceTo(const Eigen::VectorXd& q) const {
 Belief sampleInitialBelief(const Eigen::VectorXd& q0, const Eigen::VectorXd& sigma_init, int n, Rng& rng) {
   if (n <= 0) throw std::invalid_argument("particle count must be positive, got " + std::to_string(n));
   if (sigma_init.size() != q0.size())
-    throw std::invalid_argument("sigma_init has " + std::to_string(sigma_init.size()) + " values, q0 has " + std::to_string(q0.size()));
+    throw std::invalid_argument("sigma_init has " + std::to_string(sigma_init.size()) + " values, q0 has " +
+                                std::to_string(q0.size()));
   if (!q0.allFinite() || !sigma_init.allFinite()) throw std::invalid_argument("q0 / sigma_init must be finite");
   if ((sigma_init.array() < 0).any()) throw std::invalid_argument("sigma_init must be non-negative");
   std::vector<Eigen::VectorXd> ps;

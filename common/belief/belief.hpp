@@ -62,10 +62,10 @@ struct MotionModel {
 
 struct BeliefValidity {
   bool valid = false;
-  int invalid_particle = -1;           // first offending particle, -1 if none
+  int invalid_particle = -1;  // first offending particle, -1 if none
   robot::Validity reason = robot::Validity::kValid;
-  bool contact_mismatch = false;       // all particles valid but contact states differ
-  robot::ContactState contact;         // the shared contact state when valid
+  bool contact_mismatch = false;  // all particles valid but contact states differ
+  robot::ContactState contact;    // the shared contact state when valid
 };
 
 // Alg. 2: valid iff every particle is valid (joint limits, no penetration, only sensing

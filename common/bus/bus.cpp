@@ -19,8 +19,8 @@ bool waitUntil(const std::function<bool()>& pred, std::chrono::milliseconds time
 }
 
 ece::msg::Time timeNow() {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   ece::msg::Time t;
   t.sec(static_cast<std::int32_t>(ns / 1000000000));
   t.nanosec(static_cast<std::uint32_t>(ns % 1000000000));
@@ -32,7 +32,8 @@ std::string checkWire(std::string_view type_name, const std::uint8_t* data, std:
   // reason rather than decoded unchecked.
   static const auto registry = []() -> std::pair<std::unique_ptr<ece::idl::TypeRegistry>, std::string> {
     try {
-      return {std::make_unique<ece::idl::TypeRegistry>(ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"))), ""};
+      return {std::make_unique<ece::idl::TypeRegistry>(ece::idl::TypeRegistry::fromDirectory(ece::dataPath("idl"))),
+              ""};
     } catch (const std::exception& e) {
       return {nullptr, std::string("cannot load the IDL to check samples: ") + e.what()};
     }

@@ -103,10 +103,9 @@ class Subscriber {
     // Polling queue bound: the history depth, or a large cap for keep-all topics.
     state_->max_queue = qos.history == History::kKeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
     std::weak_ptr<State> weak = state_;
-    reader_ = participant.createReader(state_->topic, std::string(spec.type), qos,
-                                       [weak](const RawView& v) {
-                                         if (auto st = weak.lock()) st->deliver(v);
-                                       });
+    reader_ = participant.createReader(state_->topic, std::string(spec.type), qos, [weak](const RawView& v) {
+      if (auto st = weak.lock()) st->deliver(v);
+    });
   }
   ~Subscriber() { reader_.reset(); }  // stop callbacks before the state goes
 
@@ -295,7 +294,10 @@ class Server {
         rep = handler_(*req);
       } catch (const std::exception& e) {
         rep = Rep();
-        if constexpr (requires { rep.error(std::string()); rep.success(false); }) {
+        if constexpr (requires {
+                        rep.error(std::string());
+                        rep.success(false);
+                      }) {
           rep.success(false);
           rep.error(std::string("internal error: ") + e.what());
         }

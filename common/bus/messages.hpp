@@ -13,29 +13,29 @@
 #include <ece/msg/ros2.h>
 
 // X-macro: X(C++ type) for every top-level message type.
-#define ECE_BUS_MESSAGE_TYPES(X)               \
-  X(ece::msg::PointCloud)                      \
-  X(ece::msg::DepthImage)                      \
-  X(ece::msg::JointState)                      \
-  X(ece::msg::WrenchStamped)                   \
-  X(ece::msg::PoseStamped)                     \
-  X(ece::msg::EceGraph)                        \
-  X(ece::msg::Belief)                          \
-  X(ece::msg::Policy)                          \
-  X(ece::msg::PlanRequest)                     \
-  X(ece::msg::PlanResult)                      \
-  X(ece::msg::GraspRequest)                    \
-  X(ece::msg::GraspPlan)                       \
-  X(ece::msg::GraspStrategy)                   \
-  X(ece::msg::HybridAutomaton)                 \
-  X(ece::msg::RobotCommand)                    \
-  X(ece::msg::ContactEvent)                    \
-  X(ece::msg::ExecutionEvent)                  \
-  X(ece::msg::TaskOrder)                       \
-  X(ece::msg::TaskStatus)                      \
-  X(ece::msg::Heartbeat)                       \
-  X(ece::msg::Health)                          \
-  X(ece::msg::BenchPing)                       \
+#define ECE_BUS_MESSAGE_TYPES(X) \
+  X(ece::msg::PointCloud)        \
+  X(ece::msg::DepthImage)        \
+  X(ece::msg::JointState)        \
+  X(ece::msg::WrenchStamped)     \
+  X(ece::msg::PoseStamped)       \
+  X(ece::msg::EceGraph)          \
+  X(ece::msg::Belief)            \
+  X(ece::msg::Policy)            \
+  X(ece::msg::PlanRequest)       \
+  X(ece::msg::PlanResult)        \
+  X(ece::msg::GraspRequest)      \
+  X(ece::msg::GraspPlan)         \
+  X(ece::msg::GraspStrategy)     \
+  X(ece::msg::HybridAutomaton)   \
+  X(ece::msg::RobotCommand)      \
+  X(ece::msg::ContactEvent)      \
+  X(ece::msg::ExecutionEvent)    \
+  X(ece::msg::TaskOrder)         \
+  X(ece::msg::TaskStatus)        \
+  X(ece::msg::Heartbeat)         \
+  X(ece::msg::Health)            \
+  X(ece::msg::BenchPing)         \
   X(sensor_msgs::msg::dds_::PointCloud2_)
 
 namespace ece::bus {
@@ -43,10 +43,10 @@ namespace ece::bus {
 template <class T>
 struct MessageName;  // specialised below for every wire type
 
-#define ECE_BUS_DECLARE_NAME(T)                      \
-  template <>                                        \
-  struct MessageName<T> {                            \
-    static constexpr const char* value = #T;         \
+#define ECE_BUS_DECLARE_NAME(T)              \
+  template <>                                \
+  struct MessageName<T> {                    \
+    static constexpr const char* value = #T; \
   };
 ECE_BUS_MESSAGE_TYPES(ECE_BUS_DECLARE_NAME)
 #undef ECE_BUS_DECLARE_NAME

@@ -68,8 +68,8 @@ class Participant {
   // The callback runs on a vendor thread; it must not block for long.
   virtual std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type,
                                                   const Qos& qos) = 0;
-  virtual std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type,
-                                                  const Qos& qos, RawCallback on_sample) = 0;
+  virtual std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type, const Qos& qos,
+                                                  RawCallback on_sample) = 0;
 
   // Endpoints of other participants discovered so far (writers and readers).
   virtual std::vector<EndpointInfo> discoveredEndpoints() const = 0;
@@ -89,7 +89,6 @@ std::string vendorFromGuidPrefix(std::uint8_t b0, std::uint8_t b1);
 // The profile file a backend should load: options.profile_file, else the default under
 // deploy/dds/<profile>/<file_name>. Returns "" when the vendor's own env variable is set
 // (the user configured the vendor directly).
-std::string defaultProfilePath(const ParticipantOptions& options, const char* vendor_env,
-                               const char* file_name);
+std::string defaultProfilePath(const ParticipantOptions& options, const char* vendor_env, const char* file_name);
 
 }  // namespace ece::bus

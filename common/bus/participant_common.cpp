@@ -43,8 +43,7 @@ std::string vendorFromGuidPrefix(std::uint8_t b0, std::uint8_t b1) {
   }
 }
 
-std::string defaultProfilePath(const ParticipantOptions& options, const char* vendor_env,
-                               const char* file_name) {
+std::string defaultProfilePath(const ParticipantOptions& options, const char* vendor_env, const char* file_name) {
   if (!options.profile_file.empty()) {
     if (!std::filesystem::exists(options.profile_file)) {
       throw std::runtime_error("DDS profile file '" + options.profile_file + "' does not exist");

@@ -7,12 +7,9 @@ namespace ece::bus {
 
 Qos qosFor(QosProfile profile) {
   switch (profile) {
-    case QosProfile::kSensor:
-      return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 1};
-    case QosProfile::kState:
-      return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1};
-    case QosProfile::kCommand:
-      return {Reliability::kReliable, Durability::kVolatile, History::kKeepAll, 1};
+    case QosProfile::kSensor: return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 1};
+    case QosProfile::kState: return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1};
+    case QosProfile::kCommand: return {Reliability::kReliable, Durability::kVolatile, History::kKeepAll, 1};
     case QosProfile::kEvent:
       return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, kEventDepth};
   }
@@ -38,11 +35,10 @@ std::optional<QosProfile> qosProfileFromString(std::string_view name) {
 
 namespace {
 constexpr std::array kRegistry{
-    topics::kPoints,       topics::kRosPoints,     topics::kDepth,        topics::kJointStates,
-    topics::kWrench,       topics::kEceGraph,      topics::kBelief,       topics::kPolicy,
-    topics::kPlanRequest,  topics::kPlanReply,     topics::kGraspRequest, topics::kGraspReply,
-    topics::kRobotCommand, topics::kContactEvents, topics::kExecutionEvents, topics::kTaskOrder,
-    topics::kTaskStatus,   topics::kHeartbeat,     topics::kHealth,
+    topics::kPoints,       topics::kRosPoints,  topics::kDepth,        topics::kJointStates,   topics::kWrench,
+    topics::kEceGraph,     topics::kBelief,     topics::kPolicy,       topics::kPlanRequest,   topics::kPlanReply,
+    topics::kGraspRequest, topics::kGraspReply, topics::kRobotCommand, topics::kContactEvents, topics::kExecutionEvents,
+    topics::kTaskOrder,    topics::kTaskStatus, topics::kHeartbeat,    topics::kHealth,
 };
 }  // namespace
 

@@ -10,8 +10,8 @@
 namespace ece::bus {
 
 struct TopicSpec {
-  std::string_view name;         // DDS topic name
-  std::string_view type;         // registered type name, identical for both vendors
+  std::string_view name;  // DDS topic name
+  std::string_view type;  // registered type name, identical for both vendors
   QosProfile qos;
   std::string_view description;
 };
@@ -31,10 +31,8 @@ inline constexpr TopicSpec kWrench{"ece/wrench", "ece::msg::WrenchStamped", QosP
 // Perception and planning state
 inline constexpr TopicSpec kEceGraph{"ece/ece_graph", "ece::msg::EceGraph", QosProfile::kState,
                                      "latest ECE graph from perception"};
-inline constexpr TopicSpec kBelief{"ece/belief", "ece::msg::Belief", QosProfile::kState,
-                                   "executor's current belief"};
-inline constexpr TopicSpec kPolicy{"ece/policy", "ece::msg::Policy", QosProfile::kState,
-                                   "policy being executed"};
+inline constexpr TopicSpec kBelief{"ece/belief", "ece::msg::Belief", QosProfile::kState, "executor's current belief"};
+inline constexpr TopicSpec kPolicy{"ece/policy", "ece::msg::Policy", QosProfile::kState, "policy being executed"};
 // Request/reply pairs
 inline constexpr TopicSpec kPlanRequest{"ece/plan/request", "ece::msg::PlanRequest", QosProfile::kCommand,
                                         "motion planning requests"};
@@ -42,8 +40,7 @@ inline constexpr TopicSpec kPlanReply{"ece/plan/reply", "ece::msg::PlanResult", 
                                       "motion planning results"};
 inline constexpr TopicSpec kGraspRequest{"ece/grasp/request", "ece::msg::GraspRequest", QosProfile::kCommand,
                                          "grasp planning requests"};
-inline constexpr TopicSpec kGraspReply{"ece/grasp/reply", "ece::msg::GraspPlan", QosProfile::kCommand,
-                                       "grasp plans"};
+inline constexpr TopicSpec kGraspReply{"ece/grasp/reply", "ece::msg::GraspPlan", QosProfile::kCommand, "grasp plans"};
 // Execution
 inline constexpr TopicSpec kRobotCommand{"ece/robot_command", "ece::msg::RobotCommand", QosProfile::kCommand,
                                          "commands to the robot (or simulator)"};

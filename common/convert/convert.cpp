@@ -274,9 +274,9 @@ ece::msg::Matrix toMsg(const Eigen::MatrixXd& m) {
 Result<Eigen::MatrixXd> fromMsg(const ece::msg::Matrix& msg, const std::string& field) {
   const std::uint64_t expected = static_cast<std::uint64_t>(msg.rows()) * msg.cols();
   if (msg.data().size() != expected) {
-    return fail<Eigen::MatrixXd>(field + ".data has " + std::to_string(msg.data().size()) + " values, rows x cols = " +
-                                 std::to_string(msg.rows()) + " x " + std::to_string(msg.cols()) + " needs " +
-                                 std::to_string(expected));
+    return fail<Eigen::MatrixXd>(field + ".data has " + std::to_string(msg.data().size()) +
+                                 " values, rows x cols = " + std::to_string(msg.rows()) + " x " +
+                                 std::to_string(msg.cols()) + " needs " + std::to_string(expected));
   }
   Eigen::MatrixXd m(static_cast<Eigen::Index>(msg.rows()), static_cast<Eigen::Index>(msg.cols()));
   std::size_t k = 0;

@@ -14,7 +14,6 @@
 
 namespace ece::convert {
 
-
 namespace {
 
 template <class T>
@@ -336,14 +335,10 @@ Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotMo
 
 ece::msg::ActionType toMsg(policy::ActionType type) {
   switch (type) {
-    case policy::ActionType::kConnect:
-      return ece::msg::ACTION_CONNECT;
-    case policy::ActionType::kGuardedMove:
-      return ece::msg::ACTION_GUARDED_MOVE;
-    case policy::ActionType::kSlide:
-      return ece::msg::ACTION_SLIDE;
-    case policy::ActionType::kGuardedSlide:
-      return ece::msg::ACTION_GUARDED_SLIDE;
+    case policy::ActionType::kConnect: return ece::msg::ACTION_CONNECT;
+    case policy::ActionType::kGuardedMove: return ece::msg::ACTION_GUARDED_MOVE;
+    case policy::ActionType::kSlide: return ece::msg::ACTION_SLIDE;
+    case policy::ActionType::kGuardedSlide: return ece::msg::ACTION_GUARDED_SLIDE;
   }
   return ece::msg::ACTION_CONNECT;
 }
@@ -351,14 +346,10 @@ ece::msg::ActionType toMsg(policy::ActionType type) {
 Result<policy::ActionType> fromMsg(ece::msg::ActionType type, const std::string& field) {
   using R = Result<policy::ActionType>;
   switch (type) {
-    case ece::msg::ACTION_CONNECT:
-      return R::ok(policy::ActionType::kConnect);
-    case ece::msg::ACTION_GUARDED_MOVE:
-      return R::ok(policy::ActionType::kGuardedMove);
-    case ece::msg::ACTION_SLIDE:
-      return R::ok(policy::ActionType::kSlide);
-    case ece::msg::ACTION_GUARDED_SLIDE:
-      return R::ok(policy::ActionType::kGuardedSlide);
+    case ece::msg::ACTION_CONNECT: return R::ok(policy::ActionType::kConnect);
+    case ece::msg::ACTION_GUARDED_MOVE: return R::ok(policy::ActionType::kGuardedMove);
+    case ece::msg::ACTION_SLIDE: return R::ok(policy::ActionType::kSlide);
+    case ece::msg::ACTION_GUARDED_SLIDE: return R::ok(policy::ActionType::kGuardedSlide);
   }
   return R::fail(field + " = " + std::to_string(static_cast<std::uint32_t>(type)) +
                  " is not a known ActionType (0..3)");
@@ -684,9 +675,7 @@ ece::msg::PlanResult toMsg(const planning::PlanResult& result, const planning::P
       m.success(true);
       m.policy(toMsg(result.policy, model, request.environment, request.planner));
       break;
-    case planning::PlanResult::Status::kBadRequest:
-      m = failedPlanResultMsg("invalid request: " + result.error);
-      break;
+    case planning::PlanResult::Status::kBadRequest: m = failedPlanResultMsg("invalid request: " + result.error); break;
     case planning::PlanResult::Status::kNotSolved:
       m = failedPlanResultMsg("no solution: " + (result.error.empty() ? std::string("planner gave up") : result.error) +
                               " (" + request.planner + ", " + fmt(result.time_s) + " s)");

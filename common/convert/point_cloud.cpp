@@ -52,8 +52,9 @@ Result<DepthMetres> fromMsg(const ece::msg::DepthImage& msg) {
   const std::string& enc = msg.encoding();
   const std::size_t bytes = enc == "16UC1" ? 2 : enc == "32FC1" ? 4 : 0;
   if (bytes == 0) return R::fail("encoding '" + enc + "' is not 16UC1 (mm) or 32FC1 (m)");
-  if (msg.width() == 0 || msg.height() == 0) return R::fail("width x height = " + std::to_string(msg.width()) + " x " +
-                                                            std::to_string(msg.height()) + ": empty image");
+  if (msg.width() == 0 || msg.height() == 0)
+    return R::fail("width x height = " + std::to_string(msg.width()) + " x " + std::to_string(msg.height()) +
+                   ": empty image");
   // 16384 x 16384 is far beyond any depth camera; it also keeps the products below in range.
   if (msg.width() > 16384 || msg.height() > 16384) return R::fail("width x height exceeds 16384 x 16384");
   if (msg.step() < msg.width() * bytes) {
@@ -61,11 +62,12 @@ Result<DepthMetres> fromMsg(const ece::msg::DepthImage& msg) {
                    std::to_string(msg.width() * bytes));
   }
   if (msg.data().size() != static_cast<std::size_t>(msg.step()) * msg.height()) {
-    return R::fail("data has " + std::to_string(msg.data().size()) + " bytes but step * height = " +
-                   std::to_string(static_cast<std::size_t>(msg.step()) * msg.height()));
+    return R::fail("data has " + std::to_string(msg.data().size()) +
+                   " bytes but step * height = " + std::to_string(static_cast<std::size_t>(msg.step()) * msg.height()));
   }
   for (const auto& [name, v] : {std::pair{"fx", msg.fx()}, {"fy", msg.fy()}}) {
-    if (!std::isfinite(v) || v <= 0) return R::fail(std::string(name) + " = " + std::to_string(v) + " is not a positive focal length");
+    if (!std::isfinite(v) || v <= 0)
+      return R::fail(std::string(name) + " = " + std::to_string(v) + " is not a positive focal length");
   }
   if (!std::isfinite(msg.cx()) || !std::isfinite(msg.cy())) return R::fail("cx/cy is not finite");
   DepthMetres d;

@@ -31,9 +31,7 @@ double ObjectSpec::volume_m3() const {
   return 0.0;
 }
 
-double ObjectSpec::size_m() const {
-  return std::max(2.0 * radius_m, 2.0 * half_height_m);
-}
+double ObjectSpec::size_m() const { return std::max(2.0 * radius_m, 2.0 * half_height_m); }
 
 const ObjectSpec& objectSpec(ObjectType type) { return objectCatalog()[static_cast<std::size_t>(type)]; }
 

@@ -4,8 +4,8 @@
 // and returns Result (see result.hpp). `where` is the key path of `node` itself.
 #include "common/core/result.hpp"
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include <string>
 #include <vector>

@@ -17,8 +17,7 @@ bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 // through quaternions on the wire).
 bool isRigid(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.linear();
-  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
-         R.determinant() > 0.0;
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 && R.determinant() > 0.0;
 }
 
 std::string fieldError(std::size_t i, const std::string& field, const std::string& what) {
@@ -106,7 +105,10 @@ void buildEdges(EceGraph& graph, const HandParams& hand) {
     auto ib = b.begin();
     while (ia != a.end() && ib != b.end()) {
       if (*ia == *ib) return true;
-      if (*ia < *ib) ++ia; else ++ib;
+      if (*ia < *ib)
+        ++ia;
+      else
+        ++ib;
     }
     return false;
   };
@@ -151,7 +153,8 @@ std::string problemOf(const EceGraph& graph) {
     for (std::size_t k = 0; k < n.orientations_deg.size(); ++k) {
       const int deg = n.orientations_deg[k];
       if (deg < 0 || deg >= 360) {
-        return fieldError(i, "orientations_deg[" + std::to_string(k) + "]", "= " + std::to_string(deg) + " is outside [0, 360)");
+        return fieldError(i, "orientations_deg[" + std::to_string(k) + "]",
+                          "= " + std::to_string(deg) + " is outside [0, 360)");
       }
       if (k > 0 && deg <= n.orientations_deg[k - 1]) {
         return fieldError(i, "orientations_deg", "is not sorted and unique");
@@ -168,7 +171,8 @@ std::string problemOf(const EceGraph& graph) {
       return fieldError(i, "extent_m", "must be finite and >= 0 for a " + std::string(toString(n.kind)));
     }
     if (n.kind == EcKind::kPile || n.kind == EcKind::kObject) {
-      if (n.pile_cardinality < 1) return fieldError(i, "pile_cardinality", "must be >= 1 for a " + std::string(toString(n.kind)));
+      if (n.pile_cardinality < 1)
+        return fieldError(i, "pile_cardinality", "must be >= 1 for a " + std::string(toString(n.kind)));
       if (n.kind == EcKind::kObject && n.pile_cardinality != 1) {
         return fieldError(i, "pile_cardinality", "must be 1 for a single object");
       }

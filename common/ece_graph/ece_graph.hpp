@@ -35,7 +35,7 @@ bool intersects(const OrientedBox& a, const OrientedBox& b);
 
 // One approximated ECE  ~Y = {obb, R} (Sec. 6.2.1).
 struct EceNode {
-  std::string id;                 // unique within a graph, e.g. "wall_0"
+  std::string id;  // unique within a graph, e.g. "wall_0"
   EcKind kind = EcKind::kSurface;
   // X_WN: the EC's frame; its z axis is the EC normal (pointing into free space:
   // up for a support surface, into the bin for a wall, along the bisector for a corner).
@@ -70,7 +70,7 @@ struct EceGraph {
 
 // End-effector parameters that decide connectivity (Eq. 6.2 depends on the hand).
 struct HandParams {
-  double hand_width_m = 0.10;    // palm width
+  double hand_width_m = 0.10;  // palm width
   double finger_length_m = 0.10;
 };
 

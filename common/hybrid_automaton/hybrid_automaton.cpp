@@ -181,7 +181,8 @@ Status validate(const HybridAutomaton& ha) {
   return p.empty() ? Status::ok() : Status::fail(p);
 }
 
-std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor, const Eigen::MatrixXd& goal) {
+std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor,
+                                   const Eigen::MatrixXd& goal) {
   bool holds = false;
   if (c.criterion == JumpCriterion::kNormRotation || c.criterion == JumpCriterion::kNormTransform) {
     if (sensor.rows() != 4 || sensor.cols() != 4 || goal.rows() != 4 || goal.cols() != 4) return std::nullopt;
@@ -196,7 +197,8 @@ std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::Matrix
       holds = wt * dt + wr * angle < c.epsilon;
     }
   } else {
-    if (sensor.cols() != 1 || goal.cols() != 1 || sensor.rows() != goal.rows() || sensor.rows() == 0) return std::nullopt;
+    if (sensor.cols() != 1 || goal.cols() != 1 || sensor.rows() != goal.rows() || sensor.rows() == 0)
+      return std::nullopt;
     Eigen::VectorXd w = Eigen::VectorXd::Ones(sensor.rows());
     if (c.norm_weights.size() > 0) {
       if (c.norm_weights.rows() != sensor.rows() || c.norm_weights.cols() != 1) return std::nullopt;
@@ -389,7 +391,8 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
       mode.control_set_type = attr(set, "type");
       mode.control_set_name = attr(set, "name");
       std::size_t ci = 0;
-      for (const tinyxml2::XMLElement* c = set->FirstChildElement("Controller"); c; c = c->NextSiblingElement("Controller")) {
+      for (const tinyxml2::XMLElement* c = set->FirstChildElement("Controller"); c;
+           c = c->NextSiblingElement("Controller")) {
         const std::string cw = where + ".Controller[" + std::to_string(ci++) + "]";
         HaController ctrl;
         ctrl.name = attr(c, "name");
@@ -426,7 +429,8 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
         return R::fail(error);
       }
       std::size_t ji = 0;
-      for (const tinyxml2::XMLElement* j = e->FirstChildElement("JumpCondition"); j; j = j->NextSiblingElement("JumpCondition")) {
+      for (const tinyxml2::XMLElement* j = e->FirstChildElement("JumpCondition"); j;
+           j = j->NextSiblingElement("JumpCondition")) {
         const std::string jw = where + ".JumpCondition[" + std::to_string(ji++) + "]";
         HaJumpCondition jc;
         const auto crit = jumpCriterionFromString(attr(j, "jump_criterion"));

@@ -34,11 +34,11 @@ namespace ece {
 struct HaController {
   std::string name;
   std::string type;
-  Eigen::MatrixXd goal;            // 0x0 when the controller has no goal
+  Eigen::MatrixXd goal;  // 0x0 when the controller has no goal
   bool goal_is_relative = false;
-  std::map<std::string, double> parameters;          // e.g. priority, desired_min_force
-  std::map<std::string, Eigen::MatrixXd> matrices;   // e.g. kp, kv, v_max, force_gradient
-  std::map<std::string, std::string> attributes;     // e.g. operational_frame, interpolation_type
+  std::map<std::string, double> parameters;         // e.g. priority, desired_min_force
+  std::map<std::string, Eigen::MatrixXd> matrices;  // e.g. kp, kv, v_max, force_gradient
+  std::map<std::string, std::string> attributes;    // e.g. operational_frame, interpolation_type
 };
 
 // A control mode: one ControlSet of controllers that run in parallel.
@@ -53,11 +53,11 @@ struct HaControlMode {
 
 // The criteria of the Soma JumpCondition ("jump_criterion" attribute).
 enum class JumpCriterion {
-  kNormL1,            // "NORM_L1":   ||w .* (sensor - goal)||_1 < epsilon
-  kNormL2,            // "NORM_L2":   ||w .* (sensor - goal)||_2 < epsilon
-  kNormLInf,          // "NORM_L_INF": max_i |w_i (sensor_i - goal_i)| < epsilon
-  kNormRotation,      // "NORM_ROTATION": rotation angle between sensor and goal < epsilon
-  kNormTransform,     // "NORM_TRANSFORM": w0 * |translation error| + w1 * |rotation angle| < epsilon
+  kNormL1,         // "NORM_L1":   ||w .* (sensor - goal)||_1 < epsilon
+  kNormL2,         // "NORM_L2":   ||w .* (sensor - goal)||_2 < epsilon
+  kNormLInf,       // "NORM_L_INF": max_i |w_i (sensor_i - goal_i)| < epsilon
+  kNormRotation,   // "NORM_ROTATION": rotation angle between sensor and goal < epsilon
+  kNormTransform,  // "NORM_TRANSFORM": w0 * |translation error| + w1 * |rotation angle| < epsilon
   // Thresholds compare the weighted projection: w . sensor > w . goal (resp. <). With a
   // one-hot w this is Soma's one-component test; with a unit direction u as w it is the
   // sensor value along u (a contact force against a wall at any yaw).
@@ -72,13 +72,13 @@ std::optional<JumpCriterion> jumpCriterionFromString(const std::string& name);
 // `controller` names a controller of the source mode, with that controller's goal
 // (convergence, e.g. "the Cartesian move reached its goal").
 struct HaJumpCondition {
-  std::string sensor_type;          // "ForceTorqueSensor", "JointVelocitySensor", "ClockSensor", ...
-  std::string sensor_frame;         // Sensor frame_id attribute; "" = none
+  std::string sensor_type;   // "ForceTorqueSensor", "JointVelocitySensor", "ClockSensor", ...
+  std::string sensor_frame;  // Sensor frame_id attribute; "" = none
   JumpCriterion criterion = JumpCriterion::kThreshUpperBound;
-  Eigen::MatrixXd goal;             // 0x0 when `controller` supplies it
-  bool goal_is_relative = false;    // goal relative to the sensor value when the mode started
-  std::string controller;           // "" unless the condition tests a controller's goal
-  Eigen::MatrixXd norm_weights;     // 0x0 = all ones
+  Eigen::MatrixXd goal;           // 0x0 when `controller` supplies it
+  bool goal_is_relative = false;  // goal relative to the sensor value when the mode started
+  std::string controller;         // "" unless the condition tests a controller's goal
+  Eigen::MatrixXd norm_weights;   // 0x0 = all ones
   double epsilon = 0.0;
   bool negate = false;
 };
@@ -87,12 +87,13 @@ struct HaJumpCondition {
 // `sensor` (a column vector, or a 4x4 pose for NORM_ROTATION / NORM_TRANSFORM) against
 // `goal` (c.goal, or the referenced controller's goal, already made absolute by the caller
 // when goal_is_relative). nullopt when the shapes do not fit the criterion.
-std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor, const Eigen::MatrixXd& goal);
+std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor,
+                                   const Eigen::MatrixXd& goal);
 
 struct HaControlSwitch {
   std::string name;
-  std::string source;  // mode name
-  std::string target;  // mode name
+  std::string source;                       // mode name
+  std::string target;                       // mode name
   std::vector<HaJumpCondition> conditions;  // all must hold
   bool is_safety = false;                   // leads to the safe mode on a limit breach
 };

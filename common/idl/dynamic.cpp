@@ -29,8 +29,16 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
   bool line_start = true;
   while (i < n) {
     char c = src[i];
-    if (c == '\n') { ++line; ++i; line_start = true; continue; }
-    if (std::isspace(static_cast<unsigned char>(c))) { ++i; continue; }
+    if (c == '\n') {
+      ++line;
+      ++i;
+      line_start = true;
+      continue;
+    }
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
     if (c == '#' && line_start) {  // preprocessor: only #include matters (guards are implied)
       std::size_t e = src.find('\n', i);
       std::string directive = src.substr(i, e == std::string::npos ? std::string::npos : e - i);
@@ -46,7 +54,10 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
       continue;
     }
     line_start = false;
-    if (c == '/' && i + 1 < n && src[i + 1] == '/') { while (i < n && src[i] != '\n') ++i; continue; }
+    if (c == '/' && i + 1 < n && src[i + 1] == '/') {
+      while (i < n && src[i] != '\n') ++i;
+      continue;
+    }
     if (c == '/' && i + 1 < n && src[i + 1] == '*') {
       std::size_t e = src.find("*/", i + 2);
       if (e == std::string::npos) throw Error(file + ":" + std::to_string(line) + ": unterminated comment");
@@ -66,7 +77,11 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
       out.push_back({Token::kNumber, src.substr(s, i - s), line});
       continue;
     }
-    if (c == ':' && i + 1 < n && src[i + 1] == ':') { out.push_back({Token::kSymbol, "::", line}); i += 2; continue; }
+    if (c == ':' && i + 1 < n && src[i + 1] == ':') {
+      out.push_back({Token::kSymbol, "::", line});
+      i += 2;
+      continue;
+    }
     if (c == '"') {  // string literal inside an annotation argument
       std::size_t e = src.find('"', i + 1);
       out.push_back({Token::kSymbol, "\"", line});
@@ -82,10 +97,10 @@ std::vector<Token> tokenize(const std::string& src, const std::string& file, std
 
 const std::map<std::string, Kind>& primitiveKeywords() {
   static const std::map<std::string, Kind> k = {
-      {"boolean", Kind::kBool},  {"octet", Kind::kOctet},   {"char", Kind::kChar},      {"int8", Kind::kInt8},
-      {"uint8", Kind::kUInt8},   {"int16", Kind::kInt16},   {"uint16", Kind::kUInt16},  {"int32", Kind::kInt32},
-      {"uint32", Kind::kUInt32}, {"int64", Kind::kInt64},   {"uint64", Kind::kUInt64},  {"float", Kind::kFloat32},
-      {"double", Kind::kFloat64}, {"short", Kind::kInt16},  {"string", Kind::kString}};
+      {"boolean", Kind::kBool},   {"octet", Kind::kOctet}, {"char", Kind::kChar},     {"int8", Kind::kInt8},
+      {"uint8", Kind::kUInt8},    {"int16", Kind::kInt16}, {"uint16", Kind::kUInt16}, {"int32", Kind::kInt32},
+      {"uint32", Kind::kUInt32},  {"int64", Kind::kInt64}, {"uint64", Kind::kUInt64}, {"float", Kind::kFloat32},
+      {"double", Kind::kFloat64}, {"short", Kind::kInt16}, {"string", Kind::kString}};
   return k;
 }
 
@@ -107,7 +122,10 @@ class Parser {
     throw Error(file_ + ":" + std::to_string(peek().line) + ": " + what + " (at '" + peek().text + "')");
   }
   bool accept(const std::string& s) {
-    if (peek().text == s && peek().kind != Token::kEnd) { ++pos_; return true; }
+    if (peek().text == s && peek().kind != Token::kEnd) {
+      ++pos_;
+      return true;
+    }
     return false;
   }
   void expect(const std::string& s) {
@@ -334,7 +352,9 @@ void TypeRegistry::parseText(const std::string& text, const std::string& filenam
   auto toks = tokenize(text, filename, includes);
   for (const auto& inc : includes) {
     parseFile((std::filesystem::path(include_dir.empty() ? std::filesystem::path(filename).parent_path().string()
-                                                          : include_dir) / inc).string(),
+                                                         : include_dir) /
+               inc)
+                  .string(),
               include_dir);
   }
   Parser(*this, std::move(toks), filename).parseDefinitions();
@@ -368,10 +388,20 @@ namespace {
 
 std::size_t primitiveSize(Kind k) {
   switch (k) {
-    case Kind::kBool: case Kind::kOctet: case Kind::kChar: case Kind::kInt8: case Kind::kUInt8: return 1;
-    case Kind::kInt16: case Kind::kUInt16: return 2;
-    case Kind::kInt32: case Kind::kUInt32: case Kind::kFloat32: case Kind::kEnum: return 4;
-    case Kind::kInt64: case Kind::kUInt64: case Kind::kFloat64: return 8;
+    case Kind::kBool:
+    case Kind::kOctet:
+    case Kind::kChar:
+    case Kind::kInt8:
+    case Kind::kUInt8: return 1;
+    case Kind::kInt16:
+    case Kind::kUInt16: return 2;
+    case Kind::kInt32:
+    case Kind::kUInt32:
+    case Kind::kFloat32:
+    case Kind::kEnum: return 4;
+    case Kind::kInt64:
+    case Kind::kUInt64:
+    case Kind::kFloat64: return 8;
     default: return 0;
   }
 }
@@ -390,8 +420,8 @@ class Reader {
   }
   void need(std::size_t n, const std::string& path) const {
     if (n > size_ - pos_) {
-      throw Error((path.empty() ? std::string("sample") : path) + ": needs " + std::to_string(n) +
-                       " bytes, " + std::to_string(size_ - pos_) + " left");
+      throw Error((path.empty() ? std::string("sample") : path) + ": needs " + std::to_string(n) + " bytes, " +
+                  std::to_string(size_ - pos_) + " left");
     }
   }
   template <class T>
@@ -421,7 +451,9 @@ class Reader {
   bool swap_ = false;
 };
 
-std::string join(const std::string& path, const std::string& member) { return path.empty() ? member : path + "." + member; }
+std::string join(const std::string& path, const std::string& member) {
+  return path.empty() ? member : path + "." + member;
+}
 std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 nlohmann::json readPrimitive(Reader& r, const Type& t, const std::string& path) {
@@ -431,7 +463,8 @@ nlohmann::json readPrimitive(Reader& r, const Type& t, const std::string& path) 
       if (v > 1) throw Error(path + ": boolean byte " + std::to_string(v) + " is neither 0 nor 1");
       return v == 1;
     }
-    case Kind::kOctet: case Kind::kUInt8: return r.read<std::uint8_t>(path);
+    case Kind::kOctet:
+    case Kind::kUInt8: return r.read<std::uint8_t>(path);
     case Kind::kChar: return std::string(1, static_cast<char>(r.read<std::uint8_t>(path)));
     case Kind::kInt8: return r.read<std::int8_t>(path);
     case Kind::kInt16: return r.read<std::int16_t>(path);
@@ -453,7 +486,8 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       const auto len = r.read<std::uint32_t>(path);
       if (len == 0) throw Error(path + ": string length 0 (CDR strings include their NUL)");
       r.need(len, path);
-      if (t.bound && len - 1 > t.bound) throw Error(path + ": string of " + std::to_string(len - 1) + " exceeds bound " + std::to_string(t.bound));
+      if (t.bound && len - 1 > t.bound)
+        throw Error(path + ": string of " + std::to_string(len - 1) + " exceeds bound " + std::to_string(t.bound));
       std::string s(reinterpret_cast<const char*>(r.here()), len - 1);
       r.skip(len, path);
       return build ? nlohmann::json(s) : nlohmann::json();
@@ -476,7 +510,8 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
       std::uint32_t n = t.bound;
       if (t.kind == Kind::kSequence) {
         n = r.read<std::uint32_t>(path);
-        if (t.bound && n > t.bound) throw Error(path + ": sequence of " + std::to_string(n) + " exceeds bound " + std::to_string(t.bound));
+        if (t.bound && n > t.bound)
+          throw Error(path + ": sequence of " + std::to_string(n) + " exceeds bound " + std::to_string(t.bound));
       }
       const std::size_t psize = primitiveSize(t.element->kind);
       if (psize > 0 && t.element->kind != Kind::kEnum) {
@@ -484,7 +519,7 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
         if (n > 0) r.align(psize, path);
         if (static_cast<std::uint64_t>(n) * psize > r.left()) {
           throw Error(path + ": " + std::to_string(n) + " elements of " + std::to_string(psize) + " bytes exceed the " +
-                           std::to_string(r.left()) + " bytes left");
+                      std::to_string(r.left()) + " bytes left");
         }
         if (!build) {
           r.skip(n * psize, path);
@@ -496,20 +531,21 @@ nlohmann::json readValue(Reader& r, const Type& t, const std::string& path, bool
         }
       } else if (n > r.left()) {
         // Every element takes at least one byte: a cheap sanity bound against huge lengths.
-        throw Error(path + ": sequence length " + std::to_string(n) + " exceeds the " + std::to_string(r.left()) + " bytes left");
+        throw Error(path + ": sequence length " + std::to_string(n) + " exceeds the " + std::to_string(r.left()) +
+                    " bytes left");
       }
       nlohmann::json a = build ? nlohmann::json::array() : nlohmann::json();
       for (std::uint32_t i = 0; i < n; ++i) {
-        auto v = t.element->kind == Kind::kString || t.element->kind == Kind::kStruct || t.element->kind == Kind::kEnum ||
-                         t.element->kind == Kind::kSequence || t.element->kind == Kind::kArray
+        auto v = t.element->kind == Kind::kString || t.element->kind == Kind::kStruct ||
+                         t.element->kind == Kind::kEnum || t.element->kind == Kind::kSequence ||
+                         t.element->kind == Kind::kArray
                      ? readValue(r, *t.element, index(path, i), build, max_array)
                      : readPrimitive(r, *t.element, index(path, i));
         if (build) a.push_back(std::move(v));
       }
       return a;
     }
-    default:
-      return readPrimitive(r, t, path);
+    default: return readPrimitive(r, t, path);
   }
 }
 
@@ -538,7 +574,8 @@ class Writer {
 };
 
 [[noreturn]] void wrongJson(const std::string& path, const char* expected, const nlohmann::json& v) {
-  throw Error((path.empty() ? std::string("value") : path) + ": expected " + expected + ", got " + std::string(v.type_name()));
+  throw Error((path.empty() ? std::string("value") : path) + ": expected " + expected + ", got " +
+              std::string(v.type_name()));
 }
 
 template <class T>
@@ -547,7 +584,8 @@ T integer(const nlohmann::json& v, const std::string& path) {
   if (!v.is_number_integer()) wrongJson(path, "an integer", v);
   if (v.is_number_unsigned()) {
     auto u = v.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw Error(path + ": " + std::to_string(u) + " is out of range");
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+      throw Error(path + ": " + std::to_string(u) + " is out of range");
     return static_cast<T>(u);
   }
   auto s = v.get<std::int64_t>();
@@ -571,10 +609,14 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
       w.write<std::uint8_t>(v.is_boolean() && v.get<bool>() ? 1 : 0);
       return;
     case Kind::kChar:
-      if (v.is_string() && v.get<std::string>().size() == 1) { w.write<std::uint8_t>(static_cast<std::uint8_t>(v.get<std::string>()[0])); return; }
+      if (v.is_string() && v.get<std::string>().size() == 1) {
+        w.write<std::uint8_t>(static_cast<std::uint8_t>(v.get<std::string>()[0]));
+        return;
+      }
       w.write<std::uint8_t>(integer<std::uint8_t>(v, path));
       return;
-    case Kind::kOctet: case Kind::kUInt8: w.write(integer<std::uint8_t>(v, path)); return;
+    case Kind::kOctet:
+    case Kind::kUInt8: w.write(integer<std::uint8_t>(v, path)); return;
     case Kind::kInt8: w.write(integer<std::int8_t>(v, path)); return;
     case Kind::kInt16: w.write(integer<std::int16_t>(v, path)); return;
     case Kind::kUInt16: w.write(integer<std::uint16_t>(v, path)); return;
@@ -587,7 +629,8 @@ void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::st
     case Kind::kString: {
       if (!v.is_null() && !v.is_string()) wrongJson(path, "a string", v);
       const std::string s = v.is_string() ? v.get<std::string>() : "";
-      if (t.bound && s.size() > t.bound) throw Error(path + ": string longer than its bound " + std::to_string(t.bound));
+      if (t.bound && s.size() > t.bound)
+        throw Error(path + ": string longer than its bound " + std::to_string(t.bound));
       w.write(static_cast<std::uint32_t>(s.size() + 1));
       w.bytes(s.c_str(), s.size() + 1);
       return;
@@ -666,7 +709,8 @@ nlohmann::json randomValue(const Type& t, std::mt19937_64& rng, std::size_t max_
   auto uni = [&](std::int64_t lo, std::int64_t hi) { return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng); };
   switch (t.kind) {
     case Kind::kBool: return uni(0, 1) == 1;
-    case Kind::kOctet: case Kind::kUInt8: return uni(0, 255);
+    case Kind::kOctet:
+    case Kind::kUInt8: return uni(0, 255);
     case Kind::kChar: return std::string(1, static_cast<char>(uni('a', 'z')));
     case Kind::kInt8: return uni(-128, 127);
     case Kind::kInt16: return uni(-32768, 32767);
@@ -675,14 +719,16 @@ nlohmann::json randomValue(const Type& t, std::mt19937_64& rng, std::size_t max_
     case Kind::kUInt32: return uni(0, std::numeric_limits<std::uint32_t>::max());
     case Kind::kInt64: return uni(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
     case Kind::kUInt64: return static_cast<std::uint64_t>(rng());
-    case Kind::kFloat32: return static_cast<double>(static_cast<float>(std::uniform_real_distribution<double>(-1e3, 1e3)(rng)));
+    case Kind::kFloat32:
+      return static_cast<double>(static_cast<float>(std::uniform_real_distribution<double>(-1e3, 1e3)(rng)));
     case Kind::kFloat64: return std::uniform_real_distribution<double>(-1e6, 1e6)(rng);
     case Kind::kString: {
       std::string s(static_cast<std::size_t>(uni(0, 12)), 'x');
       for (auto& c : s) c = static_cast<char>(uni('a', 'z'));
       return s;
     }
-    case Kind::kEnum: return t.enumerators[static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(t.enumerators.size()) - 1))];
+    case Kind::kEnum:
+      return t.enumerators[static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(t.enumerators.size()) - 1))];
     case Kind::kStruct: {
       nlohmann::json o = nlohmann::json::object();
       for (const auto& m : t.members) o[m.name] = randomValue(*m.type, rng, max_sequence);
@@ -690,7 +736,8 @@ nlohmann::json randomValue(const Type& t, std::mt19937_64& rng, std::size_t max_
     }
     case Kind::kSequence:
     case Kind::kArray: {
-      std::size_t n = t.kind == Kind::kArray ? t.bound : static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(max_sequence)));
+      std::size_t n =
+          t.kind == Kind::kArray ? t.bound : static_cast<std::size_t>(uni(0, static_cast<std::int64_t>(max_sequence)));
       if (t.kind == Kind::kSequence && t.bound) n = std::min<std::size_t>(n, t.bound);
       nlohmann::json a = nlohmann::json::array();
       for (std::size_t i = 0; i < n; ++i) a.push_back(randomValue(*t.element, rng, max_sequence));

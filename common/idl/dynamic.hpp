@@ -21,8 +21,24 @@
 namespace ece::idl {
 
 enum class Kind : std::uint8_t {
-  kBool, kOctet, kChar, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64, kFloat32, kFloat64,
-  kString, kEnum, kStruct, kSequence, kArray
+  kBool,
+  kOctet,
+  kChar,
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat32,
+  kFloat64,
+  kString,
+  kEnum,
+  kStruct,
+  kSequence,
+  kArray
 };
 
 struct Type;
@@ -34,13 +50,12 @@ struct Member {
 
 struct Type {
   Kind kind = Kind::kStruct;
-  std::string name;                       // scoped name for structs/enums, keyword for primitives
-  std::vector<Member> members;            // Struct
-  std::vector<std::string> enumerators;   // Enum
-  const Type* element = nullptr;          // Sequence, Array
-  std::uint32_t bound = 0;                // Sequence/String bound (0: unbounded); Array length
+  std::string name;                      // scoped name for structs/enums, keyword for primitives
+  std::vector<Member> members;           // Struct
+  std::vector<std::string> enumerators;  // Enum
+  const Type* element = nullptr;         // Sequence, Array
+  std::uint32_t bound = 0;               // Sequence/String bound (0: unbounded); Array length
 };
-
 
 class TypeRegistry {
  public:

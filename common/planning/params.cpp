@@ -21,8 +21,7 @@ using P = PlannerParams;
 using K = ParamField::Kind;
 
 // Field builders. Lambdas without captures convert to the plain function pointers.
-#define ECE_REAL(member) \
-  [](const P& p) { return p.member; }, [](P& p, double v) { p.member = v; }
+#define ECE_REAL(member) [](const P& p) { return p.member; }, [](P& p, double v) { p.member = v; }
 #define ECE_INT(member) \
   [](const P& p) { return static_cast<double>(p.member); }, [](P& p, double v) { p.member = static_cast<int>(v); }
 
@@ -68,7 +67,8 @@ std::vector<ParamField> makeFields() {
   f.push_back(integer("particles", "N", "particles per belief", 1, 1e6, ECE_INT(particles)));
   f.back().wire_field = "particles";
   // Below 1e-4 a simulation takes more steps than a request can afford.
-  f.push_back(real("delta_step", "δ_step", "simulation step (joint-space length)", 1e-4, kInf, false, ECE_REAL(delta_step)));
+  f.push_back(
+      real("delta_step", "δ_step", "simulation step (joint-space length)", 1e-4, kInf, false, ECE_REAL(delta_step)));
   f.push_back(real("epsilon_goal", "ε_goal", "goal region: every particle within this distance of the goal", 0, kInf,
                    true, ECE_REAL(epsilon_goal)));
   f.back().wire_field = "goal_tolerance";
@@ -94,9 +94,10 @@ std::vector<ParamField> makeFields() {
   // --- implementation parameters ---
   f.push_back(real("contact_tolerance", "", "distance below which a link and a surface are in contact [m]", 0, kInf,
                    true, ECE_REAL(contact_tolerance)));
-  f.push_back(real("goal_bias", "", "CERRT/CET/RRTConnect: P(sample = goal) (thesis: 10 %)", 0, 1, false,
-                   ECE_REAL(goal_bias)));
-  f.push_back(real("range", "", "max joint-space length of a CONNECT / SLIDE extension", 0, kInf, true, ECE_REAL(range)));
+  f.push_back(
+      real("goal_bias", "", "CERRT/CET/RRTConnect: P(sample = goal) (thesis: 10 %)", 0, 1, false, ECE_REAL(goal_bias)));
+  f.push_back(
+      real("range", "", "max joint-space length of a CONNECT / SLIDE extension", 0, kInf, true, ECE_REAL(range)));
   f.push_back(real("epsilon_ec", "ε_EC", "wavefront: surfaces within r_s + robot_radius + ε_EC are a sphere's ECs [m]",
                    0, kInf, false, ECE_REAL(epsilon_ec)));
   f.push_back(real("epsilon_position", "ε_position", "STEER stop precision [m] (0: min(δ_step, min_sphere_radius / 2))",
@@ -105,11 +106,11 @@ std::vector<ParamField> makeFields() {
                    ECE_REAL(epsilon_angle)));
   f.push_back(real("singularity_threshold", "", "STEER: sqrt(det J Jᵀ) below this is singular (RAND())", 0, kInf, false,
                    ECE_REAL(singularity_threshold)));
-  f.push_back(real("orientation_weight", "", "STEER: weight of the orientation error (0: position only)", 0, kInf, false,
-                   ECE_REAL(orientation_weight)));
+  f.push_back(real("orientation_weight", "", "STEER: weight of the orientation error (0: position only)", 0, kInf,
+                   false, ECE_REAL(orientation_weight)));
   // Below 1 mm the wavefront would fill the workspace with spheres.
-  f.push_back(real("min_sphere_radius", "", "smallest wavefront sphere [m]", 1e-3, kInf, false,
-                   ECE_REAL(min_sphere_radius)));
+  f.push_back(
+      real("min_sphere_radius", "", "smallest wavefront sphere [m]", 1e-3, kInf, false, ECE_REAL(min_sphere_radius)));
   f.push_back(real("robot_radius", "", "wavefront: body clearance around the tool point [m]", 0, kInf, false,
                    ECE_REAL(robot_radius)));
   f.push_back(integer("sphere_samples", "", "wavefront: candidate children per expanded sphere", 4, 10000,
@@ -127,9 +128,10 @@ std::vector<ParamField> makeFields() {
                    ECE_REAL(acceptance_threshold)));
   f.push_back(real("belief_inflation", "", "sentinel particles at this multiple of the particles' deviation (≤ 1: off)",
                    0, kInf, false, ECE_REAL(belief_inflation)));
-  f.push_back(real("guard_overshoot", "", "guarded travel margin (× spread)", 0, kInf, false, ECE_REAL(guard_overshoot)));
-  f.push_back(integer("threads", "", "threads propagating particles (the plan does not depend on it)", 1, 2,
-                      ECE_INT(threads)));
+  f.push_back(
+      real("guard_overshoot", "", "guarded travel margin (× spread)", 0, kInf, false, ECE_REAL(guard_overshoot)));
+  f.push_back(
+      integer("threads", "", "threads propagating particles (the plan does not depend on it)", 1, 2, ECE_INT(threads)));
   return f;
 }
 

@@ -20,15 +20,15 @@ enum class GoalSpace { kJoint, kTool };
 
 struct PlannerParams {
   // --- Table 3.1 ---
-  int particles = 20;           // N
-  double delta_step = 0.05;     // simulation step (joint-space length)
-  double epsilon_goal = 0.1;    // every particle within this distance of the goal
+  int particles = 20;         // N
+  double delta_step = 0.05;   // simulation step (joint-space length)
+  double epsilon_goal = 0.1;  // every particle within this distance of the goal
   GoalSpace goal_space = GoalSpace::kJoint;
-  double gamma = 0.3;           // weight of d_Sigma in the NN metric; CERRT/CET: P(contact action)
+  double gamma = 0.3;  // weight of d_Sigma in the NN metric; CERRT/CET: P(contact action)
   double beta_init = 0.1;
-  double alpha = 0.1;           // rate of beta increase
-  Eigen::VectorXd sigma_init;   // per joint
-  Eigen::VectorXd sigma_motion; // per joint
+  double alpha = 0.1;            // rate of beta increase
+  Eigen::VectorXd sigma_init;    // per joint
+  Eigen::VectorXd sigma_motion;  // per joint
   // --- implementation parameters (meaning in params.cpp) ---
   double contact_tolerance = 0.01;
   double goal_bias = 0.1;
@@ -77,11 +77,11 @@ struct PlannerParams {
 struct ParamField {
   enum class Kind { kReal, kInteger, kChoice, kJointVector };
   std::string name;
-  std::string symbol;   // thesis Table 3.1 symbol, "" for implementation parameters
+  std::string symbol;  // thesis Table 3.1 symbol, "" for implementation parameters
   std::string meaning;
   Kind kind = Kind::kReal;
-  double min = 0, max = 0;      // inclusive; kReal/kInteger/kJointVector entries
-  bool min_exclusive = false;   // (min, max] instead of [min, max]
+  double min = 0, max = 0;           // inclusive; kReal/kInteger/kJointVector entries
+  bool min_exclusive = false;        // (min, max] instead of [min, max]
   std::vector<std::string> choices;  // kChoice: names, the wire value is the index
   // A dedicated PlanRequest field carries it ("particles", "goal_tolerance"), not the
   // parameters list.

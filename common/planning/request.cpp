@@ -63,10 +63,12 @@ Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
   if (auto s = checkConfiguration("q_start", req.q_start, *model); !s) return R::fail(s);
   if (auto s = checkConfiguration("q_goal", req.q_goal, *model); !s) return R::fail(s);
   if (req.tool_link.empty()) return R::fail("tool_link is empty");
-  if (model->linkIndex(req.tool_link) < 0) return R::fail("tool_link '" + req.tool_link + "' is not a link of the robot");
+  if (model->linkIndex(req.tool_link) < 0)
+    return R::fail("tool_link '" + req.tool_link + "' is not a link of the robot");
   for (std::size_t i = 0; i < req.sensing_links.size(); ++i) {
     if (model->linkIndex(req.sensing_links[i]) < 0) {
-      return R::fail("sensing_links[" + std::to_string(i) + "] '" + req.sensing_links[i] + "' is not a link of the robot");
+      return R::fail("sensing_links[" + std::to_string(i) + "] '" + req.sensing_links[i] +
+                     "' is not a link of the robot");
     }
   }
   if (auto s = validate(req.params, dof); !s) return R::fail("parameters: " + s.error());

@@ -100,7 +100,8 @@ Result<Scene> loadScene(const std::string& dir) {
     const YAML::Node p = ece::yaml::loadFile(problem_file);
     PlanRequest& r = scene.request;
     r.robot_urdf_path = (root / ece::yaml::text(ece::yaml::required(p, "", "robot"), "robot")).string();
-    const std::string env_file = (root / ece::yaml::text(ece::yaml::required(p, "", "environment"), "environment")).string();
+    const std::string env_file =
+        (root / ece::yaml::text(ece::yaml::required(p, "", "environment"), "environment")).string();
     file = env_file;
     r.environment = environmentFromNode(ece::yaml::loadFile(env_file));
     file = problem_file;

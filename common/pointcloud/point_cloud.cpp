@@ -16,9 +16,13 @@ std::size_t PointCloud::countFinite() const {
 
 std::uint32_t pointFieldSize(std::uint8_t datatype) {
   switch (datatype) {
-    case 1: case 2: return 1;
-    case 3: case 4: return 2;
-    case 5: case 6: case 7: return 4;
+    case 1:
+    case 2: return 1;
+    case 3:
+    case 4: return 2;
+    case 5:
+    case 6:
+    case 7: return 4;
     case 8: return 8;
     default: return 0;
   }
@@ -37,7 +41,6 @@ T readScalar(const std::uint8_t* p, bool swap) {
   std::memcpy(&v, buf, sizeof(T));
   return v;
 }
-
 
 }  // namespace
 
@@ -64,7 +67,8 @@ Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeL
     const PointField& f = msg.fields[i];
     const std::uint32_t sz = pointFieldSize(f.datatype);
     if (sz == 0) {
-      e << "fields[" << i << "] ('" << f.name << "').datatype = " << int(f.datatype) << " is not a PointField type (1..8)";
+      e << "fields[" << i << "] ('" << f.name << "').datatype = " << int(f.datatype)
+        << " is not a PointField type (1..8)";
       return R::fail(e.str());
     }
     if (f.count == 0) {
@@ -72,8 +76,8 @@ Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeL
       return R::fail(e.str());
     }
     if (std::uint64_t(f.offset) + std::uint64_t(sz) * f.count > msg.point_step) {
-      e << "fields[" << i << "] ('" << f.name << "') ends at byte " << std::uint64_t(f.offset) + std::uint64_t(sz) * f.count
-        << ", beyond point_step = " << msg.point_step;
+      e << "fields[" << i << "] ('" << f.name << "') ends at byte "
+        << std::uint64_t(f.offset) + std::uint64_t(sz) * f.count << ", beyond point_step = " << msg.point_step;
       return R::fail(e.str());
     }
     for (int k = 0; k < 3; ++k) {
@@ -92,7 +96,8 @@ Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeL
       return R::fail(e.str());
     }
     if (xyz[k]->datatype != 7 && xyz[k]->datatype != 8) {
-      e << "field '" << names[k] << "' has datatype " << int(xyz[k]->datatype) << "; only FLOAT32 (7) or FLOAT64 (8) is supported for coordinates";
+      e << "field '" << names[k] << "' has datatype " << int(xyz[k]->datatype)
+        << "; only FLOAT32 (7) or FLOAT64 (8) is supported for coordinates";
       return R::fail(e.str());
     }
   }
@@ -111,7 +116,8 @@ Result<PointCloud> decodePointCloud2(const PointCloud2Layout& msg, const DecodeL
     return R::fail(e.str());
   }
   if (std::uint64_t(msg.data.size()) != std::uint64_t(msg.row_step) * msg.height) {
-    e << "data has " << msg.data.size() << " bytes but height * row_step = " << std::uint64_t(msg.row_step) * msg.height;
+    e << "data has " << msg.data.size()
+      << " bytes but height * row_step = " << std::uint64_t(msg.row_step) * msg.height;
     return R::fail(e.str());
   }
 

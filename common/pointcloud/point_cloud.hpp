@@ -37,7 +37,14 @@ struct PointCloud {
 
 // sensor_msgs/PointField datatype codes (the values used on the wire).
 enum class PointFieldType : std::uint8_t {
-  kInt8 = 1, kUInt8 = 2, kInt16 = 3, kUInt16 = 4, kInt32 = 5, kUInt32 = 6, kFloat32 = 7, kFloat64 = 8
+  kInt8 = 1,
+  kUInt8 = 2,
+  kInt16 = 3,
+  kUInt16 = 4,
+  kInt32 = 5,
+  kUInt32 = 6,
+  kFloat32 = 7,
+  kFloat64 = 8
 };
 // Size in bytes of a datatype code, 0 for a code outside 1..8.
 std::uint32_t pointFieldSize(std::uint8_t datatype);

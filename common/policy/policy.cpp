@@ -42,7 +42,8 @@ int Policy::addNode(PolicyNode n) {
 void Policy::addEdge(PolicyEdge e) {
   const int n = static_cast<int>(nodes_.size());
   if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n || e.from == e.to)
-    throw std::invalid_argument("policy edge " + std::to_string(e.from) + "->" + std::to_string(e.to) + " names an unknown node");
+    throw std::invalid_argument("policy edge " + std::to_string(e.from) + "->" + std::to_string(e.to) +
+                                " names an unknown node");
   edges_.push_back(std::move(e));
 }
 
@@ -103,7 +104,8 @@ ValidationResult validatePolicy(const Policy& policy, PolicySimulator& sim, int 
       }
       int next = -1;
       for (int e : out)
-        if (policy.edges()[static_cast<size_t>(e)].observation == outcome.contact) next = policy.edges()[static_cast<size_t>(e)].to;
+        if (policy.edges()[static_cast<size_t>(e)].observation == outcome.contact)
+          next = policy.edges()[static_cast<size_t>(e)].to;
       if (next < 0) {
         failure = std::string(toString(first.action.type)) + ": unexpected contact state";
         break;

@@ -73,7 +73,7 @@ class PolicySimulator {
   virtual ~PolicySimulator() = default;
   virtual Eigen::VectorXd sampleStart(belief::Rng& rng) = 0;
   struct Outcome {
-    bool ok = false;              // motion executed without an invalid configuration
+    bool ok = false;  // motion executed without an invalid configuration
     Eigen::VectorXd q;
     robot::ContactState contact;  // observed after the action
     std::string failure;

@@ -10,14 +10,15 @@ namespace {
 // A primitive in its own frame L; rays are transformed into L once per pixel.
 struct Primitive {
   enum Kind { kBox, kSpheroid, kCylinder } kind;
-  Eigen::Matrix3d R_LW;          // rotation world -> local
-  Eigen::Vector3d p_L_origin;    // the camera centre in L (rays all start there)
-  Eigen::Vector3d size;          // Box: half extents; Spheroid: semi-axes; Cylinder: (r, r, half h)
+  Eigen::Matrix3d R_LW;        // rotation world -> local
+  Eigen::Vector3d p_L_origin;  // the camera centre in L (rays all start there)
+  Eigen::Vector3d size;        // Box: half extents; Spheroid: semi-axes; Cylinder: (r, r, half h)
   Eigen::Vector3d bound_centre_W;
   double bound_radius;
 };
 
-Primitive make(Primitive::Kind kind, const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& size, const Eigen::Vector3d& eye) {
+Primitive make(Primitive::Kind kind, const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& size,
+               const Eigen::Vector3d& eye) {
   Primitive p;
   p.kind = kind;
   p.R_LW = X_WL.linear().transpose();
@@ -96,7 +97,9 @@ double intersect(const Primitive& p, const Eigen::Vector3d& d_W) {
 
 std::vector<Primitive> compile(const Scene& scene, const Eigen::Vector3d& eye) {
   std::vector<Primitive> out;
-  auto box = [&](const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& half) { out.push_back(make(Primitive::kBox, X_WL, half, eye)); };
+  auto box = [&](const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& half) {
+    out.push_back(make(Primitive::kBox, X_WL, half, eye));
+  };
   for (const Bin& b : scene.bins) {
     const double L = b.inner_length / 2, W = b.inner_width / 2, t = b.wall_thickness, h = b.wall_height;
     box(b.X_WB * Eigen::Translation3d(0, 0, -b.floor_thickness / 2), {L + t, W + t, b.floor_thickness / 2});
@@ -107,11 +110,14 @@ std::vector<Primitive> compile(const Scene& scene, const Eigen::Vector3d& eye) {
   }
   for (const Table& t : scene.tables)
     box(t.X_WT * Eigen::Translation3d(0, 0, -t.thickness / 2), {t.length / 2, t.width / 2, t.thickness / 2});
-  for (const Wall& w : scene.walls) box(w.X_WW * Eigen::Translation3d(0, 0, w.height / 2), {w.length / 2, w.thickness / 2, w.height / 2});
+  for (const Wall& w : scene.walls)
+    box(w.X_WW * Eigen::Translation3d(0, 0, w.height / 2), {w.length / 2, w.thickness / 2, w.height / 2});
   for (const Object& o : scene.objects) {
     const ObjectSpec& spec = objectSpec(o.type);
     const Eigen::Vector3d size(spec.radius_m, spec.radius_m, spec.half_height_m);
-    const Primitive::Kind k = spec.shape == ObjectShape::kBox ? Primitive::kBox : spec.shape == ObjectShape::kCylinder ? Primitive::kCylinder : Primitive::kSpheroid;
+    const Primitive::Kind k = spec.shape == ObjectShape::kBox        ? Primitive::kBox
+                              : spec.shape == ObjectShape::kCylinder ? Primitive::kCylinder
+                                                                     : Primitive::kSpheroid;
     out.push_back(make(k, o.X_WO, size, eye));
   }
   return out;

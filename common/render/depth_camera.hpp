@@ -22,8 +22,7 @@ struct DepthImage {
 
 // Noise: depth += N(0, sigma_m + sigma_quadratic * z^2), then dropout with probability
 // `dropout`; deterministic for a given seed. Rays beyond max_range_m return NaN.
-DepthImage renderDepth(const Camera& camera, const Scene& scene, const NoiseModel& noise,
-                       double max_range_m = 10.0);
+DepthImage renderDepth(const Camera& camera, const Scene& scene, const NoiseModel& noise, double max_range_m = 10.0);
 
 // Back-projects a depth image; stamp_ns and frame_id from the arguments / camera.
 ece::PointCloud toPointCloud(const DepthImage& depth, const Camera& camera, std::int64_t stamp_ns = 0);

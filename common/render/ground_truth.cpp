@@ -22,7 +22,8 @@ double topZ(const Object& o) {
       const Eigen::Vector3d a(s.radius_m, s.radius_m, s.half_height_m);
       return c + R.row(2).transpose().cwiseProduct(a).norm();
     }
-    case ObjectShape::kBox: return c + std::abs(R(2, 0)) * s.radius_m + std::abs(R(2, 1)) * s.radius_m + std::abs(R(2, 2)) * s.half_height_m;
+    case ObjectShape::kBox:
+      return c + std::abs(R(2, 0)) * s.radius_m + std::abs(R(2, 1)) * s.radius_m + std::abs(R(2, 2)) * s.half_height_m;
     case ObjectShape::kCylinder: {
       const double az = std::abs(R(2, 2));
       return c + az * s.half_height_m + std::sqrt(std::max(0.0, 1 - az * az)) * s.radius_m;
@@ -36,11 +37,13 @@ void footprint(const Object& o, std::vector<Eigen::Vector2d>& out) {
   auto add = [&](const Eigen::Vector3d& p_L) { out.push_back((o.X_WO * p_L).head<2>()); };
   switch (s.shape) {
     case ObjectShape::kSpheroid:  // the outline seen from above: the equator (upright spheroid)
-      for (int i = 0; i < 64; ++i) add({s.radius_m * std::cos(2 * kPi * i / 64), s.radius_m * std::sin(2 * kPi * i / 64), 0});
+      for (int i = 0; i < 64; ++i)
+        add({s.radius_m * std::cos(2 * kPi * i / 64), s.radius_m * std::sin(2 * kPi * i / 64), 0});
       break;
     case ObjectShape::kCylinder:
       for (double z : {-s.half_height_m, s.half_height_m})
-        for (int i = 0; i < 48; ++i) add({s.radius_m * std::cos(2 * kPi * i / 48), s.radius_m * std::sin(2 * kPi * i / 48), z});
+        for (int i = 0; i < 48; ++i)
+          add({s.radius_m * std::cos(2 * kPi * i / 48), s.radius_m * std::sin(2 * kPi * i / 48), z});
       break;
     case ObjectShape::kBox:
       for (int i = 0; i < 8; ++i)
@@ -53,7 +56,8 @@ void footprint(const Object& o, std::vector<Eigen::Vector2d>& out) {
 
 GroundTruth groundTruth(const Scene& scene) {
   GroundTruth gt;
-  const Eigen::Vector3d probe = scene.objects.empty() ? Eigen::Vector3d(Eigen::Vector3d::Constant(std::nan(""))) : Eigen::Vector3d(scene.objects.front().X_WO.translation());
+  const Eigen::Vector3d probe = scene.objects.empty() ? Eigen::Vector3d(Eigen::Vector3d::Constant(std::nan("")))
+                                                      : Eigen::Vector3d(scene.objects.front().X_WO.translation());
   const Bin* bin = nullptr;
   const Table* table = nullptr;
   for (const Bin& b : scene.bins)
@@ -124,7 +128,8 @@ GroundTruth groundTruth(const Scene& scene) {
     for (int a = 0; a < 2; ++a)
       for (int bb = 2; bb < 4; ++bb)
         if (wall_of_side[a] >= 0 && wall_of_side[bb] >= 0)
-          gt.corners.push_back({t.X_WT * Eigen::Vector3d(a == 0 ? L : -L, bb == 2 ? W : -W, 0), 90.0, wall_of_side[a], wall_of_side[bb]});
+          gt.corners.push_back({t.X_WT * Eigen::Vector3d(a == 0 ? L : -L, bb == 2 ? W : -W, 0), 90.0, wall_of_side[a],
+                                wall_of_side[bb]});
   } else {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation().z() = scene.ground_z.value_or(0.0);

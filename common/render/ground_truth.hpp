@@ -13,9 +13,9 @@ namespace ece::render {
 
 // The support surface: a horizontal rectangle (bin floor, table top or ground).
 struct SupportTruth {
-  std::string source;          // "bin:<name>", "table:<name>", "ground"
-  Eigen::Isometry3d X_WS;      // centre of the rectangle, z = normal (up)
-  Eigen::Vector2d size;        // full side lengths along X_WS x, y (0,0 for the ground)
+  std::string source;      // "bin:<name>", "table:<name>", "ground"
+  Eigen::Isometry3d X_WS;  // centre of the rectangle, z = normal (up)
+  Eigen::Vector2d size;    // full side lengths along X_WS x, y (0,0 for the ground)
   Eigen::Vector3d normal() const { return X_WS.linear().col(2); }
   double height() const { return X_WS.translation().z(); }
 };
@@ -37,7 +37,7 @@ struct CornerTruth {
 
 // A convex boundary of the support surface (an open table side).
 struct EdgeTruth {
-  Eigen::Vector3d p0, p1;  // end points on the support surface
+  Eigen::Vector3d p0, p1;   // end points on the support surface
   Eigen::Vector3d outward;  // horizontal, pointing off the surface
 };
 

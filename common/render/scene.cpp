@@ -52,7 +52,9 @@ double numOr(const YAML::Node& parent, const char* key, double def, const std::s
   return v;
 }
 
-Eigen::VectorXd vec(const YAML::Node& n, int size, const std::string& where) { return ece::yaml::vector(n, where, size); }
+Eigen::VectorXd vec(const YAML::Node& n, int size, const std::string& where) {
+  return ece::yaml::vector(n, where, size);
+}
 
 Eigen::Isometry3d pose(const YAML::Node& n, const std::string& where) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -117,7 +119,8 @@ Scene sceneFromYaml(const std::string& yaml_text) {
     s.camera.frame_id = str(c, "frame_id", s.camera.frame_id);
     if (c["look_at"]) {
       const YAML::Node la = c["look_at"];
-      const Eigen::Vector3d up = la["up"] ? Eigen::Vector3d(vec(la["up"], 3, "camera.look_at.up")) : Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d up =
+          la["up"] ? Eigen::Vector3d(vec(la["up"], 3, "camera.look_at.up")) : Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d eye = vec(la["eye"], 3, "camera.look_at.eye");
       const Eigen::Vector3d target = vec(la["target"], 3, "camera.look_at.target");
       if ((eye - target).norm() < 1e-6) bad("camera.look_at", "eye == target");
@@ -213,14 +216,15 @@ std::string toYaml(const Scene& s) {
   out << YAML::BeginMap;
   const Intrinsics& k = s.camera.intrinsics;
   out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap << YAML::Key << "width" << YAML::Value << k.width
-      << YAML::Key << "height" << YAML::Value << k.height << YAML::Key << "fx" << YAML::Value << k.fx << YAML::Key << "fy"
-      << YAML::Value << k.fy << YAML::Key << "cx" << YAML::Value << k.cx << YAML::Key << "cy" << YAML::Value << k.cy
-      << YAML::Key << "frame_id" << YAML::Value << s.camera.frame_id;
+      << YAML::Key << "height" << YAML::Value << k.height << YAML::Key << "fx" << YAML::Value << k.fx << YAML::Key
+      << "fy" << YAML::Value << k.fy << YAML::Key << "cx" << YAML::Value << k.cx << YAML::Key << "cy" << YAML::Value
+      << k.cy << YAML::Key << "frame_id" << YAML::Value << s.camera.frame_id;
   emitPose(out, s.camera.X_WC);
   out << YAML::EndMap;
-  out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "sigma_m" << YAML::Value << s.noise.sigma_m
-      << YAML::Key << "sigma_quadratic" << YAML::Value << s.noise.sigma_quadratic << YAML::Key << "dropout" << YAML::Value
-      << s.noise.dropout << YAML::Key << "seed" << YAML::Value << s.noise.seed << YAML::EndMap;
+  out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "sigma_m" << YAML::Value
+      << s.noise.sigma_m << YAML::Key << "sigma_quadratic" << YAML::Value << s.noise.sigma_quadratic << YAML::Key
+      << "dropout" << YAML::Value << s.noise.dropout << YAML::Key << "seed" << YAML::Value << s.noise.seed
+      << YAML::EndMap;
   if (s.ground_z) out << YAML::Key << "ground_z" << YAML::Value << *s.ground_z;
   out << YAML::Key << "bins" << YAML::Value << YAML::BeginSeq;
   for (const Bin& b : s.bins) {
@@ -280,7 +284,8 @@ std::vector<Eigen::Vector2d> packedFootprint(const ObjectSpec& spec, int count) 
         lattice.emplace_back((i + 0.5 * (j & 1)) * pitch, j * pitch * std::sqrt(3.0) / 2.0);
     }
   std::sort(lattice.begin(), lattice.end(), [](const auto& a, const auto& b) {
-    return a.squaredNorm() < b.squaredNorm() || (a.squaredNorm() == b.squaredNorm() && (a.x() < b.x() || (a.x() == b.x() && a.y() < b.y())));
+    return a.squaredNorm() < b.squaredNorm() ||
+           (a.squaredNorm() == b.squaredNorm() && (a.x() < b.x() || (a.x() == b.x() && a.y() < b.y())));
   });
   lattice.resize(std::size_t(count));
   return lattice;

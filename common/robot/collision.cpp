@@ -1,12 +1,12 @@
 #include "common/robot/collision.hpp"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,7 +74,8 @@ std::string ContactState::toString(const RobotModel& model, const Environment& e
   os << "{";
   for (size_t i = 0; i < contacts.size(); ++i) {
     if (i) os << ", ";
-    os << "(" << model.links()[static_cast<size_t>(contacts[i].link)].name << ", " << env.surfaceName(contacts[i].surface) << ")";
+    os << "(" << model.links()[static_cast<size_t>(contacts[i].link)].name << ", "
+       << env.surfaceName(contacts[i].surface) << ")";
   }
   os << "}";
   return os.str();
@@ -102,7 +103,7 @@ struct CollisionChecker::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objects;
   std::vector<int> env_index;  // user data targets (stable storage)
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  std::vector<std::pair<int, int>> self_links;   // link pairs checked for self-collision
+  std::vector<std::pair<int, int>> self_links;         // link pairs checked for self-collision
   std::vector<std::pair<size_t, size_t>> self_shapes;  // their shape pairs (indices into robot)
 
   // True if any of the shape pairs overlaps (after place()).
@@ -172,14 +173,18 @@ struct CollisionChecker::Impl {
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
                                    const std::vector<std::string>& sensing_links, double contact_tolerance)
-    : model_(std::move(model)), env_(std::move(env)), sensing_names_(sensing_links), tolerance_(contact_tolerance),
+    : model_(std::move(model)),
+      env_(std::move(env)),
+      sensing_names_(sensing_links),
+      tolerance_(contact_tolerance),
       impl_(std::make_unique<Impl>()) {
   if (!model_) throw std::invalid_argument("CollisionChecker: null robot model");
   if (!(contact_tolerance > 0.0)) throw std::invalid_argument("CollisionChecker: contact_tolerance must be > 0");
   sensing_.assign(model_->links().size(), false);
   for (const auto& name : sensing_links) {
     const int l = model_->linkIndex(name);
-    if (l < 0) throw std::invalid_argument("sensing link '" + name + "' is not a link of robot '" + model_->name() + "'");
+    if (l < 0)
+      throw std::invalid_argument("sensing link '" + name + "' is not a link of robot '" + model_->name() + "'");
     sensing_[static_cast<size_t>(l)] = true;
   }
   for (size_t l = 0; l < model_->links().size(); ++l) {
@@ -233,7 +238,8 @@ void CollisionChecker::initSelfCollisionPairs() {
   };
   std::vector<std::vector<size_t>> shapes_of(links.size());  // indices into impl_->robot
   for (size_t i = 0; i < impl_->robot.size(); ++i) shapes_of[static_cast<size_t>(impl_->robot[i].link)].push_back(i);
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_->dof()).cwiseMax(model_->lowerLimits()).cwiseMin(model_->upperLimits());
+  Eigen::VectorXd q0 =
+      Eigen::VectorXd::Zero(model_->dof()).cwiseMax(model_->lowerLimits()).cwiseMin(model_->upperLimits());
   impl_->place(*model_, q0);
   for (int a = 0; a < static_cast<int>(links.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(links.size()); ++b) {
@@ -254,9 +260,7 @@ CollisionChecker::~CollisionChecker() = default;
 CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
-CollisionChecker CollisionChecker::clone() const {
-  return CollisionChecker(model_, env_, sensing_names_, tolerance_);
-}
+CollisionChecker CollisionChecker::clone() const { return CollisionChecker(model_, env_, sensing_names_, tolerance_); }
 
 StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
   ++queries_;
@@ -297,8 +301,8 @@ StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
   return out;
 }
 
-double CollisionChecker::linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id, Eigen::Vector3d* p_robot_W,
-                                             Eigen::Vector3d* p_env_W, bool* penetrating) {
+double CollisionChecker::linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id,
+                                             Eigen::Vector3d* p_robot_W, Eigen::Vector3d* p_env_W, bool* penetrating) {
   ++queries_;
   impl_->place(*model_, q);
   const auto& env_obj = impl_->env_objects.at(static_cast<size_t>(surface_id / 6));

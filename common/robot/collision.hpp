@@ -42,7 +42,7 @@ struct Environment {
   // Surface id = obstacle index * 6 + face (face: 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z).
   std::string surfaceName(int surface_id) const;
   Eigen::Vector3d surfaceNormal(int surface_id) const;  // outward, world frame
-  int surfaceCount() const;                               // number of distinct named surfaces
+  int surfaceCount() const;                             // number of distinct named surfaces
 };
 
 constexpr double kPlaneThickness = 1.0;
@@ -50,7 +50,7 @@ constexpr double kPlaneThickness = 1.0;
 struct Contact {
   int link = -1;
   int surface = -1;
-  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  // outward surface normal
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();   // outward surface normal
   Eigen::Vector3d p_robot_W = Eigen::Vector3d::Zero();  // closest point on the robot
   double distance = 0.0;
   bool operator<(const Contact& o) const { return link != o.link ? link < o.link : surface < o.surface; }
@@ -77,8 +77,8 @@ struct StateCheck {
 
 class CollisionChecker {
  public:
-  CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env, const std::vector<std::string>& sensing_links,
-                   double contact_tolerance);
+  CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
+                   const std::vector<std::string>& sensing_links, double contact_tolerance);
   ~CollisionChecker();
   CollisionChecker(CollisionChecker&&) noexcept;
   CollisionChecker& operator=(CollisionChecker&&) noexcept;

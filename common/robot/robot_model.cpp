@@ -18,7 +18,8 @@ namespace {
 Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   return X;
 }
 
@@ -50,8 +51,7 @@ bool toShape(const urdf::Collision& c, CollisionShape* out) {
       out->size = Eigen::Vector3d(g.radius, g.length, 0);
       return g.radius > 0 && g.length >= 0;
     }
-    default:
-      return false;
+    default: return false;
   }
 }
 
@@ -88,7 +88,9 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
   if (urdf_xml.find("<robot") == std::string::npos) throw ece::Error("URDF has no <robot> element");
   std::string parse_error;
   urdf::ModelInterfaceSharedPtr urdf_model = parseCapturingErrors(urdf_xml, &parse_error);
-  if (!urdf_model) throw ece::Error("URDF does not parse: " + (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
+  if (!urdf_model)
+    throw ece::Error("URDF does not parse: " +
+                     (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
   if (!urdf_model->getRoot()) throw ece::Error("URDF has no root link");
 
   RobotModel m;
@@ -97,7 +99,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
   std::vector<std::pair<int, urdf::JointMimicSharedPtr>> mimics;
 
   // Depth-first traversal gives parents-before-children order and the q order.
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& ul, int parent_joint) {
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& ul,
+                                                                        int parent_joint) {
     Link link;
     link.name = ul->name;
     link.parent_joint = parent_joint;
@@ -163,7 +166,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
   for (const auto& [joint_index, mimic] : mimics) {
     auto it = dof_of_joint.find(mimic->joint_name);
     if (it == dof_of_joint.end())
-      throw ece::Error("joint '" + m.joints_[static_cast<size_t>(joint_index)].name + "': mimics unknown or passive joint '" + mimic->joint_name + "'");
+      throw ece::Error("joint '" + m.joints_[static_cast<size_t>(joint_index)].name +
+                       "': mimics unknown or passive joint '" + mimic->joint_name + "'");
     auto& j = m.joints_[static_cast<size_t>(joint_index)];
     j.mimic_dof = it->second;
     j.mimic_multiplier = mimic->multiplier;
@@ -196,7 +200,8 @@ bool RobotModel::withinLimits(const Eigen::VectorXd& q, double tolerance) const 
 
 void RobotModel::checkConfiguration(const Eigen::VectorXd& q) const {
   if (q.size() != dof())
-    throw std::invalid_argument("configuration has " + std::to_string(q.size()) + " values, robot has " + std::to_string(dof()) + " dof");
+    throw std::invalid_argument("configuration has " + std::to_string(q.size()) + " values, robot has " +
+                                std::to_string(dof()) + " dof");
 }
 
 double RobotModel::jointValue(const Joint& j, const Eigen::VectorXd& q) const {

@@ -19,7 +19,6 @@
 
 namespace ece::robot {
 
-
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 
 // Collision primitive in its link frame. Capsules are not URDF shapes: a <collision> whose
@@ -28,7 +27,8 @@ enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 struct CollisionShape {
   enum class Kind { kSphere, kBox, kCylinder, kCapsule };
   Kind kind = Kind::kSphere;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // sphere: (r,-,-); box: full extents; cylinder/capsule: (r, length, -)
+  Eigen::Vector3d size =
+      Eigen::Vector3d::Zero();  // sphere: (r,-,-); box: full extents; cylinder/capsule: (r, length, -)
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
 };
 
@@ -45,8 +45,8 @@ struct Joint {
   int child_link = -1;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint frame in the parent link frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();         // unit axis in the joint frame
-  int dof = -1;            // index into q for active joints, -1 otherwise
-  int mimic_dof = -1;      // master dof for mimic joints
+  int dof = -1;                                            // index into q for active joints, -1 otherwise
+  int mimic_dof = -1;                                      // master dof for mimic joints
   double mimic_multiplier = 1.0;
   double mimic_offset = 0.0;
 };

@@ -85,7 +85,8 @@ bool Config::has(const std::string& path) const { return static_cast<bool>(looku
 
 void Config::rejectUnknown(const std::vector<std::string>& known) const {
   const std::set<std::string> k(known.begin(), known.end());
-  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& prefix) {
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                        const std::string& prefix) {
     for (const auto& kv : n) {
       const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
       if (k.count(key)) continue;

@@ -12,7 +12,6 @@
 
 namespace ece::service {
 
-
 class Config {
  public:
   Config() = default;
@@ -53,16 +52,21 @@ class Config {
       return n.as<T>();
     } catch (const YAML::Exception&) {
       throw ece::Error(source_ + ": " + path + ": expected " + expected<T>() + ", got '" +
-                        (n.IsScalar() ? n.Scalar() : std::string(n.IsMap() ? "a map" : "a list")) + "'");
+                       (n.IsScalar() ? n.Scalar() : std::string(n.IsMap() ? "a map" : "a list")) + "'");
     }
   }
   template <class T>
   static const char* expected() {
-    if constexpr (std::is_same_v<T, bool>) return "true or false";
-    else if constexpr (std::is_integral_v<T>) return "an integer";
-    else if constexpr (std::is_floating_point_v<T>) return "a number";
-    else if constexpr (std::is_same_v<T, std::string>) return "a string";
-    else return "a value of the right type";
+    if constexpr (std::is_same_v<T, bool>)
+      return "true or false";
+    else if constexpr (std::is_integral_v<T>)
+      return "an integer";
+    else if constexpr (std::is_floating_point_v<T>)
+      return "a number";
+    else if constexpr (std::is_same_v<T, std::string>)
+      return "a string";
+    else
+      return "a value of the right type";
   }
   YAML::Node root_{YAML::NodeType::Map};
   std::string source_ = "<defaults>";

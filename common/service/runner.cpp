@@ -2,11 +2,11 @@
 
 #include "common/bus/bus.hpp"
 
-#include <CLI/CLI.hpp>
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <condition_variable>
 #include <iostream>
@@ -36,17 +36,17 @@ class ContextImpl final : public Context {
   const std::string& instance() const override { return instance_; }
 
   void reportHealth(HealthLevel level, const std::string& source, const std::string& message) override {
-    const auto lvl = level == HealthLevel::kError ? spdlog::level::err
+    const auto lvl = level == HealthLevel::kError  ? spdlog::level::err
                      : level == HealthLevel::kWarn ? spdlog::level::warn
-                                                  : spdlog::level::info;
+                                                   : spdlog::level::info;
     log_->log(lvl, "health source={} message=\"{}\"", source, message);
     ece::msg::Health h;
     h.header().stamp(bus::timeNow());
     h.process(process_);
     h.instance(instance_);
-    h.level(level == HealthLevel::kError ? ece::msg::HEALTH_ERROR
+    h.level(level == HealthLevel::kError  ? ece::msg::HEALTH_ERROR
             : level == HealthLevel::kWarn ? ece::msg::HEALTH_WARN
-                                         : ece::msg::HEALTH_OK);
+                                          : ece::msg::HEALTH_OK);
     h.source(source);
     h.message(message);
     std::lock_guard lock(health_mutex_);

@@ -45,7 +45,9 @@ class Context {
   virtual const std::string& instance() const = 0;
   // Logs and publishes on ece/health. `source` names the part ("input:ece/points", "config").
   virtual void reportHealth(HealthLevel level, const std::string& source, const std::string& message) = 0;
-  void reportError(const std::string& source, const std::string& message) { reportHealth(HealthLevel::kError, source, message); }
+  void reportError(const std::string& source, const std::string& message) {
+    reportHealth(HealthLevel::kError, source, message);
+  }
   // Blocks until SIGINT/SIGTERM (or requestShutdown()).
   virtual void waitForShutdown() = 0;
   // Waits up to `d`; true when shutdown was requested.

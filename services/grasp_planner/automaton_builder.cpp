@@ -63,7 +63,8 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   const Eigen::Vector3d c_t = target->X_WN.translation();
   g.up_W = surface ? Eigen::Vector3d(surface->X_WN.linear().col(2)) : Eigen::Vector3d::UnitZ();
   const double h_t = supportAlong(target->hand_region, g.up_W);
-  const Eigen::Vector3d o_S = surface ? Eigen::Vector3d(surface->X_WN.translation()) : Eigen::Vector3d(c_t - g.up_W * h_t);
+  const Eigen::Vector3d o_S =
+      surface ? Eigen::Vector3d(surface->X_WN.translation()) : Eigen::Vector3d(c_t - g.up_W * h_t);
   const auto horizontal = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) {
     const Eigen::Vector3d h = v - g.up_W * g.up_W.dot(v);
     if (h.norm() > 1e-9) return Eigen::Vector3d(h.normalized());
@@ -106,8 +107,8 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   std::vector<int> allowed = ec->orientations_deg;
   if (ec != target && !target->orientations_deg.empty()) {
     std::vector<int> both;
-    std::set_intersection(allowed.begin(), allowed.end(), target->orientations_deg.begin(), target->orientations_deg.end(),
-                          std::back_inserter(both));
+    std::set_intersection(allowed.begin(), allowed.end(), target->orientations_deg.begin(),
+                          target->orientations_deg.end(), std::back_inserter(both));
     if (!both.empty()) allowed = std::move(both);
   }
   g.hand_yaw_deg = desired;
@@ -214,7 +215,7 @@ class AutomatonBuilder {
     if (hw_.home_joint_config_rad.empty()) return;
     HaController home = controller("go_home", hw_.controllers.joint_move, "joint_move");
     home.goal = Eigen::Map<const Eigen::VectorXd>(hw_.home_joint_config_rad.data(),
-                                                   static_cast<Eigen::Index>(hw_.home_joint_config_rad.size()));
+                                                  static_cast<Eigen::Index>(hw_.home_joint_config_rad.size()));
     home.matrices["v_max"] = Eigen::MatrixXd::Constant(home.goal.rows(), 1, 0.2);
     home.attributes["interpolation_type"] = "cubic";
     HaJumpCondition at_home;
@@ -229,7 +230,8 @@ class AutomatonBuilder {
   // pre-approach pose above the touch-down point, opening the hand on the way.
   void addApproach() {
     addMode("approach",
-            {cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s), hand("open_hand", false)},
+            {cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s),
+             hand("open_hand", false)},
             {{"pre_approach_reached", "descend", converged("go_to_pre_approach")}});
   }
 
@@ -238,8 +240,9 @@ class AutomatonBuilder {
   // the height uncertainty. The contact leads to the ConnectPile push, the slide, or
   // straight to the grasp (surface grasp).
   void addDescent() {
-    const std::string after_descent =
-        strategy_.usesConnectPile() ? "push_pile" : (palm_up_ || strategy_.kind == StrategyKind::kEdge ? "slide" : "grasp");
+    const std::string after_descent = strategy_.usesConnectPile()
+                                          ? "push_pile"
+                                          : (palm_up_ || strategy_.kind == StrategyKind::kEdge ? "slide" : "grasp");
     addMode("descend", {guardedMove("guarded_descent", -geo_.up_W * geo_.descent_m, speed_)},
             {{"support_contact", after_descent, forceAlong(geo_.up_W, sp_.contact_force_n)}});
   }
@@ -250,7 +253,8 @@ class AutomatonBuilder {
     if (!strategy_.usesConnectPile()) return;
     const Eigen::Vector3d& d = geo_.slide_dir_W;
     addMode("push_pile", {slide("push_to_support", d * geo_.push_m, speed_)},
-            {{"push_contact", "retreat", forceAlong(-d, f_grasp_)}, {"push_done", "retreat", converged("push_to_support")}});
+            {{"push_contact", "retreat", forceAlong(-d, f_grasp_)},
+             {"push_done", "retreat", converged("push_to_support")}});
     addMode("retreat", {guardedMove("back_off", -d * sp_.connect_pile_retreat_m, speed_)},
             {{"retreat_done", "slide", converged("back_off")}});
   }
@@ -263,7 +267,8 @@ class AutomatonBuilder {
     const Eigen::Vector3d& d = geo_.slide_dir_W;
     if (palm_up_) {
       addMode("slide", {slide("slide_into_pile", d * geo_.slide_m, speed_)},
-              {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)}, {"slide_distance", "grasp", converged("slide_into_pile")}});
+              {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)},
+               {"slide_distance", "grasp", converged("slide_into_pile")}});
     } else if (strategy_.kind == StrategyKind::kEdge) {
       addMode("slide", {slide("push_over_edge", d * geo_.slide_m, speed_)},
               {{"over_edge", "grasp", converged("push_over_edge")}});
@@ -455,7 +460,7 @@ class AutomatonBuilder {
   const double speed_;    // v_hand, heavy or light (Sec. 6.1.4)
   const double f_grasp_;  // F_grasp, heavy or light
   const std::size_t n_joints_;
-  const bool palm_up_;    // granular strategies; surface and edge grasps are palm down
+  const bool palm_up_;  // granular strategies; surface and edge grasps are palm down
   std::vector<std::pair<HaControlMode, std::vector<Exit>>> seq_;
 };
 

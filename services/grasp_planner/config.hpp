@@ -29,7 +29,7 @@ struct StrategyParams {
   double edge_overhang_m = 0.03;       // how far a flat object is pushed over an edge
   double connect_pile_retreat_m = 0.10;
   double hand_close_time_s = 2.0;
-  double wrist_pitch_deg = 15.0;       // wrist roll of wall/corner grasps (Sec. 7.2.4, 7.3.3)
+  double wrist_pitch_deg = 15.0;  // wrist roll of wall/corner grasps (Sec. 7.2.4, 7.3.3)
   double lift_height_m = 0.15;
   double rotation_speed_rad_s = 0.5;
   double convergence_epsilon = 0.005;  // pose convergence (NORM_TRANSFORM) threshold
@@ -58,21 +58,21 @@ struct ControllerTypes {
 // are slabs it must not penetrate (piles and objects are not obstacles: the hand pushes into
 // granular piles and cages single objects by design).
 struct MotionCheckParams {
-  double hand_length_m = 0.16;         // box along the fingers (hand x)
-  double hand_width_m = 0.10;          // across the palm (hand y)
-  double hand_thickness_m = 0.05;      // along the palm normal (hand z)
-  double wall_height_m = 0.30;         // perception gives a wall's foot, not its height
-  double slab_thickness_m = 0.05;      // depth of the surface / wall slabs
-  double approach_clearance_m = 0.02;  // approach goal: this far above the touch-down point
-  double contact_gap_m = 0.002;        // slide: hand this far above the surface (< contact_tolerance_m)
-  double contact_tolerance_m = 0.01;   // the motion planner's contact distance
-  double slide_step_m = 0.005;         // resolution of the straight-slide sweep
-  std::string planner = "rrt_connect"; // any motion_planner planner; belief planners use the sigmas
-  double time_limit_s = 2.0;           // per phase
+  double hand_length_m = 0.16;          // box along the fingers (hand x)
+  double hand_width_m = 0.10;           // across the palm (hand y)
+  double hand_thickness_m = 0.05;       // along the palm normal (hand z)
+  double wall_height_m = 0.30;          // perception gives a wall's foot, not its height
+  double slab_thickness_m = 0.05;       // depth of the surface / wall slabs
+  double approach_clearance_m = 0.02;   // approach goal: this far above the touch-down point
+  double contact_gap_m = 0.002;         // slide: hand this far above the surface (< contact_tolerance_m)
+  double contact_tolerance_m = 0.01;    // the motion planner's contact distance
+  double slide_step_m = 0.005;          // resolution of the straight-slide sweep
+  std::string planner = "rrt_connect";  // any motion_planner planner; belief planners use the sigmas
+  double time_limit_s = 2.0;            // per phase
   int particles = 1;
   double sigma_init_m = 0.0;
   double sigma_motion_m = 0.0;
-  double server_wait_s = 0.5;          // how long the process looks for a motion_planner
+  double server_wait_s = 0.5;  // how long the process looks for a motion_planner
 };
 
 struct HardwareConfig {
@@ -83,7 +83,7 @@ struct HardwareConfig {
   std::vector<double> home_joint_config_rad;  // empty: no joint move to a home pose first
   double wall_clearance_m = 0.05;             // epsilon of the geometric feasibility filter
   std::string operational_frame = "EE";
-  std::string force_frame = "world";          // frame of force goals in jump conditions
+  std::string force_frame = "world";  // frame of force goals in jump conditions
 };
 
 struct PlannerConfig {

@@ -65,10 +65,12 @@ PiecewiseLinear breakpoints(const YAML::Node& root, const char* key) {
 // extent along the object's axes.
 ObjectType objectType(const std::string& name, const YAML::Node& node, const std::string& where) {
   const std::optional<ece::ObjectType> id = ece::objectTypeFromString(name);
-  if (!id) yaml::fail(where, "not in the object catalog (common/core/object_catalog.hpp: " + ece::objectTypeNames() + ")");
+  if (!id)
+    yaml::fail(where, "not in the object catalog (common/core/object_catalog.hpp: " + ece::objectTypeNames() + ")");
   if (!node.IsMap()) yaml::fail(where, "expected a map");
   for (const char* key : {"mass_g", "size_mm"}) {
-    if (node[key]) yaml::fail(yaml::child(where, key), "comes from the object catalog (common/core/object_catalog.hpp); remove it");
+    if (node[key])
+      yaml::fail(yaml::child(where, key), "comes from the object catalog (common/core/object_catalog.hpp); remove it");
   }
   const ece::ObjectSpec& spec = ece::objectSpec(*id);
   ObjectType t;
@@ -175,13 +177,16 @@ Status validate(const GraspModel& model) {
   if (!std::isfinite(model.heavy_mass_g) || model.heavy_mass_g <= 0.0) return Status::fail("heavy_mass_g must be > 0");
   if (model.object_types.empty()) return Status::fail("object_types is empty");
   for (const auto& [name, t] : model.object_types) {
-    if (!std::isfinite(t.mass_g) || t.mass_g <= 0.0) return Status::fail("object_types." + name + ".mass_g must be > 0");
-    if (!std::isfinite(t.size_mm) || t.size_mm <= 0.0) return Status::fail("object_types." + name + ".size_mm must be > 0");
+    if (!std::isfinite(t.mass_g) || t.mass_g <= 0.0)
+      return Status::fail("object_types." + name + ".mass_g must be > 0");
+    if (!std::isfinite(t.size_mm) || t.size_mm <= 0.0)
+      return Status::fail("object_types." + name + ".size_mm must be > 0");
   }
   if (model.end_effectors.empty()) return Status::fail("end_effectors is empty");
   for (const auto& [name, ee] : model.end_effectors) {
     const std::string key = "end_effectors." + name;
-    if (!std::isfinite(ee.hand_width_m) || ee.hand_width_m <= 0.0) return Status::fail(key + ".hand_width_m must be > 0");
+    if (!std::isfinite(ee.hand_width_m) || ee.hand_width_m <= 0.0)
+      return Status::fail(key + ".hand_width_m must be > 0");
     if (!std::isfinite(ee.finger_length_m) || ee.finger_length_m <= 0.0) {
       return Status::fail(key + ".finger_length_m must be > 0");
     }
@@ -190,7 +195,8 @@ Status validate(const GraspModel& model) {
     }
     if (!inUnit(ee.multi_object_rate)) return Status::fail(key + ".multi_object_rate must be in [0, 1]");
     for (const auto& [type, f] : ee.object_factor) {
-      if (!model.object_types.count(type)) return Status::fail(key + ".object_factor." + type + " names an unknown object type");
+      if (!model.object_types.count(type))
+        return Status::fail(key + ".object_factor." + type + " names an unknown object type");
       if (!inUnit(f)) return Status::fail(key + ".object_factor." + type + " must be in [0, 1]");
     }
   }

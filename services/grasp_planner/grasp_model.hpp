@@ -28,17 +28,17 @@ std::optional<ObjectShape> objectShapeFromString(const std::string& name);
 // catalog (common/core/object_catalog.hpp, Table 6.1) and the shape class from the YAML.
 struct ObjectType {
   std::string name;
-  double mass_g = 0.0;            // catalog mass_kg
-  double size_mm = 0.0;           // catalog size_m(): largest extent along the object's axes
+  double mass_g = 0.0;   // catalog mass_kg
+  double size_mm = 0.0;  // catalog size_m(): largest extent along the object's axes
   ObjectShape shape = ObjectShape::kSphere;
 };
 
 struct EndEffector {
   std::string name;
-  double hand_width_m = 0.10;        // palm width: inflates ECE regions (Eq. 6.2)
+  double hand_width_m = 0.10;  // palm width: inflates ECE regions (Eq. 6.2)
   double finger_length_m = 0.10;
-  double max_object_size_mm = 0.0;   // larger objects are not graspable (Fig. 6.13)
-  double multi_object_rate = 0.0;    // share of successful grasps with > 1 object (Sec. 6.1.4)
+  double max_object_size_mm = 0.0;              // larger objects are not graspable (Fig. 6.13)
+  double multi_object_rate = 0.0;               // share of successful grasps with > 1 object (Sec. 6.1.4)
   std::map<std::string, double> object_factor;  // f(ee, type), Figs. 6.10-6.11
 };
 

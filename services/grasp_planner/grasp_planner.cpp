@@ -76,7 +76,8 @@ const char* toString(StrategyKind kind) {
 }
 
 bool GraspStrategy::usesConnectPile() const {
-  return std::any_of(steps.begin(), steps.end(), [](const StrategyStep& s) { return s.action == StepAction::kConnectPile; });
+  return std::any_of(steps.begin(), steps.end(),
+                     [](const StrategyStep& s) { return s.action == StepAction::kConnectPile; });
 }
 
 std::string GraspStrategy::describe() const {
@@ -165,7 +166,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   for (int t : targets) {
     for (int w = 0; w < n; ++w) {
       if (!isSupport(graph.nodes[static_cast<std::size_t>(w)]) || connected(t, w)) continue;
-      const bool shared = std::any_of(surfaces.begin(), surfaces.end(), [&](int s) { return connected(s, t) && connected(s, w); });
+      const bool shared =
+          std::any_of(surfaces.begin(), surfaces.end(), [&](int s) { return connected(s, t) && connected(s, w); });
       if (shared) pushes.push_back({t, w});
     }
   }
@@ -187,7 +189,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   const auto nodeId = [&](int i) { return i == kFree ? std::string() : graph.nodes[static_cast<std::size_t>(i)].id; };
   const auto pathTo = [&](int state) {
     std::vector<StrategyStep> steps;
-    for (int s = state; parent[static_cast<std::size_t>(s)].state != -1; s = parent[static_cast<std::size_t>(s)].state) {
+    for (int s = state; parent[static_cast<std::size_t>(s)].state != -1;
+         s = parent[static_cast<std::size_t>(s)].state) {
       steps.push_back(parent[static_cast<std::size_t>(s)].step);
     }
     std::reverse(steps.begin(), steps.end());
@@ -210,7 +213,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
     g.expected_objects = 1.0 + ee.multi_object_rate;
     for (const StrategyStep& s : g.steps) {
       const auto idx = graph.find(s.to_node);
-      if (s.action == StepAction::kMoveHand && idx && graph.nodes[*idx].kind == EcKind::kSurface) g.surface_node = s.to_node;
+      if (s.action == StepAction::kMoveHand && idx && graph.nodes[*idx].kind == EcKind::kSurface)
+        g.surface_node = s.to_node;
     }
     if (g.surface_node.empty()) {  // started on the surface or beyond it: any surface under the target
       for (int s : surfaces) {
@@ -235,7 +239,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
       const int pushed_pile = push >= 0 ? pushes[static_cast<std::size_t>(push)].pile : -1;
       const int pushed_support = push >= 0 ? pushes[static_cast<std::size_t>(push)].support : -1;
       const auto linked = [&](int a, int b) {
-        return connected(a, b) || (push >= 0 && ((a == pushed_pile && b == pushed_support) || (a == pushed_support && b == pushed_pile)));
+        return connected(a, b) ||
+               (push >= 0 && ((a == pushed_pile && b == pushed_support) || (a == pushed_support && b == pushed_pile)));
       };
 
       // GraspObject options at this state.
@@ -244,7 +249,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
         for (int t : targets) {
           const EceNode& tn = graph.nodes[static_cast<std::size_t>(t)];
           if (t == hand) {  // a granular ECE is connected with itself (Sec. 6.2.2)
-            if (tn.pile_cardinality >= 2) record(state, StrategyKind::kPileAlone, t, t, model.pileAlone(tn.pile_cardinality) * factor);
+            if (tn.pile_cardinality >= 2)
+              record(state, StrategyKind::kPileAlone, t, t, model.pileAlone(tn.pile_cardinality) * factor);
             continue;
           }
           if (!linked(t, hand)) continue;
@@ -278,7 +284,8 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
         for (std::size_t k = 0; k < pushes.size(); ++k) {
           if (pushes[k].pile != hand) continue;
           // The push ends with the hand at the wall or corner, the pile portion in front.
-          visit(encode(pushes[k].support, static_cast<int>(k)), {StepAction::kConnectPile, nodeId(hand), nodeId(pushes[k].support)});
+          visit(encode(pushes[k].support, static_cast<int>(k)),
+                {StepAction::kConnectPile, nodeId(hand), nodeId(pushes[k].support)});
         }
       }
     }
@@ -292,8 +299,9 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   if (out.empty()) {
     std::string ids;
     for (int t : targets) ids += (ids.empty() ? "" : ", ") + nodeId(t);
-    return fail("no graspable node: no ECE sequence from " + (start == kFree ? std::string("free space") : nodeId(start)) +
-                " reaches a grasp of " + ids + " with non-zero probability");
+    return fail("no graspable node: no ECE sequence from " +
+                (start == kFree ? std::string("free space") : nodeId(start)) + " reaches a grasp of " + ids +
+                " with non-zero probability");
   }
   for (GraspStrategy& g : out) {
     // The hand orientation is part of the strategy (it is what R constrains), so every
@@ -335,8 +343,8 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
     if (gap < eps) {
       std::ostringstream os;
       os.precision(3);
-      os << toString(strategy.kind) << " grasp of " << t.id << " is within " << eps << " m of " << toString(w.kind) << ' '
-         << w.id << " (gap " << gap << " m)";
+      os << toString(strategy.kind) << " grasp of " << t.id << " is within " << eps << " m of " << toString(w.kind)
+         << ' ' << w.id << " (gap " << gap << " m)";
       return Status::fail(os.str());
     }
   }

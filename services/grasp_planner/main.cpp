@@ -23,8 +23,8 @@
 #include "services/grasp_planner/pddl_export.hpp"
 #include "services/grasp_planner/wire.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -39,8 +39,8 @@ using ece::grasp::GraphStore;
 using ece::grasp::MotionClient;
 using ece::service::Context;
 
-const std::vector<std::string> kKnownKeys = {"grasp_model",     "hardware", "max_graph_nodes", "max_graph_edges",
-                                             "pddl_dir",        "pddl_end_effector"};
+const std::vector<std::string> kKnownKeys = {"grasp_model",     "hardware", "max_graph_nodes",
+                                             "max_graph_edges", "pddl_dir", "pddl_end_effector"};
 
 struct Settings {
   std::string model_path;
@@ -62,8 +62,8 @@ Settings readSettings(const ece::service::Config& config, const std::string& pdd
   const std::string dir = ece::dataPath("config/grasp_planner");
   s.model_path = config.has("grasp_model") ? resolvePath(config, config.get<std::string>("grasp_model", ""))
                                            : dir + "/grasp_model.yaml";
-  s.hardware_path = config.has("hardware") ? resolvePath(config, config.get<std::string>("hardware", ""))
-                                           : dir + "/hardware.yaml";
+  s.hardware_path =
+      config.has("hardware") ? resolvePath(config, config.get<std::string>("hardware", "")) : dir + "/hardware.yaml";
   s.max_graph_nodes = config.get<int>("max_graph_nodes", s.max_graph_nodes);
   s.max_graph_edges = config.get<int>("max_graph_edges", s.max_graph_edges);
   if (s.max_graph_nodes < 1) throw ece::Error(config.source() + ": max_graph_nodes: must be >= 1");
@@ -87,12 +87,12 @@ void writePddl(Context& ctx, const Settings& s, const ece::grasp::GraspModel& mo
 
 std::string checkSize(const ece::msg::EceGraph& msg, const Settings& s) {
   if (msg.nodes().size() > static_cast<std::size_t>(s.max_graph_nodes)) {
-    return "nodes has " + std::to_string(msg.nodes().size()) + " entries, more than max_graph_nodes = " +
-           std::to_string(s.max_graph_nodes);
+    return "nodes has " + std::to_string(msg.nodes().size()) +
+           " entries, more than max_graph_nodes = " + std::to_string(s.max_graph_nodes);
   }
   if (msg.edges().size() > static_cast<std::size_t>(s.max_graph_edges)) {
-    return "edges has " + std::to_string(msg.edges().size()) + " entries, more than max_graph_edges = " +
-           std::to_string(s.max_graph_edges);
+    return "edges has " + std::to_string(msg.edges().size()) +
+           " entries, more than max_graph_edges = " + std::to_string(s.max_graph_edges);
   }
   return {};
 }
@@ -154,10 +154,9 @@ int main(int argc, char** argv) {
     GraphStore store;
     // Polled from this thread (not a vendor callback): validation and PDDL writing happen
     // here, and shutdown is noticed within one poll period.
-    ece::bus::Subscriber<ece::msg::EceGraph> graphs(ctx.participant(), ece::bus::topics::kEceGraph, {},
-                                                    [&ctx, &graph_source](const std::string& err) {
-                                                      ctx.reportError(graph_source, err);
-                                                    });
+    ece::bus::Subscriber<ece::msg::EceGraph> graphs(
+        ctx.participant(), ece::bus::topics::kEceGraph, {},
+        [&ctx, &graph_source](const std::string& err) { ctx.reportError(graph_source, err); });
     ece::bus::Server<ece::msg::GraspRequest, ece::msg::GraspPlan> server(
         ctx.participant(), ece::bus::topics::kGraspRequest, ece::bus::topics::kGraspReply,
         [&](const ece::msg::GraspRequest& req) { return answer(ctx, planner, motion, store, req); });

@@ -8,7 +8,9 @@
 namespace ece::grasp {
 
 MotionClient::MotionClient(service::Context& ctx, const HardwareConfig& hw)
-    : ctx_(ctx), hw_(hw), client_(ctx.participant(), bus::topics::kPlanRequest, bus::topics::kPlanReply, "grasp_planner") {}
+    : ctx_(ctx),
+      hw_(hw),
+      client_(ctx.participant(), bus::topics::kPlanRequest, bus::topics::kPlanReply, "grasp_planner") {}
 
 void MotionClient::startRequest() {
   trajectories_.clear();

@@ -197,10 +197,12 @@ MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy
   };
   const robot::StateCheck start = checker.check(q_slide0);
   if (!start.valid()) {
-    out.infeasible = "slide: the hand cannot rest on the surface at touch-down (" + std::string(robot::toString(start.reason)) + ")";
+    out.infeasible =
+        "slide: the hand cannot rest on the surface at touch-down (" + std::string(robot::toString(start.reason)) + ")";
     return out;
   }
-  if (std::string w = wallMet(start); !w.empty() && strategy.kind != StrategyKind::kWall && strategy.kind != StrategyKind::kCorner) {
+  if (std::string w = wallMet(start);
+      !w.empty() && strategy.kind != StrategyKind::kWall && strategy.kind != StrategyKind::kCorner) {
     out.infeasible = "slide: the hand touches " + w + " at touch-down";
     return out;
   }

@@ -22,8 +22,8 @@
 //   direction decides where the slide ends: at the first wall for wall and corner grasps,
 //   after the strategy's slide distance otherwise; a wall met earlier by a strategy that
 //   does not use one makes it infeasible. The planner is then asked for that segment.
-#include "services/grasp_planner/grasp_planner.hpp"
 #include "common/planning/request.hpp"
+#include "services/grasp_planner/grasp_planner.hpp"
 
 #include <Eigen/Geometry>
 
@@ -46,8 +46,8 @@ struct MotionQueries {
 robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& params);
 
 // URDF text of the translating hand; joint limits [lower, upper] per axis.
-std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& params,
-                             const Eigen::Vector3d& lower, const Eigen::Vector3d& upper);
+std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& params, const Eigen::Vector3d& lower,
+                             const Eigen::Vector3d& upper);
 
 MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
                             const HardwareConfig& hw);

@@ -29,8 +29,10 @@ std::string pddlName(const std::string& node_id) {
   std::string out;
   for (char c : node_id) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalnum(u) || c == '-' || c == '_') out += static_cast<char>(std::tolower(u));
-    else out += '_';
+    if (std::isalnum(u) || c == '-' || c == '_')
+      out += static_cast<char>(std::tolower(u));
+    else
+      out += '_';
   }
   if (out.empty() || !std::isalpha(static_cast<unsigned char>(out.front()))) out = "n_" + out;
   return out;
@@ -135,7 +137,8 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
   }
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
     const EceNode& n = graph.nodes[i];
-    if (n.kind == EcKind::kSurface) os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
+    if (n.kind == EcKind::kSurface)
+      os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
     if (n.kind == EcKind::kWall || n.kind == EcKind::kCorner) os << "    (is-support " << names[i] << ")\n";
     if (isTarget(n)) {
       os << "    (is-target " << names[i] << ") (connected " << names[i] << ' ' << names[i] << ")\n";

@@ -28,25 +28,25 @@ HardwareConfig parse(const YAML::Node& root) {
   const YAML::Node s = section(root, "strategy");
   StrategyParams& p = hw.strategy;
   const std::pair<const char*, double*> strategy_numbers[] = {{"hand_speed_m_s", &p.hand_speed_m_s},
-                               {"heavy_hand_speed_m_s", &p.heavy_hand_speed_m_s},
-                               {"grasp_force_n", &p.grasp_force_n},
-                               {"heavy_grasp_force_n", &p.heavy_grasp_force_n},
-                               {"slide_distance_m", &p.slide_distance_m},
-                               {"finger_slope_deg", &p.finger_slope_deg},
-                               {"finger_slope_bin_deg", &p.finger_slope_bin_deg},
-                               {"contact_force_n", &p.contact_force_n},
-                               {"slide_press_force_n", &p.slide_press_force_n},
-                               {"approach_height_m", &p.approach_height_m},
-                               {"approach_standoff_m", &p.approach_standoff_m},
-                               {"descent_overshoot_m", &p.descent_overshoot_m},
-                               {"wall_overshoot_m", &p.wall_overshoot_m},
-                               {"edge_overhang_m", &p.edge_overhang_m},
-                               {"connect_pile_retreat_m", &p.connect_pile_retreat_m},
-                               {"hand_close_time_s", &p.hand_close_time_s},
-                               {"wrist_pitch_deg", &p.wrist_pitch_deg},
-                               {"lift_height_m", &p.lift_height_m},
-                               {"rotation_speed_rad_s", &p.rotation_speed_rad_s},
-                               {"convergence_epsilon", &p.convergence_epsilon}};
+                                                              {"heavy_hand_speed_m_s", &p.heavy_hand_speed_m_s},
+                                                              {"grasp_force_n", &p.grasp_force_n},
+                                                              {"heavy_grasp_force_n", &p.heavy_grasp_force_n},
+                                                              {"slide_distance_m", &p.slide_distance_m},
+                                                              {"finger_slope_deg", &p.finger_slope_deg},
+                                                              {"finger_slope_bin_deg", &p.finger_slope_bin_deg},
+                                                              {"contact_force_n", &p.contact_force_n},
+                                                              {"slide_press_force_n", &p.slide_press_force_n},
+                                                              {"approach_height_m", &p.approach_height_m},
+                                                              {"approach_standoff_m", &p.approach_standoff_m},
+                                                              {"descent_overshoot_m", &p.descent_overshoot_m},
+                                                              {"wall_overshoot_m", &p.wall_overshoot_m},
+                                                              {"edge_overhang_m", &p.edge_overhang_m},
+                                                              {"connect_pile_retreat_m", &p.connect_pile_retreat_m},
+                                                              {"hand_close_time_s", &p.hand_close_time_s},
+                                                              {"wrist_pitch_deg", &p.wrist_pitch_deg},
+                                                              {"lift_height_m", &p.lift_height_m},
+                                                              {"rotation_speed_rad_s", &p.rotation_speed_rad_s},
+                                                              {"convergence_epsilon", &p.convergence_epsilon}};
   for (const auto& [key, v] : strategy_numbers) yaml::read(s, "strategy", key, v);
   const YAML::Node safety = section(root, "safety");
   readList(safety, "safety", "max_joint_speed_rad_s", &hw.safety.max_joint_speed_rad_s);
@@ -54,26 +54,24 @@ HardwareConfig parse(const YAML::Node& root) {
   yaml::read(safety, "safety", "max_torque_l1_nm", &hw.safety.max_torque_l1_nm);
   const YAML::Node c = section(root, "controllers");
   ControllerTypes& ct = hw.controllers;
-  const std::pair<const char*, std::string*> controller_names[] = {
-      {"joint_move", &ct.joint_move}, {"cartesian_move", &ct.cartesian_move}, {"guarded_move", &ct.guarded_move},
-      {"slide", &ct.slide},           {"hand", &ct.hand},                     {"hold", &ct.hold},
-      {"control_set", &ct.control_set}};
+  const std::pair<const char*, std::string*> controller_names[] = {{"joint_move", &ct.joint_move},
+                                                                   {"cartesian_move", &ct.cartesian_move},
+                                                                   {"guarded_move", &ct.guarded_move},
+                                                                   {"slide", &ct.slide},
+                                                                   {"hand", &ct.hand},
+                                                                   {"hold", &ct.hold},
+                                                                   {"control_set", &ct.control_set}};
   for (const auto& [key, v] : controller_names) yaml::read(c, "controllers", key, v);
   const YAML::Node mc = section(root, "motion_check");
   MotionCheckParams& m = hw.motion_check;
-  const std::pair<const char*, double*> motion_numbers[] = {{"hand_length_m", &m.hand_length_m},
-                               {"hand_width_m", &m.hand_width_m},
-                               {"hand_thickness_m", &m.hand_thickness_m},
-                               {"wall_height_m", &m.wall_height_m},
-                               {"slab_thickness_m", &m.slab_thickness_m},
-                               {"approach_clearance_m", &m.approach_clearance_m},
-                               {"contact_gap_m", &m.contact_gap_m},
-                               {"contact_tolerance_m", &m.contact_tolerance_m},
-                               {"slide_step_m", &m.slide_step_m},
-                               {"time_limit_s", &m.time_limit_s},
-                               {"sigma_init_m", &m.sigma_init_m},
-                               {"sigma_motion_m", &m.sigma_motion_m},
-                               {"server_wait_s", &m.server_wait_s}};
+  const std::pair<const char*, double*> motion_numbers[] = {
+      {"hand_length_m", &m.hand_length_m},       {"hand_width_m", &m.hand_width_m},
+      {"hand_thickness_m", &m.hand_thickness_m}, {"wall_height_m", &m.wall_height_m},
+      {"slab_thickness_m", &m.slab_thickness_m}, {"approach_clearance_m", &m.approach_clearance_m},
+      {"contact_gap_m", &m.contact_gap_m},       {"contact_tolerance_m", &m.contact_tolerance_m},
+      {"slide_step_m", &m.slide_step_m},         {"time_limit_s", &m.time_limit_s},
+      {"sigma_init_m", &m.sigma_init_m},         {"sigma_motion_m", &m.sigma_motion_m},
+      {"server_wait_s", &m.server_wait_s}};
   for (const auto& [key, v] : motion_numbers) yaml::read(mc, "motion_check", key, v);
   yaml::read(mc, "motion_check", "planner", &m.planner);
   yaml::read(mc, "motion_check", "particles", &m.particles);
@@ -142,10 +140,12 @@ Status validate(const HardwareConfig& hw) {
   if (hw.safety.max_joint_speed_rad_s.empty()) return Status::fail("safety.max_joint_speed_rad_s is empty");
   for (std::size_t i = 0; i < hw.safety.max_joint_speed_rad_s.size(); ++i) {
     const double v = hw.safety.max_joint_speed_rad_s[i];
-    if (!std::isfinite(v) || v <= 0.0) return Status::fail("safety.max_joint_speed_rad_s[" + std::to_string(i) + "] must be > 0");
+    if (!std::isfinite(v) || v <= 0.0)
+      return Status::fail("safety.max_joint_speed_rad_s[" + std::to_string(i) + "] must be > 0");
   }
   for (std::size_t i = 0; i < hw.home_joint_config_rad.size(); ++i) {
-    if (!std::isfinite(hw.home_joint_config_rad[i])) return Status::fail("home_joint_config_rad[" + std::to_string(i) + "] is not finite");
+    if (!std::isfinite(hw.home_joint_config_rad[i]))
+      return Status::fail("home_joint_config_rad[" + std::to_string(i) + "] is not finite");
   }
   if (!hw.home_joint_config_rad.empty() && hw.home_joint_config_rad.size() != hw.safety.max_joint_speed_rad_s.size()) {
     return Status::fail("home_joint_config_rad has " + std::to_string(hw.home_joint_config_rad.size()) +
@@ -153,11 +153,16 @@ Status validate(const HardwareConfig& hw) {
                         std::to_string(hw.safety.max_joint_speed_rad_s.size()));
   }
   const std::pair<const char*, const std::string*> names[] = {
-      {"controllers.joint_move", &hw.controllers.joint_move}, {"controllers.cartesian_move", &hw.controllers.cartesian_move},
-      {"controllers.guarded_move", &hw.controllers.guarded_move}, {"controllers.slide", &hw.controllers.slide},
-      {"controllers.hand", &hw.controllers.hand}, {"controllers.hold", &hw.controllers.hold},
-      {"controllers.control_set", &hw.controllers.control_set}, {"operational_frame", &hw.operational_frame},
-      {"force_frame", &hw.force_frame}, {"motion_check.planner", &hw.motion_check.planner},
+      {"controllers.joint_move", &hw.controllers.joint_move},
+      {"controllers.cartesian_move", &hw.controllers.cartesian_move},
+      {"controllers.guarded_move", &hw.controllers.guarded_move},
+      {"controllers.slide", &hw.controllers.slide},
+      {"controllers.hand", &hw.controllers.hand},
+      {"controllers.hold", &hw.controllers.hold},
+      {"controllers.control_set", &hw.controllers.control_set},
+      {"operational_frame", &hw.operational_frame},
+      {"force_frame", &hw.force_frame},
+      {"motion_check.planner", &hw.motion_check.planner},
   };
   for (const auto& [key, v] : names) {
     if (v->empty()) return Status::fail(std::string(key) + " is empty");

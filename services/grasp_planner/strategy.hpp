@@ -27,11 +27,11 @@ struct GraspRequest {
   std::string end_effector = "rbo_hand2";
   SelectionMode mode = SelectionMode::kBest;
   double min_probability = 0.0;
-  std::string start_node;           // node id the hand starts at; "" = free space
-  bool check_motion = false;        // geometric filter + motion checker (if one is set)
-  double alpha_deg = 0.0;           // hand vs wall normal / corner bisector, Sec. 6.1.2
-  double beta_deg = 0.0;            // fingers vs direction of motion, Sec. 6.1.2
-  std::uint64_t seed = 0;           // for Random / Sample
+  std::string start_node;     // node id the hand starts at; "" = free space
+  bool check_motion = false;  // geometric filter + motion checker (if one is set)
+  double alpha_deg = 0.0;     // hand vs wall normal / corner bisector, Sec. 6.1.2
+  double beta_deg = 0.0;      // fingers vs direction of motion, Sec. 6.1.2
+  std::uint64_t seed = 0;     // for Random / Sample
 };
 
 // Checks the request against the model: fails with e.g. "object_type \"banana\" is not in the grasp model".
@@ -59,13 +59,13 @@ const char* toString(StrategyKind kind);
 
 struct GraspStrategy {
   StrategyKind kind = StrategyKind::kPileAlone;
-  std::string target_node;  // the pile / object grasped
-  std::string ec_node;      // the ECE used for the grasp (== target for PileAlone)
-  std::string surface_node; // the support surface the hand slides on
+  std::string target_node;   // the pile / object grasped
+  std::string ec_node;       // the ECE used for the grasp (== target for PileAlone)
+  std::string surface_node;  // the support surface the hand slides on
   std::vector<StrategyStep> steps;
   double probability = 0.0;
-  int hand_yaw_deg = 0;     // chosen hand yaw from the ECE's R set
-  bool heavy = false;       // heavy strategy parameters in use
+  int hand_yaw_deg = 0;           // chosen hand yaw from the ECE's R set
+  bool heavy = false;             // heavy strategy parameters in use
   double expected_objects = 1.0;  // 1 + multi-object rate (Sec. 6.1.4)
 
   int stepCount() const { return static_cast<int>(steps.size()); }
@@ -77,7 +77,7 @@ struct GraspStrategy {
 // Not a Result: a failed plan still reports what was considered (candidates, rejected).
 struct GraspPlanResult {
   bool success = false;
-  std::string error;                      // why no plan; "" on success
+  std::string error;  // why no plan; "" on success
   GraspStrategy strategy;
   HybridAutomaton automaton;
   std::vector<GraspStrategy> candidates;  // feasible, best first (probability, then steps)

@@ -11,17 +11,17 @@
 namespace ece::grasp {
 
 struct StrategyGeometry {
-  Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();    // support surface normal
+  Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();         // support surface normal
   Eigen::Vector3d slide_dir_W = Eigen::Vector3d::UnitX();  // horizontal direction of motion
-  Eigen::Matrix3d R_WH = Eigen::Matrix3d::Identity(); // hand orientation during the strategy
-  Eigen::Vector3d p_touch_W = Eigen::Vector3d::Zero(); // where the hand touches the surface
-  Eigen::Vector3d p_pre_W = Eigen::Vector3d::Zero();   // pre-approach point above it
-  double descent_m = 0.0;        // guarded move length (to below the surface)
-  double slide_m = 0.0;          // slide length (pile strategies, edge push)
-  double push_m = 0.0;           // ConnectPile push length (0 when no ConnectPile)
-  double finger_slope_deg = 0.0; // theta
-  int hand_yaw_deg = 0;          // yaw of the fingers about world z, snapped to R
-  bool in_bin = false;           // theta of Sec. 6.2.3 applies
+  Eigen::Matrix3d R_WH = Eigen::Matrix3d::Identity();      // hand orientation during the strategy
+  Eigen::Vector3d p_touch_W = Eigen::Vector3d::Zero();     // where the hand touches the surface
+  Eigen::Vector3d p_pre_W = Eigen::Vector3d::Zero();       // pre-approach point above it
+  double descent_m = 0.0;                                  // guarded move length (to below the surface)
+  double slide_m = 0.0;                                    // slide length (pile strategies, edge push)
+  double push_m = 0.0;                                     // ConnectPile push length (0 when no ConnectPile)
+  double finger_slope_deg = 0.0;                           // theta
+  int hand_yaw_deg = 0;                                    // yaw of the fingers about world z, snapped to R
+  bool in_bin = false;                                     // theta of Sec. 6.2.3 applies
 };
 
 StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,

@@ -6,7 +6,6 @@
 #include <mutex>
 #include <thread>
 
-
 namespace ece::motion_planner {
 
 Eigen::VectorXd dampedSolve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double lambda) {
@@ -30,7 +29,7 @@ bool leftFace(const Eigen::Vector3d& p_robot, const Eigen::Vector3d& p_env, cons
 }  // namespace
 
 Eigen::RowVectorXd ActionSimulator::contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n,
-                                              const Eigen::Vector3d& p_W) const {
+                                               const Eigen::Vector3d& p_W) const {
   return n.transpose() * checker_.model().jacobianAtPoint(q, link, p_W).topRows<3>();
 }
 
@@ -40,7 +39,8 @@ Eigen::VectorXd ActionSimulator::tangentialPart(const Eigen::VectorXd& q, const 
   Eigen::MatrixXd A(static_cast<Eigen::Index>(contact.contacts.size()), dq.size());
   for (size_t i = 0; i < contact.contacts.size(); ++i) {
     const auto& c = contact.contacts[i];
-    A.row(static_cast<Eigen::Index>(i)) = contactRow(q, c.link, checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
+    A.row(static_cast<Eigen::Index>(i)) =
+        contactRow(q, c.link, checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
   }
   return dq - dampedSolve(A, A * dq);
 }
@@ -95,7 +95,8 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
   return true;
 }
 
-void ActionSimulator::bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eigen::VectorXd q_hi, const robot::ContactState* keep) {
+void ActionSimulator::bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eigen::VectorXd q_hi,
+                             const robot::ContactState* keep) {
   for (int i = 0; i < 10; ++i) {
     Eigen::VectorXd mid = 0.5 * (q_lo + q_hi);
     if (keep) projectToContact(mid, *keep);
@@ -111,8 +112,9 @@ void ActionSimulator::bisect(Eigen::VectorXd& q_lo, robot::StateCheck& s_lo, Eig
 }
 
 ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a,
-                                                                  const robot::ContactState& start_contact, double start_sqrt_trace,
-                                                                  belief::Rng* rng, double noise_scale) {
+                                                                  const robot::ContactState& start_contact,
+                                                                  double start_sqrt_trace, belief::Rng* rng,
+                                                                  double noise_scale) {
   using policy::ActionType;
   ParticleResult r;
   r.q = q0;
@@ -186,7 +188,8 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   return r;
 }
 
-bool ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out) {
+bool ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale,
+                                    Eigen::VectorXd* out) {
   const Eigen::VectorXd& q = b.particles()[static_cast<size_t>(i)];
   Eigen::VectorXd s = b.mean() + params_.belief_inflation * scale.cwiseProduct(q - b.mean()).eval();
   if (b.contact().empty()) {
@@ -302,8 +305,9 @@ void ActionSimulator::forEach(int begin, int end, const std::function<bool(Actio
   if (mine) std::rethrow_exception(mine);
 }
 
-ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
-                                                       const Eigen::VectorXd* model_var, bool given_start) {
+ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a,
+                                                        belief::Rng& rng, const Eigen::VectorXd* model_var,
+                                                        bool given_start) {
   BeliefResult out;
   const int n = b.size();
   const bool sentinels = params_.belief_inflation > 1.0;

@@ -8,17 +8,17 @@
 // - GUARDED_MOVE: CONNECT that stops at the first contact state different from the start
 //   (bisection on the penetrating step puts the particle within contact_tolerance). It keeps
 //   going past |dq| up to |dq| + guard_overshoot * max(1, belief_inflation) *
-//   sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step, so particles that started farther away still reach the surface: this is
-//   what collapses uncertainty. No contact event within that travel fails the particle.
+//   sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step, so particles that started farther away still reach the
+//   surface: this is what collapses uncertainty. No contact event within that travel fails the particle.
 // - SLIDE: every step is followed by task projection onto the start contact manifold,
 //   q <- q + J_M^+ dx_distance with J_M = n^T J_p (Sec. 2.3); it ends after |dq| or when
 //   the contact state changes.
 // - GUARDED_SLIDE: SLIDE that continues (same travel cap as GUARDED_MOVE) until the contact
 //   state changes (a new contact is gained or one is lost); no change fails the particle.
 #include "common/belief/belief.hpp"
+#include "common/planning/params.hpp"
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
-#include "common/planning/params.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -46,8 +46,9 @@ class ActionSimulator {
   };
   // rng == nullptr simulates the nominal (noise-free) motion. noise_scale multiplies the
   // motion noise draws (sentinels, see PlannerParams::belief_inflation).
-  ParticleResult simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a, const robot::ContactState& start_contact,
-                                  double start_sqrt_trace, belief::Rng* rng, double noise_scale = 1.0);
+  ParticleResult simulateParticle(const Eigen::VectorXd& q0, const policy::Action& a,
+                                  const robot::ContactState& start_contact, double start_sqrt_trace, belief::Rng* rng,
+                                  double noise_scale = 1.0);
 
   struct BeliefResult {
     bool valid = false;
@@ -64,8 +65,8 @@ class ActionSimulator {
   // given_start: b is the problem's start belief, not one the search chose; a sentinel whose
   // inflated start is invalid then uses its particle instead of failing the action (the
   // planner has to leave the start however close to an obstacle it is).
-  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng, const Eigen::VectorXd* model_var = nullptr,
-                        bool given_start = false);
+  BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
+                        const Eigen::VectorXd* model_var = nullptr, bool given_start = false);
 
   // Task projection of q onto the contact manifold of every (link, surface) pair of
   // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved
@@ -73,7 +74,8 @@ class ActionSimulator {
   bool projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact);
   // dq without its components along the contact normals of `contact` at q (joint space,
   // through the contact Jacobians n^T J_p): the direction a slide can actually take.
-  Eigen::VectorXd tangentialPart(const Eigen::VectorXd& q, const robot::ContactState& contact, const Eigen::VectorXd& dq) const;
+  Eigen::VectorXd tangentialPart(const Eigen::VectorXd& q, const robot::ContactState& contact,
+                                 const Eigen::VectorXd& dq) const;
 
   robot::CollisionChecker& checker() { return checker_; }
   // Collision queries made by the second thread's checker (0 with one thread).
@@ -82,7 +84,8 @@ class ActionSimulator {
 
  private:
   // Contact Jacobian row n^T J_p of `link` at the world point p_W.
-  Eigen::RowVectorXd contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n, const Eigen::Vector3d& p_W) const;
+  Eigen::RowVectorXd contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n,
+                                const Eigen::Vector3d& p_W) const;
   // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation);
   // false when it is not a valid configuration in the belief's contact state.
   bool sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out);

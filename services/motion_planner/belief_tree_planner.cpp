@@ -48,7 +48,8 @@ int BeliefTreePlanner::addNode(belief::Belief b, int parent, policy::Action a, s
   for (int j = 0; j < dof; ++j) sample_var[j] = b.covariance()(j, j);
   if (parent < 0) {
     n.model_var = params_.sigma_init.size() == dof ? params_.sigma_init.cwiseAbs2().cwiseMax(sample_var) : sample_var;
-  } else if (a.type != policy::ActionType::kConnect && b.contact() != tree_[static_cast<size_t>(parent)].belief.contact()) {
+  } else if (a.type != policy::ActionType::kConnect &&
+             b.contact() != tree_[static_cast<size_t>(parent)].belief.contact()) {
     // A contact event ended the action (guarded move onto a surface, slide into a wall or
     // off an edge): the event localizes the belief, so its sample spread is the new start.
     n.model_var = sample_var;
@@ -73,7 +74,8 @@ bool BeliefTreePlanner::ensureStart() {
   auto b0 = belief::sampleInitialBelief(problem_.q_start, params_.sigma_init, params_.particles, rng_);
   const auto v = belief::checkBelief(b0, *checker_);
   if (!v.valid) {
-    failure_ = "start belief invalid: " + std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
+    failure_ = "start belief invalid: " +
+               std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
     return false;
   }
   addNode(std::move(b0), -1, {});
@@ -188,7 +190,8 @@ int BeliefTreePlanner::expandToward(const Eigen::VectorXd& q_rand) {
   } else if (nb.contact().empty()) {
     a.type = policy::ActionType::kGuardedMove;
   } else {
-    a.type = std::uniform_int_distribution<int>(0, 1)(rng_) ? policy::ActionType::kSlide : policy::ActionType::kGuardedSlide;
+    a.type =
+        std::uniform_int_distribution<int>(0, 1)(rng_) ? policy::ActionType::kSlide : policy::ActionType::kGuardedSlide;
   }
   const bool sliding = a.type == policy::ActionType::kSlide || a.type == policy::ActionType::kGuardedSlide;
   // Decision: a slide moves along the contact manifold, so the sample direction loses its

@@ -88,11 +88,13 @@ class BeliefTreePlanner : public Planner {
   // nearestLinear over the unpruned nodes with cost gamma * d_Sigma + (1 - gamma) * distance(node).
   template <class Distance>
   int nearestNode(const Distance& distance) const {
-    return nearestLinear(tree_.size(), [&](std::size_t i) {
-      const TreeNode& n = tree_[i];
-      if (n.pruned) return std::numeric_limits<double>::infinity();
-      return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
-    }).index;
+    return nearestLinear(tree_.size(),
+                         [&](std::size_t i) {
+                           const TreeNode& n = tree_[i];
+                           if (n.pruned) return std::numeric_limits<double>::infinity();
+                           return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
+                         })
+        .index;
   }
 };
 

@@ -46,7 +46,8 @@ int CeetPlanner::unvisitedSphereAt(const Eigen::Vector3d& p) const {
   return -1;
 }
 
-CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample) {
+CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen::Vector3d& p_sample,
+                                        const Eigen::Quaterniond& R_sample) {
   using policy::ActionType;
   const auto& model = problem_.model;
   const Eigen::VectorXd q_near = near.mean();
@@ -139,13 +140,15 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   Eigen::Vector3d p = sn.center;
   for (int i = 0; i < 3; ++i)
     if (task_axes_[i]) p[i] += beta * sn.radius * belief::standardNormal(rng_);
-  Eigen::Quaterniond R(belief::standardNormal(rng_), belief::standardNormal(rng_), belief::standardNormal(rng_), belief::standardNormal(rng_));
+  Eigen::Quaterniond R(belief::standardNormal(rng_), belief::standardNormal(rng_), belief::standardNormal(rng_),
+                       belief::standardNormal(rng_));
   R.normalize();
   std::vector<const SphereEc*> ecs;
   for (const auto& e : sn.ecs) ecs.push_back(&e);
   for (const auto& e : spheres_.spheres[static_cast<size_t>(s)].ecs) ecs.push_back(&e);
   if (!ecs.empty() && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < beta) {
-    const SphereEc* e = ecs[static_cast<size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(ecs.size()) - 1)(rng_))];
+    const SphereEc* e =
+        ecs[static_cast<size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(ecs.size()) - 1)(rng_))];
     p = closestPointOnSurface(problem_.environment, e->surface, p);
   }
   const int near = nearestByToolPosition(p);  // NEAREST_NEIGHBOUR (line 2)

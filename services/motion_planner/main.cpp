@@ -59,7 +59,7 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
     s.scenes_dir = scenes_flag.empty() ? resolvePath(config, config.get<std::string>("scenes_dir", "")) : scenes_flag;
     if (!fs::is_directory(s.scenes_dir, ec)) {
       throw ece::Error((scenes_flag.empty() ? config.source() + ": scenes_dir: " : std::string("--scenes-dir: ")) +
-                        s.scenes_dir + " is not a directory");
+                       s.scenes_dir + " is not a directory");
     }
   } else {
     // The installed scenes may be missing (a partial install): still serve explicit requests.
@@ -105,12 +105,8 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
                      who, request.planner, msg.scene().empty() ? "" : ", scene ", msg.scene(), result.time_s,
                      result.policy.nodes().size(), result.stats.nodes, result.stats.collision_checks);
       break;
-    case mp::PlanResult::Status::kBadRequest:
-      ctx.reportError(source, who + ": " + result.error);
-      break;
-    case mp::PlanResult::Status::kNotSolved:
-      ctx.log().warn("request {}: {}", who, reply.error());
-      break;
+    case mp::PlanResult::Status::kBadRequest: ctx.reportError(source, who + ": " + result.error); break;
+    case mp::PlanResult::Status::kNotSolved: ctx.log().warn("request {}: {}", who, reply.error()); break;
   }
   return reply;
 }

@@ -17,11 +17,14 @@ namespace {
 // run depend only on our seed, like the other planners.
 class SeededSampler : public ob::RealVectorStateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) { rng_.setLocalSeed(seed); }
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
 };
 }  // namespace
 
-OmplRrtConnectPlanner::OmplRrtConnectPlanner(PlanningProblem problem, std::uint64_t seed) : problem_(std::move(problem)), rng_(seed) {}
+OmplRrtConnectPlanner::OmplRrtConnectPlanner(PlanningProblem problem, std::uint64_t seed)
+    : problem_(std::move(problem)), rng_(seed) {}
 
 void OmplRrtConnectPlanner::setup() {
   checker_ = makeCollisionChecker(problem_);
@@ -53,7 +56,8 @@ bool OmplRrtConnectPlanner::solve(const Termination& termination) {
   }
   space->setBounds(bounds);
   const auto sampler_seed = static_cast<std::uint_fast32_t>(rng_() & 0xffffffffu);
-  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, sampler_seed); });
+  space->setStateSamplerAllocator(
+      [sampler_seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, sampler_seed); });
   og::SimpleSetup ss(space);
   auto toEigen = [n](const ob::State* s) {
     const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();

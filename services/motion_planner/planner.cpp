@@ -10,7 +10,8 @@ namespace ece::motion_planner {
 
 Termination::Termination(double seconds, long max_iterations, std::function<bool()> stop)
     : start_(std::chrono::steady_clock::now()),
-      deadline_(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))),
+      deadline_(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(seconds))),
       max_iterations_(max_iterations),
       stop_(std::move(stop)) {}
 
@@ -38,7 +39,8 @@ Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng) 
   const auto& lo = model.lowerLimits();
   const auto& hi = model.upperLimits();
   Eigen::VectorXd q(lo.size());
-  for (int i = 0; i < q.size(); ++i) q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  for (int i = 0; i < q.size(); ++i)
+    q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
   return q;
 }
 

@@ -6,10 +6,10 @@
 // belief_tree_planner.hpp the belief tree shared by CERRT, CET and CEET; registry.hpp the
 // planners by name.
 #include "common/belief/belief.hpp"
+#include "common/planning/request.hpp"
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
 #include "services/motion_planner/actions.hpp"
-#include "common/planning/request.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -93,7 +93,8 @@ class ProblemSimulator : public policy::PolicySimulator {
  public:
   explicit ProblemSimulator(const PlanningProblem& problem);
   Eigen::VectorXd sampleStart(belief::Rng& rng) override;
-  Outcome execute(const policy::Action& a, const policy::PolicyNode& from, const Eigen::VectorXd& q, belief::Rng& rng) override;
+  Outcome execute(const policy::Action& a, const policy::PolicyNode& from, const Eigen::VectorXd& q,
+                  belief::Rng& rng) override;
   bool reachedGoal(const Eigen::VectorXd& q) override;
 
  private:

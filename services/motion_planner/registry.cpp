@@ -6,12 +6,30 @@ namespace ece::motion_planner {
 
 const std::map<std::string, PlannerFactory>& plannerRegistry() {
   static const std::map<std::string, PlannerFactory> registry = {
-      {"rrt_connect", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<RrtConnectPlanner>(p, s); }},
-      {"ompl_rrt_connect", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<OmplRrtConnectPlanner>(p, s); }},
-      {"cerrt", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CerrtPlanner>(p, s, false); }},
-      {"cet", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CerrtPlanner>(p, s, true); }},
-      {"ceet_b", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CeetPlanner>(p, s, true); }},
-      {"ceet_e", [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> { return std::make_unique<CeetPlanner>(p, s, false); }},
+      {"rrt_connect",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<RrtConnectPlanner>(p, s);
+       }},
+      {"ompl_rrt_connect",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<OmplRrtConnectPlanner>(p, s);
+       }},
+      {"cerrt",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<CerrtPlanner>(p, s, false);
+       }},
+      {"cet",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<CerrtPlanner>(p, s, true);
+       }},
+      {"ceet_b",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<CeetPlanner>(p, s, true);
+       }},
+      {"ceet_e",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<CeetPlanner>(p, s, false);
+       }},
   };
   return registry;
 }

@@ -101,8 +101,9 @@ bool RrtConnectPlanner::solve(const Termination& termination) {
   Tree* b = &tb_;
   while (!termination(iterations_)) {
     ++iterations_;
-    const Eigen::VectorXd q_rand =
-        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias ? (a == &ta_ ? problem_.q_goal : problem_.q_start) : sampleUniform(*problem_.model, rng_);
+    const Eigen::VectorXd q_rand = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias
+                                       ? (a == &ta_ ? problem_.q_goal : problem_.q_start)
+                                       : sampleUniform(*problem_.model, rng_);
     if (extend(*a, q_rand) != Extend::kTrapped) {
       const Eigen::VectorXd q_new = a->q.back();
       Extend e;
@@ -112,8 +113,10 @@ bool RrtConnectPlanner::solve(const Termination& termination) {
       if (e == Extend::kReached) {
         // Both trees end in q_new: a's chain from its root, then b's chain back to its root.
         std::vector<Eigen::VectorXd> path;
-        for (int n = static_cast<int>(a->q.size()) - 1; n >= 0; n = a->parent[static_cast<size_t>(n)]) path.insert(path.begin(), a->q[static_cast<size_t>(n)]);
-        for (int n = b->parent.back(); n >= 0; n = b->parent[static_cast<size_t>(n)]) path.push_back(b->q[static_cast<size_t>(n)]);
+        for (int n = static_cast<int>(a->q.size()) - 1; n >= 0; n = a->parent[static_cast<size_t>(n)])
+          path.insert(path.begin(), a->q[static_cast<size_t>(n)]);
+        for (int n = b->parent.back(); n >= 0; n = b->parent[static_cast<size_t>(n)])
+          path.push_back(b->q[static_cast<size_t>(n)]);
         if (a != &ta_) std::reverse(path.begin(), path.end());
         policy_ = waypointPolicy(path, *checker_);
         nodes_ = static_cast<long>(ta_.q.size() + tb_.q.size());

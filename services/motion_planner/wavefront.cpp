@@ -52,8 +52,8 @@ int SphereSequence::containing(const Eigen::Vector3d& p) const {
   return -1;
 }
 
-SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vector3d& p_start, const Eigen::Vector3d& p_goal,
-                                const WavefrontParams& params, belief::Rng& rng) {
+SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vector3d& p_start,
+                                const Eigen::Vector3d& p_goal, const WavefrontParams& params, belief::Rng& rng) {
   const Eigen::Vector3d lo = params.workspace_min, hi = params.workspace_max;
   Eigen::Vector3d active;
   for (int i = 0; i < 3; ++i) active[i] = hi[i] > lo[i] ? 1.0 : 0.0;
@@ -77,9 +77,12 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
   // ones at the corner). A* on path length hugs the openings' edges instead. Counting hops
   // prefers large spheres, i.e. the middle of openings, where a belief's spread fits.
   auto remaining = [&](int i) {
-    return std::max(0.0, (tree[static_cast<size_t>(i)].s.center - p_goal).norm() - tree[static_cast<size_t>(i)].s.radius - params.robot_radius);
+    return std::max(0.0, (tree[static_cast<size_t>(i)].s.center - p_goal).norm() -
+                             tree[static_cast<size_t>(i)].s.radius - params.robot_radius);
   };
-  auto key = [&](int i) { return tree[static_cast<size_t>(i)].hops + remaining(i) / tree[static_cast<size_t>(i)].s.radius; };
+  auto key = [&](int i) {
+    return tree[static_cast<size_t>(i)].hops + remaining(i) / tree[static_cast<size_t>(i)].s.radius;
+  };
   auto cmp = [&](int a, int b) { return key(a) > key(b); };
   std::priority_queue<int, std::vector<int>, decltype(cmp)> open(cmp);
   open.push(0);

@@ -15,9 +15,9 @@
 namespace ece::motion_planner {
 
 struct SphereEc {
-  int surface = -1;                                    // Environment surface id
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();    // outward
-  Eigen::Vector3d closest = Eigen::Vector3d::Zero();   // closest point of the face to the centre
+  int surface = -1;                                   // Environment surface id
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // outward
+  Eigen::Vector3d closest = Eigen::Vector3d::Zero();  // closest point of the face to the centre
 };
 
 struct WorkspaceSphere {
@@ -51,8 +51,8 @@ double obstacleClearance(const robot::Environment& env, const Eigen::Vector3d& p
 // Closest point of surface `surface_id` (a box face or plane rectangle) to p.
 Eigen::Vector3d closestPointOnSurface(const robot::Environment& env, int surface_id, const Eigen::Vector3d& p);
 
-SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vector3d& p_start, const Eigen::Vector3d& p_goal,
-                                const WavefrontParams& params, belief::Rng& rng);
+SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vector3d& p_start,
+                                const Eigen::Vector3d& p_goal, const WavefrontParams& params, belief::Rng& rng);
 
 // The wavefront sphere sequence of a problem: from the tool position at q_start to the one at
 // q_goal, with the problem's workspace box and sphere parameters (CET and CEET).

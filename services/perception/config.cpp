@@ -76,9 +76,12 @@ DetectorConfig parse(const YAML::Node& root) {
   }
   if (root["gravity"]) {
     const std::string g = ece::yaml::text(root["gravity"], "gravity");
-    if (g == "frame") c.gravity = DetectorConfig::Gravity::kFrame;
-    else if (g == "scene") c.gravity = DetectorConfig::Gravity::kScene;
-    else bad("gravity", "'" + g + "' is not 'frame' or 'scene'");
+    if (g == "frame")
+      c.gravity = DetectorConfig::Gravity::kFrame;
+    else if (g == "scene")
+      c.gravity = DetectorConfig::Gravity::kScene;
+    else
+      bad("gravity", "'" + g + "' is not 'frame' or 'scene'");
   }
   if (root["up_hint"]) c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");
   if (c.up_hint.norm() < 1e-9) bad("up_hint", "zero vector");
@@ -91,7 +94,8 @@ DetectorConfig parse(const YAML::Node& root) {
     if (c.organized_stride < 1) bad("input.organized_stride", "must be >= 1");
     if (c.voxel_leaf_m < 0) bad("input.voxel_leaf_m", "must be >= 0");
     positive(c.max_range_m, "input.max_range_m");
-    if ((c.crop_min_W.array() >= c.crop_max_W.array()).any()) bad("input.crop_min", "must be below crop_max in every axis");
+    if ((c.crop_min_W.array() >= c.crop_max_W.array()).any())
+      bad("input.crop_min", "must be below crop_max in every axis");
   }
   if (const YAML::Node n = section(root, "planes")) {
     const std::string s = "planes";
@@ -156,7 +160,8 @@ DetectorConfig parse(const YAML::Node& root) {
       const std::vector<double> v = ece::yaml::numbers(n["inner_size"], "known_bin.inner_size", 2);  // [length, width]
       k.inner_length_m = v[0];
       k.inner_width_m = v[1];
-      if (!(k.inner_length_m >= k.inner_width_m && k.inner_width_m > 0)) bad("known_bin.inner_size", "need length >= width > 0");
+      if (!(k.inner_length_m >= k.inner_width_m && k.inner_width_m > 0))
+        bad("known_bin.inner_size", "need length >= width > 0");
     }
     get(n, s, "wall_height_m", k.wall_height_m);
     get(n, s, "floor_height_m", k.floor_height_m);
@@ -170,7 +175,9 @@ DetectorConfig parse(const YAML::Node& root) {
 
 }  // namespace
 
-DetectorConfig parseDetectorConfig(const std::string& text) { return parse(ece::yaml::load(text, "perception config")); }
+DetectorConfig parseDetectorConfig(const std::string& text) {
+  return parse(ece::yaml::load(text, "perception config"));
+}
 
 DetectorConfig loadDetectorConfig(const std::string& path) {
   const ece::Result<std::string> text = ece::readFile(path);

@@ -11,7 +11,8 @@
 namespace ece::perception {
 namespace {
 
-ece::PointCloud fromMat(const cv::Mat& metres, const PinholeIntrinsics& K, const DepthFilter& f, const std::string& frame_id) {
+ece::PointCloud fromMat(const cv::Mat& metres, const PinholeIntrinsics& K, const DepthFilter& f,
+                        const std::string& frame_id) {
   cv::Mat d = metres;
   if (f.median_kernel == 3 || f.median_kernel == 5) {
     // medianBlur on float images supports kernels 3 and 5; invalid pixels are 0 there.
@@ -40,7 +41,8 @@ ece::PointCloud fromMat(const cv::Mat& metres, const PinholeIntrinsics& K, const
 
 }  // namespace
 
-ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics& K, const DepthFilter& filter, const std::string& frame_id) {
+ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics& K, const DepthFilter& filter,
+                               const std::string& frame_id) {
   const cv::Mat raw = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (raw.empty()) throw std::runtime_error("cannot read depth image '" + path + "'");
   cv::Mat m;
@@ -49,14 +51,15 @@ ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics&
   } else if (raw.type() == CV_32FC1) {
     m = raw;
   } else {
-    throw std::runtime_error("depth image '" + path + "': expected 16-bit (mm) or 32-bit float (m) single channel, got type " +
+    throw std::runtime_error("depth image '" + path +
+                             "': expected 16-bit (mm) or 32-bit float (m) single channel, got type " +
                              std::to_string(raw.type()));
   }
   return fromMat(m, K, filter, frame_id);
 }
 
-ece::PointCloud depthToCloud(const float* depth_m, int width, int height, const PinholeIntrinsics& K, const DepthFilter& filter,
-                             const std::string& frame_id) {
+ece::PointCloud depthToCloud(const float* depth_m, int width, int height, const PinholeIntrinsics& K,
+                             const DepthFilter& filter, const std::string& frame_id) {
   const cv::Mat m(height, width, CV_32F, const_cast<float*>(depth_m));
   return fromMat(m, K, filter, frame_id);
 }

@@ -24,7 +24,8 @@ ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics&
 
 // Same from memory: `depth_m` row-major metres (NaN/0 invalid).
 ece::PointCloud depthToCloud(const float* depth_m, int width, int height, const PinholeIntrinsics& K,
-                             const DepthFilter& filter = {}, const std::string& frame_id = "camera_depth_optical_frame");
+                             const DepthFilter& filter = {},
+                             const std::string& frame_id = "camera_depth_optical_frame");
 
 // Writes a 16-bit millimetre PNG (0 = invalid), the format loadDepthImage reads.
 void saveDepthPng(const std::string& path, const float* depth_m, int width, int height);

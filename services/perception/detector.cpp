@@ -88,7 +88,8 @@ struct Detector::Impl {
   Detection run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const;
   bool estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why) const;
   void general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const;
-  void knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Detection& r) const;
+  void knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt,
+                Detection& r) const;
 };
 
 Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
@@ -135,19 +136,21 @@ Detection Detector::detect(const ece::PointCloud& cloud, const DetectOptions& op
   return impl_->run(cloud, X, options);
 }
 
-Detection Detector::detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options) const {
+Detection Detector::detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor,
+                           const DetectOptions& options) const {
   return impl_->run(cloud, X_W_sensor, options);
 }
 
-Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const {
+Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in,
+                              const DetectOptions& opt) const {
   const auto t0 = Clock::now();
   Detection r;
   r.input_points = cloud.size();
   Eigen::Isometry3d X_WS = X_WS_in;
   if (cloud.points.size() != std::size_t(cloud.width) * cloud.height) {
     r.error = DetectError::kEmptyCloud;
-    r.reason = "cloud has " + std::to_string(cloud.points.size()) + " points but width * height = " +
-               std::to_string(std::size_t(cloud.width) * cloud.height);
+    r.reason = "cloud has " + std::to_string(cloud.points.size()) +
+               " points but width * height = " + std::to_string(std::size_t(cloud.width) * cloud.height);
   } else if (cloud.countFinite() == 0) {
     r.error = DetectError::kEmptyCloud;
     r.reason = cloud.points.empty() ? "empty cloud" : "cloud has no finite point";
@@ -208,7 +211,8 @@ bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d&
 // General mode (README "Algorithm", steps 2-7): horizontal planes, the support surface among
 // them, walls with their corners and edges, then objects and piles. The graph is built
 // whenever a support surface was found, also when no object is.
-void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const {
+void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt,
+                             Detection& r) const {
   detail::HorizontalPlanes horiz = detail::findHorizontalPlanes(pts, cfg);
   if (horiz.planes.empty()) {
     r.error = DetectError::kNoSupportSurface;
@@ -216,7 +220,8 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
                std::to_string(pts.size()) + " points";
     return;
   }
-  ece::Result<SupportSurface> support = detail::chooseSupport(pts, std::move(horiz.planes), horiz.off_planes, sensor_W, cfg);
+  ece::Result<SupportSurface> support =
+      detail::chooseSupport(pts, std::move(horiz.planes), horiz.off_planes, sensor_W, cfg);
   if (!support) {
     r.error = DetectError::kNoSupportSurface;
     r.reason = support.error();
@@ -233,15 +238,16 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
   r.graph = buildGraph(g, cfg.graph);
   if (g.clusters.empty()) {
     r.error = DetectError::kNoObject;
-    r.reason = "no object: " + std::to_string(objects.points) + " points above the support surface, no cluster of at least " +
-               std::to_string(cfg.min_cluster_points);
+    r.reason = "no object: " + std::to_string(objects.points) +
+               " points above the support surface, no cluster of at least " + std::to_string(cfg.min_cluster_points);
   }
 }
 
 // Sec. 7.2.2 task-tailored detector: the bin's geometry is known, only its pose is measured
 // (on every stride-th pixel); the graph is the predefined bin graph (Fig. 6.14): surface,
 // four walls, four corners, the pile.
-void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt, Detection& r) const {
+void Detector::Impl::knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt,
+                              Detection& r) const {
   const KnownBinConfig& kb = cfg.known_bin;
   const Points pts = prepare(cloud, X_WS, kb.stride, cfg);
   r.used_points = pts.size();

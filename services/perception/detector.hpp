@@ -50,8 +50,8 @@ struct DetectorConfig {
   // Every n-th pixel in u and v. 3 (640x480 -> 214x160) meets the 30 ms budget with all
   // accuracy targets (2 gives ~1.5 mm better worst-case wall offsets at ~2.3x the time).
   int organized_stride = 3;
-  double voxel_leaf_m = 0.01;   // unorganized clouds: voxel-grid leaf
-  double max_range_m = 4.0;     // from the sensor
+  double voxel_leaf_m = 0.01;  // unorganized clouds: voxel-grid leaf
+  double max_range_m = 4.0;    // from the sensor
   Eigen::Vector3d crop_min_W = Eigen::Vector3d::Constant(-1e3), crop_max_W = Eigen::Vector3d::Constant(1e3);
 
   // Planes (RANSAC on a subsample, inliers on all points, least-squares refit).
@@ -64,24 +64,24 @@ struct DetectorConfig {
   double min_support_fraction = 0.04;  // of the filtered points
   int max_walls = 6;
   std::size_t min_wall_points = 60;
-  double min_wall_height_m = 0.08;     // above the support surface (cube faces are not walls)
+  double min_wall_height_m = 0.08;  // above the support surface (cube faces are not walls)
   double min_wall_length_m = 0.12;
-  double max_wall_gap_m = 0.05;        // wall foot above the support surface / beyond its side
-  double connect_cell_m = 0.03;        // connected-component grid for plane inliers (> 2x point spacing)
+  double max_wall_gap_m = 0.05;  // wall foot above the support surface / beyond its side
+  double connect_cell_m = 0.03;  // connected-component grid for plane inliers (> 2x point spacing)
   double corner_max_gap_m = 0.08;
   double side_tolerance_m = 0.05;
-  double edge_drop_m = 0.05;           // convex edge: points this far below the surface beyond it
+  double edge_drop_m = 0.05;  // convex edge: points this far below the surface beyond it
   std::size_t edge_min_points = 10;
 
   // Objects.
   double object_min_height_m = 0.012;  // above the support plane
   double max_object_height_m = 0.5;
-  double wall_clearance_m = 0.008;     // points this close to a wall belong to it
+  double wall_clearance_m = 0.008;  // points this close to a wall belong to it
   double cluster_tolerance_m = 0.02;
   std::size_t min_cluster_points = 12;
   double heightmap_cell_m = 0.006;
   std::string object_type = "tennis_ball_60g";  // Table 6.1 name; sizes for the cardinality
-  int pile_cardinality = 0;                 // > 0: given by the order, not estimated
+  int pile_cardinality = 0;                     // > 0: given by the order, not estimated
 
   GraphParams graph;
   KnownBinConfig known_bin;
@@ -96,16 +96,16 @@ enum class DetectError { kNone, kEmptyCloud, kUnknownFrame, kNoSupportSurface, k
 const char* toString(DetectError e);  // "none", "empty_cloud", "unknown_frame", ...
 
 struct DetectOptions {
-  std::optional<int> pile_cardinality;   // from the order; overrides the estimate
+  std::optional<int> pile_cardinality;  // from the order; overrides the estimate
   std::optional<std::string> object_type;
 };
 
 // What detect() found: the graph and its geometry, or why there is none (error, reason).
 struct Detection {
   DetectError error = DetectError::kNone;
-  std::string reason;                 // human-readable, empty on success
+  std::string reason;                  // human-readable, empty on success
   std::optional<ece::EceGraph> graph;  // set whenever a support surface was found
-  SceneGeometry geometry;             // what the graph was built from
+  SceneGeometry geometry;              // what the graph was built from
   Eigen::Isometry3d X_W_sensor = Eigen::Isometry3d::Identity();
   std::size_t input_points = 0, used_points = 0;
   double time_ms = 0;
@@ -123,7 +123,8 @@ class Detector {
   // Cloud in a frame listed in config().frames (or the world frame).
   Detection detect(const ece::PointCloud& cloud, const DetectOptions& options = {}) const;
   // Cloud with an explicit sensor pose (ignores frame_id).
-  Detection detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor, const DetectOptions& options = {}) const;
+  Detection detect(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_W_sensor,
+                   const DetectOptions& options = {}) const;
 
  private:
   struct Impl;

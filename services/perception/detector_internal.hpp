@@ -76,8 +76,8 @@ inline std::int64_t gridKey(double x, double y, double cell) {
 enum class PlaneModel { kAny, kPerpendicularToAxis, kParallelToAxis };
 
 // PCL RANSAC on an evenly strided subsample (cfg.ransac_points) of `idx`; no inliers set.
-std::optional<Plane> ransac(const Points& pts, const std::vector<int>& idx, PlaneModel model, const Eigen::Vector3d& axis,
-                            double eps_deg, const DetectorConfig& cfg, double distance);
+std::optional<Plane> ransac(const Points& pts, const std::vector<int>& idx, PlaneModel model,
+                            const Eigen::Vector3d& axis, double eps_deg, const DetectorConfig& cfg, double distance);
 // Least-squares plane through the given points; keeps pl's normal direction.
 bool refit(const Points& pts, const std::vector<int>& idx, Plane& pl);
 // The indices of idx within `distance` of the plane, in idx order.
@@ -98,8 +98,9 @@ HorizontalPlanes findHorizontalPlanes(const Points& pts, const DetectorConfig& c
 // ---- Phase 2: support surface (step 3; detector_support.cpp) ---------------------------
 
 // The plane objects rest on, or why there is none ("no support surface: ...").
-ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> planes, const std::vector<int>& off_planes,
-                                          const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg);
+ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> planes,
+                                          const std::vector<int>& off_planes, const Eigen::Vector3d& sensor_W,
+                                          const DetectorConfig& cfg);
 // Points above the support (beyond the inlier band) and near its rectangle, in index
 // order: where walls and objects are looked for.
 std::vector<int> pointsAboveSupport(const Points& pts, const SupportSurface& S, const DetectorConfig& cfg);
@@ -120,8 +121,8 @@ struct Objects {
 Objects findObjects(const Points& pts, const std::vector<int>& above, const SceneGeometry& g, const DetectorConfig& cfg,
                     const DetectOptions& opt);
 // Box, height-map volume and cardinality of the points idx resting on s.
-ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const SupportSurface& s, const DetectorConfig& cfg,
-                          const DetectOptions& opt);
+ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const SupportSurface& s,
+                          const DetectorConfig& cfg, const DetectOptions& opt);
 
 // ---- Known-bin mode (detector_known_bin.cpp) -----------------------------------------
 

@@ -6,7 +6,8 @@
 
 namespace ece::perception::detail {
 
-ece::Result<SupportSurface> measureBinPose(const Points& pts, const Eigen::Isometry3d& X_WS, const DetectorConfig& cfg) {
+ece::Result<SupportSurface> measureBinPose(const Points& pts, const Eigen::Isometry3d& X_WS,
+                                           const DetectorConfig& cfg) {
   const KnownBinConfig& kb = cfg.known_bin;
   // Wall band: above the pile's lower part and below the rim.
   std::vector<int> band;
@@ -32,14 +33,18 @@ ece::Result<SupportSurface> measureBinPose(const Points& pts, const Eigen::Isome
   refit(pts, wallB->inliers, *wallB);
   const std::size_t min_pts = 15;
   if (wallA->inliers.size() < min_pts || wallB->inliers.size() < min_pts)
-    return fail("walls too small (" + std::to_string(wallA->inliers.size()) + ", " + std::to_string(wallB->inliers.size()) + " points)");
+    return fail("walls too small (" + std::to_string(wallA->inliers.size()) + ", " +
+                std::to_string(wallB->inliers.size()) + " points)");
   // Inward: towards where the optical axis meets the floor (the camera looks into the bin).
   const Eigen::Vector3d axis = X_WS.linear().col(2), eye = X_WS.translation();
   if (axis.z() > -0.1) return fail("the camera does not look down into the bin");
   const Eigen::Vector3d look = eye + axis * ((kb.floor_height_m - eye.z()) / axis.z());
   for (Plane* w : {&*wallA, &*wallB}) {
     w->n = horizontal(w->n);
-    if (w->n.dot(look) - w->d < 0) { w->n = -w->n; w->d = -w->d; }
+    if (w->n.dot(look) - w->d < 0) {
+      w->n = -w->n;
+      w->d = -w->d;
+    }
   }
   auto extent = [&](const Plane& w) {
     const Eigen::Vector3d u = horizontal(kUp.cross(w.n));
@@ -54,7 +59,8 @@ ece::Result<SupportSurface> measureBinPose(const Points& pts, const Eigen::Isome
   const Eigen::Vector2d c = M.inverse() * Eigen::Vector2d(wallA->d, wallB->d);
   const double L = kb.inner_length_m, W = kb.inner_width_m;
   const Eigen::Vector3d nA = wallA->n, nB = wallB->n;
-  const Eigen::Vector3d centre = Eigen::Vector3d(c.x(), c.y(), kb.floor_height_m) + nA * ((a_long ? W : L) / 2) + nB * ((a_long ? L : W) / 2);
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(c.x(), c.y(), kb.floor_height_m) + nA * ((a_long ? W : L) / 2) + nB * ((a_long ? L : W) / 2);
   const Eigen::Vector3d x_len = a_long ? nB : nA;  // the length runs along the long wall
   SupportSurface floor;
   floor.X_WS.linear().col(0) = horizontal(x_len);

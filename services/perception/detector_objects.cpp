@@ -18,7 +18,8 @@ namespace ece::perception::detail {
 
 namespace {
 
-std::vector<std::vector<int>> euclideanClusters(const Points& pts, const std::vector<int>& idx, const DetectorConfig& cfg) {
+std::vector<std::vector<int>> euclideanClusters(const Points& pts, const std::vector<int>& idx,
+                                                const DetectorConfig& cfg) {
   std::vector<std::vector<int>> out;
   if (idx.size() < cfg.min_cluster_points) return out;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
@@ -52,8 +53,8 @@ void sortClusters(std::vector<ObjectCluster>& c) {
 
 }  // namespace
 
-ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const SupportSurface& s, const DetectorConfig& cfg,
-                          const DetectOptions& opt) {
+ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const SupportSurface& s,
+                          const DetectorConfig& cfg, const DetectOptions& opt) {
   ObjectCluster c;
   std::vector<Eigen::Vector2d> xy;
   std::vector<double> h;
@@ -90,8 +91,9 @@ ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const 
     // Height-map volume of one resting object: a spheroid shows its upper half over a
     // cylinder of its lower half's height, (5/3) pi a^2 c; a cylinder or cube its full volume.
     const ece::ObjectSpec& spec = ece::objectSpec(*type);
-    const double one = spec.shape == ece::ObjectShape::kSpheroid ? 5.0 / 3.0 * kPi * spec.radius_m * spec.radius_m * spec.half_height_m
-                                                                 : spec.volume_m3();
+    const double one = spec.shape == ece::ObjectShape::kSpheroid
+                           ? 5.0 / 3.0 * kPi * spec.radius_m * spec.radius_m * spec.half_height_m
+                           : spec.volume_m3();
     c.cardinality = std::max(1, int(std::lround(c.volume_m3 / one)));
   }
   return c;

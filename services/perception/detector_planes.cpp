@@ -37,8 +37,8 @@ double percentile(std::vector<double> v, double q) {
 }
 
 // PCL RANSAC with an axis constraint on an evenly strided subsample of `idx`.
-std::optional<Plane> ransac(const Points& pts, const std::vector<int>& idx, PlaneModel model, const Eigen::Vector3d& axis,
-                            double eps_deg, const DetectorConfig& cfg, double distance) {
+std::optional<Plane> ransac(const Points& pts, const std::vector<int>& idx, PlaneModel model,
+                            const Eigen::Vector3d& axis, double eps_deg, const DetectorConfig& cfg, double distance) {
   if (idx.size() < 3) return std::nullopt;
   const std::size_t step = std::max<std::size_t>(1, idx.size() / std::size_t(std::max(3, cfg.ransac_points)));
   pcl::PointCloud<pcl::PointXYZ>::Ptr sub(new pcl::PointCloud<pcl::PointXYZ>);
@@ -107,8 +107,10 @@ std::vector<int> largestComponent(const Points& pts, const std::vector<int>& idx
     const Eigen::Vector3f& p = pts[std::size_t(idx[k])];
     ca[k] = p.dot(af);
     cb[k] = p.dot(bf);
-    a0 = std::min(a0, ca[k]); a1 = std::max(a1, ca[k]);
-    b0 = std::min(b0, cb[k]); b1 = std::max(b1, cb[k]);
+    a0 = std::min(a0, ca[k]);
+    a1 = std::max(a1, ca[k]);
+    b0 = std::min(b0, cb[k]);
+    b1 = std::max(b1, cb[k]);
   }
   // Bound the grid (a 100 m scan at 2 cm would be 25 M cells): coarsen the cell instead.
   double c = cell;
@@ -168,10 +170,15 @@ HorizontalPlanes findHorizontalPlanes(const Points& pts, const DetectorConfig& c
   for (int k = 0; k < cfg.max_horizontal_planes && rest.size() >= min_support; ++k) {
     auto pl = ransac(pts, rest, PlaneModel::kPerpendicularToAxis, kUp, cfg.horizontal_tolerance_deg, cfg, thr);
     if (!pl) break;
-    if (pl->n.z() < 0) { pl->n = -pl->n; pl->d = -pl->d; }
+    if (pl->n.z() < 0) {
+      pl->n = -pl->n;
+      pl->d = -pl->d;
+    }
     std::vector<int> in = within(pts, rest, *pl, thr);
     if (in.size() < min_support) break;  // the best remaining plane is too small: none left
-    const Eigen::Vector3d a = horizontal(pl->n.cross(Eigen::Vector3d::UnitX()).norm() > 0.1 ? pl->n.cross(Eigen::Vector3d::UnitX()) : pl->n.cross(Eigen::Vector3d::UnitY()));
+    const Eigen::Vector3d a =
+        horizontal(pl->n.cross(Eigen::Vector3d::UnitX()).norm() > 0.1 ? pl->n.cross(Eigen::Vector3d::UnitX())
+                                                                      : pl->n.cross(Eigen::Vector3d::UnitY()));
     const Eigen::Vector3d b = pl->n.cross(a).normalized();
     std::vector<int> comp = largestComponent(pts, in, a, b, cfg.connect_cell_m);
     // Refine twice with a shrinking band so that neighbouring surfaces (a bin rim, the

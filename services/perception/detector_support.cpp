@@ -37,13 +37,15 @@ SupportSurface supportFrom(const Points& pts, const Plane& pl) {
 // floor, not the ground around the bin; a table, not the floor below it; never a bin rim).
 // The interior excludes a 1.5 cm border so that the walls rising at a floor's boundary do
 // not count as objects.
-ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> horiz, const std::vector<int>& off_planes,
-                                          const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg) {
+ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> horiz,
+                                          const std::vector<int>& off_planes, const Eigen::Vector3d& sensor_W,
+                                          const DetectorConfig& cfg) {
   // A support surface lies below the sensor (a ceiling is horizontal too).
-  horiz.erase(std::remove_if(horiz.begin(), horiz.end(),
-                             [&](const Plane& pl) { return pl.n.dot(sensor_W) - pl.d < 0.05; }),
-              horiz.end());
-  if (horiz.empty()) return ece::Result<SupportSurface>::fail("no support surface: every horizontal plane lies above the sensor");
+  horiz.erase(
+      std::remove_if(horiz.begin(), horiz.end(), [&](const Plane& pl) { return pl.n.dot(sensor_W) - pl.d < 0.05; }),
+      horiz.end());
+  if (horiz.empty())
+    return ece::Result<SupportSurface>::fail("no support surface: every horizontal plane lies above the sensor");
   std::vector<SupportSurface> cand;
   std::size_t best = horiz.size();
   for (std::size_t k = 0; k < horiz.size(); ++k) {
@@ -55,7 +57,9 @@ ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> 
       const double h = heightAbove(cand[k], p);
       if (h > cfg.object_min_height_m && h < cfg.max_object_height_m && inside(p.cast<double>()) < -0.015) ++above;
     }
-    if (above >= std::max<std::size_t>(10, cfg.min_cluster_points / 2) && (best == horiz.size() || cand[k].height() > cand[best].height())) best = k;
+    if (above >= std::max<std::size_t>(10, cfg.min_cluster_points / 2) &&
+        (best == horiz.size() || cand[k].height() > cand[best].height()))
+      best = k;
   }
   if (best == horiz.size()) best = 0;
   // A filled plane higher than the choice and standing inside it is a platform on it (an
@@ -64,8 +68,7 @@ ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> 
   auto filled = [&](std::size_t k) {
     std::unordered_map<std::int64_t, char> cells;
     const double c = cfg.connect_cell_m;
-    for (int i : horiz[k].inliers)
-      cells[gridKey(pts[std::size_t(i)].x(), pts[std::size_t(i)].y(), c)] = 1;
+    for (int i : horiz[k].inliers) cells[gridKey(pts[std::size_t(i)].x(), pts[std::size_t(i)].y(), c)] = 1;
     return double(cells.size()) * c * c / std::max(1e-9, cand[k].size.prod());
   };
   for (bool changed = true; changed;) {

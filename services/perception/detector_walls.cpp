@@ -46,7 +46,10 @@ std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& abov
     if (std::abs(pl->n.z()) > std::sin(cfg.vertical_tolerance_deg * kPi / 180)) continue;
     // Into free space = towards the sensor, which sees this face: a bin's inner walls, the
     // front of a wall behind a table, the outer faces of a box standing on it (Fig. 6.9).
-    if (pl->n.dot(sensor_W) - pl->d < 0) { pl->n = -pl->n; pl->d = -pl->d; }
+    if (pl->n.dot(sensor_W) - pl->d < 0) {
+      pl->n = -pl->n;
+      pl->d = -pl->d;
+    }
     const Eigen::Vector3d n = pl->n;
     const Eigen::Vector3d u = horizontal(kUp.cross(n));
     // The wall line at support height closest to the support centre; u range of the inliers.
@@ -89,7 +92,9 @@ void addCornersAndEdges(const Points& pts, const DetectorConfig& cfg, SceneGeome
     for (const auto& p : pts) {
       const Eigen::Vector3d q = p.cast<double>() - e.p0;
       const double out = q.dot(e.outward), s = q.dot(along);
-      if (out > 0.01 && out < 0.8 && s > 0 && s < len && heightAbove(S, p) < -cfg.edge_drop_m && ++n >= cfg.edge_min_points) break;
+      if (out > 0.01 && out < 0.8 && s > 0 && s < len && heightAbove(S, p) < -cfg.edge_drop_m &&
+          ++n >= cfg.edge_min_points)
+        break;
     }
     if (n >= cfg.edge_min_points) edges.push_back(e);
   }

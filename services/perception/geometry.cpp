@@ -14,7 +14,8 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
 }
 
 std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
   std::vector<Eigen::Vector2d> h(2 * p.size());
@@ -74,8 +75,10 @@ Rect2d minAreaRect(const std::vector<Eigen::Vector2d>& points) {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const auto& p : h) {
       const double x = p.dot(ax), y = p.dot(ay);
-      x0 = std::min(x0, x); x1 = std::max(x1, x);
-      y0 = std::min(y0, y); y1 = std::max(y1, y);
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
     }
     const double area = (x1 - x0) * (y1 - y0);
     if (area < best_area) {
@@ -101,8 +104,10 @@ Rect2d pileRect(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2
   const Eigen::Vector2d ax = support_x_axis.normalized(), ay(-ax.y(), ax.x());
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& p : points) {
-    x0 = std::min(x0, p.dot(ax)); x1 = std::max(x1, p.dot(ax));
-    y0 = std::min(y0, p.dot(ay)); y1 = std::max(y1, p.dot(ay));
+    x0 = std::min(x0, p.dot(ax));
+    x1 = std::max(x1, p.dot(ax));
+    y0 = std::min(y0, p.dot(ay));
+    y1 = std::max(y1, p.dot(ay));
   }
   if (tight.size.prod() < 0.6 * (x1 - x0) * (y1 - y0)) return tight;
   Rect2d r;
@@ -170,7 +175,8 @@ void deriveCornersAndEdges(SceneGeometry& g, double max_gap_m, double side_toler
   const Eigen::Vector3d out[4] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d o = horizontal(X.linear() * out[k]);
-    const Eigen::Vector3d along = horizontal(X.linear() * (k < 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX()));
+    const Eigen::Vector3d along =
+        horizontal(X.linear() * (k < 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX()));
     const double half_len = k < 2 ? hw : hl;
     const Eigen::Vector3d m = X * mid[k];
     bool walled = false;
@@ -226,7 +232,8 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
     const Eigen::Vector3d b = horizontal(c.bisector);
     n.X_WN = frame(c.position, kUp.cross(b), b);
     const double sz = p.corner_region_size_m;
-    n.hand_region.X_WB = frame(Eigen::Vector3d(c.position.x(), c.position.y(), zs) + b * (sz / 2) + kUp * (h / 2), b, kUp);
+    n.hand_region.X_WB =
+        frame(Eigen::Vector3d(c.position.x(), c.position.y(), zs) + b * (sz / 2) + kUp * (h / 2), b, kUp);
     n.hand_region.half_extents_m = Eigen::Vector3d(sz / 2, sz / 2, h / 2);
     n.orientations_deg = orientationSet(headingDeg(-b), p.corner_yaw_tolerance_deg, p.orientation_step_deg);
     n.corner_angle_deg = c.angle_deg;
@@ -255,7 +262,8 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
   for (std::size_t i = 0; i < g.clusters.size(); ++i) {
     const ObjectCluster& c = g.clusters[i];
     const bool pile = c.cardinality > 1;
-    ece::EceNode n = node((pile ? "pile_" : "object_") + std::to_string(i), pile ? ece::EcKind::kPile : ece::EcKind::kObject);
+    ece::EceNode n =
+        node((pile ? "pile_" : "object_") + std::to_string(i), pile ? ece::EcKind::kPile : ece::EcKind::kObject);
     n.X_WN = c.box.X_WB;
     n.hand_region = c.box;
     n.orientations_deg = all;

@@ -23,7 +23,7 @@ struct SupportSurface {
 
 struct WallPlane {
   Eigen::Vector3d inward_normal = Eigen::Vector3d::UnitX();  // horizontal, into free space
-  double offset = 0;                                        // inward_normal . p = offset on the face
+  double offset = 0;                                         // inward_normal . p = offset on the face
   Eigen::Vector3d p0, p1;  // ends of the wall's foot on the support surface (p0 -> p1 along the wall)
   double top_z = 0;        // highest inlier
   std::size_t inliers = 0;
@@ -38,7 +38,7 @@ struct Corner {
 };
 
 struct ConvexEdge {
-  Eigen::Vector3d p0, p1;  // on the support surface
+  Eigen::Vector3d p0, p1;   // on the support surface
   Eigen::Vector3d outward;  // horizontal unit vector pointing off the surface
 };
 
@@ -61,12 +61,12 @@ struct SceneGeometry {
 // How EC regions and orientation sets R are drawn (Sec. 6.2.1 leaves this open).
 struct GraphParams {
   ece::HandParams hand;
-  int orientation_step_deg = 15;          // R is a subset of {0, step, 2 step, ...}
-  double wall_yaw_tolerance_deg = 30;     // hand heading within this of "into the wall"
-  double corner_yaw_tolerance_deg = 60;   // ... of "into the corner" (covers both walls' headings)
-  double edge_yaw_tolerance_deg = 30;     // ... of "off the edge"
-  double wall_region_depth_m = 0.05;      // palm-centre band in front of a wall / along an edge
-  double corner_region_size_m = 0.10;     // square of palm centres in a corner
+  int orientation_step_deg = 15;         // R is a subset of {0, step, 2 step, ...}
+  double wall_yaw_tolerance_deg = 30;    // hand heading within this of "into the wall"
+  double corner_yaw_tolerance_deg = 60;  // ... of "into the corner" (covers both walls' headings)
+  double edge_yaw_tolerance_deg = 30;    // ... of "off the edge"
+  double wall_region_depth_m = 0.05;     // palm-centre band in front of a wall / along an edge
+  double corner_region_size_m = 0.10;    // square of palm centres in a corner
 };
 
 // Minimum-area enclosing rectangle of 2D points (convex hull + rotating calipers).

@@ -77,10 +77,14 @@ int main(int argc, char** argv) {
     };
     auto on_bad = [&ctx](const std::string& why) { ctx.reportError("input", why); };
     ece::bus::Subscriber<ece::msg::PointCloud> points(bus, ece::bus::topics::kPoints, on_cloud("ece/points"), on_bad);
-    ece::bus::Subscriber<ece::msg::PointCloud> ros_points(bus, ece::bus::topics::kRosPoints, on_cloud("rt/points"), on_bad);
+    ece::bus::Subscriber<ece::msg::PointCloud> ros_points(bus, ece::bus::topics::kRosPoints, on_cloud("rt/points"),
+                                                          on_bad);
     ece::bus::Subscriber<ece::msg::DepthImage> depth(
         bus, ece::bus::topics::kDepth,
-        [&latest](ece::msg::DepthImage&& d) { latest.put({"ece/depth", std::nullopt, std::move(d)}); }, on_bad);
+        [&latest](ece::msg::DepthImage&& d) {
+          latest.put({"ece/depth", std::nullopt, std::move(d)});
+        },
+        on_bad);
 
     std::uint64_t published = 0;
     while (!ctx.shutdownRequested()) {

@@ -52,8 +52,10 @@ class BusLink final : public Link {
     const ece::bus::TopicSpec out_spec{out, "ece::msg::BenchPing", ece::bus::QosProfile::kCommand, ""};
     const ece::bus::TopicSpec in_spec{in, "ece::msg::BenchPing", ece::bus::QosProfile::kCommand, ""};
     pub_ = std::make_unique<ece::bus::Publisher<ece::msg::BenchPing>>(*participant_, out_spec);
-    sub_ = std::make_unique<ece::bus::Subscriber<ece::msg::BenchPing>>(
-        *participant_, in_spec, [this](ece::msg::BenchPing&& m) { if (on_probe) on_probe(m.sequence_number()); });
+    sub_ = std::make_unique<ece::bus::Subscriber<ece::msg::BenchPing>>(*participant_, in_spec,
+                                                                       [this](ece::msg::BenchPing&& m) {
+                                                                         if (on_probe) on_probe(m.sequence_number());
+                                                                       });
     msg_.payload().assign(size, 0x5a);
   }
   void send(std::uint64_t seq) override {
@@ -206,8 +208,10 @@ int main(int argc, char** argv) {
   const std::string out = role == "ping" ? "bench/ping" : "bench/pong";
   const std::string in = role == "ping" ? "bench/pong" : "bench/ping";
   std::unique_ptr<Link> link;
-  if (mode == "bus") link = std::make_unique<BusLink>(out, in, size);
-  else link = std::make_unique<RawLink>(out, in, size);
+  if (mode == "bus")
+    link = std::make_unique<BusLink>(out, in, size);
+  else
+    link = std::make_unique<RawLink>(out, in, size);
 
   std::mutex m;
   std::condition_variable cv;
@@ -252,7 +256,8 @@ int main(int argc, char** argv) {
       std::cerr << "ping: probe " << i << " got no pong in 5 tries\n";
       return 1;
     }
-    if (i > warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (i > warmup)
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   std::cout << "[";
   for (std::size_t k = 0; k < rtt_us.size(); ++k) std::cout << (k ? "," : "") << rtt_us[k];

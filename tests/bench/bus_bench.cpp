@@ -16,11 +16,13 @@
 
 namespace {
 
-std::string peerPath(const std::string& self_dir, const std::string& vendor) { return self_dir + "/bench_peer_" + vendor; }
+std::string peerPath(const std::string& self_dir, const std::string& vendor) {
+  return self_dir + "/bench_peer_" + vendor;
+}
 
 // Runs one ping-pong block and returns the ping's round trips [us].
-std::vector<double> block(const std::string& dir, const std::string& pub, const std::string& sub, const std::string& mode,
-                          std::size_t size, int iterations) {
+std::vector<double> block(const std::string& dir, const std::string& pub, const std::string& sub,
+                          const std::string& mode, std::size_t size, int iterations) {
   const std::string size_s = std::to_string(size), iter_s = std::to_string(iterations);
   const pid_t pong = fork();
   if (pong == 0) {
@@ -52,8 +54,10 @@ int main(int argc, char** argv) {
   std::string pub = "fastdds", sub = "fastdds";
   std::size_t size = 100;
   int iterations = 1000, blocks = 4;
-  app.add_option("--pub", pub, "vendor of the pinging (publishing) process")->check(CLI::IsMember({"fastdds", "cyclonedds"}));
-  app.add_option("--sub", sub, "vendor of the echoing (subscribing) process")->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  app.add_option("--pub", pub, "vendor of the pinging (publishing) process")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  app.add_option("--sub", sub, "vendor of the echoing (subscribing) process")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--size", size, "payload bytes");
   app.add_option("--iterations", iterations, "round trips per mode");
   app.add_option("--blocks", blocks, "alternating raw/bus blocks (even)");
@@ -68,7 +72,8 @@ int main(int argc, char** argv) {
     for (int b = 0; b < blocks; ++b) {
       setenv("ECE_DOMAIN_ID", std::to_string(domain_base + b).c_str(), 1);
       const bool raw_block = b % 2 == 0;
-      auto v = block(dir.empty() ? "." : dir, pub, sub, raw_block ? "raw" : "bus", size, std::max(1, iterations * 2 / blocks));
+      auto v = block(dir.empty() ? "." : dir, pub, sub, raw_block ? "raw" : "bus", size,
+                     std::max(1, iterations * 2 / blocks));
       (raw_block ? raw : bus).insert((raw_block ? raw : bus).end(), v.begin(), v.end());
     }
   } catch (const std::exception& e) {
@@ -76,10 +81,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double med = percentile(bus, 0.5), raw_med = percentile(raw, 0.5);
-  nlohmann::json j = {{"pub", pub},          {"sub", sub},
-                      {"size", size},        {"iterations", bus.size()},
-                      {"median_us", med},    {"p99_us", percentile(bus, 0.99)},
-                      {"raw_median_us", raw_med}, {"raw_p99_us", percentile(raw, 0.99)},
+  nlohmann::json j = {{"pub", pub},
+                      {"sub", sub},
+                      {"size", size},
+                      {"iterations", bus.size()},
+                      {"median_us", med},
+                      {"p99_us", percentile(bus, 0.99)},
+                      {"raw_median_us", raw_med},
+                      {"raw_p99_us", percentile(raw, 0.99)},
                       {"overhead_ratio", med / raw_med}};
   std::cout << j.dump() << std::endl;
   return 0;

@@ -2,8 +2,8 @@
 // strategy geometry, solved in-process by the motion planner (the service sends the same
 // requests over DDS).
 #include "services/grasp_planner/motion_feasibility.hpp"
-#include "services/motion_planner/motion_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
+#include "services/motion_planner/motion_planner.hpp"
 
 #include "common/robot/collision.hpp"
 
@@ -120,9 +120,9 @@ TEST_F(MotionFeasibility, EnvironmentHasTheSurfaceAndWallSlabs) {
 
 TEST_F(MotionFeasibility, FloatingHandUrdfLoadsWithTheStrategyOrientation) {
   const MotionCheckParams& p = planner.config().hardware.motion_check;
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(-0.26, Eigen::Vector3d::UnitY()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.26, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
   const std::string urdf = floatingHandUrdf(R, p, Eigen::Vector3d(-1, -2, -3), Eigen::Vector3d(1, 2, 3));
   const robot::RobotModel m = robot::RobotModel::fromUrdfString(urdf);
   ASSERT_EQ(m.dof(), 3);

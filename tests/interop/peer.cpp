@@ -129,7 +129,8 @@ int receiveAll(bus::Participant& p, std::uint64_t seed, int count, std::chrono::
         continue;
       }
       if (received != expected) {
-        std::cerr << t << " sample " << i << " differs:\n  expected " << expected << "\n  received " << received << "\n";
+        std::cerr << t << " sample " << i << " differs:\n  expected " << expected << "\n  received " << received
+                  << "\n";
         ++failures;
       }
     }
@@ -157,7 +158,8 @@ int receiveBig(bus::Participant& p, std::size_t bytes, std::chrono::milliseconds
   }
   const auto ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const bool equal = *got == bigCloud(bytes);
-  std::cout << "{\"bytes\":" << got->data().size() << ",\"equal\":" << (equal ? "true" : "false") << ",\"wait_ms\":" << ms << "}\n";
+  std::cout << "{\"bytes\":" << got->data().size() << ",\"equal\":" << (equal ? "true" : "false")
+            << ",\"wait_ms\":" << ms << "}\n";
   return equal ? 0 : 1;
 }
 
@@ -208,21 +210,22 @@ int rosReceive(bus::Participant& p, std::chrono::milliseconds timeout) {
 }
 
 int serve(bus::Participant& p, std::chrono::milliseconds linger) {
-  bus::Server<ece::msg::PlanRequest, ece::msg::PlanResult> server(
-      p, bus::topics::kPlanRequest, bus::topics::kPlanReply, [](const ece::msg::PlanRequest& req) {
-        ece::msg::PlanResult r;
-        r.success(true);
-        r.policy().planner(req.planner());
-        r.tree_nodes(req.particles() * 2);
-        r.policy().nodes().resize(req.goal().q().size());
-        return r;
-      });
+  bus::Server<ece::msg::PlanRequest, ece::msg::PlanResult> server(p, bus::topics::kPlanRequest, bus::topics::kPlanReply,
+                                                                  [](const ece::msg::PlanRequest& req) {
+                                                                    ece::msg::PlanResult r;
+                                                                    r.success(true);
+                                                                    r.policy().planner(req.planner());
+                                                                    r.tree_nodes(req.particles() * 2);
+                                                                    r.policy().nodes().resize(req.goal().q().size());
+                                                                    return r;
+                                                                  });
   std::this_thread::sleep_for(linger);
   return 0;
 }
 
 int call(bus::Participant& p, int count, std::chrono::milliseconds timeout) {
-  bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client(p, bus::topics::kPlanRequest, bus::topics::kPlanReply, "peer");
+  bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client(p, bus::topics::kPlanRequest, bus::topics::kPlanReply,
+                                                                  "peer");
   // Discovery on one host must be quick with the deploy/dds/local profiles (Cyclone's
   // multicast-less loopback default took 11 s): both directions matched within 3 s.
   const auto t0 = std::chrono::steady_clock::now();
@@ -248,8 +251,10 @@ int call(bus::Participant& p, int count, std::chrono::milliseconds timeout) {
       std::cerr << "call " << i << ": " << err << "\n";
       continue;
     }
-    ok += rep->success() && rep->policy().planner() == req.planner() && rep->tree_nodes() == 2u * static_cast<unsigned>(i) &&
-          rep->policy().nodes().size() == static_cast<std::size_t>(i % 7) && rep->request().sequence_number() == static_cast<std::uint64_t>(i + 1);
+    ok += rep->success() && rep->policy().planner() == req.planner() &&
+          rep->tree_nodes() == 2u * static_cast<unsigned>(i) &&
+          rep->policy().nodes().size() == static_cast<std::size_t>(i % 7) &&
+          rep->request().sequence_number() == static_cast<std::uint64_t>(i + 1);
   }
   std::cout << "{\"calls\":" << count << ",\"correct\":" << ok << "}\n";
   return ok == count ? 0 : 1;
@@ -264,7 +269,8 @@ int main(int argc, char** argv) {
   int count = 3;
   std::size_t bytes = 10 * 1024 * 1024;
   double timeout_s = 20;
-  app.add_option("role", role, "pub-all | sub-all | pub-big | sub-big | ros-pub | ros-sub | server | client")->required();
+  app.add_option("role", role, "pub-all | sub-all | pub-big | sub-big | ros-pub | ros-sub | server | client")
+      ->required();
   app.add_option("--seed", seed);
   app.add_option("--count", count);
   app.add_option("--bytes", bytes);

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,7 +60,8 @@ inline std::optional<ece::msg::Health> waitHealth(ece::bus::Subscriber<ece::msg:
 inline void expectHeartbeatFromOtherVendor(ece::bus::Subscriber<ece::msg::Heartbeat>& heartbeats,
                                            const std::string& process, const std::string& client_vendor) {
   std::optional<ece::msg::Heartbeat> hb;
-  for (int i = 0; i < 50 && !(hb && hb->process() == process); ++i) hb = heartbeats.takeFor(std::chrono::milliseconds(100));
+  for (int i = 0; i < 50 && !(hb && hb->process() == process); ++i)
+    hb = heartbeats.takeFor(std::chrono::milliseconds(100));
   ASSERT_TRUE(hb && hb->process() == process);
   EXPECT_EQ(hb->vendor(), ECE_SERVICE_VENDOR);
   EXPECT_NE(hb->vendor(), client_vendor);

@@ -49,7 +49,10 @@ TEST(Config, UnknownKeysAreRejected) {
   const auto c = Config::fromString("hand:\n  widht_m: 0.1\n", "svc.yaml");
   const auto err = errorOf([&] { c.rejectUnknown({"hand.width_m", "seed"}); });
   EXPECT_NE(err.find("hand.widht_m"), std::string::npos) << err;
-  EXPECT_EQ(errorOf([&] { Config::fromString("seed: 1\nhand: {width_m: 2}\n").rejectUnknown({"hand.width_m", "seed"}); }), "");
+  EXPECT_EQ(errorOf([&] {
+              Config::fromString("seed: 1\nhand: {width_m: 2}\n").rejectUnknown({"hand.width_m", "seed"});
+            }),
+            "");
 }
 
 TEST(Config, SyntaxErrorsAndMissingFiles) {

@@ -46,7 +46,7 @@ void roundTrip(std::uint64_t seed) {
 
 #define ECE_TEST_ROUNDTRIP(T) roundTrip<T>(std::hash<std::string>{}(#T));
 
-TEST(WireRoundTrip, EveryMessageTypeMatchesTheGeneratedClasses) { ECE_BUS_MESSAGE_TYPES(ECE_TEST_ROUNDTRIP) }
+TEST(WireRoundTrip, EveryMessageTypeMatchesTheGeneratedClasses){ECE_BUS_MESSAGE_TYPES(ECE_TEST_ROUNDTRIP)}
 
 TEST(WireRoundTrip, EveryIdlStructIsAKnownMessageOrPartOfOne) {
   // Guards against a type added to idl/ but forgotten in messages.hpp's list.

@@ -65,10 +65,14 @@ TEST(Belief, MotionNoiseScalesWithSqrtOfStepLength) {
 
 TEST(Belief, BadInitialParametersThrow) {
   belief::Rng rng(1);
-  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones(), 0, rng), std::invalid_argument);
-  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector3d::Ones(), 5, rng), std::invalid_argument);
-  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d(std::nan(""), 0), Eigen::Vector2d::Ones(), 5, rng), std::invalid_argument);
-  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector2d(-1, 0), 5, rng), std::invalid_argument);
+  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones(), 0, rng),
+               std::invalid_argument);
+  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector3d::Ones(), 5, rng),
+               std::invalid_argument);
+  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d(std::nan(""), 0), Eigen::Vector2d::Ones(), 5, rng),
+               std::invalid_argument);
+  EXPECT_THROW(belief::sampleInitialBelief(Eigen::Vector2d::Zero(), Eigen::Vector2d(-1, 0), 5, rng),
+               std::invalid_argument);
 }
 
 TEST(Belief, ValidityNeedsAllParticlesValidAndOneContactState) {

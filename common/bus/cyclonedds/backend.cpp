@@ -33,7 +33,9 @@ RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
 
 // ---- serdata ops -------------------------------------------------------------------------
 bool sdEqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }  // keyless
-uint32_t sdGetSize(const ddsi_serdata* d) { return static_cast<uint32_t>(static_cast<const RawSerdata*>(d)->bytes.size()); }
+uint32_t sdGetSize(const ddsi_serdata* d) {
+  return static_cast<uint32_t>(static_cast<const RawSerdata*>(d)->bytes.size());
+}
 
 ddsi_serdata* sdFromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* frag, size_t size) {
   auto* d = newSerdata(type, kind);
@@ -97,7 +99,8 @@ ddsi_serdata* sdToUntyped(const ddsi_serdata* d) {
 bool sdUntypedToSample(const ddsi_sertype*, const ddsi_serdata*, void*, void**, void*) { return true; }
 void sdFree(ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); }
 size_t sdPrint(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) {
-  return static_cast<size_t>(std::snprintf(buf, size, "<%zu CDR bytes>", static_cast<const RawSerdata*>(d)->bytes.size()));
+  return static_cast<size_t>(
+      std::snprintf(buf, size, "<%zu CDR bytes>", static_cast<const RawSerdata*>(d)->bytes.size()));
 }
 void sdGetKeyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) { std::memset(buf, 0, sizeof(*buf)); }
 
@@ -181,9 +184,11 @@ std::string ret(dds_return_t rc) { return dds_strretcode(rc); }
 
 dds_qos_t* makeQos(const Qos& q) {
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+  dds_qset_reliability(qos,
+                       q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_SECS(2));
-  dds_qset_durability(qos, q.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(
+      qos, q.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   const dds_history_kind_t hist = q.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
   dds_qset_history(qos, hist, q.depth);
   // What a transient-local writer keeps for late joiners is the durability service history
@@ -294,8 +299,7 @@ class CycloneParticipant final : public Participant {
   const char* vendor() const override { return "cyclonedds"; }
   int domainId() const override { return domain_; }
 
-  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type,
-                                          const Qos& qos) override {
+  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type, const Qos& qos) override {
     std::lock_guard lock(mutex_);
     auto [t, st] = topicFor(topic, type);
     dds_qos_t* q = makeQos(qos);
@@ -341,7 +345,8 @@ class CycloneParticipant final : public Participant {
       if (std::memcmp(e->participant_key.v, guid_.v, 12) == 0) continue;  // our own endpoints
       char hex[33];
       for (int b = 0; b < 16; ++b) std::snprintf(hex + 2 * b, 3, "%02x", e->key.v[b]);
-      out.push_back(EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers});
+      out.push_back(
+          EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers});
     }
     if (n > 0) dds_return_loan(rd, samples, n);
   }
@@ -349,7 +354,8 @@ class CycloneParticipant final : public Participant {
   std::pair<dds_entity_t, const ddsi_sertype*> topicFor(const std::string& topic, const std::string& type) {
     if (auto it = topics_.find(topic); it != topics_.end()) {
       if (it->second.type != type) {
-        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second.type + "', not '" + type + "'");
+        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second.type + "', not '" + type +
+                                 "'");
       }
       return {it->second.topic, it->second.sertype};
     }

@@ -81,10 +81,9 @@ std::string guidToString(const rtps::GUID_t& g) {
 
 void applyQos(const Qos& q, dds::ReliabilityQosPolicy& rel, dds::DurabilityQosPolicy& dur,
               dds::HistoryQosPolicy& hist) {
-  rel.kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                    : dds::BEST_EFFORT_RELIABILITY_QOS;
-  dur.kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                        : dds::VOLATILE_DURABILITY_QOS;
+  rel.kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  dur.kind =
+      q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   hist.kind = q.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   hist.depth = q.depth;
 }
@@ -179,8 +178,7 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
       return;
     }
     endpoints_[id] = EndpointInfo{std::move(topic), std::move(type),
-                                  vendorFromGuidPrefix(guid.guidPrefix.value[0], guid.guidPrefix.value[1]), id,
-                                  writer};
+                                  vendorFromGuidPrefix(guid.guidPrefix.value[0], guid.guidPrefix.value[1]), id, writer};
   }
   mutable std::mutex mutex_;
   std::map<std::string, EndpointInfo> endpoints_;
@@ -196,13 +194,15 @@ class FastParticipant final : public Participant {
     if (!profile.empty()) {
       loadProfilesOnce(profile);
       if (factory->get_participant_qos_from_profile("ece_participant", pqos) != ReturnCode_t::RETCODE_OK) {
-        throw std::runtime_error("Fast DDS profile file '" + profile + "' has no participant profile 'ece_participant'");
+        throw std::runtime_error("Fast DDS profile file '" + profile +
+                                 "' has no participant profile 'ece_participant'");
       }
     }
     pqos.name(options.name);
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_), pqos, &discovery_,
-                                               dds::StatusMask::none());
-    if (!participant_) throw std::runtime_error("Fast DDS could not create a participant on domain " + std::to_string(domain_));
+    participant_ =
+        factory->create_participant(static_cast<dds::DomainId_t>(domain_), pqos, &discovery_, dds::StatusMask::none());
+    if (!participant_)
+      throw std::runtime_error("Fast DDS could not create a participant on domain " + std::to_string(domain_));
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher_ || !subscriber_) throw std::runtime_error("Fast DDS could not create publisher/subscriber");
@@ -217,8 +217,7 @@ class FastParticipant final : public Participant {
   const char* vendor() const override { return "fastdds"; }
   int domainId() const override { return domain_; }
 
-  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type,
-                                          const Qos& qos) override {
+  std::unique_ptr<RawWriter> createWriter(const std::string& topic, const std::string& type, const Qos& qos) override {
     std::lock_guard lock(mutex_);
     dds::Topic* t = topicFor(topic, type);
     dds::DataWriterQos wq = publisher_->get_default_datawriter_qos();
@@ -264,8 +263,8 @@ class FastParticipant final : public Participant {
   dds::Topic* topicFor(const std::string& topic, const std::string& type) {
     if (auto it = topics_.find(topic); it != topics_.end()) {
       if (it->second->get_type_name() != type) {
-        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second->get_type_name() +
-                                 "', not '" + type + "'");
+        throw std::runtime_error("topic '" + topic + "' already has type '" + it->second->get_type_name() + "', not '" +
+                                 type + "'");
       }
       return it->second;
     }

@@ -283,7 +283,8 @@ TEST(ConvertGraph, RejectsBadValuesNamingTheField) {
   {  // graph-level rules come from ece::validate()
     auto m = good;
     m.nodes()[2].id("S");
-    EXPECT_NE(fromMsg(m).error().find("nodes[2].id \"S\" duplicates nodes[0].id"), std::string::npos) << fromMsg(m).error();
+    EXPECT_NE(fromMsg(m).error().find("nodes[2].id \"S\" duplicates nodes[0].id"), std::string::npos)
+        << fromMsg(m).error();
   }
   {
     auto m = good;
@@ -311,8 +312,8 @@ TEST(ConvertMatrix, RowMajorAndRoundTrips) {
   EXPECT_EQ(w.data(), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1e3, 1e3);
-  for (auto [r, c] : {std::pair{0, 0}, std::pair{1, 1}, std::pair{7, 1}, std::pair{1, 5}, std::pair{4, 4},
-                      std::pair{0, 3}}) {
+  for (auto [r, c] :
+       {std::pair{0, 0}, std::pair{1, 1}, std::pair{7, 1}, std::pair{1, 5}, std::pair{4, 4}, std::pair{0, 3}}) {
     Eigen::MatrixXd x(r, c);
     for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = u(rng);
     auto back = fromMsg(toMsg(x));
@@ -353,7 +354,8 @@ ece::HybridAutomaton handBuiltAutomaton() {
   c.goal(0, 3) = 0.25;
   c.goal_is_relative = true;
   c.parameters = {{"priority", 2.0}, {"completion_time", 1.5}};
-  c.matrices = {{"kp", Eigen::MatrixXd::Constant(6, 1, 300.0)}, {"v_max", (Eigen::MatrixXd(2, 1) << 0.1, 0.5).finished()}};
+  c.matrices = {{"kp", Eigen::MatrixXd::Constant(6, 1, 300.0)},
+                {"v_max", (Eigen::MatrixXd(2, 1) << 0.1, 0.5).finished()}};
   c.attributes = {{"operational_frame", "EE"}, {"role", "cartesian_move"}};
   move.controllers.push_back(c);
   ece::HaControlMode stop;
@@ -502,7 +504,8 @@ TEST(ConvertAutomaton, RejectsBadValuesNamingTheField) {
   {
     auto m = good;
     m.modes()[0].controllers()[0].matrices()[0].value().data().pop_back();
-    EXPECT_EQ(fromMsg(m).error(), "modes[0].controllers[0].matrices[0].value.data has 5 values, rows x cols = 6 x 1 needs 6");
+    EXPECT_EQ(fromMsg(m).error(),
+              "modes[0].controllers[0].matrices[0].value.data has 5 values, rows x cols = 6 x 1 needs 6");
   }
   {
     auto m = good;
@@ -513,7 +516,8 @@ TEST(ConvertAutomaton, RejectsBadValuesNamingTheField) {
     auto m = good;
     m.modes()[0].controllers()[0].parameters()[1].name("completion_time");
     EXPECT_EQ(fromMsg(m).error(),
-              "modes[0].controllers[0].parameters[1].name \"completion_time\" duplicates modes[0].controllers[0].parameters[0].name");
+              "modes[0].controllers[0].parameters[1].name \"completion_time\" duplicates "
+              "modes[0].controllers[0].parameters[0].name");
   }
   {
     auto m = good;

@@ -144,11 +144,11 @@ TEST(Matrix, ParseAcceptsSomaTextAndRejectsGarbage) {
   const auto e = parseMatrix("[0,0]");
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->size(), 0);
-  EXPECT_FALSE(parseMatrix("[2,2]1,2;3").has_value());   // missing element
-  EXPECT_FALSE(parseMatrix("[2,1]1;x").has_value());     // not a number
-  EXPECT_FALSE(parseMatrix("2,1]1;2").has_value());      // no header
+  EXPECT_FALSE(parseMatrix("[2,2]1,2;3").has_value());  // missing element
+  EXPECT_FALSE(parseMatrix("[2,1]1;x").has_value());    // not a number
+  EXPECT_FALSE(parseMatrix("2,1]1;2").has_value());     // no header
   EXPECT_FALSE(parseMatrix("[-1,1]").has_value());
-  EXPECT_FALSE(parseMatrix("[1,1]1;2").has_value());     // extra row
+  EXPECT_FALSE(parseMatrix("[1,1]1;2").has_value());  // extra row
 }
 
 TEST(Criterion, NamesAreTheSomaOnes) {
@@ -177,7 +177,8 @@ TEST(HybridAutomaton, ValidationNamesTheField) {
   EXPECT_EQ(validate(ha).error(), "switches[1].target \"gone\" is not a mode");
   ha = sample();
   ha.switches[0].conditions[0].controller = "ghost";
-  EXPECT_EQ(validate(ha).error(), "switches[0].conditions[0].controller \"ghost\" is not a controller of mode \"approach\"");
+  EXPECT_EQ(validate(ha).error(),
+            "switches[0].conditions[0].controller \"ghost\" is not a controller of mode \"approach\"");
   ha = sample();
   ha.modes[1].name = "approach";
   EXPECT_EQ(validate(ha).error(), "modes[1].name \"approach\" is not unique");
@@ -326,7 +327,8 @@ TEST(Xml, ReadsSomaStyleFile) {
 TEST(Xml, BadInputNamesTheProblem) {
   EXPECT_NE(fromXml("<HybridAutomaton").error().find("XML parse error"), std::string::npos);
   EXPECT_EQ(fromXml("<Foo/>").error(), "root element is not <HybridAutomaton>");
-  EXPECT_EQ(fromXml(R"(<HybridAutomaton name="x" current_control_mode="a"><ControlMode name="a"/></HybridAutomaton>)").error(),
+  EXPECT_EQ(fromXml(R"(<HybridAutomaton name="x" current_control_mode="a"><ControlMode name="a"/></HybridAutomaton>)")
+                .error(),
             "ControlMode[0] has no <ControlSet>");
   const std::string bad_criterion = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"/></ControlMode>
@@ -336,7 +338,8 @@ TEST(Xml, BadInputNamesTheProblem) {
   const std::string bad_matrix = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"><Controller name="c" type="T" goal="[2,1]1"/></ControlSet></ControlMode>
     </HybridAutomaton>)";
-  EXPECT_EQ(fromXml(bad_matrix).error(), "ControlMode[0].Controller[0] attribute goal=\"[2,1]1\" is not a [r,c] matrix");
+  EXPECT_EQ(fromXml(bad_matrix).error(),
+            "ControlMode[0].Controller[0] attribute goal=\"[2,1]1\" is not a [r,c] matrix");
   const std::string dangling = R"(<HybridAutomaton name="x" current_control_mode="a">
     <ControlMode name="a"><ControlSet type="rxControlSet"/></ControlMode>
     <ControlSwitch name="s" source="a" target="b"><JumpCondition jump_criterion="THRESH_UPPER_BOUND" goal="[1,1]1" epsilon="0" negate="0">

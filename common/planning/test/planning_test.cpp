@@ -42,7 +42,8 @@ TEST(PlannerParams, ReadmeTableMatchesTheFieldDescription) {
   ASSERT_FALSE(rows.empty()) << "no '| parameter | Table 3.1 | meaning | default | bounds |' table in " << ECE_README;
   const PlannerParams defaults;
   for (const ParamField& f : paramFields()) {
-    const std::string value = f.kind == ParamField::Kind::kJointVector ? "per scene" : "`" + f.format(f.get(defaults)) + "`";
+    const std::string value =
+        f.kind == ParamField::Kind::kJointVector ? "per scene" : "`" + f.format(f.get(defaults)) + "`";
     const std::string expected = "| `" + f.name + "` | " + (f.symbol.empty() ? "–" : f.symbol) + " | " + f.meaning +
                                  " | " + value + " | " + f.bounds() + " |";
     const auto it = rows.find(f.name);
@@ -98,7 +99,8 @@ class BadScene : public ::testing::Test {
     std::filesystem::create_directories(dir);
     std::filesystem::copy_file(kScenes + "/grasping-pomdp/gripper.urdf", dir / "gripper.urdf",
                                std::filesystem::copy_options::overwrite_existing);
-    std::ofstream(dir / "environment.yaml") << "obstacles:\n  - {name: floor, type: box, position: [0, 0, 0], size: [1, 1, 1]}\n";
+    std::ofstream(dir / "environment.yaml")
+        << "obstacles:\n  - {name: floor, type: box, position: [0, 0, 0], size: [1, 1, 1]}\n";
     std::ofstream(dir / "problem.yaml") << problem_yaml;
     return dir.string();
   }

@@ -57,8 +57,12 @@ TEST(PointCloud2, DecodesFloat64BigEndianWithExtraFields) {
     std::memcpy(b, &v, 8);
     for (int i = 0; i < 8; ++i) m.data[at + i] = b[7 - i];  // host is little-endian
   };
-  putBE(8, 3.0); putBE(16, 1.0); putBE(24, 2.0);
-  putBE(32 + 8, 6.0); putBE(32 + 16, 4.0); putBE(32 + 24, 5.0);
+  putBE(8, 3.0);
+  putBE(16, 1.0);
+  putBE(24, 2.0);
+  putBE(32 + 8, 6.0);
+  putBE(32 + 16, 4.0);
+  putBE(32 + 24, 5.0);
   const auto r = decodePointCloud2(m);
   ASSERT_TRUE(r) << r.error();
   EXPECT_FALSE(r->organized());

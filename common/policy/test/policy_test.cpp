@@ -13,7 +13,8 @@ class LineWorld : public policy::PolicySimulator {
   Eigen::VectorXd sampleStart(belief::Rng& rng) override {
     return Eigen::VectorXd::Constant(1, 0.2 * belief::standardNormal(rng));
   }
-  Outcome execute(const policy::Action& a, const policy::PolicyNode&, const Eigen::VectorXd& q, belief::Rng& rng) override {
+  Outcome execute(const policy::Action& a, const policy::PolicyNode&, const Eigen::VectorXd& q,
+                  belief::Rng& rng) override {
     Outcome o;
     o.ok = true;
     o.q = q + a.dq + Eigen::VectorXd::Constant(1, sigma_ * belief::standardNormal(rng));

@@ -47,8 +47,13 @@ TEST(Render, NoiseAndDropoutFollowTheModel) {
   double sum = 0, sum2 = 0;
   std::size_t n = 0, dropped = 0;
   for (float z : d.depth_m) {
-    if (std::isnan(z)) { ++dropped; continue; }
-    sum += z; sum2 += double(z) * z; ++n;
+    if (std::isnan(z)) {
+      ++dropped;
+      continue;
+    }
+    sum += z;
+    sum2 += double(z) * z;
+    ++n;
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 1.0, 2e-4);
@@ -93,7 +98,8 @@ TEST(Render, DefaultBinSceneFileMatchesBuiltIn) {
   ASSERT_EQ(f.objects.size(), b.objects.size());
   for (std::size_t i = 0; i < f.objects.size(); ++i) {
     double nearest = 1e9;  // same set of balls, order may differ
-    for (const Object& o : b.objects) nearest = std::min(nearest, (f.objects[i].X_WO.translation() - o.X_WO.translation()).norm());
+    for (const Object& o : b.objects)
+      nearest = std::min(nearest, (f.objects[i].X_WO.translation() - o.X_WO.translation()).norm());
     EXPECT_LT(nearest, 1e-3) << i;
   }
   EXPECT_TRUE(f.camera.X_WC.isApprox(b.camera.X_WC, 1e-9));

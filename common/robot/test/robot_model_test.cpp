@@ -1,5 +1,5 @@
-#include "common/robot/collision.hpp"
 #include "common/robot/robot_model.hpp"
+#include "common/robot/collision.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,8 @@ void PrintTo(const RealRobot& r, std::ostream* os) { *os << r.file; }
 
 Eigen::VectorXd randomConfig(const RobotModel& m, std::mt19937_64& rng) {
   Eigen::VectorXd q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) q[i] = std::uniform_real_distribution<double>(m.lowerLimits()[i], m.upperLimits()[i])(rng);
+  for (int i = 0; i < m.dof(); ++i)
+    q[i] = std::uniform_real_distribution<double>(m.lowerLimits()[i], m.upperLimits()[i])(rng);
   return q;
 }
 
@@ -135,7 +136,8 @@ TEST(RobotModel, PrismaticContinuousFixedChain) {
   EXPECT_TRUE(J.col(0).head<3>().isApprox(Eigen::Vector3d::UnitX()));
   EXPECT_TRUE(J.col(1).head<3>().isApprox(Eigen::Vector3d(-0.5, 0, 0), 1e-12));
   EXPECT_TRUE(J.col(1).tail<3>().isApprox(Eigen::Vector3d::UnitZ()));
-  EXPECT_EQ(m.links()[static_cast<size_t>(m.linkIndex("l2"))].collision.at(0).kind, ece::robot::CollisionShape::Kind::kCapsule);
+  EXPECT_EQ(m.links()[static_cast<size_t>(m.linkIndex("l2"))].collision.at(0).kind,
+            ece::robot::CollisionShape::Kind::kCapsule);
   // Continuous joints never violate limits; prismatic ones do.
   EXPECT_TRUE(m.withinLimits(Eigen::Vector2d(0.0, 10.0)));
   EXPECT_FALSE(m.withinLimits(Eigen::Vector2d(2.5, 0.0)));
@@ -144,7 +146,8 @@ TEST(RobotModel, PrismaticContinuousFixedChain) {
 
 TEST(RobotModel, BadInputsNameTheProblem) {
   EXPECT_THROW(RobotModel::fromUrdfString("not xml at all"), ece::Error);
-  EXPECT_THROW(RobotModel::fromUrdfString("<robot name=\"x\"><link name=\"a\"/><joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"),
+  EXPECT_THROW(RobotModel::fromUrdfString("<robot name=\"x\"><link name=\"a\"/><joint name=\"j\" "
+                                          "type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"),
                ece::Error);
   EXPECT_THROW(RobotModel::fromUrdfFile("/nonexistent/robot.urdf"), ece::Error);
   try {

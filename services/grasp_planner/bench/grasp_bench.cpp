@@ -14,8 +14,8 @@
 #include "common/convert/convert.hpp"
 #include "common/core/paths.hpp"
 #include "services/grasp_planner/bin_picking.hpp"
-#include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/wire.hpp"
 #include "tests/support/child_process.hpp"
 
 #include <unistd.h>
@@ -107,7 +107,9 @@ int runOverDds(const OverDds& o, int runs, int cardinality) {
   std::fflush(stdout);
   if (!times.empty()) {
     std::sort(times.begin(), times.end());
-    const auto at = [&](double q) { return times[std::min(times.size() - 1, static_cast<std::size_t>(q * times.size()))]; };
+    const auto at = [&](double q) {
+      return times[std::min(times.size() - 1, static_cast<std::size_t>(q * times.size()))];
+    };
     std::fprintf(stderr, "grasp_bench --over-dds: %zu replies, roundtrip_ms median %.3f p90 %.3f p99 %.3f max %.3f\n",
                  times.size(), at(0.5), at(0.9), at(0.99), times.back());
   }
@@ -193,7 +195,8 @@ int main(int argc, char** argv) {
         "\"success\":%s,\"strategy\":\"%s\",\"probability\":%.4f,\"steps\":%d,\"candidates\":%zu,\"modes\":%zu,"
         "\"select_ms\":%.6f,\"search_ms\":%.6f}\n",
         run, graph.nodes.size(), graph.edges.size(), r.success ? "true" : "false", r.strategy.describe().c_str(),
-        r.strategy.probability, r.strategy.stepCount(), all ? all->size() : 0, r.automaton.modes.size(), select_ms, search_ms);
+        r.strategy.probability, r.strategy.stepCount(), all ? all->size() : 0, r.automaton.modes.size(), select_ms,
+        search_ms);
   }
   return 0;
 }

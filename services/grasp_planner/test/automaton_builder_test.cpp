@@ -75,7 +75,7 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
         qd(0) = -3.1;
         EXPECT_EQ(conditionHolds(c, qd, c.goal), true) << s->name;
         ASSERT_EQ(static_cast<std::size_t>(c.norm_weights.rows()), hw.safety.max_joint_speed_rad_s.size());
-        EXPECT_DOUBLE_EQ(c.norm_weights(0, 0), 1.0 / 3.0);  // > 3 rad/s
+        EXPECT_DOUBLE_EQ(c.norm_weights(0, 0), 1.0 / 3.0);                          // > 3 rad/s
         EXPECT_DOUBLE_EQ(c.norm_weights(c.norm_weights.rows() - 1, 0), 1.0 / 4.0);  // > 4 rad/s for the last joint
         EXPECT_EQ(c.criterion, JumpCriterion::kNormLInf);
       }
@@ -115,7 +115,8 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   checkStructure(ha, config.hardware);
   std::vector<std::string> names;
   for (const HaControlMode& m : ha.modes) names.push_back(m.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"approach", "descend", "slide", "grasp", "lift", "finished", "safety_stop"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"approach", "descend", "slide", "grasp", "lift", "finished", "safety_stop"}));
   EXPECT_EQ(ha.initial_mode, "approach");
 
   // Approach: palm up, fingers towards the wall (+x) and tilted up by theta = 15 deg.
@@ -233,8 +234,10 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   ASSERT_TRUE(r.success);
   const std::string xml = toXml(r.automaton);
   EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"approach\">"), std::string::npos);
-  EXPECT_NE(xml.find("<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\" is_safety=\"1\">"),
-            std::string::npos);
+  EXPECT_NE(
+      xml.find(
+          "<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\" is_safety=\"1\">"),
+      std::string::npos);
   const auto back = fromXml(xml);
   ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(toXml(*back), xml);

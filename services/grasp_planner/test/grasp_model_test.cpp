@@ -1,5 +1,5 @@
-#include "common/core/object_catalog.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
+#include "common/core/object_catalog.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
 #include <gtest/gtest.h>
@@ -94,7 +94,8 @@ TEST(GraspModel, EveryNumberInTheYamlIsDocumented) {
     const std::string rhs = colon == std::string::npos ? value : value.substr(colon + 1);
     if (rhs.find_first_of("0123456789") == std::string::npos) continue;
     bool documented = t.find('#') != std::string::npos;
-    for (std::size_t k = i >= 3 ? i - 3 : 0; k < i && !documented; ++k) documented = trimmed(lines[k]).rfind('#', 0) == 0;
+    for (std::size_t k = i >= 3 ? i - 3 : 0; k < i && !documented; ++k)
+      documented = trimmed(lines[k]).rfind('#', 0) == 0;
     EXPECT_TRUE(documented) << "grasp_model.yaml:" << i + 1 << " has an undocumented number: " << lines[i];
   }
 }
@@ -140,7 +141,8 @@ void expectError(std::string yaml, const std::string& from, const std::string& t
 // Reading errors are ece::yaml's ("<key>: <problem>", with the offending value shown);
 // range errors are validate()'s ("<key> must be ...").
 TEST(GraspModel, BadYamlNamesTheKey) {
-  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy", "model.yaml: heavy_mass_g: expected a number, got 'heavy'");
+  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy",
+              "model.yaml: heavy_mass_g: expected a number, got 'heavy'");
   expectError(kMinimal, "heavy_mass_g: 120", "", "model.yaml: heavy_mass_g: missing");
   expectError(kMinimal, "[20, 1.0]", "[20, 1.0, 3]", "model.yaml: pile_alone[1]: expected 2 numbers, got 3");
   expectError(kMinimal, "single_object: {surface: 0.8, edge: 0.7}", "single_object: 0.8",
@@ -151,8 +153,9 @@ TEST(GraspModel, BadYamlNamesTheKey) {
   // cube is in the catalog but not in this model.
   expectError(kMinimal, "{tennis_ball_60g: 1.0}", "{cube: 1.0}",
               "model.yaml: end_effectors.hand.object_factor.cube names an unknown object type");
-  expectError(kMinimal, "shape: sphere", "shape: blob",
-              "model.yaml: object_types.tennis_ball_60g.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
+  expectError(
+      kMinimal, "shape: sphere", "shape: blob",
+      "model.yaml: object_types.tennis_ball_60g.shape \"blob\" is not one of sphere, cylinder, cube, irregular, flat");
   // Object types come from the catalog: one it lacks is an error naming it, and mass or size
   // in the YAML would be an ignored second copy.
   expectError(kMinimal, "tennis_ball_60g: {shape: sphere}", "banana: {shape: sphere}",

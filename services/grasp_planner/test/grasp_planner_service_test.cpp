@@ -4,8 +4,8 @@
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
 #include "services/grasp_planner/bin_picking.hpp"
-#include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
+#include "services/grasp_planner/wire.hpp"
 #include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
@@ -41,7 +41,8 @@ ece::msg::GraspRequest defaultRequest() { return ece::grasp::toMsg(ece::grasp::G
 // client, health listener, all on `domain`.
 struct Peer {
   explicit Peer(int domain)
-      : participant(ece::bus::createParticipant({.domain_id = domain, .name = "grasp_planner_test", .profile_file = ""})),
+      : participant(
+            ece::bus::createParticipant({.domain_id = domain, .name = "grasp_planner_test", .profile_file = ""})),
         graphs(*participant, ece::bus::topics::kEceGraph),
         client(*participant, ece::bus::topics::kGraspRequest, ece::bus::topics::kGraspReply, "grasp_test"),
         health(*participant, ece::bus::topics::kHealth) {}
@@ -333,7 +334,8 @@ TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
                               ece::test::freshTempDir("grasp_planner", "unknown_motion_planner_mp") + "/service.log");
   ASSERT_TRUE(motion_planner.started());
   Peer peer(domain);
-  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
+  ASSERT_TRUE(
+      peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
   ece::msg::GraspRequest req = defaultRequest();
   req.check_motion(true);
   peer.callOnceGraphArrived(req, "no ECE graph");
@@ -345,7 +347,8 @@ TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
   EXPECT_FALSE(rep.success());
   EXPECT_NE(rep.error().find("motion infeasible: approach: invalid request: planner 'astar' is not known (known: "),
             std::string::npos)
-      << rep.error() << "\n" << service->output();
+      << rep.error() << "\n"
+      << service->output();
 }
 
 }  // namespace

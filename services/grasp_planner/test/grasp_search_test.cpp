@@ -191,7 +191,8 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_EQ(r.strategy.kind, StrategyKind::kWall);  // ConnectPile pushes it to the wall
   ASSERT_EQ(r.rejected.size(), 1u);
-  EXPECT_EQ(r.rejected[0], "MoveHand(free,S) GraspObject(O,S): surface grasp of O is within 0.05 m of wall W (gap 0.03 m)");
+  EXPECT_EQ(r.rejected[0],
+            "MoveHand(free,S) GraspObject(O,S): surface grasp of O is within 0.05 m of wall W (gap 0.03 m)");
   // Without the check the surface grasp is a candidate.
   request.check_motion = false;
   r = planner.plan(g, request);
@@ -212,7 +213,8 @@ TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   EXPECT_EQ(r.strategy.kind, StrategyKind::kPileAlone);
   ASSERT_FALSE(r.rejected.empty());
   EXPECT_NE(r.rejected[0].find("motion infeasible: slide collides with the bin rim"), std::string::npos);
-  planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return std::string("no IK"); });
+  planner.setMotionChecker(
+      [](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return std::string("no IK"); });
   const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::kBeside), request);
   EXPECT_FALSE(none.success);
   EXPECT_NE(none.error.find("every strategy above min_probability is infeasible"), std::string::npos) << none.error;
@@ -262,15 +264,18 @@ TEST_F(Search, BadInputNamesTheProblem) {
             "invalid request: end_effector \"gripper\" is not in the grasp model");
   unknown = request;
   unknown.min_probability = std::nan("");
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error, "invalid request: min_probability must be in [0, 1]");
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error,
+            "invalid request: min_probability must be in [0, 1]");
   unknown = request;
   unknown.start_node = "Z";
-  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error, "start_node \"Z\" is not a node of the graph");
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kNone), unknown).error,
+            "start_node \"Z\" is not a node of the graph");
 
   // A single object alone on nothing but a wall: no surface to approach, nothing reachable.
   EceGraph no_surface;
   no_surface.nodes.push_back(test::makePile("P", 5, {0, 0, 0}));
-  EXPECT_EQ(planner.plan(no_surface, request).error, "no support surface to approach from free space (give start_node)");
+  EXPECT_EQ(planner.plan(no_surface, request).error,
+            "no support surface to approach from free space (give start_node)");
 
   // A pile no ECE sequence can exploit (not connected to anything, one object).
   EceGraph isolated = tableScene(1, WallSetup::kNone);
@@ -282,7 +287,8 @@ TEST_F(Search, BadInputNamesTheProblem) {
   GraspRequest apple = request;
   apple.object_type = "apple";
   apple.end_effector = "shovel";
-  EXPECT_NE(planner.plan(tableScene(5, WallSetup::kNone, "apple"), apple).error.find("cannot grasp \"apple\""), std::string::npos);
+  EXPECT_NE(planner.plan(tableScene(5, WallSetup::kNone, "apple"), apple).error.find("cannot grasp \"apple\""),
+            std::string::npos);
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 // a small s-expression reader, a check of the declarations, and an interpreter for the
 // STRIPS + numeric-fluent subset we emit. The interpreter replays the planner's plan and
 // also searches the exported problem exhaustively: its optimum must equal the planner's.
-#include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/pddl_export.hpp"
+#include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
 #include <gtest/gtest.h>
@@ -69,7 +69,9 @@ class Reader {
     }
     if (s_[pos_] == ')') throw std::runtime_error("unexpected ) at " + std::to_string(pos_));
     const std::size_t start = pos_;
-    while (pos_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[pos_])) && s_[pos_] != '(' && s_[pos_] != ')') ++pos_;
+    while (pos_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[pos_])) && s_[pos_] != '(' &&
+           s_[pos_] != ')')
+      ++pos_;
     e.atom = s_.substr(start, pos_ - start);
     return e;
   }
@@ -124,8 +126,10 @@ class Interpreter {
     const SExpr* init = problem.find(":init");
     for (std::size_t i = 1; i < init->list.size(); ++i) {
       const SExpr& f = init->list[i];
-      if (f.list[0].atom == "=") initial.fluents[ground(f.list[1], {})] = std::stod(f.list[2].atom);
-      else initial.facts.insert(ground(f, {}));
+      if (f.list[0].atom == "=")
+        initial.fluents[ground(f.list[1], {})] = std::stod(f.list[2].atom);
+      else
+        initial.facts.insert(ground(f, {}));
     }
     goal = problem.find(":goal")->list[1];
   }
@@ -290,7 +294,8 @@ class Pddl : public ::testing::Test {
     ASSERT_EQ(metric->list[1].atom, "maximize");
     bool defined = true;
     const double ours = in.value(metric->list[2], s, {}, defined);
-    EXPECT_NEAR(in.bestMetric(metric->list[2], 6), ours, 1e-12) << "the planner's plan is not optimal for the PDDL problem";
+    EXPECT_NEAR(in.bestMetric(metric->list[2], 6), ours, 1e-12)
+        << "the planner's plan is not optimal for the PDDL problem";
   }
 };
 
@@ -331,7 +336,8 @@ TEST_F(Pddl, DomainDeclaresTheThesisActionsAndNumericFluent) {
           todo.push_back(&k);
           const std::string& head = k.list.empty() ? "" : k.list[0].atom;
           if (head.empty() || head.front() == '?' || head.front() == ':') continue;
-          static const std::set<std::string> ops{"and", "not", ">=", ">", "<", "<=", "=", "increase", "decrease", "-", "+", "*"};
+          static const std::set<std::string> ops{
+              "and", "not", ">=", ">", "<", "<=", "=", "increase", "decrease", "-", "+", "*"};
           if (ops.count(head)) continue;
           EXPECT_TRUE(preds.count(head) || fluents.count(head)) << head << " undeclared in " << c.list[1].atom;
         }
@@ -367,7 +373,7 @@ TEST_F(Pddl, PlannerPlansAreOptimalInTheExportedProblem) {
   crossCheck(tableScene(5, WallSetup::kBeside));
   crossCheck(tableScene(5, WallSetup::kReachable));  // uses connect-pile
   crossCheck(tableScene(25, WallSetup::kReachable));
-  crossCheck(tableScene(1, WallSetup::kNone));       // surface grasp
+  crossCheck(tableScene(1, WallSetup::kNone));  // surface grasp
 }
 
 TEST_F(Pddl, NamesAreSanitisedAndBadInputReported) {

@@ -1,8 +1,8 @@
 // Grasp request / strategy / plan conversions, on the planner's own output for the
 // bin-picking graph of Fig. 6.14.
+#include "services/grasp_planner/wire.hpp"
 #include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
-#include "services/grasp_planner/wire.hpp"
 
 #include <gtest/gtest.h>
 

@@ -21,7 +21,8 @@ nlohmann::json toJson(const Eigen::VectorXd& v) {
 nlohmann::json toJson(const ece::robot::ContactState& c) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& k : c.contacts)
-    out.push_back({{"link", k.link}, {"surface", k.surface}, {"normal_W", {k.normal_W[0], k.normal_W[1], k.normal_W[2]}}});
+    out.push_back(
+        {{"link", k.link}, {"surface", k.surface}, {"normal_W", {k.normal_W[0], k.normal_W[1], k.normal_W[2]}}});
   return out;
 }
 
@@ -31,12 +32,20 @@ nlohmann::json toJson(const ece::policy::Policy& p) {
   for (const auto& n : p.nodes()) {
     nlohmann::json particles = nlohmann::json::array();
     for (const auto& q : n.particles) particles.push_back(toJson(q));
-    nodes.push_back({{"mean", toJson(n.mean)}, {"sqrt_trace", n.sqrt_trace}, {"is_goal", n.is_goal}, {"contact", toJson(n.contact)},
+    nodes.push_back({{"mean", toJson(n.mean)},
+                     {"sqrt_trace", n.sqrt_trace},
+                     {"is_goal", n.is_goal},
+                     {"contact", toJson(n.contact)},
                      {"particles", particles}});
   }
   for (const auto& e : p.edges())
-    edges.push_back({{"from", e.from}, {"to", e.to}, {"type", ece::policy::toString(e.action.type)}, {"dq", toJson(e.action.dq)},
-                     {"q_target", toJson(e.action.q_target)}, {"observation", toJson(e.observation)}, {"probability", e.probability}});
+    edges.push_back({{"from", e.from},
+                     {"to", e.to},
+                     {"type", ece::policy::toString(e.action.type)},
+                     {"dq", toJson(e.action.dq)},
+                     {"q_target", toJson(e.action.q_target)},
+                     {"observation", toJson(e.observation)},
+                     {"probability", e.probability}});
   return {{"nodes", nodes}, {"edges", edges}};
 }
 
@@ -54,10 +63,12 @@ int main(int argc, char** argv) {
   app.add_option("--runs", runs, "number of runs")->check(CLI::PositiveNumber);
   app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the first run");
-  app.add_option("--validate", validate, "Monte-Carlo validation executions per solved plan")->check(CLI::NonNegativeNumber);
+  app.add_option("--validate", validate, "Monte-Carlo validation executions per solved plan")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
-  app.add_flag("--print-policy", print_policy, "add iterations, restarts, rejected plans and the policy (full precision) to the JSON");
+  app.add_flag("--print-policy", print_policy,
+               "add iterations, restarts, rejected plans and the policy (full precision) to the JSON");
   CLI11_PARSE(app, argc, argv);
 
   namespace mp = ece::motion_planner;
@@ -95,8 +106,9 @@ int main(int argc, char** argv) {
     if (verbose && r.solved()) {
       for (const auto& e : r.policy.edges()) {
         const auto& to = r.policy.nodes()[static_cast<size_t>(e.to)];
-        std::cerr << "  " << ece::policy::toString(e.action.type) << " dq=" << e.action.dq.transpose() << " -> mean=" << to.mean.transpose()
-                  << " sqrt_trace=" << to.sqrt_trace << " contacts=" << to.contact.contacts.size() << "\n";
+        std::cerr << "  " << ece::policy::toString(e.action.type) << " dq=" << e.action.dq.transpose()
+                  << " -> mean=" << to.mean.transpose() << " sqrt_trace=" << to.sqrt_trace
+                  << " contacts=" << to.contact.contacts.size() << "\n";
       }
     }
     if (validate > 0 && r.solved()) {
@@ -107,8 +119,7 @@ int main(int argc, char** argv) {
         for (size_t e = 0; e < v.edge_failures.size(); ++e)
           if (v.edge_failures[e] > 0) std::cerr << "  failures at edge " << e << ": " << v.edge_failures[e] << "\n";
       }
-    }
-    else if (validate > 0)
+    } else if (validate > 0)
       j["validated_success"] = 0.0;
     else
       j["validated_success"] = nullptr;

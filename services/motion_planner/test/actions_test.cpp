@@ -21,7 +21,8 @@ const char* kFinger = R"(<robot name="finger">
 </robot>)";
 
 struct World {
-  std::shared_ptr<const robot::RobotModel> model = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(kFinger));
+  std::shared_ptr<const robot::RobotModel> model =
+      std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(kFinger));
   robot::CollisionChecker checker{model, env(), {"tip"}, 0.01};
   motion_planner::PlannerParams params = makeParams();
   ActionSimulator sim{checker, params};
@@ -173,7 +174,8 @@ TEST(Actions, SimulationIsDeterministicForASeed) {
   const auto r0 = w.sim.simulate(b0, w.action(ActionType::kGuardedMove, 0.3, -0.55), a);
   const auto r1 = w.sim.simulate(b1, w.action(ActionType::kGuardedMove, 0.3, -0.55), b);
   ASSERT_TRUE(r0.valid && r1.valid);
-  for (int i = 0; i < 20; ++i) EXPECT_EQ(r0.belief.particles()[static_cast<size_t>(i)], r1.belief.particles()[static_cast<size_t>(i)]);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(r0.belief.particles()[static_cast<size_t>(i)], r1.belief.particles()[static_cast<size_t>(i)]);
 }
 
 TEST(Actions, SentinelsRejectAMotionThatOnlyTheSampledParticlesSurvive) {

@@ -1,5 +1,5 @@
-#include "services/motion_planner/motion_planner.hpp"
 #include "services/motion_planner/planners.hpp"
+#include "services/motion_planner/motion_planner.hpp"
 #include "services/motion_planner/test/test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -47,10 +47,12 @@ TEST_P(EachPlanner, SameSeedSamePlan) {
   EXPECT_EQ(a.stats.collision_checks, b.stats.collision_checks);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, EachPlanner, ::testing::Values("rrt_connect", "ompl_rrt_connect", "cerrt", "cet", "ceet_b", "ceet_e"));
+INSTANTIATE_TEST_SUITE_P(Registered, EachPlanner,
+                         ::testing::Values("rrt_connect", "ompl_rrt_connect", "cerrt", "cet", "ceet_b", "ceet_e"));
 
 TEST(Planners, RegistryHoldsExactlyTheFinishedPlanners) {
-  EXPECT_EQ(mp::plannerNames(), (std::vector<std::string>{"ceet_b", "ceet_e", "cerrt", "cet", "ompl_rrt_connect", "rrt_connect"}));
+  EXPECT_EQ(mp::plannerNames(),
+            (std::vector<std::string>{"ceet_b", "ceet_e", "cerrt", "cet", "ompl_rrt_connect", "rrt_connect"}));
   EXPECT_EQ(mp::makePlanner("concerrt", {}, 1), nullptr);
 }
 
@@ -94,7 +96,8 @@ TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
   ASSERT_TRUE(r.solved()) << r.error;
   int guarded = 0;
   for (const auto& e : r.policy.edges())
-    guarded += e.action.type == ece::policy::ActionType::kGuardedMove || e.action.type == ece::policy::ActionType::kGuardedSlide;
+    guarded += e.action.type == ece::policy::ActionType::kGuardedMove ||
+               e.action.type == ece::policy::ActionType::kGuardedSlide;
   EXPECT_GE(guarded, 2);
   EXPECT_GE(mp::validatePlan(req, r.policy, 200, 77).success_rate(), 0.95);
 }
@@ -104,7 +107,8 @@ TEST(Planners, CetSolvesTheMazeWithARobustPlan) {
 // 16 cm deepening / 30 cm windows, uniform-orientation steering or the greedy wavefront
 // order (RESULTS.md). Seeds among the fast ones on the 2-core machine (a few seconds).
 TEST(Planners, CeetBReachesIntoTheWamDeepeningAndUmanWindow) {
-  for (const auto& [scene, seed] : {std::pair<std::string, std::uint64_t>{"wam-wall-deepening", 1}, {"uman-windows", 3}}) {
+  for (const auto& [scene, seed] :
+       {std::pair<std::string, std::uint64_t>{"wam-wall-deepening", 1}, {"uman-windows", 3}}) {
     auto req = ece::planning::loadScene(mp::test::scenesDir() + "/" + scene).value().request;
     req.planner = "ceet_b";
     req.seed = seed;
@@ -113,7 +117,8 @@ TEST(Planners, CeetBReachesIntoTheWamDeepeningAndUmanWindow) {
     ASSERT_TRUE(r.solved()) << scene << ": " << r.error;
     int guarded = 0;
     for (const auto& e : r.policy.edges())
-      guarded += e.action.type == ece::policy::ActionType::kGuardedMove || e.action.type == ece::policy::ActionType::kGuardedSlide;
+      guarded += e.action.type == ece::policy::ActionType::kGuardedMove ||
+                 e.action.type == ece::policy::ActionType::kGuardedSlide;
     EXPECT_GE(guarded, 3) << scene;
     EXPECT_EQ(r.policy.nodes().back().contact.contacts.size(), 3u) << scene << ": the corner localizes x, y and z";
     EXPECT_GE(mp::validatePlan(req, r.policy, 100, 91).success_rate(), 0.95) << scene;
@@ -139,7 +144,8 @@ TEST(Planners, CeetRestartsStayDeterministicForASeed) {
     EXPECT_GT(a.stats.restarts, 0) << planner;
     EXPECT_EQ(a.stats.restarts, b.stats.restarts) << planner;
     ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size()) << planner;
-    for (size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+    for (size_t i = 0; i < a.policy.nodes().size(); ++i)
+      EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
     EXPECT_GE(mp::validatePlan(req, a.policy, 100, 5).success_rate(), 0.95) << planner;
     req.params.restart_iterations = 0;
     EXPECT_EQ(mp::planMotion(req).stats.restarts, 0) << planner;
@@ -163,7 +169,8 @@ TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   const auto b = mp::planMotion(req);
   ASSERT_TRUE(a.solved() && b.solved());
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
-  for (size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+  for (size_t i = 0; i < a.policy.nodes().size(); ++i)
+    EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
 }
 
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
@@ -197,7 +204,9 @@ TEST(Planners, WavefrontSpheresLinkStartToGoal) {
 // crossed window A in its corner with 4-5 cm spheres; the hop-count order crosses it with
 // spheres that leave room for the belief.
 TEST(Planners, WavefrontLeavesUmansWindowThroughItsMiddle) {
-  const auto p = ece::planning::makePlanningProblem(ece::planning::loadScene(mp::test::scenesDir() + "/uman-windows").value().request).value();
+  const auto p = ece::planning::makePlanningProblem(
+                     ece::planning::loadScene(mp::test::scenesDir() + "/uman-windows").value().request)
+                     .value();
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     ece::belief::Rng rng(seed);
     const auto seq = mp::computeSpheres(p, rng);
@@ -207,7 +216,8 @@ TEST(Planners, WavefrontLeavesUmansWindowThroughItsMiddle) {
     int behind_wall = 0;
     for (size_t i = 1; i < seq.spheres.size(); ++i) {
       const auto& c = seq.spheres[i].center;
-      if (c.x() > 1.0 && c.x() < 1.15 && c.y() < 0) smallest_in_window_a = std::min(smallest_in_window_a, seq.spheres[i].radius);
+      if (c.x() > 1.0 && c.x() < 1.15 && c.y() < 0)
+        smallest_in_window_a = std::min(smallest_in_window_a, seq.spheres[i].radius);
       behind_wall += c.x() >= 1.15;
     }
     EXPECT_EQ(behind_wall, 0) << "seed " << seed;
@@ -302,7 +312,8 @@ TEST_P(RealArm, PlansAboveATable) {
   // With 5 mm noise they would leave their limits in a good share of the replays, which the
   // acceptance test (on by default) rightly rejects.
   for (int j = 0; j < n; ++j)
-    if (model.upperLimits()[j] - model.lowerLimits()[j] < 0.1) req.params.sigma_init[j] = req.params.sigma_motion[j] = 0.0;
+    if (model.upperLimits()[j] - model.lowerLimits()[j] < 0.1)
+      req.params.sigma_init[j] = req.params.sigma_motion[j] = 0.0;
   const auto r = mp::planMotion(req);
   ASSERT_TRUE(r.solved()) << r.error;
   EXPECT_LE((r.policy.nodes().back().mean - req.q_goal).norm(), req.params.epsilon_goal);

@@ -75,9 +75,11 @@ Eval evaluate(std::uint64_t seed, const Detector& det) {
   const SceneGeometry& g = r.geometry;
   e.normal_err = angleDeg(g.support.normal(), gt.support.normal());
   failIf(e, e.normal_err > 1.0, "support normal error " + std::to_string(e.normal_err));
-  failIf(e, std::abs(g.support.height() - gt.support.height()) > 0.005, "support height " + std::to_string(g.support.height()));
+  failIf(e, std::abs(g.support.height() - gt.support.height()) > 0.005,
+         "support height " + std::to_string(g.support.height()));
   // Walls.
-  failIf(e, g.walls.size() != gt.walls.size(), "walls " + std::to_string(g.walls.size()) + " vs " + std::to_string(gt.walls.size()));
+  failIf(e, g.walls.size() != gt.walls.size(),
+         "walls " + std::to_string(g.walls.size()) + " vs " + std::to_string(gt.walls.size()));
   for (const auto& w : gt.walls) {
     double best = 1e9;
     for (const auto& d : g.walls)
@@ -86,7 +88,8 @@ Eval evaluate(std::uint64_t seed, const Detector& det) {
   }
   failIf(e, !gt.walls.empty() && e.wall_err > 0.005, "wall offset error " + std::to_string(e.wall_err));
   // Corners.
-  failIf(e, g.corners.size() != gt.corners.size(), "corners " + std::to_string(g.corners.size()) + " vs " + std::to_string(gt.corners.size()));
+  failIf(e, g.corners.size() != gt.corners.size(),
+         "corners " + std::to_string(g.corners.size()) + " vs " + std::to_string(gt.corners.size()));
   for (const auto& k : gt.corners) {
     double best = 1e9;
     for (const auto& d : g.corners)
@@ -94,14 +97,16 @@ Eval evaluate(std::uint64_t seed, const Detector& det) {
     e.corner_err = std::max(e.corner_err, best);
   }
   failIf(e, !gt.corners.empty() && e.corner_err > 2.0, "corner angle error " + std::to_string(e.corner_err));
-  failIf(e, g.edges.size() != gt.edges.size(), "edges " + std::to_string(g.edges.size()) + " vs " + std::to_string(gt.edges.size()));
+  failIf(e, g.edges.size() != gt.edges.size(),
+         "edges " + std::to_string(g.edges.size()) + " vs " + std::to_string(gt.edges.size()));
   // Piles / objects.
   const SceneGeometry truth = test::truthGeometry(gt);
   failIf(e, g.clusters.size() != truth.clusters.size(),
          "clusters " + std::to_string(g.clusters.size()) + " vs " + std::to_string(truth.clusters.size()));
   for (const auto& t : truth.clusters) {
     double best = 1e9;
-    for (const auto& d : g.clusters) best = std::min(best, (d.box.X_WB.translation() - t.box.X_WB.translation()).norm());
+    for (const auto& d : g.clusters)
+      best = std::min(best, (d.box.X_WB.translation() - t.box.X_WB.translation()).norm());
     e.pile_err = std::max(e.pile_err, best);
   }
   failIf(e, e.pile_err > 0.01, "pile centre error " + std::to_string(e.pile_err));
@@ -148,9 +153,13 @@ Eval evaluate(std::uint64_t seed, const Detector& det) {
       for (const auto& x : may.edges) may_e.insert({int(x.from), int(x.to)});
       std::ostringstream os;
       for (const auto& p : must_e)
-        if (!eg.count(p)) os << " missing " << expected.nodes[std::size_t(p.first)].id << "->" << expected.nodes[std::size_t(p.second)].id;
+        if (!eg.count(p))
+          os << " missing " << expected.nodes[std::size_t(p.first)].id << "->"
+             << expected.nodes[std::size_t(p.second)].id;
       for (const auto& p : eg)
-        if (!may_e.count(p)) os << " extra " << expected.nodes[std::size_t(p.first)].id << "->" << expected.nodes[std::size_t(p.second)].id;
+        if (!may_e.count(p))
+          os << " extra " << expected.nodes[std::size_t(p.first)].id << "->"
+             << expected.nodes[std::size_t(p.second)].id;
       failIf(e, !os.str().empty(), "graph edges differ:" + os.str());
     }
   }

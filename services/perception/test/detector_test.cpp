@@ -1,5 +1,5 @@
-#include "common/render/depth_camera.hpp"
 #include "services/perception/detector.hpp"
+#include "common/render/depth_camera.hpp"
 #include "services/perception/test/scene_truth.hpp"
 
 #include <gtest/gtest.h>
@@ -197,14 +197,16 @@ TEST(Detector, OutsideCornerOnATable) {
   ASSERT_GE(r.geometry.walls.size(), 2u);
   bool found = false;
   for (const auto& c : r.geometry.corners)
-    if (std::abs(c.angle_deg - 270) < 2 && (c.position.head<2>() - Eigen::Vector2d(-0.01, -0.01)).norm() < 0.03) found = true;
+    if (std::abs(c.angle_deg - 270) < 2 && (c.position.head<2>() - Eigen::Vector2d(-0.01, -0.01)).norm() < 0.03)
+      found = true;
   EXPECT_TRUE(found);
 }
 
 TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
   for (double yaw_deg : {0.0, 25.0, -60.0}) {
     ece::render::Scene s = ece::render::defaultBinScene();
-    const Eigen::Isometry3d X = Eigen::Translation3d(0.04, -0.03, 0.0) * Eigen::AngleAxisd(yaw_deg * 3.14159265358979 / 180, Eigen::Vector3d::UnitZ());
+    const Eigen::Isometry3d X = Eigen::Translation3d(0.04, -0.03, 0.0) *
+                                Eigen::AngleAxisd(yaw_deg * 3.14159265358979 / 180, Eigen::Vector3d::UnitZ());
     s.bins[0].X_WB = X * s.bins[0].X_WB;
     for (auto& o : s.objects) o.X_WO = X * o.X_WO;
     DetectorConfig cfg;
@@ -214,7 +216,9 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
     const SupportSurface& S = r.geometry.support;
     EXPECT_LT((S.X_WS.translation() - s.bins[0].X_WB.translation()).norm(), 0.005) << yaw_deg;
     // The bin is symmetric: its length axis is known up to sign.
-    EXPECT_GT(std::abs(S.X_WS.linear().col(0).dot(s.bins[0].X_WB.linear().col(0))), std::cos(1.0 * 3.14159265358979 / 180)) << yaw_deg;
+    EXPECT_GT(std::abs(S.X_WS.linear().col(0).dot(s.bins[0].X_WB.linear().col(0))),
+              std::cos(1.0 * 3.14159265358979 / 180))
+        << yaw_deg;
     EXPECT_EQ(r.graph->nodes.size(), 10u);
     EXPECT_EQ(count(*r.graph, ece::EcKind::kCorner), 4);
     EXPECT_EQ(count(*r.graph, ece::EcKind::kPile), 1);

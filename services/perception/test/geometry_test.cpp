@@ -16,7 +16,8 @@ TEST(Geometry, MinAreaRectOfRotatedRectangle) {
   const double a = 30 * kPi / 180;
   const Eigen::Vector2d ax(std::cos(a), std::sin(a)), ay(-std::sin(a), std::cos(a));
   for (int i = 0; i <= 20; ++i)
-    for (int j = 0; j <= 10; ++j) pts.push_back(Eigen::Vector2d(1, 2) + ax * (-0.3 + 0.03 * i) + ay * (-0.1 + 0.02 * j));
+    for (int j = 0; j <= 10; ++j)
+      pts.push_back(Eigen::Vector2d(1, 2) + ax * (-0.3 + 0.03 * i) + ay * (-0.1 + 0.02 * j));
   const Rect2d r = minAreaRect(pts);
   EXPECT_NEAR(r.size.x(), 0.6, 1e-9);
   EXPECT_NEAR(r.size.y(), 0.2, 1e-9);
@@ -26,7 +27,8 @@ TEST(Geometry, MinAreaRectOfRotatedRectangle) {
   // the support axes for a round blob, whose minimal rectangles are all about equal.
   EXPECT_NEAR(std::abs(pileRect(pts, Eigen::Vector2d::UnitX()).axis_x.dot(ax)), 1.0, 1e-9);
   std::vector<Eigen::Vector2d> disc;
-  for (int i = 0; i < 64; ++i) disc.emplace_back(0.05 * std::cos(2 * kPi * i / 64 + 0.1), 0.05 * std::sin(2 * kPi * i / 64 + 0.1));
+  for (int i = 0; i < 64; ++i)
+    disc.emplace_back(0.05 * std::cos(2 * kPi * i / 64 + 0.1), 0.05 * std::sin(2 * kPi * i / 64 + 0.1));
   const Rect2d aligned = pileRect(disc, Eigen::Vector2d::UnitX());
   EXPECT_NEAR(aligned.axis_x.x(), 1.0, 1e-12);
   EXPECT_LT(aligned.centre.norm(), 1e-3);

@@ -49,8 +49,8 @@ TEST(DepthImage, FloatMetresFilterAndErrors) {
   EXPECT_FALSE(c.points[0].allFinite());  // 0 = invalid
   EXPECT_NEAR(c.points[1].z(), 0.5, 1e-6);
   EXPECT_FALSE(c.points[2].allFinite());
-  EXPECT_FALSE(c.points[3].allFinite());  // beyond max_m
-  EXPECT_NEAR(c.points[4].x(), 0.0, 1e-6);  // u = 1 = cx
+  EXPECT_FALSE(c.points[3].allFinite());     // beyond max_m
+  EXPECT_NEAR(c.points[4].x(), 0.0, 1e-6);   // u = 1 = cx
   EXPECT_NEAR(c.points[5].x(), 0.01, 1e-6);  // (2 - 1) / 100 * 1 m
   EXPECT_THROW(loadDepthImage("/nonexistent.png", {}), std::runtime_error);
   const std::string txt = std::string(ECE_BINARY_DIR) + "/perception_test_not_an_image.png";

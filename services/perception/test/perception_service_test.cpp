@@ -23,9 +23,9 @@ class PerceptionService : public ::testing::Test {
     static int next_offset = 0;  // a domain of its own per test: no leftovers from the previous one
     const std::string domain = std::to_string(ECE_DOMAIN_BASE + next_offset++);
     setenv("ECE_DOMAIN_ID", domain.c_str(), 1);
-    service_ = std::make_unique<ece::test::ChildProcess>(ECE_SERVICE_BIN, std::vector<std::string>{},
-                                                         std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
-                                                         std::string(ECE_BINARY_DIR) + "/perception_service_test_" + domain + ".log");
+    service_ = std::make_unique<ece::test::ChildProcess>(
+        ECE_SERVICE_BIN, std::vector<std::string>{}, std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
+        std::string(ECE_BINARY_DIR) + "/perception_service_test_" + domain + ".log");
     bus::ParticipantOptions o;
     o.name = "perception-test";
     participant_ = bus::createParticipant(o);

@@ -40,10 +40,10 @@ Scan run(const std::string& file, const Eigen::Vector3d& up_hint, double distanc
   const SupportSurface& S = s.result.geometry.support;
   s.normal_sensor = s.result.X_W_sensor.linear().transpose() * S.normal();
   s.distance_m = std::abs(S.height());  // the world origin is the sensor
-  std::cout << file << ": " << toString(s.result.error) << " normal_sensor " << s.normal_sensor.transpose() << " distance "
-            << s.distance_m << " size " << S.size.transpose() << " walls " << s.count(ece::EcKind::kWall) << " edges "
-            << s.count(ece::EcKind::kEdge) << " objects+piles " << s.count(ece::EcKind::kObject) + s.count(ece::EcKind::kPile)
-            << " time " << s.result.time_ms << " ms\n";
+  std::cout << file << ": " << toString(s.result.error) << " normal_sensor " << s.normal_sensor.transpose()
+            << " distance " << s.distance_m << " size " << S.size.transpose() << " walls "
+            << s.count(ece::EcKind::kWall) << " edges " << s.count(ece::EcKind::kEdge) << " objects+piles "
+            << s.count(ece::EcKind::kObject) + s.count(ece::EcKind::kPile) << " time " << s.result.time_ms << " ms\n";
   return s;
 }
 

@@ -37,7 +37,8 @@ inline SceneGeometry truthGeometry(const ece::render::GroundTruth& gt) {
     c.angle_deg = k.angle_deg;
     c.wall_a = k.wall_a;
     c.wall_b = k.wall_b;
-    c.bisector = (gt.walls[std::size_t(k.wall_a)].inward_normal + gt.walls[std::size_t(k.wall_b)].inward_normal).normalized();
+    c.bisector =
+        (gt.walls[std::size_t(k.wall_a)].inward_normal + gt.walls[std::size_t(k.wall_b)].inward_normal).normalized();
     g.corners.push_back(c);
   }
   for (const auto& e : gt.edges) g.edges.push_back({e.p0, e.p1, e.outward});

@@ -24,7 +24,7 @@ namespace {
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                                                   [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+                                                 [](char a, char b) { return std::tolower(a) == std::tolower(b); });
 }
 
 // Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
@@ -35,7 +35,10 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
   cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
   float zmin = 1e9f, zmax = -1e9f;
   for (const auto& p : cloud.points)
-    if (p.allFinite()) { zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z()); }
+    if (p.allFinite()) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
+    }
   const auto& g = r.geometry;
   const Eigen::Isometry3d S_inv = g.support.X_WS.inverse();
   for (std::uint32_t v = 0; v < cloud.height; ++v)
@@ -53,13 +56,15 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
       for (const auto& w : g.walls) {
         const Eigen::Vector3d along = (w.p1 - w.p0).normalized();
         const double t = along.dot(q - w.p0);
-        if (std::abs(w.inward_normal.dot(q) - w.offset) < 2 * cfg.plane_distance_m && t >= 0 && t <= w.length() && q.z() <= w.top_z + 0.01)
+        if (std::abs(w.inward_normal.dot(q) - w.offset) < 2 * cfg.plane_distance_m && t >= 0 && t <= w.length() &&
+            q.z() <= w.top_z + 0.01)
           c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
       }
       for (const auto& e : g.edges) {
         const Eigen::Vector3d along = (e.p1 - e.p0).normalized();
         const Eigen::Vector3d d = q - e.p0;
-        if (std::abs(d.dot(e.outward)) < 0.015 && d.dot(along) >= 0 && d.dot(along) <= (e.p1 - e.p0).norm() && std::abs(s.z()) < 0.02)
+        if (std::abs(d.dot(e.outward)) < 0.015 && d.dot(along) >= 0 && d.dot(along) <= (e.p1 - e.p0).norm() &&
+            std::abs(s.z()) < 0.02)
           c = cv::Vec3b(0, 230, 230);
       }
       for (const auto& k : g.clusters) {
@@ -90,13 +95,16 @@ int main(int argc, char** argv) {
   app.add_option("--object-type", object_type, "Table 6.1 type of the order (" + ece::objectTypeNames() + ")");
   app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)");
   std::vector<double> up_hint;
-  app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")->expected(3);
+  app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")
+      ->expected(3);
   CLI11_PARSE(app, argc, argv);
   try {
     ece::perception::DetectorConfig cfg =
         config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
-    ece::PointCloud cloud = endsWith(input, ".pcd") ? ece::perception::loadPcd(input) : ece::perception::loadDepthImage(input, K);
-    if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id)) cfg.gravity = ece::perception::DetectorConfig::Gravity::kScene;
+    ece::PointCloud cloud =
+        endsWith(input, ".pcd") ? ece::perception::loadPcd(input) : ece::perception::loadDepthImage(input, K);
+    if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id))
+      cfg.gravity = ece::perception::DetectorConfig::Gravity::kScene;
     if (up_hint.size() == 3) cfg.up_hint = Eigen::Vector3d(up_hint[0], up_hint[1], up_hint[2]);
     const ece::perception::Detector det(cfg);
     ece::perception::DetectOptions opt;
@@ -114,8 +122,8 @@ int main(int argc, char** argv) {
       std::cout << out.dump(2) << "\n";
     } else {
       std::cout << input << ": " << (r.ok() ? "ok" : ece::perception::toString(r.error)) << ", "
-                << (r.graph ? r.graph->nodes.size() : 0) << " nodes, " << (r.graph ? r.graph->edges.size() : 0) << " edges, "
-                << r.time_ms << " ms" << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
+                << (r.graph ? r.graph->nodes.size() : 0) << " nodes, " << (r.graph ? r.graph->edges.size() : 0)
+                << " edges, " << r.time_ms << " ms" << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
     }
     if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
     return r.ok() ? 0 : 2;

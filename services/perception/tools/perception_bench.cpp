@@ -45,8 +45,10 @@ int main(int argc, char** argv) {
   app.add_flag("--baseline", baseline, "also time plain PCL RANSAC on the same cloud");
   CLI11_PARSE(app, argc, argv);
   try {
-    const ece::render::Scene scene = scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
-    ece::perception::DetectorConfig cfg = config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
+    const ece::render::Scene scene =
+        scene_file.empty() ? ece::render::defaultBinScene() : ece::render::loadSceneFile(scene_file).value();
+    ece::perception::DetectorConfig cfg =
+        config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
     if (known_bin) {
       cfg.known_bin.enabled = true;
       if (!scene.bins.empty()) {  // the installation's bin: geometry from the scene
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
       if (baseline) {
         const int planes = r.graph ? int(1 + r.geometry.walls.size()) : 5;
         const double b0 = threadCpuMs();
-        const auto b = ece::perception::runRansacBaseline(cloud, planes, det.config().plane_distance_m, det.config().ransac_iterations);
+        const auto b = ece::perception::runRansacBaseline(cloud, planes, det.config().plane_distance_m,
+                                                          det.config().ransac_iterations);
         j["baseline_cpu_ms"] = threadCpuMs() - b0;
         tbc.push_back(threadCpuMs() - b0);
         j["baseline_time_ms"] = b.time_ms;
@@ -90,7 +93,11 @@ int main(int argc, char** argv) {
       }
       std::cout << j.dump() << "\n";
     }
-    nlohmann::json s{{"summary", true}, {"runs", runs}, {"mode", known_bin ? "known_bin" : "general"}, {"median_time_ms", median(t)}, {"median_cpu_ms", median(tc)}};
+    nlohmann::json s{{"summary", true},
+                     {"runs", runs},
+                     {"mode", known_bin ? "known_bin" : "general"},
+                     {"median_time_ms", median(t)},
+                     {"median_cpu_ms", median(tc)}};
     if (baseline) {
       s["median_baseline_time_ms"] = median(tb);
       s["median_baseline_cpu_ms"] = median(tbc);
