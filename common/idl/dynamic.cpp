@@ -1,13 +1,13 @@
 #include "common/idl/dynamic.hpp"
 
+#include "common/core/file.hpp"
+
 #include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 namespace ece::idl {
 
@@ -340,11 +340,9 @@ void TypeRegistry::parseFile(const std::string& path, const std::string& include
   const std::string canon = std::filesystem::weakly_canonical(path).string();
   if (parsed_files_.count(canon)) return;
   parsed_files_.insert(canon);
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open IDL file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  parseText(ss.str(), canon, include_dir);
+  const auto text = readFile(path);
+  if (!text) throw Error("cannot open IDL file '" + path + "': " + text.error());
+  parseText(*text, canon, include_dir);
 }
 
 void TypeRegistry::parseText(const std::string& text, const std::string& filename, const std::string& include_dir) {
@@ -376,10 +374,8 @@ std::vector<std::string> TypeRegistry::structNames() const {
 std::string TypeRegistry::sourceOf(const std::string& scoped_name) const {
   auto it = type_file_.find(scoped_name);
   if (it == type_file_.end()) return "";
-  std::ifstream in(it->second);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const auto text = readFile(it->second);
+  return text ? *text : "";
 }
 
 // ============================== CDR =======================================================
