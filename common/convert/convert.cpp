@@ -1,5 +1,7 @@
 #include "common/convert/convert.hpp"
 
+#include "common/core/format.hpp"
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -15,13 +17,6 @@ std::string numberProblem(double v) {
   if (std::isnan(v)) return "is NaN";
   if (!std::isfinite(v)) return v > 0 ? "is not finite (inf)" : "is not finite (-inf)";
   return {};
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
 }
 
 template <class T>
@@ -99,7 +94,7 @@ Result<Eigen::Quaterniond> fromMsg(const ece::msg::Quaternion& msg, const std::s
   Eigen::Quaterniond q(msg.w(), msg.x(), msg.y(), msg.z());  // Eigen's constructor takes w first
   const double norm = q.norm();
   if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
-    return fail<Eigen::Quaterniond>(field + " is not a unit quaternion (norm " + fmt(norm) + ")");
+    return fail<Eigen::Quaterniond>(field + " is not a unit quaternion (norm " + formatNumber(norm) + ")");
   }
   q.normalize();
   return Result<Eigen::Quaterniond>::ok(q);
@@ -138,7 +133,8 @@ Result<ece::OrientedBox> fromMsg(const ece::msg::OrientedBox& msg, const std::st
   const char* axes[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
     if ((*h)[i] < 0.0) {
-      return fail<ece::OrientedBox>(field + ".half_extents." + axes[i] + " = " + fmt((*h)[i]) + " is negative");
+      return fail<ece::OrientedBox>(field + ".half_extents." + axes[i] + " = " + formatNumber((*h)[i]) +
+                                    " is negative");
     }
   }
   ece::OrientedBox b;

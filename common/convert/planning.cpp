@@ -1,6 +1,7 @@
 #include "common/convert/planning.hpp"
 
 #include "common/core/file.hpp"
+#include "common/core/format.hpp"
 #include "common/planning/scene.hpp"
 
 #include <algorithm>
@@ -22,13 +23,6 @@ Result<T> fail(std::string why) {
 }
 
 std::string indexed(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 // "is NaN" / "is not finite (inf)" for a bad number, "" for a good one.
 std::string numberProblem(double v) {
@@ -124,7 +118,7 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
       const planning::ParamField* pf = planning::findParamField(has_index ? base : name);
       if (pf && pf->kind == Kind::kJointVector) {
         if (has_index != (pass == 1)) continue;
-        if (v < 0) return f + ".value = " + fmt(v) + " (" + name + ") must be >= 0";
+        if (v < 0) return f + ".value = " + formatNumber(v) + " (" + name + ") must be >= 0";
         Eigen::VectorXd& sigma = params.*(pf->vector);
         if (!has_index) {
           sigma = Eigen::VectorXd::Constant(st.dof, v);
@@ -158,7 +152,7 @@ std::string applyParameters(const std::vector<ece::msg::Parameter>& list, ParamS
       if (!pf || has_index) {
         return f + ".name '" + name + "' is not a known parameter (known: " + joinNames(planParameterNames()) + ")";
       }
-      if (auto e = pf->problem(v); !e.empty()) return f + ".value = " + fmt(v) + " (" + name + ") " + e;
+      if (auto e = pf->problem(v); !e.empty()) return f + ".value = " + formatNumber(v) + " (" + name + ") " + e;
       pf->set(params, v);
     }
   }
@@ -237,9 +231,10 @@ Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const rob
     if (!n) return R::fail(n.error());
     c.normal_W = env.surfaceNormal(c.surface);
     if ((*n - c.normal_W).norm() > 1e-3) {
-      return R::fail(f + ".normal (" + fmt((*n)[0]) + ", " + fmt((*n)[1]) + ", " + fmt((*n)[2]) +
-                     ") is not the outward normal of '" + mc.surface() + "' (" + fmt(c.normal_W[0]) + ", " +
-                     fmt(c.normal_W[1]) + ", " + fmt(c.normal_W[2]) + ")");
+      return R::fail(f + ".normal (" + formatNumber((*n)[0]) + ", " + formatNumber((*n)[1]) + ", " +
+                     formatNumber((*n)[2]) + ") is not the outward normal of '" + mc.surface() + "' (" +
+                     formatNumber(c.normal_W[0]) + ", " + formatNumber(c.normal_W[1]) + ", " +
+                     formatNumber(c.normal_W[2]) + ")");
     }
     for (const robot::Contact& prev : out.contacts) {
       if (prev.link == c.link && prev.surface == c.surface) {
@@ -305,7 +300,7 @@ Result<BeliefParts> beliefParts(const ece::msg::Belief& msg, const robot::RobotM
     b.covariance(static_cast<Eigen::Index>(i) / dof, static_cast<Eigen::Index>(i) % dof) = msg.covariance()[i];
   }
   if (auto p = numberProblem(msg.sqrt_trace()); !p.empty()) return R::fail(field + ".sqrt_trace " + p);
-  if (msg.sqrt_trace() < 0) return R::fail(field + ".sqrt_trace = " + fmt(msg.sqrt_trace()) + " is negative");
+  if (msg.sqrt_trace() < 0) return R::fail(field + ".sqrt_trace = " + formatNumber(msg.sqrt_trace()) + " is negative");
   b.sqrt_trace = msg.sqrt_trace();
   auto contact = fromMsg(msg.contact_state(), model, env, field + ".contact_state");
   if (!contact) return R::fail(contact.error());
@@ -437,7 +432,7 @@ Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotMo
     if (!observation) return R::fail(observation.error());
     e.observation = std::move(*observation);
     if (!(me.probability() >= 0.0 && me.probability() <= 1.0)) {
-      return R::fail(f + ".probability = " + fmt(me.probability()) + " is not in [0, 1]");
+      return R::fail(f + ".probability = " + formatNumber(me.probability()) + " is not in [0, 1]");
     }
     e.probability = me.probability();
     int& first = first_edge_from[static_cast<std::size_t>(e.from)];
@@ -585,9 +580,10 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
     return R::fail("particles = " + std::to_string(msg.particles()) + " is too large");
   }
   if (auto p = numberProblem(msg.sigma_init()); !p.empty()) return R::fail("sigma_init " + p);
-  if (msg.sigma_init() < 0) return R::fail("sigma_init = " + fmt(msg.sigma_init()) + " must be >= 0");
+  if (msg.sigma_init() < 0) return R::fail("sigma_init = " + formatNumber(msg.sigma_init()) + " must be >= 0");
   if (auto p = numberProblem(msg.goal_tolerance()); !p.empty()) return R::fail("goal_tolerance " + p);
-  if (msg.goal_tolerance() < 0) return R::fail("goal_tolerance = " + fmt(msg.goal_tolerance()) + " must be >= 0");
+  if (msg.goal_tolerance() < 0)
+    return R::fail("goal_tolerance = " + formatNumber(msg.goal_tolerance()) + " must be >= 0");
   const bool has_scene = !msg.scene().empty();
   if (!has_scene && msg.robot_urdf().empty()) return R::fail("robot_urdf is empty and no scene is named");
   if (has_scene && !msg.surfaces().empty()) {
@@ -678,7 +674,7 @@ ece::msg::PlanResult toMsg(const planning::PlanResult& result, const planning::P
     case planning::PlanResult::Status::kBadRequest: m = failedPlanResultMsg("invalid request: " + result.error); break;
     case planning::PlanResult::Status::kNotSolved:
       m = failedPlanResultMsg("no solution: " + (result.error.empty() ? std::string("planner gave up") : result.error) +
-                              " (" + request.planner + ", " + fmt(result.time_s) + " s)");
+                              " (" + request.planner + ", " + formatNumber(result.time_s) + " s)");
       break;
   }
   m.planning_time(result.time_s);

@@ -1,21 +1,15 @@
 #include "common/planning/params.hpp"
 
+#include "common/core/format.hpp"
+
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace ece::planning {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 using P = PlannerParams;
 using K = ParamField::Kind;
@@ -163,8 +157,8 @@ std::string ParamField::bounds() const {
     for (const std::string& c : choices) out += (out.empty() ? "" : " or ") + c;
     return out;
   }
-  if (max == kInf) return (min_exclusive ? "> " : ">= ") + fmt(min);
-  return (min_exclusive ? "(" : "[") + fmt(min) + ", " + fmt(max) + "]";
+  if (max == kInf) return (min_exclusive ? "> " : ">= ") + formatNumber(min);
+  return (min_exclusive ? "(" : "[") + formatNumber(min) + ", " + formatNumber(max) + "]";
 }
 
 std::string ParamField::problem(double v) const {
@@ -188,7 +182,7 @@ std::string ParamField::problem(double v) const {
 std::string ParamField::format(double v) const {
   if (kind == Kind::kChoice) return choices.at(static_cast<std::size_t>(v));
   if (kind == Kind::kInteger) return std::to_string(static_cast<long>(v));
-  return fmt(v);
+  return formatNumber(v);
 }
 
 Status validate(const PlannerParams& params, int dof) {
@@ -201,13 +195,14 @@ Status validate(const PlannerParams& params, int dof) {
       }
       for (Eigen::Index i = 0; i < v.size(); ++i) {
         if (!std::isfinite(v[i]) || v[i] < 0) {
-          return Status::fail(f.name + "[" + std::to_string(i) + "] = " + fmt(v[i]) + " must be finite and >= 0");
+          return Status::fail(f.name + "[" + std::to_string(i) + "] = " + formatNumber(v[i]) +
+                              " must be finite and >= 0");
         }
       }
       continue;
     }
     const double v = f.get(params);
-    if (auto p = f.problem(v); !p.empty()) return Status::fail(f.name + " = " + fmt(v) + " " + p);
+    if (auto p = f.problem(v); !p.empty()) return Status::fail(f.name + " = " + formatNumber(v) + " " + p);
   }
   return Status::ok();
 }

@@ -1,18 +1,12 @@
 #include "common/planning/request.hpp"
 
+#include "common/core/format.hpp"
+
 #include <cmath>
-#include <sstream>
 
 namespace ece::planning {
 
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 Status checkConfiguration(const std::string& field, const Eigen::VectorXd& q, const robot::RobotModel& model) {
   const int dof = model.dof();
@@ -29,8 +23,8 @@ Status checkConfiguration(const std::string& field, const Eigen::VectorXd& q, co
     if (model.isContinuous(static_cast<int>(i))) continue;
     const double lo = model.lowerLimits()[i], hi = model.upperLimits()[i];
     if (q[i] < lo - 1e-9 || q[i] > hi + 1e-9) {
-      return Status::fail(f + " = " + fmt(q[i]) + " is outside the joint limits [" + fmt(lo) + ", " + fmt(hi) +
-                          "] of joint '" + names[static_cast<std::size_t>(i)] + "'");
+      return Status::fail(f + " = " + formatNumber(q[i]) + " is outside the joint limits [" + formatNumber(lo) + ", " +
+                          formatNumber(hi) + "] of joint '" + names[static_cast<std::size_t>(i)] + "'");
     }
   }
   return Status::ok();
@@ -41,10 +35,10 @@ Status checkConfiguration(const std::string& field, const Eigen::VectorXd& q, co
 Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
   using R = Result<PlanningProblem>;
   if (std::isnan(req.time_limit_s) || !(req.time_limit_s > 0)) {
-    return R::fail("time_limit_s = " + fmt(req.time_limit_s) + " must be positive");
+    return R::fail("time_limit_s = " + formatNumber(req.time_limit_s) + " must be positive");
   }
   // The planner's deadline is a clock duration: keep it far from overflow.
-  if (req.time_limit_s > 1e6) return R::fail("time_limit_s = " + fmt(req.time_limit_s) + " exceeds 1e6 s");
+  if (req.time_limit_s > 1e6) return R::fail("time_limit_s = " + formatNumber(req.time_limit_s) + " exceeds 1e6 s");
 
   std::shared_ptr<const robot::RobotModel> model = req.robot;
   if (!model) {
