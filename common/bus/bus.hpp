@@ -72,6 +72,8 @@ class Publisher {
     const std::size_t n = serializeInto(msg, scratch_);
     return writer_->write(scratch_.data(), n);
   }
+  // Bytes from toCdr<T>() (a message serialized once and sent several times).
+  bool publishSerialized(const std::vector<std::uint8_t>& cdr) { return writer_->write(cdr.data(), cdr.size()); }
   std::size_t matchedSubscribers() const { return writer_->matchedReaders(); }
   bool waitForSubscribers(std::size_t n, std::chrono::milliseconds timeout) const {
     return waitUntil([&] { return writer_->matchedReaders() >= n; }, timeout);
@@ -256,6 +258,22 @@ class Client {
   Subscriber<Rep> replies_;
 };
 
+// Limits of a Server's memory: what one reply and the cache of answered requests may hold.
+struct ServerOptions {
+  // A serialized reply larger than this is replaced by a failure reply naming the sizes
+  // (a reply is kept in the writer's keep-all history until every reader acknowledged it).
+  std::size_t max_reply_bytes = std::size_t{64} << 20;
+  // Replies kept to answer resends: at most this many, and at most this many bytes (the
+  // newest reply is always kept, so a resend of it never runs the handler twice).
+  std::size_t cache_entries = 64;
+  std::size_t cache_bytes = std::size_t{64} << 20;
+  // A resend repeats the cached reply at most this often per request, and at most
+  // max_repeats times: a client resending a large reply faster than it drains must not
+  // stack copies of it in the writer's history.
+  std::chrono::milliseconds repeat_interval{500};
+  int max_repeats = 8;
+};
+
 // Serves requests one at a time on its own thread (handlers may take seconds, e.g. planning,
 // and must not block the vendor's listener thread).
 template <class Req, class Rep>
@@ -267,8 +285,9 @@ class Server {
   // on_error hears about requests that do not decode (they get no reply: there is no
   // request id to answer to).
   Server(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic, Handler handler,
-         ErrorCallback on_error = {})
+         ErrorCallback on_error = {}, ServerOptions options = {})
       : handler_(std::move(handler)),
+        options_(options),
         replies_(participant, reply_topic),
         requests_(participant, request_topic, {}, std::move(on_error)) {
     worker_ = std::thread([this] { run(); });
@@ -278,63 +297,106 @@ class Server {
     worker_.join();
   }
   std::uint64_t served() const { return served_.load(); }
+  // Replies sent again for resends (not counting the first answer).
+  std::uint64_t repeated() const { return repeated_.load(); }
+  std::size_t cachedBytes() const { return cached_bytes_.load(); }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  using Key = std::pair<std::string, std::uint64_t>;
+  struct Answer {
+    std::shared_ptr<const std::vector<std::uint8_t>> cdr;  // one copy, shared by every repeat
+    Clock::time_point sent;
+    int repeats = 0;
+  };
+
   void run() {
     while (!stop_) {
       auto req = requests_.takeFor(std::chrono::milliseconds(50));
       if (!req) continue;
       const Key key{req->request().client_id(), req->request().sequence_number()};
       if (auto it = answered_.find(key); it != answered_.end()) {
-        send(it->second);  // a client resend: our reply may have been lost, repeat it
+        repeat(it->second);  // a client resend: our reply may have been lost
         continue;
       }
-      Rep rep;
-      try {
-        rep = handler_(*req);
-      } catch (const std::exception& e) {
-        rep = Rep();
-        if constexpr (requires {
-                        rep.error(std::string());
-                        rep.success(false);
-                      }) {
-          rep.success(false);
-          rep.error(std::string("internal error: ") + e.what());
-        }
-      }
-      rep.request(req->request());
-      rep.header().stamp(timeNow());
-      send(rep);
+      Answer answer;
+      answer.cdr = std::make_shared<const std::vector<std::uint8_t>>(serializeReply(*req));
+      send(*answer.cdr);
+      answer.sent = Clock::now();
       ++served_;
-      remember(key, std::move(rep));
+      remember(key, std::move(answer));
     }
   }
-  void send(const Rep& rep) {
+
+  std::vector<std::uint8_t> serializeReply(const Req& req) {
+    Rep rep;
+    try {
+      rep = handler_(req);
+    } catch (const std::exception& e) {
+      rep = failure(std::string("internal error: ") + e.what());
+    }
+    rep.request(req.request());
+    rep.header().stamp(timeNow());
+    std::vector<std::uint8_t> cdr = toCdr(rep);
+    if (cdr.size() > options_.max_reply_bytes) {
+      Rep small = failure("reply of " + std::to_string(cdr.size()) +
+                          " bytes exceeds the server's max_reply_bytes = " + std::to_string(options_.max_reply_bytes));
+      small.request(req.request());
+      small.header().stamp(timeNow());
+      cdr = toCdr(small);
+    }
+    return cdr;
+  }
+  static Rep failure(const std::string& why) {
+    Rep rep;
+    if constexpr (requires {
+                    rep.error(std::string());
+                    rep.success(false);
+                  }) {
+      rep.success(false);
+      rep.error(why);
+    }
+    return rep;
+  }
+
+  void repeat(Answer& answer) {
+    const auto now = Clock::now();
+    if (answer.repeats >= options_.max_repeats || now - answer.sent < options_.repeat_interval) return;
+    send(*answer.cdr);
+    answer.sent = now;
+    ++answer.repeats;
+    ++repeated_;
+  }
+  void send(const std::vector<std::uint8_t>& cdr) {
     // The client waited until it saw our reply writer, but our writer may not have seen
     // its reader yet, and a volatile reply sent now would be lost. Every client has one
     // request writer and one reply reader, so wait (bounded) until we match at least as
     // many reply readers as request writers.
     waitUntil([&] { return replies_.matchedSubscribers() >= requests_.matchedPublishers(); },
               std::chrono::milliseconds(1000));
-    replies_.publish(rep);
+    replies_.publishSerialized(cdr);
   }
-  // The last kRemembered replies answer resends without running the handler twice.
-  using Key = std::pair<std::string, std::uint64_t>;
-  static constexpr std::size_t kRemembered = 64;
-  void remember(const Key& key, Rep&& rep) {
-    answered_.emplace(key, std::move(rep));
+  void remember(const Key& key, Answer&& answer) {
+    cached_bytes_ += answer.cdr->size();
+    answered_.emplace(key, std::move(answer));
     order_.push_back(key);
-    if (order_.size() > kRemembered) {
-      answered_.erase(order_.front());
+    while (order_.size() > 1 &&
+           (order_.size() > options_.cache_entries || cached_bytes_.load() > options_.cache_bytes)) {
+      auto it = answered_.find(order_.front());
+      cached_bytes_ -= it->second.cdr->size();
+      answered_.erase(it);
       order_.pop_front();
     }
   }
   Handler handler_;
+  ServerOptions options_;
   Publisher<Rep> replies_;
   Subscriber<Req> requests_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0};
-  std::map<Key, Rep> answered_;  // worker thread only
+  std::atomic<std::uint64_t> repeated_{0};
+  std::atomic<std::size_t> cached_bytes_{0};
+  std::map<Key, Answer> answered_;  // worker thread only
   std::deque<Key> order_;
   std::thread worker_;
 };

@@ -36,21 +36,17 @@ class ContextImpl final : public Context {
   const std::string& instance() const override { return instance_; }
 
   void reportHealth(HealthLevel level, const std::string& source, const std::string& message) override {
-    const auto lvl = level == HealthLevel::kError  ? spdlog::level::err
-                     : level == HealthLevel::kWarn ? spdlog::level::warn
-                                                   : spdlog::level::info;
-    log_->log(lvl, "health source={} message=\"{}\"", source, message);
-    ece::msg::Health h;
-    h.header().stamp(bus::timeNow());
-    h.process(process_);
-    h.instance(instance_);
-    h.level(level == HealthLevel::kError  ? ece::msg::HEALTH_ERROR
-            : level == HealthLevel::kWarn ? ece::msg::HEALTH_WARN
-                                          : ece::msg::HEALTH_OK);
-    h.source(source);
-    h.message(message);
     std::lock_guard lock(health_mutex_);
-    health_.publish(h);
+    if (throttle_.admit({level, source, message}, HealthThrottle::Clock::now())) {
+      publishHealth({level, source, message});
+    } else {
+      log_->debug("health source={} message=\"{}\" (rate-limited)", source, message);
+    }
+  }
+  // Summaries of rate-limited sources whose window ended (all of them at shutdown).
+  void flushHealth(HealthThrottle::Clock::time_point now) {
+    std::lock_guard lock(health_mutex_);
+    for (const HealthReport& r : throttle_.due(now)) publishHealth(r);
   }
 
   void waitForShutdown() override {
@@ -70,10 +66,14 @@ class ContextImpl final : public Context {
     cv_.notify_all();
   }
 
+  // 1 Hz heartbeat; health summaries are flushed every 100 ms.
   void heartbeatLoop() {
     const auto start = std::chrono::steady_clock::now();
     std::uint64_t seq = 0;
+    int tick = 0;
     do {
+      flushHealth(HealthThrottle::Clock::now());
+      if (tick++ % 10 != 0) continue;
       ece::msg::Heartbeat hb;
       hb.header().stamp(bus::timeNow());
       hb.process(process_);
@@ -82,10 +82,29 @@ class ContextImpl final : public Context {
       hb.sequence_number(++seq);
       hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       heartbeat_.publish(hb);
-    } while (!waitForShutdownFor(std::chrono::seconds(1)));
+    } while (!waitForShutdownFor(std::chrono::milliseconds(100)));
+    flushHealth(HealthThrottle::Clock::time_point::max());
   }
 
  private:
+  // Caller holds health_mutex_.
+  void publishHealth(const HealthReport& r) {
+    const auto lvl = r.level == HealthLevel::kError  ? spdlog::level::err
+                     : r.level == HealthLevel::kWarn ? spdlog::level::warn
+                                                     : spdlog::level::info;
+    log_->log(lvl, "health source={} message=\"{}\"", r.source, r.message);
+    ece::msg::Health h;
+    h.header().stamp(bus::timeNow());
+    h.process(process_);
+    h.instance(instance_);
+    h.level(r.level == HealthLevel::kError  ? ece::msg::HEALTH_ERROR
+            : r.level == HealthLevel::kWarn ? ece::msg::HEALTH_WARN
+                                            : ece::msg::HEALTH_OK);
+    h.source(r.source);
+    h.message(r.message);
+    health_.publish(h);
+  }
+
   std::string process_;
   std::string instance_;
   Config config_;
@@ -93,6 +112,7 @@ class ContextImpl final : public Context {
   std::shared_ptr<spdlog::logger> log_;
   bus::Publisher<ece::msg::Heartbeat> heartbeat_;
   std::mutex health_mutex_;
+  HealthThrottle throttle_;
   bus::Publisher<ece::msg::Health> health_;
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -18,6 +18,7 @@
 
 #include "common/bus/participant.hpp"
 #include "common/service/config.hpp"
+#include "common/service/health_throttle.hpp"
 
 #include <spdlog/logger.h>
 
@@ -33,8 +34,6 @@ class App;
 
 namespace ece::service {
 
-enum class HealthLevel { kOk, kWarn, kError };
-
 class Context {
  public:
   virtual ~Context() = default;
@@ -44,6 +43,7 @@ class Context {
   virtual const std::string& process() const = 0;
   virtual const std::string& instance() const = 0;
   // Logs and publishes on ece/health. `source` names the part ("input:ece/points", "config").
+  // Rate-limited per source (HealthThrottle: 5 per second, then one summary per second).
   virtual void reportHealth(HealthLevel level, const std::string& source, const std::string& message) = 0;
   void reportError(const std::string& source, const std::string& message) {
     reportHealth(HealthLevel::kError, source, message);

@@ -75,16 +75,21 @@ int main(int argc, char** argv) {
     auto on_cloud = [&latest](const char* topic) {
       return [&latest, topic](ece::msg::PointCloud&& c) { latest.put({topic, std::move(c), std::nullopt}); };
     };
-    auto on_bad = [&ctx](const std::string& why) { ctx.reportError("input", why); };
-    ece::bus::Subscriber<ece::msg::PointCloud> points(bus, ece::bus::topics::kPoints, on_cloud("ece/points"), on_bad);
+    // Samples that do not decode: the source names the topic, as for every other rejection.
+    auto on_bad = [&ctx](const ece::bus::TopicSpec& topic) {
+      return
+          [&ctx, source = "input:" + std::string(topic.name)](const std::string& why) { ctx.reportError(source, why); };
+    };
+    ece::bus::Subscriber<ece::msg::PointCloud> points(bus, ece::bus::topics::kPoints, on_cloud("ece/points"),
+                                                      on_bad(ece::bus::topics::kPoints));
     ece::bus::Subscriber<ece::msg::PointCloud> ros_points(bus, ece::bus::topics::kRosPoints, on_cloud("rt/points"),
-                                                          on_bad);
+                                                          on_bad(ece::bus::topics::kRosPoints));
     ece::bus::Subscriber<ece::msg::DepthImage> depth(
         bus, ece::bus::topics::kDepth,
         [&latest](ece::msg::DepthImage&& d) {
           latest.put({"ece/depth", std::nullopt, std::move(d)});
         },
-        on_bad);
+        on_bad(ece::bus::topics::kDepth));
 
     std::uint64_t published = 0;
     while (!ctx.shutdownRequested()) {

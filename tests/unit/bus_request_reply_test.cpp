@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -99,6 +100,106 @@ TEST(BusRequestReply, NoServerIsATimeoutThatNamesTheCause) {
   EXPECT_NE(err.find("no reply"), std::string::npos) << err;
   EXPECT_GE(waited, 690ms);
   EXPECT_LT(waited, 1500ms);
+}
+
+// Resident set size of this process in bytes (0 when /proc is unreadable).
+std::size_t rssBytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+TEST(BusRequestReply, ResendsOfALargeReplyRepeatOneCopyAtALimitedRate) {
+  constexpr std::size_t kReplyBytes = 16u << 20;
+  auto ps = participant("server");
+  auto pc = participant("client");
+  std::atomic<int> runs{0};
+  PlanServer server(*ps, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply,
+                    [&](const ece::msg::PlanRequest&) {
+                      ++runs;
+                      ece::msg::PlanResult r;
+                      r.error(std::string(kReplyBytes, 'x'));
+                      return r;
+                    });
+  // A raw client: the same request id sent 40 times, as a client that never sees its reply
+  // would resend it.
+  ece::bus::Publisher<ece::msg::PlanRequest> requests(*pc, ece::bus::topics::kPlanRequest);
+  std::atomic<int> replies{0};
+  ece::bus::Subscriber<ece::msg::PlanResult> reply_reader(*pc, ece::bus::topics::kPlanReply,
+                                                          [&](ece::msg::PlanResult&&) { ++replies; });
+  ASSERT_TRUE(requests.waitForSubscribers(1, 5s));
+  ASSERT_TRUE(reply_reader.waitForPublishers(1, 5s));
+  ece::msg::PlanRequest req;
+  req.request().client_id("resender");
+  req.request().sequence_number(1);
+  const std::size_t rss_before = rssBytes();
+  for (int i = 0; i < 40; ++i) {
+    requests.publish(req);
+    std::this_thread::sleep_for(25ms);  // 1 s of resends
+  }
+  ASSERT_TRUE(ece::bus::waitUntil([&] { return replies.load() >= 1; }, 10s));
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(runs.load(), 1);
+  // One answer plus at most one repeat per 500 ms of resends, not one per resend.
+  EXPECT_LE(server.repeated(), 3u);
+  EXPECT_LE(replies.load(), 4);
+  // The cache holds the reply once.
+  EXPECT_LT(server.cachedBytes(), kReplyBytes + 4096);
+  // Unbounded repeats would queue 40 copies (640 MB) in the writer's keep-all history.
+  const std::size_t rss_after = rssBytes();
+  EXPECT_LT(rss_after, rss_before + (std::size_t{320} << 20)) << "RSS " << rss_before << " -> " << rss_after;
+}
+
+TEST(BusRequestReply, AReplyAboveMaxReplyBytesBecomesAFailureNamingTheLimit) {
+  auto ps = participant("server");
+  auto pc = participant("client");
+  ece::bus::ServerOptions options;
+  options.max_reply_bytes = 1u << 20;
+  PlanServer server(
+      *ps, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply,
+      [](const ece::msg::PlanRequest&) {
+        ece::msg::PlanResult r;
+        r.success(true);
+        r.error(std::string(2u << 20, 'x'));
+        return r;
+      },
+      {}, options);
+  PlanClient client(*pc, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply, "big");
+  ASSERT_TRUE(client.waitForServer(5s));
+  std::string err;
+  auto rep = client.call(ece::msg::PlanRequest(), 10s, &err);
+  ASSERT_TRUE(rep) << err;
+  EXPECT_FALSE(rep->success());
+  EXPECT_NE(rep->error().find("exceeds the server's max_reply_bytes = 1048576"), std::string::npos) << rep->error();
+  EXPECT_EQ(rep->request().client_id(), client.id());
+}
+
+TEST(BusRequestReply, TheReplyCacheIsBoundedByBytes) {
+  auto ps = participant("server");
+  auto pc = participant("client");
+  ece::bus::ServerOptions options;
+  options.cache_bytes = 3u << 20;
+  std::atomic<int> runs{0};
+  PlanServer server(
+      *ps, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply,
+      [&](const ece::msg::PlanRequest&) {
+        ++runs;
+        ece::msg::PlanResult r;
+        r.error(std::string(1u << 20, 'x'));
+        return r;
+      },
+      {}, options);
+  PlanClient client(*pc, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply, "many");
+  ASSERT_TRUE(client.waitForServer(5s));
+  for (int i = 0; i < 10; ++i) {
+    std::string err;
+    ASSERT_TRUE(client.call(ece::msg::PlanRequest(), 10s, &err)) << err;
+  }
+  EXPECT_EQ(runs.load(), 10);
+  EXPECT_LE(server.cachedBytes(), options.cache_bytes);
+  EXPECT_GE(server.cachedBytes(), 2u << 20);  // the newest replies are kept
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 using namespace std::chrono_literals;
 namespace bus = ece::bus;
@@ -35,12 +36,19 @@ class PerceptionService : public ::testing::Test {
     ASSERT_TRUE(camera_->waitForSubscribers(1, 15s)) << "perception did not subscribe to ece/points";
   }
 
-  // Publishes (best effort, so repeated) until perception reports on health; returns the message.
-  std::string healthAfter(const ece::msg::PointCloud& cloud) {
-    for (int i = 0; i < 20; ++i) {
+  // Publishes (best effort, so repeated) until perception reports an error on health that
+  // contains `needle`; returns "source: message" or "". Health is rate-limited per source, so
+  // the reason may come inside a summary ("N more reports ...; first: <reason>").
+  std::string healthAfter(const ece::msg::PointCloud& cloud, const std::string& needle) {
+    for (int i = 0; i < 30; ++i) {
       camera_->publish(cloud);
-      if (auto h = health_->takeFor(500ms)) {
-        if (h->level() == ece::msg::HEALTH_ERROR) return h->source() + ": " + h->message();
+      const auto until = std::chrono::steady_clock::now() + 500ms;
+      while (auto h = health_->takeFor(
+                 std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now()))) {
+        if (h->level() == ece::msg::HEALTH_ERROR && h->message().find(needle) != std::string::npos) {
+          return h->source() + ": " + h->message();
+        }
+        if (std::chrono::steady_clock::now() >= until) break;
       }
     }
     return "";
@@ -65,29 +73,28 @@ TEST_F(PerceptionService, BadCloudsAreReportedAndTheServiceKeepsServing) {
   empty.height(0);
   empty.row_step(0);
   empty.data().clear();
-  EXPECT_NE(healthAfter(empty).find("input:ece/points"), std::string::npos);
+  EXPECT_NE(healthAfter(empty, "").find("input:ece/points: "), std::string::npos);
 
   auto bad_row = good;
   bad_row.row_step(bad_row.row_step() + 4);
-  EXPECT_NE(healthAfter(bad_row).find("row_step"), std::string::npos);
+  EXPECT_FALSE(healthAfter(bad_row, "row_step").empty());
 
   auto nan = good;
   for (std::size_t k = 0; k + 4 <= nan.data().size(); k += 4) {
     const float v = NAN;
     std::memcpy(nan.data().data() + k, &v, 4);
   }
-  const std::string nan_err = healthAfter(nan);
-  EXPECT_FALSE(nan_err.empty());
+  EXPECT_FALSE(healthAfter(nan, "NaN").empty());
 
   auto huge = good;
   huge.width(50000000);
   huge.height(1);
   huge.row_step(huge.width() * huge.point_step());
-  EXPECT_FALSE(healthAfter(huge).empty());
+  EXPECT_FALSE(healthAfter(huge, "800000000").empty());
 
   auto frame = good;
   frame.header().frame_id("no_such_frame");
-  EXPECT_NE(healthAfter(frame).find("no_such_frame"), std::string::npos);
+  EXPECT_FALSE(healthAfter(frame, "no_such_frame").empty());
 
   // Still serving: the good cloud becomes a graph with the pile in it.
   std::optional<ece::msg::EceGraph> graph;
@@ -110,6 +117,38 @@ TEST_F(PerceptionService, BadCloudsAreReportedAndTheServiceKeepsServing) {
   service_->signal(SIGTERM);
   ASSERT_TRUE(service_->waitExit(5s));
   EXPECT_EQ(service_->exitCode(), std::optional<int>(0));
+}
+
+TEST_F(PerceptionService, AFloodOfUndecodableSamplesIsRateLimitedOnHealth) {
+  // 2000 samples that are not CDR at about 1 kHz, straight to the vendor writer.
+  auto raw = participant_->createWriter(std::string(bus::topics::kPoints.name), std::string(bus::topics::kPoints.type),
+                                        bus::qosFor(bus::topics::kPoints.qos));
+  ASSERT_TRUE(bus::waitUntil([&] { return raw->matchedReaders() > 0; }, 10s));
+  const std::vector<std::uint8_t> garbage = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0x7f, 1, 2, 3};
+  for (int i = 0; i < 2000; ++i) {
+    raw->write(garbage.data(), garbage.size());
+    std::this_thread::sleep_for(500us);
+  }
+  // Collect what reaches ece/health during and up to 2 s after the flood.
+  int reports = 0, summaries = 0;
+  long summarized = 0;
+  std::vector<std::string> sources;
+  while (auto h = health_->takeFor(2s)) {
+    ++reports;
+    sources.push_back(h->source());
+    const std::string& m = h->message();
+    if (m.find("(rate-limited)") != std::string::npos) {
+      ++summaries;
+      summarized += std::stol(m.substr(0, m.find(' ')));
+    }
+  }
+  for (const auto& s : sources) EXPECT_EQ(s, "input:ece/points");  // README: input:<topic>
+  // Best effort drops some samples (about 1 in 5 here), the rest arrive: hundreds of rejections become a
+  // burst of 5 per second plus one summary per second.
+  EXPECT_GE(summaries, 1);
+  EXPECT_GT(summarized, 200);
+  EXPECT_LE(reports, 30) << "health is not rate-limited";
+  EXPECT_TRUE(service_->running());
 }
 
 TEST_F(PerceptionService, DepthImagesBecomeGraphsAndBadOnesAreNamed) {
