@@ -563,116 +563,184 @@ class Writer {
     const auto* b = static_cast<const std::uint8_t*>(p);
     buf_.insert(buf_.end(), b, b + n);
   }
+  // Keeps geometric growth: many small reserves must not reallocate each time.
+  void reserve(std::size_t more) {
+    if (buf_.size() + more > buf_.capacity()) buf_.reserve(std::max(buf_.size() + more, 2 * buf_.capacity()));
+  }
   std::vector<std::uint8_t> take() { return std::move(buf_); }
 
  private:
   std::vector<std::uint8_t> buf_;
 };
 
-[[noreturn]] void wrongJson(const std::string& path, const char* expected, const nlohmann::json& v) {
-  throw Error((path.empty() ? std::string("value") : path) + ": expected " + expected + ", got " +
-              std::string(v.type_name()));
+// A member's path as a chain of stack frames: spelled out only for an error message, so a
+// 10 MB octet sequence does not build ten million strings.
+struct Path {
+  const Path* parent = nullptr;
+  const std::string* member = nullptr;  // else an element index
+  std::size_t element = 0;
+
+  Path child(const std::string& name) const { return {this, &name, 0}; }
+  Path at(std::size_t i) const { return {this, nullptr, i}; }
+  std::string str() const {
+    if (!parent) return "";
+    const std::string base = parent->str();
+    return member ? join(base, *member) : index(base, element);
+  }
+  // Never empty: the top-level value is "value".
+  std::string name() const {
+    std::string s = str();
+    return s.empty() ? "value" : s;
+  }
+};
+
+[[noreturn]] void wrongJson(const Path& path, const char* expected, const nlohmann::json& v) {
+  throw Error(path.name() + ": expected " + expected + ", got " + std::string(v.type_name()));
 }
 
 template <class T>
-T integer(const nlohmann::json& v, const std::string& path) {
+T integer(const nlohmann::json& v, const Path& path) {
   if (v.is_null()) return T{};
   if (!v.is_number_integer()) wrongJson(path, "an integer", v);
   if (v.is_number_unsigned()) {
     auto u = v.get<std::uint64_t>();
     if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
-      throw Error(path + ": " + std::to_string(u) + " is out of range");
+      throw Error(path.name() + ": " + std::to_string(u) + " is out of range");
     return static_cast<T>(u);
   }
   auto s = v.get<std::int64_t>();
   if (s < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
       (s > 0 && static_cast<std::uint64_t>(s) > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))) {
-    throw Error(path + ": " + std::to_string(s) + " is out of range");
+    throw Error(path.name() + ": " + std::to_string(s) + " is out of range");
   }
   return static_cast<T>(s);
 }
 
-double real(const nlohmann::json& v, const std::string& path) {
-  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();  // JSON has no NaN
+double real(const nlohmann::json& v, const Path& path) {
+  // decode() turns NaN into a number that dumps as null (JSON has no NaN), so an explicit
+  // null reads back as NaN; a missing member never gets here (it is zero).
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
   if (!v.is_number()) wrongJson(path, "a number", v);
   return v.get<double>();
 }
 
-void writeValue(Writer& w, const Type& t, const nlohmann::json& v, const std::string& path) {
+bool isReal(Kind k) { return k == Kind::kFloat32 || k == Kind::kFloat64; }
+
+const char* expectedJson(Kind k) {
+  switch (k) {
+    case Kind::kBool: return "a boolean";
+    case Kind::kString: return "a string";
+    case Kind::kEnum: return "an enumerator name";
+    case Kind::kStruct: return "an object";
+    case Kind::kSequence:
+    case Kind::kArray: return "an array";
+    case Kind::kFloat32:
+    case Kind::kFloat64: return "a number";
+    default: return "an integer";
+  }
+}
+
+// v == nullptr: the member is absent. It encodes as its zero value, or fails in strict mode.
+void writeValue(Writer& w, const Type& t, const nlohmann::json* v, const Path& path, EncodeMode mode) {
+  static const nlohmann::json kNull;
+  if (!v) {
+    if (mode == EncodeMode::kStrict) throw Error(path.name() + ": missing (strict encoding needs every field)");
+    // Zero, not NaN: a float member left out means 0 like every other member.
+    if (isReal(t.kind)) {
+      static const nlohmann::json kZero = 0.0;
+      v = &kZero;
+    } else {
+      v = &kNull;
+    }
+  } else if (mode == EncodeMode::kStrict && v->is_null() && !isReal(t.kind)) {
+    wrongJson(path, expectedJson(t.kind), *v);
+  }
+  const nlohmann::json& j = *v;
   switch (t.kind) {
     case Kind::kBool:
-      if (!v.is_null() && !v.is_boolean()) wrongJson(path, "a boolean", v);
-      w.write<std::uint8_t>(v.is_boolean() && v.get<bool>() ? 1 : 0);
+      if (!j.is_null() && !j.is_boolean()) wrongJson(path, "a boolean", j);
+      w.write<std::uint8_t>(j.is_boolean() && j.get<bool>() ? 1 : 0);
       return;
     case Kind::kChar:
-      if (v.is_string() && v.get<std::string>().size() == 1) {
-        w.write<std::uint8_t>(static_cast<std::uint8_t>(v.get<std::string>()[0]));
+      if (j.is_string() && j.get_ref<const std::string&>().size() == 1) {
+        w.write<std::uint8_t>(static_cast<std::uint8_t>(j.get_ref<const std::string&>()[0]));
         return;
       }
-      w.write<std::uint8_t>(integer<std::uint8_t>(v, path));
+      w.write<std::uint8_t>(integer<std::uint8_t>(j, path));
       return;
     case Kind::kOctet:
-    case Kind::kUInt8: w.write(integer<std::uint8_t>(v, path)); return;
-    case Kind::kInt8: w.write(integer<std::int8_t>(v, path)); return;
-    case Kind::kInt16: w.write(integer<std::int16_t>(v, path)); return;
-    case Kind::kUInt16: w.write(integer<std::uint16_t>(v, path)); return;
-    case Kind::kInt32: w.write(integer<std::int32_t>(v, path)); return;
-    case Kind::kUInt32: w.write(integer<std::uint32_t>(v, path)); return;
-    case Kind::kInt64: w.write(integer<std::int64_t>(v, path)); return;
-    case Kind::kUInt64: w.write(integer<std::uint64_t>(v, path)); return;
-    case Kind::kFloat32: w.write(static_cast<float>(real(v, path))); return;
-    case Kind::kFloat64: w.write(real(v, path)); return;
+    case Kind::kUInt8: w.write(integer<std::uint8_t>(j, path)); return;
+    case Kind::kInt8: w.write(integer<std::int8_t>(j, path)); return;
+    case Kind::kInt16: w.write(integer<std::int16_t>(j, path)); return;
+    case Kind::kUInt16: w.write(integer<std::uint16_t>(j, path)); return;
+    case Kind::kInt32: w.write(integer<std::int32_t>(j, path)); return;
+    case Kind::kUInt32: w.write(integer<std::uint32_t>(j, path)); return;
+    case Kind::kInt64: w.write(integer<std::int64_t>(j, path)); return;
+    case Kind::kUInt64: w.write(integer<std::uint64_t>(j, path)); return;
+    case Kind::kFloat32: w.write(static_cast<float>(real(j, path))); return;
+    case Kind::kFloat64: w.write(real(j, path)); return;
     case Kind::kString: {
-      if (!v.is_null() && !v.is_string()) wrongJson(path, "a string", v);
-      const std::string s = v.is_string() ? v.get<std::string>() : "";
+      if (!j.is_null() && !j.is_string()) wrongJson(path, "a string", j);
+      static const std::string kEmpty;
+      const std::string& s = j.is_string() ? j.get_ref<const std::string&>() : kEmpty;
       if (t.bound && s.size() > t.bound)
-        throw Error(path + ": string longer than its bound " + std::to_string(t.bound));
+        throw Error(path.name() + ": string longer than its bound " + std::to_string(t.bound));
       w.write(static_cast<std::uint32_t>(s.size() + 1));
       w.bytes(s.c_str(), s.size() + 1);
       return;
     }
     case Kind::kEnum: {
       std::uint32_t idx = 0;
-      if (v.is_string()) {
-        auto it = std::find(t.enumerators.begin(), t.enumerators.end(), v.get<std::string>());
-        if (it == t.enumerators.end()) throw Error(path + ": '" + v.get<std::string>() + "' is not a " + t.name);
+      if (j.is_string()) {
+        auto it = std::find(t.enumerators.begin(), t.enumerators.end(), j.get<std::string>());
+        if (it == t.enumerators.end()) throw Error(path.name() + ": '" + j.get<std::string>() + "' is not a " + t.name);
         idx = static_cast<std::uint32_t>(it - t.enumerators.begin());
-      } else if (!v.is_null()) {
-        idx = integer<std::uint32_t>(v, path);
-        if (idx >= t.enumerators.size()) throw Error(path + ": " + std::to_string(idx) + " is not a " + t.name);
+      } else if (!j.is_null()) {
+        idx = integer<std::uint32_t>(j, path);
+        if (idx >= t.enumerators.size()) throw Error(path.name() + ": " + std::to_string(idx) + " is not a " + t.name);
       }
       w.write(idx);
       return;
     }
     case Kind::kStruct: {
-      if (!v.is_null() && !v.is_object()) wrongJson(path, "an object", v);
-      if (v.is_object()) {
-        for (const auto& [key, _] : v.items()) {
+      if (!j.is_null() && !j.is_object()) wrongJson(path, "an object", j);
+      if (j.is_object()) {
+        for (const auto& [key, _] : j.items()) {
           if (std::none_of(t.members.begin(), t.members.end(), [&](const Member& m) { return m.name == key; })) {
-            throw Error(join(path, key) + ": " + t.name + " has no member '" + key + "'");
+            throw Error(join(path.str(), key) + ": " + t.name + " has no member '" + key + "'");
           }
         }
       }
-      static const nlohmann::json kNull;
       for (const auto& m : t.members) {
-        writeValue(w, *m.type, v.is_object() && v.contains(m.name) ? v[m.name] : kNull, join(path, m.name));
+        const nlohmann::json* member = nullptr;
+        if (j.is_object()) {
+          if (auto it = j.find(m.name); it != j.end()) member = &*it;
+        } else if (mode != EncodeMode::kStrict) {
+          member = &kNull;  // null struct: every member zero (reached only outside strict mode)
+        }
+        writeValue(w, *m.type, member, path.child(m.name), mode);
       }
       return;
     }
     case Kind::kSequence:
     case Kind::kArray: {
-      if (!v.is_null() && !v.is_array()) wrongJson(path, "an array", v);
-      const std::size_t n = v.is_array() ? v.size() : 0;
-      if (t.kind == Kind::kArray && n != t.bound && !v.is_null()) {
-        throw Error(path + ": array needs exactly " + std::to_string(t.bound) + " elements, got " + std::to_string(n));
+      if (!j.is_null() && !j.is_array()) wrongJson(path, "an array", j);
+      const std::size_t n = j.is_array() ? j.size() : 0;
+      if (t.kind == Kind::kArray && n != t.bound && !j.is_null()) {
+        throw Error(path.name() + ": array needs exactly " + std::to_string(t.bound) + " elements, got " +
+                    std::to_string(n));
       }
       if (t.kind == Kind::kSequence) {
-        if (t.bound && n > t.bound) throw Error(path + ": more than " + std::to_string(t.bound) + " elements");
+        if (t.bound && n > t.bound) throw Error(path.name() + ": more than " + std::to_string(t.bound) + " elements");
         w.write(static_cast<std::uint32_t>(n));
       }
-      static const nlohmann::json kNull;
       const std::size_t count = t.kind == Kind::kArray ? t.bound : n;
-      for (std::size_t i = 0; i < count; ++i) writeValue(w, *t.element, i < n ? v[i] : kNull, index(path, i));
+      w.reserve(count * std::max<std::size_t>(1, primitiveSize(t.element->kind)));
+      for (std::size_t i = 0; i < count; ++i) {
+        // A null fixed array: its elements are zero like absent members.
+        const nlohmann::json* e = i < n ? &j[i] : nullptr;
+        writeValue(w, *t.element, e, path.at(i), mode);
+      }
       return;
     }
   }
@@ -695,9 +763,9 @@ std::string validate(const Type& type, const std::uint8_t* data, std::size_t siz
   return "";
 }
 
-std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value) {
+std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value, EncodeMode mode) {
   Writer w;
-  writeValue(w, type, value, "");
+  writeValue(w, type, &value, Path{}, mode);
   return w.take();
 }
 

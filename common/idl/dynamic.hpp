@@ -93,9 +93,17 @@ nlohmann::json decode(const Type& type, const std::uint8_t* data, std::size_t si
 // Returns "" or the reason. Cheap for large primitive sequences (bounds check only).
 std::string validate(const Type& type, const std::uint8_t* data, std::size_t size);
 
-// Encodes JSON to a sample (little-endian XCDR1, with header). Missing members take their
-// zero value; wrong JSON types throw Error naming the field.
-std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value);
+// What encode() does with a member the JSON leaves out.
+enum class EncodeMode : std::uint8_t {
+  kZeroMissing,  // absent members take their zero value (0, 0.0, false, "", first enumerator, [])
+  kStrict,       // every member must be present: Error "request.client_id: missing ..."
+};
+
+// Encodes JSON to a sample (little-endian XCDR1, with header). Wrong JSON types and unknown
+// members throw Error naming the field. An explicit null is a float's NaN (what decode()
+// prints for NaN) and, outside strict mode, any other member's zero value.
+std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value,
+                                 EncodeMode mode = EncodeMode::kZeroMissing);
 
 // A random value of the type (for tests): sequences get up to max_sequence elements.
 nlohmann::json randomValue(const Type& type, std::mt19937_64& rng, std::size_t max_sequence = 3);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace {
@@ -115,6 +116,107 @@ TEST(WireRoundTrip, EncodeRejectsWrongJsonNamingTheField) {
   EXPECT_THROW(ece::idl::encode(*type, nlohmann::json{{"count", -1}}), ece::Error);
   const auto* status = registry().find("ece::msg::TaskStatus");
   EXPECT_THROW(ece::idl::encode(*status, nlohmann::json{{"state", "TASK_SLEEPING"}}), ece::Error);
+}
+
+TEST(IdlEncode, MissingMembersAreZeroFloatsIncluded) {
+  const auto* type = registry().find("ece::msg::GraspRequest");
+  ASSERT_NE(type, nullptr);
+  const auto bytes = ece::idl::encode(*type, nlohmann::json{{"object_type", "tennis_ball"}});
+  ece::msg::GraspRequest req;
+  ASSERT_EQ(ece::bus::fromCdr(bytes.data(), bytes.size(), req), "");
+  EXPECT_EQ(req.object_type(), "tennis_ball");
+  // The bug was NaN here ("alpha_deg is not finite" from the grasp planner).
+  EXPECT_EQ(req.alpha_deg(), 0.0);
+  EXPECT_EQ(req.beta_deg(), 0.0);
+  EXPECT_EQ(req.min_probability(), 0.0);
+  EXPECT_EQ(req.header().stamp().sec(), 0);
+  EXPECT_EQ(req.request().client_id(), "");
+  EXPECT_EQ(req.mode(), ece::msg::SelectionMode{});
+  // The same bytes as a default-constructed generated message with the one field set.
+  ece::msg::GraspRequest expected;
+  expected.object_type("tennis_ball");
+  EXPECT_EQ(ece::bus::toCdr(expected), bytes);
+}
+
+TEST(IdlEncode, ExplicitNullFloatIsNanSoEchoOutputReadsBack) {
+  const auto* type = registry().find("ece::msg::GraspRequest");
+  ASSERT_NE(type, nullptr);
+  const auto bytes = ece::idl::encode(*type, nlohmann::json{{"alpha_deg", nullptr}});
+  ece::msg::GraspRequest req;
+  ASSERT_EQ(ece::bus::fromCdr(bytes.data(), bytes.size(), req), "");
+  EXPECT_TRUE(std::isnan(req.alpha_deg()));
+  EXPECT_EQ(req.beta_deg(), 0.0);
+  // decode() prints NaN as null; that JSON encodes to the same bytes again.
+  const auto again =
+      ece::idl::encode(*type, nlohmann::json::parse(ece::idl::decode(*type, bytes.data(), bytes.size()).dump()));
+  EXPECT_EQ(again, bytes);
+}
+
+TEST(IdlEncode, StrictModeNamesTheFirstMissingFieldWithItsPath) {
+  const auto* type = registry().find("ece::msg::GraspRequest");
+  ASSERT_NE(type, nullptr);
+  std::mt19937_64 rng(5);
+  auto full = ece::idl::randomValue(*type, rng);
+  // Complete input: strict and lenient agree.
+  EXPECT_EQ(ece::idl::encode(*type, full, ece::idl::EncodeMode::kStrict), ece::idl::encode(*type, full));
+  auto expectMissing = [&](const nlohmann::json& value, const std::string& path) {
+    try {
+      ece::idl::encode(*type, value, ece::idl::EncodeMode::kStrict);
+      ADD_FAILURE() << "strict encoding accepted a value without " << path;
+    } catch (const ece::Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": missing", 0), 0u) << e.what();
+    }
+  };
+  auto no_client = full;
+  no_client["request"].erase("client_id");
+  expectMissing(no_client, "request.client_id");
+  auto no_alpha = full;
+  no_alpha.erase("alpha_deg");
+  expectMissing(no_alpha, "alpha_deg");
+  auto no_header = full;
+  no_header.erase("header");
+  expectMissing(no_header, "header");
+  // A null string is not a string in strict mode; a null float is NaN in both.
+  auto null_string = full;
+  null_string["object_type"] = nullptr;
+  EXPECT_THROW(ece::idl::encode(*type, null_string, ece::idl::EncodeMode::kStrict), ece::Error);
+  auto null_float = full;
+  null_float["alpha_deg"] = nullptr;
+  EXPECT_NO_THROW(ece::idl::encode(*type, null_float, ece::idl::EncodeMode::kStrict));
+
+  // Paths through sequences: fields[1].name of a PointCloud.
+  const auto* cloud = registry().find("ece::msg::PointCloud");
+  ASSERT_NE(cloud, nullptr);
+  auto c = ece::idl::randomValue(*cloud, rng, 2);
+  const nlohmann::json field = {{"name", "x"}, {"offset", 0}, {"datatype", 7}, {"count", 1}};
+  c["fields"] = nlohmann::json::array({field, field});
+  c["fields"][1].erase("name");
+  try {
+    ece::idl::encode(*cloud, c, ece::idl::EncodeMode::kStrict);
+    ADD_FAILURE() << "strict encoding accepted fields[1] without a name";
+  } catch (const ece::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("fields[1].name: missing", 0), 0u) << e.what();
+  }
+  EXPECT_NO_THROW(ece::idl::encode(*cloud, c));
+}
+
+TEST(IdlEncode, LargeOctetSequenceEncodesAndWrongElementIsNamed) {
+  const auto* cloud = registry().find("ece::msg::PointCloud");
+  ASSERT_NE(cloud, nullptr);
+  nlohmann::json value = {{"width", 1}, {"data", nlohmann::json::array()}};
+  for (int i = 0; i < 1 << 20; ++i) value["data"].push_back(i & 0xff);
+  const auto bytes = ece::idl::encode(*cloud, value);
+  ece::msg::PointCloud msg;
+  ASSERT_EQ(ece::bus::fromCdr(bytes.data(), bytes.size(), msg), "");
+  ASSERT_EQ(msg.data().size(), std::size_t{1} << 20);
+  EXPECT_EQ(msg.data()[1000], 1000 & 0xff);
+  value["data"][777] = 256;
+  try {
+    ece::idl::encode(*cloud, value);
+    FAIL() << "accepted 256 for an octet";
+  } catch (const ece::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("data[777]: 256 is out of range", 0), 0u) << e.what();
+  }
 }
 
 TEST(WireRoundTrip, BadEncapsulationIsRejected) {
