@@ -1,19 +1,32 @@
-// `ece`: inspect and poke the running system, like `ros2 topic`.
-//   ece topic list [--wait S]            topics seen on the domain, with types and vendors
-//   ece topic echo TOPIC [--count N]     samples decoded as JSON, one per line
-//   ece topic hz TOPIC [--duration S]    message rate
-//   ece topic pub TOPIC JSON [--count N] publish a JSON value (missing fields are zero)
-// Types come from the topic registry (common/bus/topics.hpp) or --type; decoding uses the
-// IDL at run time, so every message type works without per-type code.
+// `ece`: inspect and poke the running system, like `ros2 topic` and `ros2 service call`.
+//   ece topic list [--wait S]                   topics seen on the domain, with types and vendors
+//   ece topic echo TOPIC [--count N] [--timeout S] [--max-array N] [--type T]
+//                                               samples decoded as JSON, one per line
+//   ece topic hz TOPIC [--duration S] [--type T]
+//                                               message rate, one JSON line per second
+//   ece topic pub TOPIC (JSON | - | --file F|-) [--count N] [--rate HZ] [--timeout S] [--type T] [--strict]
+//                                               publish a JSON value (missing fields are zero)
+//   ece call TOPIC (JSON | - | --file F|-) [--timeout S] [--reply-topic R] [--type T] [--max-array N] [--strict]
+//                                               one request/reply, the reply as one JSON line
+// Every verb takes --domain N (else $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0).
+// Exit codes: 0 done, 1 error (bad input, unknown topic/type, DDS failure), 2 bad flags,
+// 3 timed out (`call` without a reply, `echo` short of --count).
+// Types come from the topic registry (common/bus/topics.hpp), --type or discovery; decoding
+// uses the IDL at run time, so every message type works without per-type code.
 #include "common/bus/bus.hpp"
+#include "common/core/file.hpp"
+#include "common/core/format.hpp"
 #include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace bus = ece::bus;
@@ -21,10 +34,22 @@ using namespace std::chrono_literals;
 
 namespace {
 
+constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitTimeout = 3;
+
+// Anything above this many seconds (and 0 where it means "no limit") waits "forever"; the
+// cap keeps steady_clock arithmetic from overflowing.
+constexpr double kForeverS = 1e8;
+
+std::chrono::milliseconds millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::min(seconds, kForeverS) * 1000));
+}
+std::chrono::milliseconds limitOrForever(double seconds) { return millis(seconds > 0 ? seconds : kForeverS); }
+
 struct Common {
   int domain = -1;
   std::string type;
-  double timeout_s = 0;
 };
 
 const ece::idl::TypeRegistry& registry() {
@@ -45,36 +70,68 @@ struct Resolved {
   bus::Qos qos;
 };
 
-Resolved resolve(bus::Participant& p, const std::string& topic, const Common& c) {
+Resolved resolve(bus::Participant& p, const std::string& topic, const std::string& type_flag) {
   Resolved r;
   // A best-effort volatile reader matches every writer; registry topics use their profile so
-  // that state topics deliver their latest value.
+  // that state topics deliver their latest value and keep-all topics lose nothing.
   r.qos = {bus::Reliability::kBestEffort, bus::Durability::kVolatile, bus::History::kKeepLast, 100};
   if (const auto* spec = bus::findTopic(topic)) {
     r.type = std::string(spec->type);
     r.qos = bus::qosFor(spec->qos);
     if (r.qos.history == bus::History::kKeepLast) r.qos.depth = std::max(r.qos.depth, 100);
   }
-  if (!c.type.empty()) r.type = c.type;
+  if (!type_flag.empty()) r.type = type_flag;
   if (r.type.empty()) {
     bus::waitUntil(
         [&] {
           for (const auto& e : p.discoveredEndpoints()) {
-            if (e.topic == topic && e.is_writer) return r.type = e.type, true;
+            if (e.topic == topic) return r.type = e.type, true;
           }
           return false;
         },
         3s);
   }
   if (r.type.empty())
-    throw std::runtime_error("topic '" + topic + "' is not in the registry and no writer was seen; pass --type");
-  if (!registry().find(r.type)) throw std::runtime_error("type '" + r.type + "' is not defined in the IDL");
+    throw ece::Error("topic '" + topic + "' is not in the registry and no writer or reader was seen; pass --type");
+  if (!registry().find(r.type)) throw ece::Error("type '" + r.type + "' is not defined in the IDL");
   return r;
+}
+
+// The value to send: the JSON argument, `-` or `--file -` (stdin), or `--file F`.
+struct Input {
+  std::string json;  // the positional argument ("-": stdin)
+  std::string file;  // --file ("-": stdin)
+};
+
+ece::Result<nlohmann::json> readInput(const Input& in) {
+  std::string text, source;
+  if (in.json == "-" || in.file == "-") {
+    source = "stdin";
+    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    if (std::cin.bad()) return ece::Result<nlohmann::json>::fail("stdin: read error");
+  } else if (!in.file.empty()) {
+    source = in.file;
+    auto r = ece::readFile(in.file);
+    if (!r) return ece::Result<nlohmann::json>::fail(r.error());
+    text = std::move(*r);
+  } else {
+    source = "JSON argument";
+    text = in.json;
+  }
+  try {
+    return ece::Result<nlohmann::json>::ok(nlohmann::json::parse(text));
+  } catch (const nlohmann::json::exception& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 9: ..." without the tag.
+    std::string what = e.what();
+    if (const auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != std::string::npos)
+      what = what.substr(pos + 2);
+    return ece::Result<nlohmann::json>::fail(source + ": invalid JSON: " + what);
+  }
 }
 
 int list(const Common& c, double wait_s) {
   auto p = participant(c);
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
+  std::this_thread::sleep_for(millis(wait_s));
   struct Row {
     std::string type;
     int writers = 0, readers = 0;
@@ -98,9 +155,9 @@ int list(const Common& c, double wait_s) {
   return 0;
 }
 
-int echo(const Common& c, const std::string& topic, int count, std::size_t max_array) {
+int echo(const Common& c, const std::string& topic, int count, double timeout_s, std::size_t max_array) {
   auto p = participant(c);
-  const auto r = resolve(*p, topic, c);
+  const auto r = resolve(*p, topic, c.type);
   const auto* type = registry().find(r.type);
   std::mutex m;
   std::condition_variable cv;
@@ -117,18 +174,17 @@ int echo(const Common& c, const std::string& topic, int count, std::size_t max_a
     cv.notify_all();
   });
   std::unique_lock lock(m);
-  auto done = [&] { return count > 0 && seen >= count; };
-  if (c.timeout_s > 0) {
-    cv.wait_for(lock, std::chrono::milliseconds(static_cast<int>(c.timeout_s * 1000)), done);
-  } else {
-    cv.wait(lock, done);
+  const bool done = cv.wait_for(lock, limitOrForever(timeout_s), [&] { return count > 0 && seen >= count; });
+  if (count > 0 && !done) {
+    std::cerr << "ece: " << seen << " of " << count << " sample(s) on " << topic << " within " << timeout_s << " s\n";
+    return kExitTimeout;
   }
-  return count > 0 && seen < count ? 1 : 0;
+  return 0;
 }
 
 int hz(const Common& c, const std::string& topic, double duration_s) {
   auto p = participant(c);
-  const auto r = resolve(*p, topic, c);
+  const auto r = resolve(*p, topic, c.type);
   std::atomic<int> n{0};
   auto reader = p->createReader(topic, r.type, r.qos, [&](const bus::RawView&) { ++n; });
   const auto start = std::chrono::steady_clock::now();
@@ -143,30 +199,192 @@ int hz(const Common& c, const std::string& topic, double duration_s) {
   return 0;
 }
 
-int pub(const Common& c, const std::string& topic, const std::string& json, int count, double rate_hz) {
+ece::idl::EncodeMode encodeMode(bool strict) {
+  return strict ? ece::idl::EncodeMode::kStrict : ece::idl::EncodeMode::kZeroMissing;
+}
+
+struct PubOptions {
+  Input input;
+  int count = 1;
+  double rate_hz = 10;
+  double timeout_s = 2;
+  bool strict = false;
+};
+
+int pub(const Common& c, const std::string& topic, const PubOptions& o) {
+  auto value = readInput(o.input);
+  if (!value) throw ece::Error(value.error());
   auto p = participant(c);
-  const auto r = resolve(*p, topic, c);
-  nlohmann::json value;
-  try {
-    value = nlohmann::json::parse(json);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(std::string("JSON argument: ") + e.what());
-  }
-  const auto bytes = ece::idl::encode(*registry().find(r.type), value);
-  bus::Qos q = r.qos;
-  auto writer = p->createWriter(topic, r.type, q);
+  const auto r = resolve(*p, topic, c.type);
+  const auto bytes = ece::idl::encode(*registry().find(r.type), *value, encodeMode(o.strict));
+  auto writer = p->createWriter(topic, r.type, r.qos);
   // Give subscribers a moment to match so the first sample is not lost.
-  bus::waitUntil([&] { return writer->matchedReaders() > 0; },
-                 std::chrono::milliseconds(static_cast<int>((c.timeout_s > 0 ? c.timeout_s : 2) * 1000)));
+  if (o.timeout_s > 0) bus::waitUntil([&] { return writer->matchedReaders() > 0; }, millis(o.timeout_s));
   std::this_thread::sleep_for(100ms);
-  for (int i = 0; i < count; ++i) {
-    if (!writer->write(bytes.data(), bytes.size())) throw std::runtime_error("write failed");
-    if (i + 1 < count) std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(1e6 / rate_hz)));
+  const auto period = std::chrono::duration<double>(std::min(1.0 / o.rate_hz, kForeverS));
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < o.count; ++i) {
+    if (!writer->write(bytes.data(), bytes.size()))
+      throw ece::Error("write of sample " + std::to_string(i + 1) + " (" + std::to_string(bytes.size()) +
+                       " bytes) on " + topic + " failed");
+    if (i + 1 < o.count) {
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      std::this_thread::sleep_until(next);
+    }
   }
-  std::cerr << "published " << count << " sample(s) of " << r.type << " on " << topic << " to "
-            << writer->matchedReaders() << " reader(s)\n";
+  std::cerr << "published " << o.count << " sample(s) of " << r.type << " (" << bytes.size() << " bytes) on " << topic
+            << " to " << writer->matchedReaders() << " reader(s)\n";
   std::this_thread::sleep_for(300ms);  // reliable writers: let acknowledgements arrive
   return 0;
+}
+
+// ------------------------------------------------------------------------------------ call
+
+constexpr std::string_view kRequestSuffix = "/request";
+constexpr std::string_view kReplySuffix = "/reply";
+
+// The registry's pairs: "x/request" answers on "x/reply".
+std::string replyTopicFor(const std::string& topic) {
+  std::string pairs;
+  for (const auto& t : bus::topicRegistry()) {
+    const std::string_view n = t.name;
+    if (n.size() <= kRequestSuffix.size() || !n.ends_with(kRequestSuffix)) continue;
+    const std::string reply = std::string(n.substr(0, n.size() - kRequestSuffix.size())) + std::string(kReplySuffix);
+    if (!bus::findTopic(reply)) continue;
+    if (n == topic) return reply;
+    pairs += (pairs.empty() ? "" : ", ") + std::string(n);
+  }
+  throw ece::Error("topic '" + topic + "' is not a request topic of the registry (those are: " + pairs +
+                   "); pass --reply-topic");
+}
+
+// The correlation field every request and reply type carries (see bus::Client).
+void requireRequestId(const ece::idl::Type& t, const std::string& topic) {
+  for (const auto& m : t.members) {
+    if (m.name == "request" && m.type->name == "ece::msg::RequestId") return;
+  }
+  throw ece::Error(t.name + " (on " + topic + ") has no 'request' field of type ece::msg::RequestId");
+}
+
+struct CallOptions {
+  Input input;
+  std::string reply_topic;
+  double timeout_s = 10;
+  std::size_t max_array = 0;
+  bool strict = false;
+};
+
+int call(const Common& c, const std::string& topic, const CallOptions& o) {
+  const std::string reply_topic = o.reply_topic.empty() ? replyTopicFor(topic) : o.reply_topic;
+  auto value = readInput(o.input);
+  if (!value) throw ece::Error(value.error());
+  if (!value->is_object()) throw ece::Error("value: expected an object, got " + std::string(value->type_name()));
+  auto p = participant(c);
+  const auto req = resolve(*p, topic, c.type);
+  const auto rep = resolve(*p, reply_topic, "");
+  const auto* req_type = registry().find(req.type);
+  const auto* rep_type = registry().find(rep.type);
+  requireRequestId(*req_type, topic);
+  requireRequestId(*rep_type, reply_topic);
+
+  // Like bus::Client: our id, one sequence number, the same bytes on every resend.
+  const std::string client_id = bus::uniqueClientId("ece-cli");
+  const std::uint64_t seq = 1;
+  (*value)["request"] = {{"client_id", client_id}, {"sequence_number", seq}};
+  const auto bytes = ece::idl::encode(*req_type, *value, encodeMode(o.strict));
+
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<nlohmann::json> reply;
+  std::string undecodable;
+  // Registry QoS for the reply topic (reliable, keep all): nothing is dropped on our side.
+  auto reader = p->createReader(reply_topic, rep.type, rep.qos, [&](const bus::RawView& s) {
+    nlohmann::json j;
+    try {
+      j = ece::idl::decode(*rep_type, s.data, s.size, o.max_array);
+    } catch (const ece::Error& e) {
+      std::lock_guard lock(m);
+      undecodable = e.what();
+      return;
+    }
+    const auto& id = j["request"];
+    if (id["client_id"] != client_id || id["sequence_number"] != seq) return;  // another caller's reply
+    std::lock_guard lock(m);
+    if (!reply) reply = std::move(j);
+    cv.notify_all();
+  });
+  auto writer = p->createWriter(topic, req.type, req.qos);
+
+  const auto timeout = limitOrForever(o.timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto timedOut = [&](const std::string& what) {
+    std::cerr << "ece: " << what << " within " << o.timeout_s
+              << " s (request readers matched: " << writer->matchedReaders()
+              << ", reply writers matched: " << reader->matchedWriters() << ")";
+    std::lock_guard lock(m);
+    if (!undecodable.empty()) std::cerr << "; an undecodable reply: " << undecodable;
+    std::cerr << "\n";
+    return kExitTimeout;
+  };
+  if (!bus::waitUntil([&] { return writer->matchedReaders() > 0 && reader->matchedWriters() > 0; }, timeout))
+    return timedOut("no server on " + topic + " / " + reply_topic);
+
+  // Resend the same id after 200 ms, 400 ms, ... (at most every 2 s): a server reader that
+  // matched us late never sees what was written before; servers answer a repeated id from
+  // their cache.
+  auto resend_after = 200ms;
+  std::unique_lock lock(m);
+  while (!reply) {
+    lock.unlock();
+    const bool written = writer->write(bytes.data(), bytes.size());
+    lock.lock();
+    if (!written) throw ece::Error("request could not be written on " + topic);
+    const auto until = std::min(deadline, std::chrono::steady_clock::now() + resend_after);
+    if (cv.wait_until(lock, until, [&] { return reply.has_value(); })) break;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      lock.unlock();
+      return timedOut("no reply on " + reply_topic + " to the request on " + topic);
+    }
+    resend_after = std::min<std::chrono::milliseconds>(resend_after * 2, 2s);
+  }
+  std::cout << reply->dump() << std::endl;
+  return 0;
+}
+
+// ------------------------------------------------------------------------------------ flags
+
+// A number flag that must be finite and above (or at least) `lo`.
+CLI::Validator finiteNumber(double lo, bool inclusive) {
+  const std::string bound = (inclusive ? ">= " : "> ") + ece::formatNumber(lo);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (used != text.size()) return "'" + text + "' is not a number";
+        if (!std::isfinite(v) || (inclusive ? v < lo : v <= lo))
+          return "'" + text + "' must be a finite number " + bound;
+        return "";
+      },
+      "NUMBER " + bound);
+}
+
+void addInput(CLI::App* cmd, Input& in) {
+  cmd->add_option("json", in.json, "the value as JSON; '-' reads it from stdin");
+  cmd->add_option("--file", in.file, "read the value from a file ('-': stdin)");
+}
+
+// Exactly one source: a JSON argument or --file.
+bool checkInput(const Input& in, const std::string& verb) {
+  if (in.json.empty() == in.file.empty()) {
+    std::cerr << "ece " << verb << ": give the value as exactly one of a JSON argument, '-' (stdin) or --file F\n";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -174,45 +392,82 @@ int pub(const Common& c, const std::string& topic, const std::string& json, int 
 int main(int argc, char** argv) {
   CLI::App app{"ECE command-line tool"};
   app.require_subcommand(1);
+  app.fallthrough();  // --domain also after the verb
   Common c;
-  app.add_option("--domain", c.domain, "DDS domain id (default $ECE_DOMAIN_ID, $ROS_DOMAIN_ID, 0)");
+  app.add_option("--domain", c.domain, "DDS domain id (default $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
   auto* topic_cmd = app.add_subcommand("topic", "topic verbs");
   topic_cmd->require_subcommand(1);
+  topic_cmd->fallthrough();
+
+  const auto non_negative = finiteNumber(0, true);
+  const auto positive = finiteNumber(0, false);
   double wait_s = 2.0;
   auto* list_cmd = topic_cmd->add_subcommand("list", "topics seen on the domain");
-  list_cmd->add_option("--wait", wait_s, "seconds of discovery before printing");
-  std::string topic, json;
+  list_cmd->add_option("--wait", wait_s, "seconds of discovery before printing (default 2)")->check(non_negative);
+
+  std::string topic;
   int count = 0;
+  double echo_timeout_s = 0;
   std::size_t max_array = 32;
   auto* echo_cmd = topic_cmd->add_subcommand("echo", "print samples as JSON");
   echo_cmd->add_option("topic", topic)->required();
   echo_cmd->add_option("--type", c.type, "type name when the topic is not in the registry");
-  echo_cmd->add_option("--count", count, "stop after N samples (0: run until interrupted)");
-  echo_cmd->add_option("--timeout", c.timeout_s, "give up after S seconds (exit 1 if --count not reached)");
-  echo_cmd->add_option("--max-array", max_array, "print longer numeric arrays as \"<N elements>\" (0: everything)");
+  echo_cmd->add_option("--count", count, "stop after N samples (default 0: run until interrupted)")
+      ->check(CLI::NonNegativeNumber);
+  echo_cmd
+      ->add_option("--timeout", echo_timeout_s,
+                   "give up after S seconds, exit 3 if --count is not reached (0: no limit)")
+      ->check(non_negative);
+  echo_cmd->add_option("--max-array", max_array,
+                       "print longer numeric arrays as \"<N elements>\" (default 32, 0: all)");
+
   double duration = 5;
   auto* hz_cmd = topic_cmd->add_subcommand("hz", "message rate");
   hz_cmd->add_option("topic", topic)->required();
-  hz_cmd->add_option("--type", c.type);
-  hz_cmd->add_option("--duration", duration, "seconds to measure");
-  int pub_count = 1;
-  double rate = 10;
+  hz_cmd->add_option("--type", c.type, "type name when the topic is not in the registry");
+  hz_cmd->add_option("--duration", duration, "seconds to measure (default 5)")->check(positive);
+
+  PubOptions po;
   auto* pub_cmd = topic_cmd->add_subcommand("pub", "publish a JSON value");
   pub_cmd->add_option("topic", topic)->required();
-  pub_cmd->add_option("json", json)->required();
-  pub_cmd->add_option("--type", c.type);
-  pub_cmd->add_option("--count", pub_count, "samples to publish");
-  pub_cmd->add_option("--rate", rate, "samples per second");
-  pub_cmd->add_option("--timeout", c.timeout_s, "seconds to wait for a subscriber first");
-  CLI11_PARSE(app, argc, argv);
+  addInput(pub_cmd, po.input);
+  pub_cmd->add_option("--type", c.type, "type name when the topic is not in the registry");
+  pub_cmd->add_option("--count", po.count, "samples to publish (default 1)")->check(CLI::PositiveNumber);
+  pub_cmd->add_option("--rate", po.rate_hz, "samples per second (default 10)")->check(positive);
+  pub_cmd->add_option("--timeout", po.timeout_s, "seconds to wait for a subscriber first (default 2, 0: none)")
+      ->check(non_negative);
+  pub_cmd->add_flag("--strict", po.strict, "every field must be given (default: missing fields are zero)");
+
+  CallOptions co;
+  auto* call_cmd = app.add_subcommand("call", "send one request and print its reply");
+  call_cmd->add_option("topic", topic, "request topic, e.g. ece/plan/request")->required();
+  addInput(call_cmd, co.input);
+  call_cmd->add_option("--reply-topic", co.reply_topic, "reply topic (default: the registry's pair of TOPIC)");
+  call_cmd->add_option("--type", c.type, "request type when TOPIC is not in the registry");
+  call_cmd
+      ->add_option("--timeout", co.timeout_s,
+                   "seconds to wait for a server and its reply, exit 3 after (default 10, 0: no limit)")
+      ->check(non_negative);
+  call_cmd->add_option("--max-array", co.max_array, "print longer numeric arrays as \"<N elements>\" (default 0: all)");
+  call_cmd->add_flag("--strict", co.strict,
+                     "every field but `request` must be given (default: missing fields are zero)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the error
+    return code == 0 ? 0 : kExitUsage;
+  }
   try {
     if (list_cmd->parsed()) return list(c, wait_s);
-    if (echo_cmd->parsed()) return echo(c, topic, count, max_array);
+    if (echo_cmd->parsed()) return echo(c, topic, count, echo_timeout_s, max_array);
     if (hz_cmd->parsed()) return hz(c, topic, duration);
-    if (pub_cmd->parsed()) return pub(c, topic, json, pub_count, rate);
+    if (pub_cmd->parsed()) return checkInput(po.input, "topic pub") ? pub(c, topic, po) : kExitUsage;
+    if (call_cmd->parsed()) return checkInput(co.input, "call") ? call(c, topic, co) : kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "ece: " << e.what() << "\n";
-    return 1;
+    return kExitError;
   }
-  return 2;
+  return kExitUsage;
 }
