@@ -2,6 +2,9 @@
 // a stand-in for hardware, rendering the Sec. 7.2.2 bin with a pile of tennis balls),
 // waits for the perception process's ECE graph, asks the grasp planner process for a
 // plan, and prints the strategy; the hybrid automaton is written as Soma XML.
+//   ece_demo [--domain N] [--scene FILE] [--object T] [--end-effector E] [--out FILE]
+//            [--timeout S] [--check-motion BOOL]
+// The DDS domain is --domain N, else $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0.
 #include "common/bus/bus.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/render/depth_camera.hpp"
@@ -45,14 +48,22 @@ int main(int argc, char** argv) {
   std::string scene_file, object = "tennis_ball_60g", hand = "rbo_hand2", out = "grasp_plan.xml";
   double timeout_s = 30;
   bool check_motion = true;
+  int domain = -1;
+  app.add_option("--domain", domain, "DDS domain id (default $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
   app.add_option("--scene", scene_file, "scene YAML (default: the built-in bin with a pile of tennis balls)");
   app.add_option("--object", object, "object type to pick");
   app.add_option("--end-effector", hand);
   app.add_option("--out", out, "where to write the hybrid automaton (Soma XML)");
-  app.add_option("--timeout", timeout_s);
+  app.add_option("--timeout", timeout_s, "seconds to wait for each process (default 30)")
+      ->check(CLI::Range(0.001, 86400.0));
   app.add_option("--check-motion", check_motion,
                  "ask the grasp planner to plan approach and slide (motion_planner process)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // like `ece`: 2 for bad flags
+  }
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
 
   try {
@@ -68,6 +79,7 @@ int main(int argc, char** argv) {
 
     bus::ParticipantOptions options;
     options.name = "demo";
+    options.domain_id = domain;
     auto p = bus::createParticipant(options);
     bus::Publisher<ece::msg::PointCloud> camera(*p, bus::topics::kPoints);
     bus::Subscriber<ece::msg::EceGraph> graphs(*p, bus::topics::kEceGraph);
