@@ -1,10 +1,13 @@
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
+# The URDF is pre-scanned (element counts, every number finite) before urdfdom loads it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
 ece_library(ece_robot
   SOURCES robot_model.cpp collision.cpp
   PUBLIC_LIBS ece_core Eigen3::Eigen
-  PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl)
+  PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl PkgConfig::TINYXML2)
 target_include_directories(ece_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 ece_gtest(ece_robot_test

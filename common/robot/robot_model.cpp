@@ -1,11 +1,16 @@
 #include "common/robot/robot_model.hpp"
 
 #include "common/core/file.hpp"
+#include "common/core/format.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -14,6 +19,10 @@
 
 namespace ece::robot {
 namespace {
+
+// Beyond this (m or rad) a length or limit is nonsense, and forward kinematics would
+// overflow or lose every digit that matters.
+constexpr double kMaxMagnitude = 1e6;
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -27,8 +36,170 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+std::string formatVector(std::initializer_list<double> v) {
+  std::string out;
+  for (double x : v) out += (out.empty() ? "" : " ") + formatNumber(x);
+  return out;
+}
+
+// ---- before urdfdom: sizes and numbers, on the XML ------------------------------------
+
+// The numeric attributes of the elements inside <link> and <joint>.
+const std::map<std::string, std::vector<const char*>>& numericAttributes() {
+  static const std::map<std::string, std::vector<const char*>> attributes = {
+      {"origin", {"xyz", "rpy"}},
+      {"axis", {"xyz"}},
+      {"limit", {"lower", "upper", "effort", "velocity"}},
+      {"dynamics", {"damping", "friction"}},
+      {"safety_controller", {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"}},
+      {"calibration", {"rising", "falling", "reference_position"}},
+      {"mimic", {"multiplier", "offset"}},
+      {"mass", {"value"}},
+      {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+      {"box", {"size"}},
+      {"sphere", {"radius"}},
+      {"cylinder", {"radius", "length"}},
+      {"mesh", {"scale"}},
+  };
+  return attributes;
+}
+
+// False when a number in `text` is NaN or infinite, including overflow ("1e999"): urdfdom
+// drops the enclosing <collision> or <inertial> for some of these and loads the rest.
+// Tokens that are not numbers are left to urdfdom, which rejects them.
+bool numbersFinite(const char* text) {
+  for (const char* p = text; *p != '\0';) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p) {
+      ++p;
+      continue;
+    }
+    if (!std::isfinite(v)) return false;
+    p = end;
+  }
+  return true;
+}
+
+void checkNumbers(const tinyxml2::XMLElement& parent, const std::string& where) {
+  for (const tinyxml2::XMLElement* e = parent.FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const auto it = numericAttributes().find(e->Name());
+    if (it != numericAttributes().end()) {
+      for (const char* attribute : it->second) {
+        const char* text = e->Attribute(attribute);
+        if (text && !numbersFinite(text)) {
+          throw Error(where + ": " + e->Name() + " " + attribute + " is not finite (" + text + ")");
+        }
+      }
+    }
+    checkNumbers(*e, where);
+  }
+}
+
+std::string nameOf(const tinyxml2::XMLElement& e) {
+  const char* name = e.Attribute("name");
+  return name ? name : "";
+}
+
+// Element counts (before urdfdom builds anything) and every number of every link and joint.
+void prescan(const std::string& urdf_xml, const UrdfLimits& limits) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS) {
+    throw Error(std::string("URDF does not parse: ") + (doc.ErrorStr() ? doc.ErrorStr() : "not XML"));
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw Error("URDF has no <robot> element");
+  int links = 0, joints = 0;
+  for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) ++links;
+  for (const auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) ++joints;
+  if (limits.max_joints > 0 && joints > limits.max_joints) {
+    throw Error("robot has " + std::to_string(joints) +
+                " joints, more than max_joints = " + std::to_string(limits.max_joints));
+  }
+  if (limits.max_links > 0 && links > limits.max_links) {
+    throw Error("robot has " + std::to_string(links) +
+                " links, more than max_links = " + std::to_string(limits.max_links));
+  }
+  for (const auto* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+    const std::string where = "link '" + nameOf(*link) + "'";
+    std::map<std::string, int> count;  // collision 0, collision 1, ... as in the error messages below
+    for (const auto* e = link->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string kind = e->Name();
+      if (kind == "collision" || kind == "visual") {
+        checkNumbers(*e, where + " " + kind + " " + std::to_string(count[kind]++));
+      } else {
+        checkNumbers(*e, where + " " + kind);
+      }
+    }
+  }
+  for (const auto* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint")) {
+    checkNumbers(*joint, "joint '" + nameOf(*joint) + "'");
+  }
+}
+
+// ---- after urdfdom: what it accepts but the model must not ----------------------------
+
+void checkPose(const urdf::Pose& pose, const std::string& where) {
+  const urdf::Vector3& p = pose.position;
+  if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxMagnitude) {
+    throw Error(where + ": origin xyz " + formatVector({p.x, p.y, p.z}) + " is beyond " + formatNumber(kMaxMagnitude) +
+                " m");
+  }
+}
+
+void checkGeometry(const urdf::Geometry& geometry, const std::string& where) {
+  auto check = [&where](const std::string& what, std::initializer_list<double> v) {
+    for (double x : v) {
+      if (!(x > 0)) throw Error(where + ": " + what + " " + formatVector(v) + " is not positive");
+      if (x > kMaxMagnitude) {
+        throw Error(where + ": " + what + " " + formatVector(v) + " is beyond " + formatNumber(kMaxMagnitude) + " m");
+      }
+    }
+  };
+  switch (geometry.type) {
+    case urdf::Geometry::SPHERE: check("sphere radius", {static_cast<const urdf::Sphere&>(geometry).radius}); break;
+    case urdf::Geometry::BOX: {
+      const urdf::Vector3& d = static_cast<const urdf::Box&>(geometry).dim;
+      check("box size", {d.x, d.y, d.z});
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+      check("cylinder radius", {c.radius});
+      check("cylinder length", {c.length});
+      break;
+    }
+    default: break;  // meshes are not loaded (toShape)
+  }
+}
+
+void checkLink(const urdf::Link& link) {
+  const std::string where = "link '" + link.name + "'";
+  for (std::size_t i = 0; i < link.collision_array.size(); ++i) {
+    const auto& c = link.collision_array[i];
+    const std::string w = where + " collision " + std::to_string(i);
+    checkPose(c->origin, w);
+    if (c->geometry) checkGeometry(*c->geometry, w);
+  }
+  for (std::size_t i = 0; i < link.visual_array.size(); ++i) {
+    const auto& v = link.visual_array[i];
+    const std::string w = where + " visual " + std::to_string(i);
+    checkPose(v->origin, w);
+    if (v->geometry) checkGeometry(*v->geometry, w);
+  }
+  if (const auto& in = link.inertial) {
+    const std::string w = where + " inertial";
+    checkPose(in->origin, w);
+    if (in->mass < 0) throw Error(w + ": mass " + formatNumber(in->mass) + " is negative");
+    if (in->ixx < 0 || in->iyy < 0 || in->izz < 0) {
+      throw Error(w + ": inertia diagonal " + formatVector({in->ixx, in->iyy, in->izz}) + " has a negative entry");
+    }
+  }
+}
+
 // Returns false for meshes: visual and collision meshes are treated as absent (the shared
 // robot data carries no mesh files; every robot we use has primitive collision geometry).
+// Sizes were checked by checkLink.
 bool toShape(const urdf::Collision& c, CollisionShape* out) {
   if (!c.geometry) return false;
   out->X_LS = toIsometry(c.origin);
@@ -37,32 +208,33 @@ bool toShape(const urdf::Collision& c, CollisionShape* out) {
       const auto& g = static_cast<const urdf::Sphere&>(*c.geometry);
       out->kind = CollisionShape::Kind::kSphere;
       out->size = Eigen::Vector3d(g.radius, 0, 0);
-      return g.radius > 0;
+      return true;
     }
     case urdf::Geometry::BOX: {
       const auto& g = static_cast<const urdf::Box&>(*c.geometry);
       out->kind = CollisionShape::Kind::kBox;
       out->size = Eigen::Vector3d(g.dim.x, g.dim.y, g.dim.z);
-      return out->size.minCoeff() > 0;
+      return true;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& g = static_cast<const urdf::Cylinder&>(*c.geometry);
       out->kind = endsWith(c.name, "capsule") ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
       out->size = Eigen::Vector3d(g.radius, g.length, 0);
-      return g.radius > 0 && g.length >= 0;
+      return true;
     }
     default: return false;
   }
 }
 
-// urdfdom reports why a document is rejected only through console_bridge; capture the
-// first error so the exception names the problem (e.g. the joint without limits).
+// urdfdom reports why a document is rejected only through console_bridge, and it loads a
+// link whose <collision>, <visual> or <inertial> it could not parse without them, saying so
+// only there: capture the errors, and treat any as a failure.
 class CaptureErrors : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && errors.size() < 3) errors.push_back(text);
   }
-  std::string first_error;
+  std::vector<std::string> errors;
 };
 
 urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string& xml, std::string* error) {
@@ -72,26 +244,40 @@ urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string& xml, std::
   console_bridge::useOutputHandler(&capture);
   auto model = urdf::parseURDF(xml);
   console_bridge::restorePreviousOutputHandler();
-  *error = capture.first_error;
+  error->clear();
+  for (const std::string& e : capture.errors) *error += (error->empty() ? "" : "; ") + e;
   return model;
 }
 
 }  // namespace
 
-RobotModel RobotModel::fromUrdfFile(const std::string& path) {
+RobotModel RobotModel::fromUrdfFile(const std::string& path, const UrdfLimits& limits) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && limits.max_urdf_bytes > 0 && bytes > limits.max_urdf_bytes) {
+    throw Error("URDF file '" + path + "' is " + std::to_string(bytes) +
+                " bytes, more than max_urdf_bytes = " + std::to_string(limits.max_urdf_bytes));
+  }
   auto text = readFile(path);
   if (!text) throw Error("cannot read URDF file '" + path + "': " + text.error());
-  return fromUrdfString(*text);
+  return fromUrdfString(*text, limits);
 }
 
-RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
+RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLimits& limits) {
+  if (limits.max_urdf_bytes > 0 && urdf_xml.size() > limits.max_urdf_bytes) {
+    throw Error("URDF is " + std::to_string(urdf_xml.size()) +
+                " bytes, more than max_urdf_bytes = " + std::to_string(limits.max_urdf_bytes));
+  }
   if (urdf_xml.find("<robot") == std::string::npos) throw ece::Error("URDF has no <robot> element");
+  prescan(urdf_xml, limits);
   std::string parse_error;
   urdf::ModelInterfaceSharedPtr urdf_model = parseCapturingErrors(urdf_xml, &parse_error);
-  if (!urdf_model)
+  if (!urdf_model || !parse_error.empty()) {
     throw ece::Error("URDF does not parse: " +
                      (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
+  }
   if (!urdf_model->getRoot()) throw ece::Error("URDF has no root link");
+  for (const auto& [name, link] : urdf_model->links_) checkLink(*link);
 
   RobotModel m;
   m.name_ = urdf_model->getName();
@@ -120,6 +306,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
       j.name = uj->name;
       j.parent_link = link_index;
       j.X_PJ = toIsometry(uj->parent_to_joint_origin_transform);
+      checkPose(uj->parent_to_joint_origin_transform, "joint '" + uj->name + "'");
       Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
       switch (uj->type) {
         case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
@@ -130,8 +317,24 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
           throw ece::Error("joint '" + uj->name + "': unsupported type (only revolute, continuous, prismatic, fixed)");
       }
       if (j.type != JointType::kFixed) {
-        if (axis.norm() < 1e-12) throw ece::Error("joint '" + uj->name + "': zero axis");
-        j.axis = axis.normalized();
+        // Scaled first: a finite axis of 1e308 has an infinite norm.
+        const double scale = axis.cwiseAbs().maxCoeff();
+        if (!(scale > 0) || (axis / scale).norm() < 1e-12) {
+          throw ece::Error("joint '" + uj->name + "': axis " + formatVector({axis.x(), axis.y(), axis.z()}) +
+                           " is zero");
+        }
+        j.axis = (axis / scale).normalized();
+      }
+      if ((j.type == JointType::kRevolute || j.type == JointType::kPrismatic) && uj->limits) {
+        const double lo = uj->limits->lower, hi = uj->limits->upper;
+        if (lo > hi) {
+          throw ece::Error("joint '" + uj->name + "': limit lower " + formatNumber(lo) + " is greater than upper " +
+                           formatNumber(hi));
+        }
+        if (std::max(std::abs(lo), std::abs(hi)) > kMaxMagnitude) {
+          throw ece::Error("joint '" + uj->name + "': limit " + formatVector({lo, hi}) + " is beyond " +
+                           formatNumber(kMaxMagnitude));
+        }
       }
       const int joint_index = static_cast<int>(m.joints_.size());
       if (j.type != JointType::kFixed && uj->mimic) {
@@ -143,10 +346,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml) {
         double lo = -M_PI, hi = M_PI;
         if (j.type != JointType::kContinuous) {
           if (!uj->limits) throw ece::Error("joint '" + uj->name + "': missing <limit>");
-          lo = uj->limits->lower;
+          lo = uj->limits->lower;  // finite and ordered (checked above)
           hi = uj->limits->upper;
-          if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi))
-            throw ece::Error("joint '" + uj->name + "': invalid limits");
         }
         m.continuous_.push_back(j.type == JointType::kContinuous);
         const auto n = m.lower_.size();

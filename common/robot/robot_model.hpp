@@ -3,16 +3,26 @@
 // geometric Jacobian of any link frame.
 //
 //   auto model = ece::robot::RobotModel::fromUrdfFile(path);   // throws ece::Error
+//   auto model = RobotModel::fromUrdfString(xml, {.max_urdf_bytes = 1 << 18, .max_joints = 64});
 //   std::vector<Eigen::Isometry3d> X_WL = model.forwardKinematics(q);  // one pose per link
 //   Eigen::MatrixXd J = model.jacobian(q, model.linkIndex("tool0"));   // 6 x dof, [v_W; w_W]
 //
 // Units: metres and radians. Frames: X_AB is the pose of B in A; W is the URDF root link.
 // Active joints (revolute, continuous, prismatic without <mimic>) define the configuration
 // vector q in depth-first URDF order; mimic joints follow their master joint.
+//
+// Loading rejects (ece::Error naming the element, e.g. "link 'l3' collision 0: box size -1 -1 -1
+// is not positive") every URDF that would load into something else than it says: a number
+// that is not finite (NaN, inf, 1e999) anywhere in a link or joint, an element urdfdom could
+// not parse (urdfdom drops such a <collision> or <inertial> and loads the rest), a geometry
+// size <= 0, a length or limit beyond 1e6, a negative mass or inertia diagonal, a zero axis,
+// lower > upper. The inertia triangle inequality is not checked: the planners are kinematic
+// and never read inertias, and CAD-exported URDFs often violate it by rounding.
 #include "common/core/result.hpp"
 
 #include <Eigen/Geometry>
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,10 +61,19 @@ struct Joint {
   double mimic_offset = 0.0;
 };
 
+// Sizes checked before the URDF is parsed (bytes) or turned into a model (element counts),
+// so that a hostile document costs bounded memory; 0 = no limit. The names are the motion
+// planner's config keys.
+struct UrdfLimits {
+  std::size_t max_urdf_bytes = 0;
+  int max_joints = 0;  // <joint> elements, fixed ones included
+  int max_links = 0;   // <link> elements
+};
+
 class RobotModel {
  public:
-  static RobotModel fromUrdfString(const std::string& urdf_xml);
-  static RobotModel fromUrdfFile(const std::string& path);
+  static RobotModel fromUrdfString(const std::string& urdf_xml, const UrdfLimits& limits = {});
+  static RobotModel fromUrdfFile(const std::string& path, const UrdfLimits& limits = {});
 
   const std::string& name() const { return name_; }
   int dof() const { return static_cast<int>(dof_joints_.size()); }

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -159,6 +162,162 @@ TEST(RobotModel, BadInputsNameTheProblem) {
   }
   const auto m = RobotModel::fromUrdfString(kPlanarUrdf);
   EXPECT_THROW(m.forwardKinematics(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// A two-link arm whose every numeric field can be replaced by a hostile value: {{key}} in
+// the template is the field, `values` overrides the defaults below.
+std::string armUrdf(const std::map<std::string, std::string>& values) {
+  std::map<std::string, std::string> v = {{"link_origin", "0 0 0.1"},
+                                          {"box", "0.1 0.2 0.3"},
+                                          {"sphere", "0.05"},
+                                          {"cyl_r", "0.05"},
+                                          {"cyl_l", "0.4"},
+                                          {"mass", "1"},
+                                          {"ixx", "0.01"},
+                                          {"ixy", "0"},
+                                          {"joint_xyz", "0 0 0.5"},
+                                          {"joint_rpy", "0 0 0"},
+                                          {"axis", "0 0 1"},
+                                          {"lower", "-1"},
+                                          {"upper", "1"},
+                                          {"mimic", "1"},
+                                          {"visual_box", "1 1 1"}};
+  for (const auto& [k, x] : values) v[k] = x;
+  return "<robot name='arm'>"
+         "<link name='base'><collision><geometry><sphere radius='0.1'/></geometry></collision></link>"
+         "<link name='l1'>"
+         "<inertial><mass value='" +
+         v["mass"] + "'/><inertia ixx='" + v["ixx"] + "' ixy='" + v["ixy"] +
+         "' ixz='0' iyy='0.01' iyz='0' izz='0.01'/></inertial>"
+         "<visual><geometry><box size='" +
+         v["visual_box"] +
+         "'/></geometry></visual>"
+         "<collision><origin xyz='" +
+         v["link_origin"] + "'/><geometry><box size='" + v["box"] +
+         "'/></geometry></collision>"
+         "<collision><geometry><sphere radius='" +
+         v["sphere"] +
+         "'/></geometry></collision>"
+         "<collision name='c_capsule'><geometry><cylinder radius='" +
+         v["cyl_r"] + "' length='" + v["cyl_l"] +
+         "'/></geometry></collision></link>"
+         "<link name='l2'/>"
+         "<joint name='j1' type='revolute'><parent link='base'/><child link='l1'/><origin xyz='" +
+         v["joint_xyz"] + "' rpy='" + v["joint_rpy"] + "'/><axis xyz='" + v["axis"] + "'/><limit lower='" + v["lower"] +
+         "' upper='" + v["upper"] +
+         "' effort='1' velocity='1'/></joint>"
+         "<joint name='j2' type='revolute'><parent link='l1'/><child link='l2'/><axis xyz='1 0 0'/>"
+         "<limit lower='-1' upper='1' effort='1' velocity='1'/><mimic joint='j1' multiplier='" +
+         v["mimic"] + "'/></joint></robot>";
+}
+
+std::string loadError(const std::string& urdf, const ece::robot::UrdfLimits& limits = {}) {
+  try {
+    RobotModel::fromUrdfString(urdf, limits);
+  } catch (const ece::Error& e) {
+    return e.what();
+  }
+  return "<loaded>";
+}
+
+TEST(RobotModel, HostileNumbersAreRejectedNamingTheElement) {
+  const auto good = RobotModel::fromUrdfString(armUrdf({}));
+  ASSERT_EQ(good.dof(), 1);
+  EXPECT_EQ(good.links()[static_cast<size_t>(good.linkIndex("l1"))].collision.size(), 3u);
+  const std::vector<std::pair<std::map<std::string, std::string>, std::string>> cases = {
+      {{{"link_origin", "nan nan nan"}}, "link 'l1' collision 0: origin xyz is not finite (nan nan nan)"},
+      {{{"link_origin", "1e999 0 0"}}, "link 'l1' collision 0: origin xyz is not finite (1e999 0 0)"},
+      {{{"link_origin", "1e7 0 0"}}, "link 'l1' collision 0: origin xyz 1e+07 0 0 is beyond 1e+06 m"},
+      {{{"joint_xyz", "nan nan nan"}}, "joint 'j1': origin xyz is not finite (nan nan nan)"},
+      {{{"joint_xyz", "1e999 0 0"}}, "joint 'j1': origin xyz is not finite (1e999 0 0)"},
+      {{{"joint_rpy", "0 inf 0"}}, "joint 'j1': origin rpy is not finite (0 inf 0)"},
+      {{{"box", "-1 -1 -1"}}, "link 'l1' collision 0: box size -1 -1 -1 is not positive"},
+      {{{"box", "0.1 0 0.1"}}, "link 'l1' collision 0: box size 0.1 0 0.1 is not positive"},
+      {{{"box", "nan 1 1"}}, "link 'l1' collision 0: box size is not finite (nan 1 1)"},
+      {{{"visual_box", "-1 1 1"}}, "link 'l1' visual 0: box size -1 1 1 is not positive"},
+      {{{"sphere", "-0.5"}}, "link 'l1' collision 1: sphere radius -0.5 is not positive"},
+      {{{"sphere", "1e999"}}, "link 'l1' collision 1: sphere radius is not finite (1e999)"},
+      {{{"cyl_r", "0"}}, "link 'l1' collision 2: cylinder radius 0 is not positive"},
+      {{{"cyl_l", "-0.4"}}, "link 'l1' collision 2: cylinder length -0.4 is not positive"},
+      {{{"axis", "0 0 0"}}, "joint 'j1': axis 0 0 0 is zero"},
+      {{{"axis", "nan 0 1"}}, "joint 'j1': axis xyz is not finite (nan 0 1)"},
+      {{{"lower", "2"}, {"upper", "1"}}, "joint 'j1': limit lower 2 is greater than upper 1"},
+      {{{"upper", "1e999"}}, "joint 'j1': limit upper is not finite (1e999)"},
+      {{{"upper", "1e300"}}, "joint 'j1': limit -1 1e+300 is beyond 1e+06"},
+      {{{"mass", "nan"}}, "link 'l1' inertial: mass value is not finite (nan)"},
+      {{{"mass", "-1"}}, "link 'l1' inertial: mass -1 is negative"},
+      {{{"ixx", "nan"}}, "link 'l1' inertial: inertia ixx is not finite (nan)"},
+      {{{"ixy", "-inf"}}, "link 'l1' inertial: inertia ixy is not finite (-inf)"},
+      {{{"ixx", "-0.01"}}, "link 'l1' inertial: inertia diagonal -0.01 0.01 0.01 has a negative entry"},
+      {{{"mimic", "nan"}}, "joint 'j2': mimic multiplier is not finite (nan)"},
+      // Malformed (not a non-finite number): urdfdom's own error, no longer a link that
+      // silently loses its collision geometry.
+      {{{"box", "1 1"}}, "URDF does not parse: Parser found 2 elements but 3 expected"},
+  };
+  for (const auto& [values, expected] : cases) {
+    const std::string error = loadError(armUrdf(values));
+    EXPECT_NE(error.find(expected), std::string::npos) << "got:      " << error << "\nexpected: " << expected;
+  }
+  // Not checked (decision in robot_model.hpp): the inertia triangle inequality.
+  EXPECT_EQ(loadError(armUrdf({{"ixx", "5"}})), "<loaded>");
+}
+
+// An n-joint chain of boxes, as a hostile client would generate one.
+std::string chainUrdf(int joints) {
+  std::string urdf = "<robot name='chain'><link name='l0'/>";
+  for (int i = 1; i <= joints; ++i) {
+    urdf +=
+        "<link name='l" + std::to_string(i) +
+        "'><collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision></link>"
+        "<joint name='j" +
+        std::to_string(i) + "' type='revolute'><parent link='l" + std::to_string(i - 1) + "'/><child link='l" +
+        std::to_string(i) +
+        "'/><origin xyz='0 0 0.1'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  }
+  return urdf + "</robot>";
+}
+
+TEST(RobotModel, SizeLimitsAreCheckedBeforeTheModelIsBuilt) {
+  const std::string chain = chainUrdf(100);
+  EXPECT_EQ(RobotModel::fromUrdfString(chain).dof(), 100);  // no limits by default
+  EXPECT_EQ(loadError(chain, {.max_urdf_bytes = 1000}),
+            "URDF is " + std::to_string(chain.size()) + " bytes, more than max_urdf_bytes = 1000");
+  EXPECT_EQ(loadError(chain, {.max_joints = 64}), "robot has 100 joints, more than max_joints = 64");
+  EXPECT_EQ(loadError(chain, {.max_links = 64}), "robot has 101 links, more than max_links = 64");
+  EXPECT_EQ(
+      RobotModel::fromUrdfString(chain, {.max_urdf_bytes = chain.size(), .max_joints = 100, .max_links = 101}).dof(),
+      100);
+  const std::string path = testing::TempDir() + "/chain100.urdf";
+  std::ofstream(path) << chain;
+  try {
+    RobotModel::fromUrdfFile(path, {.max_urdf_bytes = 1000});
+    FAIL() << "file over max_urdf_bytes loaded";
+  } catch (const ece::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bytes, more than max_urdf_bytes = 1000"), std::string::npos) << e.what();
+  }
+}
+
+// Every robot in the shared data and every shipped scene's robot loads under the motion
+// planner's default limits (common/planning RequestLimits; repeated here, since common/robot
+// does not link common/planning) with at least 2x margin.
+TEST(RobotModel, EveryShippedRobotLoadsWithinTheDefaultLimitsWithMargin) {
+  const ece::robot::UrdfLimits half{.max_urdf_bytes = 128 * 1024, .max_joints = 32, .max_links = 32};
+  std::vector<std::string> files;
+  for (const std::string& root :
+       {std::string(ECE_SHARED_DIR) + "/data/robots", std::string(ECE_SOURCE_DIR) + "/deploy/scenes"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+      if (e.path().extension() == ".urdf") files.push_back(e.path().string());
+    }
+  }
+  EXPECT_GE(files.size(), 10u);
+  for (const std::string& f : files) {
+    try {
+      const auto m = RobotModel::fromUrdfFile(f, half);
+      EXPECT_GT(m.dof(), 0) << f;
+    } catch (const ece::Error& e) {
+      ADD_FAILURE() << f << ": " << e.what();
+    }
+  }
 }
 
 }  // namespace
