@@ -568,7 +568,8 @@ ece::msg::PlanRequest toMsg(const planning::PlanRequest& r) {
   return m;
 }
 
-Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir) {
+Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
+                                      const planning::RequestLimits& limits) {
   using R = Result<planning::PlanRequest>;
   namespace fs = std::filesystem;
 
@@ -586,6 +587,10 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
     return R::fail("goal_tolerance = " + formatNumber(msg.goal_tolerance()) + " must be >= 0");
   const bool has_scene = !msg.scene().empty();
   if (!has_scene && msg.robot_urdf().empty()) return R::fail("robot_urdf is empty and no scene is named");
+  if (msg.robot_urdf().size() > limits.max_urdf_bytes) {
+    return R::fail("robot_urdf is " + std::to_string(msg.robot_urdf().size()) +
+                   " bytes, more than max_urdf_bytes = " + std::to_string(limits.max_urdf_bytes));
+  }
   if (has_scene && !msg.surfaces().empty()) {
     return R::fail("surfaces has " + std::to_string(msg.surfaces().size()) + " entries, but scene '" + msg.scene() +
                    "' brings its own environment (send one or the other)");
@@ -621,9 +626,11 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
     if (!msg.robot_urdf().empty()) {
       req.robot_urdf = msg.robot_urdf();
       req.robot_urdf_path.clear();
-      req.robot = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(req.robot_urdf));
+      req.robot =
+          std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfString(req.robot_urdf, limits.urdf()));
     } else {
-      req.robot = std::make_shared<const robot::RobotModel>(robot::RobotModel::fromUrdfFile(req.robot_urdf_path));
+      req.robot = std::make_shared<const robot::RobotModel>(
+          robot::RobotModel::fromUrdfFile(req.robot_urdf_path, limits.urdf()));
     }
   } catch (const std::exception& e) {
     return R::fail(robot_field + " does not load: " + e.what());
@@ -654,6 +661,12 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
   st.sigma_motion_set = has_scene;
   if (auto e = applyParameters(msg.parameters(), st); !e.empty()) return R::fail(e);
   if (!st.sigma_motion_set) return R::fail("parameters: sigma_motion is not set (no scene provides it)");
+  // Every belief the planner allocates holds particles x dof numbers.
+  if (static_cast<long>(params.particles) * dof > limits.max_belief_values) {
+    return R::fail("particles x dof = " + std::to_string(params.particles) + " x " + std::to_string(dof) + " = " +
+                   std::to_string(static_cast<long>(params.particles) * dof) +
+                   ", more than max_belief_values = " + std::to_string(limits.max_belief_values));
+  }
 
   req.planner = msg.planner();
   req.time_limit_s = msg.time_limit();
@@ -689,6 +702,46 @@ ece::msg::PlanResult failedPlanResultMsg(const std::string& error) {
   m.success(false);
   m.error(error);
   return m;
+}
+
+namespace {
+
+// Worst-case CDR sizes (XCDR1): a sequence or string length is 4 bytes, doubles align to 8.
+constexpr std::size_t kLength = 4;
+constexpr std::size_t kAlign = 7;  // at most 7 padding bytes before an 8-byte value
+
+std::size_t stringBytes(std::size_t chars) { return kLength + chars + 1 + 3; }
+std::size_t doublesBytes(std::size_t n) { return kLength + kAlign + 8 * n; }
+
+std::size_t contactStateBytes(const robot::ContactState& contact, const robot::RobotModel& model,
+                              const robot::Environment& env) {
+  std::size_t bytes = kLength;
+  for (const robot::Contact& c : contact.contacts) {
+    bytes += stringBytes(model.links()[static_cast<std::size_t>(c.link)].name.size()) +
+             stringBytes(env.surfaceName(c.surface).size()) + kAlign + 3 * 8;
+  }
+  return bytes;
+}
+
+}  // namespace
+
+std::size_t estimatePlanResultBytes(const planning::PlanResult& result, const planning::PlanRequest& request,
+                                    const robot::RobotModel& model) {
+  std::size_t bytes = 512 + stringBytes(result.error.size() + 64);  // id, header, numbers, the error's prefix
+  if (!result.solved()) return bytes;
+  const std::size_t dof = static_cast<std::size_t>(model.dof());
+  bytes += stringBytes(model.links().empty() ? 0 : model.links()[0].name.size()) + stringBytes(request.planner.size());
+  bytes += kLength;
+  for (const std::string& name : model.jointNames()) bytes += stringBytes(name.size());
+  bytes += 3 * kLength;  // root, nodes, edges
+  for (const policy::PolicyNode& n : result.policy.nodes()) {
+    bytes += 4 + kLength + n.particles.size() * doublesBytes(dof) + doublesBytes(dof) + doublesBytes(dof * dof) +
+             kAlign + 8 + contactStateBytes(n.contact, model, request.environment) + 1;
+  }
+  for (const policy::PolicyEdge& e : result.policy.edges()) {
+    bytes += 3 * 4 + doublesBytes(dof) + contactStateBytes(e.observation, model, request.environment) + kAlign + 8;
+  }
+  return bytes;
 }
 
 }  // namespace ece::convert

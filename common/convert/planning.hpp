@@ -18,6 +18,7 @@
 
 #include <ece/msg/Planning.h>
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,8 +97,12 @@ ece::msg::PlanRequest toMsg(const planning::PlanRequest& request);
 // start/goal/tool_frame/sensing_links, sigma_init = 0, goal_tolerance = 0). Without a scene
 // the robot comes from robot_urdf, the environment from surfaces, the workspace from the
 // surfaces' bounding box, and sigma_motion must be given as a parameter. parameters
-// override last. The parsed robot is in the result's `robot`.
-Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir);
+// override last. The parsed robot is in the result's `robot`. `limits` are checked before
+// the work they bound: the URDF's bytes before it is parsed, its joints and links before the
+// model is built (also for a scene's robot), particles x dof once both are known; each
+// error names the limit ("robot has 3000 joints, more than max_joints = 64").
+Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const std::string& scenes_dir,
+                                      const planning::RequestLimits& limits = {});
 
 // ---- plan result ----------------------------------------------------------------------
 // kSolved: success with the policy (planner = request.planner). kBadRequest: "invalid
@@ -106,5 +111,12 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
 ece::msg::PlanResult toMsg(const planning::PlanResult& result, const planning::PlanRequest& request,
                            const robot::RobotModel& model);
 ece::msg::PlanResult failedPlanResultMsg(const std::string& error);
+
+// The CDR size of toMsg(result, request, model) in bytes, from the policy's sizes without
+// building the message (which for a large robot is the memory to avoid): every field at its
+// worst-case alignment, so never below the encoded size; 512 bytes are reserved for the
+// request id and header the bus Server fills in.
+std::size_t estimatePlanResultBytes(const planning::PlanResult& result, const planning::PlanRequest& request,
+                                    const robot::RobotModel& model);
 
 }  // namespace ece::convert

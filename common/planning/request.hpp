@@ -14,6 +14,7 @@
 #include "common/robot/collision.hpp"
 #include "common/robot/robot_model.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -61,6 +62,21 @@ struct PlanResult {
   double time_s = 0.0;
   PlannerStats stats;
   bool solved() const { return status == Status::kSolved; }
+};
+
+// What one request may cost the motion planner, each limit checked before the work it
+// bounds starts; the names are the service's config keys (services/motion_planner/README.md).
+// The defaults admit every shipped scene and robot with margin (at most 22 links, 21
+// joints, 23 KB of URDF, 20 particles x 10 joints) and keep a reply under 4 MiB.
+struct RequestLimits {
+  std::size_t max_urdf_bytes = 256 * 1024;        // URDF text, before it is parsed
+  int max_joints = 64;                            // <joint> elements (fixed included), before the model is built
+  int max_links = 64;                             // <link> elements
+  long max_belief_values = 20000;                 // particles x dof of a belief, before planning
+  int max_policy_nodes = 1000;                    // nodes of a returned policy, before serializing
+  std::size_t max_reply_bytes = 4 * 1024 * 1024;  // estimated reply size, before serializing
+
+  robot::UrdfLimits urdf() const { return {max_urdf_bytes, max_joints, max_links}; }
 };
 
 // What the planners plan on: a request that passed makePlanningProblem.
