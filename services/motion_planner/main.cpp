@@ -7,8 +7,17 @@
 // Config keys (all optional; see config/motion_planner.yaml and README.md):
 //   scenes_dir: DIR         scenes a request may name (default: <prefix>/share/ece/scenes;
 //                           relative to the config file)
-//   max_time_limit_s: S     longer request time limits are clamped to S
+//   max_time_limit_s: S     any finite positive request time limit above S is clamped to S
+//                           (NaN, inf, <= 0 are rejected)
 //   max_particles: N        requests with more particles are rejected
+//   max_urdf_bytes: N       request URDFs longer than N bytes are rejected before parsing
+//   max_joints: N           robots with more <joint> (max_links: <link>) elements are rejected
+//   max_links: N            before the model is built
+//   max_belief_values: N    requests with particles x dof > N are rejected before planning
+//   max_policy_nodes: N     plans with more nodes are answered with an error, not serialized
+//   max_reply_bytes: N      plans whose reply would be larger are answered with an error
+// Every limit's error names it and its value; README.md states what they bound the
+// process's memory to.
 #include "common/bus/bus.hpp"
 #include "common/convert/planning.hpp"
 #include "common/core/paths.hpp"
@@ -18,7 +27,9 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -29,13 +40,26 @@ namespace fs = std::filesystem;
 namespace mp = ece::motion_planner;
 using ece::service::Context;
 
-const std::vector<std::string> kKnownKeys = {"scenes_dir", "max_time_limit_s", "max_particles"};
+const std::vector<std::string> kKnownKeys = {"scenes_dir",        "max_time_limit_s", "max_particles",
+                                             "max_urdf_bytes",    "max_joints",       "max_links",
+                                             "max_belief_values", "max_policy_nodes", "max_reply_bytes"};
 
 struct Settings {
   std::string scenes_dir;  // "" = no scenes: only explicit (robot_urdf + surfaces) requests
   double max_time_limit_s = 60.0;
   int max_particles = 1000;
+  ece::planning::RequestLimits limits;  // defaults: common/planning/request.hpp
 };
+
+// A positive integer limit; `cap` keeps products of limits (particles x dof, bytes) in range.
+template <class T>
+T readLimit(const ece::service::Config& config, const std::string& key, T fallback, long cap) {
+  const long v = config.get<long>(key, static_cast<long>(fallback));
+  if (v < 1 || v > cap) {
+    throw ece::Error(config.source() + ": " + key + ": must be in [1, " + std::to_string(cap) + "]");
+  }
+  return static_cast<T>(v);
+}
 
 // A path from the config file is relative to that file, so a config travels with its scenes.
 std::string resolvePath(const ece::service::Config& config, const std::string& path) {
@@ -53,6 +77,13 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
   }
   s.max_particles = config.get<int>("max_particles", s.max_particles);
   if (s.max_particles < 1) throw ece::Error(config.source() + ": max_particles: must be >= 1");
+  ece::planning::RequestLimits& l = s.limits;
+  l.max_urdf_bytes = readLimit(config, "max_urdf_bytes", l.max_urdf_bytes, 1L << 30);
+  l.max_joints = readLimit(config, "max_joints", l.max_joints, 100000);
+  l.max_links = readLimit(config, "max_links", l.max_links, 100000);
+  l.max_belief_values = readLimit(config, "max_belief_values", l.max_belief_values, 1L << 30);
+  l.max_policy_nodes = readLimit(config, "max_policy_nodes", l.max_policy_nodes, 1000000);
+  l.max_reply_bytes = readLimit(config, "max_reply_bytes", l.max_reply_bytes, 1L << 30);
 
   std::error_code ec;
   if (!scenes_flag.empty() || config.has("scenes_dir")) {
@@ -85,9 +116,11 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
     return reject("particles = " + std::to_string(msg.particles()) +
                   " exceeds max_particles = " + std::to_string(s.max_particles));
   }
-  auto converted = ece::convert::fromMsg(msg, s.scenes_dir);
+  auto converted = ece::convert::fromMsg(msg, s.scenes_dir, s.limits);
   if (!converted) return reject(converted.error());
   mp::PlanRequest request = std::move(*converted);
+  // fromMsg has rejected NaN and inf; any finite limit above the maximum (1e308 too) is
+  // clamped, <= 0 is left to planMotion to reject.
   if (request.time_limit_s > s.max_time_limit_s) {
     ctx.log().info("request {}: time_limit {} s clamped to max_time_limit_s = {} s", who, request.time_limit_s,
                    s.max_time_limit_s);
@@ -97,6 +130,27 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
   request.cancel = [&ctx] { return ctx.shutdownRequested(); };
 
   const mp::PlanResult result = mp::planMotion(request);
+  // Before serializing: a reply is built, written and kept by the DDS history in full.
+  if (result.solved()) {
+    std::string too_large;
+    const std::size_t nodes = result.policy.nodes().size();
+    const std::size_t bytes = ece::convert::estimatePlanResultBytes(result, request, *request.robot);
+    if (nodes > static_cast<std::size_t>(s.limits.max_policy_nodes)) {
+      too_large = "policy has " + std::to_string(nodes) +
+                  " nodes, more than max_policy_nodes = " + std::to_string(s.limits.max_policy_nodes);
+    } else if (bytes > s.limits.max_reply_bytes) {
+      too_large = "reply would be " + std::to_string(bytes) + " bytes (" + std::to_string(nodes) +
+                  " policy nodes), more than max_reply_bytes = " + std::to_string(s.limits.max_reply_bytes);
+    }
+    if (!too_large.empty()) {
+      ctx.reportError(source, who + ": plan too large: " + too_large);
+      ece::msg::PlanResult reply = ece::convert::failedPlanResultMsg("plan too large: " + too_large);
+      reply.planning_time(result.time_s);
+      reply.collision_checks(result.stats.collision_checks);
+      reply.tree_nodes(static_cast<std::uint32_t>(std::min<long>(result.stats.nodes, UINT32_MAX)));
+      return reply;
+    }
+  }
   ece::msg::PlanResult reply = ece::convert::toMsg(result, request, *request.robot);
   switch (result.status) {
     case mp::PlanResult::Status::kSolved:
@@ -126,9 +180,13 @@ int main(int argc, char** argv) {
     const Settings settings = readSettings(ctx, scenes_flag);
     std::string planners;
     for (const std::string& p : mp::plannerNames()) planners += (planners.empty() ? "" : ", ") + p;
-    ctx.log().info("scenes {}, max_time_limit_s {}, max_particles {}, planners {}",
-                   settings.scenes_dir.empty() ? "<none>" : settings.scenes_dir, settings.max_time_limit_s,
-                   settings.max_particles, planners);
+    const ece::planning::RequestLimits& l = settings.limits;
+    ctx.log().info(
+        "scenes {}, max_time_limit_s {}, max_particles {}, max_urdf_bytes {}, max_joints {}, max_links {}, "
+        "max_belief_values {}, max_policy_nodes {}, max_reply_bytes {}, planners {}",
+        settings.scenes_dir.empty() ? "<none>" : settings.scenes_dir, settings.max_time_limit_s, settings.max_particles,
+        l.max_urdf_bytes, l.max_joints, l.max_links, l.max_belief_values, l.max_policy_nodes, l.max_reply_bytes,
+        planners);
     const std::string source = "input:" + std::string(ece::bus::topics::kPlanRequest.name);
     // One request at a time on the Server's own thread; requests that do not decode get
     // no reply (no request id to answer) but are reported.
