@@ -5,14 +5,17 @@
 #include "common/convert/planning.hpp"
 #include "common/planning/scene.hpp"
 #include "services/motion_planner/motion_planner.hpp"
+#include "services/motion_planner/test/test_util.hpp"
 #include "tests/support/service_process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <memory>
+#include <regex>
 
 namespace {
 
@@ -272,6 +275,8 @@ TEST(MotionPlannerService, BadConfigExitsTwoNamingTheKey) {
   expectConfigRejected("wrong_type", {"--set", "max_time_limit_s=long"},
                        "max_time_limit_s: expected a number, got 'long'");
   expectConfigRejected("negative_limit", {"--set", "max_time_limit_s=-1"}, "max_time_limit_s: must be in (0, 1e6]");
+  expectConfigRejected("zero_joints", {"--set", "max_joints=0"}, "max_joints: must be in [1, 100000]");
+  expectConfigRejected("huge_reply", {"--set", "max_reply_bytes=1e12"}, "max_reply_bytes: expected an integer");
   std::ofstream(dir + "/scenes.yaml") << "scenes_dir: no_such_folder\n";
   expectConfigRejected("missing_scenes", {"--config", dir + "/scenes.yaml"},
                        "scenes_dir: " + dir + "/no_such_folder is not a directory");
@@ -312,6 +317,105 @@ TEST(MotionPlannerService, ConfigLimitsAndScenesDirApply) {
   EXPECT_NE(rep.error().find("no solution: time limit reached"), std::string::npos) << rep.error();
   EXPECT_LT(rep.planning_time(), 2.0);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+
+  // Any finite positive time limit is clamped, 1e308 too (README); NaN, inf and <= 0 are not.
+  m = unsolvableRequest(1e308);
+  m.scene("corner");
+  rep = peer.call(m);
+  EXPECT_NE(rep.error().find("no solution: time limit reached"), std::string::npos) << rep.error();
+  EXPECT_LT(rep.planning_time(), 2.0);
+  for (const auto& [limit, error] : std::vector<std::pair<double, std::string>>{
+           {std::numeric_limits<double>::infinity(), "invalid request: time_limit is not finite (inf)"},
+           {std::numeric_limits<double>::quiet_NaN(), "invalid request: time_limit is NaN"},
+           {0.0, "invalid request: time_limit_s = 0 must be positive"},
+           {-1.0, "invalid request: time_limit_s = -1 must be positive"}}) {
+    m.time_limit(limit);
+    EXPECT_EQ(peer.call(m).error(), error);
+  }
+}
+
+// VmRSS of a process [bytes], from /proc/<pid>/status.
+long residentBytes(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+  }
+  return -1;
+}
+
+// The hostile robots of issue 12: a 3000-joint chain (~0.8 MB of URDF; before the limits it
+// planned in 1 s and answered with a 72 MB covariance per node, which resends and the
+// keep-all reply history grew to 11 GB) and a 1000-joint one are rejected naming the limit,
+// resends included, without the process growing, and the service keeps serving.
+TEST(MotionPlannerService, HostileRobotsAreRejectedWithinAMemoryBound) {
+  const int domain = ECE_DOMAIN_BASE + 5;
+  auto service = startService(domain, "hostile_robots");
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(peer.call(sceneRequest()).success());  // allocator and DDS warm
+  const long rss0 = residentBytes(service->pid());
+  ASSERT_GT(rss0, 0);
+
+  long rss_max = rss0;
+  for (const auto& [joints, error] : std::vector<std::pair<int, std::string>>{
+           {3000, "bytes, more than max_urdf_bytes = 262144"},
+           {1000, "robot_urdf does not load: robot has 1000 joints, more than max_joints = 64"},
+           {65, "robot_urdf does not load: robot has 65 joints, more than max_joints = 64"}}) {
+    ece::msg::PlanRequest m = sceneRequest();
+    m.robot_urdf(mp::test::chainUrdf(joints));
+    m.tool_frame("l" + std::to_string(joints));
+    m.start(ece::convert::toConfigurationMsg(Eigen::VectorXd::Zero(joints)));
+    m.goal(ece::convert::toConfigurationMsg(Eigen::VectorXd::Constant(joints, 0.5)));
+    for (int resend = 0; resend < 5; ++resend) {
+      const ece::msg::PlanResult rep = peer.call(m);
+      EXPECT_FALSE(rep.success()) << joints;
+      EXPECT_NE(rep.error().find(error), std::string::npos) << rep.error();
+      EXPECT_TRUE(rep.policy().nodes().empty());
+      rss_max = std::max(rss_max, residentBytes(service->pid()));
+    }
+  }
+  ASSERT_TRUE(peer.waitHealth(kRequestSource, "more than max_joints = 64")) << service->output();
+  EXPECT_TRUE(peer.call(sceneRequest()).success());
+  EXPECT_TRUE(service->running()) << service->output();
+  const long growth = std::max(rss_max, residentBytes(service->pid())) - rss0;
+  std::cout << "motion_planner RSS " << rss0 / 1024 << " kB before, growth " << growth / 1024
+            << " kB over 15 hostile requests\n";
+  EXPECT_LT(growth, 100L << 20) << "RSS grew by " << growth / (1 << 20) << " MB";
+}
+
+// The reply limits apply after planning and before serializing; the belief limit before
+// planning.
+TEST(MotionPlannerService, ReplyAndBeliefLimitsApply) {
+  {
+    const int domain = ECE_DOMAIN_BASE + 6;
+    auto service =
+        startService(domain, "reply_limits", {"--set", "max_belief_values=39", "--set", "max_policy_nodes=1"});
+    Peer peer(domain);
+    peer.connect(*service);
+    ece::msg::PlanRequest m = sceneRequest();  // 20 particles x 2 joints
+    EXPECT_EQ(peer.call(m).error(), "invalid request: particles x dof = 20 x 2 = 40, more than max_belief_values = 39");
+    m.particles(19);
+    const ece::msg::PlanResult rep = peer.call(m);
+    EXPECT_FALSE(rep.success());
+    EXPECT_TRUE(std::regex_match(rep.error(),
+                                 std::regex("plan too large: policy has [0-9]+ nodes, more than max_policy_nodes = 1")))
+        << rep.error();
+    EXPECT_GT(rep.tree_nodes(), 0u);
+    EXPECT_TRUE(rep.policy().nodes().empty());
+    ASSERT_TRUE(peer.waitHealth(kRequestSource, "plan too large")) << service->output();
+  }
+  const int domain = ECE_DOMAIN_BASE + 7;
+  auto service = startService(domain, "reply_bytes", {"--set", "max_reply_bytes=2000"});
+  Peer peer(domain);
+  peer.connect(*service);
+  const ece::msg::PlanResult rep = peer.call(sceneRequest());
+  EXPECT_FALSE(rep.success());
+  EXPECT_TRUE(std::regex_match(
+      rep.error(),
+      std::regex(
+          "plan too large: reply would be [0-9]+ bytes \\([0-9]+ policy nodes\\), more than max_reply_bytes = 2000")))
+      << rep.error();
+  EXPECT_TRUE(service->running());
 }
 
 }  // namespace

@@ -2,9 +2,12 @@
 #include "services/motion_planner/motion_planner.hpp"
 #include "services/motion_planner/test/test_util.hpp"
 
+#include "common/core/file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <regex>
 #include <set>
 
 namespace mp = ece::motion_planner;
@@ -326,3 +329,48 @@ INSTANTIATE_TEST_SUITE_P(SharedRobots, RealArm,
                                            ArmCase{"ur5/ur5_spherized.urdf", "tool0", "cet"}));
 
 }  // namespace
+
+// A hostile-input finding: a URDF whose collision geometry urdfdom dropped (NaN or 1e999
+// origin) or that FCL could not use (negative box) loaded without collision geometry, and a
+// start inside an obstacle was then solved. The real URDF gives an invalid start; every
+// corrupted variant is now rejected at load, for every planner.
+TEST(Planners, StartInsideAnObstacleIsNeverSolved) {
+  const std::string scene = mp::test::scenesDir() + "/grasping-pomdp";
+  const std::string urdf = ece::readFile(scene + "/gripper.urdf").value();
+  auto replaceAll = [&urdf](const std::regex& what, const std::string& with) {
+    const std::string out = std::regex_replace(urdf, what, with);
+    EXPECT_NE(out, urdf);
+    return out;
+  };
+  const std::regex origin(R"(<origin xyz="[^"]*"/>)");
+  const std::regex box(R"(<box size="[^"]*"/>)");
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"real", urdf},
+      {"nan origin", replaceAll(origin, R"(<origin xyz="nan nan nan"/>)")},
+      {"1e999 origin", replaceAll(origin, R"(<origin xyz="1e999 0 0"/>)")},
+      {"negative box", replaceAll(box, R"(<box size="-1 -1 -1"/>)")},
+  };
+  for (const std::string& planner : mp::plannerNames()) {
+    for (const auto& [name, text] : variants) {
+      auto r = mp::test::smallGripperRequest(planner, 1);
+      r.robot_urdf = text;
+      r.q_start = Eigen::Vector2d(8.5, 1.0);  // palm and both fingers inside the object
+      r.time_limit_s = 2.0;
+      const auto res = mp::planMotion(r);
+      EXPECT_FALSE(res.solved()) << planner << ", " << name;
+      if (name == "real") {
+        EXPECT_EQ(res.status, PlanResult::Status::kNotSolved) << planner;
+        // OMPL does not say why; it reaches the time limit.
+        if (planner != "ompl_rrt_connect") {
+          EXPECT_NE(res.error.find(planner == "rrt_connect" ? "start configuration invalid" : "start belief invalid"),
+                    std::string::npos)
+              << planner << ": " << res.error;
+        }
+      } else {
+        EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner << ", " << name;
+        EXPECT_NE(res.error.find("robot_urdf does not load: link 'hand' collision 0: "), std::string::npos)
+            << planner << ", " << name << ": " << res.error;
+      }
+    }
+  }
+}

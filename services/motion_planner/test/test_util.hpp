@@ -39,4 +39,18 @@ inline PlanRequest realArmRequest(const std::string& urdf, const std::string& to
   return r;
 }
 
+// A chain of `joints` revolute joints (links l0 .. l<joints>, a box each), as a hostile
+// client generates one: 3000 joints are ~0.7 MB of URDF, and a policy node of such a robot
+// would carry a 3000 x 3000 covariance (72 MB).
+inline std::string chainUrdf(int joints) {
+  std::string urdf = "<robot name='chain'><link name='l0'/>";
+  for (int i = 1; i <= joints; ++i) {
+    const std::string n = std::to_string(i), parent = std::to_string(i - 1);
+    urdf += "<link name='l" + n + "'><collision><geometry><sphere radius='0.01'/></geometry></collision></link>" +
+            "<joint name='j" + n + "' type='revolute'><parent link='l" + parent + "'/><child link='l" + n +
+            "'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  }
+  return urdf + "</robot>";
+}
+
 }  // namespace ece::motion_planner::test

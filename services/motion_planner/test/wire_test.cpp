@@ -3,6 +3,7 @@
 #include "common/convert/planning.hpp"
 #include "common/planning/scene.hpp"
 #include "services/motion_planner/motion_planner.hpp"
+#include "services/motion_planner/test/test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -330,6 +331,63 @@ TEST(ConvertPlanning, PolicyOfARealPlanRoundTripsAndReplaysTheSame) {
   const auto v2 = mp::validatePlan(s.request, *back, 30, 9);
   EXPECT_EQ(v1.successes, v2.successes);
   EXPECT_GT(v2.successes, 0);
+}
+
+TEST(ConvertPlanning, ReplySizeEstimateBoundsTheEncodedSize) {
+  const ece::planning::Scene s = pomdp();
+  const auto model = modelOf(s.request);
+  mp::PlanRequest request = s.request;
+  request.planner = "ceet_b";
+  const mp::PlanResult& plan = pomdpPlan();
+  ASSERT_TRUE(plan.solved()) << plan.error;
+  ece::msg::PlanResult reply = toMsg(plan, request, *model);
+  reply.request().client_id("motion_planner_test_client_0123456789");  // what the bus Server adds
+  const std::size_t encoded = ece::msg::PlanResult::getCdrSerializedSize(reply);
+  const std::size_t estimate = estimatePlanResultBytes(plan, request, *model);
+  EXPECT_GE(estimate, encoded);
+  EXPECT_LE(estimate, encoded + encoded / 4 + 1024) << "estimate " << estimate << ", encoded " << encoded;
+
+  mp::PlanResult failed;
+  failed.status = mp::PlanResult::Status::kNotSolved;
+  failed.error = "time limit reached without a solution";
+  EXPECT_GE(estimatePlanResultBytes(failed, request, *model),
+            ece::msg::PlanResult::getCdrSerializedSize(toMsg(failed, request, *model)));
+}
+
+TEST(ConvertPlanning, RequestLimitsAreCheckedNamingTheLimit) {
+  const ece::planning::RequestLimits defaults;
+  const std::string gripper = readFile(kScenes + "/grasping-pomdp/gripper.urdf");
+  auto errorWith = [](const ece::msg::PlanRequest& m, const ece::planning::RequestLimits& limits) {
+    auto r = fromMsg(m, kScenes, limits);
+    return r ? std::string("<accepted>") : r.error();
+  };
+  ece::msg::PlanRequest m = sceneMsg();
+  m.robot_urdf(gripper);
+  EXPECT_EQ(errorWith(m, defaults), "<accepted>");
+  EXPECT_EQ(errorWith(m, {.max_urdf_bytes = 1000}),
+            "robot_urdf is " + std::to_string(gripper.size()) + " bytes, more than max_urdf_bytes = 1000");
+  EXPECT_EQ(errorWith(m, {.max_joints = 3}), "robot_urdf does not load: robot has 4 joints, more than max_joints = 3");
+  EXPECT_EQ(errorWith(m, {.max_links = 4}), "robot_urdf does not load: robot has 5 links, more than max_links = 4");
+  // The scene's own robot is held to the same limits.
+  const std::string scene_error = errorWith(sceneMsg(), {.max_urdf_bytes = 1000});
+  EXPECT_EQ(scene_error.rfind("scene 'grasping-pomdp' robot does not load: URDF file '", 0), 0u) << scene_error;
+  EXPECT_NE(scene_error.find("' is " + std::to_string(gripper.size()) + " bytes, more than max_urdf_bytes = 1000"),
+            std::string::npos)
+      << scene_error;
+  // particles x dof, once the robot is known: 20 x 2 = 40.
+  EXPECT_EQ(errorWith(sceneMsg(), {.max_belief_values = 39}),
+            "particles x dof = 20 x 2 = 40, more than max_belief_values = 39");
+  EXPECT_EQ(errorWith(sceneMsg(), {.max_belief_values = 40}), "<accepted>");
+
+  // The hostile chains, at the default limits: bytes first, joints next.
+  m.robot_urdf(mp::test::chainUrdf(3000));
+  EXPECT_EQ(errorWith(m, defaults),
+            "robot_urdf is " + std::to_string(m.robot_urdf().size()) + " bytes, more than max_urdf_bytes = 262144");
+  m.robot_urdf(mp::test::chainUrdf(1000));
+  ASSERT_LE(m.robot_urdf().size(), defaults.max_urdf_bytes);
+  EXPECT_EQ(errorWith(m, defaults), "robot_urdf does not load: robot has 1000 joints, more than max_joints = 64");
+  m.robot_urdf(mp::test::chainUrdf(65));
+  EXPECT_EQ(errorWith(m, defaults), "robot_urdf does not load: robot has 65 joints, more than max_joints = 64");
 }
 
 TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
