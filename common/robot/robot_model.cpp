@@ -277,7 +277,6 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLim
                      (parse_error.empty() ? std::string("urdfdom rejected it") : parse_error));
   }
   if (!urdf_model->getRoot()) throw ece::Error("URDF has no root link");
-  for (const auto& [name, link] : urdf_model->links_) checkLink(*link);
 
   RobotModel m;
   m.name_ = urdf_model->getName();
@@ -287,6 +286,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLim
   // Depth-first traversal gives parents-before-children order and the q order.
   std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& ul,
                                                                         int parent_joint) {
+    checkLink(*ul);  // in traversal order, so the first bad element of the tree is named
     Link link;
     link.name = ul->name;
     link.parent_joint = parent_joint;
