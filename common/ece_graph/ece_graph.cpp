@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 namespace ece {
 
@@ -194,6 +195,21 @@ std::string problemOf(const EceGraph& graph) {
     if (edge.from == edge.to) {
       std::ostringstream os;
       os << "edges[" << e << "] is a self-loop on node " << edge.from << " (Eq. 6.2 requires i != j)";
+      return os.str();
+    }
+  }
+  // Eq. 6.2 defines a set of edges: a repeated (from, to) says nothing new, and a hostile
+  // sender could multiply the search's work with copies.
+  std::unordered_map<std::uint64_t, std::size_t> first;
+  first.reserve(graph.edges.size());
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) {
+    const EceEdge& edge = graph.edges[e];
+    const std::uint64_t key = (static_cast<std::uint64_t>(edge.from) << 32) | edge.to;
+    const auto [it, inserted] = first.emplace(key, e);
+    if (!inserted) {
+      std::ostringstream os;
+      os << "edges[" << e << "] duplicates edges[" << it->second << "] (" << graph.nodes[edge.from].id << " -> "
+         << graph.nodes[edge.to].id << ")";
       return os.str();
     }
   }

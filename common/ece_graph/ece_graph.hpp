@@ -81,7 +81,8 @@ void buildEdges(EceGraph& graph, const HandParams& hand);
 
 // Validation at the boundary: ok when the graph is well-formed,
 // otherwise a message naming the first offending field (e.g. "nodes[3].X_WN is not finite",
-// "edges[2].to = 9 refers to a missing node (graph has 4 nodes)").
+// "edges[2].to = 9 refers to a missing node (graph has 4 nodes)", "edges[7] duplicates
+// edges[2] (P -> W0)": the edges are a set, Eq. 6.2).
 Status validate(const EceGraph& graph);
 
 }  // namespace ece

@@ -151,6 +151,14 @@ TEST_F(Validate, SelfLoop) {
   EXPECT_NE(validate(g).error().find("edges[1] is a self-loop"), std::string::npos);
 }
 
+TEST_F(Validate, DuplicateEdgeNamesBothCopiesAndTheNodes) {
+  g.edges.push_back({1, 0});  // the reverse direction is another edge
+  g.edges.push_back({0, 2});
+  ASSERT_TRUE(validate(g)) << validate(g).error();
+  g.edges.push_back({0, 1});
+  EXPECT_EQ(validate(g).error(), "edges[3] duplicates edges[0] (surface -> pile)");
+}
+
 TEST_F(Validate, NanFrame) {
   g.nodes[1].X_WN.translation().y() = std::nan("");
   EXPECT_EQ(validate(g).error(), "nodes[1].X_WN is not finite");
