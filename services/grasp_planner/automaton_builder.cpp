@@ -51,13 +51,26 @@ Eigen::MatrixXd wrench(const Eigen::Vector3d& f, const Eigen::Vector3d& t = Eige
 
 }  // namespace
 
+GeometryIndex::GeometryIndex(const EceGraph& graph) : walls_of(graph.nodes.size(), 0) {
+  by_id.reserve(graph.nodes.size());
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) by_id.emplace(graph.nodes[i].id, i);
+  for (const EceEdge& e : graph.edges) {
+    if (graph.nodes[e.to].kind == EcKind::kWall) ++walls_of[e.from];
+  }
+}
+
 StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
-                                 const HardwareConfig& hw) {
+                                 const HardwareConfig& hw, const GeometryIndex* index) {
   const StrategyParams& sp = hw.strategy;
   StrategyGeometry g;
-  const EceNode* target = node(graph, strategy.target_node);
-  const EceNode* ec = node(graph, strategy.ec_node);
-  const EceNode* surface = node(graph, strategy.surface_node);
+  const auto lookup = [&](const std::string& id) -> const EceNode* {
+    if (!index) return node(graph, id);
+    const auto it = index->by_id.find(id);
+    return it == index->by_id.end() ? nullptr : &graph.nodes[it->second];
+  };
+  const EceNode* target = lookup(strategy.target_node);
+  const EceNode* ec = lookup(strategy.ec_node);
+  const EceNode* surface = lookup(strategy.surface_node);
   if (!target || !ec) return g;  // enumerate() only produces strategies over existing nodes
 
   const Eigen::Vector3d c_t = target->X_WN.translation();
@@ -128,10 +141,14 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   // is "in a bin" when it connects to three or more walls (a table beside a room wall or
   // in a room corner has one or two).
   if (surface) {
-    const auto si = graph.find(surface->id);
+    const auto si = static_cast<std::size_t>(surface - graph.nodes.data());
     int walls = 0;
-    for (const EceEdge& e : graph.edges) {
-      if (e.from == *si && graph.nodes[e.to].kind == EcKind::kWall) ++walls;
+    if (index) {
+      walls = index->walls_of[si];
+    } else {
+      for (const EceEdge& e : graph.edges) {
+        if (e.from == si && graph.nodes[e.to].kind == EcKind::kWall) ++walls;
+      }
     }
     g.in_bin = walls >= 3;
   }

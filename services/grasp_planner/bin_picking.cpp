@@ -112,4 +112,61 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
   return g;
 }
 
+EceGraph makeDenseGraph(int nodes, int edges, std::uint64_t seed) {
+  EceGraph g;
+  g.frame_id = "world";
+  const int surfaces = std::max(1, nodes / 100);
+  for (int i = 0; i < nodes; ++i) {
+    EceNode n;
+    n.id = std::to_string(i);
+    const Eigen::Vector3d p(0.01 * (i % 100), 0.01 * (i / 100), 0.0);
+    n.X_WN.translation() = p;
+    n.hand_region = axisBox(p, {0.05, 0.05, 0.05});
+    n.orientations_deg = allYaws();
+    if (i < surfaces) {
+      n.id = "S" + n.id;
+      n.kind = EcKind::kSurface;
+      n.hand_region.half_extents_m = Eigen::Vector3d(0.5, 0.5, 0.02);
+      n.extent_m = 1.0;
+    } else if (i % 3 == 0) {
+      n.id = "W" + n.id;
+      n.kind = EcKind::kWall;
+      n.X_WN = horizontalNormalFrame(p, Eigen::Vector3d(-1, 0, 0));
+      n.extent_m = 0.6;
+    } else if (i % 3 == 1) {
+      n.id = "C" + n.id;
+      n.kind = EcKind::kCorner;
+      n.X_WN = horizontalNormalFrame(p, Eigen::Vector3d(1, 1, 0));
+      n.corner_angle_deg = 90.0;
+    } else {
+      n.id = "P" + n.id;
+      n.kind = EcKind::kPile;
+      n.pile_cardinality = 5 + i % 20;
+      n.object_type = "tennis_ball_60g";
+    }
+    g.nodes.push_back(std::move(n));
+  }
+  // splitmix64, so that the graph is the same with every standard library.
+  std::uint64_t x = 0x9E3779B97F4A7C15ull * (seed + 1);
+  const auto rnd = [&x](int m) {
+    x += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<int>((z ^ (z >> 31)) % static_cast<std::uint64_t>(m));
+  };
+  const auto n = static_cast<std::size_t>(nodes);
+  std::vector<char> used(n * n, 0);
+  const std::size_t pairs = n * (n - 1) / 2;
+  while (static_cast<int>(g.edges.size()) + 1 < edges && g.edges.size() / 2 < pairs) {
+    const int a = rnd(nodes);
+    const int b = rnd(nodes);
+    if (a == b || used[static_cast<std::size_t>(a) * n + b]) continue;
+    used[static_cast<std::size_t>(a) * n + b] = used[static_cast<std::size_t>(b) * n + a] = 1;
+    g.edges.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)});
+    g.edges.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(a)});
+  }
+  return g;
+}
+
 }  // namespace ece::grasp

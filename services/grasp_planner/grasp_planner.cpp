@@ -2,10 +2,14 @@
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/strategy_geometry.hpp"
 
+#include "common/core/format.hpp"
+
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <tuple>
@@ -116,29 +120,111 @@ Status validateRequest(const GraspModel& model, const GraspRequest& request) {
 
 GraspPlanner::GraspPlanner(PlannerConfig config) : config_(std::move(config)) {}
 
+Status GraspPlanner::checkGraph(const EceGraph& graph) const {
+  if (Status v = validate(graph); !v) return v;
+  if (graph.frame_id != rules_.world_frame) {
+    return Status::fail("frame_id is \"" + graph.frame_id + "\", but the grasp planner plans in \"" +
+                        rules_.world_frame + "\" (transform the graph before publishing it)");
+  }
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    const EceNode& n = graph.nodes[i];
+    const std::string field = "nodes[" + std::to_string(i) + "]";
+    // Eq. 6.2 needs R_i ∩ R_j, and the hand's yaw is chosen from R: an ECE without one
+    // admissible orientation cannot be exploited.
+    if (n.orientations_deg.empty()) {
+      return Status::fail(field + ".orientations_deg is empty (node \"" + n.id + "\" admits no hand orientation)");
+    }
+    if (n.pile_cardinality > rules_.max_pile_cardinality) {
+      return Status::fail(field + ".pile_cardinality = " + std::to_string(n.pile_cardinality) +
+                          " is more than max_pile_cardinality = " + std::to_string(rules_.max_pile_cardinality) +
+                          " (node \"" + n.id + "\")");
+    }
+  }
+  return Status::ok();
+}
+
+namespace {
+
+// The search's clock and counters: SearchLimits and request.cancel, polled every few
+// hundred steps so the check costs nothing next to the work.
+class Budget {
+ public:
+  Budget(const SearchLimits& limits, const std::function<bool()>& cancel)
+      : limits_(limits), cancel_(cancel), start_(std::chrono::steady_clock::now()) {}
+
+  // One search state expanded; false once the budget is gone (why() says which).
+  bool expand() {
+    ++expansions_;
+    if (expansions_ > limits_.max_expansions) return stop(false);
+    return (expansions_ & 255) != 0 || poll();
+  }
+  // Between other units of work (records, post-processing).
+  bool tick() { return (++ticks_ & 255) != 0 || poll(); }
+  bool poll() {
+    if (stopped_) return false;
+    if (cancel_ && cancel_()) return stop(true);
+    if (elapsedS() > limits_.time_limit_s) return stop(false);
+    return true;
+  }
+  std::string why() const {
+    const std::string counts = std::to_string(expansions_) + " expansions / " + formatNumber(elapsedS()) + " s";
+    if (cancelled_) return "cancelled after " + counts + " (the grasp planner is shutting down)";
+    return "search budget exhausted after " + counts + " (search_time_limit_s = " + formatNumber(limits_.time_limit_s) +
+           ", max_search_expansions = " + std::to_string(limits_.max_expansions) + ")";
+  }
+
+ private:
+  bool stop(bool cancelled) {
+    stopped_ = true;
+    cancelled_ = cancelled_ || cancelled;
+    return false;
+  }
+  double elapsedS() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  const SearchLimits& limits_;
+  const std::function<bool()>& cancel_;
+  std::chrono::steady_clock::time_point start_;
+  std::int64_t expansions_ = 0;
+  std::uint64_t ticks_ = 0;
+  bool stopped_ = false;
+  bool cancelled_ = false;
+};
+
+}  // namespace
+
 Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph, const GraspRequest& request) const {
   const auto fail = [](const std::string& why) { return Result<std::vector<GraspStrategy>>::fail(why); };
   if (graph.nodes.empty()) return fail("empty ECE graph: no nodes");
-  if (Status v = validate(graph); !v) return fail("invalid ECE graph: " + v.error());
+  if (Status v = checkGraph(graph); !v) return fail("invalid ECE graph: " + v.error());
   if (Status v = validateRequest(config_.model, request); !v) return fail("invalid request: " + v.error());
+  Budget budget(limits_, request.cancel);
 
   const GraspModel& model = config_.model;
   const ObjectType& type = *model.objectType(request.object_type);
   const EndEffector& ee = *model.endEffector(request.end_effector);
   const double factor = model.objectFactor(ee, type);
   const int n = static_cast<int>(graph.nodes.size());
+  const auto node = [&](int i) -> const EceNode& { return graph.nodes[static_cast<std::size_t>(i)]; };
 
-  // Dense adjacency: graphs are tens of nodes and the search asks "connected?" a lot.
+  // Dense adjacency for "connected?", adjacency lists for "which neighbours?": a state's
+  // expansion costs its degree, not n (a 1000-node graph with 99 000 edges is legal input).
   std::vector<char> adj(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
   const auto connected = [&](int a, int b) { return adj[static_cast<std::size_t>(a) * n + b] != 0; };
-  for (const EceEdge& e : graph.edges) adj[static_cast<std::size_t>(e.from) * n + e.to] = 1;
+  std::vector<std::vector<int>> out_edges(static_cast<std::size_t>(n));
+  for (const EceEdge& e : graph.edges) {
+    adj[static_cast<std::size_t>(e.from) * n + e.to] = 1;
+    out_edges[e.from].push_back(static_cast<int>(e.to));
+  }
+  for (std::vector<int>& v : out_edges) std::sort(v.begin(), v.end());  // the order of the n-loop it replaces
 
   std::vector<int> targets;
+  std::vector<char> is_target(static_cast<std::size_t>(n), 0);
   std::vector<int> surfaces;
   for (int i = 0; i < n; ++i) {
-    const EceNode& node = graph.nodes[static_cast<std::size_t>(i)];
-    if (isTarget(node) && node.object_type == request.object_type) targets.push_back(i);
-    if (node.kind == EcKind::kSurface) surfaces.push_back(i);
+    if (isTarget(node(i)) && node(i).object_type == request.object_type) {
+      targets.push_back(i);
+      is_target[static_cast<std::size_t>(i)] = 1;
+    }
+    if (node(i).kind == EcKind::kSurface) surfaces.push_back(i);
   }
   if (targets.empty()) {
     return fail("no graspable node: the graph has no pile or object of type \"" + request.object_type + "\"");
@@ -156,66 +242,78 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
     return fail("no support surface to approach from free space (give start_node)");
   }
 
-  // ConnectPile(target -> support) options: the pile is pushed along a support surface
-  // both touch, and only where no natural edge exists (the action's precondition).
-  struct Push {
-    int pile;
-    int support;
-  };
-  std::vector<Push> pushes;
+  // ConnectPile(target -> support) options, per pile: the pile is pushed along a support
+  // surface both touch, and only where no natural edge exists (the action's precondition).
+  std::vector<std::vector<int>> pushes(static_cast<std::size_t>(n));
   for (int t : targets) {
     for (int w = 0; w < n; ++w) {
-      if (!isSupport(graph.nodes[static_cast<std::size_t>(w)]) || connected(t, w)) continue;
+      if (!isSupport(node(w)) || connected(t, w)) continue;
       const bool shared =
           std::any_of(surfaces.begin(), surfaces.end(), [&](int s) { return connected(s, t) && connected(s, w); });
-      if (shared) pushes.push_back({t, w});
+      if (shared) pushes[static_cast<std::size_t>(t)].push_back(w);
+      if (!budget.tick()) return fail(budget.why());
     }
   }
 
-  // State: (hand node or free, which ConnectPile has been done). At most one ConnectPile:
-  // the final GraspObject needs one (pile, support) connection, so a second push can only
-  // lengthen a plan without raising its probability.
+  // State: (hand node or free, whether the one ConnectPile has been done). At most one
+  // ConnectPile: the final GraspObject needs one (pile, support) connection, so a second
+  // push can only lengthen a plan without raising its probability. Which push was done
+  // matters only for the grasp it enables, GraspObject(pile, support) right after it,
+  // which is recorded when the push is generated; past that, a pushed link only offers
+  // the hand a way back to the pile it came from. So the pushed states collapse to one per
+  // hand node: 2 (n + 1) states instead of (n + 1) (pushes + 1), which made a dense
+  // 1000-node graph take 30 s and 674 MB.
   const int hand_states = n + 1;
-  const int push_states = static_cast<int>(pushes.size()) + 1;
-  const auto encode = [&](int hand, int push) { return (hand + 1) + hand_states * (push + 1); };
+  const auto encode = [&](int hand, bool pushed) { return (hand + 1) + (pushed ? hand_states : 0); };
   struct Parent {
     int state = -2;  // -2 unvisited, -1 root
-    StrategyStep step;
+    StepAction action = StepAction::kMoveHand;
+    int from = kFree;
+    int to = kFree;
   };
-  std::vector<Parent> parent(static_cast<std::size_t>(hand_states) * push_states);
-  std::vector<int> frontier{encode(start, -1)};
+  std::vector<Parent> parent(static_cast<std::size_t>(2 * hand_states));
+  std::vector<int> frontier{encode(start, false)};
   parent[static_cast<std::size_t>(frontier[0])].state = -1;
 
-  const auto nodeId = [&](int i) { return i == kFree ? std::string() : graph.nodes[static_cast<std::size_t>(i)].id; };
+  const auto nodeId = [&](int i) { return i == kFree ? std::string() : node(i).id; };
+  struct Step {
+    StepAction action;
+    int from;
+    int to;
+  };
   const auto pathTo = [&](int state) {
-    std::vector<StrategyStep> steps;
+    std::vector<Step> steps;
     for (int s = state; parent[static_cast<std::size_t>(s)].state != -1;
          s = parent[static_cast<std::size_t>(s)].state) {
-      steps.push_back(parent[static_cast<std::size_t>(s)].step);
+      const Parent& p = parent[static_cast<std::size_t>(s)];
+      steps.push_back({p.action, p.from, p.to});
     }
     std::reverse(steps.begin(), steps.end());
     return steps;
   };
 
   std::map<std::tuple<StrategyKind, int, int>, GraspStrategy> found;
-  const auto record = [&](int state, StrategyKind kind, int ec, int target, double p) {
+  // `extra`: a last step after the path to `state` (the ConnectPile of a push grasp).
+  const auto record = [&](int state, StrategyKind kind, int ec, int target, double p,
+                          std::optional<Step> extra = std::nullopt) {
     if (p <= 0.0) return;
     const auto key = std::make_tuple(kind, ec, target);
     if (found.count(key)) return;  // breadth-first: the first find has the fewest steps
+    std::vector<Step> path = pathTo(state);
+    if (extra) path.push_back(*extra);
     GraspStrategy g;
     g.kind = kind;
     g.target_node = nodeId(target);
     g.ec_node = nodeId(ec);
-    g.steps = pathTo(state);
+    for (const Step& st : path) {
+      g.steps.push_back({st.action, nodeId(st.from), nodeId(st.to)});
+      if (st.action == StepAction::kMoveHand && st.to != kFree && node(st.to).kind == EcKind::kSurface)
+        g.surface_node = nodeId(st.to);
+    }
     g.steps.push_back({StepAction::kGraspObject, g.target_node, g.ec_node});
     g.probability = std::clamp(p, 0.0, 1.0);
     g.heavy = model.isHeavy(type);
     g.expected_objects = 1.0 + ee.multi_object_rate;
-    for (const StrategyStep& s : g.steps) {
-      const auto idx = graph.find(s.to_node);
-      if (s.action == StepAction::kMoveHand && idx && graph.nodes[*idx].kind == EcKind::kSurface)
-        g.surface_node = s.to_node;
-    }
     if (g.surface_node.empty()) {  // started on the surface or beyond it: any surface under the target
       for (int s : surfaces) {
         if (connected(s, target) || connected(target, s)) {
@@ -226,6 +324,9 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
     }
     found.emplace(key, std::move(g));
   };
+  const auto supportKind = [&](int w) {
+    return node(w).kind == EcKind::kWall ? StrategyKind::kWall : StrategyKind::kCorner;
+  };
 
   // Uniform-cost search with unit step costs = breadth-first, expanded level by level.
   // Probability accrues only at the final GraspObject, so recording every reachable
@@ -234,29 +335,20 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   while (!frontier.empty()) {
     std::vector<int> next;
     for (int state : frontier) {
+      if (!budget.expand()) return fail(budget.why());
       const int hand = state % hand_states - 1;
-      const int push = state / hand_states - 1;
-      const int pushed_pile = push >= 0 ? pushes[static_cast<std::size_t>(push)].pile : -1;
-      const int pushed_support = push >= 0 ? pushes[static_cast<std::size_t>(push)].support : -1;
-      const auto linked = [&](int a, int b) {
-        return connected(a, b) ||
-               (push >= 0 && ((a == pushed_pile && b == pushed_support) || (a == pushed_support && b == pushed_pile)));
-      };
+      const bool pushed = state >= hand_states;
 
-      // GraspObject options at this state.
+      // GraspObject options at this state: the hand's ECE with a target connected to it.
       if (hand != kFree) {
-        const EceNode& h = graph.nodes[static_cast<std::size_t>(hand)];
+        const EceNode& h = node(hand);
+        const int c = is_target[static_cast<std::size_t>(hand)] ? node(hand).pile_cardinality : 0;
+        if (c >= 2) record(state, StrategyKind::kPileAlone, hand, hand, model.pileAlone(c) * factor);
         for (int t : targets) {
-          const EceNode& tn = graph.nodes[static_cast<std::size_t>(t)];
-          if (t == hand) {  // a granular ECE is connected with itself (Sec. 6.2.2)
-            if (tn.pile_cardinality >= 2)
-              record(state, StrategyKind::kPileAlone, t, t, model.pileAlone(tn.pile_cardinality) * factor);
-            continue;
-          }
-          if (!linked(t, hand)) continue;
+          if (t == hand || !connected(t, hand)) continue;
+          const EceNode& tn = node(t);
           if (isSupport(h)) {
-            const StrategyKind kind = h.kind == EcKind::kWall ? StrategyKind::kWall : StrategyKind::kCorner;
-            record(state, kind, hand, t, model.supported(cornerAngle(h), tn.pile_cardinality) * factor);
+            record(state, supportKind(hand), hand, t, model.supported(cornerAngle(h), tn.pile_cardinality) * factor);
           } else if (h.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
             record(state, StrategyKind::kSurface, hand, t, model.single_surface * factor);
           } else if (h.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
@@ -265,27 +357,28 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
         }
       }
 
-      const auto visit = [&](int to_state, StrategyStep step) {
+      const auto visit = [&](int to_state, StepAction action, int from, int to) {
         Parent& p = parent[static_cast<std::size_t>(to_state)];
         if (p.state != -2) return;
-        p.state = state;
-        p.step = std::move(step);
+        p = {state, action, from, to};
         next.push_back(to_state);
       };
       if (hand == kFree) {
         // Approach: lower the hand onto a support surface (Sec. 6.1.2).
-        for (int s : surfaces) visit(encode(s, push), {StepAction::kMoveHand, "", nodeId(s)});
+        for (int s : surfaces) visit(encode(s, pushed), StepAction::kMoveHand, kFree, s);
         continue;
       }
-      for (int j = 0; j < n; ++j) {
-        if (j != hand && linked(hand, j)) visit(encode(j, push), {StepAction::kMoveHand, nodeId(hand), nodeId(j)});
+      for (int j : out_edges[static_cast<std::size_t>(hand)]) {
+        visit(encode(j, pushed), StepAction::kMoveHand, hand, j);
       }
-      if (push < 0) {
-        for (std::size_t k = 0; k < pushes.size(); ++k) {
-          if (pushes[k].pile != hand) continue;
-          // The push ends with the hand at the wall or corner, the pile portion in front.
-          visit(encode(pushes[k].support, static_cast<int>(k)),
-                {StepAction::kConnectPile, nodeId(hand), nodeId(pushes[k].support)});
+      if (!pushed) {
+        for (int w : pushes[static_cast<std::size_t>(hand)]) {
+          // The push ends with the hand at the wall or corner, the pile portion in front:
+          // the grasp it enables, then the hand's further moves.
+          const Step push{StepAction::kConnectPile, hand, w};
+          record(state, supportKind(w), w, hand,
+                 model.supported(cornerAngle(node(w)), node(hand).pile_cardinality) * factor, push);
+          visit(encode(w, true), push.action, push.from, push.to);
         }
       }
     }
@@ -303,10 +396,12 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
                 (start == kFree ? std::string("free space") : nodeId(start)) + " reaches a grasp of " + ids +
                 " with non-zero probability");
   }
+  const GeometryIndex index(graph);
   for (GraspStrategy& g : out) {
     // The hand orientation is part of the strategy (it is what R constrains), so every
     // candidate carries the one its hybrid automaton will use.
-    g.hand_yaw_deg = computeGeometry(graph, g, request, config_.hardware).hand_yaw_deg;
+    g.hand_yaw_deg = computeGeometry(graph, g, request, config_.hardware, &index).hand_yaw_deg;
+    if (!budget.tick()) return fail(budget.why());
   }
   return Result<std::vector<GraspStrategy>>::ok(std::move(out));
 }
@@ -351,16 +446,35 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   return Status::ok();
 }
 
+namespace {
+
+// "wall grasp of P with W0": short enough for health and error messages.
+std::string label(const GraspStrategy& g) {
+  return std::string(toString(g.kind)) + " grasp of " + g.target_node + " with " + g.ec_node;
+}
+
+}  // namespace
+
 GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& request) const {
   GraspPlanResult result;
+  const auto started = std::chrono::steady_clock::now();
   Result<std::vector<GraspStrategy>> all = enumerate(graph, request);
   if (!all) {
     result.error = all.error();
     return result;
   }
+  // The geometric filter is O(nodes) per candidate, and a dense graph has tens of
+  // thousands: it spends what is left of the search time.
+  SearchLimits rest = limits_;
+  rest.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  Budget budget(rest, request.cancel);
   std::vector<GraspStrategy> feasible;
   for (GraspStrategy& g : *all) {
     if (request.check_motion) {
+      if (!budget.tick()) {
+        result.error = budget.why();
+        return result;
+      }
       if (Status kept = geometricCheck(graph, g); !kept) {
         result.rejected.push_back(g.describe() + ": " + kept.error());
         continue;
@@ -388,11 +502,31 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
 
   // The motion check is the expensive part: for Best try candidates in order and stop at
   // the first feasible one; Random / Sample need the whole eligible set checked first.
+  // A candidate the motion planner did not answer for is not chosen (its motion is
+  // unknown), and the reply says so instead of calling the others' failures the reason.
+  const std::size_t geometric_rejections = result.rejected.size();
+  std::string first_unanswered;  // label and reason of the first candidate without an answer
+  std::string last_infeasible;
+  bool cancelled = false;
   const auto motionOk = [&](const GraspStrategy& g) {
     if (!request.check_motion || !motion_checker_) return true;
-    const std::string why = motion_checker_(graph, g, request);
-    if (why.empty()) return true;
-    result.rejected.push_back(g.describe() + ": motion infeasible: " + why);
+    if (cancelled || (request.cancel && request.cancel())) {
+      cancelled = true;
+      return false;
+    }
+    const MotionVerdict v = motion_checker_(graph, g, request);
+    switch (v.outcome) {
+      case MotionOutcome::kFeasible: return true;
+      case MotionOutcome::kInfeasible:
+        result.rejected.push_back(g.describe() + ": motion infeasible: " + v.reason);
+        last_infeasible = result.rejected.back();
+        return false;
+      case MotionOutcome::kNoAnswer:
+        result.unanswered.push_back(g.describe() + ": " + v.reason);
+        if (first_unanswered.empty()) first_unanswered = label(g) + " (" + v.reason + ")";
+        if (request.cancel && request.cancel()) cancelled = true;
+        return false;
+    }
     return false;
   };
   const GraspStrategy* chosen = nullptr;
@@ -402,13 +536,15 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         chosen = g;
         break;
       }
+      if (cancelled) break;
     }
   } else {
     std::vector<const GraspStrategy*> ok;
     for (const GraspStrategy* g : eligible) {
       if (motionOk(*g)) ok.push_back(g);
+      if (cancelled) break;
     }
-    if (!ok.empty()) {
+    if (!ok.empty() && !cancelled) {
       std::mt19937_64 rng(request.seed);
       if (request.mode == SelectionMode::kRandom) {
         std::uniform_int_distribution<std::size_t> pick(0, ok.size() - 1);
@@ -421,8 +557,25 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       }
     }
   }
+  if (cancelled) {
+    result.error = "cancelled during the motion checks (the grasp planner is shutting down)";
+    result.candidates = std::move(feasible);
+    return result;
+  }
   if (!chosen) {
-    result.error = "every strategy above min_probability is infeasible: " + result.rejected.back();
+    const std::size_t infeasible = result.rejected.size() - geometric_rejections;
+    const std::string more = result.unanswered.size() > 1
+                                 ? std::to_string(result.unanswered.size() - 1) + " more without an answer"
+                                 : std::string();
+    if (first_unanswered.empty()) {
+      result.error = "every strategy above min_probability is infeasible: " + last_infeasible;
+    } else if (infeasible == 0) {
+      result.error = "the motion planner did not answer: " + first_unanswered + (more.empty() ? "" : "; " + more);
+    } else {
+      result.error = "the motion planner did not answer for " + first_unanswered +
+                     "; of the other candidates above min_probability " + std::to_string(infeasible) +
+                     " are infeasible (last: " + last_infeasible + ")" + (more.empty() ? "" : ", " + more);
+    }
     result.candidates = std::move(feasible);
     return result;
   }

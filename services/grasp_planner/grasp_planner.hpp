@@ -25,15 +25,44 @@
 #include "services/grasp_planner/config.hpp"
 #include "services/grasp_planner/strategy.hpp"
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace ece::grasp {
 
-// Returns "" when the strategy's motion is feasible, else the reason (e.g. the motion
-// planner's answer). Called only for requests with check_motion.
-using MotionChecker = std::function<std::string(const EceGraph&, const GraspStrategy&, const GraspRequest&)>;
+// What a motion check found. kNoAnswer is not a verdict on the motion: the motion planner
+// did not reply (busy, gone), so the strategy is neither feasible nor infeasible.
+enum class MotionOutcome { kFeasible, kInfeasible, kNoAnswer };
+struct MotionVerdict {
+  MotionOutcome outcome = MotionOutcome::kFeasible;
+  std::string reason;  // why not, for kInfeasible and kNoAnswer
+
+  static MotionVerdict feasible() { return {}; }
+  static MotionVerdict infeasible(std::string why) { return {MotionOutcome::kInfeasible, std::move(why)}; }
+  static MotionVerdict noAnswer(std::string why) { return {MotionOutcome::kNoAnswer, std::move(why)}; }
+};
+
+// Called only for requests with check_motion.
+using MotionChecker = std::function<MotionVerdict(const EceGraph&, const GraspStrategy&, const GraspRequest&)>;
+
+// The planner's own rules for a graph, beyond the generic validate(EceGraph).
+struct GraphRules {
+  // The planner works in this frame (walls, surfaces and the hand's up are world
+  // quantities); a graph in another frame is refused, not transformed.
+  std::string world_frame = "world";
+  // The grasp model saturates at 20 objects; larger counts are perception's estimates of
+  // a full bin, and absurd ones (2^31 - 1) are garbage.
+  int max_pile_cardinality = 1000;
+};
+
+// Budget of one enumerate() / plan() (search and strategy post-processing; the motion
+// checks have their own timeouts).
+struct SearchLimits {
+  double time_limit_s = 1.0;
+  std::int64_t max_expansions = 100000;  // search states taken off the frontier
+};
 
 class GraspPlanner {
  public:
@@ -41,13 +70,23 @@ class GraspPlanner {
 
   const PlannerConfig& config() const { return config_; }
   void setMotionChecker(MotionChecker checker) { motion_checker_ = std::move(checker); }
+  void setGraphRules(GraphRules rules) { rules_ = std::move(rules); }
+  const GraphRules& graphRules() const { return rules_; }
+  void setSearchLimits(SearchLimits limits) { limits_ = limits; }
+  const SearchLimits& searchLimits() const { return limits_; }
+
+  // validate(EceGraph) plus the GraphRules: what a service checks when a graph arrives
+  // (enumerate() checks it again). E.g. "header frame_id is \"camera\", but the grasp
+  // planner plans in \"world\"", "nodes[4].orientations_deg is empty".
+  Status checkGraph(const EceGraph& graph) const;
 
   // The whole pipeline: validate, search, filter, select, convert to a hybrid automaton.
   GraspPlanResult plan(const EceGraph& graph, const GraspRequest& request) const;
 
   // Every grasp strategy the symbolic search reaches (best path per (ECE, target)),
-  // sorted best first; never empty on success. Fails on bad input or when nothing is
-  // reachable, with the message plan() reports.
+  // sorted best first; never empty on success. Fails on bad input, when nothing is
+  // reachable, when the SearchLimits run out ("search budget exhausted after ...") or when
+  // request.cancel() says so ("cancelled ..."), with the message plan() reports.
   Result<std::vector<GraspStrategy>> enumerate(const EceGraph& graph, const GraspRequest& request) const;
 
   // Sec. 7.2.3 geometric filter: ok if kept, else why not (e.g. a surface grasp of an
@@ -61,6 +100,8 @@ class GraspPlanner {
  private:
   PlannerConfig config_;
   MotionChecker motion_checker_;
+  GraphRules rules_;
+  SearchLimits limits_;
 };
 
 }  // namespace ece::grasp

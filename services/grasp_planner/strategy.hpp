@@ -8,6 +8,7 @@
 #include "services/grasp_planner/grasp_model.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct GraspRequest {
   double alpha_deg = 0.0;     // hand vs wall normal / corner bisector, Sec. 6.1.2
   double beta_deg = 0.0;      // fingers vs direction of motion, Sec. 6.1.2
   std::uint64_t seed = 0;     // for Random / Sample
+  // Polled during the search and the motion checks; true ends the plan with "cancelled"
+  // (a service shutting down). Not on the wire.
+  std::function<bool()> cancel;
 };
 
 // Checks the request against the model: fails with e.g. "object_type \"banana\" is not in the grasp model".
@@ -82,6 +86,9 @@ struct GraspPlanResult {
   HybridAutomaton automaton;
   std::vector<GraspStrategy> candidates;  // feasible, best first (probability, then steps)
   std::vector<std::string> rejected;      // "<strategy>: <reason>" for filtered candidates
+  // "<strategy>: <reason>" for candidates the motion checker got no answer for (not
+  // chosen: their motion is unknown, not infeasible).
+  std::vector<std::string> unanswered;
 };
 
 }  // namespace ece::grasp

@@ -8,6 +8,10 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
+#include <unordered_map>
+#include <vector>
+
 namespace ece::grasp {
 
 struct StrategyGeometry {
@@ -24,7 +28,15 @@ struct StrategyGeometry {
   bool in_bin = false;                                     // theta of Sec. 6.2.3 applies
 };
 
+// The lookups computeGeometry() needs, built once when it runs for many strategies of one
+// graph (each would otherwise search the nodes by id and scan every edge).
+struct GeometryIndex {
+  explicit GeometryIndex(const EceGraph& graph);
+  std::unordered_map<std::string, std::size_t> by_id;
+  std::vector<int> walls_of;  // per node: how many of its edges go to a wall
+};
+
 StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
-                                 const HardwareConfig& hw);
+                                 const HardwareConfig& hw, const GeometryIndex* index = nullptr);
 
 }  // namespace ece::grasp

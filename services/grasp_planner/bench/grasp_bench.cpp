@@ -10,6 +10,9 @@
 // build's ece_motion_planner_fastdds) and sets check_motion, so each reply includes the
 // approach/slide planning of the candidates tried ("trajectories": plans in the reply).
 // A median/p99 summary goes to stderr.
+// grasp_bench --dense [--runs N]: the in-process timing on makeDenseGraph(1000, 99000), a
+// hostile graph at the service's default size limits (issue 12), without and with
+// check_motion's geometric filter; "max_rss_mb" is the process's peak so far.
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
 #include "common/core/paths.hpp"
@@ -18,6 +21,7 @@
 #include "services/grasp_planner/wire.hpp"
 #include "tests/support/child_process.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -124,6 +128,7 @@ int main(int argc, char** argv) {
   std::string hardware = ece::dataPath("config/grasp_planner/hardware.yaml");
   int cardinality = 10;
   bool over_dds = false;
+  bool dense = false;
   OverDds dds;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -144,6 +149,8 @@ int main(int argc, char** argv) {
       cardinality = std::atoi(next().c_str());
     } else if (a == "--over-dds") {
       over_dds = true;
+    } else if (a == "--dense") {
+      dense = true;
     } else if (a == "--service") {
       dds.service = next();
     } else if (a == "--domain") {
@@ -156,7 +163,7 @@ int main(int argc, char** argv) {
       dds.motion_planner = next();
     } else {
       std::fprintf(stderr,
-                   "usage: grasp_bench [--runs N] [--pile CARDINALITY] [--model YAML] [--hardware YAML]\n"
+                   "usage: grasp_bench [--runs N] [--pile CARDINALITY | --dense] [--model YAML] [--hardware YAML]\n"
                    "       grasp_bench --over-dds [--runs N] [--pile CARDINALITY] [--service PATH] [--domain D] "
                    "[--warmup W] [--check-motion [--motion-planner PATH]]\n");
       return a == "--help" ? 0 : 2;
@@ -179,9 +186,27 @@ int main(int argc, char** argv) {
     return 1;
   }
   const ece::grasp::GraspPlanner planner(*cfg);
-  const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
   ece::grasp::GraspRequest request;  // light tennis ball, RBO Hand 2, best (Sec. 6.2.3)
   using Clock = std::chrono::steady_clock;
+  if (dense) {
+    const ece::EceGraph graph = ece::grasp::makeDenseGraph(1000, 99000);
+    for (int run = 0; run < runs; ++run) {
+      request.check_motion = run % 2 == 1;
+      const auto t0 = Clock::now();
+      const ece::grasp::GraspPlanResult r = planner.plan(graph, request);
+      const double plan_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      rusage ru{};
+      getrusage(RUSAGE_SELF, &ru);
+      std::printf(
+          "{\"bench\":\"grasp_select\",\"scene\":\"dense_1000_99000\",\"run\":%d,\"nodes\":%zu,\"edges\":%zu,"
+          "\"check_motion\":%s,\"success\":%s,\"candidates\":%zu,\"select_ms\":%.3f,\"max_rss_mb\":%.1f}\n",
+          run, graph.nodes.size(), graph.edges.size(), request.check_motion ? "true" : "false",
+          r.success ? "true" : "false", r.candidates.size(), plan_ms, static_cast<double>(ru.ru_maxrss) / 1024.0);
+      if (!r.success) std::fprintf(stderr, "grasp_bench: run %d: %s\n", run, r.error.c_str());
+    }
+    return 0;
+  }
+  const ece::EceGraph graph = ece::grasp::makeBinPickingGraph(cardinality);
   for (int run = 0; run < runs; ++run) {
     const auto t0 = Clock::now();
     const ece::grasp::GraspPlanResult r = planner.plan(graph, request);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -205,8 +206,9 @@ TEST_F(Search, GeometricFilterDropsSurfaceGraspNearAWall) {
 
 TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   request.check_motion = true;
-  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) -> std::string {
-    return s.kind == StrategyKind::kWall ? "slide collides with the bin rim" : "";
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) {
+    return s.kind == StrategyKind::kWall ? MotionVerdict::infeasible("slide collides with the bin rim")
+                                         : MotionVerdict::feasible();
   });
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(r.success) << r.error;
@@ -214,7 +216,7 @@ TEST_F(Search, MotionCheckerDropsInfeasibleStrategiesWithTheReason) {
   ASSERT_FALSE(r.rejected.empty());
   EXPECT_NE(r.rejected[0].find("motion infeasible: slide collides with the bin rim"), std::string::npos);
   planner.setMotionChecker(
-      [](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return std::string("no IK"); });
+      [](const EceGraph&, const GraspStrategy&, const GraspRequest&) { return MotionVerdict::infeasible("no IK"); });
   const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::kBeside), request);
   EXPECT_FALSE(none.success);
   EXPECT_NE(none.error.find("every strategy above min_probability is infeasible"), std::string::npos) << none.error;
@@ -289,6 +291,128 @@ TEST_F(Search, BadInputNamesTheProblem) {
   apple.end_effector = "shovel";
   EXPECT_NE(planner.plan(tableScene(5, WallSetup::kNone, "apple"), apple).error.find("cannot grasp \"apple\""),
             std::string::npos);
+}
+
+// ---- hostile input (issue 12) ---------------------------------------------------------
+
+TEST_F(Search, GraphInAnotherFrameIsRefusedNamingBothFrames) {
+  EceGraph g = tableScene(5, WallSetup::kBeside);
+  g.frame_id = "camera_depth_optical_frame";
+  EXPECT_EQ(planner.checkGraph(g).error(),
+            "frame_id is \"camera_depth_optical_frame\", but the grasp planner plans in \"world\" (transform the graph "
+            "before publishing it)");
+  const GraspPlanResult r = planner.plan(g, request);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.error.find("camera_depth_optical_frame"), std::string::npos) << r.error;
+  planner.setGraphRules({.world_frame = "camera_depth_optical_frame", .max_pile_cardinality = 1000});
+  EXPECT_TRUE(planner.plan(g, request).success);
+}
+
+TEST_F(Search, EmptyOrientationSetIsRefused) {
+  EceGraph g = tableScene(5, WallSetup::kBeside);
+  g.nodes[1].orientations_deg.clear();
+  ASSERT_TRUE(validate(g));  // legal for the generic graph (buildEdges gives such a node no edge)
+  EXPECT_EQ(planner.checkGraph(g).error(),
+            "nodes[1].orientations_deg is empty (node \"P\" admits no hand orientation)");
+  EXPECT_FALSE(planner.plan(g, request).success);
+}
+
+TEST_F(Search, HugePileCardinalityIsRefused) {
+  EceGraph g = tableScene(5, WallSetup::kBeside);
+  g.nodes[1].pile_cardinality = 2147483647;
+  EXPECT_EQ(planner.checkGraph(g).error(),
+            "nodes[1].pile_cardinality = 2147483647 is more than max_pile_cardinality = 1000 (node \"P\")");
+  g.nodes[1].pile_cardinality = 1000;
+  EXPECT_TRUE(planner.checkGraph(g));
+}
+
+TEST_F(Search, DuplicateEdgesAreRefused) {
+  EceGraph g = tableScene(5, WallSetup::kBeside);
+  g.edges.push_back(g.edges[2]);
+  const GraspPlanResult r = planner.plan(g, request);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.error.find("edges[6] duplicates edges[2] (S -> W)"), std::string::npos) << r.error;
+}
+
+// 1000 nodes and 99 000 edges are within the service's limits: the search must be cheap
+// (it used to take 30 s and 674 MB), and the budget must stop what is not.
+TEST_F(Search, DenseGraphIsPlannedWellWithinTheDefaultBudget) {
+  const EceGraph g = makeDenseGraph(1000, 99000);
+  ASSERT_TRUE(planner.checkGraph(g)) << planner.checkGraph(g).error();
+  const auto t0 = std::chrono::steady_clock::now();
+  const GraspPlanResult r = planner.plan(g, request);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(r.success || r.error.find("search budget exhausted") != std::string::npos) << r.error;
+  EXPECT_LT(s, 1.5);
+  request.check_motion = true;  // adds the geometric filter over every candidate
+  const auto t1 = std::chrono::steady_clock::now();
+  const GraspPlanResult m = planner.plan(g, request);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 1.5) << m.error;
+}
+
+TEST_F(Search, SearchBudgetExhaustedNamesExpansionsAndTime) {
+  planner.setSearchLimits({.time_limit_s = 10.0, .max_expansions = 3});
+  const GraspPlanResult r = planner.plan(makeBinPickingGraph(10), request);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.error.rfind("search budget exhausted after 4 expansions / ", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("max_search_expansions = 3"), std::string::npos) << r.error;
+  planner.setSearchLimits({.time_limit_s = 0.0, .max_expansions = 100000});
+  const GraspPlanResult t = planner.plan(makeDenseGraph(1000, 99000), request);
+  EXPECT_FALSE(t.success);
+  EXPECT_NE(t.error.find("search_time_limit_s = 0"), std::string::npos) << t.error;
+}
+
+TEST_F(Search, CancelEndsThePlan) {
+  request.cancel = [] { return true; };
+  const GraspPlanResult r = planner.plan(makeDenseGraph(1000, 99000), request);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.error.rfind("cancelled", 0), 0u) << r.error;
+  int calls = 0;
+  request.cancel = [&calls] { return calls > 0; };
+  request.check_motion = true;
+  planner.setMotionChecker([&calls](const EceGraph&, const GraspStrategy&, const GraspRequest&) {
+    ++calls;
+    return MotionVerdict::noAnswer("no reply within 7000 ms");
+  });
+  const GraspPlanResult m = planner.plan(tableScene(5, WallSetup::kBeside), request);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(m.error.rfind("cancelled", 0), 0u) << m.error;
+}
+
+TEST_F(Search, MotionPlannerWithoutAnswerIsNotCalledInfeasible) {
+  request.check_motion = true;
+  // The best (wall) strategy gets no answer, the rest are really infeasible.
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) {
+    return s.kind == StrategyKind::kWall ? MotionVerdict::noAnswer("approach: no reply within 7000 ms")
+                                         : MotionVerdict::infeasible("slide: blocked by W");
+  });
+  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
+  ASSERT_FALSE(r.success);
+  EXPECT_EQ(r.error.rfind("the motion planner did not answer for wall grasp of P with W (approach: no reply within "
+                          "7000 ms); of the other candidates above min_probability 1 are infeasible (last: ",
+                          0),
+            0u)
+      << r.error;
+  EXPECT_NE(r.error.find("motion infeasible: slide: blocked by W)"), std::string::npos) << r.error;
+  ASSERT_EQ(r.unanswered.size(), 1u);
+
+  // Nothing answered at all.
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy&, const GraspRequest&) {
+    return MotionVerdict::noAnswer("approach: no reply within 7000 ms");
+  });
+  const GraspPlanResult none = planner.plan(tableScene(5, WallSetup::kBeside), request);
+  ASSERT_FALSE(none.success);
+  EXPECT_EQ(none.error.rfind("the motion planner did not answer: wall grasp of P with W", 0), 0u) << none.error;
+
+  // The next candidate answered feasible: chosen, and the unanswered one is on record.
+  planner.setMotionChecker([](const EceGraph&, const GraspStrategy& s, const GraspRequest&) {
+    return s.kind == StrategyKind::kWall ? MotionVerdict::noAnswer("approach: no reply within 7000 ms")
+                                         : MotionVerdict::feasible();
+  });
+  const GraspPlanResult next = planner.plan(tableScene(5, WallSetup::kBeside), request);
+  ASSERT_TRUE(next.success) << next.error;
+  EXPECT_NE(next.strategy.kind, StrategyKind::kWall);
+  EXPECT_EQ(next.unanswered.size(), 1u);
 }
 
 }  // namespace
