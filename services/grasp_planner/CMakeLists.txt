@@ -51,7 +51,15 @@ if(TARGET ece_convert_planning AND TARGET ece_service_runner)
   ece_service_test(SERVICE grasp_planner SOURCES test/grasp_planner_service_test.cpp
     LIBS ece_grasp_wire ece_grasp_test_graphs DOMAIN_BASE 60 TIMEOUT 240)
   # check_motion's test also starts a motion_planner process of the client's vendor.
+  # The hostile-input tests (issue 12) did not fit in the 10 ids of DOMAIN_BASE: 4 more
+  # per client vendor from 150 (fastdds 150-153, cyclonedds 154-157).
+  set(hostile_domain 150)
   foreach(client IN LISTS ECE_VENDORS)
+    if(TARGET grasp_planner_service_test_${client}_client)
+      target_compile_definitions(grasp_planner_service_test_${client}_client PRIVATE
+        ECE_HOSTILE_DOMAIN_BASE=${hostile_domain})
+    endif()
+    math(EXPR hostile_domain "${hostile_domain} + 4")
     if(TARGET grasp_planner_service_test_${client}_client AND TARGET ece_motion_planner_${client})
       target_compile_definitions(grasp_planner_service_test_${client}_client PRIVATE
         ECE_MOTION_PLANNER_BIN="$<TARGET_FILE:ece_motion_planner_${client}>")

@@ -11,6 +11,11 @@
 //   hardware: PATH             hardware parameters  (default: the shipped config/hardware.yaml)
 //   max_graph_nodes: N         larger graphs are rejected (validation and search grow with it)
 //   max_graph_edges: N
+//   world_frame: NAME          the planner's frame; a graph in another frame is rejected
+//   max_pile_cardinality: N    a pile or object node with more objects is rejected
+//   search_time_limit_s: S     budget of one request's search (then "search budget exhausted")
+//   max_search_expansions: N
+//   motion_reply_timeout_s: S  check_motion: wait per phase for the motion planner's reply
 //   pddl_dir: DIR              same as --pddl
 //   pddl_end_effector: NAME    end-effector whose probabilities the PDDL problems use
 #include "common/bus/bus.hpp"
@@ -26,6 +31,8 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <set>
@@ -39,14 +46,26 @@ using ece::grasp::GraphStore;
 using ece::grasp::MotionClient;
 using ece::service::Context;
 
-const std::vector<std::string> kKnownKeys = {"grasp_model",     "hardware", "max_graph_nodes",
-                                             "max_graph_edges", "pddl_dir", "pddl_end_effector"};
+const std::vector<std::string> kKnownKeys = {"grasp_model",
+                                             "hardware",
+                                             "max_graph_nodes",
+                                             "max_graph_edges",
+                                             "world_frame",
+                                             "max_pile_cardinality",
+                                             "search_time_limit_s",
+                                             "max_search_expansions",
+                                             "motion_reply_timeout_s",
+                                             "pddl_dir",
+                                             "pddl_end_effector"};
 
 struct Settings {
   std::string model_path;
   std::string hardware_path;
   int max_graph_nodes = 1000;
   int max_graph_edges = 100000;
+  ece::grasp::GraphRules rules;
+  ece::grasp::SearchLimits limits;
+  double motion_reply_timeout_s = 0.0;  // 0: motion_check.time_limit_s + 5 s
   std::string pddl_dir;
   std::string pddl_end_effector = "rbo_hand2";
 };
@@ -68,6 +87,20 @@ Settings readSettings(const ece::service::Config& config, const std::string& pdd
   s.max_graph_edges = config.get<int>("max_graph_edges", s.max_graph_edges);
   if (s.max_graph_nodes < 1) throw ece::Error(config.source() + ": max_graph_nodes: must be >= 1");
   if (s.max_graph_edges < 0) throw ece::Error(config.source() + ": max_graph_edges: must be >= 0");
+  s.rules.world_frame = config.get<std::string>("world_frame", s.rules.world_frame);
+  if (s.rules.world_frame.empty()) throw ece::Error(config.source() + ": world_frame: must not be empty");
+  s.rules.max_pile_cardinality = config.get<int>("max_pile_cardinality", s.rules.max_pile_cardinality);
+  if (s.rules.max_pile_cardinality < 1) throw ece::Error(config.source() + ": max_pile_cardinality: must be >= 1");
+  s.limits.time_limit_s = config.get<double>("search_time_limit_s", s.limits.time_limit_s);
+  if (!(s.limits.time_limit_s > 0.0)) throw ece::Error(config.source() + ": search_time_limit_s: must be > 0");
+  s.limits.max_expansions = config.get<int>("max_search_expansions", static_cast<int>(s.limits.max_expansions));
+  if (s.limits.max_expansions < 1) throw ece::Error(config.source() + ": max_search_expansions: must be >= 1");
+  if (config.has("motion_reply_timeout_s")) {
+    s.motion_reply_timeout_s = config.get<double>("motion_reply_timeout_s", 0.0);
+    if (!(s.motion_reply_timeout_s > 0.0) || s.motion_reply_timeout_s > 3600.0) {
+      throw ece::Error(config.source() + ": motion_reply_timeout_s: must be in (0, 3600]");
+    }
+  }
   s.pddl_dir = pddl_flag.empty() ? config.get<std::string>("pddl_dir", "") : pddl_flag;
   s.pddl_end_effector = config.get<std::string>("pddl_end_effector", s.pddl_end_effector);
   return s;
@@ -112,9 +145,17 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
     ctx.log().warn("request {}: {}", who, why);
     return ece::grasp::failedPlanMsg(why);
   }
+  // Shutdown ends a running search or motion check (reply "cancelled ...") instead of
+  // waiting it out: the Server's destructor joins this thread.
+  request->cancel = [&ctx] { return ctx.shutdownRequested(); };
   motion.startRequest();
   const ece::grasp::GraspPlanResult r = planner.plan(*graph, *request);
   for (const std::string& why : r.rejected) ctx.log().debug("request {}: dropped {}", who, why);
+  if (!r.unanswered.empty()) {
+    const std::string fallback = r.success ? "; fell back to " + r.strategy.describe() : "; " + r.error;
+    ctx.reportHealth(ece::service::HealthLevel::kWarn, "motion_planner",
+                     "request " + who + ": the motion planner did not answer for " + r.unanswered.front() + fallback);
+  }
   if (!r.success) {
     ctx.log().warn("request {} ({}, {}): {}", who, request->object_type, request->end_effector, r.error);
   } else {
@@ -144,7 +185,12 @@ int main(int argc, char** argv) {
         ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
     if (!loaded) throw ece::Error(loaded.error());
     ece::grasp::GraspPlanner planner(*loaded);
-    MotionClient motion(ctx, loaded->hardware);
+    planner.setGraphRules(settings.rules);
+    planner.setSearchLimits(settings.limits);
+    const double reply_timeout_s = settings.motion_reply_timeout_s > 0.0
+                                       ? settings.motion_reply_timeout_s
+                                       : loaded->hardware.motion_check.time_limit_s + 5.0;
+    MotionClient motion(ctx, loaded->hardware, std::chrono::milliseconds(std::lround(reply_timeout_s * 1000)));
     planner.setMotionChecker([&motion](const ece::EceGraph& g, const ece::grasp::GraspStrategy& s,
                                        const ece::grasp::GraspRequest& r) { return motion.check(g, s, r); });
     ctx.log().info("grasp model {}, hardware {}{}", settings.model_path, settings.hardware_path,
@@ -170,6 +216,9 @@ int main(int argc, char** argv) {
       if (why.empty()) {
         graph = ece::convert::fromMsg(*msg);
         if (!graph) why = graph.error();
+      }
+      if (why.empty()) {  // the planner's own rules: world frame, orientation sets, cardinality
+        if (ece::Status ok = planner.checkGraph(*graph); !ok) why = ok.error();
       }
       if (!why.empty()) {
         store.reject(why);

@@ -3,13 +3,23 @@
 // (motion_feasibility.hpp) go to the motion_planner process (ece/plan/request) as plans for
 // the translating hand. Which planners exist is the motion planner's business: an unknown
 // planner name comes back in its reply, and the reason is passed on. Without a motion
-// planner on the bus only the geometric checks apply, and Health says so. Used from the
-// server's one worker thread only.
+// planner on the bus only the geometric checks apply, and Health says so. A motion planner
+// that is on the bus but does not reply in time (busy, just killed) is kNoAnswer, not
+// infeasible; it is not asked again during the same grasp request. Every wait polls the
+// request's cancel hook, so a shutdown does not wait out a timeout. Used from the server's
+// one worker thread only.
 #include "common/bus/bus.hpp"
 #include "common/service/runner.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 
+#include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,21 +27,41 @@ namespace ece::grasp {
 
 class MotionClient {
  public:
-  MotionClient(service::Context& ctx, const HardwareConfig& hw);
+  // reply_timeout: how long one phase waits for the motion planner's reply.
+  MotionClient(service::Context& ctx, const HardwareConfig& hw, std::chrono::milliseconds reply_timeout);
 
-  // Forgets the trajectories of the previous grasp request.
+  // Forgets the trajectories and the unresponsive motion planner of the previous grasp request.
   void startRequest();
-  // "" when the strategy's phases are feasible (or no motion planner answers), else why not.
-  std::string check(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request);
+  // kFeasible when the strategy's phases are feasible (or no motion planner is on the bus),
+  // kInfeasible with the reason, kNoAnswer when the motion planner did not reply.
+  MotionVerdict check(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request);
   // The approach and slide plans of a strategy that check() accepted (empty if none).
   std::vector<ece::msg::Policy> trajectories(const GraspStrategy& strategy) const;
 
  private:
+  // bus::Client::call with a cancel hook: same id, same resends, but it stops waiting
+  // when cancel() turns true. nullopt on timeout or cancel (error says which).
+  std::optional<ece::msg::PlanResult> call(ece::msg::PlanRequest request, std::chrono::milliseconds timeout,
+                                           const std::function<bool()>& cancel, std::string* error);
+  bool waitForServer(std::chrono::milliseconds timeout, const std::function<bool()>& cancel) const;
+
+  struct Replies {
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::set<std::uint64_t> pending;
+    std::map<std::uint64_t, ece::msg::PlanResult> replies;
+  };
   service::Context& ctx_;
   HardwareConfig hw_;
-  bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client_;
+  std::chrono::milliseconds reply_timeout_;
+  std::string id_;
+  std::uint64_t sequence_ = 0;
+  std::shared_ptr<Replies> state_;
+  bus::Publisher<ece::msg::PlanRequest> requests_;
+  bus::Subscriber<ece::msg::PlanResult> replies_;
   std::map<std::string, std::vector<ece::msg::Policy>> trajectories_;
   bool warned_ = false;
+  std::string unresponsive_;  // this request: the candidate the motion planner did not answer for
 };
 
 }  // namespace ece::grasp

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <thread>
 
 namespace {
 
@@ -349,6 +350,157 @@ TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
             std::string::npos)
       << rep.error() << "\n"
       << service->output();
+}
+
+// ---- hostile input (issue 12): domains ECE_HOSTILE_DOMAIN_BASE + 0..3 -----------------
+
+// A graph the grasp planner must refuse on receipt: Health names the reason, and so does
+// the reply of a request made while no valid graph exists.
+void expectGraphRefused(Peer& peer, ChildProcess& service, const ece::msg::EceGraph& msg, const std::string& reason) {
+  SCOPED_TRACE(reason);
+  ASSERT_TRUE(peer.graphs.publish(msg));
+  ASSERT_TRUE(peer.waitHealth("input:ece/ece_graph", reason)) << service.output();
+  const ece::msg::GraspPlan rep = peer.call(defaultRequest());
+  EXPECT_FALSE(rep.success());
+  EXPECT_NE(rep.error().find("the last one was rejected: " + reason), std::string::npos) << rep.error();
+}
+
+TEST(GraspPlannerService, HostileGraphsAreRefusedNamingTheProblem) {
+  const int domain = ECE_HOSTILE_DOMAIN_BASE + 0;
+  auto service = startService(domain, "hostile_graphs");
+  Peer peer(domain);
+  peer.connect(*service);
+
+  ece::msg::EceGraph camera = binGraphMsg();
+  camera.header().frame_id("camera_depth_optical_frame");
+  expectGraphRefused(peer, *service, camera,
+                     "frame_id is \"camera_depth_optical_frame\", but the grasp planner plans in \"world\"");
+
+  ece::msg::EceGraph no_yaw = binGraphMsg();
+  no_yaw.nodes()[9].orientations_deg().clear();  // the pile P
+  expectGraphRefused(peer, *service, no_yaw, "nodes[9].orientations_deg is empty (node \"P\"");
+
+  ece::msg::EceGraph huge = binGraphMsg();
+  huge.nodes()[9].pile_cardinality(2147483647);
+  expectGraphRefused(peer, *service, huge,
+                     "nodes[9].pile_cardinality = 2147483647 is more than max_pile_cardinality = 1000");
+
+  ece::msg::EceGraph copies = binGraphMsg();
+  const std::size_t n = copies.edges().size();
+  for (int k = 0; k < 49; ++k) {
+    for (std::size_t e = 0; e < n; ++e) copies.edges().push_back(copies.edges()[e]);
+  }
+  expectGraphRefused(peer, *service, copies,
+                     "edges[" + std::to_string(n) + "] duplicates edges[0] (" +
+                         binGraphMsg().nodes()[binGraphMsg().edges()[0].from_node()].id() + " -> " +
+                         binGraphMsg().nodes()[binGraphMsg().edges()[0].to_node()].id() + ")");
+  EXPECT_TRUE(service->running()) << service->output();
+}
+
+TEST(GraspPlannerService, DenseGraphAtTheLimitsIsAnsweredWithinTwoSeconds) {
+  const int domain = ECE_HOSTILE_DOMAIN_BASE + 1;
+  auto service = startService(domain, "dense_graph");
+  Peer peer(domain);
+  peer.connect(*service);
+  const ece::EceGraph dense = ece::grasp::makeDenseGraph(1000, 99000);
+  ASSERT_EQ(dense.edges.size(), 99000u);
+  ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(dense)));
+  peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  for (const bool check_motion : {false, true}) {
+    SCOPED_TRACE(check_motion ? "check_motion" : "symbolic");
+    ece::msg::GraspRequest req = defaultRequest();
+    req.check_motion(check_motion);
+    const auto t0 = std::chrono::steady_clock::now();
+    const ece::msg::GraspPlan rep = peer.call(req);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(s, 2.0) << rep.error() << "\n" << service->output();
+    // Answered, or refused with the budget named; never "no ECE graph".
+    EXPECT_TRUE(rep.success() || rep.error().find("search budget exhausted") != std::string::npos)
+        << rep.error() << "\n"
+        << service->output();
+  }
+}
+
+// A motion_planner process that the grasp planner has matched and used once, then stopped
+// (SIGSTOP): on the bus, but it never answers. Like one busy with another client's plan,
+// or killed a moment ago (discovery keeps it for its lease time).
+std::unique_ptr<ChildProcess> startStoppedMotionPlanner(int domain, const std::string& name, Peer& peer,
+                                                        ChildProcess& service) {
+  auto motion_planner = std::make_unique<ChildProcess>(
+      ECE_MOTION_PLANNER_BIN, std::vector<std::string>{"--domain", std::to_string(domain)}, std::vector<std::string>{},
+      ece::test::freshTempDir("grasp_planner", name + "_mp") + "/service.log");
+  EXPECT_TRUE(motion_planner->started());
+  ece::msg::GraspRequest req = defaultRequest();
+  req.check_motion(true);
+  ece::msg::GraspPlan planned;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  do {
+    planned = peer.call(req);
+  } while (planned.trajectories().empty() && std::chrono::steady_clock::now() < deadline);
+  EXPECT_FALSE(planned.trajectories().empty()) << planned.error() << "\n"
+                                               << service.output() << "\n"
+                                               << motion_planner->output();
+  motion_planner->signal(SIGSTOP);
+  return motion_planner;
+}
+
+// Lets a stopped motion planner run again so that its SIGTERM (ChildProcess) ends it.
+void resume(ChildProcess& p) { p.signal(SIGCONT); }
+
+TEST(GraspPlannerService, MotionPlannerThatDoesNotAnswerIsReportedAsSuch) {
+  const int domain = ECE_HOSTILE_DOMAIN_BASE + 2;
+  auto service = startService(domain, "motion_no_answer", {"--set", "motion_reply_timeout_s=1"});
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(
+      peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
+  peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  auto motion_planner = startStoppedMotionPlanner(domain, "motion_no_answer", peer, *service);
+
+  ece::msg::GraspRequest req = defaultRequest();
+  req.check_motion(true);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ece::msg::GraspPlan rep = peer.call(req);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(rep.success());
+  // The pile-alone grasp is infeasible (it slides into the wall); the wall grasp got no answer.
+  EXPECT_EQ(rep.error().rfind("the motion planner did not answer for wall grasp of P with W (approach: no reply within "
+                              "1000 ms)",
+                              0),
+            0u)
+      << rep.error() << "\n"
+      << service->output();
+  EXPECT_EQ(rep.error().find("every strategy above min_probability is infeasible"), std::string::npos) << rep.error();
+  EXPECT_LT(s, 4.0);  // one timeout per request, not one per candidate and phase
+  EXPECT_TRUE(peer.waitHealth("motion_planner", "the motion planner did not answer for")) << service->output();
+  resume(*motion_planner);
+}
+
+TEST(GraspPlannerService, SigtermDuringALongRequestExitsWithinTwoSeconds) {
+  const int domain = ECE_HOSTILE_DOMAIN_BASE + 3;
+  auto service = startService(domain, "sigterm_long", {"--set", "motion_reply_timeout_s=60"});
+  Peer peer(domain);
+  peer.connect(*service);
+  ASSERT_TRUE(
+      peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
+  peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  auto motion_planner = startStoppedMotionPlanner(domain, "sigterm_long", peer, *service);
+
+  // The request waits (up to 60 s) for the stopped motion planner; SIGTERM must not.
+  ece::msg::GraspRequest req = defaultRequest();
+  req.check_motion(true);
+  std::thread pending([&peer, req] { peer.client.call(req, 5s); });
+  std::this_thread::sleep_for(1s);
+  const auto t0 = std::chrono::steady_clock::now();
+  service->signal(SIGTERM);
+  const bool exited = service->waitExit(2s);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  pending.join();
+  resume(*motion_planner);
+  ASSERT_TRUE(exited) << "still running 2 s after SIGTERM\n" << service->output();
+  EXPECT_EQ(service->exitCode(), 0) << service->output();
+  EXPECT_LT(s, 2.0);
+  EXPECT_NE(service->output().find("cancelled"), std::string::npos) << service->output();
 }
 
 }  // namespace
