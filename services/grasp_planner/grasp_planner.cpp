@@ -508,13 +508,25 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   std::string first_unanswered;  // label and reason of the first candidate without an answer
   std::string last_infeasible;
   bool cancelled = false;
+  // The local part of each motion check (a collision sweep over the graph's obstacles)
+  // is charged to what is left of the search time; waits for the motion planner are not.
+  double waited_s = 0.0;
+  int motion_checked = 0;
+  bool over_budget = false;
   const auto motionOk = [&](const GraspStrategy& g) {
     if (!request.check_motion || !motion_checker_) return true;
     if (cancelled || (request.cancel && request.cancel())) {
       cancelled = true;
       return false;
     }
+    const double spent_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() - waited_s;
+    if (spent_s > limits_.time_limit_s) {
+      over_budget = true;
+      return false;
+    }
     const MotionVerdict v = motion_checker_(graph, g, request);
+    waited_s += v.waited_s;
+    ++motion_checked;
     switch (v.outcome) {
       case MotionOutcome::kFeasible: return true;
       case MotionOutcome::kInfeasible:
@@ -522,9 +534,12 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         last_infeasible = result.rejected.back();
         return false;
       case MotionOutcome::kNoAnswer:
+        if (request.cancel && request.cancel()) {  // it stopped waiting because we are shutting down
+          cancelled = true;
+          return false;
+        }
         result.unanswered.push_back(g.describe() + ": " + v.reason);
         if (first_unanswered.empty()) first_unanswered = label(g) + " (" + v.reason + ")";
-        if (request.cancel && request.cancel()) cancelled = true;
         return false;
     }
     return false;
@@ -536,15 +551,15 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         chosen = g;
         break;
       }
-      if (cancelled) break;
+      if (cancelled || over_budget) break;
     }
   } else {
     std::vector<const GraspStrategy*> ok;
     for (const GraspStrategy* g : eligible) {
       if (motionOk(*g)) ok.push_back(g);
-      if (cancelled) break;
+      if (cancelled || over_budget) break;
     }
-    if (!ok.empty() && !cancelled) {
+    if (!ok.empty() && !cancelled && !over_budget) {
       std::mt19937_64 rng(request.seed);
       if (request.mode == SelectionMode::kRandom) {
         std::uniform_int_distribution<std::size_t> pick(0, ok.size() - 1);
@@ -559,6 +574,14 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   }
   if (cancelled) {
     result.error = "cancelled during the motion checks (the grasp planner is shutting down)";
+    result.candidates = std::move(feasible);
+    return result;
+  }
+  if (over_budget) {
+    result.error = "search budget exhausted after motion-checking " + std::to_string(motion_checked) + " of " +
+                   std::to_string(eligible.size()) +
+                   " candidates (search_time_limit_s = " + formatNumber(limits_.time_limit_s) + ", not counting " +
+                   formatNumber(waited_s) + " s waiting for the motion planner)";
     result.candidates = std::move(feasible);
     return result;
   }

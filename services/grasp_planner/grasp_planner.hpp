@@ -38,6 +38,9 @@ enum class MotionOutcome { kFeasible, kInfeasible, kNoAnswer };
 struct MotionVerdict {
   MotionOutcome outcome = MotionOutcome::kFeasible;
   std::string reason;  // why not, for kInfeasible and kNoAnswer
+  // Time spent waiting for another process (the motion planner): bounded by its own
+  // timeouts, so plan() does not charge it to the SearchLimits.
+  double waited_s = 0.0;
 
   static MotionVerdict feasible() { return {}; }
   static MotionVerdict infeasible(std::string why) { return {MotionOutcome::kInfeasible, std::move(why)}; }
@@ -57,8 +60,9 @@ struct GraphRules {
   int max_pile_cardinality = 1000;
 };
 
-// Budget of one enumerate() / plan() (search and strategy post-processing; the motion
-// checks have their own timeouts).
+// Budget of one enumerate() / plan(): the search, the candidate filters and the local
+// part of the motion checks (collision sweeps); waiting for the motion planner's replies
+// is bounded by the motion client's own timeouts instead.
 struct SearchLimits {
   double time_limit_s = 1.0;
   std::int64_t max_expansions = 100000;  // search states taken off the frontier

@@ -99,16 +99,21 @@ MotionVerdict MotionClient::check(const EceGraph& graph, const GraspStrategy& st
     // request with a busy motion planner take 21 s.
     return MotionVerdict::noAnswer("not asked: the motion planner did not answer for " + unresponsive_);
   }
+  const auto waited_from = Clock::now();
+  const auto waited = [&](MotionVerdict v) {
+    v.waited_s = std::chrono::duration<double>(Clock::now() - waited_from).count();
+    return v;
+  };
   const auto wait = std::chrono::milliseconds(static_cast<long>(hw_.motion_check.server_wait_s * 1000));
   if (!waitForServer(wait, request.cancel)) {
-    if (request.cancel && request.cancel()) return MotionVerdict::noAnswer("cancelled");
+    if (request.cancel && request.cancel()) return waited(MotionVerdict::noAnswer("cancelled"));
     if (!warned_) {
       ctx_.reportHealth(service::HealthLevel::kWarn, "motion_check",
                         "no motion_planner answers on " + std::string(bus::topics::kPlanRequest.name) +
                             ": check_motion applied the geometric checks only");
       warned_ = true;
     }
-    return MotionVerdict::feasible();
+    return waited(MotionVerdict::feasible());
   }
   std::vector<ece::msg::Policy> policies;
   for (const MotionPhase& phase : q.phases) {
@@ -116,13 +121,13 @@ MotionVerdict MotionClient::check(const EceGraph& graph, const GraspStrategy& st
     const auto reply = call(convert::toMsg(phase.request), reply_timeout_, request.cancel, &error);
     if (!reply) {
       unresponsive_ = strategy.describe();
-      return MotionVerdict::noAnswer(phase.name + ": " + error);
+      return waited(MotionVerdict::noAnswer(phase.name + ": " + error));
     }
-    if (!reply->success()) return MotionVerdict::infeasible(phase.name + ": " + reply->error());
+    if (!reply->success()) return waited(MotionVerdict::infeasible(phase.name + ": " + reply->error()));
     policies.push_back(reply->policy());
   }
   trajectories_[strategy.describe()] = std::move(policies);
-  return MotionVerdict::feasible();
+  return waited(MotionVerdict::feasible());
 }
 
 std::vector<ece::msg::Policy> MotionClient::trajectories(const GraspStrategy& strategy) const {

@@ -441,6 +441,16 @@ std::unique_ptr<ChildProcess> startStoppedMotionPlanner(int domain, const std::s
                                                << service.output() << "\n"
                                                << motion_planner->output();
   motion_planner->signal(SIGSTOP);
+  // kill() returns before every thread has stopped; a reply sent meanwhile would spoil the test.
+  const auto stopped = [pid = motion_planner->pid()] {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    const std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');
+    return close != std::string::npos && close + 2 < text.size() && text[close + 2] == 'T';
+  };
+  for (int i = 0; i < 100 && !stopped(); ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_TRUE(stopped());
+  std::this_thread::sleep_for(200ms);
   return motion_planner;
 }
 
