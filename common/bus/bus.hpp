@@ -180,6 +180,7 @@ class Client {
   Client(Participant& participant, const TopicSpec& request_topic, const TopicSpec& reply_topic,
          const std::string& name = "client")
       : id_(uniqueClientId(name)),
+        replies_topic_(reply_topic.name),
         state_(std::make_shared<State>()),
         requests_(participant, request_topic),
         replies_(participant, reply_topic, [st = std::weak_ptr<State>(state_), id = id_](Rep&& rep) {
@@ -195,11 +196,19 @@ class Client {
         }) {}
 
   // Both directions matched: a request sent now reaches a server whose reply can reach us.
-  bool waitForServer(std::chrono::milliseconds timeout) const {
-    return waitUntil([&] { return requests_.matchedSubscribers() > 0 && replies_.matchedPublishers() > 0; }, timeout);
+  // `cancel` (polled) ends the wait early.
+  bool waitForServer(std::chrono::milliseconds timeout, const std::function<bool()>& cancel = {}) const {
+    return waitUntil(
+               [&] {
+                 return (requests_.matchedSubscribers() > 0 && replies_.matchedPublishers() > 0) ||
+                        (cancel && cancel());
+               },
+               timeout) &&
+           !(cancel && cancel());
   }
 
-  // Sends the request and waits for its reply. nullopt on timeout (error says why).
+  // Sends the request and waits for its reply. nullopt on timeout, or when `cancel` (polled
+  // every 50 ms) turns true; error says which.
   //
   // Matching is not symmetric: our writer can see the server's reader before that reader
   // has seen our writer, and a volatile reader that matches late never gets what was sent
@@ -207,33 +216,37 @@ class Client {
   // in fifty runs). So the request is resent, with the same id, after 200 ms, 400 ms, ...
   // (at most every 2 s) until a reply arrives; the server answers each id once and
   // repeats its cached reply to duplicates.
-  std::optional<Rep> call(Req request, std::chrono::milliseconds timeout, std::string* error = nullptr) {
+  std::optional<Rep> call(Req request, std::chrono::milliseconds timeout, std::string* error = nullptr,
+                          const std::function<bool()>& cancel = {}) {
     using clock = std::chrono::steady_clock;
+    constexpr std::chrono::milliseconds kPoll(50);
     const auto deadline = clock::now() + timeout;
     const std::uint64_t seq = ++sequence_;
     request.request().client_id(id_);
     request.request().sequence_number(seq);
-    {
-      std::lock_guard lock(state_->mutex);
-      state_->pending.insert(seq);
-    }
-    std::chrono::milliseconds resend_after(200);
     std::unique_lock lock(state_->mutex);
+    state_->pending.insert(seq);
+    const auto give_up = [&](const std::string& why) {
+      state_->pending.erase(seq);
+      state_->replies.erase(seq);
+      if (error) *error = why;
+      return std::nullopt;
+    };
+    const auto arrived = [&] { return state_->replies.count(seq) > 0; };
+    std::chrono::milliseconds resend_after(200);
     for (;;) {
       lock.unlock();
       const bool written = requests_.publish(request);
       lock.lock();
-      if (!written) {
-        state_->pending.erase(seq);
-        if (error) *error = "request could not be written on '" + requests_.topic() + "'";
-        return std::nullopt;
+      if (!written) return give_up("request could not be written on '" + requests_.topic() + "'");
+      const auto resend_at = std::min(deadline, clock::now() + resend_after);
+      while (!arrived() && clock::now() < resend_at) {
+        state_->cv.wait_until(lock, cancel ? std::min(resend_at, clock::now() + kPoll) : resend_at, arrived);
+        if (!arrived() && cancel && cancel()) return give_up("cancelled");
       }
-      const auto until = std::min(deadline, clock::now() + resend_after);
-      if (state_->cv.wait_until(lock, until, [&] { return state_->replies.count(seq) > 0; })) break;
+      if (arrived()) break;
       if (clock::now() >= deadline) {
-        state_->pending.erase(seq);
-        if (error) *error = "no reply on the reply topic within " + std::to_string(timeout.count()) + " ms";
-        return std::nullopt;
+        return give_up("no reply within " + std::to_string(timeout.count()) + " ms on '" + replies_topic_ + "'");
       }
       resend_after = std::min(resend_after * 2, std::chrono::milliseconds(2000));
     }
@@ -252,6 +265,7 @@ class Client {
     std::map<std::uint64_t, Rep> replies;
   };
   std::string id_;
+  std::string replies_topic_;
   std::shared_ptr<State> state_;
   std::atomic<std::uint64_t> sequence_{0};
   Publisher<Req> requests_;

@@ -39,9 +39,9 @@ std::vector<HealthReport> HealthThrottle::due(Clock::time_point now) {
     out.push_back({w.worst, it->first,
                    std::to_string(w.suppressed) + " more report" + (w.suppressed == 1 ? "" : "s") + " from " +
                        it->first + " in the last " + seconds + " s (rate-limited); first: " + w.first});
-    // Still flooding: the next window starts with its burst spent, so a sustained flood
-    // costs one summary per window.
-    w = Window{now, burst_, 0, HealthLevel::kOk, {}};
+    // Still flooding: a new window with a fresh burst, so a sustained flood costs at most
+    // burst + 1 reports per window and its current reasons keep showing.
+    w = Window{now, 0, 0, HealthLevel::kOk, {}};
     ++it;
   }
   return out;

@@ -2,7 +2,8 @@
 // Rate limit of health reports, per source: a flood of rejected input (a sensor sending
 // garbage at 1 kHz) must not become a flood on ece/health or in the log. In each window
 // the first `burst` reports of a source pass; the rest are counted and, when the window
-// ends, summed up in one report that keeps the first suppressed message and the worst level:
+// ends, summed up in one report that keeps the first suppressed message and the worst
+// level, so a source costs at most burst + 1 reports per window:
 //   "812 more reports from input:ece/points in the last 1.0 s (rate-limited); first: ..."
 // Domain code without DDS or clocks of its own: the caller passes the time.
 #include <chrono>

@@ -13,13 +13,7 @@
 #include "services/grasp_planner/grasp_planner.hpp"
 
 #include <chrono>
-#include <condition_variable>
-#include <functional>
 #include <map>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -39,26 +33,10 @@ class MotionClient {
   std::vector<ece::msg::Policy> trajectories(const GraspStrategy& strategy) const;
 
  private:
-  // bus::Client::call with a cancel hook: same id, same resends, but it stops waiting
-  // when cancel() turns true. nullopt on timeout or cancel (error says which).
-  std::optional<ece::msg::PlanResult> call(ece::msg::PlanRequest request, std::chrono::milliseconds timeout,
-                                           const std::function<bool()>& cancel, std::string* error);
-  bool waitForServer(std::chrono::milliseconds timeout, const std::function<bool()>& cancel) const;
-
-  struct Replies {
-    std::mutex mutex;
-    std::condition_variable cv;
-    std::set<std::uint64_t> pending;
-    std::map<std::uint64_t, ece::msg::PlanResult> replies;
-  };
   service::Context& ctx_;
   HardwareConfig hw_;
   std::chrono::milliseconds reply_timeout_;
-  std::string id_;
-  std::uint64_t sequence_ = 0;
-  std::shared_ptr<Replies> state_;
-  bus::Publisher<ece::msg::PlanRequest> requests_;
-  bus::Subscriber<ece::msg::PlanResult> replies_;
+  bus::Client<ece::msg::PlanRequest, ece::msg::PlanResult> client_;
   std::map<std::string, std::vector<ece::msg::Policy>> trajectories_;
   bool warned_ = false;
   std::string unresponsive_;  // this request: the candidate the motion planner did not answer for

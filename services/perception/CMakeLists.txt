@@ -49,5 +49,5 @@ if(TARGET ece_service_runner AND TARGET ece_convert)
   ece_service_config(perception)
   # Integration: each vendor's test client against the other vendor's service process.
   ece_service_test(SERVICE perception SOURCES test/perception_service_test.cpp
-    LIBS ece_render ece_convert DOMAIN_BASE 50 TIMEOUT 120)
+    LIBS ece_render ece_convert DOMAIN_BASE 160 TIMEOUT 120)
 endif()

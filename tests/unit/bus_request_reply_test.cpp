@@ -97,9 +97,24 @@ TEST(BusRequestReply, NoServerIsATimeoutThatNamesTheCause) {
   auto rep = client.call(ece::msg::PlanRequest(), 700ms, &err);
   const auto waited = std::chrono::steady_clock::now() - t0;
   EXPECT_FALSE(rep);
-  EXPECT_NE(err.find("no reply"), std::string::npos) << err;
+  EXPECT_NE(err.find("no reply within 700 ms on 'ece/plan/reply'"), std::string::npos) << err;
   EXPECT_GE(waited, 690ms);
   EXPECT_LT(waited, 1500ms);
+}
+
+TEST(BusRequestReply, CancelEndsACallAndTheWaitForAServer) {
+  auto pc = participant("client");
+  PlanClient client(*pc, ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto cancel = [&] { return std::chrono::steady_clock::now() - t0 > 200ms; };
+  EXPECT_FALSE(client.waitForServer(10s, cancel));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+  const auto t1 = std::chrono::steady_clock::now();
+  std::string err;
+  EXPECT_FALSE(
+      client.call(ece::msg::PlanRequest(), 10s, &err, [&] { return std::chrono::steady_clock::now() - t1 > 300ms; }));
+  EXPECT_EQ(err, "cancelled");
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, 1s);
 }
 
 // Resident set size of this process in bytes (0 when /proc is unreadable).

@@ -24,7 +24,7 @@ TEST(HealthThrottle, AFloodCostsABurstAndOneSummaryPerWindow) {
     for (auto& s : throttle.due(now)) summaries.push_back(s);
   }
   for (auto& s : throttle.due(HealthThrottle::Clock::time_point::max())) summaries.push_back(s);
-  EXPECT_EQ(passed, 5);
+  EXPECT_EQ(passed, 15);            // 5 in each of the windows starting at 0, 1 and 2 s
   ASSERT_EQ(summaries.size(), 3u);  // windows ending at 1 s, 2 s, and the final flush
   long hidden = 0;
   for (const auto& s : summaries) {
@@ -52,11 +52,15 @@ TEST(HealthThrottle, SourcesAreLimitedSeparatelyAndAQuietSourcePassesAgain) {
   ASSERT_EQ(summaries.size(), 1u);
   EXPECT_EQ(summaries[0].source, "a");
   EXPECT_EQ(summaries[0].message.substr(0, 31), "1 more report from a in the las");
-  // "a" was still flooding: its next window starts spent, until a quiet window passes.
-  EXPECT_FALSE(throttle.admit({HealthLevel::kWarn, "a", "4"}, t0 + 1100ms));
-  EXPECT_EQ(throttle.due(t0 + 2000ms).size(), 1u);
+  // The next window of "a" has its burst again.
+  EXPECT_TRUE(throttle.admit({HealthLevel::kWarn, "a", "4"}, t0 + 1100ms));
+  EXPECT_TRUE(throttle.admit({HealthLevel::kWarn, "a", "5"}, t0 + 1200ms));
+  EXPECT_FALSE(throttle.admit({HealthLevel::kWarn, "a", "6"}, t0 + 1300ms));
+  const auto next = throttle.due(t0 + 2000ms);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NE(next[0].message.find("first: 6"), std::string::npos);
+  // A quiet window ends the source's entry (b's too): nothing more to say.
   EXPECT_TRUE(throttle.due(t0 + 3000ms).empty());
-  EXPECT_TRUE(throttle.admit({HealthLevel::kWarn, "a", "5"}, t0 + 3001ms));
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ namespace {
 
 struct OverDds {
   std::string service = ECE_GRASP_PLANNER_SERVICE;
-  int domain = 78;
+  int domain = 100;  // no test uses 100-109
   int warmup = 20;
   bool check_motion = false;
   std::string motion_planner = ECE_MOTION_PLANNER_SERVICE;

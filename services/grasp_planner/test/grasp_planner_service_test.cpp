@@ -475,7 +475,7 @@ TEST(GraspPlannerService, MotionPlannerThatDoesNotAnswerIsReportedAsSuch) {
   EXPECT_FALSE(rep.success());
   // The pile-alone grasp is infeasible (it slides into the wall); the wall grasp got no answer.
   EXPECT_EQ(rep.error().rfind("the motion planner did not answer for wall grasp of P with W (approach: no reply within "
-                              "1000 ms)",
+                              "1000 ms on 'ece/plan/reply')",
                               0),
             0u)
       << rep.error() << "\n"

@@ -220,8 +220,10 @@ TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
                                             ece::bus::qosFor(ece::bus::topics::kPlanRequest.qos));
   const std::vector<std::uint8_t> garbage = {0x00, 0x01, 0x00, 0x00, 0xff, 0xff, 0xff, 0x7f, 0x42};
   // A fresh writer: a volatile sample written before the service's reader matched it is lost.
+  // The wait also starts a new health window of the source (the rejections above used its
+  // burst of 5), so this report is published on its own, not only counted in a summary.
   ASSERT_TRUE(ece::bus::waitUntil([&] { return raw->matchedReaders() > 0; }, std::chrono::seconds(5)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   ASSERT_TRUE(raw->write(garbage.data(), garbage.size()));
   const auto h = peer.waitHealth(kRequestSource, "ece/plan/request: ");
   ASSERT_TRUE(h) << service->output();
@@ -366,6 +368,9 @@ TEST(MotionPlannerService, HostileRobotsAreRejectedWithinAMemoryBound) {
     m.tool_frame("l" + std::to_string(joints));
     m.start(ece::convert::toConfigurationMsg(Eigen::VectorXd::Zero(joints)));
     m.goal(ece::convert::toConfigurationMsg(Eigen::VectorXd::Constant(joints, 0.5)));
+    // Health is rate-limited per source (5 a second): a new window for the last case, so
+    // its reports are published on their own.
+    if (joints == 65) std::this_thread::sleep_for(std::chrono::milliseconds(1200));
     for (int resend = 0; resend < 5; ++resend) {
       const ece::msg::PlanResult rep = peer.call(m);
       EXPECT_FALSE(rep.success()) << joints;
