@@ -18,6 +18,15 @@
 
 namespace ece::test {
 
+// VmRSS of a process [bytes] from /proc/<pid>/status (default: this process); -1 if unreadable.
+inline long residentBytes(pid_t pid = getpid()) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+  }
+  return -1;
+}
+
 class ChildProcess {
  public:
   // env: "NAME=value" entries added to (or replacing in) this process's environment.

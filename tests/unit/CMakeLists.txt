@@ -19,7 +19,7 @@ ece_gtest(config_test SOURCES config_test.cpp LIBS ece_service_runner LABELS uni
 # Request/reply semantics per vendor (one process; the cross-vendor pairs are in interop/).
 set(domain 40)
 foreach(vendor fastdds cyclonedds)
-  ece_gtest(bus_request_reply_test_${vendor} SOURCES bus_request_reply_test.cpp LIBS ece_bus_${vendor} LABELS unit TIMEOUT 60)
+  ece_gtest(bus_request_reply_test_${vendor} SOURCES bus_request_reply_test.cpp LIBS ece_bus_${vendor} ece_test_support LABELS unit TIMEOUT 60)
   if(TARGET bus_request_reply_test_${vendor})
     target_compile_definitions(bus_request_reply_test_${vendor} PRIVATE ECE_TEST_DOMAIN=${domain})
   endif()

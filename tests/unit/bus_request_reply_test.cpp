@@ -2,11 +2,11 @@
 // a slow handler runs once although the client resends, and a missing server is a timeout
 // that names the reply topic. Built once per vendor (ECE_TEST_DOMAIN differs).
 #include "common/bus/bus.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -117,15 +117,6 @@ TEST(BusRequestReply, CancelEndsACallAndTheWaitForAServer) {
   EXPECT_LT(std::chrono::steady_clock::now() - t1, 1s);
 }
 
-// Resident set size of this process in bytes (0 when /proc is unreadable).
-std::size_t rssBytes() {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
-  }
-  return 0;
-}
-
 TEST(BusRequestReply, ResendsOfALargeReplyRepeatOneCopyAtALimitedRate) {
   constexpr std::size_t kReplyBytes = 16u << 20;
   auto ps = participant("server");
@@ -149,7 +140,7 @@ TEST(BusRequestReply, ResendsOfALargeReplyRepeatOneCopyAtALimitedRate) {
   ece::msg::PlanRequest req;
   req.request().client_id("resender");
   req.request().sequence_number(1);
-  const std::size_t rss_before = rssBytes();
+  const long rss_before = ece::test::residentBytes();
   for (int i = 0; i < 40; ++i) {
     requests.publish(req);
     std::this_thread::sleep_for(25ms);  // 1 s of resends
@@ -163,8 +154,8 @@ TEST(BusRequestReply, ResendsOfALargeReplyRepeatOneCopyAtALimitedRate) {
   // The cache holds the reply once.
   EXPECT_LT(server.cachedBytes(), kReplyBytes + 4096);
   // Unbounded repeats would queue 40 copies (640 MB) in the writer's keep-all history.
-  const std::size_t rss_after = rssBytes();
-  EXPECT_LT(rss_after, rss_before + (std::size_t{320} << 20)) << "RSS " << rss_before << " -> " << rss_after;
+  const long rss_after = ece::test::residentBytes();
+  EXPECT_LT(rss_after, rss_before + (320L << 20)) << "RSS " << rss_before << " -> " << rss_after;
 }
 
 TEST(BusRequestReply, AReplyAboveMaxReplyBytesBecomesAFailureNamingTheLimit) {

@@ -336,14 +336,7 @@ TEST(MotionPlannerService, ConfigLimitsAndScenesDirApply) {
   }
 }
 
-// VmRSS of a process [bytes], from /proc/<pid>/status.
-long residentBytes(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6)) * 1024;
-  }
-  return -1;
-}
+using ece::test::residentBytes;
 
 // The hostile robots of issue 12: a 3000-joint chain (~0.8 MB of URDF; before the limits it
 // planned in 1 s and answered with a 72 MB covariance per node, which resends and the
