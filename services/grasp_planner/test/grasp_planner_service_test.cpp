@@ -406,6 +406,8 @@ TEST(GraspPlannerService, DenseGraphAtTheLimitsIsAnsweredWithinTwoSeconds) {
   ASSERT_EQ(dense.edges.size(), 99000u);
   ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(dense)));
   peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
+  const long rss0 = ece::test::residentBytes(service->pid());
+  long rss_max = rss0;
   for (const bool check_motion : {false, true}) {
     SCOPED_TRACE(check_motion ? "check_motion" : "symbolic");
     ece::msg::GraspRequest req = defaultRequest();
@@ -418,7 +420,11 @@ TEST(GraspPlannerService, DenseGraphAtTheLimitsIsAnsweredWithinTwoSeconds) {
     EXPECT_TRUE(rep.success() || rep.error().find("search budget exhausted") != std::string::npos)
         << rep.error() << "\n"
         << service->output();
+    rss_max = std::max(rss_max, ece::test::residentBytes(service->pid()));
   }
+  // The README's bound: a request at the graph limits costs well under 200 MB (measured
+  // about 60 MB; one search state per node, not per (node, push)).
+  EXPECT_LT(rss_max - rss0, 200L << 20) << "RSS " << rss0 << " -> " << rss_max;
 }
 
 // A motion_planner process that the grasp planner has matched and used once, then stopped
