@@ -140,23 +140,30 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
     if (n.kind == EcKind::kSurface)
       os << "    (is-surface " << names[i] << ") (connected free-space " << names[i] << ")\n";
     if (n.kind == EcKind::kWall || n.kind == EcKind::kCorner) os << "    (is-support " << names[i] << ")\n";
-    if (isTarget(n)) {
-      os << "    (is-target " << names[i] << ") (connected " << names[i] << ' ' << names[i] << ")\n";
-      os << "    (= (pile-cardinality " << names[i] << ") " << n.pile_cardinality << ")\n";
-    }
+    if (isTarget(n)) os << "    (is-target " << names[i] << ") (connected " << names[i] << ' ' << names[i] << ")\n";
+    // Defined for every object (0 for non-targets), like grasp-probability below.
+    os << "    (= (pile-cardinality " << names[i] << ") " << (isTarget(n) ? n.pile_cardinality : 0) << ")\n";
   }
+  os << "    (= (pile-cardinality free-space) 0)\n";
   std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
   for (const EceEdge& e : graph.edges) edges.insert({e.from, e.to});
   for (const auto& [a, b] : edges) os << "    (connected " << names[a] << ' ' << names[b] << ")\n";
-  // Probabilities for every (ECE, target) pair a grasp could use, with the same model
-  // terms as the search (GraspPlanner::enumerate).
+  // Probabilities for every pair of objects (free-space included), with the same model
+  // terms as the search (GraspPlanner::enumerate). Pairs no grasp can use get an explicit 0:
+  // a precondition on an unset function is false for some planners and an error for others,
+  // so every grounding is defined ((n + 1)^2 lines; --pddl is opt-in).
+  for (std::size_t e = 0; e <= graph.nodes.size(); ++e) {
+    os << "    (= (grasp-probability free-space " << (e < names.size() ? names[e] : "free-space") << ") 0)\n";
+    if (e < names.size()) os << "    (= (grasp-probability " << names[e] << " free-space) 0)\n";
+  }
   for (std::size_t t = 0; t < graph.nodes.size(); ++t) {
     const EceNode& tn = graph.nodes[t];
-    if (!isTarget(tn)) continue;
     for (std::size_t e = 0; e < graph.nodes.size(); ++e) {
       const EceNode& en = graph.nodes[e];
       double p = 0.0;
-      if (e == t) {
+      if (!isTarget(tn)) {
+        // not an object to grasp
+      } else if (e == t) {
         if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
       } else if (en.kind == EcKind::kWall || en.kind == EcKind::kCorner) {
         p = model.supported(en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
@@ -166,7 +173,7 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
         p = model.single_edge;
       }
       p *= factor;
-      if (p > 0.0) os << "    (= (grasp-probability " << names[e] << ' ' << names[t] << ") " << num(p) << ")\n";
+      os << "    (= (grasp-probability " << names[e] << ' ' << names[t] << ") " << num(p) << ")\n";
     }
   }
   os << "    (= (grasp-score) 0)\n    (= (total-steps) 0))\n";

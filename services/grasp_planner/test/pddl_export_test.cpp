@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cctype>
 #include <fstream>
 #include <map>
@@ -366,6 +368,26 @@ TEST_F(Pddl, ProblemListsEveryNodeEdgeAndCardinality) {
   EXPECT_TRUE(init.count("(connected p p)"));  // a granular ECE is connected with itself
   EXPECT_TRUE(init.count("(hand free-space)"));
   EXPECT_TRUE(init.count("(= (grasp-probability w p) 0.95)"));
+  // Every grounding of the functions is defined, unusable pairs as an explicit 0, so that
+  // planners that treat unset functions differently agree.
+  std::vector<std::string> all{"free-space"};
+  for (const EceNode& n : g.nodes) all.push_back(pddlName(n.id));
+  std::map<std::string, int> defined;
+  for (const std::string& f : init) {
+    if (f.rfind("(= (grasp-probability ", 0) == 0) ++defined[f.substr(3, f.find(')') - 2)];
+  }
+  for (const std::string& e : all) {
+    for (const std::string& t : all) {
+      EXPECT_EQ(defined["(grasp-probability " + e + " " + t + ")"], 1) << e << " " << t;
+    }
+    EXPECT_EQ(std::count_if(init.begin(), init.end(),
+                            [&](const std::string& f) { return f.rfind("(= (pile-cardinality " + e + ")", 0) == 0; }),
+              1)
+        << e;
+  }
+  EXPECT_EQ(defined.size(), all.size() * all.size());
+  EXPECT_TRUE(init.count("(= (grasp-probability s w) 0)"));
+  EXPECT_TRUE(init.count("(= (pile-cardinality w) 0)"));
 }
 
 TEST_F(Pddl, PlannerPlansAreOptimalInTheExportedProblem) {
