@@ -44,6 +44,10 @@ struct PlanRequest {
   // Optional: polled while planning; returning true ends the plan as kNotSolved
   // ("cancelled"), so a service can shut down without waiting out the time limit.
   std::function<bool()> cancel;
+  // Memory cap of the search: tree nodes x particles x dof (a belief tree node holds a
+  // belief of particles x dof numbers; an RRT node one configuration). A plan whose tree
+  // reaches it stops as kNotSolved naming the limit. 0: no cap.
+  long max_tree_values = 0;
 };
 
 struct PlannerStats {
@@ -75,6 +79,7 @@ struct RequestLimits {
   long max_belief_values = 20000;                 // particles x dof of a belief, before planning
   int max_policy_nodes = 1000;                    // nodes of a returned policy, before serializing
   std::size_t max_reply_bytes = 4 * 1024 * 1024;  // estimated reply size, before serializing
+  long max_tree_values = 10'000'000;              // tree nodes x particles x dof, while planning (80 MB)
 
   robot::UrdfLimits urdf() const { return {max_urdf_bytes, max_joints, max_links}; }
 };

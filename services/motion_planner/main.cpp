@@ -16,6 +16,7 @@
 //   max_belief_values: N    requests with particles x dof > N are rejected before planning
 //   max_policy_nodes: N     plans with more nodes are answered with an error, not serialized
 //   max_reply_bytes: N      plans whose reply would be larger are answered with an error
+//   max_tree_values: N      a search whose tree holds more (nodes x particles x dof) stops
 // Every limit's error names it and its value; README.md states what they bound the
 // process's memory to.
 #include "common/bus/bus.hpp"
@@ -40,9 +41,9 @@ namespace fs = std::filesystem;
 namespace mp = ece::motion_planner;
 using ece::service::Context;
 
-const std::vector<std::string> kKnownKeys = {"scenes_dir",        "max_time_limit_s", "max_particles",
-                                             "max_urdf_bytes",    "max_joints",       "max_links",
-                                             "max_belief_values", "max_policy_nodes", "max_reply_bytes"};
+const std::vector<std::string> kKnownKeys = {
+    "scenes_dir", "max_time_limit_s",  "max_particles",    "max_urdf_bytes",  "max_joints",
+    "max_links",  "max_belief_values", "max_policy_nodes", "max_reply_bytes", "max_tree_values"};
 
 struct Settings {
   std::string scenes_dir;  // "" = no scenes: only explicit (robot_urdf + surfaces) requests
@@ -84,6 +85,7 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
   l.max_belief_values = readLimit(config, "max_belief_values", l.max_belief_values, 1L << 30);
   l.max_policy_nodes = readLimit(config, "max_policy_nodes", l.max_policy_nodes, 1000000);
   l.max_reply_bytes = readLimit(config, "max_reply_bytes", l.max_reply_bytes, 1L << 30);
+  l.max_tree_values = readLimit(config, "max_tree_values", l.max_tree_values, 1L << 36);
 
   std::error_code ec;
   if (!scenes_flag.empty() || config.has("scenes_dir")) {
@@ -128,6 +130,7 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
   }
   // Shutdown ends a running plan (reply "no solution: cancelled") instead of waiting it out.
   request.cancel = [&ctx] { return ctx.shutdownRequested(); };
+  request.max_tree_values = s.limits.max_tree_values;
 
   const mp::PlanResult result = mp::planMotion(request);
   // Before serializing: a reply is built, written and kept by the DDS history in full.
@@ -183,10 +186,10 @@ int main(int argc, char** argv) {
     const ece::planning::RequestLimits& l = settings.limits;
     ctx.log().info(
         "scenes {}, max_time_limit_s {}, max_particles {}, max_urdf_bytes {}, max_joints {}, max_links {}, "
-        "max_belief_values {}, max_policy_nodes {}, max_reply_bytes {}, planners {}",
+        "max_belief_values {}, max_policy_nodes {}, max_reply_bytes {}, max_tree_values {}, planners {}",
         settings.scenes_dir.empty() ? "<none>" : settings.scenes_dir, settings.max_time_limit_s, settings.max_particles,
         l.max_urdf_bytes, l.max_joints, l.max_links, l.max_belief_values, l.max_policy_nodes, l.max_reply_bytes,
-        planners);
+        l.max_tree_values, planners);
     const std::string source = "input:" + std::string(ece::bus::topics::kPlanRequest.name);
     // One request at a time on the Server's own thread; requests that do not decode get
     // no reply (no request id to answer) but are reported.

@@ -2,6 +2,8 @@
 
 #include "services/motion_planner/planners.hpp"
 
+#include <algorithm>
+
 namespace ece::motion_planner {
 
 std::vector<std::string> plannerNames() {
@@ -25,7 +27,18 @@ PlanResult planMotion(const PlanRequest& request) {
   }
   try {
     auto planner = makePlanner(request.planner, *problem, request.seed);
-    const Termination termination(request.time_limit_s, -1, request.cancel);
+    // Values one tree node holds: a belief of particles x dof (one configuration for the
+    // uncertainty-unaware planners, whose particles parameter is 1 or unused).
+    const bool belief_planner = request.planner.rfind("ce", 0) == 0;
+    const long per_node =
+        static_cast<long>(problem->model->dof()) * (belief_planner ? std::max(problem->params.particles, 1) : 1);
+    bool tree_full = false;
+    const auto stop = [&] {
+      if (request.cancel && request.cancel()) return true;
+      tree_full = request.max_tree_values > 0 && planner->stats().nodes * per_node > request.max_tree_values;
+      return tree_full;
+    };
+    const Termination termination(request.time_limit_s, -1, stop);
     planner->setup();
     const bool ok = planner->solve(termination);
     result.time_s = termination.elapsed();
@@ -35,7 +48,13 @@ PlanResult planMotion(const PlanRequest& request) {
       result.policy = planner->policy();
     } else {
       result.status = PlanResult::Status::kNotSolved;
-      result.error = termination.stopped() ? "cancelled" : planner->failure();
+      if (tree_full) {
+        result.error =
+            "tree reached " + std::to_string(result.stats.nodes) + " nodes x " + std::to_string(per_node) +
+            " values (particles x dof), more than max_tree_values = " + std::to_string(request.max_tree_values);
+      } else {
+        result.error = termination.stopped() ? "cancelled" : planner->failure();
+      }
     }
   } catch (const std::exception& e) {
     result.status = PlanResult::Status::kBadRequest;

@@ -24,3 +24,4 @@ max_links: 64              # <link> elements
 max_belief_values: 20000   # particles x dof of every belief, checked before planning
 max_policy_nodes: 1000     # nodes of a returned policy, checked before serializing
 max_reply_bytes: 4194304   # estimated reply size, checked before serializing
+max_tree_values: 10000000  # search tree nodes x particles x dof (80 MB of particles), checked while planning

@@ -279,6 +279,7 @@ TEST(MotionPlannerService, BadConfigExitsTwoNamingTheKey) {
   expectConfigRejected("negative_limit", {"--set", "max_time_limit_s=-1"}, "max_time_limit_s: must be in (0, 1e6]");
   expectConfigRejected("zero_joints", {"--set", "max_joints=0"}, "max_joints: must be in [1, 100000]");
   expectConfigRejected("huge_reply", {"--set", "max_reply_bytes=1e12"}, "max_reply_bytes: expected an integer");
+  expectConfigRejected("zero_tree", {"--set", "max_tree_values=0"}, "max_tree_values: must be in [1, 68719476736]");
   std::ofstream(dir + "/scenes.yaml") << "scenes_dir: no_such_folder\n";
   expectConfigRejected("missing_scenes", {"--config", dir + "/scenes.yaml"},
                        "scenes_dir: " + dir + "/no_such_folder is not a directory");

@@ -279,6 +279,25 @@ TEST(Planners, CancelEndsPlanningBeforeTheTimeLimit) {
   EXPECT_LT(res.time_s, 5.0);
 }
 
+TEST(Planners, TheTreeStopsAtMaxTreeValuesNamingTheLimit) {
+  for (const std::string planner : {"cerrt", "cet", "ceet_b"}) {
+    SCOPED_TRACE(planner);
+    mp::PlanRequest r = mp::test::smallGripperRequest(planner, 3);
+    r.params.epsilon_goal = 1e-6;  // unreachable: without the cap it runs for 30 s
+    r.time_limit_s = 30;
+    const long per_node = r.params.particles * 2;  // 2 DOF
+    r.max_tree_values = 50 * per_node;             // 50 nodes
+    const PlanResult res = mp::planMotion(r);
+    EXPECT_EQ(res.status, PlanResult::Status::kNotSolved);
+    EXPECT_NE(
+        res.error.find("values (particles x dof), more than max_tree_values = " + std::to_string(r.max_tree_values)),
+        std::string::npos)
+        << res.error;
+    EXPECT_LE(res.stats.nodes, 60);  // stopped at the first poll past the cap
+    EXPECT_LT(res.time_s, 10.0);
+  }
+}
+
 TEST(Planners, InvalidStartBeliefIsAFailureNotACrash) {
   auto r = mp::test::smallGripperRequest("cerrt", 1);
   r.q_start = Eigen::Vector2d(6.45, 0.7);  // right finger inside the object
