@@ -152,28 +152,26 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
   // terms as the search (GraspPlanner::enumerate). Pairs no grasp can use get an explicit 0:
   // a precondition on an unset function is false for some planners and an error for others,
   // so every grounding is defined ((n + 1)^2 lines; --pddl is opt-in).
-  for (std::size_t e = 0; e <= graph.nodes.size(); ++e) {
-    os << "    (= (grasp-probability free-space " << (e < names.size() ? names[e] : "free-space") << ") 0)\n";
-    if (e < names.size()) os << "    (= (grasp-probability " << names[e] << " free-space) 0)\n";
-  }
-  for (std::size_t t = 0; t < graph.nodes.size(); ++t) {
-    const EceNode& tn = graph.nodes[t];
-    for (std::size_t e = 0; e < graph.nodes.size(); ++e) {
-      const EceNode& en = graph.nodes[e];
+  const std::size_t n = graph.nodes.size();
+  const auto objectName = [&](std::size_t i) { return i < n ? names[i] : std::string("free-space"); };
+  for (std::size_t t = 0; t <= n; ++t) {
+    for (std::size_t e = 0; e <= n; ++e) {
       double p = 0.0;
-      if (!isTarget(tn)) {
-        // not an object to grasp
-      } else if (e == t) {
-        if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
-      } else if (en.kind == EcKind::kWall || en.kind == EcKind::kCorner) {
-        p = model.supported(en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
-      } else if (en.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
-        p = model.single_surface;
-      } else if (en.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
-        p = model.single_edge;
+      if (t < n && e < n && isTarget(graph.nodes[t])) {
+        const EceNode& tn = graph.nodes[t];
+        const EceNode& en = graph.nodes[e];
+        if (e == t) {
+          if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
+        } else if (en.kind == EcKind::kWall || en.kind == EcKind::kCorner) {
+          p = model.supported(en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
+        } else if (en.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
+          p = model.single_surface;
+        } else if (en.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
+          p = model.single_edge;
+        }
+        p *= factor;
       }
-      p *= factor;
-      os << "    (= (grasp-probability " << names[e] << ' ' << names[t] << ") " << num(p) << ")\n";
+      os << "    (= (grasp-probability " << objectName(e) << ' ' << objectName(t) << ") " << num(p) << ")\n";
     }
   }
   os << "    (= (grasp-score) 0)\n    (= (total-steps) 0))\n";

@@ -2,8 +2,6 @@
 
 #include "services/motion_planner/planners.hpp"
 
-#include <algorithm>
-
 namespace ece::motion_planner {
 
 std::vector<std::string> plannerNames() {
@@ -27,11 +25,7 @@ PlanResult planMotion(const PlanRequest& request) {
   }
   try {
     auto planner = makePlanner(request.planner, *problem, request.seed);
-    // Values one tree node holds: a belief of particles x dof (one configuration for the
-    // uncertainty-unaware planners, whose particles parameter is 1 or unused).
-    const bool belief_planner = request.planner.rfind("ce", 0) == 0;
-    const long per_node =
-        static_cast<long>(problem->model->dof()) * (belief_planner ? std::max(problem->params.particles, 1) : 1);
+    const long per_node = planner->valuesPerNode();
     bool tree_full = false;
     const auto stop = [&] {
       if (request.cancel && request.cancel()) return true;

@@ -53,6 +53,9 @@ class Planner {
   virtual const policy::Policy& policy() const = 0;
   virtual PlannerStats stats() const = 0;
   virtual const std::string& failure() const = 0;
+  // Numbers one search-tree node holds (PlanRequest::max_tree_values): one configuration
+  // here, a belief of particles x dof in the belief tree planners.
+  virtual long valuesPerNode() const = 0;
 };
 
 // The problem's collision checker (validity and contact state of a configuration).

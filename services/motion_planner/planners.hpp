@@ -76,6 +76,7 @@ class RrtConnectPlanner : public Planner {
   const policy::Policy& policy() const override { return policy_; }
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
+  long valuesPerNode() const override { return problem_.model->dof(); }
 
  private:
   struct Tree {
@@ -109,6 +110,7 @@ class OmplRrtConnectPlanner : public Planner {
   const policy::Policy& policy() const override { return policy_; }
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
+  long valuesPerNode() const override { return problem_.model->dof(); }
 
  private:
   PlanningProblem problem_;
