@@ -393,6 +393,13 @@ ece::msg::ControlMode toMsg(const ece::HaControlMode& mode) {
   m.control_set_type(mode.control_set_type);
   m.control_set_name(mode.control_set_name);
   for (const ece::HaController& c : mode.controllers) m.controllers().push_back(toMsg(c));
+  for (const auto& [name, value] : mode.control_set_matrices) {
+    ece::msg::NamedMatrix nm;
+    nm.name(name);
+    nm.value(toMsg(value));
+    m.control_set_matrices().push_back(std::move(nm));
+  }
+  m.is_safe(mode.is_safe);
   return m;
 }
 
@@ -406,6 +413,15 @@ Result<ece::HaControlMode> fromMsg(const ece::msg::ControlMode& msg, const std::
     if (!c) return fail<ece::HaControlMode>(c.error());
     mode.controllers.push_back(std::move(*c));
   }
+  if (auto e = checkNames(msg.control_set_matrices(), field + ".control_set_matrices"); !e.empty()) {
+    return fail<ece::HaControlMode>(e);
+  }
+  for (std::size_t i = 0; i < msg.control_set_matrices().size(); ++i) {
+    auto v = fromMsg(msg.control_set_matrices()[i].value(), indexed(field + ".control_set_matrices", i) + ".value");
+    if (!v) return fail<ece::HaControlMode>(v.error());
+    mode.control_set_matrices.emplace(msg.control_set_matrices()[i].name(), std::move(*v));
+  }
+  mode.is_safe = msg.is_safe();
   return Result<ece::HaControlMode>::ok(std::move(mode));
 }
 
@@ -413,6 +429,8 @@ ece::msg::JumpCondition toMsg(const ece::HaJumpCondition& c) {
   ece::msg::JumpCondition m;
   m.sensor_type(c.sensor_type);
   m.sensor_frame(c.sensor_frame);
+  m.sensor_reference_frame(c.sensor_reference_frame);
+  m.sensor_transform(toMsg(c.sensor_transform));
   m.criterion(toMsg(c.criterion));
   m.goal(toMsg(c.goal));
   m.goal_is_relative(c.goal_is_relative);
@@ -427,6 +445,10 @@ Result<ece::HaJumpCondition> fromMsg(const ece::msg::JumpCondition& msg, const s
   ece::HaJumpCondition c;
   c.sensor_type = msg.sensor_type();
   c.sensor_frame = msg.sensor_frame();
+  c.sensor_reference_frame = msg.sensor_reference_frame();
+  auto transform = fromMsg(msg.sensor_transform(), field + ".sensor_transform");
+  if (!transform) return fail<ece::HaJumpCondition>(transform.error());
+  c.sensor_transform = std::move(*transform);
   auto criterion = fromMsg(msg.criterion(), field + ".criterion");
   if (!criterion) return fail<ece::HaJumpCondition>(criterion.error());
   c.criterion = *criterion;

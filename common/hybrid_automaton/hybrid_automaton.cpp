@@ -124,6 +124,12 @@ std::string problemOf(const HybridAutomaton& ha) {
     const std::string where = "modes[" + std::to_string(i) + "]";
     if (m.name.empty()) return where + ".name is empty";
     if (!names.insert(m.name).second) return where + ".name \"" + m.name + "\" is not unique";
+    for (const auto& [key, value] : m.control_set_matrices) {
+      if (key.empty() || key == "name" || key == "type" || key == "role") {
+        return where + ".control_set_matrices[" + key + "] uses a reserved name";
+      }
+      if (!value.allFinite()) return where + ".control_set_matrices[" + key + "] is not finite";
+    }
     std::set<std::string> controller_names;
     for (std::size_t k = 0; k < m.controllers.size(); ++k) {
       const HaController& c = m.controllers[k];
@@ -156,7 +162,12 @@ std::string problemOf(const HybridAutomaton& ha) {
     if (s.name.empty()) return where + ".name is empty";
     const HaControlMode* source = ha.findMode(s.source);
     if (!source) return where + ".source \"" + s.source + "\" is not a mode";
-    if (!ha.findMode(s.target)) return where + ".target \"" + s.target + "\" is not a mode";
+    const HaControlMode* target = ha.findMode(s.target);
+    if (!target) return where + ".target \"" + s.target + "\" is not a mode";
+    if (s.is_safety != target->is_safe) {
+      return where + (s.is_safety ? " is a safety switch but its target \"" + s.target + "\" is not the safe mode"
+                                  : " leads to the safe mode \"" + s.target + "\" but is not a safety switch");
+    }
     if (s.conditions.empty()) return where + ".conditions is empty";
     for (std::size_t k = 0; k < s.conditions.size(); ++k) {
       const HaJumpCondition& c = s.conditions[k];
@@ -165,6 +176,15 @@ std::string problemOf(const HybridAutomaton& ha) {
       if (!std::isfinite(c.epsilon) || c.epsilon < 0.0) return cw + ".epsilon must be finite and >= 0";
       if (!c.goal.allFinite()) return cw + ".goal is not finite";
       if (!c.norm_weights.allFinite()) return cw + ".norm_weights is not finite";
+      if (c.sensor_transform.size() > 0 &&
+          (c.sensor_transform.rows() != 4 || c.sensor_transform.cols() != 4 || !c.sensor_transform.allFinite())) {
+        return cw + ".sensor_transform must be a finite 4x4 transform";
+      }
+      // The library falls back to EE (with a warning) for any other F/T frame: refuse it.
+      if (c.sensor_type == "ForceTorqueSensor" && !c.sensor_frame.empty() && c.sensor_frame != "EE" &&
+          c.sensor_frame != "world") {
+        return cw + ".sensor_frame \"" + c.sensor_frame + "\": a ForceTorqueSensor supports only EE or world";
+      }
       if (c.controller.empty() && c.goal.size() == 0) return cw + " has neither a goal nor a controller";
       if (!c.controller.empty() && !source->findController(c.controller)) {
         return cw + ".controller \"" + c.controller + "\" is not a controller of mode \"" + s.source + "\"";
@@ -179,44 +199,6 @@ std::string problemOf(const HybridAutomaton& ha) {
 Status validate(const HybridAutomaton& ha) {
   const std::string p = problemOf(ha);
   return p.empty() ? Status::ok() : Status::fail(p);
-}
-
-std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor,
-                                   const Eigen::MatrixXd& goal) {
-  bool holds = false;
-  if (c.criterion == JumpCriterion::kNormRotation || c.criterion == JumpCriterion::kNormTransform) {
-    if (sensor.rows() != 4 || sensor.cols() != 4 || goal.rows() != 4 || goal.cols() != 4) return std::nullopt;
-    const Eigen::Matrix3d R = sensor.topLeftCorner<3, 3>().transpose() * goal.topLeftCorner<3, 3>();
-    const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
-    if (c.criterion == JumpCriterion::kNormRotation) {
-      holds = angle < c.epsilon;
-    } else {
-      const double wt = c.norm_weights.size() >= 2 ? c.norm_weights(0) : 1.0;
-      const double wr = c.norm_weights.size() >= 2 ? c.norm_weights(1) : 1.0;
-      const double dt = (sensor.topRightCorner<3, 1>() - goal.topRightCorner<3, 1>()).norm();
-      holds = wt * dt + wr * angle < c.epsilon;
-    }
-  } else {
-    if (sensor.cols() != 1 || goal.cols() != 1 || sensor.rows() != goal.rows() || sensor.rows() == 0)
-      return std::nullopt;
-    Eigen::VectorXd w = Eigen::VectorXd::Ones(sensor.rows());
-    if (c.norm_weights.size() > 0) {
-      if (c.norm_weights.rows() != sensor.rows() || c.norm_weights.cols() != 1) return std::nullopt;
-      w = c.norm_weights.col(0);
-    }
-    const Eigen::VectorXd s = sensor.col(0);
-    const Eigen::VectorXd g = goal.col(0);
-    const Eigen::VectorXd e = w.cwiseProduct(s - g);
-    switch (c.criterion) {
-      case JumpCriterion::kNormL1: holds = e.lpNorm<1>() < c.epsilon; break;
-      case JumpCriterion::kNormL2: holds = e.norm() < c.epsilon; break;
-      case JumpCriterion::kNormLInf: holds = e.lpNorm<Eigen::Infinity>() < c.epsilon; break;
-      case JumpCriterion::kThreshUpperBound: holds = w.dot(s) > w.dot(g); break;
-      case JumpCriterion::kThreshLowerBound: holds = w.dot(s) < w.dot(g); break;
-      default: return std::nullopt;
-    }
-  }
-  return c.negate ? !holds : holds;
 }
 
 std::string formatMatrix(const Eigen::MatrixXd& m) {
@@ -282,7 +264,6 @@ std::string toXml(const HybridAutomaton& ha) {
     se->SetAttribute("name", s.name.c_str());
     se->SetAttribute("source", s.source.c_str());
     se->SetAttribute("target", s.target.c_str());
-    if (s.is_safety) se->SetAttribute("is_safety", "1");
     for (const HaJumpCondition& c : s.conditions) {
       tinyxml2::XMLElement* je = doc.NewElement("JumpCondition");
       je->SetAttribute("jump_criterion", toString(c.criterion));
@@ -295,6 +276,10 @@ std::string toXml(const HybridAutomaton& ha) {
       tinyxml2::XMLElement* sensor = doc.NewElement("Sensor");
       sensor->SetAttribute("type", c.sensor_type.c_str());
       if (!c.sensor_frame.empty()) sensor->SetAttribute("frame_id", c.sensor_frame.c_str());
+      if (!c.sensor_reference_frame.empty()) {
+        sensor->SetAttribute("reference_frame", c.sensor_reference_frame.c_str());
+      }
+      if (c.sensor_transform.size() > 0) sensor->SetAttribute("frame", formatMatrix(c.sensor_transform).c_str());
       je->InsertEndChild(sensor);
       se->InsertEndChild(je);
     }
@@ -306,6 +291,8 @@ std::string toXml(const HybridAutomaton& ha) {
     tinyxml2::XMLElement* set = doc.NewElement("ControlSet");
     set->SetAttribute("type", m.control_set_type.c_str());
     set->SetAttribute("name", m.control_set_name.c_str());
+    if (m.is_safe) set->SetAttribute("role", "safety");
+    for (const auto& [key, value] : m.control_set_matrices) set->SetAttribute(key.c_str(), formatMatrix(value).c_str());
     for (const HaController& c : m.controllers) {
       tinyxml2::XMLElement* ce = doc.NewElement("Controller");
       ce->SetAttribute("name", c.name.c_str());
@@ -390,6 +377,19 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
       }
       mode.control_set_type = attr(set, "type");
       mode.control_set_name = attr(set, "name");
+      for (const tinyxml2::XMLAttribute* a = set->FirstAttribute(); a; a = a->Next()) {
+        const std::string key = a->Name();
+        const std::string value = a->Value();
+        if (key == "type" || key == "name") continue;
+        if (key == "role") {
+          mode.is_safe = value == "safety";
+        } else if (!value.empty() && value.front() == '[') {
+          auto m = parseMatrix(value);
+          if (!m) return R::fail(where + ".ControlSet attribute " + key + "=\"" + value + "\" is not a [r,c] matrix");
+          mode.control_set_matrices[key] = *m;
+        }
+        // Other ControlSet attributes are the manager's business; we keep what we model.
+      }
       std::size_t ci = 0;
       for (const tinyxml2::XMLElement* c = set->FirstChildElement("Controller"); c;
            c = c->NextSiblingElement("Controller")) {
@@ -425,9 +425,6 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
       sw.name = attr(e, "name");
       sw.source = attr(e, "source");
       sw.target = attr(e, "target");
-      if (!boolAttr(e, "is_safety", where, sw.is_safety)) {
-        return R::fail(error);
-      }
       std::size_t ji = 0;
       for (const tinyxml2::XMLElement* j = e->FirstChildElement("JumpCondition"); j;
            j = j->NextSiblingElement("JumpCondition")) {
@@ -456,11 +453,17 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
         }
         jc.sensor_type = attr(sensor, "type");
         jc.sensor_frame = attr(sensor, "frame_id");
+        jc.sensor_reference_frame = attr(sensor, "reference_frame");
+        if (!matrixAttr(sensor, "frame", jw + ".Sensor", jc.sensor_transform)) return R::fail(error);
         sw.conditions.push_back(std::move(jc));
       }
       ha.switches.push_back(std::move(sw));
     }
     // Other elements (comments, vendor extensions) are ignored, like the Soma reader does.
+  }
+  for (HaControlSwitch& sw : ha.switches) {
+    const HaControlMode* target = ha.findMode(sw.target);
+    sw.is_safety = target && target->is_safe;
   }
   if (Status v = validate(ha); !v) return R::fail("invalid hybrid automaton: " + v.error());
   return R::ok(std::move(ha));

@@ -2,8 +2,8 @@
 // Domain HybridAutomaton (Henzinger 2000; thesis Sec. 6.2.2 "Generating the executable
 // strategy" and Sec. 7.2.4): control modes are sets of controllers running together,
 // control switches move between modes when all their jump conditions hold. Safety
-// switches (is_safety) lead from every working mode to a safe mode and fire on
-// hardware limits (Sec. 7.2.3).
+// switches lead from every working mode to the safe mode and fire on hardware limits
+// (Sec. 7.2.3).
 //
 // Plain C++/Eigen, no DDS. The grasp planner builds one, the contingency executor runs
 // one, and toXml()/fromXml() speak the hybrid-automaton XML of the Soma system
@@ -12,10 +12,11 @@
 //   <HybridAutomaton name=".." current_control_mode="..">
 //     <ControlMode name=".."><ControlSet type=".." name=".."><Controller type name .../></ControlSet></ControlMode>
 //     <ControlSwitch name source target><JumpCondition jump_criterion epsilon negate ...>
-//       <Sensor type frame_id/></JumpCondition></ControlSwitch>
+//       <Sensor type frame_id reference_frame frame/></JumpCondition></ControlSwitch>
 //   </HybridAutomaton>
 //
 // Matrices are written as "[r,c]a,b;c,d" (rows separated by ';', columns by ',').
+// What a jump condition means is defined once, in evaluator.hpp.
 
 #include "common/core/result.hpp"
 
@@ -47,24 +48,27 @@ struct HaControlMode {
   std::string control_set_type = "rxControlSet";
   std::string control_set_name = "default";
   std::vector<HaController> controllers;
+  // ControlSet matrix attributes, e.g. NakamuraControlSet's js_kp / js_kd.
+  std::map<std::string, Eigen::MatrixXd> control_set_matrices;
+  // The safe mode that safety switches lead to. XML: role="safety" on its ControlSet, an
+  // attribute the Soma library keeps when it writes the automaton back (it drops unknown
+  // ControlSwitch attributes), so safety survives a round trip through a Soma manager.
+  bool is_safe = false;
 
   const HaController* findController(const std::string& controller_name) const;
 };
 
-// The criteria of the Soma JumpCondition ("jump_criterion" attribute).
+// The criteria of the Soma JumpCondition ("jump_criterion" attribute); their exact
+// meaning is in evaluator.hpp.
 enum class JumpCriterion {
-  kNormL1,         // "NORM_L1":   ||w .* (sensor - goal)||_1 < epsilon
-  kNormL2,         // "NORM_L2":   ||w .* (sensor - goal)||_2 < epsilon
-  kNormLInf,       // "NORM_L_INF": max_i |w_i (sensor_i - goal_i)| < epsilon
-  kNormRotation,   // "NORM_ROTATION": rotation angle between sensor and goal < epsilon
-  kNormTransform,  // "NORM_TRANSFORM": w0 * |translation error| + w1 * |rotation angle| < epsilon
-  // Thresholds compare the weighted projection: w . sensor > w . goal (resp. <). With a
-  // one-hot w this is Soma's one-component test; with a unit direction u as w it is the
-  // sensor value along u (a contact force against a wall at any yaw).
-  kThreshUpperBound,  // "THRESH_UPPER_BOUND"
-  kThreshLowerBound,  // "THRESH_LOWER_BOUND"
+  kNormL1,            // "NORM_L1"
+  kNormL2,            // "NORM_L2"
+  kNormLInf,          // "NORM_L_INF"
+  kNormRotation,      // "NORM_ROTATION"
+  kNormTransform,     // "NORM_TRANSFORM", weights [rotation, translation]
+  kThreshUpperBound,  // "THRESH_UPPER_BOUND", per component
+  kThreshLowerBound,  // "THRESH_LOWER_BOUND", per component
 };
-// norm_weights of 0x0 mean all ones; negate inverts the whole condition.
 const char* toString(JumpCriterion criterion);
 std::optional<JumpCriterion> jumpCriterionFromString(const std::string& name);
 
@@ -73,7 +77,13 @@ std::optional<JumpCriterion> jumpCriterionFromString(const std::string& name);
 // (convergence, e.g. "the Cartesian move reached its goal").
 struct HaJumpCondition {
   std::string sensor_type;   // "ForceTorqueSensor", "JointVelocitySensor", "ClockSensor", ...
-  std::string sensor_frame;  // Sensor frame_id attribute; "" = none
+  std::string sensor_frame;  // Sensor frame_id attribute; "" = none (the sensor's default)
+  // FramePoseSensor reference_frame: "world" = relative values are world-frame
+  // displacements (X X_entry^-1); "" or "EE" = in the entry end-effector frame.
+  std::string sensor_reference_frame;
+  // ForceTorqueSensor `frame`: a 4x4 transform the wrench is re-expressed in (its rotation's
+  // columns are the directions the components measure); 0x0 = identity (not written).
+  Eigen::MatrixXd sensor_transform;
   JumpCriterion criterion = JumpCriterion::kThreshUpperBound;
   Eigen::MatrixXd goal;           // 0x0 when `controller` supplies it
   bool goal_is_relative = false;  // goal relative to the sensor value when the mode started
@@ -83,19 +93,12 @@ struct HaJumpCondition {
   bool negate = false;
 };
 
-// The semantics above, executable: whether condition `c` holds for a sensor reading
-// `sensor` (a column vector, or a 4x4 pose for NORM_ROTATION / NORM_TRANSFORM) against
-// `goal` (c.goal, or the referenced controller's goal, already made absolute by the caller
-// when goal_is_relative). nullopt when the shapes do not fit the criterion.
-std::optional<bool> conditionHolds(const HaJumpCondition& c, const Eigen::MatrixXd& sensor,
-                                   const Eigen::MatrixXd& goal);
-
 struct HaControlSwitch {
   std::string name;
   std::string source;                       // mode name
   std::string target;                       // mode name
   std::vector<HaJumpCondition> conditions;  // all must hold
-  bool is_safety = false;                   // leads to the safe mode on a limit breach
+  bool is_safety = false;                   // leads to the safe mode (HaControlMode::is_safe)
 };
 
 struct HybridAutomaton {
@@ -113,7 +116,9 @@ struct HybridAutomaton {
 
 // Ok when well-formed, else the first problem naming the field (unique non-empty mode
 // names, initial mode exists, switch endpoints exist, condition controller refers to a
-// controller of the source mode, finite matrices, epsilon >= 0).
+// controller of the source mode, finite matrices, epsilon >= 0, a switch is a safety
+// switch exactly when its target is a safe mode, ForceTorqueSensor frames the library
+// supports).
 Status validate(const HybridAutomaton& ha);
 
 // Soma matrix text "[r,c]a,b;c,d" <-> Eigen. Numbers are written in shortest round-trip
@@ -121,11 +126,11 @@ Status validate(const HybridAutomaton& ha);
 std::string formatMatrix(const Eigen::MatrixXd& m);
 std::optional<Eigen::MatrixXd> parseMatrix(const std::string& text);
 
-// Soma XML export. Safety switches carry the extra attribute is_safety="1" (unknown
-// attributes are ignored by the Soma deserializer); everything else uses the Soma names.
+// Soma XML export, with the Soma element and attribute names only; the one addition is
+// role="safety" on the safe mode's ControlSet (and the controllers' role attributes).
 std::string toXml(const HybridAutomaton& ha);
 
-// The automaton, or what is wrong and where.
+// The automaton, or what is wrong and where. Switches into a safe mode are safety switches.
 Result<HybridAutomaton> fromXml(const std::string& xml);
 
 }  // namespace ece

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace ece::grasp {
 
@@ -230,11 +231,8 @@ class AutomatonBuilder {
   // same arm configuration (Soma's first mode).
   void addHome() {
     if (hw_.home_joint_config_rad.empty()) return;
-    HaController home = controller("go_home", hw_.controllers.joint_move, "joint_move");
-    home.goal = Eigen::Map<const Eigen::VectorXd>(hw_.home_joint_config_rad.data(),
-                                                  static_cast<Eigen::Index>(hw_.home_joint_config_rad.size()));
-    home.matrices["v_max"] = Eigen::MatrixXd::Constant(home.goal.rows(), 1, 0.2);
-    home.attributes["interpolation_type"] = "cubic";
+    HaController home = jointController("go_home", hw_.controllers.joint_move, "joint_move");
+    home.goal = vec(hw_.home_joint_config_rad);
     HaJumpCondition at_home;
     at_home.sensor_type = "JointConfigurationSensor";
     at_home.criterion = JumpCriterion::kNormLInf;
@@ -246,10 +244,8 @@ class AutomatonBuilder {
   // MoveHand(free, surface), the approach of Sec. 6.1.2: a free-space move to the
   // pre-approach pose above the touch-down point, opening the hand on the way.
   void addApproach() {
-    addMode("approach",
-            {cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s),
-             hand("open_hand", false)},
-            {{"pre_approach_reached", "descend", converged("go_to_pre_approach")}});
+    const HaController move = cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s);
+    addMode("approach", {move, hand("open_hand", false)}, {{"pre_approach_reached", "descend", converged(move)}});
   }
 
   // Going down to the support: a guarded move until the support (or, palm down, the
@@ -269,11 +265,11 @@ class AutomatonBuilder {
   void addConnectPile() {
     if (!strategy_.usesConnectPile()) return;
     const Eigen::Vector3d& d = geo_.slide_dir_W;
-    addMode("push_pile", {slide("push_to_support", d * geo_.push_m, speed_)},
+    addMode("push_pile", {slide("push_to_support", d, geo_.push_m, speed_)},
             {{"push_contact", "retreat", forceAlong(-d, f_grasp_)},
-             {"push_done", "retreat", converged("push_to_support")}});
-    addMode("retreat", {guardedMove("back_off", -d * sp_.connect_pile_retreat_m, speed_)},
-            {{"retreat_done", "slide", converged("back_off")}});
+             {"push_done", "retreat", travelled(geo_.push_m)}});
+    const HaController back_off = guardedMove("back_off", -d * sp_.connect_pile_retreat_m, speed_);
+    addMode("retreat", {back_off}, {{"retreat_done", "slide", converged(back_off)}});
   }
 
   // MoveHand(surface, ECE) of the granular strategies: slide along the surface into the
@@ -283,12 +279,12 @@ class AutomatonBuilder {
   void addSlide() {
     const Eigen::Vector3d& d = geo_.slide_dir_W;
     if (palm_up_) {
-      addMode("slide", {slide("slide_into_pile", d * geo_.slide_m, speed_)},
+      addMode("slide", {slide("slide_into_pile", d, geo_.slide_m, speed_)},
               {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)},
-               {"slide_distance", "grasp", converged("slide_into_pile")}});
+               {"slide_distance", "grasp", travelled(geo_.slide_m)}});
     } else if (strategy_.kind == StrategyKind::kEdge) {
-      addMode("slide", {slide("push_over_edge", d * geo_.slide_m, speed_)},
-              {{"over_edge", "grasp", converged("push_over_edge")}});
+      addMode("slide", {slide("push_over_edge", d, geo_.slide_m, speed_)},
+              {{"over_edge", "grasp", travelled(geo_.slide_m)}});
     }
   }
 
@@ -297,17 +293,19 @@ class AutomatonBuilder {
   void addGraspAndLift() {
     std::vector<HaController> grasp_set{hand("close_hand", true)};
     if (strategy_.kind == StrategyKind::kWall || strategy_.kind == StrategyKind::kCorner) {
-      // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close.
-      const Eigen::Vector3d axis = geo_.R_WH.col(1);
-      const Eigen::Matrix3d R_rel = Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, axis).toRotationMatrix();
-      HaController wrist = controller("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation");
-      wrist.matrices["v_max"] = column({0.0, sp_.rotation_speed_rad_s});
-      wrist.attributes["operational_frame"] = hw_.operational_frame;
-      grasp_set.push_back(relative(wrist, Eigen::Vector3d::Zero(), R_rel));
+      // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close,
+      // about the hand's own y axis (the palm's side axis): an EE-frame relative goal.
+      HaController wrist = taskController("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation", 0.0);
+      wrist.attributes["interpolation_type"] = "cubic";
+      wrist.goal = pose(Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                        Eigen::Vector3d::Zero());
+      wrist.goal_is_relative = true;
+      wrist.attributes["reference_frame"] = "EE";
+      grasp_set.push_back(std::move(wrist));
     }
     addMode("grasp", grasp_set, {{"hand_closed", "lift", elapsed(sp_.hand_close_time_s)}});
-    addMode("lift", {guardedMove("lift_up", geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s)},
-            {{"lifted", "finished", converged("lift_up")}});
+    const HaController lift = guardedMove("lift_up", geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s);
+    addMode("lift", {lift}, {{"lifted", "finished", converged(lift)}});
     addMode("finished", {hold("hold_pose")}, {});
   }
 
@@ -327,7 +325,7 @@ class AutomatonBuilder {
     joint_speed.negate = true;  // fire when the norm is NOT below epsilon
     HaJumpCondition force;
     force.sensor_type = "ForceTorqueSensor";
-    force.sensor_frame = hw_.operational_frame;
+    force.sensor_frame = "EE";  // the raw measurement: the only other F/T frame is world
     force.criterion = JumpCriterion::kNormL1;
     force.goal = Eigen::MatrixXd::Zero(6, 1);
     force.norm_weights = column({1, 1, 1, 0, 0, 0});
@@ -359,12 +357,19 @@ class AutomatonBuilder {
       }
       ha.modes.push_back(std::move(mode));
     }
-    // The safe mode: hold still until the task manager takes over (Idle mode, Sec. 7.2.1).
+    // The safe mode, until the task manager takes over (Idle mode, Sec. 7.2.1): hold the
+    // joints, or Soma's gravity compensation (an empty rxControlSet); see SafeMode.
     HaControlMode safe;
     safe.name = "safety_stop";
-    safe.control_set_type = hw_.controllers.control_set;
     safe.control_set_name = "safety_stop_set";
-    safe.controllers.push_back(hold("stop"));
+    safe.is_safe = true;
+    if (hw_.safety.safe_mode == SafeMode::kHold) {
+      safe.control_set_type = hw_.controllers.control_set;
+      safe.control_set_matrices = controlSetGains();
+      safe.controllers.push_back(hold("stop"));
+    } else {
+      safe.control_set_type = "rxControlSet";
+    }
     ha.modes.push_back(std::move(safe));
   }
 
@@ -380,85 +385,169 @@ class AutomatonBuilder {
     m.name = name;
     m.control_set_type = hw_.controllers.control_set;
     m.control_set_name = name + "_set";
+    m.control_set_matrices = controlSetGains();
     m.controllers = std::move(cs);
     seq_.emplace_back(std::move(m), std::move(exits));
   }
 
-  // --- controllers. The role attribute says what a controller does, for executors that
-  // do not know the Soma class names (the Soma reader ignores it).
-  static HaController controller(const std::string& name, const std::string& type, const std::string& role) {
+  // --- controllers. Each gets every parameter a Soma controller reads (kp, kv, v_max,
+  // a_max, completion_times, reinterpolation, priority; empty matrices = the manager's
+  // default). The role attribute says what a controller does, for executors that do not
+  // know the Soma class names (the Soma library keeps it as an extra argument).
+  static Eigen::MatrixXd vec(const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  std::map<std::string, Eigen::MatrixXd> controlSetGains() const {
+    if (hw_.controllers.control_set != "NakamuraControlSet" && hw_.controllers.control_set != "TPNakamuraControlSet") {
+      return {};
+    }
+    return {{"js_kp", vec(hw_.gains.control_set_js_kp)}, {"js_kd", vec(hw_.gains.control_set_js_kd)}};
+  }
+  static HaController controller(const std::string& name, const std::string& type, const std::string& role,
+                                 double priority) {
     HaController c;
     c.name = name;
     c.type = type;
     c.attributes["role"] = role;
+    c.matrices["completion_times"] = Eigen::MatrixXd();
+    c.matrices["a_max"] = Eigen::MatrixXd();
+    c.parameters["reinterpolation"] = 0;
+    c.parameters["priority"] = priority;
     return c;
   }
-  HaController cartesianMove(const std::string& name, const Eigen::Matrix4d& X_goal, double v) const {
-    HaController c = controller(name, hw_.controllers.cartesian_move, "cartesian_move");
-    c.goal = X_goal;
-    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
-    c.attributes["operational_frame"] = hw_.operational_frame;
+  HaController jointController(const std::string& name, const std::string& type, const std::string& role) const {
+    HaController c = controller(name, type, role, hw_.gains.joint_priority);
+    c.matrices["kp"] = vec(hw_.gains.joint_kp);
+    c.matrices["kv"] = vec(hw_.gains.joint_kv);
+    c.matrices["v_max"] = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n_joints_), 1, hw_.gains.joint_v_max_rad_s);
     c.attributes["interpolation_type"] = "cubic";
     return c;
   }
-  // Relative goals are world-frame displacements (and rotations about the hand origin)
-  // applied to the hand pose when the mode starts.
-  static HaController relative(HaController c, const Eigen::Vector3d& t,
-                               const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
-    c.goal = pose(R, t);
-    c.goal_is_relative = true;
+  // Task-space controllers of the operational frame; v_max is [linear m/s, angular rad/s].
+  HaController taskController(const std::string& name, const std::string& type, const std::string& role,
+                              double v) const {
+    HaController c = controller(name, type, role, hw_.gains.cartesian_priority);
+    c.matrices["kp"] = vec(hw_.gains.cartesian_kp);
+    c.matrices["kv"] = vec(hw_.gains.cartesian_kv);
+    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
+    c.attributes["operational_frame"] = hw_.operational_frame;
     return c;
   }
+  HaController cartesianMove(const std::string& name, const Eigen::Matrix4d& X_goal, double v) const {
+    HaController c = taskController(name, hw_.controllers.cartesian_move, "cartesian_move", v);
+    c.goal = X_goal;
+    c.attributes["interpolation_type"] = "cubic";
+    c.attributes["reference_frame"] = "world";
+    return c;
+  }
+  // A straight move by world-frame displacement t from where the mode starts: a relative
+  // goal in reference_frame "world" (X_goal = [I, t] X_entry).
   HaController guardedMove(const std::string& name, const Eigen::Vector3d& t, double v) const {
-    HaController c = controller(name, hw_.controllers.guarded_move, "guarded_move");
-    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
-    c.attributes["operational_frame"] = hw_.operational_frame;
+    HaController c = taskController(name, hw_.controllers.guarded_move, "guarded_move", v);
+    c.goal = pose(Eigen::Matrix3d::Identity(), t);
+    c.goal_is_relative = true;
     c.attributes["interpolation_type"] = "linear";
-    return relative(c, t);
+    c.attributes["reference_frame"] = "world";
+    return c;
   }
-  // Sliding in contact: move along the surface while an impedance term keeps pressing the
-  // hand onto it with slide_press_force_n (Sec. 6.1.4: the shovel needed it).
-  HaController slide(const std::string& name, const Eigen::Vector3d& t, double v) const {
-    HaController c = controller(name, hw_.controllers.slide, "slide");
-    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
-    c.matrices["desired_force"] = wrench(-geo_.up_W * sp_.slide_press_force_n);
-    c.attributes["operational_frame"] = hw_.operational_frame;
+  // Sliding in contact (Soma's ForceHTransformController): move along world direction d by
+  // `distance` while keeping the hand pressed onto the support with slide_press_force_n
+  // (Sec. 6.1.4: the shovel needed it). Its parameters are in the hand (EE) frame, which the
+  // slide does not rotate, so they follow from the planned hand orientation R_WH; the F/T
+  // sensor is taken to be aligned with EE. desired_displacement is the displacement per
+  // second (the hand speed), force_gradient the correction step into the support while the
+  // force is out of [desired_min_force, desired_max_force]; the force along
+  // desired_force_dimension (the press direction) reads negative while pressing.
+  HaController slide(const std::string& name, const Eigen::Vector3d& d, double distance, double v) const {
+    HaController c = taskController(name, hw_.controllers.slide, "slide", v);
+    const Eigen::Matrix3d R_HW = geo_.R_WH.transpose();
+    const Eigen::Vector3d press_H = R_HW * -geo_.up_W;
+    c.goal = Eigen::Matrix4d::Identity();
+    c.goal_is_relative = true;
+    c.matrices["desired_displacement"] = pose(Eigen::Matrix3d::Identity(), R_HW * d * v);
+    c.parameters["desired_distance"] = distance;
+    c.matrices["force_gradient"] = pose(Eigen::Matrix3d::Identity(), press_H * sp_.slide_force_gradient_m);
+    c.matrices["desired_force_dimension"] = wrench(press_H);
+    c.parameters["desired_min_force"] = -(sp_.slide_press_force_n + sp_.slide_press_tolerance_n);
+    c.parameters["desired_max_force"] = -(sp_.slide_press_force_n - sp_.slide_press_tolerance_n);
     c.attributes["interpolation_type"] = "linear";
-    return relative(c, t);
+    c.attributes["reference_frame"] = "EE";  // its parameters are hand-frame quantities
+    return c;
   }
+  // The hand: SoftHandController (the RBO hand's valves: goal rows [1, 0] inflate, [-1, 0]
+  // vent; valve_times rows [0, t]) or SimpleRBOHandController (goal [1] closed, [0] open).
   HaController hand(const std::string& name, bool close) const {
-    HaController c = controller(name, hw_.controllers.hand, close ? "hand_close" : "hand_open");
-    c.goal = column({close ? 1.0 : 0.0});  // synergy activation: 0 open, 1 closed
-    c.parameters["duration"] = sp_.hand_close_time_s;
+    HaController c = controller(name, hw_.controllers.hand, close ? "hand_close" : "hand_open", 0.0);
+    c.matrices["kp"] = Eigen::MatrixXd();
+    c.matrices["kv"] = Eigen::MatrixXd();
+    c.matrices["v_max"] = Eigen::MatrixXd();
+    if (hw_.controllers.hand == "SoftHandController") {
+      const Eigen::Index n = hw_.controllers.hand_valves;
+      c.goal = Eigen::MatrixXd::Zero(n, 2);
+      c.goal.col(0).setConstant(close ? 1.0 : -1.0);
+      Eigen::MatrixXd valve_times = Eigen::MatrixXd::Zero(n, 2);
+      valve_times.col(1).setConstant(sp_.hand_close_time_s);
+      c.matrices["valve_times"] = valve_times;
+      c.goal_is_relative = true;  // as hatools writes it
+    } else {
+      c.goal = column({close ? 1.0 : 0.0});
+    }
     return c;
   }
   HaController hold(const std::string& name) const {
-    HaController c = controller(name, hw_.controllers.hold, "hold");
+    HaController c = jointController(name, hw_.controllers.hold, "hold");
     c.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
     c.goal_is_relative = true;  // stay where the mode started
     return c;
   }
 
-  // --- jump conditions
-  HaJumpCondition converged(const std::string& controller_name) const {
+  // --- jump conditions (their meaning: common/hybrid_automaton/evaluator.hpp)
+  // Controller c reached its pose goal: NORM_TRANSFORM with weights [rotation,
+  // translation] = [0.1, 1], so epsilon 0.005 is 5 mm or 0.05 rad. A relative goal is
+  // compared with the pose relative to the mode's start, in the controller's frame.
+  HaJumpCondition converged(const HaController& c) const {
     HaJumpCondition j;
     j.sensor_type = "FramePoseSensor";
     j.sensor_frame = hw_.operational_frame;
+    j.sensor_reference_frame = c.attributes.at("reference_frame");
     j.criterion = JumpCriterion::kNormTransform;
-    j.controller = controller_name;
-    j.norm_weights = column({1.0, 0.1});  // translation [m], rotation [rad]
+    j.controller = c.name;
+    j.goal_is_relative = c.goal_is_relative;
+    j.norm_weights = column({0.1, 1.0});
     j.epsilon = sp_.convergence_epsilon;
     return j;
   }
-  // Contact event: the reaction force on the hand along unit u exceeds f (projection
-  // w.s > w.goal with w = u; for an axis-aligned u exactly Soma's one-component check).
-  HaJumpCondition forceAlong(const Eigen::Vector3d& u, double f) const {
+  // The hand moved more than `distance` (less the convergence tolerance) since the mode
+  // started: the slide's length trigger (FrameDisplacementSensor, NORM_L2, negated).
+  HaJumpCondition travelled(double distance) const {
+    HaJumpCondition j;
+    j.sensor_type = "FrameDisplacementSensor";
+    j.sensor_frame = hw_.operational_frame;
+    j.criterion = JumpCriterion::kNormL2;
+    j.goal = Eigen::MatrixXd::Zero(3, 1);
+    j.goal_is_relative = true;
+    j.epsilon = std::max(0.0, distance - sp_.convergence_epsilon);
+    j.negate = true;
+    return j;
+  }
+  // Contact event: the reaction force on the hand along unit u (world frame) grew by f
+  // since the mode started. As Soma writes it: the sensor's `frame` has u as its z axis, a
+  // one-hot weight picks that component, THRESH_UPPER_BOUND with epsilon 0 asks for
+  // u . (F - F_entry) >= f; sideways noise does not matter.
+  HaJumpCondition forceAlong(const Eigen::Vector3d& u_W, double f) const {
+    const Eigen::Vector3d u = hw_.force_frame == "world" ? u_W : Eigen::Vector3d(geo_.R_WH.transpose() * u_W);
+    Eigen::Matrix3d R;
+    R.col(2) = u.normalized();
+    R.col(0) = R.col(2).unitOrthogonal();
+    R.col(1) = R.col(2).cross(R.col(0));
     HaJumpCondition j;
     j.sensor_type = "ForceTorqueSensor";
     j.sensor_frame = hw_.force_frame;
+    j.sensor_transform = pose(R, Eigen::Vector3d::Zero());
     j.criterion = JumpCriterion::kThreshUpperBound;
-    j.goal = wrench(u * f);
-    j.norm_weights = wrench(u);
+    j.goal = wrench(Eigen::Vector3d(0, 0, f));
+    j.goal_is_relative = true;
+    j.norm_weights = wrench(Eigen::Vector3d::UnitZ());
     return j;
   }
   static HaJumpCondition elapsed(double seconds) {

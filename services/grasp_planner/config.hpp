@@ -22,6 +22,8 @@ struct StrategyParams {
   double finger_slope_bin_deg = 30.0;  // theta in a bin, Sec. 6.2.3
   double contact_force_n = 5.0;        // guarded descent stops on this support reaction
   double slide_press_force_n = 3.0;    // normal force kept while sliding
+  double slide_press_tolerance_n = 1.0;  // the slide keeps the press force within +- this
+  double slide_force_gradient_m = 0.005;  // ForceHTransformController step along the press direction
   double approach_height_m = 0.10;     // pre-approach height above the support surface
   double approach_standoff_m = 0.05;   // horizontal gap between hand and pile at touch-down
   double descent_overshoot_m = 0.05;   // guarded move target below the surface
@@ -35,21 +37,44 @@ struct StrategyParams {
   double convergence_epsilon = 0.005;  // pose convergence (NORM_TRANSFORM) threshold
 };
 
+// What the safety switches lead to. Soma's SafetyMode is gravity compensation (an empty
+// rxControlSet); we default to holding the joints, because the arms we target include
+// position-controlled ones (UR5, the simulator) that have no gravity compensation, and a
+// hand full of objects sinks under a gravity compensation that knows only the arm's model.
+enum class SafeMode { kHold, kGravityCompensation };
+
 struct SafetyLimits {
   std::vector<double> max_joint_speed_rad_s = {3, 3, 3, 3, 3, 3, 4};  // Soma defaults
   double max_force_l1_n = 35.0;
   double max_torque_l1_nm = 2.0;
+  SafeMode safe_mode = SafeMode::kHold;  // YAML: hold | gravity_compensation
 };
 
 // Controller class names written into the XML (what the executing manager instantiates).
+// The hand types are the ones a Soma robot registers; each has its own goal format.
 struct ControllerTypes {
   std::string joint_move = "InterpolatedJointController";
   std::string cartesian_move = "InterpolatedHTransformController";
   std::string guarded_move = "InterpolatedHTransformController";
   std::string slide = "ForceHTransformController";
-  std::string hand = "RBOHandController";
+  std::string hand = "SoftHandController";  // or SimpleRBOHandController
   std::string hold = "InterpolatedJointController";
   std::string control_set = "NakamuraControlSet";
+  int hand_valves = 6;  // SoftHandController: one goal / valve_times row per valve
+};
+
+// The gains and limits every Soma controller reads (missing ones make it warn and run with
+// empty gains). Defaults: hatools' (the Soma Python tools) for a 7-joint arm.
+struct ControllerGains {
+  std::vector<double> joint_kp = {300, 200, 150, 20, 10, 10, 10};
+  std::vector<double> joint_kv = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
+  double joint_v_max_rad_s = 0.2;
+  std::vector<double> cartesian_kp = {0, 0, 0, 0, 0, 0};
+  std::vector<double> cartesian_kv = {10, 10, 10, 10, 10, 10};
+  std::vector<double> control_set_js_kp = {300, 200, 150, 20, 10, 10, 10};  // NakamuraControlSet
+  std::vector<double> control_set_js_kd = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
+  double joint_priority = 0.0;
+  double cartesian_priority = 1.0;
 };
 
 // Motion feasibility (requests with check_motion, Sec. 7.2.3's "motion feasibility" of the
@@ -80,10 +105,11 @@ struct HardwareConfig {
   MotionCheckParams motion_check;
   SafetyLimits safety;
   ControllerTypes controllers;
+  ControllerGains gains;
   std::vector<double> home_joint_config_rad;  // empty: no joint move to a home pose first
   double wall_clearance_m = 0.05;             // epsilon of the geometric feasibility filter
   std::string operational_frame = "EE";
-  std::string force_frame = "world";  // frame of force goals in jump conditions
+  std::string force_frame = "world";  // ForceTorqueSensor frame_id of contact conditions: world or EE
 };
 
 struct PlannerConfig {

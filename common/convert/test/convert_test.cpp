@@ -347,6 +347,7 @@ ece::HybridAutomaton handBuiltAutomaton() {
   move.name = "move";
   move.control_set_type = "NakamuraControlSet";
   move.control_set_name = "move_set";
+  move.control_set_matrices = {{"js_kp", Eigen::MatrixXd::Constant(7, 1, 30.0)}};
   ece::HaController c;
   c.name = "go";
   c.type = "InterpolatedHTransformController";
@@ -364,17 +365,22 @@ ece::HybridAutomaton handBuiltAutomaton() {
   hold.name = "hold";
   hold.type = "InterpolatedJointController";
   stop.controllers.push_back(hold);
-  ha.modes = {move, stop};
+  stop.is_safe = true;
+  ece::HaControlMode finished;
+  finished.name = "finished";
+  ha.modes = {move, stop, finished};
   ece::HaControlSwitch done;
   done.name = "reached";
   done.source = "move";
-  done.target = "safety_stop";
+  done.target = "finished";
   ece::HaJumpCondition conv;
   conv.sensor_type = "FramePoseSensor";
   conv.sensor_frame = "EE";
+  conv.sensor_reference_frame = "world";
   conv.criterion = ece::JumpCriterion::kNormTransform;
   conv.controller = "go";
-  conv.norm_weights = (Eigen::MatrixXd(2, 1) << 1.0, 0.1).finished();
+  conv.goal_is_relative = true;
+  conv.norm_weights = (Eigen::MatrixXd(2, 1) << 0.1, 1.0).finished();
   conv.epsilon = 0.005;
   done.conditions.push_back(conv);
   ece::HaControlSwitch force;
@@ -384,6 +390,9 @@ ece::HybridAutomaton handBuiltAutomaton() {
   force.is_safety = true;
   ece::HaJumpCondition f;
   f.sensor_type = "ForceTorqueSensor";
+  f.sensor_frame = "world";
+  f.sensor_transform = Eigen::Matrix4d::Identity();
+  f.sensor_transform(2, 3) = 0.1;
   f.criterion = ece::JumpCriterion::kNormL1;
   f.goal = Eigen::MatrixXd::Zero(6, 1);
   f.norm_weights = (Eigen::MatrixXd(6, 1) << 1, 1, 1, 0, 0, 0).finished();
@@ -413,10 +422,14 @@ void expectAutomatonEq(const ece::HybridAutomaton& a, const ece::HybridAutomaton
       EXPECT_EQ(ca.negate, cb.negate);
       EXPECT_EQ(ca.goal_is_relative, cb.goal_is_relative);
       EXPECT_EQ(ca.sensor_frame, cb.sensor_frame);
+      EXPECT_EQ(ca.sensor_reference_frame, cb.sensor_reference_frame);
+      EXPECT_TRUE(ca.sensor_transform == cb.sensor_transform);
     }
   }
   ASSERT_EQ(a.modes.size(), b.modes.size());
   for (std::size_t i = 0; i < a.modes.size(); ++i) {
+    EXPECT_EQ(a.modes[i].is_safe, b.modes[i].is_safe);
+    EXPECT_EQ(a.modes[i].control_set_matrices, b.modes[i].control_set_matrices);
     ASSERT_EQ(a.modes[i].controllers.size(), b.modes[i].controllers.size());
     for (std::size_t k = 0; k < a.modes[i].controllers.size(); ++k) {
       const auto& ca = a.modes[i].controllers[k];
@@ -438,7 +451,11 @@ TEST(ConvertAutomaton, HandBuiltRoundTrip) {
   const ece::HybridAutomaton ha = handBuiltAutomaton();
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
   const ece::msg::HybridAutomaton m = toMsg(ha);
-  ASSERT_EQ(m.modes().size(), 2u);
+  ASSERT_EQ(m.modes().size(), 3u);
+  EXPECT_TRUE(m.modes()[1].is_safe());
+  EXPECT_EQ(m.modes()[0].control_set_matrices()[0].name(), "js_kp");
+  EXPECT_EQ(m.switches()[0].conditions()[0].sensor_reference_frame(), "world");
+  EXPECT_EQ(m.switches()[1].conditions()[0].sensor_transform().rows(), 4u);
   const ece::msg::Controller& c = m.modes()[0].controllers()[0];
   EXPECT_EQ(c.goal().rows(), 4u);
   EXPECT_EQ(c.goal().data()[3], 0.25);  // row-major: (0, 3) is the 4th value
@@ -462,6 +479,8 @@ TEST(ConvertAutomaton, RandomRoundTrips) {
     for (int i = 0; i < n_modes; ++i) {
       ece::HaControlMode mode;
       mode.name = "m" + std::to_string(i);
+      mode.is_safe = i == 2;
+      if (i % 2 == 1) mode.control_set_matrices["js_kd"] = Eigen::MatrixXd::NullaryExpr(2, 1, [&] { return u(rng); });
       for (int k = 0; k < 1 + (iter + i) % 3; ++k) {
         ece::HaController c;
         c.name = "c" + std::to_string(k);
@@ -481,9 +500,11 @@ TEST(ConvertAutomaton, RandomRoundTrips) {
       sw.name = "s" + std::to_string(i);
       sw.source = ha.modes[static_cast<std::size_t>(i)].name;
       sw.target = ha.modes[static_cast<std::size_t>((i + 1) % n_modes)].name;
-      sw.is_safety = i % 2 == 0;
+      sw.is_safety = ha.findMode(sw.target)->is_safe;
       ece::HaJumpCondition c;
       c.sensor_type = "S";
+      c.sensor_reference_frame = i % 2 ? "world" : "";
+      if (i % 2 == 0) c.sensor_transform = Eigen::MatrixXd::NullaryExpr(4, 4, [&] { return u(rng); });
       c.criterion = static_cast<ece::JumpCriterion>(crit(rng));
       c.goal = Eigen::MatrixXd::NullaryExpr(3, 1, [&] { return u(rng); });
       c.norm_weights = i % 2 ? Eigen::MatrixXd() : Eigen::MatrixXd::Ones(3, 1);

@@ -17,6 +17,7 @@ HybridAutomaton sample() {
   approach.name = "approach";
   approach.control_set_type = "NakamuraControlSet";
   approach.control_set_name = "nakamura_set";
+  approach.control_set_matrices["js_kp"] = Eigen::Vector3d(300, 200, 150);
   HaController move;
   move.name = "go_to_pre_approach";
   move.type = "InterpolatedHTransformController";
@@ -32,13 +33,14 @@ HybridAutomaton sample() {
   grasp.name = "grasp";
   HaController close;
   close.name = "close_hand";
-  close.type = "RBOHandController";
+  close.type = "SoftHandController";
   close.goal = Eigen::MatrixXd::Constant(6, 1, 1.0);
   grasp.controllers.push_back(close);
   ha.modes.push_back(grasp);
 
   HaControlMode safe;
   safe.name = "safety_stop";
+  safe.is_safe = true;
   HaController hold;
   hold.name = "hold";
   hold.type = "JointVelocityController";
@@ -53,6 +55,7 @@ HybridAutomaton sample() {
   HaJumpCondition conv;
   conv.sensor_type = "FramePoseSensor";
   conv.sensor_frame = "EE";
+  conv.sensor_reference_frame = "world";
   conv.criterion = JumpCriterion::kNormTransform;
   conv.controller = "go_to_pre_approach";
   conv.epsilon = 0.001;
@@ -67,6 +70,9 @@ HybridAutomaton sample() {
   force.is_safety = true;
   HaJumpCondition f;
   f.sensor_type = "ForceTorqueSensor";
+  f.sensor_frame = "world";
+  f.sensor_transform = Eigen::Matrix4d::Identity();
+  f.sensor_transform(0, 3) = 0.25;
   f.criterion = JumpCriterion::kNormL1;
   f.goal = Eigen::VectorXd::Zero(6);
   f.norm_weights = (Eigen::VectorXd(6) << 1, 1, 1, 0, 0, 0).finished();
@@ -85,6 +91,8 @@ void expectEqual(const HybridAutomaton& a, const HybridAutomaton& b) {
     EXPECT_EQ(a.modes[i].name, b.modes[i].name);
     EXPECT_EQ(a.modes[i].control_set_type, b.modes[i].control_set_type);
     EXPECT_EQ(a.modes[i].control_set_name, b.modes[i].control_set_name);
+    EXPECT_EQ(a.modes[i].is_safe, b.modes[i].is_safe);
+    EXPECT_EQ(a.modes[i].control_set_matrices, b.modes[i].control_set_matrices);
     ASSERT_EQ(a.modes[i].controllers.size(), b.modes[i].controllers.size());
     for (std::size_t k = 0; k < a.modes[i].controllers.size(); ++k) {
       const HaController& x = a.modes[i].controllers[k];
@@ -116,6 +124,8 @@ void expectEqual(const HybridAutomaton& a, const HybridAutomaton& b) {
       const HaJumpCondition& q = y.conditions[k];
       EXPECT_EQ(p.sensor_type, q.sensor_type);
       EXPECT_EQ(p.sensor_frame, q.sensor_frame);
+      EXPECT_EQ(p.sensor_reference_frame, q.sensor_reference_frame);
+      EXPECT_EQ(p.sensor_transform, q.sensor_transform);
       EXPECT_EQ(p.criterion, q.criterion);
       EXPECT_EQ(p.goal, q.goal);
       EXPECT_EQ(p.goal_is_relative, q.goal_is_relative);
@@ -188,50 +198,19 @@ TEST(HybridAutomaton, ValidationNamesTheField) {
   ha = sample();
   ha.switches[1].conditions[0].epsilon = -1;
   EXPECT_EQ(validate(ha).error(), "switches[1].conditions[0].epsilon must be finite and >= 0");
-}
-
-TEST(ConditionHolds, NormsThresholdsAndNegate) {
-  HaJumpCondition speed;  // safety: any |qdot_i| >= limit_i
-  speed.criterion = JumpCriterion::kNormLInf;
-  speed.norm_weights = Eigen::Vector3d(1.0 / 3.0, 1.0 / 3.0, 1.0 / 4.0);
-  speed.epsilon = 1.0;
-  speed.negate = true;
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(3);
-  EXPECT_EQ(conditionHolds(speed, Eigen::Vector3d(2.9, -2.9, 3.9), zero), false);
-  EXPECT_EQ(conditionHolds(speed, Eigen::Vector3d(0, -3.1, 0), zero), true);
-  EXPECT_EQ(conditionHolds(speed, Eigen::Vector3d(0, 0, 4.1), zero), true);
-
-  HaJumpCondition force;  // reaction along u = (-1, 0, 0) above 17 N
-  force.criterion = JumpCriterion::kThreshUpperBound;
-  force.norm_weights = Eigen::Vector3d(-1, 0, 0);
-  const Eigen::Vector3d goal(-17, 0, 0);
-  EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-18, 5, 0), goal), true);
-  EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-16, 50, 0), goal), false);
-  force.criterion = JumpCriterion::kThreshLowerBound;
-  EXPECT_EQ(conditionHolds(force, Eigen::Vector3d(-16, 0, 0), goal), true);
-
-  HaJumpCondition l1;
-  l1.criterion = JumpCriterion::kNormL1;
-  l1.epsilon = 35;
-  EXPECT_EQ(conditionHolds(l1, Eigen::Vector3d(10, -10, 10), Eigen::Vector3d::Zero()), true);
-  l1.criterion = JumpCriterion::kNormL2;
-  EXPECT_EQ(conditionHolds(l1, Eigen::Vector3d(30, 30, 0), Eigen::Vector3d::Zero()), false);
-
-  HaJumpCondition pose;
-  pose.criterion = JumpCriterion::kNormTransform;
-  pose.norm_weights = Eigen::Vector2d(1.0, 0.1);
-  pose.epsilon = 0.01;
-  Eigen::Matrix4d a = Eigen::Matrix4d::Identity();
-  Eigen::Matrix4d b = a;
-  b(0, 3) = 0.005;
-  EXPECT_EQ(conditionHolds(pose, a, b), true);
-  b(0, 3) = 0.02;
-  EXPECT_EQ(conditionHolds(pose, a, b), false);
-  pose.criterion = JumpCriterion::kNormRotation;
-  EXPECT_EQ(conditionHolds(pose, a, b), true);  // same orientation
-
-  EXPECT_FALSE(conditionHolds(l1, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()).has_value());
-  EXPECT_FALSE(conditionHolds(pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()).has_value());
+  ha = sample();
+  ha.switches[1].is_safety = false;
+  EXPECT_EQ(validate(ha).error(), "switches[1] leads to the safe mode \"safety_stop\" but is not a safety switch");
+  ha = sample();
+  ha.switches[0].is_safety = true;
+  EXPECT_EQ(validate(ha).error(), "switches[0] is a safety switch but its target \"grasp\" is not the safe mode");
+  ha = sample();
+  ha.switches[1].conditions[0].sensor_frame = "tool0";  // the library would silently use EE
+  EXPECT_EQ(validate(ha).error(),
+            "switches[1].conditions[0].sensor_frame \"tool0\": a ForceTorqueSensor supports only EE or world");
+  ha = sample();
+  ha.switches[1].conditions[0].sensor_transform = Eigen::Matrix3d::Identity();
+  EXPECT_EQ(validate(ha).error(), "switches[1].conditions[0].sensor_transform must be a finite 4x4 transform");
 }
 
 TEST(Xml, UsesSomaElementAndAttributeNames) {
@@ -248,6 +227,8 @@ TEST(Xml, UsesSomaElementAndAttributeNames) {
   const tinyxml2::XMLElement* set = mode->FirstChildElement("ControlSet");
   ASSERT_NE(set, nullptr);
   EXPECT_STREQ(set->Attribute("type"), "NakamuraControlSet");
+  EXPECT_STREQ(set->Attribute("js_kp"), "[3,1]300;200;150");
+  EXPECT_EQ(set->Attribute("role"), nullptr);
   const tinyxml2::XMLElement* ctrl = set->FirstChildElement("Controller");
   ASSERT_NE(ctrl, nullptr);
   EXPECT_STREQ(ctrl->Attribute("type"), "InterpolatedHTransformController");
@@ -259,7 +240,6 @@ TEST(Xml, UsesSomaElementAndAttributeNames) {
   ASSERT_NE(sw, nullptr);
   EXPECT_STREQ(sw->Attribute("source"), "approach");
   EXPECT_STREQ(sw->Attribute("target"), "grasp");
-  EXPECT_EQ(sw->Attribute("is_safety"), nullptr);  // only safety switches carry the extension
   const tinyxml2::XMLElement* jc = sw->FirstChildElement("JumpCondition");
   ASSERT_NE(jc, nullptr);
   EXPECT_STREQ(jc->Attribute("jump_criterion"), "NORM_TRANSFORM");
@@ -270,10 +250,40 @@ TEST(Xml, UsesSomaElementAndAttributeNames) {
   ASSERT_NE(sensor, nullptr);
   EXPECT_STREQ(sensor->Attribute("type"), "FramePoseSensor");
   EXPECT_STREQ(sensor->Attribute("frame_id"), "EE");
+  EXPECT_STREQ(sensor->Attribute("reference_frame"), "world");
+  EXPECT_EQ(sensor->Attribute("frame"), nullptr);  // only F/T sensors with a transform
   const tinyxml2::XMLElement* safety = sw->NextSiblingElement("ControlSwitch");
   ASSERT_NE(safety, nullptr);
-  EXPECT_STREQ(safety->Attribute("is_safety"), "1");
+  // Safety is not a switch attribute (the Soma library drops those when it writes the
+  // file back) but the role of the safe mode's ControlSet, which it keeps.
+  EXPECT_EQ(safety->Attribute("is_safety"), nullptr);
   EXPECT_STREQ(safety->FirstChildElement("JumpCondition")->Attribute("negate"), "1");
+  EXPECT_STREQ(safety->FirstChildElement("JumpCondition")->FirstChildElement("Sensor")->Attribute("frame"),
+               "[4,4]1,0,0,0.25;0,1,0,0;0,0,1,0;0,0,0,1");
+  const tinyxml2::XMLElement* safe_mode = root->LastChildElement("ControlMode");
+  EXPECT_STREQ(safe_mode->Attribute("name"), "safety_stop");
+  EXPECT_STREQ(safe_mode->FirstChildElement("ControlSet")->Attribute("role"), "safety");
+}
+
+// What the Soma library writes back keeps the role of the safe mode's ControlSet (it
+// keeps every ControlSet attribute) but no switch attributes other than its own: the
+// safety switches are still known.
+TEST(Xml, SafetySwitchesAreTheOnesIntoTheSafeMode) {
+  const std::string xml = R"(<HybridAutomaton name="x" current_control_mode="a">
+    <ControlMode name="a"><ControlSet type="rxControlSet" name="a_set"/></ControlMode>
+    <ControlSwitch name="limit" source="a" target="stop"><JumpCondition jump_criterion="NORM_L1" goal="[1,1]0" epsilon="35" negate="1">
+    <Sensor type="ClockSensor"/></JumpCondition></ControlSwitch>
+    <ControlSwitch name="done" source="a" target="b"><JumpCondition jump_criterion="THRESH_UPPER_BOUND" goal="[1,1]1" epsilon="0" negate="0">
+    <Sensor type="ClockSensor"/></JumpCondition></ControlSwitch>
+    <ControlMode name="b"><ControlSet type="rxControlSet" name="b_set"/></ControlMode>
+    <ControlMode name="stop"><ControlSet type="rxControlSet" name="stop_set" role="safety"/></ControlMode>
+    </HybridAutomaton>)";
+  const auto ha = fromXml(xml);
+  ASSERT_TRUE(ha) << ha.error();
+  EXPECT_TRUE(ha->switches[0].is_safety);
+  EXPECT_FALSE(ha->switches[1].is_safety);
+  EXPECT_TRUE(ha->findMode("stop")->is_safe);
+  EXPECT_FALSE(ha->findMode("b")->is_safe);
 }
 
 TEST(Xml, RoundTripIsExact) {

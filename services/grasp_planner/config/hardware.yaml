@@ -26,23 +26,36 @@ strategy:                      # the granular-ECE strategy of Sec. 6.1.2
   convergence_epsilon: 0.005
 
 safety:                        # Soma defaults (Sec. 7.2.3 safety switches)
-  max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3, 4]   # > 4 rad/s for the last joint
+  max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3, 4]   # > 4 rad/s for the last joint; its length is the arm's joint count
   max_force_l1_n: 35
   max_torque_l1_nm: 2
+  safe_mode: hold              # hold (the joints) | gravity_compensation (Soma's SafetyMode: an empty rxControlSet)
 
 controllers:                   # class names the executing hybrid automaton manager knows
   joint_move: InterpolatedJointController
   cartesian_move: InterpolatedHTransformController
   guarded_move: InterpolatedHTransformController
   slide: ForceHTransformController
-  hand: RBOHandController
+  hand: SoftHandController     # or SimpleRBOHandController (the hand types a Soma robot registers)
+  hand_valves: 6               # SoftHandController: one goal / valve_times row per valve
   hold: InterpolatedJointController
   control_set: NakamuraControlSet
 
+gains:                         # written into every controller (hatools' defaults for a 7-joint arm)
+  joint_kp: [300, 200, 150, 20, 10, 10, 10]   # joint-space controllers; one per joint
+  joint_kv: [2, 4, 2, 0.8, 0.2, 0.2, 0.02]
+  joint_v_max_rad_s: 0.2
+  cartesian_kp: [0, 0, 0, 0, 0, 0]            # task-space controllers (x, y, z, roll, pitch, yaw)
+  cartesian_kv: [10, 10, 10, 10, 10, 10]
+  control_set_js_kp: [300, 200, 150, 20, 10, 10, 10]   # NakamuraControlSet js_kp / js_kd
+  control_set_js_kd: [2, 4, 2, 0.8, 0.2, 0.2, 0.02]
+  joint_priority: 0
+  cartesian_priority: 1
+
 home_joint_config_rad: []      # e.g. [0, 0.7, 0, 1.57, 0, 0, 0]; empty = no home move
 wall_clearance_m: 0.05         # epsilon of the geometric filter (Sec. 7.2.3)
-operational_frame: EE
-force_frame: world
+operational_frame: EE          # frame_id of pose sensors and task-space controllers
+force_frame: world             # frame_id of the contact conditions' ForceTorqueSensor: world | EE
 
 motion_check:                  # requests with check_motion (not in the thesis: our model)
   hand_length_m: 0.16          # the hand as a box: along the fingers,

@@ -1,3 +1,4 @@
+#include "common/hybrid_automaton/evaluator.hpp"
 #include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
@@ -34,13 +35,71 @@ const HaControlSwitch& switchNamed(const HybridAutomaton& ha, const std::string&
   return none;
 }
 
+// The switch a Soma HA manager takes from `mode`, given the readings at mode entry and now
+// ("" when none fires).
+std::string fires(const HybridAutomaton& ha, const std::string& mode, const HaReadings& entry, const HaReadings& now) {
+  auto m = HaModeMonitor::enter(ha, mode, entry);
+  EXPECT_TRUE(m) << m.error();
+  if (!m) return "?";
+  auto s = m->firstActive(now);
+  EXPECT_TRUE(s) << s.error();
+  return s && *s ? (*s)->name : "";
+}
+
+bool holdsNow(const HaJumpCondition& c, const HaReadings& now) {
+  auto r = conditionHolds(c, c.goal, now, now);
+  EXPECT_TRUE(r) << r.error();
+  return r && *r;
+}
+
+// A hand at pose X, still, with joint speeds zero.
+HaReadings at(const Eigen::Matrix4d& X, double t = 0.0) {
+  HaReadings r;
+  r.time_s = t;
+  r.ee_pose = X;
+  r.joint_positions = Eigen::VectorXd::Zero(7);
+  r.joint_velocities = Eigen::VectorXd::Zero(7);
+  return r;
+}
+
+// The world-frame reaction force f on a hand at pose X, as the wrist sensor reports it.
+HaReadings pushed(HaReadings r, const Eigen::Vector3d& f_W) {
+  r.wrench.head<3>() = r.ee_pose.topLeftCorner<3, 3>().transpose() * f_W;
+  return r;
+}
+
+Eigen::Matrix4d moved(Eigen::Matrix4d X, const Eigen::Vector3d& t_W) {
+  X.topRightCorner<3, 1>() += t_W;
+  return X;
+}
+
+// Where a slide controller moves the hand, in the world frame: its EE-frame displacement
+// per second, scaled to the slide's distance, turned by the hand orientation R_WH.
+Eigen::Vector3d slideWorld(const HaController& slide, const Eigen::Matrix3d& R_WH) {
+  const Eigen::Vector3d per_s = slide.matrices.at("desired_displacement").topRightCorner(3, 1);
+  return R_WH * per_s.normalized() * slide.parameters.at("desired_distance");
+}
+
 // Structure every generated automaton must have.
 void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
   ASSERT_NE(ha.findMode("safety_stop"), nullptr);
   EXPECT_TRUE(ha.switchesFrom("safety_stop").empty());
+  EXPECT_TRUE(ha.findMode("safety_stop")->is_safe);
   for (const HaControlMode& m : ha.modes) {
     EXPECT_FALSE(m.controllers.empty()) << m.name;
+    // Every parameter a Soma controller reads is written (it warns about each missing one).
+    for (const HaController& c : m.controllers) {
+      for (const char* key : {"kp", "kv", "v_max", "completion_times", "a_max"}) {
+        EXPECT_TRUE(c.matrices.count(key)) << m.name << "/" << c.name << " has no " << key;
+      }
+      for (const char* key : {"reinterpolation", "priority"}) {
+        EXPECT_TRUE(c.parameters.count(key)) << m.name << "/" << c.name << " has no " << key;
+      }
+      if (c.goal_is_relative && c.goal.rows() == 4) {
+        EXPECT_TRUE(c.attributes.count("reference_frame")) << m.name << "/" << c.name;
+      }
+    }
     if (m.name == "safety_stop") continue;
     std::set<std::string> kinds;
     for (const HaControlSwitch* s : ha.switchesFrom(m.name)) {
@@ -51,29 +110,28 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
       EXPECT_TRUE(c.negate);
       kinds.insert(c.sensor_type + "/" + std::to_string(c.epsilon));
       // The limits fire where the hardware config says, and not before.
+      HaReadings r = at(Eigen::Matrix4d::Identity());
       if (c.sensor_type == "ForceTorqueSensor" && c.epsilon == hw.safety.max_force_l1_n) {
-        Eigen::VectorXd w = Eigen::VectorXd::Zero(6);
-        w << 20, -14.5, 0, 5, 5, 5;  // L1 force 34.5 N; torques ignored here
-        EXPECT_EQ(conditionHolds(c, w, c.goal), false) << s->name;
-        w(2) = 1.0;  // 35.5 N
-        EXPECT_EQ(conditionHolds(c, w, c.goal), true) << s->name;
+        r.wrench << 20, -14.5, 0, 5, 5, 5;  // L1 force 34.5 N; torques ignored here
+        EXPECT_FALSE(holdsNow(c, r)) << s->name;
+        r.wrench(2) = 1.0;  // 35.5 N
+        EXPECT_TRUE(holdsNow(c, r)) << s->name;
       }
       if (c.sensor_type == "ForceTorqueSensor" && c.epsilon == hw.safety.max_torque_l1_nm) {
-        Eigen::VectorXd w = Eigen::VectorXd::Zero(6);
-        w << 100, 100, 100, 1.0, -0.9, 0;
-        EXPECT_EQ(conditionHolds(c, w, c.goal), false) << s->name;
-        w(5) = 0.2;
-        EXPECT_EQ(conditionHolds(c, w, c.goal), true) << s->name;
+        r.wrench << 100, 100, 100, 1.0, -0.9, 0;
+        EXPECT_FALSE(holdsNow(c, r)) << s->name;
+        r.wrench(5) = 0.2;
+        EXPECT_TRUE(holdsNow(c, r)) << s->name;
       }
       if (c.sensor_type == "JointVelocitySensor") {
-        Eigen::VectorXd qd = Eigen::VectorXd::Constant(c.norm_weights.rows(), 2.9);
-        qd(qd.size() - 1) = -3.9;
-        EXPECT_EQ(conditionHolds(c, qd, c.goal), false) << s->name;
-        qd(qd.size() - 1) = 4.1;
-        EXPECT_EQ(conditionHolds(c, qd, c.goal), true) << s->name;
-        qd(qd.size() - 1) = 0.0;
-        qd(0) = -3.1;
-        EXPECT_EQ(conditionHolds(c, qd, c.goal), true) << s->name;
+        r.joint_velocities = Eigen::VectorXd::Constant(c.norm_weights.rows(), 2.9);
+        r.joint_velocities(r.joint_velocities.size() - 1) = -3.9;
+        EXPECT_FALSE(holdsNow(c, r)) << s->name;
+        r.joint_velocities(r.joint_velocities.size() - 1) = 4.1;
+        EXPECT_TRUE(holdsNow(c, r)) << s->name;
+        r.joint_velocities(r.joint_velocities.size() - 1) = 0.0;
+        r.joint_velocities(0) = -3.1;
+        EXPECT_TRUE(holdsNow(c, r)) << s->name;
         ASSERT_EQ(static_cast<std::size_t>(c.norm_weights.rows()), hw.safety.max_joint_speed_rad_s.size());
         EXPECT_DOUBLE_EQ(c.norm_weights(0, 0), 1.0 / 3.0);                          // > 3 rad/s
         EXPECT_DOUBLE_EQ(c.norm_weights(c.norm_weights.rows() - 1, 0), 1.0 / 4.0);  // > 4 rad/s for the last joint
@@ -134,18 +192,43 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_DOUBLE_EQ(contact.conditions[0].goal(2, 0), config.hardware.strategy.contact_force_n);
   const HaController& sl = controllerIn(ha, "slide", "slide");
   EXPECT_DOUBLE_EQ(sl.matrices.at("v_max")(0, 0), 0.1);
-  EXPECT_TRUE(sl.goal_is_relative);
-  EXPECT_NEAR(sl.goal(0, 3), 0.30, 1e-9);  // along +x, into the wall
-  EXPECT_NEAR(sl.goal(1, 3), 0.0, 1e-9);
-  const HaControlSwitch& grasp_force = switchNamed(ha, "grasp_force");
-  EXPECT_EQ(grasp_force.conditions[0].criterion, JumpCriterion::kThreshUpperBound);
-  EXPECT_NEAR(grasp_force.conditions[0].goal(0, 0), -17.0, 1e-9);  // reaction against the motion
-  Eigen::VectorXd reaction = Eigen::VectorXd::Zero(6);
-  reaction << -16.0, 3.0, 8.0, 0, 0, 0;  // the wall pushes back with 16 N: keep sliding
-  EXPECT_EQ(conditionHolds(grasp_force.conditions[0], reaction, grasp_force.conditions[0].goal), false);
-  reaction(0) = -17.5;
-  EXPECT_EQ(conditionHolds(grasp_force.conditions[0], reaction, grasp_force.conditions[0].goal), true);
-  EXPECT_EQ(switchNamed(ha, "slide_distance").conditions[0].controller, "slide_into_pile");
+  EXPECT_NEAR(sl.matrices.at("desired_displacement").topRightCorner(3, 1).norm(), 0.1, 1e-12);
+  const Eigen::Vector3d slide_W = slideWorld(sl, R);
+  EXPECT_NEAR(slide_W.x(), 0.30, 1e-9);  // along +x, into the wall
+  EXPECT_NEAR(slide_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(slide_W.z(), 0.0, 1e-9);
+  // ForceHTransformController keeps 3 +- 1 N along the press direction (down, in EE).
+  const Eigen::Vector3d press_H = sl.matrices.at("desired_force_dimension").topRows(3);
+  EXPECT_NEAR((R * press_H).z(), -1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(sl.parameters.at("desired_min_force"), -4.0);
+  EXPECT_DOUBLE_EQ(sl.parameters.at("desired_max_force"), -2.0);
+
+  // The automaton run the way a Soma HA manager runs it, on the readings of a good grasp.
+  const Eigen::Matrix4d X_pre = go.goal;
+  EXPECT_EQ(fires(ha, "approach", at(Eigen::Matrix4d::Identity()), at(X_pre)), "pre_approach_reached");
+  EXPECT_EQ(fires(ha, "approach", at(Eigen::Matrix4d::Identity()), at(moved(X_pre, {0.03, 0, 0}))), "");  // 3 cm off
+  Eigen::Matrix4d X_turned = X_pre;
+  X_turned.topLeftCorner<3, 3>() = R * Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_EQ(fires(ha, "approach", at(Eigen::Matrix4d::Identity()), at(X_turned)), "pre_approach_reached");
+  const Eigen::Matrix4d X_touch = moved(X_pre, {0, 0, -0.1});
+  const HaReadings biased = pushed(at(X_pre), {0.2, 0.0, 1.5});  // sensor bias when descending starts
+  EXPECT_EQ(fires(ha, "descend", biased, pushed(at(X_touch), {0.2, 0.0, 5.0})), "");  // 3.5 N more: not yet
+  EXPECT_EQ(fires(ha, "descend", biased, pushed(at(X_touch), {0.7, -0.5, 7.0})), "support_contact");
+  EXPECT_EQ(fires(ha, "descend", biased, pushed(at(X_touch), {-0.7, 0.5, 7.0})), "support_contact");
+  const HaReadings slide_start = pushed(at(X_touch, 3.0), {0, 0, 3.0});  // pressing with 3 N
+  EXPECT_EQ(fires(ha, "slide", slide_start, pushed(at(moved(X_touch, {0.2, 0, 0}), 5.0), {-10, 1, 3})), "");
+  EXPECT_EQ(fires(ha, "slide", slide_start, pushed(at(moved(X_touch, {0.2, 0, 0}), 5.0), {-17.5, 1, 3})),
+            "grasp_force");  // the wall pushes back
+  EXPECT_EQ(fires(ha, "slide", slide_start, pushed(at(moved(X_touch, {0.299, 0, 0}), 6.0), {-2, 0, 3})),
+            "slide_distance");
+  const HaReadings grasp_start = at(moved(X_touch, {0.2, 0, 0}), 10.0);
+  EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 11.5)), "");
+  EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 12.0)), "hand_closed");
+  const HaReadings lift_start = at(grasp_start.ee_pose, 12.0);
+  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.10}), 13.0)), "");
+  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.15}), 13.5)), "lifted");
+  HaReadings hit = pushed(at(X_touch), {30, 10, 0});  // 40 N: the safety switch
+  EXPECT_EQ(fires(ha, "slide", slide_start, hit), "slide_force_limit");
   // Grasp: fingers close while the wrist rotates (Sec. 7.2.4), then a timed switch.
   controllerIn(ha, "grasp", "hand_close");
   controllerIn(ha, "grasp", "wrist_rotation");
@@ -159,7 +242,7 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   EXPECT_TRUE(r.strategy.heavy);
   checkStructure(r.automaton, config.hardware);
   EXPECT_DOUBLE_EQ(controllerIn(r.automaton, "slide", "slide").matrices.at("v_max")(0, 0), 0.25);
-  EXPECT_NEAR(switchNamed(r.automaton, "grasp_force").conditions[0].goal(0, 0), -25.0, 1e-9);
+  EXPECT_NEAR(switchNamed(r.automaton, "grasp_force").conditions[0].goal(2, 0), 25.0, 1e-9);
 }
 
 TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
@@ -172,8 +255,15 @@ TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
   EXPECT_EQ(names, (std::vector<std::string>{"approach", "descend", "push_pile", "retreat", "slide", "grasp", "lift",
                                              "finished", "safety_stop"}));
   // Push from behind the pile (x = -0.13) to the wall at 0.45: 0.58 m + overshoot.
-  EXPECT_NEAR(controllerIn(r.automaton, "push_pile", "slide").goal(0, 3), 0.58 + 0.02, 1e-9);
-  EXPECT_NEAR(controllerIn(r.automaton, "retreat", "guarded_move").goal(0, 3), -0.10, 1e-9);
+  const Eigen::Matrix3d R = controllerIn(r.automaton, "approach", "cartesian_move").goal.topLeftCorner(3, 3);
+  EXPECT_NEAR(slideWorld(controllerIn(r.automaton, "push_pile", "slide"), R).x(), 0.58 + 0.02, 1e-9);
+  const HaController& back_off = controllerIn(r.automaton, "retreat", "guarded_move");
+  EXPECT_NEAR(back_off.goal(0, 3), -0.10, 1e-9);
+  EXPECT_EQ(back_off.attributes.at("reference_frame"), "world");
+  // The retreat converges on the relative goal, from wherever the push ended.
+  const Eigen::Matrix4d X_end = moved(controllerIn(r.automaton, "approach", "cartesian_move").goal, {0.6, 0, -0.1});
+  EXPECT_EQ(fires(r.automaton, "retreat", at(X_end), at(moved(X_end, {-0.10, 0, 0}))), "retreat_done");
+  EXPECT_EQ(fires(r.automaton, "retreat", at(X_end), at(moved(X_end, {-0.05, 0, 0}))), "");
 }
 
 TEST_F(Automaton, PileAloneAndSurfaceAndBin) {
@@ -215,7 +305,8 @@ TEST_F(Automaton, AlphaBetaAndOrientationSet) {
   const GraspPlanResult snapped = planner.plan(g, request);
   ASSERT_TRUE(snapped.success);
   EXPECT_EQ(snapped.strategy.hand_yaw_deg, 90);
-  EXPECT_NEAR(controllerIn(snapped.automaton, "slide", "slide").goal(1, 3), 0.30, 1e-9);  // now along +y
+  const Eigen::Matrix3d R = controllerIn(snapped.automaton, "approach", "cartesian_move").goal.topLeftCorner(3, 3);
+  EXPECT_NEAR(slideWorld(controllerIn(snapped.automaton, "slide", "slide"), R).y(), 0.30, 1e-9);  // now along +y
 }
 
 TEST_F(Automaton, HomeJointMoveWhenConfigured) {
@@ -234,15 +325,48 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   ASSERT_TRUE(r.success);
   const std::string xml = toXml(r.automaton);
   EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"approach\">"), std::string::npos);
-  EXPECT_NE(
-      xml.find(
-          "<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\" is_safety=\"1\">"),
-      std::string::npos);
+  EXPECT_NE(xml.find("<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\">"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<ControlSet type=\"NakamuraControlSet\" name=\"safety_stop_set\" role=\"safety\""),
+            std::string::npos);
+  EXPECT_NE(xml.find("type=\"SoftHandController\""), std::string::npos);
+  EXPECT_NE(xml.find("valve_times=\"[6,2]0,2;0,2;0,2;0,2;0,2;0,2\""), std::string::npos);
   const auto back = fromXml(xml);
   ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(toXml(*back), xml);
   EXPECT_EQ(back->modes.size(), r.automaton.modes.size());
   EXPECT_EQ(back->switches.size(), r.automaton.switches.size());
+  for (std::size_t i = 0; i < back->switches.size(); ++i) {
+    EXPECT_EQ(back->switches[i].is_safety, r.automaton.switches[i].is_safety) << back->switches[i].name;
+  }
+}
+
+TEST_F(Automaton, HandTypeAndSafeModeFromTheHardwareConfig) {
+  PlannerConfig c = config;
+  c.hardware.controllers.hand = "SimpleRBOHandController";
+  c.hardware.safety.safe_mode = SafeMode::kGravityCompensation;
+  GraspPlanner p(c);
+  const GraspPlanResult r = p.plan(tableScene(5, WallSetup::kBeside), request);
+  ASSERT_TRUE(r.success) << r.error;
+  ASSERT_TRUE(validate(r.automaton)) << validate(r.automaton).error();
+  const HaController& close = controllerIn(r.automaton, "grasp", "hand_close");
+  EXPECT_EQ(close.type, "SimpleRBOHandController");
+  EXPECT_EQ(close.goal, Eigen::MatrixXd::Constant(1, 1, 1.0));
+  EXPECT_EQ(controllerIn(r.automaton, "approach", "hand_open").goal, Eigen::MatrixXd::Constant(1, 1, 0.0));
+  const HaControlMode* safe = r.automaton.findMode("safety_stop");
+  ASSERT_NE(safe, nullptr);
+  EXPECT_TRUE(safe->is_safe);
+  EXPECT_EQ(safe->control_set_type, "rxControlSet");  // Soma's gravity compensation
+  EXPECT_TRUE(safe->controllers.empty());
+
+  // Gains come from the config.
+  c.hardware.gains.joint_kp = {1, 2, 3, 4, 5, 6, 7};
+  c.hardware.home_joint_config_rad = {0, 0.7, 0, 1.57, 0, 0, 0};
+  GraspPlanner q(c);
+  const GraspPlanResult h = q.plan(tableScene(5, WallSetup::kBeside), request);
+  ASSERT_TRUE(h.success);
+  EXPECT_EQ(controllerIn(h.automaton, "home", "joint_move").matrices.at("kp"),
+            (Eigen::MatrixXd(7, 1) << 1, 2, 3, 4, 5, 6, 7).finished());
 }
 
 }  // namespace

@@ -205,6 +205,30 @@ TEST(HardwareConfig, DefaultsAndErrors) {
             std::string::npos);
   EXPECT_EQ(parseHardwareConfig("motion_check: {particles: many}", "hw.yaml").error(),
             "hw.yaml: motion_check.particles: expected an integer, got 'many'");
+  // Hybrid-automaton export: the hand type, the safe mode, gains per joint, F/T frames.
+  EXPECT_EQ(empty->controllers.hand, "SoftHandController");
+  EXPECT_EQ(empty->safety.safe_mode, SafeMode::kHold);
+  EXPECT_EQ(parseHardwareConfig("safety: {safe_mode: gravity_compensation}")->safety.safe_mode,
+            SafeMode::kGravityCompensation);
+  EXPECT_EQ(parseHardwareConfig("safety: {safe_mode: float}", "hw.yaml").error(),
+            "hw.yaml: safety.safe_mode: \"float\" is not hold or gravity_compensation");
+  EXPECT_EQ(parseHardwareConfig("controllers: {hand: RBOHandController}", "hw.yaml").error(),
+            "hw.yaml: controllers.hand \"RBOHandController\" is not a hand controller we can write goals for "
+            "(SoftHandController, SimpleRBOHandController)");
+  EXPECT_EQ(parseHardwareConfig("controllers: {hand_valves: 0}", "hw.yaml").error(),
+            "hw.yaml: controllers.hand_valves must be in [1, 64]");
+  EXPECT_EQ(parseHardwareConfig("gains: {joint_kp: [1, 2, 3]}", "hw.yaml").error(),
+            "hw.yaml: gains.joint_kp has 3 values but safety.max_joint_speed_rad_s has 7 joints");
+  EXPECT_EQ(parseHardwareConfig("gains: {cartesian_kv: [1, 2, 3]}", "hw.yaml").error(),
+            "hw.yaml: gains.cartesian_kv must have 6 values (x, y, z, roll, pitch, yaw)");
+  EXPECT_EQ(parseHardwareConfig("gains: {joint_kv: [1, 1, 1, -1, 1, 1, 1]}", "hw.yaml").error(),
+            "hw.yaml: gains.joint_kv[3] must be >= 0");
+  EXPECT_EQ(parseHardwareConfig("force_frame: tool0", "hw.yaml").error(),
+            "hw.yaml: force_frame \"tool0\" must be world or EE (what a ForceTorqueSensor supports)");
+  // A 6-joint arm: the joint gains follow the joint count.
+  EXPECT_TRUE(parseHardwareConfig("safety: {max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3]}\n"
+                                  "gains: {joint_kp: [1, 1, 1, 1, 1, 1], joint_kv: [1, 1, 1, 1, 1, 1],\n"
+                                  "        control_set_js_kp: [1, 1, 1, 1, 1, 1], control_set_js_kd: [1, 1, 1, 1, 1, 1]}"));
   // The hardware file of a planner configuration is read with ece::readFile too.
   EXPECT_EQ(loadPlannerConfig(test::configDir() + "/grasp_model.yaml", "/nonexistent/hw.yaml").error(),
             "/nonexistent/hw.yaml: cannot read (no such file)");
