@@ -31,6 +31,9 @@
   X(ece::msg::RobotCommand)      \
   X(ece::msg::ContactEvent)      \
   X(ece::msg::ExecutionEvent)    \
+  X(ece::msg::ExecuteRequest)    \
+  X(ece::msg::ExecuteResult)     \
+  X(ece::msg::HeldObjects)       \
   X(ece::msg::TaskOrder)         \
   X(ece::msg::TaskStatus)        \
   X(ece::msg::Heartbeat)         \

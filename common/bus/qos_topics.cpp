@@ -38,6 +38,7 @@ constexpr std::array kRegistry{
     topics::kPoints,       topics::kRosPoints,  topics::kDepth,        topics::kJointStates,   topics::kWrench,
     topics::kEceGraph,     topics::kBelief,     topics::kPolicy,       topics::kPlanRequest,   topics::kPlanReply,
     topics::kGraspRequest, topics::kGraspReply, topics::kRobotCommand, topics::kContactEvents, topics::kExecutionEvents,
+    topics::kExecuteRequest, topics::kExecuteReply, topics::kHeldObjects,
     topics::kTaskOrder,    topics::kTaskStatus, topics::kHeartbeat,    topics::kHealth,
 };
 }  // namespace

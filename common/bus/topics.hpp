@@ -48,6 +48,12 @@ inline constexpr TopicSpec kContactEvents{"ece/contact_events", "ece::msg::Conta
                                           "contact made/lost events"};
 inline constexpr TopicSpec kExecutionEvents{"ece/execution_events", "ece::msg::ExecutionEvent", QosProfile::kEvent,
                                             "executor mode switches, safety stops, outcomes"};
+inline constexpr TopicSpec kExecuteRequest{"ece/execute/request", "ece::msg::ExecuteRequest", QosProfile::kCommand,
+                                           "hybrid automata (and approach policies) to run on the robot"};
+inline constexpr TopicSpec kExecuteReply{"ece/execute/reply", "ece::msg::ExecuteResult", QosProfile::kCommand,
+                                         "outcome of each execution"};
+inline constexpr TopicSpec kHeldObjects{"ece/held_objects", "ece::msg::HeldObjects", QosProfile::kState,
+                                        "what the hand holds (simulator, or a scale at the drop-off)"};
 // Tasks
 inline constexpr TopicSpec kTaskOrder{"ece/task/order", "ece::msg::TaskOrder", QosProfile::kCommand,
                                       "orders such as 'pick 4 from bin'"};

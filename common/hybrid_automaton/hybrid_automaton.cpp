@@ -56,10 +56,12 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
 
 const char* boolText(bool b) { return b ? "1" : "0"; }
 
+// The library reads booleans with operator>> (no boolalpha): only 1 and 0 mean what they
+// say, "true" reads as false. Anything but 1/0 is refused rather than misread.
 std::optional<bool> parseBool(const char* text) {
   const std::string s = text;
-  if (s == "1" || s == "true") return true;
-  if (s == "0" || s == "false") return false;
+  if (s == "1") return true;
+  if (s == "0") return false;
   return std::nullopt;
 }
 
@@ -85,6 +87,10 @@ const char* toString(JumpCriterion criterion) {
 std::optional<JumpCriterion> jumpCriterionFromString(const std::string& name) {
   for (const auto& [c, n] : kCriteria) {
     if (name == n) return c;
+  }
+  // The library writes the criterion back as its enum value (0 NORM_L1 .. 6 THRESH_LOWER_BOUND).
+  if (name.size() == 1 && name[0] >= '0' && name[0] < static_cast<char>('0' + kCriteria.size())) {
+    return kCriteria[static_cast<std::size_t>(name[0] - '0')].first;
   }
   return std::nullopt;
 }
@@ -186,6 +192,9 @@ std::string problemOf(const HybridAutomaton& ha) {
         return cw + ".sensor_frame \"" + c.sensor_frame + "\": a ForceTorqueSensor supports only EE or world";
       }
       if (c.controller.empty() && c.goal.size() == 0) return cw + " has neither a goal nor a controller";
+      if (!c.controller.empty() && c.goal.size() > 0) {
+        return cw + " has both a goal and a controller (the Soma library refuses that: use either)";
+      }
       if (!c.controller.empty() && !source->findController(c.controller)) {
         return cw + ".controller \"" + c.controller + "\" is not a controller of mode \"" + s.source + "\"";
       }
@@ -356,7 +365,7 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
     if (!v) return true;
     auto b = parseBool(v);
     if (!b) {
-      error = where + " attribute " + key + "=\"" + v + "\" is not 0/1";
+      error = where + " attribute " + key + "=\"" + v + "\" is not 0 or 1";
       return false;
     }
     out = *b;
@@ -430,7 +439,9 @@ Result<HybridAutomaton> fromXml(const std::string& xml) {
            j = j->NextSiblingElement("JumpCondition")) {
         const std::string jw = where + ".JumpCondition[" + std::to_string(ji++) + "]";
         HaJumpCondition jc;
-        const auto crit = jumpCriterionFromString(attr(j, "jump_criterion"));
+        // Missing: the library's default, NORM_L1.
+        const auto crit = j->Attribute("jump_criterion") ? jumpCriterionFromString(attr(j, "jump_criterion"))
+                                                         : std::optional<JumpCriterion>(JumpCriterion::kNormL1);
         if (!crit) {
           return R::fail(jw + " jump_criterion=\"" + attr(j, "jump_criterion") + "\" is unknown");
         }

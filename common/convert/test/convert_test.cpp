@@ -468,6 +468,28 @@ TEST(ConvertAutomaton, HandBuiltRoundTrip) {
   expectAutomatonEq(ha, *back);
 }
 
+// What travels on the wire and what a Soma manager loads are the same automaton: IDL -> XML
+// -> IDL keeps the roles and which switches are safety switches.
+TEST(ConvertAutomaton, IdlToXmlAndBackKeepsRoleAndSafety) {
+  const ece::HybridAutomaton ha = handBuiltAutomaton();
+  auto from_wire = fromMsg(toMsg(ha));
+  ASSERT_TRUE(from_wire) << from_wire.error();
+  auto from_xml = ece::fromXml(ece::toXml(*from_wire));
+  ASSERT_TRUE(from_xml) << from_xml.error();
+  const ece::msg::HybridAutomaton m = toMsg(*from_xml);
+  EXPECT_FALSE(m.switches()[0].is_safety());
+  EXPECT_TRUE(m.switches()[1].is_safety());
+  EXPECT_TRUE(m.modes()[1].is_safe());
+  bool role = false;
+  for (const ece::msg::NamedString& a : m.modes()[0].controllers()[0].attributes()) {
+    role = role || (a.name() == "role" && a.value() == "cartesian_move");
+  }
+  EXPECT_TRUE(role);
+  auto back = fromMsg(m);
+  ASSERT_TRUE(back) << back.error();
+  expectAutomatonEq(ha, *back);
+}
+
 TEST(ConvertAutomaton, RandomRoundTrips) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-10, 10);

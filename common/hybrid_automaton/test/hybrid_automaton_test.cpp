@@ -4,6 +4,8 @@
 #include <tinyxml2.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace ece {
 namespace {
@@ -215,6 +217,7 @@ TEST(HybridAutomaton, ValidationNamesTheField) {
 
 TEST(Xml, UsesSomaElementAndAttributeNames) {
   const std::string xml = toXml(sample());
+  EXPECT_EQ(xml.rfind("<HybridAutomaton ", 0), 0u);  // no <?xml ...?> declaration: the library crashes on one
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.Parse(xml.c_str()), tinyxml2::XML_SUCCESS);
   const tinyxml2::XMLElement* root = doc.RootElement();
@@ -332,6 +335,50 @@ TEST(Xml, ReadsSomaStyleFile) {
   EXPECT_DOUBLE_EQ(ha.switches[0].conditions[0].goal(0, 0), 6.0);
   EXPECT_TRUE(ha.modes[1].controllers.empty());
   EXPECT_EQ(ha.modes[1].control_set_name, "");
+}
+
+// The demo's automaton as tu-rbo's hybrid-automaton-library writes it back after loading
+// it (HybridAutomaton::deserialize, then serialize): criteria as enum numbers, 6-digit
+// weights, a `port` and an identity `frame` on every F/T sensor, no extra switch attributes.
+TEST(Xml, ReadsWhatTheSomaLibraryWritesBack) {
+  std::ifstream f(std::string(ECE_SOURCE_DIR) + "/common/hybrid_automaton/test/data/soma_writeback_corner_grasp.xml");
+  std::stringstream text;
+  text << f.rdbuf();
+  const auto ha = fromXml(text.str());
+  ASSERT_TRUE(ha) << ha.error();
+  EXPECT_EQ(ha->modes.size(), 7u);
+  ASSERT_EQ(ha->switches.size(), 24u);
+  int safety = 0;
+  for (const HaControlSwitch& s : ha->switches) safety += s.is_safety ? 1 : 0;
+  EXPECT_EQ(safety, 18);  // 3 per working mode: still known without an is_safety attribute
+  EXPECT_EQ(ha->switches[0].conditions[0].criterion, JumpCriterion::kNormTransform);  // "4"
+  EXPECT_EQ(ha->switches[1].conditions[0].criterion, JumpCriterion::kNormLInf);       // "2"
+  EXPECT_EQ(ha->findMode("approach")->controllers[0].attributes.at("role"), "cartesian_move");
+  EXPECT_EQ(ha->findMode("approach")->control_set_matrices.at("js_kp").rows(), 7);
+  EXPECT_EQ(ha->switches[2].conditions[0].sensor_transform, Eigen::MatrixXd(Eigen::Matrix4d::Identity()));
+}
+
+TEST(Xml, RefusesWhatTheSomaLibraryWouldMisread) {
+  const auto withCondition = [](const std::string& attrs) {
+    return R"(<HybridAutomaton name="x" current_control_mode="a">
+    <ControlMode name="a"><ControlSet type="rxControlSet"><Controller name="c" type="T" goal="[1,1]1"/></ControlSet></ControlMode>
+    <ControlMode name="b"><ControlSet type="rxControlSet"/></ControlMode>
+    <ControlSwitch name="s" source="a" target="b"><JumpCondition )" +
+           attrs + R"(><Sensor type="ClockSensor"/></JumpCondition></ControlSwitch></HybridAutomaton>)";
+  };
+  // "true" reads as false in the library (operator>> without boolalpha): refuse it.
+  EXPECT_EQ(fromXml(withCondition(R"(jump_criterion="5" goal="[1,1]2" goal_is_relative="true")")).error(),
+            "ControlSwitch[0].JumpCondition[0] attribute goal_is_relative=\"true\" is not 0 or 1");
+  // The library refuses a condition with both a goal and a controller.
+  EXPECT_EQ(fromXml(withCondition(R"(jump_criterion="5" goal="[1,1]2" controller="c")")).error(),
+            "invalid hybrid automaton: switches[0].conditions[0] has both a goal and a controller (the Soma "
+            "library refuses that: use either)");
+  // Numeric criteria and the library's default (NORM_L1) when the attribute is missing.
+  EXPECT_EQ(fromXml(withCondition(R"(jump_criterion="5" goal="[1,1]2")"))->switches[0].conditions[0].criterion,
+            JumpCriterion::kThreshUpperBound);
+  EXPECT_EQ(fromXml(withCondition(R"(goal="[1,1]2")"))->switches[0].conditions[0].criterion, JumpCriterion::kNormL1);
+  EXPECT_EQ(fromXml(withCondition(R"(jump_criterion="7" goal="[1,1]2")")).error(),
+            "ControlSwitch[0].JumpCondition[0] jump_criterion=\"7\" is unknown");
 }
 
 TEST(Xml, BadInputNamesTheProblem) {
