@@ -70,6 +70,9 @@ set(ECE_FOLDERS
   services/perception
   services/motion_planner
   services/grasp_planner
+  services/simulator
+  services/contingency_executor
+  services/task_manager
   tools
   tests)
 
