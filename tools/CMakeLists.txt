@@ -18,3 +18,11 @@ install(TARGETS ece_cli_fastdds ece_cli_cyclonedds RUNTIME DESTINATION ${CMAKE_I
 if(TARGET ece_demo)
   install(TARGETS ece_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# `ece order` / `ece status` exit codes against the other vendor's task manager (domain 224).
+if(ECE_BUILD_TESTS AND TARGET ece_task_manager_cyclonedds)
+  add_test(NAME ece_cli_order_status
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/ece_order_status_test.sh $<TARGET_FILE:ece_cli_fastdds>
+      $<TARGET_FILE:ece_cli_cyclonedds> $<TARGET_FILE:ece_task_manager_cyclonedds> 224)
+  set_tests_properties(ece_cli_order_status PROPERTIES LABELS integration TIMEOUT 120)
+endif()

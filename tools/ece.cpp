@@ -8,9 +8,13 @@
 //                                               publish a JSON value (missing fields are zero)
 //   ece call TOPIC (JSON | - | --file F|-) [--timeout S] [--reply-topic R] [--type T] [--max-array N] [--strict]
 //                                               one request/reply, the reply as one JSON line
+//   ece order pick --object T --count N [--order-id ID] [--source S] [--destination D] [--timeout S]
+//                                               send a bin-picking order, print its id
+//   ece status [--order-id ID] [--timeout S]    follow the order's TaskStatus until it ends
 // Every verb takes --domain N (else $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0).
 // Exit codes: 0 done, 1 error (bad input, unknown topic/type, DDS failure), 2 bad flags,
-// 3 timed out (`call` without a reply, `echo` short of --count).
+// 3 timed out (`call` without a reply, `echo` short of --count, no task manager or no end
+// of the order), 4 the order failed or was refused (`order`, `status`).
 // Types come from the topic registry (common/bus/topics.hpp), --type or discovery; decoding
 // uses the IDL at run time, so every message type works without per-type code.
 #include "common/bus/bus.hpp"
@@ -22,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <deque>
 #include <iomanip>
 #include <iostream>
 #include <iterator>
@@ -37,6 +42,7 @@ namespace {
 constexpr int kExitError = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitTimeout = 3;
+constexpr int kExitOrderFailed = 4;
 
 // Anything above this many seconds (and 0 where it means "no limit") waits "forever"; the
 // cap keeps steady_clock arithmetic from overflowing.
@@ -351,6 +357,142 @@ int call(const Common& c, const std::string& topic, const CallOptions& o) {
   return 0;
 }
 
+// ------------------------------------------------------------------------- order, status
+
+bool orderEnded(const ece::msg::TaskStatus& s) {
+  return s.state() == ece::msg::TASK_DONE || s.state() == ece::msg::TASK_FAILED;
+}
+
+const char* stateName(ece::msg::TaskState s) {
+  switch (s) {
+    case ece::msg::TASK_IDLE: return "TASK_IDLE";
+    case ece::msg::TASK_DETECT: return "TASK_DETECT";
+    case ece::msg::TASK_PLAN: return "TASK_PLAN";
+    case ece::msg::TASK_EXECUTE: return "TASK_EXECUTE";
+    case ece::msg::TASK_DROP_OFF: return "TASK_DROP_OFF";
+    case ece::msg::TASK_DONE: return "TASK_DONE";
+    case ece::msg::TASK_FAILED: return "TASK_FAILED";
+  }
+  return "TASK_?";
+}
+
+// "<id> <STATE> picked P/N attempts A: <detail>". The ordered count N is not a TaskStatus
+// field; our task manager starts every detail with "[P/N] " (services/task_manager README),
+// which is taken apart here. Without that prefix the line says "picked P".
+std::string statusLine(const ece::msg::TaskStatus& s) {
+  std::string detail = s.detail();
+  std::string count;
+  if (detail.size() > 2 && detail[0] == '[') {
+    const auto slash = detail.find('/');
+    const auto close = detail.find("] ");
+    const auto digits = [](const std::string& t) {
+      return !t.empty() && t.size() < 11 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (slash != std::string::npos && close != std::string::npos && slash < close &&
+        digits(detail.substr(1, slash - 1)) && digits(detail.substr(slash + 1, close - slash - 1))) {
+      count = "/" + detail.substr(slash + 1, close - slash - 1);
+      detail = detail.substr(close + 2);
+    }
+  }
+  return (s.order_id().empty() ? std::string("-") : s.order_id()) + " " + stateName(s.state()) + " picked " +
+         std::to_string(s.picked()) + count + " attempts " + std::to_string(s.attempts()) + ": " + detail;
+}
+
+// Status samples as they arrive (the topic keeps its latest sample for late joiners).
+class StatusFollower {
+ public:
+  explicit StatusFollower(bus::Participant& p)
+      : sub_(p, bus::topics::kTaskStatus, [this](ece::msg::TaskStatus&& s) {
+          std::lock_guard lock(m_);
+          queue_.push_back(std::move(s));
+          cv_.notify_all();
+        }) {}
+  std::optional<ece::msg::TaskStatus> next(std::chrono::steady_clock::time_point until) {
+    std::unique_lock lock(m_);
+    if (!cv_.wait_until(lock, until, [&] { return !queue_.empty(); })) return std::nullopt;
+    auto s = std::move(queue_.front());
+    queue_.pop_front();
+    return s;
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<ece::msg::TaskStatus> queue_;
+  bus::Subscriber<ece::msg::TaskStatus> sub_;
+};
+
+struct OrderOptions {
+  std::string object;
+  std::uint32_t count = 0;
+  std::string order_id;
+  std::string source = "bin";
+  std::string destination = "tote";
+  double timeout_s = 10;
+};
+
+// Publishes the order and waits for the task manager's first status of it: the order is
+// resent every second until then (a volatile reader that matched us late misses a sample;
+// the task manager ignores a repeat of the order it is running).
+int order(const Common& c, const OrderOptions& o) {
+  auto p = participant(c);
+  const std::string id = o.order_id.empty() ? bus::uniqueClientId("order") : o.order_id;
+  StatusFollower statuses(*p);
+  bus::Publisher<ece::msg::TaskOrder> orders(*p, bus::topics::kTaskOrder);
+  ece::msg::TaskOrder msg;
+  msg.header().stamp(bus::timeNow());
+  msg.order_id(id);
+  msg.object_type(o.object);
+  msg.count(o.count);
+  msg.source(o.source);
+  msg.destination(o.destination);
+  const auto timeout = limitOrForever(o.timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!orders.waitForSubscribers(1, timeout)) {
+    std::cerr << "ece: no task manager reads " << bus::topics::kTaskOrder.name << " within " << o.timeout_s << " s\n";
+    return kExitTimeout;
+  }
+  for (;;) {
+    if (!orders.publish(msg)) throw ece::Error("the order could not be written on " + std::string(orders.topic()));
+    const auto resend = std::min(deadline, std::chrono::steady_clock::now() + 1s);
+    while (auto s = statuses.next(resend)) {
+      if (s->order_id() != id) continue;
+      std::cout << id << std::endl;
+      if (s->state() == ece::msg::TASK_FAILED) {
+        std::cerr << "ece: " << statusLine(*s) << "\n";
+        return kExitOrderFailed;
+      }
+      return 0;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::cerr << "ece: no status of order " << id << " on " << bus::topics::kTaskStatus.name << " within "
+                << o.timeout_s << " s (the task manager read the topic but did not answer)\n";
+      return kExitTimeout;
+    }
+  }
+}
+
+// Prints one line per change of the order's status until it ends. Without --order-id it
+// follows the order of the first status that names one (a finished order's last status
+// ends it at once: the topic's latest sample).
+int status(const Common& c, std::string id, double timeout_s) {
+  auto p = participant(c);
+  StatusFollower statuses(*p);
+  const auto deadline = std::chrono::steady_clock::now() + limitOrForever(timeout_s);
+  std::string last;
+  while (auto s = statuses.next(deadline)) {
+    if (id.empty() && !s->order_id().empty()) id = s->order_id();
+    if (s->order_id() != id) continue;
+    const std::string line = statusLine(*s);
+    if (line != last) std::cout << line << std::endl;  // republished statuses are not changes
+    last = line;
+    if (orderEnded(*s)) return s->state() == ece::msg::TASK_DONE ? 0 : kExitOrderFailed;
+  }
+  std::cerr << "ece: " << (id.empty() ? std::string("no order's status") : "order " + id + " did not end") << " on "
+            << bus::topics::kTaskStatus.name << " within " << timeout_s << " s\n";
+  return kExitTimeout;
+}
+
 // ------------------------------------------------------------------------------------ flags
 
 // A number flag that must be finite and above (or at least) `lo`.
@@ -453,6 +595,28 @@ int main(int argc, char** argv) {
   call_cmd->add_flag("--strict", co.strict,
                      "every field but `request` must be given (default: missing fields are zero)");
 
+  OrderOptions oo;
+  auto* order_cmd = app.add_subcommand("order", "send an order to the task manager");
+  order_cmd->require_subcommand(1);
+  order_cmd->fallthrough();
+  auto* pick_cmd = order_cmd->add_subcommand("pick", "pick --count objects of --object from the bin into the tote");
+  pick_cmd->add_option("--object", oo.object, "object type, e.g. tennis_ball_60g (Table 6.1)")->required();
+  pick_cmd->add_option("--count", oo.count, "how many (>= 1)")->required()->check(CLI::Range(1u, 4294967295u));
+  pick_cmd->add_option("--order-id", oo.order_id, "the order's id (default: order-<pid>-<random>)");
+  pick_cmd->add_option("--source", oo.source, "where from (default bin)");
+  pick_cmd->add_option("--destination", oo.destination, "where to (default tote)");
+  pick_cmd
+      ->add_option("--timeout", oo.timeout_s,
+                   "seconds to wait for the task manager and its first status, exit 3 after (default 10, 0: no limit)")
+      ->check(non_negative);
+
+  std::string status_id;
+  double status_timeout_s = 0;
+  auto* status_cmd = app.add_subcommand("status", "follow an order's status until it ends");
+  status_cmd->add_option("--order-id", status_id, "the order to follow (default: the one the first status names)");
+  status_cmd->add_option("--timeout", status_timeout_s, "give up after S seconds, exit 3 (default 0: no limit)")
+      ->check(non_negative);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -465,6 +629,8 @@ int main(int argc, char** argv) {
     if (hz_cmd->parsed()) return hz(c, topic, duration);
     if (pub_cmd->parsed()) return checkInput(po.input, "topic pub") ? pub(c, topic, po) : kExitUsage;
     if (call_cmd->parsed()) return checkInput(co.input, "call") ? call(c, topic, co) : kExitUsage;
+    if (pick_cmd->parsed()) return order(c, oo);
+    if (status_cmd->parsed()) return status(c, status_id, status_timeout_s);
   } catch (const std::exception& e) {
     std::cerr << "ece: " << e.what() << "\n";
     return kExitError;
