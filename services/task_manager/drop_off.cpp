@@ -163,9 +163,8 @@ class Builder {
     HaJumpCondition torque = force;
     torque.norm_weights = column({0, 0, 0, 1, 1, 1});
     torque.epsilon = hw_.max_torque_l1_nm;
-    for (const auto& [suffix, cond] :
-         {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
-          std::pair{"torque_limit", &torque}}) {
+    for (const auto& [suffix, cond] : {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
+                                       std::pair{"torque_limit", &torque}}) {
       HaControlSwitch s;
       s.name = source + "_" + suffix;
       s.source = source;
@@ -213,7 +212,8 @@ Status validate(const DropOffParams& p) {
     return Status::fail("hardware.controllers.hand: \"" + hw.hand +
                         "\" is not a hand whose goals we write (SoftHandController, SimpleRBOHandController)");
   }
-  if (hw.hand_valves < 1 || hw.hand_valves > 64) return Status::fail("hardware.controllers.hand_valves must be in [1, 64]");
+  if (hw.hand_valves < 1 || hw.hand_valves > 64)
+    return Status::fail("hardware.controllers.hand_valves must be in [1, 64]");
   if (hw.operational_frame.empty()) return Status::fail("hardware.operational_frame must not be empty");
   const std::size_t n = hw.max_joint_speed_rad_s.size();
   if (n == 0) return Status::fail("hardware.safety.max_joint_speed_rad_s must not be empty");
@@ -224,16 +224,18 @@ Status validate(const DropOffParams& p) {
   }
   if (!positive(hw.max_force_l1_n)) return Status::fail("hardware.safety.max_force_l1_n must be > 0");
   if (!positive(hw.max_torque_l1_nm)) return Status::fail("hardware.safety.max_torque_l1_nm must be > 0");
-  for (const auto& [key, v] : {std::pair{"joint_kp", &hw.joint_kp}, std::pair{"joint_kv", &hw.joint_kv},
-                               std::pair{"control_set_js_kp", &hw.control_set_js_kp},
-                               std::pair{"control_set_js_kd", &hw.control_set_js_kd}}) {
+  for (const auto& [key, v] :
+       {std::pair{"joint_kp", &hw.joint_kp}, std::pair{"joint_kv", &hw.joint_kv},
+        std::pair{"control_set_js_kp", &hw.control_set_js_kp}, std::pair{"control_set_js_kd", &hw.control_set_js_kd}}) {
     if (v->size() != n || !allFinite(*v)) {
       return Status::fail(std::string("hardware.gains.") + key + " must have " + std::to_string(n) +
                           " finite values (one per joint of safety.max_joint_speed_rad_s)");
     }
   }
-  for (const auto& [key, v] : {std::pair{"cartesian_kp", &hw.cartesian_kp}, std::pair{"cartesian_kv", &hw.cartesian_kv}}) {
-    if (v->size() != 6 || !allFinite(*v)) return Status::fail(std::string("hardware.gains.") + key + " must have 6 finite values");
+  for (const auto& [key, v] :
+       {std::pair{"cartesian_kp", &hw.cartesian_kp}, std::pair{"cartesian_kv", &hw.cartesian_kv}}) {
+    if (v->size() != 6 || !allFinite(*v))
+      return Status::fail(std::string("hardware.gains.") + key + " must have 6 finite values");
   }
   if (!positive(hw.joint_v_max_rad_s)) return Status::fail("hardware.gains.joint_v_max_rad_s must be > 0");
   if (!std::isfinite(hw.joint_priority)) return Status::fail("hardware.gains.joint_priority must be finite");

@@ -43,7 +43,9 @@ class WallClock : public task::Clock {
  public:
   explicit WallClock(Context& ctx) : ctx_(ctx) {}
   std::int64_t nowNs() const override { return wallNs(); }
-  void sleepForNs(std::int64_t ns) override { ctx_.waitForShutdownFor(std::max(millis(ns), std::chrono::milliseconds(1))); }
+  void sleepForNs(std::int64_t ns) override {
+    ctx_.waitForShutdownFor(std::max(millis(ns), std::chrono::milliseconds(1)));
+  }
 
  private:
   Context& ctx_;
@@ -54,9 +56,9 @@ class GraphStore : public task::GraphSource {
  public:
   explicit GraphStore(Context& ctx)
       : ctx_(ctx),
-        sub_(ctx.participant(), bus::topics::kEceGraph,
-             [this](ece::msg::EceGraph&& msg) { accept(msg); },
-             [this](const std::string& why) { ctx_.reportError(topicSource(bus::topics::kEceGraph), why); }) {}
+        sub_(
+            ctx.participant(), bus::topics::kEceGraph, [this](ece::msg::EceGraph&& msg) { accept(msg); },
+            [this](const std::string& why) { ctx_.reportError(topicSource(bus::topics::kEceGraph), why); }) {}
   std::optional<task::GraphSample> latest() override {
     std::lock_guard lock(mutex_);
     return latest_;
@@ -83,12 +85,13 @@ class HeldStore : public task::HeldObjectsSource {
  public:
   explicit HeldStore(Context& ctx)
       : ctx_(ctx),
-        sub_(ctx.participant(), bus::topics::kHeldObjects,
-             [this](ece::msg::HeldObjects&& msg) {
-               std::lock_guard lock(mutex_);
-               latest_ = task::fromMsg(msg, wallNs());
-             },
-             [this](const std::string& why) { ctx_.reportError(topicSource(bus::topics::kHeldObjects), why); }) {}
+        sub_(
+            ctx.participant(), bus::topics::kHeldObjects,
+            [this](ece::msg::HeldObjects&& msg) {
+              std::lock_guard lock(mutex_);
+              latest_ = task::fromMsg(msg, wallNs());
+            },
+            [this](const std::string& why) { ctx_.reportError(topicSource(bus::topics::kHeldObjects), why); }) {}
   std::optional<task::HeldSample> latest() override {
     std::lock_guard lock(mutex_);
     return latest_;
@@ -191,10 +194,9 @@ int main(int argc, char** argv) {
 
     // Orders are taken on their own thread, so one that arrives while another runs is
     // refused at once instead of after the running order's current call.
-    bus::Subscriber<ece::msg::TaskOrder> orders(ctx.participant(), bus::topics::kTaskOrder, {},
-                                                [&ctx](const std::string& why) {
-                                                  ctx.reportError(topicSource(bus::topics::kTaskOrder), why);
-                                                });
+    bus::Subscriber<ece::msg::TaskOrder> orders(
+        ctx.participant(), bus::topics::kTaskOrder, {},
+        [&ctx](const std::string& why) { ctx.reportError(topicSource(bus::topics::kTaskOrder), why); });
     std::thread intake([&] {
       while (!ctx.shutdownRequested()) {
         auto msg = orders.takeFor(std::chrono::milliseconds(100));

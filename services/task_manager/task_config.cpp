@@ -53,23 +53,56 @@ TaskConfig::TaskConfig() {
 }
 
 const std::vector<std::string>& taskConfigKeys() {
-  static const std::vector<std::string> keys = {
-      "grasp.end_effector", "grasp.mode", "grasp.min_probability", "grasp.check_motion", "grasp.alpha_deg",
-      "grasp.beta_deg", "grasp.seed",
-      "timeouts.detect_s", "timeouts.plan_s", "timeouts.execute_s", "timeouts.drop_off_s", "timeouts.held_s",
-      "timeouts.held_settle_s", "timeouts.order_s",
-      "max_attempts", "max_plan_failures", "execute_time_limit_s", "safety_stop_fails_order", "fresh_by",
-      "scene_settle_s", "poll_s", "source", "destination", "max_order_id_chars",
-      "drop_off.raise_m", "drop_off.move_speed_m_s", "drop_off.hand_open_time_s", "drop_off.tote_pose",
-      "drop_off.bin_pose",
-      "hardware.controllers.cartesian_move", "hardware.controllers.hand", "hardware.controllers.hand_valves",
-      "hardware.controllers.hold", "hardware.controllers.control_set",
-      "hardware.gains.joint_kp", "hardware.gains.joint_kv", "hardware.gains.joint_v_max_rad_s",
-      "hardware.gains.cartesian_kp", "hardware.gains.cartesian_kv", "hardware.gains.control_set_js_kp",
-      "hardware.gains.control_set_js_kd", "hardware.gains.joint_priority", "hardware.gains.cartesian_priority",
-      "hardware.safety.max_joint_speed_rad_s", "hardware.safety.max_force_l1_n", "hardware.safety.max_torque_l1_nm",
-      "hardware.safety.safe_mode",
-      "hardware.operational_frame", "hardware.rotation_speed_rad_s", "hardware.convergence_epsilon"};
+  static const std::vector<std::string> keys = {"grasp.end_effector",
+                                                "grasp.mode",
+                                                "grasp.min_probability",
+                                                "grasp.check_motion",
+                                                "grasp.alpha_deg",
+                                                "grasp.beta_deg",
+                                                "grasp.seed",
+                                                "timeouts.detect_s",
+                                                "timeouts.plan_s",
+                                                "timeouts.execute_s",
+                                                "timeouts.drop_off_s",
+                                                "timeouts.held_s",
+                                                "timeouts.held_settle_s",
+                                                "timeouts.order_s",
+                                                "max_attempts",
+                                                "max_plan_failures",
+                                                "execute_time_limit_s",
+                                                "safety_stop_fails_order",
+                                                "fresh_by",
+                                                "scene_settle_s",
+                                                "poll_s",
+                                                "source",
+                                                "destination",
+                                                "max_order_id_chars",
+                                                "drop_off.raise_m",
+                                                "drop_off.move_speed_m_s",
+                                                "drop_off.hand_open_time_s",
+                                                "drop_off.tote_pose",
+                                                "drop_off.bin_pose",
+                                                "hardware.controllers.cartesian_move",
+                                                "hardware.controllers.hand",
+                                                "hardware.controllers.hand_valves",
+                                                "hardware.controllers.hold",
+                                                "hardware.controllers.control_set",
+                                                "hardware.gains.joint_kp",
+                                                "hardware.gains.joint_kv",
+                                                "hardware.gains.joint_v_max_rad_s",
+                                                "hardware.gains.cartesian_kp",
+                                                "hardware.gains.cartesian_kv",
+                                                "hardware.gains.control_set_js_kp",
+                                                "hardware.gains.control_set_js_kd",
+                                                "hardware.gains.joint_priority",
+                                                "hardware.gains.cartesian_priority",
+                                                "hardware.safety.max_joint_speed_rad_s",
+                                                "hardware.safety.max_force_l1_n",
+                                                "hardware.safety.max_torque_l1_nm",
+                                                "hardware.safety.safe_mode",
+                                                "hardware.operational_frame",
+                                                "hardware.rotation_speed_rad_s",
+                                                "hardware.convergence_epsilon"};
   return keys;
 }
 
@@ -216,7 +249,8 @@ Status validate(const TaskConfig& c) {
   if (!nonNegative(c.execute_time_limit_s) || c.execute_time_limit_s > kMaxS) {
     return Status::fail("execute_time_limit_s must be in [0, 31536000] (0: the executor's default)");
   }
-  if (!nonNegative(c.scene_settle_s) || c.scene_settle_s > 3600) return Status::fail("scene_settle_s must be in [0, 3600]");
+  if (!nonNegative(c.scene_settle_s) || c.scene_settle_s > 3600)
+    return Status::fail("scene_settle_s must be in [0, 3600]");
   if (!positive(c.poll_s) || c.poll_s > 1.0) return Status::fail("poll_s must be in (0, 1]");
   if (c.source.empty()) return Status::fail("source must not be empty");
   if (c.destination.empty()) return Status::fail("destination must not be empty");

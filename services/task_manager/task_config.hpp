@@ -41,17 +41,17 @@ enum class Freshness { kStamp, kReceipt };
 struct TaskConfig {
   GraspSettings grasp;
   Timeouts timeouts;
-  int max_attempts = 20;          // grasp executions per order
-  int max_plan_failures = 3;      // planner failures in a row end the order
-  double execute_time_limit_s = 0.0;  // ExecuteRequest.time_limit_s (0: the executor's default)
+  int max_attempts = 20;                // grasp executions per order
+  int max_plan_failures = 3;            // planner failures in a row end the order
+  double execute_time_limit_s = 0.0;    // ExecuteRequest.time_limit_s (0: the executor's default)
   bool safety_stop_fails_order = true;  // Sec. 7.2.3: a safety switch sends the system to idle
   // A graph counts as a new look at the scene when its stamp (or our receipt of it) is
   // later than the end of our last execution plus scene_settle_s (objects still rolling).
   Freshness fresh_by = Freshness::kStamp;
   double scene_settle_s = 0.5;
-  double poll_s = 0.02;  // how often waits look at their source
-  std::string source = "bin";         // the only source an order may name ("" = this)
-  std::string destination = "tote";   // the only destination ("" = this)
+  double poll_s = 0.02;              // how often waits look at their source
+  std::string source = "bin";        // the only source an order may name ("" = this)
+  std::string destination = "tote";  // the only destination ("" = this)
   std::size_t max_order_id_chars = 128;
   DropOffParams drop_off;
   DropOffPlace tote{"tote", Eigen::Matrix4d::Identity()};

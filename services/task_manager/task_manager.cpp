@@ -71,8 +71,8 @@ Status TaskManager::check(const Order& o) const {
   }
   if (o.object_type.empty()) return Status::fail("object_type is empty (known: " + objectTypeNames() + ")");
   if (!objectTypeFromString(o.object_type)) {
-    return Status::fail("object_type " + quoted(o.object_type) + " is not in the object catalog (known: " +
-                        objectTypeNames() + ")");
+    return Status::fail("object_type " + quoted(o.object_type) +
+                        " is not in the object catalog (known: " + objectTypeNames() + ")");
   }
   if (o.count == 0) return Status::fail("count is 0: an order picks at least one object");
   if (!o.source.empty() && o.source != config_.source) {
@@ -300,8 +300,9 @@ TaskStatus TaskManager::runOrder(const Order& order) {
     if (cancelled()) return end(TaskState::kFailed, kCancelled);
     if (!graph) {
       c_.sink->problem("perception", "no new ECE graph on ece/ece_graph within timeouts.detect_s", true);
-      return end(TaskState::kFailed, withLast("no ECE graph newer than the last scene change within timeouts.detect_s = " +
-                                              seconds(cfg.timeouts.detect_s) + " (is perception running?)"));
+      return end(TaskState::kFailed,
+                 withLast("no ECE graph newer than the last scene change within timeouts.detect_s = " +
+                          seconds(cfg.timeouts.detect_s) + " (is perception running?)"));
     }
     const std::uint32_t in_bin = objectsInGraph(*graph->graph, type);
     if (first_look && in_bin < st.count) {
@@ -309,8 +310,8 @@ TaskStatus TaskManager::runOrder(const Order& order) {
                                          " holds: the ECE graph shows " + std::to_string(in_bin) + " " + type);
     }
     if (in_bin == 0) {
-      return end(TaskState::kFailed, withLast("the " + cfg.source + " holds no more " + type +
-                                              " (the ECE graph shows none)"));
+      return end(TaskState::kFailed,
+                 withLast("the " + cfg.source + " holds no more " + type + " (the ECE graph shows none)"));
     }
     first_look = false;
 
@@ -355,8 +356,8 @@ TaskStatus TaskManager::runOrder(const Order& order) {
     // EXECUTE
     st.attempts = attempt;
     std::string strategy = plan->strategy.empty() ? plan->automaton.name : plan->strategy;
-    set(TaskState::kExecute, attemptName(attempt) + ": executing " + strategy + " (p = " +
-                                 formatNumber(std::round(plan->probability * 1000.0) / 1000.0) + ")");
+    set(TaskState::kExecute, attemptName(attempt) + ": executing " + strategy +
+                                 " (p = " + formatNumber(std::round(plan->probability * 1000.0) / 1000.0) + ")");
     ExecuteCall call;
     call.plan_id = order.order_id + "/" + std::to_string(attempt);
     call.automaton = plan->automaton;
@@ -401,8 +402,8 @@ TaskStatus TaskManager::runOrder(const Order& order) {
       note = attemptName(attempt) + " failed: " + last_failure;
       continue;
     }
-    set(TaskState::kDropOff, attemptName(attempt) + ": carrying " + std::to_string(held->count) + " " + type +
-                                 " to the " + cfg.destination);
+    set(TaskState::kDropOff,
+        attemptName(attempt) + ": carrying " + std::to_string(held->count) + " " + type + " to the " + cfg.destination);
     if (Status ok = dropOff(cfg.tote, attempt); !ok) {
       return end(TaskState::kFailed, "delivering to the " + cfg.destination + " failed: " + ok.error());
     }

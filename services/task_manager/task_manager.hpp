@@ -175,8 +175,8 @@ class TaskManager {
 
   TaskConfig config_;
   Collaborators c_;
-  std::mutex publish_mutex_;   // keeps a refusal and the re-published running status together
-  mutable std::mutex mutex_;   // guards pending_, running_, active_id_, current_
+  std::mutex publish_mutex_;  // keeps a refusal and the re-published running status together
+  mutable std::mutex mutex_;  // guards pending_, running_, active_id_, current_
   std::condition_variable pending_cv_;
   std::optional<Order> pending_;
   bool running_ = false;

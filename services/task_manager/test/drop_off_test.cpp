@@ -1,11 +1,11 @@
 // The drop-off automata validate and mean what they should: their switches fire, as a Soma
 // HA manager computes it (common/hybrid_automaton/evaluator.hpp), on the expected readings.
-#include "common/hybrid_automaton/evaluator.hpp"
 #include "services/task_manager/drop_off.hpp"
+#include "common/hybrid_automaton/evaluator.hpp"
 #include "services/task_manager/task_config.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace ece::task {
 namespace {
@@ -143,7 +143,8 @@ TEST(DropOff, SwitchesFireOnTheExpectedReadings) {
   HaReadings r = mid;
   r.joint_velocities(6) = 3.9;
   r.wrench << 20, -14.5, 0, 0.5, 0.5, 0.5;
-  for (const std::string mode : {"raise", "move_above", "open_hand", "finished"}) EXPECT_EQ(fires(ha, mode, mid, r), "");
+  for (const std::string mode : {"raise", "move_above", "open_hand", "finished"})
+    EXPECT_EQ(fires(ha, mode, mid, r), "");
 }
 
 TEST(DropOff, VariantsValidate) {

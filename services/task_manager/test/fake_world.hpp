@@ -24,7 +24,7 @@ struct GraspOutcome {
   bool success = true;
   std::string error = "";
   std::string final_mode = "finished";
-  bool silent = false;         // no reply at all
+  bool silent = false;  // no reply at all
 };
 
 class FakeWorld : public Clock,
@@ -33,8 +33,7 @@ class FakeWorld : public Clock,
                   public ExecutorClient,
                   public StatusSink {
  public:
-  explicit FakeWorld(std::uint32_t in_bin, std::string type = "tennis_ball_60g")
-      : type_(std::move(type)) {
+  explicit FakeWorld(std::uint32_t in_bin, std::string type = "tennis_ball_60g") : type_(std::move(type)) {
     bin_.emplace_back(0, in_bin);  // filled long before the test starts
   }
 
@@ -44,8 +43,8 @@ class FakeWorld : public Clock,
   bool planner_silent = false;
   bool executor_silent_on_drop_off = false;
   bool drop_off_fails = false;
-  bool held_silent = false;         // never publishes HeldObjects
-  bool camera_on = true;            // false: no graphs at all
+  bool held_silent = false;           // never publishes HeldObjects
+  bool camera_on = true;              // false: no graphs at all
   std::int64_t camera_stops_at = -1;  // frames after this time are never published
   std::int64_t frame_period_ns = 100 * kMs;
   std::int64_t perception_latency_ns = 150 * kMs;

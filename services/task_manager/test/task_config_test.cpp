@@ -80,8 +80,9 @@ TEST(TaskConfig, BadValuesNameTheKey) {
   EXPECT_EQ(error("drop_off: {tote_pose: {rpy: [0, 0, 0]}}"), "t.yaml: drop_off.tote_pose.xyz: missing");
   EXPECT_EQ(error("hardware: {safety: {safe_mode: float}}"),
             "t.yaml: hardware.safety.safe_mode: expected hold or gravity_compensation, got 'float'");
-  EXPECT_EQ(error("hardware: {safety: {max_joint_speed_rad_s: [3, 3]}}"),
-            "t.yaml: hardware.gains.joint_kp must have 2 finite values (one per joint of safety.max_joint_speed_rad_s)");
+  EXPECT_EQ(
+      error("hardware: {safety: {max_joint_speed_rad_s: [3, 3]}}"),
+      "t.yaml: hardware.gains.joint_kp must have 2 finite values (one per joint of safety.max_joint_speed_rad_s)");
   EXPECT_EQ(error("source: tote"), "t.yaml: source and destination must differ");
   EXPECT_EQ(error("timeouts: 5"), "t.yaml: timeouts: expected a map");
   EXPECT_EQ(error("[1, 2]"), "t.yaml: the document must be a map");

@@ -33,8 +33,8 @@ ece::msg::TaskOrder orderMsg(const std::string& id, const std::string& type, std
 // A bin graph as perception would publish it: a surface and one pile.
 ece::msg::EceGraph binGraph(std::uint32_t in_bin, const std::string& type = "tennis_ball_60g") {
   ece::EceGraph g;
-  g.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-                   .count();
+  g.stamp_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   ece::EceNode s;
   s.id = "S";
   s.orientations_deg = {0};
@@ -143,9 +143,10 @@ TEST(TaskManagerService, BadOrdersAreRefusedOnTheStatusTopic) {
     EXPECT_EQ(s->attempts(), 0u);
     EXPECT_EQ(s->detail(), "[0/" + std::to_string(order.count()) + "] refused: " + reason) << order.order_id();
   };
-  refusal(orderMsg("bad-type", "banana", 1), "object_type \"banana\" is not in the object catalog (known: " +
-                                                 std::string("tennis_ball_60g, tennis_ball_180g, cylinder, cube, apple, "
-                                                             "lime_net_bag, ticket)"));
+  refusal(orderMsg("bad-type", "banana", 1),
+          "object_type \"banana\" is not in the object catalog (known: " +
+              std::string("tennis_ball_60g, tennis_ball_180g, cylinder, cube, apple, "
+                          "lime_net_bag, ticket)"));
   refusal(orderMsg("bad-count", "tennis_ball_60g", 0), "count is 0: an order picks at least one object");
   refusal(orderMsg("too-many", "tennis_ball_60g", 9),
           "count 9 is more than the bin holds: the latest ECE graph shows 7 tennis_ball_60g");
@@ -246,9 +247,9 @@ struct FakePeers {
 
 TEST(TaskManagerService, AFullOrderAgainstFakePeersDropsBackTooManyAndCompletes) {
   const int domain = ECE_TASK_DOMAIN_BASE + 1;
-  auto service = startService(domain, "full",
-                              {"--set", "timeouts.held_settle_s=0.3", "--set", "scene_settle_s=0.2", "--set",
-                               "timeouts.detect_s=10"});
+  auto service = startService(
+      domain, "full",
+      {"--set", "timeouts.held_settle_s=0.3", "--set", "scene_settle_s=0.2", "--set", "timeouts.detect_s=10"});
   Client client(domain);
   FakePeers peers(*client.participant, 7);
   peers.grasps = {3, 1};  // 3 > 2 needed: back into the bin; then 1, then the default 1
@@ -263,14 +264,14 @@ TEST(TaskManagerService, AFullOrderAgainstFakePeersDropsBackTooManyAndCompletes)
   {
     std::lock_guard lock(peers.mutex);
     EXPECT_EQ(peers.runs, (std::vector<std::string>{"grasp_wall_P", "drop_off_bin", "grasp_wall_P", "drop_off_tote",
-                                                     "grasp_wall_P", "drop_off_tote"}));
+                                                    "grasp_wall_P", "drop_off_tote"}));
     EXPECT_EQ(peers.tote, 2u);
   }
   EXPECT_EQ(peers.bin.load(), 5u);
   bool dropped_back = false;
   for (const auto& s : client.of("o-full")) {
-    dropped_back |= s.detail().find("the hand holds 3, the order needs 2: dropping them back into the bin") !=
-                    std::string::npos;
+    dropped_back |=
+        s.detail().find("the hand holds 3, the order needs 2: dropping them back into the bin") != std::string::npos;
   }
   EXPECT_TRUE(dropped_back);
 }

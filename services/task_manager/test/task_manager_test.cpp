@@ -1,6 +1,6 @@
 // Whole orders against the in-process world of fake_world.hpp, on a simulated clock.
-#include "common/core/object_catalog.hpp"
 #include "services/task_manager/task_manager.hpp"
+#include "common/core/object_catalog.hpp"
 #include "services/task_manager/test/fake_world.hpp"
 
 #include <gtest/gtest.h>
@@ -35,7 +35,8 @@ TaskStatus runOrder(FakeWorld& w, const Order& o, const TaskConfig& cfg = {}) {
 }
 
 bool anyDetailHas(const std::vector<TaskStatus>& v, const std::string& needle) {
-  return std::any_of(v.begin(), v.end(), [&](const TaskStatus& s) { return s.detail.find(needle) != std::string::npos; });
+  return std::any_of(v.begin(), v.end(),
+                     [&](const TaskStatus& s) { return s.detail.find(needle) != std::string::npos; });
 }
 
 std::vector<std::string> automata(const FakeWorld& w) {
@@ -55,7 +56,7 @@ TEST(TaskManager, AFullOrderOfFourCompletes) {
   EXPECT_EQ(w.tote, 4u);
   EXPECT_EQ(w.inBin(), 3u);
   EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "drop_off_tote", "grasp_wall_P", "drop_off_tote",
-                                                    "grasp_wall_P", "drop_off_tote"}));
+                                                   "grasp_wall_P", "drop_off_tote"}));
   EXPECT_EQ(w.executed[0].plan_id, "o1/1");
   EXPECT_EQ(w.executed[1].plan_id, "o1/1/drop_off_tote");
   // The published end is the last status, and every state of Fig. 7.2 was passed through.
@@ -92,7 +93,7 @@ TEST(TaskManager, TooManyHeldAreDroppedBackAndTheOrderStillEndsWithTheRightCount
   EXPECT_EQ(w.tote, 4u);
   EXPECT_EQ(w.inBin(), 3u);
   EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "drop_off_tote", "grasp_wall_P", "drop_off_bin",
-                                                    "grasp_wall_P", "drop_off_tote"}));
+                                                   "grasp_wall_P", "drop_off_tote"}));
   const auto s = w.of("o1");
   EXPECT_TRUE(anyDetailHas(s, "[3/4] attempt 2: the hand holds 3, the order needs 1: dropping them back into the bin"));
   EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the hand holds 3, the order needs 1 (dropped back into the bin)"));
@@ -108,8 +109,9 @@ TEST(TaskManager, AFailedGraspIsRetriedWithTheReasonInTheStatus) {
   EXPECT_EQ(end.state, TaskState::kDone) << end.detail;
   EXPECT_EQ(end.attempts, 4u);
   const auto s = w.of("o1");
-  EXPECT_TRUE(anyDetailHas(s, "[0/4] attempt 1 failed: execution failed in mode \"slide\": slide: no contact within "
-                              "0.3 m; waiting for a new ECE graph"));
+  EXPECT_TRUE(anyDetailHas(s,
+                           "[0/4] attempt 1 failed: execution failed in mode \"slide\": slide: no contact within "
+                           "0.3 m; waiting for a new ECE graph"));
   EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the grasp held nothing"));
   EXPECT_TRUE(std::any_of(s.begin(), s.end(), [](const TaskStatus& x) {
     return x.state == TaskState::kDetect && x.attempts == 1 && x.detail.find("attempt 1 failed") != std::string::npos;
@@ -178,7 +180,8 @@ TEST(TaskManager, APlannerFailureIsRetriedOnANewerGraphAndBoundedInARow) {
 
 TEST(TaskManager, ASafetyStopEndsTheOrder) {
   FakeWorld w(7);
-  w.grasps = {{.held = 0, .success = false, .error = "safety switch slide_force_limit fired", .final_mode = "safety_stop"}};
+  w.grasps = {
+      {.held = 0, .success = false, .error = "safety switch slide_force_limit fired", .final_mode = "safety_stop"}};
   const TaskStatus end = runOrder(w, order(2));
   EXPECT_EQ(end.state, TaskState::kFailed);
   EXPECT_NE(end.detail.find("safety stop in attempt 1"), std::string::npos) << end.detail;
@@ -256,7 +259,8 @@ TEST(TaskManager, ExecuteTimesOut) {
   const TaskStatus end = runOrder(w, order(1), cfg);
   EXPECT_EQ(end.state, TaskState::kFailed);
   EXPECT_EQ(end.attempts, 1u);
-  EXPECT_EQ(end.detail, "[0/1] the contingency executor did not answer: no reply within 42000 ms on 'ece/execute/reply'");
+  EXPECT_EQ(end.detail,
+            "[0/1] the contingency executor did not answer: no reply within 42000 ms on 'ece/execute/reply'");
 }
 
 TEST(TaskManager, HeldObjectsTimeOut) {

@@ -1,5 +1,5 @@
-#include "services/task_manager/test/fake_world.hpp"
 #include "services/task_manager/wire.hpp"
+#include "services/task_manager/test/fake_world.hpp"
 
 #include <gtest/gtest.h>
 
