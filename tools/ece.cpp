@@ -376,26 +376,11 @@ const char* stateName(ece::msg::TaskState s) {
   return "TASK_?";
 }
 
-// "<id> <STATE> picked P/N attempts A: <detail>". The ordered count N is not a TaskStatus
-// field; our task manager starts every detail with "[P/N] " (services/task_manager README),
-// which is taken apart here. Without that prefix the line says "picked P".
+// "<id> <STATE> picked P/N attempts A: <detail>".
 std::string statusLine(const ece::msg::TaskStatus& s) {
-  std::string detail = s.detail();
-  std::string count;
-  if (detail.size() > 2 && detail[0] == '[') {
-    const auto slash = detail.find('/');
-    const auto close = detail.find("] ");
-    const auto digits = [](const std::string& t) {
-      return !t.empty() && t.size() < 11 && t.find_first_not_of("0123456789") == std::string::npos;
-    };
-    if (slash != std::string::npos && close != std::string::npos && slash < close &&
-        digits(detail.substr(1, slash - 1)) && digits(detail.substr(slash + 1, close - slash - 1))) {
-      count = "/" + detail.substr(slash + 1, close - slash - 1);
-      detail = detail.substr(close + 2);
-    }
-  }
   return (s.order_id().empty() ? std::string("-") : s.order_id()) + " " + stateName(s.state()) + " picked " +
-         std::to_string(s.picked()) + count + " attempts " + std::to_string(s.attempts()) + ": " + detail;
+         std::to_string(s.picked()) + "/" + std::to_string(s.count()) + " attempts " + std::to_string(s.attempts()) +
+         ": " + s.detail();
 }
 
 // Status samples as they arrive (the topic keeps its latest sample for late joiners).

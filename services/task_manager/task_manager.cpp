@@ -132,7 +132,7 @@ Status TaskManager::offer(const Order& order) {
   refused.order_id = order.order_id;
   refused.state = TaskState::kFailed;
   refused.count = order.count;
-  refused.detail = "[0/" + std::to_string(order.count) + "] refused: " + why.error();
+  refused.detail = "refused: " + why.error();
   {
     std::lock_guard plock(publish_mutex_);
     c_.sink->status(refused);
@@ -190,17 +190,16 @@ TaskStatus TaskManager::runOrder(const Order& order) {
   std::int64_t failed_plan_graph = kNever;  // the graph a failed plan used: wait for a newer one
 
   const auto cancelled = [&] { return c_.cancel && c_.cancel(); };
-  const auto prefix = [&] { return "[" + std::to_string(st.picked) + "/" + std::to_string(st.count) + "] "; };
   // Every state change and every new detail is a status.
   const auto set = [&](TaskState state, const std::string& text) {
     st.state = state;
-    st.detail = prefix() + text;
+    st.detail = text;
     publish(st);
   };
   // The final status (runPending publishes it once the order no longer counts as running).
   const auto end = [&](TaskState state, const std::string& text) {
     st.state = state;
-    st.detail = prefix() + text;
+    st.detail = text;
     if (state == TaskState::kFailed) {
       c_.sink->problem("order", "order " + quoted(order.order_id) + " failed: " + text, false);
     }

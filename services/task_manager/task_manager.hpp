@@ -10,7 +10,7 @@
 //   tm.offer(order);        // any thread: refused at once (TASK_FAILED + reason), or pending
 //   tm.runPending();        // the order's thread: runs it to TASK_DONE / TASK_FAILED
 //
-// Every status change goes to StatusSink::status(); its detail starts with "[picked/count] ".
+// Every status change goes to StatusSink::status().
 
 #include "common/core/result.hpp"
 #include "common/ece_graph/ece_graph.hpp"
@@ -43,7 +43,7 @@ struct Order {
 struct TaskStatus {
   std::string order_id;
   TaskState state = TaskState::kIdle;
-  std::uint32_t count = 0;  // ordered (in the detail's "[picked/count]" prefix on the wire)
+  std::uint32_t count = 0;  // ordered
   std::uint32_t picked = 0;
   std::uint32_t attempts = 0;  // grasp executions (Table 6.3's R counts these)
   std::string detail;          // progress text, or the reason of the last failure

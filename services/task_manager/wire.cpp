@@ -41,6 +41,7 @@ ece::msg::TaskStatus toMsg(const TaskStatus& status) {
   ece::msg::TaskStatus msg;
   msg.order_id(status.order_id);
   msg.state(toMsg(status.state));
+  msg.count(status.count);
   msg.picked(status.picked);
   msg.attempts(status.attempts);
   msg.detail(status.detail);

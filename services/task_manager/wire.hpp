@@ -18,8 +18,7 @@ Order fromMsg(const ece::msg::TaskOrder& msg);
 ece::msg::TaskOrder toMsg(const Order& order);
 
 ece::msg::TaskState toMsg(TaskState state);
-// header.stamp is left to the caller. The ordered count travels in the detail's
-// "[picked/count] " prefix (TaskStatus has no field for it).
+// header.stamp is left to the caller.
 ece::msg::TaskStatus toMsg(const TaskStatus& status);
 
 // request and header are left to the bus Client.

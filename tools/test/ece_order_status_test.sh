@@ -31,10 +31,10 @@ grep -q "ece/task/order within 1 s" "$tmp/e" || fail "no task manager message: $
 # A status stream that ends in TASK_DONE: one line per change (the repeat is not a change), 0.
 "$ece2" status --order-id x --timeout 20 "${d[@]}" > "$tmp/s" 2> "$tmp/se" & sp=$!
 sleep 1.5
-for st in '{"order_id":"x","state":"TASK_DETECT","picked":1,"attempts":2,"detail":"[1/4] attempt 3: waiting"}' \
-          '{"order_id":"other","state":"TASK_FAILED","detail":"[0/1] refused: busy"}' \
-          '{"order_id":"x","state":"TASK_DETECT","picked":1,"attempts":2,"detail":"[1/4] attempt 3: waiting"}' \
-          '{"order_id":"x","state":"TASK_DONE","picked":4,"attempts":5,"detail":"[4/4] done: picked 4"}'; do
+for st in '{"order_id":"x","state":"TASK_DETECT","count":4,"picked":1,"attempts":2,"detail":"attempt 3: waiting"}' \
+          '{"order_id":"other","state":"TASK_FAILED","detail":"refused: busy"}' \
+          '{"order_id":"x","state":"TASK_DETECT","count":4,"picked":1,"attempts":2,"detail":"attempt 3: waiting"}' \
+          '{"order_id":"x","state":"TASK_DONE","count":4,"picked":4,"attempts":5,"detail":"done: picked 4"}'; do
   "$ece" topic pub ece/task/status "$st" "${d[@]}" 2> /dev/null || fail "pub $st"
 done
 wait $sp; rc=$?

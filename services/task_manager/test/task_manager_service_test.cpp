@@ -141,7 +141,7 @@ TEST(TaskManagerService, BadOrdersAreRefusedOnTheStatusTopic) {
     EXPECT_EQ(s->state(), ece::msg::TASK_FAILED);
     EXPECT_EQ(s->picked(), 0u);
     EXPECT_EQ(s->attempts(), 0u);
-    EXPECT_EQ(s->detail(), "[0/" + std::to_string(order.count()) + "] refused: " + reason) << order.order_id();
+    EXPECT_EQ(s->detail(), "refused: " + reason) << order.order_id();
   };
   refusal(orderMsg("bad-type", "banana", 1),
           "object_type \"banana\" is not in the object catalog (known: " +
@@ -260,7 +260,7 @@ TEST(TaskManagerService, AFullOrderAgainstFakePeersDropsBackTooManyAndCompletes)
   EXPECT_EQ(end->state(), ece::msg::TASK_DONE) << end->detail() << "\n" << service->output();
   EXPECT_EQ(end->picked(), 2u);
   EXPECT_EQ(end->attempts(), 3u);
-  EXPECT_EQ(end->detail(), "[2/2] done: picked 2 tennis_ball_60g in 3 grasp attempts");
+  EXPECT_EQ(end->detail(), "done: picked 2 tennis_ball_60g in 3 grasp attempts");
   {
     std::lock_guard lock(peers.mutex);
     EXPECT_EQ(peers.runs, (std::vector<std::string>{"grasp_wall_P", "drop_off_bin", "grasp_wall_P", "drop_off_tote",
@@ -288,7 +288,7 @@ TEST(TaskManagerService, NoPeersFailsTheOrderWithTheReasonAndABadConfigExitsTwo)
   auto end = client.send(orderMsg("o-alone", "tennis_ball_60g", 1), ended, 30s);
   ASSERT_TRUE(end) << service->output();
   EXPECT_EQ(end->state(), ece::msg::TASK_FAILED);
-  EXPECT_EQ(end->detail(), "[0/1] the grasp planner did not answer: no reply within 1000 ms on 'ece/grasp/reply'");
+  EXPECT_EQ(end->detail(), "the grasp planner did not answer: no reply within 1000 ms on 'ece/grasp/reply'");
 
   auto bad = startService(domain + 1, "badconfig", {"--set", "max_attempts=0"});
   ASSERT_TRUE(bad->waitExit(20s)) << bad->output();

@@ -52,7 +52,7 @@ TEST(TaskManager, AFullOrderOfFourCompletes) {
   EXPECT_EQ(end.state, TaskState::kDone) << end.detail;
   EXPECT_EQ(end.picked, 4u);
   EXPECT_EQ(end.attempts, 3u);
-  EXPECT_EQ(end.detail, "[4/4] done: picked 4 tennis_ball_60g in 3 grasp attempts");
+  EXPECT_EQ(end.detail, "done: picked 4 tennis_ball_60g in 3 grasp attempts");
   EXPECT_EQ(w.tote, 4u);
   EXPECT_EQ(w.inBin(), 3u);
   EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "drop_off_tote", "grasp_wall_P", "drop_off_tote",
@@ -66,11 +66,11 @@ TEST(TaskManager, AFullOrderOfFourCompletes) {
   for (TaskState st : {TaskState::kDetect, TaskState::kPlan, TaskState::kExecute, TaskState::kDropOff}) {
     EXPECT_TRUE(std::any_of(s.begin(), s.end(), [&](const TaskStatus& x) { return x.state == st; })) << toString(st);
   }
-  // picked only grows, attempts only grow; each status carries the "[picked/count]" prefix.
+  // picked only grows, attempts only grow; each status carries the ordered count.
   for (std::size_t i = 1; i < s.size(); ++i) {
     EXPECT_GE(s[i].picked, s[i - 1].picked);
     EXPECT_GE(s[i].attempts, s[i - 1].attempts);
-    EXPECT_EQ(s[i].detail.rfind("[" + std::to_string(s[i].picked) + "/4] ", 0), 0u) << s[i].detail;
+    EXPECT_EQ(s[i].count, 4u);
   }
   EXPECT_TRUE(anyDetailHas(s, "attempt 2: delivered 2 tennis_ball_60g"));
   // Every plan after a motion was made on a look at the scene after that motion.
@@ -95,7 +95,7 @@ TEST(TaskManager, TooManyHeldAreDroppedBackAndTheOrderStillEndsWithTheRightCount
   EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "drop_off_tote", "grasp_wall_P", "drop_off_bin",
                                                    "grasp_wall_P", "drop_off_tote"}));
   const auto s = w.of("o1");
-  EXPECT_TRUE(anyDetailHas(s, "[3/4] attempt 2: the hand holds 3, the order needs 1: dropping them back into the bin"));
+  EXPECT_TRUE(anyDetailHas(s, "attempt 2: the hand holds 3, the order needs 1: dropping them back into the bin"));
   EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the hand holds 3, the order needs 1 (dropped back into the bin)"));
 }
 
@@ -110,7 +110,7 @@ TEST(TaskManager, AFailedGraspIsRetriedWithTheReasonInTheStatus) {
   EXPECT_EQ(end.attempts, 4u);
   const auto s = w.of("o1");
   EXPECT_TRUE(anyDetailHas(s,
-                           "[0/4] attempt 1 failed: execution failed in mode \"slide\": slide: no contact within "
+                           "attempt 1 failed: execution failed in mode \"slide\": slide: no contact within "
                            "0.3 m; waiting for a new ECE graph"));
   EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the grasp held nothing"));
   EXPECT_TRUE(std::any_of(s.begin(), s.end(), [](const TaskStatus& x) {
@@ -147,7 +147,7 @@ TEST(TaskManager, MaxAttemptsEndsInFailedWithTheLastReason) {
   EXPECT_EQ(end.attempts, 3u);
   EXPECT_EQ(end.picked, 0u);
   EXPECT_EQ(end.detail,
-            "[0/2] max_attempts = 3 reached; last failure: execution failed in mode \"descend\": guarded_descent: no "
+            "max_attempts = 3 reached; last failure: execution failed in mode \"descend\": guarded_descent: no "
             "support contact");
   EXPECT_EQ(w.of("o1").back().state, TaskState::kFailed);
   EXPECT_TRUE(std::any_of(w.problems.begin(), w.problems.end(),
@@ -173,7 +173,7 @@ TEST(TaskManager, APlannerFailureIsRetriedOnANewerGraphAndBoundedInARow) {
     cfg.max_plan_failures = 3;
     const TaskStatus end = runOrder(w, order(1), cfg);
     EXPECT_EQ(end.state, TaskState::kFailed);
-    EXPECT_EQ(end.detail, "[0/1] planning failed 3 times in a row (max_plan_failures); last: c");
+    EXPECT_EQ(end.detail, "planning failed 3 times in a row (max_plan_failures); last: c");
     EXPECT_TRUE(w.executed.empty());
   }
 }
@@ -224,7 +224,7 @@ TEST(TaskManager, DetectTimesOutWithoutAGraph) {
   const TaskStatus end = *tm.runPending();
   EXPECT_EQ(end.state, TaskState::kFailed);
   EXPECT_EQ(end.detail,
-            "[0/1] no ECE graph newer than the last scene change within timeouts.detect_s = 10 s (is perception "
+            "no ECE graph newer than the last scene change within timeouts.detect_s = 10 s (is perception "
             "running?)");
   EXPECT_GE(w.nowNs() - t0, 10 * kS);
   EXPECT_LT(w.nowNs() - t0, 11 * kS);
@@ -247,7 +247,7 @@ TEST(TaskManager, PlanTimesOut) {
   cfg.timeouts.plan_s = 15;
   const TaskStatus end = runOrder(w, order(1), cfg);
   EXPECT_EQ(end.state, TaskState::kFailed);
-  EXPECT_EQ(end.detail, "[0/1] the grasp planner did not answer: no reply within 15000 ms on 'ece/grasp/reply'");
+  EXPECT_EQ(end.detail, "the grasp planner did not answer: no reply within 15000 ms on 'ece/grasp/reply'");
   EXPECT_TRUE(w.executed.empty());
 }
 
@@ -260,7 +260,7 @@ TEST(TaskManager, ExecuteTimesOut) {
   EXPECT_EQ(end.state, TaskState::kFailed);
   EXPECT_EQ(end.attempts, 1u);
   EXPECT_EQ(end.detail,
-            "[0/1] the contingency executor did not answer: no reply within 42000 ms on 'ece/execute/reply'");
+            "the contingency executor did not answer: no reply within 42000 ms on 'ece/execute/reply'");
 }
 
 TEST(TaskManager, HeldObjectsTimeOut) {
@@ -271,7 +271,7 @@ TEST(TaskManager, HeldObjectsTimeOut) {
   const TaskStatus end = runOrder(w, order(1), cfg);
   EXPECT_EQ(end.state, TaskState::kFailed);
   EXPECT_EQ(end.detail,
-            "[0/1] no HeldObjects on ece/held_objects within timeouts.held_s = 3 s: cannot tell what the hand holds");
+            "no HeldObjects on ece/held_objects within timeouts.held_s = 3 s: cannot tell what the hand holds");
 }
 
 TEST(TaskManager, DropOffTimesOutOrFails) {
@@ -283,7 +283,7 @@ TEST(TaskManager, DropOffTimesOutOrFails) {
     const TaskStatus end = runOrder(w, order(1), cfg);
     EXPECT_EQ(end.state, TaskState::kFailed);
     EXPECT_EQ(end.detail,
-              "[0/1] delivering to the tote failed: the contingency executor did not answer: no reply within 20000 ms "
+              "delivering to the tote failed: the contingency executor did not answer: no reply within 20000 ms "
               "on 'ece/execute/reply'");
   }
   {
@@ -293,7 +293,7 @@ TEST(TaskManager, DropOffTimesOutOrFails) {
     const TaskStatus end = runOrder(w, order(1));
     EXPECT_EQ(end.state, TaskState::kFailed);
     EXPECT_EQ(end.detail,
-              "[0/1] dropping back into the bin failed: the drop-off over the bin failed in mode \"safety_stop\": "
+              "dropping back into the bin failed: the drop-off over the bin failed in mode \"safety_stop\": "
               "safety switch open_hand_force_limit fired");
   }
 }
@@ -305,7 +305,7 @@ TEST(TaskManager, TheWholeOrderTimesOut) {
   cfg.timeouts.order_s = 30;  // three 8 s grasps and their looks
   const TaskStatus end = runOrder(w, order(1), cfg);
   EXPECT_EQ(end.state, TaskState::kFailed);
-  EXPECT_EQ(end.detail, "[0/1] timeouts.order_s = 30 s passed; last failure: the grasp held nothing");
+  EXPECT_EQ(end.detail, "timeouts.order_s = 30 s passed; last failure: the grasp held nothing");
   EXPECT_LE(end.attempts, 4u);
 }
 
@@ -319,7 +319,7 @@ TEST(TaskManager, ShutdownCancelsARunningOrder) {
   ASSERT_TRUE(tm.offer(order(1)));
   const TaskStatus end = *tm.runPending();
   EXPECT_EQ(end.state, TaskState::kFailed);
-  EXPECT_EQ(end.detail, "[0/1] cancelled: the task manager is shutting down");
+  EXPECT_EQ(end.detail, "cancelled: the task manager is shutting down");
 }
 
 // ------------------------------------------------------------------------ bad orders
@@ -337,7 +337,7 @@ TEST(TaskManager, BadOrdersAreRefusedWithTheReason) {
     EXPECT_EQ(st.order_id, o.order_id);
     EXPECT_EQ(st.state, TaskState::kFailed);
     EXPECT_EQ(st.attempts, 0u);
-    EXPECT_EQ(st.detail, "[0/" + std::to_string(o.count) + "] refused: " + reason);
+    EXPECT_EQ(st.detail, "refused: " + reason);
     EXPECT_FALSE(tm.busy());
   };
   refused(order(1, "a", "banana"),
@@ -375,7 +375,7 @@ TEST(TaskManager, MoreThanTheBinHoldsIsRefusedAtTheFirstLookWhenNoGraphWasThereB
   w.camera_on = true;
   const TaskStatus end = *tm.runPending();
   EXPECT_EQ(end.state, TaskState::kFailed);
-  EXPECT_EQ(end.detail, "[0/4] refused: count 4 is more than the bin holds: the ECE graph shows 3 tennis_ball_60g");
+  EXPECT_EQ(end.detail, "refused: count 4 is more than the bin holds: the ECE graph shows 3 tennis_ball_60g");
   EXPECT_TRUE(w.executed.empty());
 }
 

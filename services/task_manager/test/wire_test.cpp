@@ -13,7 +13,7 @@ TEST(TaskWire, StatusAndOrder) {
   s.count = 4;
   s.picked = 2;
   s.attempts = 3;
-  s.detail = "[2/4] attempt 3: carrying 2 apple to the tote";
+  s.detail = "attempt 3: carrying 2 apple to the tote";
   const ece::msg::TaskStatus m = toMsg(s);
   EXPECT_EQ(m.order_id(), "o1");
   EXPECT_EQ(m.state(), ece::msg::TASK_DROP_OFF);
