@@ -65,6 +65,7 @@ const std::string kRequestSource = "input:" + std::string(ece::bus::topics::kExe
 struct Settings {
   ex::ExecutorConfig executor;
   ex::WireLimits limits;
+  double ready_timeout_s = 1.0;  // a request waits this long for the robot's first readings
 };
 
 Settings readSettings(const ece::service::Config& config) {
@@ -80,6 +81,10 @@ Settings readSettings(const ece::service::Config& config) {
   e.policy_settle_time_s = config.get<double>("policy_settle_time_s", e.policy_settle_time_s);
   e.policy_observation_delay_s = config.get<double>("policy_observation_delay_s", e.policy_observation_delay_s);
   if (ece::Status v = ex::validate(e); !v) throw ece::Error(config.source() + ": " + v.error());
+  s.ready_timeout_s = config.get<double>("ready_timeout_s", s.ready_timeout_s);
+  if (!(s.ready_timeout_s >= 0.0 && s.ready_timeout_s <= 60.0)) {
+    throw ece::Error(config.source() + ": ready_timeout_s: must be in [0, 60]");
+  }
   auto limit = [&](const char* key, std::size_t fallback) {
     const long v = config.get<long>(key, static_cast<long>(fallback));
     if (v < 1 || v > 1000000) throw ece::Error(config.source() + ": " + key + ": must be in [1, 1000000]");
@@ -112,50 +117,84 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Which request holds the robot, and the refusals of those that came meanwhile (kept to
-// answer their resends; bounded).
+// Which request holds the robot, when each request arrived, and the refusals of those that
+// came while another ran (kept to answer their resends and the Server's queue; bounded).
 class RunGate {
  public:
-  static constexpr std::size_t kKeep = 1024;  // a refused request must never run later from the queue
-  // On the watcher's thread: nullopt = this request may run (claimed, or it already holds
-  // the robot); else the refusal to send.
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::size_t kKeep = 1024;
+
+  // The watcher (a reader of its own, on a vendor thread), for every request as it arrives:
+  // nullopt, or the refusal to send now because another request holds the robot.
   std::optional<ece::msg::ExecuteResult> arrive(const ece::msg::ExecuteRequest& req, bool* fresh) {
     std::lock_guard lock(mutex_);
-    const Key key{req.request().client_id(), req.request().sequence_number()};
+    const Key key = keyOf(req);
     *fresh = false;
     if (auto it = refused_.find(key); it != refused_.end()) return it->second;
-    if (!active_ || *active_ == key) {
-      if (!active_) {
-        active_ = key;
-        active_plan_ = req.plan_id();
+    if (!arrivals_.count(key)) {
+      arrivals_.emplace(key, Clock::now());
+      arrival_order_.push_back(key);
+      if (arrival_order_.size() > kKeep) {
+        arrivals_.erase(arrival_order_.front());
+        arrival_order_.pop_front();
       }
-      return std::nullopt;
     }
-    ece::msg::ExecuteResult reply =
-        ex::failedResultMsg(req.plan_id(), "busy: plan \"" + active_plan_ +
-                                               "\" is running (one run at a time); ask again when it has ended");
-    reply.request(req.request());
-    reply.header().stamp(ece::bus::timeNow());
-    refused_.emplace(key, reply);
-    order_.push_back(key);
-    if (order_.size() > kKeep) {
-      refused_.erase(order_.front());
-      order_.pop_front();
-    }
+    if (!active_ || *active_ == key) return std::nullopt;
     *fresh = true;
-    return reply;
+    return refuse(req,
+                  "busy: plan \"" + active_plan_ + "\" is running (one run at a time); ask again when it has ended");
   }
-  void release(const Key& key) {
+
+  // The Server's thread, before running `req`: nullopt = it holds the robot now. A request
+  // that arrived while an earlier run was active (the watcher saw it first, or both came
+  // at once) is refused, never run late.
+  std::optional<ece::msg::ExecuteResult> begin(const ece::msg::ExecuteRequest& req, bool* fresh) {
     std::lock_guard lock(mutex_);
-    if (active_ && *active_ == key) active_.reset();
+    const Key key = keyOf(req);
+    *fresh = false;
+    if (auto it = refused_.find(key); it != refused_.end()) return it->second;
+    if (auto it = arrivals_.find(key); it != arrivals_.end() && last_end_ && it->second < *last_end_) {
+      *fresh = true;
+      return refuse(req, "busy: plan \"" + last_plan_ +
+                             "\" was running when this request arrived (one run at a time); ask again");
+    }
+    active_ = key;
+    active_plan_ = req.plan_id();
+    return std::nullopt;
+  }
+  void end() {
+    std::lock_guard lock(mutex_);
+    active_.reset();
+    last_plan_ = active_plan_;
+    last_end_ = Clock::now();
   }
 
  private:
+  static Key keyOf(const ece::msg::ExecuteRequest& req) {
+    return {req.request().client_id(), req.request().sequence_number()};
+  }
+  ece::msg::ExecuteResult refuse(const ece::msg::ExecuteRequest& req, const std::string& why) {
+    ece::msg::ExecuteResult reply = ex::failedResultMsg(req.plan_id(), why);
+    reply.request(req.request());
+    reply.header().stamp(ece::bus::timeNow());
+    const Key key = keyOf(req);
+    refused_.emplace(key, reply);
+    refused_order_.push_back(key);
+    if (refused_order_.size() > kKeep) {
+      refused_.erase(refused_order_.front());
+      refused_order_.pop_front();
+    }
+    return reply;
+  }
+
   std::mutex mutex_;
   std::optional<Key> active_;
-  std::string active_plan_;
+  std::string active_plan_, last_plan_;
+  std::optional<Clock::time_point> last_end_;
+  std::map<Key, Clock::time_point> arrivals_;
+  std::deque<Key> arrival_order_;
   std::map<Key, ece::msg::ExecuteResult> refused_;
-  std::deque<Key> order_;
+  std::deque<Key> refused_order_;
 };
 
 class Service {
@@ -195,12 +234,21 @@ class Service {
   }
 
   ece::msg::ExecuteResult serve(const ece::msg::ExecuteRequest& req) {
-    const Key key{req.request().client_id(), req.request().sequence_number()};
     bool fresh = false;
-    if (auto refusal = gate_.arrive(req, &fresh)) return *refusal;
-    ece::msg::ExecuteResult reply = run(req);
-    gate_.release(key);
-    return reply;
+    if (auto refusal = gate_.begin(req, &fresh)) {
+      if (fresh) {
+        ctx_.reportHealth(HealthLevel::kWarn, kRequestSource,
+                          req.request().client_id() + "#" + std::to_string(req.request().sequence_number()) + ": " +
+                              refusal->error());
+      }
+      return *refusal;
+    }
+    // Released however run() ends (the Server turns an exception into "internal error: ...").
+    struct End {
+      RunGate& gate;
+      ~End() { gate.end(); }
+    } end{gate_};
+    return run(req);
   }
 
   ece::msg::ExecuteResult run(const ece::msg::ExecuteRequest& req) {
@@ -223,6 +271,11 @@ class Service {
       policies_.publish(p);
     }
     const double period_s = 1.0 / settings_.executor.control_rate_hz;
+    // A robot (or simulator) started just before us may not have streamed yet.
+    for (const auto until = secondsSince(t0_) + settings_.ready_timeout_s;
+         !robotStreaming() && secondsSince(t0_) < until && !ctx_.shutdownRequested();) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     if (ece::Status s = exec_.start(std::move(*plan), secondsSince(t0_)); !s) {
       current_ = nullptr;
       ctx_.reportHealth(HealthLevel::kWarn, "robot", who + ": " + s.error());
@@ -256,6 +309,12 @@ class Service {
       ctx_.reportHealth(HealthLevel::kWarn, "execution", "plan " + plan_id + ": " + r.error);
     }
     return ex::toMsg(r, plan_id);
+  }
+
+  bool robotStreaming() const {
+    const ex::RobotReadings r = robot_.readings();
+    const double now = secondsSince(t0_), fresh = settings_.executor.sensor_timeout_s;
+    return r.has_joints && r.has_wrench && now - r.joints_received_s <= fresh && now - r.wrench_received_s <= fresh;
   }
 
   void publishEvent(const ex::ExecutionEventRecord& e) {

@@ -15,6 +15,7 @@ control_rate_hz: 100         # set-points per second while a run is active
 sensor_timeout_s: 0.2        # no joint state or no wrench for this long: CMD_STOP, run failed
 default_time_limit_s: 60     # a request with time_limit_s = 0 gets this
 max_time_limit_s: 600        # longer requests are clamped to it
+ready_timeout_s: 1.0         # a request waits this long for the robot's first readings
 guard_force_n: 0             # RobotCommand.max_force of guarded moves and slides [N]; 0 = none
 
 # Approach policies (joint space).

@@ -65,6 +65,11 @@ class RobotPeer {
     thread_.join();
   }
   std::atomic<bool> silent{false};
+  // The executor reads our sensor topics (best effort: samples before matching are lost).
+  bool matched(std::chrono::milliseconds timeout) {
+    return joints_.waitForSubscribers(1, timeout) && wrench_.waitForSubscribers(1, timeout) &&
+           commands_.waitForPublishers(1, timeout);
+  }
   std::vector<msg::RobotCommand> received() {
     std::lock_guard lock(mutex_);
     return received_;
@@ -210,6 +215,7 @@ struct Peer {
   // Replies reach us once the process answers a request it refuses at once.
   void connect(ChildProcess& service) {
     ASSERT_TRUE(client.waitForServer(20s)) << service.output();
+    ASSERT_TRUE(robot.matched(20s)) << service.output();
     ASSERT_TRUE(ece::test::answersPing(client, msg::ExecuteRequest{})) << service.output();
   }
   msg::ExecuteResult call(const msg::ExecuteRequest& req, std::chrono::milliseconds timeout = 40s) {
