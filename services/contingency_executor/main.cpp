@@ -263,6 +263,10 @@ class Service {
       ctx_.reportError(kRequestSource, who + ": " + s.error());
       return ex::failedResultMsg(plan_id, "invalid request: " + s.error());
     }
+    if (plan->time_limit_s > settings_.executor.max_time_limit_s) {
+      ctx_.log().info("request {}: time_limit_s {} clamped to max_time_limit_s = {}", who, plan->time_limit_s,
+                      settings_.executor.max_time_limit_s);
+    }
     current_ = &req;
     last_policy_node_ = -1;
     if (!plan->approach.empty()) {
