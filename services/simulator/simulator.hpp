@@ -151,6 +151,7 @@ class Simulator {
   bool moving() const;
   bool guardHolding() const { return guard_holding_; }
   const std::vector<int>& handLinks() const { return hand_links_; }
+  std::size_t faultCount() const { return faults_.size(); }
   // Tests: put the arm somewhere (targets follow, contacts are recomputed at the next step).
   void teleport(const Eigen::VectorXd& q);
 
