@@ -9,13 +9,6 @@
 namespace ece::simulator::test {
 namespace {
 
-// The bin floor's top under the TCP (the default bin is tilted 5 deg about x).
-double floorZ(const Simulator& sim, const Eigen::Vector2d& xy) {
-  const render::Bin& b = sim.scene().renderScene().bins.front();
-  const Eigen::Vector3d n = b.X_WB.linear().col(2), p0 = b.X_WB.translation();
-  return p0.z() - (n.x() * (xy.x() - p0.x()) + n.y() * (xy.y() - p0.y())) / n.z();
-}
-
 TEST(Simulator, ReportsEveryActiveJointInModelOrder) {
   auto sim = makeSim();
   const auto names = sim->jointNames();

@@ -90,6 +90,13 @@ inline void placeAt(Simulator& sim, const Eigen::Isometry3d& X) {
   sim.teleport(r.q);
 }
 
+// The first bin's floor top under xy (the default bin is tilted).
+inline double floorZ(const Simulator& sim, const Eigen::Vector2d& xy) {
+  const render::Bin& b = sim.scene().renderScene().bins.front();
+  const Eigen::Vector3d n = b.X_WB.linear().col(2), p0 = b.X_WB.translation();
+  return p0.z() - (n.x() * (xy.x() - p0.x()) + n.y() * (xy.y() - p0.y())) / n.z();
+}
+
 // Streams `c` at 100 Hz for `seconds` (re-sending it every cycle, as an executor does).
 inline void stream(Simulator& sim, const Command& c, double seconds, StepOutput* all = nullptr) {
   for (int i = 0; i < static_cast<int>(seconds * 100 + 0.5); ++i) {
