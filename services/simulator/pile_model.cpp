@@ -63,7 +63,7 @@ double PileOutcomeModel::successProbability(const PileSituation& s) const {
 
 int PileOutcomeModel::capacity(ObjectType type, EndEffector ee) const {
   const double w = ee == EndEffector::kShovel ? p_.shovel_width_m : p_.hand_width_m;
-  const double ratio = w / objectSpec(type).size_m();
+  const double ratio = w / (2 * objectSpec(type).radius_m);  // width across the hand
   return std::max(2, static_cast<int>(std::floor(0.7853981633974483 * ratio * ratio)));
 }
 

@@ -31,13 +31,13 @@ Result<EndEffector> endEffectorFromString(const std::string& name, const std::st
 
 struct PileOutcomeParams {
   // Fitted (fitPileModel on thesisObservations(), corner_extra fixed): config/simulator.yaml.
-  double intercept = -3.70;
-  double log_cardinality = 1.43;
-  double wall = 3.40;
-  double heavy_supported = -1.80;
-  double cylinder = 0.0;
-  double cube = -3.8;
-  double shovel = -1.9;
+  double intercept = -4.46;
+  double log_cardinality = 1.77;
+  double wall = 3.00;
+  double heavy_supported = -2.59;
+  double cylinder = 0.45;
+  double cube = -3.31;
+  double shovel = -1.93;
   // Not fitted (the text orders the cases but gives no number): a corner adds this to a wall.
   double corner_extra = 0.5;
   // Sec. 6.1.4: more than one object in 15 % of 600 successful hand grasps, 8.75 % of 160 shovel grasps.
@@ -65,7 +65,8 @@ class PileOutcomeModel {
   const PileOutcomeParams& params() const { return p_; }
   double logit(const PileSituation& s) const;
   double successProbability(const PileSituation& s) const;  // 0 for cardinality < 1
-  // Most objects of this type the end-effector holds at once: max(2, floor(pi/4 (w/size)^2)):
+  // Most objects of this type the end-effector holds at once: max(2, floor(pi/4 (w/width)^2)),
+  // width = the object's horizontal diameter:
   // 2 tennis balls, 4 cylinders (Sec. 6.1.4: "two tennis balls and more than three cylinders").
   int capacity(ObjectType type, EndEffector ee) const;
   // P(k held), k = 0 .. capacity (bounded by the cardinality).

@@ -55,14 +55,14 @@ pile_model:
   end_effector: rbo_hand2     # whose experiments the outcomes follow (rbo_hand2 | shovel)
   capture_radius_m: 0.07      # objects this close to the TCP when the hand closes are in its reach
   support_distance_m: 0.08    # walls this close to the TCP support the pile (two: a corner)
-  intercept: -3.70
-  log_cardinality: 1.43
-  wall: 3.40
+  intercept: -4.46
+  log_cardinality: 1.77
+  wall: 3.00
   corner_extra: 0.5
-  heavy_supported: -1.80
-  cylinder: 0.0
-  cube: -3.8
-  shovel: -1.9
+  heavy_supported: -2.59
+  cylinder: 0.45
+  cube: -3.31
+  shovel: -1.93
   multi_rate_hand: 0.15
   multi_rate_shovel: 0.0875
   hand_width_m: 0.10
