@@ -270,10 +270,20 @@ std::vector<int> SimScene::pileAt(const Eigen::Vector3d& p_W, double radius) con
       in[i] = true;
       queue.push_back(static_cast<int>(i));
     }
+  std::vector<std::string> names;  // a scene's named piles are piles as a whole
   while (!queue.empty()) {
     const int i = queue.front();
     queue.pop_front();
     out.push_back(i);
+    const std::string& pile = objs[static_cast<size_t>(i)].pile;
+    if (!pile.empty() && std::find(names.begin(), names.end(), pile) == names.end()) {
+      names.push_back(pile);
+      for (std::size_t j = 0; j < objs.size(); ++j)
+        if (!in[j] && objs[j].pile == pile && objs[j].type == objs[static_cast<size_t>(i)].type) {
+          in[j] = true;
+          queue.push_back(static_cast<int>(j));
+        }
+    }
     const ObjectSpec& si = objectSpec(objs[static_cast<size_t>(i)].type);
     for (std::size_t j = 0; j < objs.size(); ++j) {
       if (in[j] || objs[j].type != objs[static_cast<size_t>(i)].type) continue;

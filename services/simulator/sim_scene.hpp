@@ -72,8 +72,9 @@ class SimScene {
   // Environment surfaces that count as walls for the pile model (bin walls, scene walls).
   bool isWall(int obstacle) const { return wall_obstacle_[static_cast<size_t>(obstacle)]; }
 
-  // Objects of the pile the point is in: the objects within `radius` of p_W, and every
-  // object of the same type touching them (transitively). Empty when none is near.
+  // Objects of the pile the point is in: the objects within `radius` of p_W, every object
+  // of the same type touching them and every object of their named piles (transitively).
+  // Empty when none is near.
   std::vector<int> pileAt(const Eigen::Vector3d& p_W, double radius) const;
   // Removes objects (indices into renderScene().objects) and returns them.
   std::vector<render::Object> take(std::vector<int> indices);
