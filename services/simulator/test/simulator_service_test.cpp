@@ -218,4 +218,31 @@ TEST(SimulatorService, BadConfigExitsTwoNamingTheKey) {
   }
 }
 
+TEST(SimulatorService, FaultsFileInjectsAPhantomContact) {
+  const int d = domain(4);
+  const std::string dir = ece::test::freshTempDir("simulator", "faults");
+  std::ofstream(dir + "/faults.yaml") << "faults:\n  - {type: phantom_contact, at_s: 0.2, duration_s: 0.3, "
+                                         "link: panda_leftfinger, surface: bin_wall_1, normal: [1, 0, 0]}\n";
+  Peer peer(d);
+  auto service = startService(d, "faults", {"--faults", dir + "/faults.yaml"});
+  peer.waitJoints(*service);
+  sim::Command h;
+  h.type = sim::CommandType::kHand;
+  h.positions = {0.0};
+  peer.send(h);  // the first command starts the fault clock
+  std::optional<ece::msg::ContactEvent> made, lost;
+  for (int i = 0; i < 50 && !lost; ++i) {
+    auto e = peer.events.takeFor(100ms);
+    if (e && e->made()) made = e;
+    if (e && !e->made() && made) lost = e;
+  }
+  ASSERT_TRUE(made) << service->output();
+  ASSERT_EQ(made->contact_state().contacts().size(), 1u);
+  EXPECT_EQ(made->contact_state().contacts()[0].surface(), "bin_wall_1");
+  EXPECT_EQ(made->contact_state().contacts()[0].robot_link(), "panda_leftfinger");
+  ASSERT_TRUE(lost) << service->output();
+  EXPECT_TRUE(lost->contact_state().contacts().empty());
+  EXPECT_TRUE(peer.waitHealth("fault", "injected phantom_contact #0")) << service->output();
+}
+
 }  // namespace
