@@ -78,8 +78,8 @@ IkResult solveIk(const RobotSetup& setup, const Eigen::VectorXd& q_seed, const E
     const Eigen::Matrix<double, 6, 1> e = poseError(setup.tcpPose(r.q), X_WT_goal);
     r.position_error_m = e.head<3>().norm();
     r.orientation_error_rad = e.tail<3>().norm();
-    r.converged =
-        r.position_error_m <= options.position_tolerance_m && r.orientation_error_rad <= options.orientation_tolerance_rad;
+    r.converged = r.position_error_m <= options.position_tolerance_m &&
+                  r.orientation_error_rad <= options.orientation_tolerance_rad;
     if (r.converged || r.iterations >= options.max_iterations) break;
     r.q += ikStep(setup, r.q, X_WT_goal, options);
   }

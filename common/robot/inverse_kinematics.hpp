@@ -22,10 +22,10 @@
 namespace ece::robot {
 
 struct IkOptions {
-  double damping = 0.05;                    // lambda (units of the error: m, rad)
-  double position_tolerance_m = 1e-4;       // solveIk: converged below both tolerances
+  double damping = 0.05;               // lambda (units of the error: m, rad)
+  double position_tolerance_m = 1e-4;  // solveIk: converged below both tolerances
   double orientation_tolerance_rad = 1e-3;
-  int max_iterations = 300;                 // solveIk
+  int max_iterations = 300;  // solveIk
   // Per step: the error is clamped to these before solving (keeps the linearisation valid
   // and bounds the TCP speed when a step is one control cycle) ...
   double max_linear_step_m = 0.05;

@@ -46,7 +46,8 @@ std::map<std::string, double> numberMap(const YAML::Node& n, const std::string& 
   return out;
 }
 
-Eigen::Vector3d vec3Or(const YAML::Node& parent, const std::string& where, const char* key, const Eigen::Vector3d& def) {
+Eigen::Vector3d vec3Or(const YAML::Node& parent, const std::string& where, const char* key,
+                       const Eigen::Vector3d& def) {
   return parent[key] ? yaml::vector3(parent[key], yaml::child(where, key)) : def;
 }
 
@@ -84,7 +85,8 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
       }
       yaml::read(f, w, "at_s", &s.at_s);
       if (f["at_s"] && !(s.at_s >= 0)) yaml::fail(yaml::child(w, "at_s"), "must be >= 0");
-      if (!f["at_s"] && !s.on_contact) yaml::fail(w, "needs at_s (seconds after the first command) or on_contact: true");
+      if (!f["at_s"] && !s.on_contact)
+        yaml::fail(w, "needs at_s (seconds after the first command) or on_contact: true");
       yaml::read(f, w, "duration_s", &s.duration_s);
       if (!(s.duration_s >= 0)) yaml::fail(yaml::child(w, "duration_s"), "must be >= 0 (0 = until the end)");
       s.name = type + " #" + std::to_string(i);
@@ -103,17 +105,18 @@ Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root) {
   try {
     c.command_timeout_s = positive(root, "", "command_timeout_s", c.command_timeout_s);
     const YAML::Node arm = root["arm"];
-    onlyKeys(arm, "arm",
-             {"velocity_scale", "default_joint_velocity", "joint_velocity_limits", "initial_positions",
-              "max_tcp_speed_m_s", "max_tcp_angular_speed_rad_s", "ik_damping", "position_tolerance_m",
-              "orientation_tolerance_rad"});
+    onlyKeys(
+        arm, "arm",
+        {"velocity_scale", "default_joint_velocity", "joint_velocity_limits", "initial_positions", "max_tcp_speed_m_s",
+         "max_tcp_angular_speed_rad_s", "ik_damping", "position_tolerance_m", "orientation_tolerance_rad"});
     if (arm) {
       c.velocity_scale = positive(arm, "arm", "velocity_scale", c.velocity_scale);
       c.default_joint_velocity = positive(arm, "arm", "default_joint_velocity", c.default_joint_velocity);
       c.joint_velocity_limits = numberMap(arm["joint_velocity_limits"], "arm.joint_velocity_limits");
       c.initial_positions = numberMap(arm["initial_positions"], "arm.initial_positions");
       c.max_tcp_speed_m_s = positive(arm, "arm", "max_tcp_speed_m_s", c.max_tcp_speed_m_s);
-      c.max_tcp_angular_speed_rad_s = positive(arm, "arm", "max_tcp_angular_speed_rad_s", c.max_tcp_angular_speed_rad_s);
+      c.max_tcp_angular_speed_rad_s =
+          positive(arm, "arm", "max_tcp_angular_speed_rad_s", c.max_tcp_angular_speed_rad_s);
       c.ik_damping = positive(arm, "arm", "ik_damping", c.ik_damping);
       c.position_tolerance_m = positive(arm, "arm", "position_tolerance_m", c.position_tolerance_m);
       c.orientation_tolerance_rad = positive(arm, "arm", "orientation_tolerance_rad", c.orientation_tolerance_rad);

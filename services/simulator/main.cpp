@@ -31,8 +31,9 @@ using ece::service::Context;
 using ece::service::HealthLevel;
 
 // Top-level keys; the sections are checked key by key by their parsers.
-const std::vector<std::string> kKnownKeys = {"control_rate_hz", "camera_rate_hz", "command_timeout_s", "robot", "scene",
-                                             "faults", "arm", "noise", "hand", "contact", "pile_model"};
+const std::vector<std::string> kKnownKeys = {
+    "control_rate_hz", "camera_rate_hz", "command_timeout_s", "robot",     "scene", "faults", "arm",
+    "noise",           "hand",           "contact",           "pile_model"};
 
 // Paths in the config are relative to the file itself (its real folder: the build tree
 // links share/ece/config/simulator to the source folder).
@@ -65,7 +66,8 @@ sim::Command fromMsg(const ece::msg::RobotCommand& m) {
   c.velocities = m.velocities();
   const auto& p = m.pose();
   c.position = Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z());
-  c.orientation_xyzw = Eigen::Vector4d(p.orientation().x(), p.orientation().y(), p.orientation().z(), p.orientation().w());
+  c.orientation_xyzw =
+      Eigen::Vector4d(p.orientation().x(), p.orientation().y(), p.orientation().z(), p.orientation().w());
   c.max_force = m.max_force();
   return c;
 }
@@ -113,7 +115,8 @@ int main(int argc, char** argv) {
     const double rate_hz = config.get<double>("control_rate_hz", 100.0);
     if (!(rate_hz > 0 && rate_hz <= 1000)) throw ece::Error(src + ": control_rate_hz: must be in (0, 1000]");
     const double camera_hz = config.get<double>("camera_rate_hz", 0.5);
-    if (!(camera_hz >= 0 && camera_hz <= 30)) throw ece::Error(src + ": camera_rate_hz: must be in [0, 30] (0: only on scene changes)");
+    if (!(camera_hz >= 0 && camera_hz <= 30))
+      throw ece::Error(src + ": camera_rate_hz: must be in [0, 30] (0: only on scene changes)");
     const std::string dir = baseDir(config);
     const YAML::Node& root = config.root();
     auto setup = orFail(ece::robot::loadRobotSetup(root["robot"], dir), src);
@@ -178,7 +181,8 @@ int main(int argc, char** argv) {
     });
 
     const double dt = 1.0 / rate_hz;
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
+    const auto period =
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
     auto next = std::chrono::steady_clock::now();
     const auto names = simulator->jointNames();
     std::uint64_t cycles = 0, overruns = 0;
@@ -214,7 +218,8 @@ int main(int argc, char** argv) {
       ws.header(header("EE"));
       joint_states.publish(js);
       wrenches.publish(ws);
-      for (const auto& [seq, why] : rejected) ctx.reportError(source, "command #" + std::to_string(seq) + " rejected: " + why);
+      for (const auto& [seq, why] : rejected)
+        ctx.reportError(source, "command #" + std::to_string(seq) + " rejected: " + why);
       for (const sim::ContactEventOut& e : out.contact_events) {
         ece::msg::ContactEvent msg;
         msg.header(header("EE"));

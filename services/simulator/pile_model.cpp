@@ -76,7 +76,8 @@ std::vector<double> PileOutcomeModel::countDistribution(const PileSituation& s) 
     p[0] = 1.0;
     return p;
   }
-  const double multi = cap >= 2 ? (s.end_effector == EndEffector::kShovel ? p_.multi_rate_shovel : p_.multi_rate_hand) : 0.0;
+  const double multi =
+      cap >= 2 ? (s.end_effector == EndEffector::kShovel ? p_.multi_rate_shovel : p_.multi_rate_hand) : 0.0;
   p[1] = success * (1.0 - multi);
   for (int k = 2; k <= cap; ++k) p[static_cast<size_t>(k)] = success * multi / (cap - 1);
   return p;
@@ -160,13 +161,18 @@ Result<PileOutcomeParams> parsePileParams(const YAML::Node& node, const std::str
   if (!node) return Result<PileOutcomeParams>::ok(p);
   try {
     if (!node.IsMap()) yaml::fail(where, "expected a map");
-    const std::vector<std::pair<const char*, double*>> keys = {
-        {"intercept", &p.intercept},         {"log_cardinality", &p.log_cardinality},
-        {"wall", &p.wall},                   {"corner_extra", &p.corner_extra},
-        {"heavy_supported", &p.heavy_supported}, {"cylinder", &p.cylinder},
-        {"cube", &p.cube},                   {"shovel", &p.shovel},
-        {"multi_rate_hand", &p.multi_rate_hand}, {"multi_rate_shovel", &p.multi_rate_shovel},
-        {"hand_width_m", &p.hand_width_m},   {"shovel_width_m", &p.shovel_width_m}};
+    const std::vector<std::pair<const char*, double*>> keys = {{"intercept", &p.intercept},
+                                                               {"log_cardinality", &p.log_cardinality},
+                                                               {"wall", &p.wall},
+                                                               {"corner_extra", &p.corner_extra},
+                                                               {"heavy_supported", &p.heavy_supported},
+                                                               {"cylinder", &p.cylinder},
+                                                               {"cube", &p.cube},
+                                                               {"shovel", &p.shovel},
+                                                               {"multi_rate_hand", &p.multi_rate_hand},
+                                                               {"multi_rate_shovel", &p.multi_rate_shovel},
+                                                               {"hand_width_m", &p.hand_width_m},
+                                                               {"shovel_width_m", &p.shovel_width_m}};
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
       auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return key == k.first; });

@@ -27,12 +27,14 @@ PileSpec parsePile(const YAML::Node& n, const std::string& where) {
   if (!n.IsMap()) yaml::fail(where, "expected a map {type, count, at, side}");
   for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
-    if (key != "type" && key != "count" && key != "at" && key != "side") yaml::fail(yaml::child(where, key), "unknown key");
+    if (key != "type" && key != "count" && key != "at" && key != "side")
+      yaml::fail(yaml::child(where, key), "unknown key");
   }
   PileSpec p;
   const std::string type = yaml::text(yaml::required(n, where, "type"), yaml::child(where, "type"));
   const auto t = objectTypeFromString(type);
-  if (!t) yaml::fail(yaml::child(where, "type"), "unknown object type '" + type + "' (known: " + objectTypeNames() + ")");
+  if (!t)
+    yaml::fail(yaml::child(where, "type"), "unknown object type '" + type + "' (known: " + objectTypeNames() + ")");
   p.type = *t;
   const long count = yaml::integer(yaml::required(n, where, "count"), yaml::child(where, "count"));
   if (count < 1 || count > 500) yaml::fail(yaml::child(where, "count"), "must be in [1, 500]");
@@ -99,7 +101,8 @@ Result<SceneSpec> parseSceneSpec(const YAML::Node& node, const std::string& base
     spec.base = std::move(*base);
     yaml::read(node, where, "bin_tilt_deg", &spec.bin_tilt_deg);
     if (!(std::abs(spec.bin_tilt_deg) <= 30)) yaml::fail(yaml::child(where, "bin_tilt_deg"), "must be in [-30, 30]");
-    if (node["bin_tilt_toward"]) spec.bin_tilt_toward = wallIndex(node["bin_tilt_toward"], yaml::child(where, "bin_tilt_toward"));
+    if (node["bin_tilt_toward"])
+      spec.bin_tilt_toward = wallIndex(node["bin_tilt_toward"], yaml::child(where, "bin_tilt_toward"));
     if (node["seed"]) spec.seed = static_cast<std::uint64_t>(yaml::integer(node["seed"], yaml::child(where, "seed")));
     if (const YAML::Node piles = node["piles"]) {
       const std::string pw = yaml::child(where, "piles");
@@ -178,8 +181,10 @@ Result<SimScene> SimScene::create(const SceneSpec& spec) {
     const render::Bin& b = s.scene_.bins.front();
     const double r = objectSpec(p.type).radius_m, L = b.inner_length / 2 - r - 0.003, W = b.inner_width / 2 - r - 0.003;
     auto along = [&](int wall) {
-      return wall == 0 ? Eigen::Vector2d(L, 0) : wall == 1 ? Eigen::Vector2d(-L, 0)
-                                             : wall == 2 ? Eigen::Vector2d(0, W) : Eigen::Vector2d(0, -W);
+      return wall == 0   ? Eigen::Vector2d(L, 0)
+             : wall == 1 ? Eigen::Vector2d(-L, 0)
+             : wall == 2 ? Eigen::Vector2d(0, W)
+                         : Eigen::Vector2d(0, -W);
     };
     Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
     if (p.at == "wall") anchor = along(p.wall_a);

@@ -34,7 +34,7 @@ namespace ece::simulator {
 struct PileSpec {
   ObjectType type = ObjectType::kTennisBall;
   int count = 0;
-  std::string at = "centre";  // "wall", "corner", "centre"
+  std::string at = "centre";   // "wall", "corner", "centre"
   int wall_a = 1, wall_b = 3;  // bin walls (0 +x, 1 -x, 2 +y, 3 -y) the pile leans on
 };
 
@@ -56,7 +56,8 @@ struct SceneSpec {
 };
 
 // The `scene:` section; relative file paths against base_dir. Errors name the key.
-Result<SceneSpec> parseSceneSpec(const YAML::Node& node, const std::string& base_dir, const std::string& where = "scene");
+Result<SceneSpec> parseSceneSpec(const YAML::Node& node, const std::string& base_dir,
+                                 const std::string& where = "scene");
 
 enum class DropOutcome { kReturned, kDelivered, kLost };
 const char* toString(DropOutcome o);

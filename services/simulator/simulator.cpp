@@ -140,8 +140,8 @@ Simulator::Simulator(robot::RobotSetup setup, SimScene scene, SimulatorConfig co
     for (const auto& name : config_.contact_links)
       if (m.linkIndex(name) >= 0) contact_links.push_back(m.linkIndex(name));
   }
-  contact_model_ = std::make_unique<ContactModel>(setup_, scene_.environment(), contact_links, hand_links_,
-                                                  config_.contact);
+  contact_model_ =
+      std::make_unique<ContactModel>(setup_, scene_.environment(), contact_links, hand_links_, config_.contact);
   for (const FaultSpec& f : config_.faults) faults_.push_back({f, -1, false});
 }
 
@@ -190,7 +190,8 @@ bool Simulator::moving() const {
     case ArmMode::kVelocity: return v_target_.cwiseAbs().maxCoeff() > 0;
     case ArmMode::kCartesian: {
       const auto e = robot::poseError(tcpPose(), X_target_);
-      return e.head<3>().norm() > config_.position_tolerance_m || e.tail<3>().norm() > config_.orientation_tolerance_rad;
+      return e.head<3>().norm() > config_.position_tolerance_m ||
+             e.tail<3>().norm() > config_.orientation_tolerance_rad;
     }
   }
   return false;
@@ -219,7 +220,8 @@ Status Simulator::command(const Command& c) {
       const int k = static_cast<int>(it - names.begin());
       if (std::find(out->begin(), out->end(), k) != out->end())
         return fail("joint_names[" + std::to_string(i) + "] = '" + c.joint_names[i] + "' appears twice");
-      if (!std::isfinite(values[i])) return fail(std::string(field) + "[" + std::to_string(i) + "] = " + num(values[i]) + " is not finite");
+      if (!std::isfinite(values[i]))
+        return fail(std::string(field) + "[" + std::to_string(i) + "] = " + num(values[i]) + " is not finite");
       out->push_back(k);
     }
     return Status::ok();
@@ -230,9 +232,11 @@ Status Simulator::command(const Command& c) {
       if (Status s = jointIndices(c.positions, "positions", &idx); !s) return s;
       for (std::size_t i = 0; i < idx.size(); ++i) {
         const int k = idx[i];
-        if (!m.isContinuous(k) && (c.positions[i] < m.lowerLimits()[k] - 1e-9 || c.positions[i] > m.upperLimits()[k] + 1e-9))
-          return fail("positions[" + std::to_string(i) + "] = " + num(c.positions[i]) + " is outside " + names[static_cast<size_t>(k)] +
-                      "'s limits [" + num(m.lowerLimits()[k]) + ", " + num(m.upperLimits()[k]) + "]");
+        if (!m.isContinuous(k) &&
+            (c.positions[i] < m.lowerLimits()[k] - 1e-9 || c.positions[i] > m.upperLimits()[k] + 1e-9))
+          return fail("positions[" + std::to_string(i) + "] = " + num(c.positions[i]) + " is outside " +
+                      names[static_cast<size_t>(k)] + "'s limits [" + num(m.lowerLimits()[k]) + ", " +
+                      num(m.upperLimits()[k]) + "]");
       }
       q_target_ = q_;
       double hand_sum = 0;
@@ -259,7 +263,8 @@ Status Simulator::command(const Command& c) {
       v_target_.setZero();
       for (std::size_t i = 0; i < idx.size(); ++i) {
         if (std::find(hand_dofs_.begin(), hand_dofs_.end(), idx[i]) != hand_dofs_.end())
-          return fail("joint_names[" + std::to_string(i) + "] = '" + c.joint_names[i] + "' is a hand joint: use CMD_HAND");
+          return fail("joint_names[" + std::to_string(i) + "] = '" + c.joint_names[i] +
+                      "' is a hand joint: use CMD_HAND");
         v_target_[idx[i]] = std::clamp(c.velocities[i], -vmax_[idx[i]], vmax_[idx[i]]);
       }
       mode_ = ArmMode::kVelocity;
@@ -271,8 +276,10 @@ Status Simulator::command(const Command& c) {
       if (!c.position.allFinite()) return fail("pose.position is not finite");
       if (!c.orientation_xyzw.allFinite()) return fail("pose.orientation is not finite");
       const double norm = c.orientation_xyzw.norm();
-      if (std::abs(norm - 1.0) > 1e-3) return fail("pose.orientation is not a unit quaternion (norm " + num(norm) + ")");
-      const Eigen::Quaterniond qn(c.orientation_xyzw[3], c.orientation_xyzw[0], c.orientation_xyzw[1], c.orientation_xyzw[2]);
+      if (std::abs(norm - 1.0) > 1e-3)
+        return fail("pose.orientation is not a unit quaternion (norm " + num(norm) + ")");
+      const Eigen::Quaterniond qn(c.orientation_xyzw[3], c.orientation_xyzw[0], c.orientation_xyzw[1],
+                                  c.orientation_xyzw[2]);
       X_target_ = Eigen::Isometry3d::Identity();
       X_target_.linear() = qn.normalized().toRotationMatrix();
       X_target_.translation() = c.position;
@@ -359,8 +366,9 @@ StepOutput Simulator::step(double dt) {
     hold();
     watchdog_fired_ = true;
     out.health.push_back({true, "watchdog",
-                          "no command for " + num(std::round(silent * 1000) / 1000) + " s while moving (command_timeout_s = " +
-                              num(config_.command_timeout_s) + "): stopped, holding"});
+                          "no command for " + num(std::round(silent * 1000) / 1000) +
+                              " s while moving (command_timeout_s = " + num(config_.command_timeout_s) +
+                              "): stopped, holding"});
   }
   // Faults whose time has come (time after the first command).
   for (ActiveFault& f : faults_) {
@@ -409,7 +417,8 @@ StepOutput Simulator::step(double dt) {
   X_WL_prev_ = X_WL;
   std::set<std::pair<int, int>> pairs;
   for (const SimContact& c : contacts_) pairs.insert({c.link, c.obstacle});
-  const bool made_new = std::any_of(pairs.begin(), pairs.end(), [&](const auto& p) { return !contact_pairs_.count(p); });
+  const bool made_new =
+      std::any_of(pairs.begin(), pairs.end(), [&](const auto& p) { return !contact_pairs_.count(p); });
   contact_pairs_ = pairs;
   if (made_new && !any_contact_made_) {
     any_contact_made_ = true;
@@ -431,7 +440,8 @@ StepOutput Simulator::step(double dt) {
   std::vector<ReportedContact> now;
   const robot::Environment& env = scene_.environment();
   for (const SimContact& c : contacts_)
-    now.push_back({m.links()[static_cast<size_t>(c.link)].name, env.obstacles[static_cast<size_t>(c.obstacle)].name, c.normal_W});
+    now.push_back(
+        {m.links()[static_cast<size_t>(c.link)].name, env.obstacles[static_cast<size_t>(c.obstacle)].name, c.normal_W});
   for (const ActiveFault& f : faults_)
     if (f.spec.kind == FaultSpec::Kind::kPhantomContact && f.start >= 0 && !f.done)
       now.push_back({f.spec.link, f.spec.surface, f.spec.normal_W});
@@ -463,8 +473,9 @@ void Simulator::graspOrRelease(double previous_closure, StepOutput* out) {
     auto dist = [&](int i) { return (objs[static_cast<size_t>(i)].X_WO.translation() - p_T).norm(); };
     std::sort(pile.begin(), pile.end(), [&](int a, int b) { return dist(a) < dist(b); });
     const ObjectType type = objs[static_cast<size_t>(pile.front())].type;
-    pile.erase(std::remove_if(pile.begin(), pile.end(), [&](int i) { return objs[static_cast<size_t>(i)].type != type; }),
-               pile.end());
+    pile.erase(
+        std::remove_if(pile.begin(), pile.end(), [&](int i) { return objs[static_cast<size_t>(i)].type != type; }),
+        pile.end());
     // Walls near the TCP support the pile (two non-parallel ones: a corner).
     std::vector<Eigen::Vector3d> wall_normals;
     const robot::Environment& env = scene_.environment();
@@ -485,7 +496,8 @@ void Simulator::graspOrRelease(double previous_closure, StepOutput* out) {
     const PileSituation s{static_cast<int>(pile.size()), support, type, config_.end_effector};
     const int k = pile_model_.draw(s, rng_);
     std::ostringstream os;
-    os << "hand closed in a pile of " << pile.size() << " " << objectSpec(type).name << " (support: " << toString(support)
+    os << "hand closed in a pile of " << pile.size() << " " << objectSpec(type).name
+       << " (support: " << toString(support)
        << ", P(>=1) = " << std::round(pile_model_.successProbability(s) * 1000) / 1000 << "): holds " << k;
     out->health.push_back({false, "grasp", os.str()});
     if (k == 0) return;

@@ -49,9 +49,9 @@ struct FaultSpec {
   enum class Kind { kForceSpike, kPhantomContact };
   Kind kind = Kind::kForceSpike;
   std::string name;
-  double at_s = -1;          // seconds after the first command (< 0: not time-triggered)
-  bool on_contact = false;   // force spike: starts when a contact is first made
-  double duration_s = 0.05;  // how long it lasts
+  double at_s = -1;                                    // seconds after the first command (< 0: not time-triggered)
+  bool on_contact = false;                             // force spike: starts when a contact is first made
+  double duration_s = 0.05;                            // how long it lasts
   Eigen::Vector3d force_T = Eigen::Vector3d::Zero();   // force spike, added in the TCP frame [N]
   Eigen::Vector3d torque_T = Eigen::Vector3d::Zero();  // [N m]
   std::string link, surface;                           // phantom contact
@@ -70,7 +70,7 @@ struct SimulatorConfig {
   double max_tcp_angular_speed_rad_s = 1.0;
   double ik_damping = 0.05;
   double command_timeout_s = 0.5;
-  double position_tolerance_m = 5e-4;       // a Cartesian target counts as reached within these
+  double position_tolerance_m = 5e-4;  // a Cartesian target counts as reached within these
   double orientation_tolerance_rad = 5e-3;
   // Motion noise: each executed joint increment dq gets N(0, relative |dq| + absolute) added.
   double noise_relative = 0.02;
@@ -78,7 +78,7 @@ struct SimulatorConfig {
   double wrench_noise_n = 0.0;  // sensor noise, N(0, sigma) per force component (torque: x 0.1 m)
   std::uint64_t seed = 1;
   // Hand: closure 0 (open) .. 1 (closed) drives hand_joints linearly from open to closed.
-  std::vector<std::string> hand_joints;  // empty: the active joints below the TCP link
+  std::vector<std::string> hand_joints;        // empty: the active joints below the TCP link
   std::vector<double> hand_open, hand_closed;  // empty: upper / lower joint limits
   double hand_speed_per_s = 1.0;
   double grasp_closure = 0.6;    // closing past it draws the pile outcome

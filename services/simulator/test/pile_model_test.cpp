@@ -17,10 +17,11 @@ TEST(PileModel, FitReproducesTheConfig) {
   const PileFit fit = fitPileModel(thesisObservations());
   ASSERT_TRUE(fit.converged);
   // The README's fit table (printed here, so it can be regenerated).
-  std::printf("intercept %.3f log_cardinality %.3f wall %.3f heavy_supported %.3f cylinder %.3f cube %.3f shovel %.3f "
-              "deviance %.3f\n",
-              fit.params.intercept, fit.params.log_cardinality, fit.params.wall, fit.params.heavy_supported,
-              fit.params.cylinder, fit.params.cube, fit.params.shovel, fit.deviance);
+  std::printf(
+      "intercept %.3f log_cardinality %.3f wall %.3f heavy_supported %.3f cylinder %.3f cube %.3f shovel %.3f "
+      "deviance %.3f\n",
+      fit.params.intercept, fit.params.log_cardinality, fit.params.wall, fit.params.heavy_supported,
+      fit.params.cylinder, fit.params.cube, fit.params.shovel, fit.deviance);
   for (std::size_t i = 0; i < fit.predicted.size(); ++i)
     std::printf("  %-70s observed %.3f fitted %.3f residual %+.3f\n", thesisObservations()[i].source.c_str(),
                 thesisObservations()[i].success_rate, fit.predicted[i],
@@ -47,7 +48,8 @@ TEST(PileModel, FitReproducesTheConfig) {
   EXPECT_NEAR(d.wall, shipped.wall, 1e-12);
   EXPECT_NEAR(d.heavy_supported, shipped.heavy_supported, 1e-12);
   // Table 6.2 is matched within 0.12 at every cardinality.
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(fit.predicted[static_cast<size_t>(i)], thesisObservations()[static_cast<size_t>(i)].success_rate, 0.12);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(fit.predicted[static_cast<size_t>(i)], thesisObservations()[static_cast<size_t>(i)].success_rate, 0.12);
 }
 
 TEST(PileModel, DrawsMatchTheModelOverManySeededDraws) {
@@ -106,7 +108,8 @@ TEST(PileModel, EffectsPointTheThesisWay) {
 
 TEST(PileModel, ConfigErrorsNameTheKey) {
   EXPECT_EQ(parsePileParams(yaml::load("{walls: 1}", "t")).error(), "pile_model.walls: unknown key");
-  EXPECT_EQ(parsePileParams(yaml::load("{multi_rate_hand: 2}", "t")).error(), "pile_model.multi_rate_hand: must be in [0, 1]");
+  EXPECT_EQ(parsePileParams(yaml::load("{multi_rate_hand: 2}", "t")).error(),
+            "pile_model.multi_rate_hand: must be in [0, 1]");
   EXPECT_NE(parsePileParams(yaml::load("{wall: high}", "t")).error().find("pile_model.wall"), std::string::npos);
 }
 

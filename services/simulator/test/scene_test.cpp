@@ -44,17 +44,19 @@ TEST(Scene, PilesArePackedInsideTheBinByTheLowWall) {
 
 TEST(Scene, ErrorsNameTheKey) {
   auto err = [](const std::string& text) { return parseSceneSpec(yaml::load(text, "t"), ".").error(); };
-  EXPECT_NE(err("{bins: [{name: bin}], piles: [{type: banana, count: 3}]}").find("scene.piles[0].type: unknown object type 'banana'"),
+  EXPECT_NE(err("{bins: [{name: bin}], piles: [{type: banana, count: 3}]}")
+                .find("scene.piles[0].type: unknown object type 'banana'"),
             std::string::npos);
   EXPECT_EQ(err("{bins: [{name: bin}], piles: [{type: cube, count: 0}]}"), "scene.piles[0].count: must be in [1, 500]");
   EXPECT_EQ(err("{bin_tilt_toward: up}"), "scene.bin_tilt_toward: expected one of +x, -x, +y, -y, got 'up'");
   EXPECT_EQ(err("{piles: [{type: cube, count: 2}]}"), "scene.piles: piles need a bin (scene.bins is empty)");
   EXPECT_EQ(err("{colour: red}"), "scene.colour: unknown key");
-  EXPECT_NE(SimScene::create(parseSceneSpec(yaml::load("{bins: [{name: bin}], piles: [{type: apple, count: 400}]}", "t"), ".")
-                                 .value())
-                .error()
-                .find("scene.piles[0]: 400 apple do not fit into bin 'bin'"),
-            std::string::npos);
+  EXPECT_NE(
+      SimScene::create(
+          parseSceneSpec(yaml::load("{bins: [{name: bin}], piles: [{type: apple, count: 400}]}", "t"), ".").value())
+          .error()
+          .find("scene.piles[0]: 400 apple do not fit into bin 'bin'"),
+      std::string::npos);
 }
 
 // The TCP at the pile object nearest the low (+y) wall, fingers down around it.
@@ -144,7 +146,8 @@ TEST(Faults, ForceSpikeAtATimeAfterTheFirstCommand) {
 }
 
 TEST(Faults, ForceSpikeWhenAContactIsFirstMade) {
-  auto sim = makeSim("{noise: {relative: 0.0, wrench_n: 0.0}, faults: [{type: force_spike, on_contact: true, force: [30, 0, 0]}]}");
+  auto sim = makeSim(
+      "{noise: {relative: 0.0, wrench_n: 0.0}, faults: [{type: force_spike, on_contact: true, force: [30, 0, 0]}]}");
   const Eigen::Vector2d xy(0.0, -0.05);
   const double z0 = floorZ(*sim, xy);
   placeAt(*sim, topDown({xy.x(), xy.y(), z0 + 0.03}));
@@ -182,8 +185,10 @@ TEST(Faults, PhantomContactIsReportedButNotFelt) {
 
 TEST(Faults, ErrorsNameTheEntry) {
   auto err = [](const std::string& text) { return parseFaults(yaml::load(text, "t")).error(); };
-  EXPECT_EQ(err("[{type: earthquake, at_s: 1}]"), "faults[0].type: expected force_spike or phantom_contact, got 'earthquake'");
-  EXPECT_EQ(err("[{type: force_spike}]"), "faults[0]: needs at_s (seconds after the first command) or on_contact: true");
+  EXPECT_EQ(err("[{type: earthquake, at_s: 1}]"),
+            "faults[0].type: expected force_spike or phantom_contact, got 'earthquake'");
+  EXPECT_EQ(err("[{type: force_spike}]"),
+            "faults[0]: needs at_s (seconds after the first command) or on_contact: true");
   EXPECT_EQ(err("[{type: phantom_contact, at_s: 1, surface: x}]"), "faults[0].link: missing");
   EXPECT_EQ(err("[{type: force_spike, at_s: 1, force: [1, 2]}]").rfind("faults[0].force", 0), 0u);
   EXPECT_EQ(err("[{type: force_spike, at_s: 1, colour: red}]").rfind("faults[0].colour: unknown key", 0), 0u);
@@ -193,7 +198,8 @@ TEST(Config, ErrorsNameTheKey) {
   auto err = [](const std::string& text) { return parseSimulatorConfig(yaml::load(text, "t")).error(); };
   EXPECT_EQ(err("{arm: {speed: 1}}").rfind("arm.speed: unknown key", 0), 0u);
   EXPECT_EQ(err("{contact: {stiffness_n_per_m: -5}}"), "contact.stiffness_n_per_m: must be > 0");
-  EXPECT_EQ(err("{hand: {grasp_closure: 0.2, release_closure: 0.5}}"), "hand.release_closure: must be in [0, hand.grasp_closure)");
+  EXPECT_EQ(err("{hand: {grasp_closure: 0.2, release_closure: 0.5}}"),
+            "hand.release_closure: must be in [0, hand.grasp_closure)");
   EXPECT_EQ(err("{pile_model: {end_effector: gripper}}"),
             "pile_model.end_effector: unknown end-effector 'gripper' (known: rbo_hand2, shovel)");
   EXPECT_EQ(err("{command_timeout_s: 0}"), "command_timeout_s: must be > 0");

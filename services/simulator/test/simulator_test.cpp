@@ -32,7 +32,8 @@ TEST(Simulator, JointTrackingRespectsVelocityLimits) {
     ASSERT_TRUE(sim->command(c));
     sim->step(0.01);
     for (int k = 0; k < 9; ++k) ASSERT_LE(std::abs(sim->qd()[k]), sim->velocityLimits()[k] + 1e-9) << "joint " << k;
-    if (t_reached < 0 && std::abs(sim->q()[0] - 0.8) < 1e-6 && std::abs(sim->q()[3] + 1.5) < 1e-6) t_reached = sim->time();
+    if (t_reached < 0 && std::abs(sim->q()[0] - 0.8) < 1e-6 && std::abs(sim->q()[3] + 1.5) < 1e-6)
+      t_reached = sim->time();
   }
   ASSERT_GT(t_reached, 0) << "target not reached";
   // Joint 1 (0.8 rad at 0.5 x 2.175 rad/s) sets the pace: both arrive together.
@@ -87,8 +88,8 @@ TEST(Simulator, SlidingIntoAWallPushesBackAgainstTheMotion) {
   // Fingertips reach x_wall at TCP x = x_wall - 0.012; go 3 mm further.
   stream(*sim, pose(topDown({x_wall - 0.012 + 0.003, xy.y(), z})), 1.5, &all);
   const Eigen::Vector3d f_W = sim->tcpPose().linear() * sim->wrench().force;
-  EXPECT_LT(f_W.x(), -4.0);                      // against the +x motion
-  EXPECT_LT(std::abs(f_W.z()), 0.5);             // no floor contact
+  EXPECT_LT(f_W.x(), -4.0);           // against the +x motion
+  EXPECT_LT(std::abs(f_W.z()), 0.5);  // no floor contact
   bool wall = false;
   for (const ReportedContact& c : sim->contacts())
     if (c.surface == "bin_wall_0") {
