@@ -58,7 +58,8 @@ const std::vector<std::string> kKnownKeys = {"robot.urdf",
                                              "max_modes",
                                              "max_switches",
                                              "max_policy_nodes",
-                                             "max_policy_edges"};
+                                             "max_policy_edges",
+                                             "ready_timeout_s"};
 
 const std::string kRequestSource = "input:" + std::string(ece::bus::topics::kExecuteRequest.name);
 

@@ -238,12 +238,20 @@ class AutomatonBuilder {
     at_home.criterion = JumpCriterion::kNormLInf;
     at_home.controller = "go_home";
     at_home.epsilon = 0.05;
-    addMode("home", {home}, {{"home_reached", "approach", at_home}});
+    addMode("home", {home}, {{"home_reached", sp_.approach_above_m > 0.0 ? "above" : "approach", at_home}});
   }
 
   // MoveHand(free, surface), the approach of Sec. 6.1.2: a free-space move to the
-  // pre-approach pose above the touch-down point, opening the hand on the way.
+  // pre-approach pose above the touch-down point, opening the hand on the way. It goes
+  // through a pose approach_above_m higher first, so that the straight Cartesian moves come
+  // down into a bin from above its rim instead of through a wall (until the arm's approach
+  // is planned in joint space).
   void addApproach() {
+    if (sp_.approach_above_m > 0.0) {
+      const HaController above = cartesianMove(
+          "go_above", pose(geo_.R_WH, geo_.p_pre_W + geo_.up_W * sp_.approach_above_m), sp_.hand_speed_m_s);
+      addMode("above", {above}, {{"above_reached", "approach", converged(above)}});
+    }
     const HaController move = cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s);
     addMode("approach", {move, hand("open_hand", false)}, {{"pre_approach_reached", "descend", converged(move)}});
   }

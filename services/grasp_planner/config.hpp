@@ -25,6 +25,7 @@ struct StrategyParams {
   double slide_press_tolerance_n = 1.0;  // the slide keeps the press force within +- this
   double slide_force_gradient_m = 0.005;  // ForceHTransformController step along the press direction
   double approach_height_m = 0.10;     // pre-approach height above the support surface
+  double approach_above_m = 0.20;      // first waypoint this far above the pre-approach pose; 0 = none
   double approach_standoff_m = 0.05;   // horizontal gap between hand and pile at touch-down
   double descent_overshoot_m = 0.05;   // guarded move target below the surface
   double wall_overshoot_m = 0.02;      // slide target beyond a wall, so F_grasp can fire

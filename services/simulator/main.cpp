@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
     auto next = std::chrono::steady_clock::now();
     const auto names = simulator->jointNames();
     std::uint64_t cycles = 0, overruns = 0;
+    bool held_announced = false;
     while (!ctx.shutdownRequested()) {
       next += period;
       std::this_thread::sleep_until(next);
@@ -228,7 +229,10 @@ int main(int argc, char** argv) {
         msg.made(e.made);
         contact_events.publish(msg);
       }
-      if (out.held_changed) {
+      // The state topic keeps the last sample for late joiners: publish the empty hand at
+      // the start too, so the task manager can tell "nothing held" from "no robot".
+      if (out.held_changed || !held_announced) {
+        held_announced = true;
         ece::msg::HeldObjects msg;
         msg.header(header("EE"));
         msg.object_type(now_held.type ? ece::objectSpec(*now_held.type).name : "");

@@ -14,6 +14,7 @@ strategy:                      # the granular-ECE strategy of Sec. 6.1.2
   contact_force_n: 5           # guarded descent stops when the support pushes back this hard
   slide_press_force_n: 3       # normal force held while sliding
   approach_height_m: 0.10
+  approach_above_m: 0.20        # through a pose this much higher first (out of the bin); 0 = straight
   approach_standoff_m: 0.05
   descent_overshoot_m: 0.05
   wall_overshoot_m: 0.02

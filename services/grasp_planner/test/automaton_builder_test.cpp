@@ -174,8 +174,11 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   std::vector<std::string> names;
   for (const HaControlMode& m : ha.modes) names.push_back(m.name);
   EXPECT_EQ(names,
-            (std::vector<std::string>{"approach", "descend", "slide", "grasp", "lift", "finished", "safety_stop"}));
-  EXPECT_EQ(ha.initial_mode, "approach");
+            (std::vector<std::string>{"above", "approach", "descend", "slide", "grasp", "lift", "finished", "safety_stop"}));
+  EXPECT_EQ(ha.initial_mode, "above");
+  // First above the pre-approach pose by approach_above_m, then down to it.
+  EXPECT_NEAR(controllerIn(ha, "above", "cartesian_move").goal(2, 3) - controllerIn(ha, "approach", "cartesian_move").goal(2, 3),
+              0.20, 1e-9);
 
   // Approach: palm up, fingers towards the wall (+x) and tilted up by theta = 15 deg.
   const HaController& go = controllerIn(ha, "approach", "cartesian_move");
@@ -252,7 +255,7 @@ TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
   checkStructure(r.automaton, config.hardware);
   std::vector<std::string> names;
   for (const HaControlMode& m : r.automaton.modes) names.push_back(m.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"approach", "descend", "push_pile", "retreat", "slide", "grasp", "lift",
+  EXPECT_EQ(names, (std::vector<std::string>{"above", "approach", "descend", "push_pile", "retreat", "slide", "grasp", "lift",
                                              "finished", "safety_stop"}));
   // Push from behind the pile (x = -0.13) to the wall at 0.45: 0.58 m + overshoot.
   const Eigen::Matrix3d R = controllerIn(r.automaton, "approach", "cartesian_move").goal.topLeftCorner(3, 3);
@@ -324,7 +327,7 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success);
   const std::string xml = toXml(r.automaton);
-  EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"approach\">"), std::string::npos);
+  EXPECT_NE(xml.find("<HybridAutomaton name=\"grasp_wall_P\" current_control_mode=\"above\">"), std::string::npos);
   EXPECT_NE(xml.find("<ControlSwitch name=\"push_pile_force_limit\" source=\"push_pile\" target=\"safety_stop\">"),
             std::string::npos);
   EXPECT_NE(xml.find("<ControlSet type=\"NakamuraControlSet\" name=\"safety_stop_set\" role=\"safety\""),
