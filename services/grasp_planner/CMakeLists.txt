@@ -8,7 +8,7 @@ ece_library(ece_grasp_planner
     pddl_export.cpp
     bin_picking.cpp
   HEADERS grasp_planner.hpp grasp_model.hpp strategy_geometry.hpp config.hpp strategy.hpp pddl_export.hpp bin_picking.hpp
-  PUBLIC_LIBS ece_core ece_ece_graph ece_hybrid_automaton Eigen3::Eigen
+  PUBLIC_LIBS ece_core ece_ece_graph ece_hybrid_automaton ece_robot Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)
 
 # Motion feasibility (check_motion): approach/slide phases as motion-planning requests,

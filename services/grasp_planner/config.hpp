@@ -5,8 +5,10 @@
 // defaults below are the thesis and Soma values (README.md "Hybrid automaton").
 
 #include "common/core/result.hpp"
+#include "common/robot/robot_setup.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -101,12 +103,24 @@ struct MotionCheckParams {
   double server_wait_s = 0.5;  // how long the process looks for a motion_planner
 };
 
+// The arm that will execute the strategies (optional, `arm:`): a strategy whose hand poses
+// (above, pre-approach, touch-down, end of push and slide, lift) inverse kinematics cannot
+// reach within the joint limits, from `seed_rad` and then pose to pose, is dropped with the
+// pose and the miss. Not checked: collisions of the arm's links with the bin.
+struct ArmReach {
+  std::shared_ptr<const robot::RobotSetup> robot;  // null: no check
+  std::vector<double> seed_rad;                    // IK start (the arm's home); empty = zeros
+  double position_tolerance_m = 0.005;
+  double orientation_tolerance_rad = 0.05;
+};
+
 struct HardwareConfig {
   StrategyParams strategy;
   MotionCheckParams motion_check;
   SafetyLimits safety;
   ControllerTypes controllers;
   ControllerGains gains;
+  ArmReach arm;
   std::vector<double> home_joint_config_rad;  // empty: no joint move to a home pose first
   double wall_clearance_m = 0.05;             // epsilon of the geometric feasibility filter
   std::string operational_frame = "EE";

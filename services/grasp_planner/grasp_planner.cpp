@@ -3,6 +3,7 @@
 #include "services/grasp_planner/strategy_geometry.hpp"
 
 #include "common/core/format.hpp"
+#include "common/robot/inverse_kinematics.hpp"
 
 #include <algorithm>
 #include <array>
@@ -446,6 +447,51 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   return Status::ok();
 }
 
+Status GraspPlanner::armCheck(const EceGraph& graph, const GraspStrategy& strategy,
+                              const GraspRequest& request) const {
+  const ArmReach& arm = config_.hardware.arm;
+  if (!arm.robot) return Status::ok();
+  const StrategyParams& sp = config_.hardware.strategy;
+  const StrategyGeometry g = computeGeometry(graph, strategy, request, config_.hardware);
+  // The hand poses of toHybridAutomaton(), in the order the automaton visits them.
+  std::vector<std::pair<const char*, Eigen::Vector3d>> points;
+  if (sp.approach_above_m > 0.0) points.emplace_back("above", g.p_pre_W + g.up_W * sp.approach_above_m);
+  points.emplace_back("pre-approach", g.p_pre_W);
+  points.emplace_back("touch-down", g.p_touch_W);
+  Eigen::Vector3d p = g.p_touch_W;
+  if (g.push_m > 0.0) {
+    points.emplace_back("end of the push", p + g.slide_dir_W * g.push_m);
+    p += g.slide_dir_W * (g.push_m - sp.connect_pile_retreat_m);
+  }
+  if (g.slide_m > 0.0) {
+    p += g.slide_dir_W * g.slide_m;
+    points.emplace_back("end of the slide", p);
+  }
+  points.emplace_back("lift", p + g.up_W * sp.lift_height_m);
+
+  const robot::RobotSetup& setup = *arm.robot;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(setup.model.dof());
+  for (std::size_t i = 0; i < arm.seed_rad.size(); ++i) q(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
+  robot::IkOptions options;
+  options.position_tolerance_m = arm.position_tolerance_m / 5.0;
+  options.orientation_tolerance_rad = arm.orientation_tolerance_rad / 5.0;
+  for (const auto& [name, point] : points) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = g.R_WH;
+    X.translation() = point;
+    const robot::IkResult r = robot::solveIk(setup, q, X, options);
+    if (r.position_error_m > arm.position_tolerance_m || r.orientation_error_rad > arm.orientation_tolerance_rad) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "the arm cannot reach the " << name << " pose (" << point.x() << ", " << point.y() << ", " << point.z()
+         << ") m: " << r.position_error_m * 1000.0 << " mm, " << r.orientation_error_rad << " rad off";
+      return Status::fail(os.str());
+    }
+    q = r.q;
+  }
+  return Status::ok();
+}
+
 namespace {
 
 // "wall grasp of P with W0": short enough for health and error messages.
@@ -477,6 +523,16 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       }
       if (Status kept = geometricCheck(graph, g); !kept) {
         result.rejected.push_back(g.describe() + ": " + kept.error());
+        continue;
+      }
+    }
+    if (config_.hardware.arm.robot) {
+      if (!budget.tick()) {
+        result.error = budget.why();
+        return result;
+      }
+      if (Status reached = armCheck(graph, g, request); !reached) {
+        result.rejected.push_back(g.describe() + ": " + reached.error());
         continue;
       }
     }

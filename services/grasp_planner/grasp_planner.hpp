@@ -97,6 +97,10 @@ class GraspPlanner {
   // object within wall_clearance_m of a wall it does not use).
   Status geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const;
 
+  // With an `arm:` in the hardware config: ok if inverse kinematics reaches every hand pose
+  // of the strategy's automaton in order, else the first pose missed and by how much.
+  Status armCheck(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request) const;
+
   // CONVERT(pi) of Alg. 8.
   HybridAutomaton toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,
                                     const GraspRequest& request) const;

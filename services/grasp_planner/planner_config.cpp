@@ -5,6 +5,7 @@
 #include "common/core/yaml.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 namespace ece::grasp {
 
@@ -23,7 +24,7 @@ void readList(const YAML::Node& parent, const std::string& where, const char* ke
   if (const YAML::Node n = parent[key]) *out = yaml::numbers(n, yaml::child(where, key));
 }
 
-HardwareConfig parse(const YAML::Node& root) {
+HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
   HardwareConfig hw;  // every key is optional: the defaults are the thesis / Soma values
   const YAML::Node s = section(root, "strategy");
   StrategyParams& p = hw.strategy;
@@ -104,6 +105,15 @@ HardwareConfig parse(const YAML::Node& root) {
   yaml::read(root, "", "wall_clearance_m", &hw.wall_clearance_m);
   yaml::read(root, "", "operational_frame", &hw.operational_frame);
   yaml::read(root, "", "force_frame", &hw.force_frame);
+  const YAML::Node arm = section(root, "arm");
+  if (arm.size() > 0) {
+    auto setup = robot::loadRobotSetup(yaml::required(arm, "arm", "robot"), base_dir, "arm.robot");
+    if (!setup) throw Error(setup.error());
+    hw.arm.robot = std::make_shared<const robot::RobotSetup>(std::move(*setup));
+    readList(arm, "arm", "seed_rad", &hw.arm.seed_rad);
+    yaml::read(arm, "arm", "position_tolerance_m", &hw.arm.position_tolerance_m);
+    yaml::read(arm, "arm", "orientation_tolerance_rad", &hw.arm.orientation_tolerance_rad);
+  }
   return hw;
 }
 
@@ -212,6 +222,15 @@ Status validate(const HardwareConfig& hw) {
   if (hw.controllers.hand_valves < 1 || hw.controllers.hand_valves > 64) {
     return Status::fail("controllers.hand_valves must be in [1, 64]");
   }
+  if (hw.arm.robot) {
+    if (!hw.arm.seed_rad.empty() && static_cast<int>(hw.arm.seed_rad.size()) != hw.arm.robot->model.dof()) {
+      return Status::fail("arm.seed_rad has " + std::to_string(hw.arm.seed_rad.size()) + " values but the arm has " +
+                          std::to_string(hw.arm.robot->model.dof()) + " joints");
+    }
+    if (!(hw.arm.position_tolerance_m > 0.0) || !(hw.arm.orientation_tolerance_rad > 0.0)) {
+      return Status::fail("arm.position_tolerance_m and arm.orientation_tolerance_rad must be > 0");
+    }
+  }
   if (hw.force_frame != "world" && hw.force_frame != "EE") {
     return Status::fail("force_frame \"" + hw.force_frame + "\" must be world or EE (what a ForceTorqueSensor supports)");
   }
@@ -253,7 +272,11 @@ Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const s
   if (!root.IsMap() && !root.IsNull()) return R::fail(source_name + ": top level must be a map");
   HardwareConfig hw;
   try {
-    hw = parse(root);
+    // A relative arm.robot.urdf is relative to the hardware file's folder.
+    // (symlinks resolved: the installed configs link to the source tree's).
+    std::error_code ec;
+    const std::filesystem::path source = std::filesystem::weakly_canonical(source_name, ec);
+    hw = parse(root, !ec && std::filesystem::is_regular_file(source) ? source.parent_path().string() : std::string("."));
   } catch (const Error& e) {
     return R::fail(source_name + ": " + e.what());
   } catch (const YAML::Exception& e) {

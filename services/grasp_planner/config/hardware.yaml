@@ -55,6 +55,14 @@ gains:                         # written into every controller (hatools' default
 
 home_joint_config_rad: []      # e.g. [0, 0.7, 0, 1.57, 0, 0, 0]; empty = no home move
 wall_clearance_m: 0.05         # epsilon of the geometric filter (Sec. 7.2.3)
+# arm:                         # optional: drop strategies the arm cannot reach (IK within joint limits)
+#   robot: {urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.4, 0],
+#           base_rpy: [0, 0, 1.5707963267948966], tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034],
+#           tcp_rpy: [0, -1.5707963267948966, 0]}   # the simulator's robot: section
+#   seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]   # IK starts here (the arm's home)
+#   position_tolerance_m: 0.005
+#   orientation_tolerance_rad: 0.05
+
 operational_frame: EE          # frame_id of pose sensors and task-space controllers
 force_frame: world             # frame_id of the contact conditions' ForceTorqueSensor: world | EE
 

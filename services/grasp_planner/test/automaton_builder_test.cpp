@@ -344,6 +344,35 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   }
 }
 
+// With an arm in the hardware config, strategies whose hand poses the arm cannot reach are
+// dropped with the pose and the miss; reachable ones are kept.
+TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
+  const auto withArm = [&](const std::string& base_xyz) {
+    auto hw = parseHardwareConfig("arm:\n  robot: {urdf: " + std::string(ECE_SHARED_DIR) +
+                                  "/data/robots/panda/panda_arm_hand.urdf, base_xyz: " + base_xyz +
+                                  ", base_rpy: [0, 0, 1.5707963267948966],\n"
+                                  "          tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034], tcp_rpy: [0, -1.5707963267948966, 0]}\n"
+                                  "  seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]\n");
+    EXPECT_TRUE(hw) << hw.error();
+    PlannerConfig c = config;
+    c.hardware = *hw;
+    return c;
+  };
+  const EceGraph bin = makeBinPickingGraph(10);
+  const GraspPlanResult far = GraspPlanner(withArm("[3.0, 0, 0]")).plan(bin, request);
+  EXPECT_FALSE(far.success);
+  ASSERT_FALSE(far.rejected.empty());
+  EXPECT_NE(far.rejected.front().find("the arm cannot reach the above pose"), std::string::npos) << far.rejected.front();
+  const PlannerConfig near_cfg = withArm("[0, -0.4, 0]");
+  const GraspPlanner near(near_cfg);
+  const GraspPlanResult r = near.plan(bin, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_TRUE(near.armCheck(bin, r.strategy, request)) << near.armCheck(bin, r.strategy, request).error();
+  EXPECT_EQ(parseHardwareConfig("arm: {robot: {urdf: nope.urdf, tcp_link: a}}", "hw.yaml").error().rfind(
+                "hw.yaml: arm.robot.urdf: cannot read URDF file", 0),
+            0u);
+}
+
 TEST_F(Automaton, HandTypeAndSafeModeFromTheHardwareConfig) {
   PlannerConfig c = config;
   c.hardware.controllers.hand = "SimpleRBOHandController";
