@@ -13,6 +13,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
 
 namespace ece {
 namespace {
@@ -106,45 +109,131 @@ HybridAutomaton goDown() {
   return ha;
 }
 
-TEST(RobotLoop, ExecutorRunsAnAutomatonOnTheSimulator) {
-  const int domain = 231;
-  const auto dir = std::filesystem::path(testing::TempDir()) / "robot_loop";
-  std::filesystem::create_directories(dir);
-  test::ChildProcess sim(ECE_SIMULATOR_BIN, {"--domain", std::to_string(domain)}, {}, (dir / "simulator.log").string());
-  test::ChildProcess exec(ECE_EXECUTOR_BIN, {"--domain", std::to_string(domain)}, {}, (dir / "executor.log").string());
-  ASSERT_TRUE(sim.started());
-  ASSERT_TRUE(exec.started());
+// The simulator (Fast DDS) and the executor (Cyclone DDS) on their shipped configs, and a
+// client of the executor, on `domain`.
+class Loop {
+ public:
+  Loop(int domain, const std::string& name, std::vector<std::string> sim_args = {})
+      : dir_(std::filesystem::path(testing::TempDir()) / ("robot_loop_" + name)) {
+    std::filesystem::create_directories(dir_);
+    sim_args.insert(sim_args.begin(), {"--domain", std::to_string(domain)});
+    sim_ = std::make_unique<test::ChildProcess>(ECE_SIMULATOR_BIN, sim_args, std::vector<std::string>{},
+                                                (dir_ / "simulator.log").string());
+    exec_ = std::make_unique<test::ChildProcess>(ECE_EXECUTOR_BIN,
+                                                 std::vector<std::string>{"--domain", std::to_string(domain)},
+                                                 std::vector<std::string>{}, (dir_ / "executor.log").string());
+    bus::ParticipantOptions options;
+    options.name = "robot_loop_test";
+    options.domain_id = domain;
+    p_ = bus::createParticipant(options);
+    client_ = std::make_unique<bus::Client<msg::ExecuteRequest, msg::ExecuteResult>>(
+        *p_, bus::topics::kExecuteRequest, bus::topics::kExecuteReply, "robot_loop_test");
+    joints_ = std::make_unique<bus::Subscriber<msg::JointState>>(*p_, bus::topics::kJointStates);
+  }
 
-  bus::ParticipantOptions options;
-  options.name = "robot_loop_test";
-  options.domain_id = domain;
-  auto p = bus::createParticipant(options);
-  bus::Client<msg::ExecuteRequest, msg::ExecuteResult> executor(*p, bus::topics::kExecuteRequest,
-                                                                bus::topics::kExecuteReply, "robot_loop_test");
-  ASSERT_TRUE(executor.waitForServer(20s)) << exec.output();
-  // The simulator is up once its joint states flow (the executor refuses a run before that).
-  bus::Subscriber<msg::JointState> joints(*p, bus::topics::kJointStates);
-  ASSERT_TRUE(joints.takeFor(20s)) << sim.output();
-  std::this_thread::sleep_for(1s);  // and the executor has had time to hear them too
-  msg::ExecuteRequest req;
-  req.plan_id("go_down");
+  // Waits until the executor serves and the simulator's joint states flow.
+  bool ready() {
+    if (!sim_->started() || !exec_->started() || !client_->waitForServer(20s)) return false;
+    if (!joints_->takeFor(20s)) return false;
+    std::this_thread::sleep_for(1s);  // and the executor has had time to hear them too
+    return true;
+  }
+
+  std::optional<msg::ExecuteResult> run(const HybridAutomaton& ha, std::string* error) {
+    msg::ExecuteRequest req;
+    req.plan_id(ha.name);
+    req.automaton(convert::toMsg(ha));
+    req.time_limit_s(40);
+    std::optional<msg::ExecuteResult> r;
+    for (int i = 0; i < 5 && !r; ++i) {  // the executor may not have heard the robot yet
+      r = client_->call(req, 50s, error);
+      if (r && !r->success() && r->error().find("the robot was not moved") != std::string::npos) {
+        r.reset();
+        std::this_thread::sleep_for(1s);
+      }
+    }
+    return r;
+  }
+
+  std::string logs() const { return exec_->output() + "\n" + sim_->output(); }
+  test::ChildProcess& executor() { return *exec_; }
+  bus::Client<msg::ExecuteRequest, msg::ExecuteResult>& client() { return *client_; }
+  bus::Subscriber<msg::JointState>& joints() { return *joints_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::unique_ptr<test::ChildProcess> sim_, exec_;
+  std::shared_ptr<bus::Participant> p_;
+  std::unique_ptr<bus::Client<msg::ExecuteRequest, msg::ExecuteResult>> client_;
+  std::unique_ptr<bus::Subscriber<msg::JointState>> joints_;
+};
+
+TEST(RobotLoop, ExecutorRunsAnAutomatonOnTheSimulator) {
+  Loop loop(231, "go_down");
+  ASSERT_TRUE(loop.ready()) << loop.logs();
   const HybridAutomaton ha = goDown();
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
-  req.automaton(convert::toMsg(ha));
-  req.time_limit_s(40);
   std::string error;
-  std::optional<msg::ExecuteResult> r;
-  for (int i = 0; i < 5 && !r; ++i) {  // the executor may not have heard the robot yet
-    r = executor.call(req, 50s, &error);
-    if (r && !r->success() && r->error().find("the robot was not moved") != std::string::npos) {
-      r.reset();
-      std::this_thread::sleep_for(1s);
-    }
-  }
-  ASSERT_TRUE(r) << error << "\n" << exec.output() << "\n" << sim.output();
-  EXPECT_TRUE(r->success()) << r->error() << "\n" << exec.output();
+  const auto r = loop.run(ha, &error);
+  ASSERT_TRUE(r) << error << "\n" << loop.logs();
+  EXPECT_TRUE(r->success()) << r->error() << "\n" << loop.logs();
   EXPECT_EQ(r->final_mode(), "touching");
   EXPECT_EQ(r->modes(), (std::vector<std::string>{"above", "down", "touching"}));
+}
+
+// A 60 N spike injected by the simulator when the hand first touches the floor trips the
+// force limit: the run ends in the safe mode naming the switch, not in "touching".
+TEST(RobotLoop, AnInjectedForceSpikeTripsTheSafetySwitch) {
+  const auto faults = std::filesystem::path(testing::TempDir()) / "robot_loop_spike.yaml";
+  std::ofstream(faults) << "faults:\n  - {type: force_spike, on_contact: true, duration_s: 0.2, force: [0, 0, 60]}\n";
+  Loop loop(232, "spike", {"--faults", faults.string()});
+  ASSERT_TRUE(loop.ready()) << loop.logs();
+  std::string error;
+  const auto r = loop.run(goDown(), &error);
+  ASSERT_TRUE(r) << error << "\n" << loop.logs();
+  EXPECT_FALSE(r->success());
+  EXPECT_EQ(r->final_mode(), "safety_stop");
+  EXPECT_NE(r->error().find("down_force_limit"), std::string::npos) << r->error();
+}
+
+// The executor killed in the middle of the descent: no more set-points, and the arm stays put.
+// The executor streams set-points one control cycle ahead, so the arm comes to rest at the
+// last one at once; the simulator's watchdog (simulator_test, simulator_service_test) is for
+// a robot still moving towards a farther target when its commands stop.
+TEST(RobotLoop, KillingTheExecutorMidMotionStopsTheRobot) {
+  Loop loop(230, "kill");
+  ASSERT_TRUE(loop.ready()) << loop.logs();
+  HybridAutomaton slow = goDown();
+  slow.modes[0].controllers[0].matrices["v_max"] = Eigen::Vector2d(0.05, 0.2);  // a long move
+  msg::ExecuteRequest req;
+  req.plan_id("slow");
+  req.automaton(convert::toMsg(slow));
+  req.time_limit_s(40);
+  std::thread caller([&] { loop.client().call(req, 5s); });
+  // Wait until the arm moves, then kill the executor.
+  std::optional<msg::JointState> first = loop.joints().takeFor(5s);
+  ASSERT_TRUE(first);
+  bool moving = false;
+  for (int i = 0; i < 300 && !moving; ++i) {
+    const auto js = loop.joints().takeFor(1s);
+    ASSERT_TRUE(js);
+    double d = 0.0;
+    for (std::size_t k = 0; k < js->position().size(); ++k) d += std::abs(js->position()[k] - first->position()[k]);
+    moving = d > 0.01;
+  }
+  ASSERT_TRUE(moving) << loop.logs();
+  loop.executor().signal(SIGKILL);
+  ASSERT_TRUE(loop.executor().waitExit(5s));
+  caller.join();
+  std::this_thread::sleep_for(1s);
+  const auto a = loop.joints().takeFor(2s);
+  std::this_thread::sleep_for(1s);
+  const auto b = loop.joints().takeFor(2s);
+  ASSERT_TRUE(a && b);
+  double drift = 0.0;
+  for (std::size_t k = 0; k < a->position().size(); ++k) drift += std::abs(a->position()[k] - b->position()[k]);
+  EXPECT_LT(drift, 1e-6) << "the arm still moves 1 s after the executor died";
 }
 
 }  // namespace
