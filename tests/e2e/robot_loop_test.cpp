@@ -159,7 +159,6 @@ class Loop {
   test::ChildProcess& executor() { return *exec_; }
   bus::Client<msg::ExecuteRequest, msg::ExecuteResult>& client() { return *client_; }
   bus::Subscriber<msg::JointState>& joints() { return *joints_; }
-  const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
