@@ -219,20 +219,20 @@ class AutomatonBuilder {
  public:
   AutomatonBuilder(const HardwareConfig& hw, const GraspStrategy& strategy, const StrategyGeometry& geo)
       : hw_(hw),
+        w_(somaConventions(hw)),
         sp_(hw.strategy),
         strategy_(strategy),
         geo_(geo),
         speed_(strategy.heavy ? sp_.heavy_hand_speed_m_s : sp_.hand_speed_m_s),
         f_grasp_(strategy.heavy ? sp_.heavy_grasp_force_n : sp_.grasp_force_n),
-        n_joints_(hw.safety.max_joint_speed_rad_s.size()),
         palm_up_(strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) {}
 
   // Optional joint move to a configured home pose, so that every grasp starts from the
   // same arm configuration (Soma's first mode).
   void addHome() {
     if (hw_.home_joint_config_rad.empty()) return;
-    HaController home = jointController("go_home", hw_.controllers.joint_move, "joint_move");
-    home.goal = vec(hw_.home_joint_config_rad);
+    HaController home = w_.jointController("go_home", hw_.controllers.joint_move, "joint_move");
+    home.goal = soma::columnOf(hw_.home_joint_config_rad);
     HaJumpCondition at_home;
     at_home.sensor_type = "JointConfigurationSensor";
     at_home.criterion = JumpCriterion::kNormLInf;
@@ -248,11 +248,11 @@ class AutomatonBuilder {
   // is planned in joint space).
   void addApproach() {
     if (sp_.approach_above_m > 0.0) {
-      const HaController above = cartesianMove(
+      const HaController above = w_.cartesianMove(
           "go_above", pose(geo_.R_WH, geo_.p_pre_W + geo_.up_W * sp_.approach_above_m), sp_.hand_speed_m_s);
       addMode("above", {above}, {{"above_reached", "approach", converged(above)}});
     }
-    const HaController move = cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s);
+    const HaController move = w_.cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s);
     addMode("approach", {move, hand("open_hand", false)}, {{"pre_approach_reached", "descend", converged(move)}});
   }
 
@@ -303,7 +303,7 @@ class AutomatonBuilder {
     if (strategy_.kind == StrategyKind::kWall || strategy_.kind == StrategyKind::kCorner) {
       // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close,
       // about the hand's own y axis (the palm's side axis): an EE-frame relative goal.
-      HaController wrist = taskController("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation", 0.0);
+      HaController wrist = w_.taskController("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation", 0.0);
       wrist.attributes["interpolation_type"] = "cubic";
       wrist.goal = pose(Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(),
                         Eigen::Vector3d::Zero());
@@ -317,146 +317,20 @@ class AutomatonBuilder {
     addMode("finished", {hold("hold_pose")}, {});
   }
 
-  // Sec. 7.2.3: every working mode gets one switch to safety_stop per hardware limit (one
-  // switch each, because the conditions of one switch are ANDed), listed after the mode's
-  // regular exits as in the Soma files; then the safe mode itself.
-  void finish(HybridAutomaton& ha) {
-    HaJumpCondition joint_speed;
-    joint_speed.sensor_type = "JointVelocitySensor";
-    joint_speed.criterion = JumpCriterion::kNormLInf;
-    joint_speed.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
-    joint_speed.norm_weights = Eigen::MatrixXd(static_cast<Eigen::Index>(n_joints_), 1);
-    for (std::size_t i = 0; i < n_joints_; ++i) {
-      joint_speed.norm_weights(static_cast<Eigen::Index>(i), 0) = 1.0 / hw_.safety.max_joint_speed_rad_s[i];
-    }
-    joint_speed.epsilon = 1.0;  // max_i |qdot_i| / limit_i >= 1
-    joint_speed.negate = true;  // fire when the norm is NOT below epsilon
-    HaJumpCondition force;
-    force.sensor_type = "ForceTorqueSensor";
-    force.sensor_frame = "EE";  // the raw measurement: the only other F/T frame is world
-    force.criterion = JumpCriterion::kNormL1;
-    force.goal = Eigen::MatrixXd::Zero(6, 1);
-    force.norm_weights = column({1, 1, 1, 0, 0, 0});
-    force.epsilon = hw_.safety.max_force_l1_n;
-    force.negate = true;
-    HaJumpCondition torque = force;
-    torque.norm_weights = column({0, 0, 0, 1, 1, 1});
-    torque.epsilon = hw_.safety.max_torque_l1_nm;
-
-    ha.initial_mode = seq_.front().first.name;
-    for (auto& [mode, exits] : seq_) {
-      for (Exit& e : exits) {
-        HaControlSwitch s;
-        s.name = e.name;
-        s.source = mode.name;
-        s.target = e.target;
-        s.conditions.push_back(std::move(e.condition));
-        ha.switches.push_back(std::move(s));
-      }
-      for (const auto& [suffix, cond] : {std::pair{"joint_speed_limit", &joint_speed}, std::pair{"force_limit", &force},
-                                         std::pair{"torque_limit", &torque}}) {
-        HaControlSwitch s;
-        s.name = mode.name + "_" + suffix;
-        s.source = mode.name;
-        s.target = "safety_stop";
-        s.is_safety = true;
-        s.conditions.push_back(*cond);
-        ha.switches.push_back(std::move(s));
-      }
-      ha.modes.push_back(std::move(mode));
-    }
-    // The safe mode, until the task manager takes over (Idle mode, Sec. 7.2.1): hold the
-    // joints, or Soma's gravity compensation (an empty rxControlSet); see SafeMode.
-    HaControlMode safe;
-    safe.name = "safety_stop";
-    safe.control_set_name = "safety_stop_set";
-    safe.is_safe = true;
-    if (hw_.safety.safe_mode == SafeMode::kHold) {
-      safe.control_set_type = hw_.controllers.control_set;
-      safe.control_set_matrices = controlSetGains();
-      safe.controllers.push_back(hold("stop"));
-    } else {
-      safe.control_set_type = "rxControlSet";
-    }
-    ha.modes.push_back(std::move(safe));
-  }
+  // Sec. 7.2.3: the safety switches of every working mode and the safe mode (the shared
+  // Soma conventions, common/hybrid_automaton/soma_conventions.hpp).
+  void finish(HybridAutomaton& ha) { w_.finish(ha, std::move(seq_)); }
 
  private:
-  struct Exit {
-    std::string name;
-    std::string target;
-    HaJumpCondition condition;
-  };
+  using Exit = soma::Exit;
 
   void addMode(const std::string& name, std::vector<HaController> cs, std::vector<Exit> exits) {
-    HaControlMode m;
-    m.name = name;
-    m.control_set_type = hw_.controllers.control_set;
-    m.control_set_name = name + "_set";
-    m.control_set_matrices = controlSetGains();
-    m.controllers = std::move(cs);
-    seq_.emplace_back(std::move(m), std::move(exits));
+    seq_.push_back({w_.mode(name, std::move(cs)), std::move(exits)});
   }
 
-  // --- controllers. Each gets every parameter a Soma controller reads (kp, kv, v_max,
-  // a_max, completion_times, reinterpolation, priority; empty matrices = the manager's
-  // default). The role attribute says what a controller does, for executors that do not
-  // know the Soma class names (the Soma library keeps it as an extra argument).
-  static Eigen::MatrixXd vec(const std::vector<double>& v) {
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-  }
-  std::map<std::string, Eigen::MatrixXd> controlSetGains() const {
-    if (hw_.controllers.control_set != "NakamuraControlSet" && hw_.controllers.control_set != "TPNakamuraControlSet") {
-      return {};
-    }
-    return {{"js_kp", vec(hw_.gains.control_set_js_kp)}, {"js_kd", vec(hw_.gains.control_set_js_kd)}};
-  }
-  static HaController controller(const std::string& name, const std::string& type, const std::string& role,
-                                 double priority) {
-    HaController c;
-    c.name = name;
-    c.type = type;
-    c.attributes["role"] = role;
-    c.matrices["completion_times"] = Eigen::MatrixXd();
-    c.matrices["a_max"] = Eigen::MatrixXd();
-    c.parameters["reinterpolation"] = 0;
-    c.parameters["priority"] = priority;
-    return c;
-  }
-  HaController jointController(const std::string& name, const std::string& type, const std::string& role) const {
-    HaController c = controller(name, type, role, hw_.gains.joint_priority);
-    c.matrices["kp"] = vec(hw_.gains.joint_kp);
-    c.matrices["kv"] = vec(hw_.gains.joint_kv);
-    c.matrices["v_max"] = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n_joints_), 1, hw_.gains.joint_v_max_rad_s);
-    c.attributes["interpolation_type"] = "cubic";
-    return c;
-  }
-  // Task-space controllers of the operational frame; v_max is [linear m/s, angular rad/s].
-  HaController taskController(const std::string& name, const std::string& type, const std::string& role,
-                              double v) const {
-    HaController c = controller(name, type, role, hw_.gains.cartesian_priority);
-    c.matrices["kp"] = vec(hw_.gains.cartesian_kp);
-    c.matrices["kv"] = vec(hw_.gains.cartesian_kv);
-    c.matrices["v_max"] = column({v, sp_.rotation_speed_rad_s});
-    c.attributes["operational_frame"] = hw_.operational_frame;
-    return c;
-  }
-  HaController cartesianMove(const std::string& name, const Eigen::Matrix4d& X_goal, double v) const {
-    HaController c = taskController(name, hw_.controllers.cartesian_move, "cartesian_move", v);
-    c.goal = X_goal;
-    c.attributes["interpolation_type"] = "cubic";
-    c.attributes["reference_frame"] = "world";
-    return c;
-  }
-  // A straight move by world-frame displacement t from where the mode starts: a relative
-  // goal in reference_frame "world" (X_goal = [I, t] X_entry).
+  // --- controllers beyond the shared ones (soma::Writer)
   HaController guardedMove(const std::string& name, const Eigen::Vector3d& t, double v) const {
-    HaController c = taskController(name, hw_.controllers.guarded_move, "guarded_move", v);
-    c.goal = pose(Eigen::Matrix3d::Identity(), t);
-    c.goal_is_relative = true;
-    c.attributes["interpolation_type"] = "linear";
-    c.attributes["reference_frame"] = "world";
-    return c;
+    return w_.guardedMove(name, hw_.controllers.guarded_move, t, v);
   }
   // Sliding in contact (Soma's ForceHTransformController): move along world direction d by
   // `distance` while keeping the hand pressed onto the support with slide_press_force_n
@@ -467,7 +341,7 @@ class AutomatonBuilder {
   // force is out of [desired_min_force, desired_max_force]; the force along
   // desired_force_dimension (the press direction) reads negative while pressing.
   HaController slide(const std::string& name, const Eigen::Vector3d& d, double distance, double v) const {
-    HaController c = taskController(name, hw_.controllers.slide, "slide", v);
+    HaController c = w_.taskController(name, hw_.controllers.slide, "slide", v);
     const Eigen::Matrix3d R_HW = geo_.R_WH.transpose();
     const Eigen::Vector3d press_H = R_HW * -geo_.up_W;
     c.goal = Eigen::Matrix4d::Identity();
@@ -482,49 +356,12 @@ class AutomatonBuilder {
     c.attributes["reference_frame"] = "EE";  // its parameters are hand-frame quantities
     return c;
   }
-  // The hand: SoftHandController (the RBO hand's valves: goal rows [1, 0] inflate, [-1, 0]
-  // vent; valve_times rows [0, t]) or SimpleRBOHandController (goal [1] closed, [0] open).
-  HaController hand(const std::string& name, bool close) const {
-    HaController c = controller(name, hw_.controllers.hand, close ? "hand_close" : "hand_open", 0.0);
-    c.matrices["kp"] = Eigen::MatrixXd();
-    c.matrices["kv"] = Eigen::MatrixXd();
-    c.matrices["v_max"] = Eigen::MatrixXd();
-    if (hw_.controllers.hand == "SoftHandController") {
-      const Eigen::Index n = hw_.controllers.hand_valves;
-      c.goal = Eigen::MatrixXd::Zero(n, 2);
-      c.goal.col(0).setConstant(close ? 1.0 : -1.0);
-      Eigen::MatrixXd valve_times = Eigen::MatrixXd::Zero(n, 2);
-      valve_times.col(1).setConstant(sp_.hand_close_time_s);
-      c.matrices["valve_times"] = valve_times;
-      c.goal_is_relative = true;  // as hatools writes it
-    } else {
-      c.goal = column({close ? 1.0 : 0.0});
-    }
-    return c;
-  }
-  HaController hold(const std::string& name) const {
-    HaController c = jointController(name, hw_.controllers.hold, "hold");
-    c.goal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_joints_), 1);
-    c.goal_is_relative = true;  // stay where the mode started
-    return c;
-  }
+  // The hand closes and opens in hand_close_time_s (the valve times of both).
+  HaController hand(const std::string& name, bool close) const { return w_.hand(name, close, sp_.hand_close_time_s); }
+  HaController hold(const std::string& name) const { return w_.hold(name); }
 
   // --- jump conditions (their meaning: common/hybrid_automaton/evaluator.hpp)
-  // Controller c reached its pose goal: NORM_TRANSFORM with weights [rotation,
-  // translation] = [0.1, 1], so epsilon 0.005 is 5 mm or 0.05 rad. A relative goal is
-  // compared with the pose relative to the mode's start, in the controller's frame.
-  HaJumpCondition converged(const HaController& c) const {
-    HaJumpCondition j;
-    j.sensor_type = "FramePoseSensor";
-    j.sensor_frame = hw_.operational_frame;
-    j.sensor_reference_frame = c.attributes.at("reference_frame");
-    j.criterion = JumpCriterion::kNormTransform;
-    j.controller = c.name;
-    j.goal_is_relative = c.goal_is_relative;
-    j.norm_weights = column({0.1, 1.0});
-    j.epsilon = sp_.convergence_epsilon;
-    return j;
-  }
+  HaJumpCondition converged(const HaController& c) const { return w_.converged(c); }
   // The hand moved more than `distance` (less the convergence tolerance) since the mode
   // started: the slide's length trigger (FrameDisplacementSensor, NORM_L2, negated).
   HaJumpCondition travelled(double distance) const {
@@ -558,24 +395,17 @@ class AutomatonBuilder {
     j.norm_weights = wrench(Eigen::Vector3d::UnitZ());
     return j;
   }
-  static HaJumpCondition elapsed(double seconds) {
-    HaJumpCondition j;
-    j.sensor_type = "ClockSensor";
-    j.criterion = JumpCriterion::kThreshUpperBound;
-    j.goal = column({seconds});
-    j.goal_is_relative = true;  // time since the mode started
-    return j;
-  }
+  static HaJumpCondition elapsed(double seconds) { return soma::Writer::elapsed(seconds); }
 
   const HardwareConfig& hw_;
+  const soma::Writer w_;
   const StrategyParams& sp_;
   const GraspStrategy& strategy_;
   const StrategyGeometry& geo_;
   const double speed_;    // v_hand, heavy or light (Sec. 6.1.4)
   const double f_grasp_;  // F_grasp, heavy or light
-  const std::size_t n_joints_;
   const bool palm_up_;  // granular strategies; surface and edge grasps are palm down
-  std::vector<std::pair<HaControlMode, std::vector<Exit>>> seq_;
+  std::vector<soma::Step> seq_;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 // defaults below are the thesis and Soma values (README.md "Hybrid automaton").
 
 #include "common/core/result.hpp"
+#include "common/hybrid_automaton/soma_conventions.hpp"
 #include "common/robot/robot_setup.hpp"
 #include "services/grasp_planner/grasp_model.hpp"
 
@@ -36,49 +37,17 @@ struct StrategyParams {
   double hand_close_time_s = 2.0;
   double wrist_pitch_deg = 15.0;  // wrist roll of wall/corner grasps (Sec. 7.2.4, 7.3.3)
   double lift_height_m = 0.15;
-  double rotation_speed_rad_s = 0.5;
+  double rotation_speed_rad_s = 0.5;   // soma::Conventions::rotation_speed_rad_s
   double convergence_epsilon = 0.005;  // pose convergence (NORM_TRANSFORM) threshold
 };
 
-// What the safety switches lead to. Soma's SafetyMode is gravity compensation (an empty
-// rxControlSet); we default to holding the joints, because the arms we target include
-// position-controlled ones (UR5, the simulator) that have no gravity compensation, and a
-// hand full of objects sinks under a gravity compensation that knows only the arm's model.
-enum class SafeMode { kHold, kGravityCompensation };
-
-struct SafetyLimits {
-  std::vector<double> max_joint_speed_rad_s = {3, 3, 3, 3, 3, 3, 4};  // Soma defaults
-  double max_force_l1_n = 35.0;
-  double max_torque_l1_nm = 2.0;
-  SafeMode safe_mode = SafeMode::kHold;  // YAML: hold | gravity_compensation
-};
-
-// Controller class names written into the XML (what the executing manager instantiates).
-// The hand types are the ones a Soma robot registers; each has its own goal format.
-struct ControllerTypes {
-  std::string joint_move = "InterpolatedJointController";
-  std::string cartesian_move = "InterpolatedHTransformController";
-  std::string guarded_move = "InterpolatedHTransformController";
-  std::string slide = "ForceHTransformController";
-  std::string hand = "SoftHandController";  // or SimpleRBOHandController
-  std::string hold = "InterpolatedJointController";
-  std::string control_set = "NakamuraControlSet";
-  int hand_valves = 6;  // SoftHandController: one goal / valve_times row per valve
-};
-
-// The gains and limits every Soma controller reads (missing ones make it warn and run with
-// empty gains). Defaults: hatools' (the Soma Python tools) for a 7-joint arm.
-struct ControllerGains {
-  std::vector<double> joint_kp = {300, 200, 150, 20, 10, 10, 10};
-  std::vector<double> joint_kv = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
-  double joint_v_max_rad_s = 0.2;
-  std::vector<double> cartesian_kp = {0, 0, 0, 0, 0, 0};
-  std::vector<double> cartesian_kv = {10, 10, 10, 10, 10, 10};
-  std::vector<double> control_set_js_kp = {300, 200, 150, 20, 10, 10, 10};  // NakamuraControlSet
-  std::vector<double> control_set_js_kd = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
-  double joint_priority = 0.0;
-  double cartesian_priority = 1.0;
-};
+// The safety limits, controller classes and gains of the arm, and what the safety switches
+// lead to: the Soma conventions the task manager's automata share
+// (common/hybrid_automaton/soma_conventions.hpp; YAML sections controllers:, gains:, safety:).
+using SafeMode = soma::SafeMode;
+using SafetyLimits = soma::SafetyLimits;
+using ControllerTypes = soma::ControllerTypes;
+using ControllerGains = soma::ControllerGains;
 
 // Motion feasibility (requests with check_motion, Sec. 7.2.3's "motion feasibility" of the
 // Soma GUI). Not in the thesis: our model of the question. The hand is a box translating in
@@ -137,5 +106,8 @@ Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, cons
 Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const std::string& source_name = "<string>");
 // The first out-of-range value, by key ("strategy.grasp_force_n must be > 0").
 Status validate(const HardwareConfig& hw);
+// What the automaton writer needs of hw (its controllers, gains, safety, operational_frame
+// and the strategy's rotation speed and convergence epsilon).
+soma::Conventions somaConventions(const HardwareConfig& hw);
 
 }  // namespace ece::grasp

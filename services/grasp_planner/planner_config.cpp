@@ -52,42 +52,7 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
                                                               {"rotation_speed_rad_s", &p.rotation_speed_rad_s},
                                                               {"convergence_epsilon", &p.convergence_epsilon}};
   for (const auto& [key, v] : strategy_numbers) yaml::read(s, "strategy", key, v);
-  const YAML::Node safety = section(root, "safety");
-  readList(safety, "safety", "max_joint_speed_rad_s", &hw.safety.max_joint_speed_rad_s);
-  yaml::read(safety, "safety", "max_force_l1_n", &hw.safety.max_force_l1_n);
-  yaml::read(safety, "safety", "max_torque_l1_nm", &hw.safety.max_torque_l1_nm);
-  std::string safe_mode = "hold";
-  yaml::read(safety, "safety", "safe_mode", &safe_mode);
-  if (safe_mode == "hold") {
-    hw.safety.safe_mode = SafeMode::kHold;
-  } else if (safe_mode == "gravity_compensation") {
-    hw.safety.safe_mode = SafeMode::kGravityCompensation;
-  } else {
-    yaml::fail("safety.safe_mode", "\"" + safe_mode + "\" is not hold or gravity_compensation");
-  }
-  const YAML::Node c = section(root, "controllers");
-  ControllerTypes& ct = hw.controllers;
-  const std::pair<const char*, std::string*> controller_names[] = {{"joint_move", &ct.joint_move},
-                                                                   {"cartesian_move", &ct.cartesian_move},
-                                                                   {"guarded_move", &ct.guarded_move},
-                                                                   {"slide", &ct.slide},
-                                                                   {"hand", &ct.hand},
-                                                                   {"hold", &ct.hold},
-                                                                   {"control_set", &ct.control_set}};
-  for (const auto& [key, v] : controller_names) yaml::read(c, "controllers", key, v);
-  yaml::read(c, "controllers", "hand_valves", &ct.hand_valves);
-  const YAML::Node g = section(root, "gains");
-  ControllerGains& cg = hw.gains;
-  const std::pair<const char*, std::vector<double>*> gain_lists[] = {{"joint_kp", &cg.joint_kp},
-                                                                     {"joint_kv", &cg.joint_kv},
-                                                                     {"cartesian_kp", &cg.cartesian_kp},
-                                                                     {"cartesian_kv", &cg.cartesian_kv},
-                                                                     {"control_set_js_kp", &cg.control_set_js_kp},
-                                                                     {"control_set_js_kd", &cg.control_set_js_kd}};
-  for (const auto& [key, v] : gain_lists) readList(g, "gains", key, v);
-  yaml::read(g, "gains", "joint_v_max_rad_s", &cg.joint_v_max_rad_s);
-  yaml::read(g, "gains", "joint_priority", &cg.joint_priority);
-  yaml::read(g, "gains", "cartesian_priority", &cg.cartesian_priority);
+  soma::readSections(root, "", &hw.controllers, &hw.gains, &hw.safety);
   const YAML::Node mc = section(root, "motion_check");
   MotionCheckParams& m = hw.motion_check;
   const std::pair<const char*, double*> motion_numbers[] = {
@@ -119,6 +84,11 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
 
 }  // namespace
 
+soma::Conventions somaConventions(const HardwareConfig& hw) {
+  return {hw.controllers, hw.gains, hw.safety, hw.operational_frame, hw.strategy.rotation_speed_rad_s,
+          hw.strategy.convergence_epsilon};
+}
+
 Status validate(const HardwareConfig& hw) {
   const StrategyParams& s = hw.strategy;
   const std::pair<const char*, double> positive[] = {
@@ -131,11 +101,6 @@ Status validate(const HardwareConfig& hw) {
       {"strategy.approach_height_m", s.approach_height_m},
       {"strategy.hand_close_time_s", s.hand_close_time_s},
       {"strategy.lift_height_m", s.lift_height_m},
-      {"strategy.rotation_speed_rad_s", s.rotation_speed_rad_s},
-      {"strategy.convergence_epsilon", s.convergence_epsilon},
-      {"gains.joint_v_max_rad_s", hw.gains.joint_v_max_rad_s},
-      {"safety.max_force_l1_n", hw.safety.max_force_l1_n},
-      {"safety.max_torque_l1_nm", hw.safety.max_torque_l1_nm},
       {"motion_check.hand_length_m", hw.motion_check.hand_length_m},
       {"motion_check.hand_width_m", hw.motion_check.hand_width_m},
       {"motion_check.hand_thickness_m", hw.motion_check.hand_thickness_m},
@@ -176,12 +141,9 @@ Status validate(const HardwareConfig& hw) {
   for (const auto& [key, v] : angles) {
     if (!std::isfinite(v) || v < 0.0 || v >= 90.0) return Status::fail(std::string(key) + " must be in [0, 90)");
   }
-  if (hw.safety.max_joint_speed_rad_s.empty()) return Status::fail("safety.max_joint_speed_rad_s is empty");
-  for (std::size_t i = 0; i < hw.safety.max_joint_speed_rad_s.size(); ++i) {
-    const double v = hw.safety.max_joint_speed_rad_s[i];
-    if (!std::isfinite(v) || v <= 0.0)
-      return Status::fail("safety.max_joint_speed_rad_s[" + std::to_string(i) + "] must be > 0");
-  }
+  // The controllers:, gains: and safety: sections and the values the automaton writer reads.
+  const soma::KeyPaths keys{"", "operational_frame", "strategy.rotation_speed_rad_s", "strategy.convergence_epsilon"};
+  if (Status ok = soma::validate(somaConventions(hw), keys); !ok) return ok;
   for (std::size_t i = 0; i < hw.home_joint_config_rad.size(); ++i) {
     if (!std::isfinite(hw.home_joint_config_rad[i]))
       return Status::fail("home_joint_config_rad[" + std::to_string(i) + "] is not finite");
@@ -190,37 +152,6 @@ Status validate(const HardwareConfig& hw) {
     return Status::fail("home_joint_config_rad has " + std::to_string(hw.home_joint_config_rad.size()) +
                         " joints but safety.max_joint_speed_rad_s has " +
                         std::to_string(hw.safety.max_joint_speed_rad_s.size()));
-  }
-  // Gains: one per joint (the joint count is that of safety.max_joint_speed_rad_s) or one
-  // per task-space axis; all >= 0.
-  const std::size_t joints = hw.safety.max_joint_speed_rad_s.size();
-  const std::string per_joint = " values but safety.max_joint_speed_rad_s has " + std::to_string(joints) + " joints";
-  const std::pair<const char*, const std::vector<double>*> gains[] = {
-      {"gains.joint_kp", &hw.gains.joint_kp},         {"gains.joint_kv", &hw.gains.joint_kv},
-      {"gains.control_set_js_kp", &hw.gains.control_set_js_kp}, {"gains.control_set_js_kd", &hw.gains.control_set_js_kd},
-      {"gains.cartesian_kp", &hw.gains.cartesian_kp}, {"gains.cartesian_kv", &hw.gains.cartesian_kv}};
-  for (const auto& [key, v] : gains) {
-    const bool task_space = std::string(key).rfind("gains.cartesian", 0) == 0;
-    if (task_space && v->size() != 6) {
-      return Status::fail(std::string(key) + " must have 6 values (x, y, z, roll, pitch, yaw)");
-    }
-    if (!task_space && v->size() != joints) return Status::fail(std::string(key) + " has " + std::to_string(v->size()) + per_joint);
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      if (!std::isfinite((*v)[i]) || (*v)[i] < 0.0) {
-        return Status::fail(std::string(key) + "[" + std::to_string(i) + "] must be >= 0");
-      }
-    }
-  }
-  if (!std::isfinite(hw.gains.joint_priority) || !std::isfinite(hw.gains.cartesian_priority)) {
-    return Status::fail("gains.joint_priority and gains.cartesian_priority must be finite");
-  }
-  if (hw.controllers.hand != "SoftHandController" && hw.controllers.hand != "SimpleRBOHandController") {
-    return Status::fail("controllers.hand \"" + hw.controllers.hand +
-                        "\" is not a hand controller we can write goals for (SoftHandController, "
-                        "SimpleRBOHandController)");
-  }
-  if (hw.controllers.hand_valves < 1 || hw.controllers.hand_valves > 64) {
-    return Status::fail("controllers.hand_valves must be in [1, 64]");
   }
   if (hw.arm.robot) {
     if (!hw.arm.seed_rad.empty() && static_cast<int>(hw.arm.seed_rad.size()) != hw.arm.robot->model.dof()) {
@@ -238,14 +169,6 @@ Status validate(const HardwareConfig& hw) {
     return Status::fail("strategy.slide_press_tolerance_n must be <= strategy.slide_press_force_n (the hand must keep pressing)");
   }
   const std::pair<const char*, const std::string*> names[] = {
-      {"controllers.joint_move", &hw.controllers.joint_move},
-      {"controllers.cartesian_move", &hw.controllers.cartesian_move},
-      {"controllers.guarded_move", &hw.controllers.guarded_move},
-      {"controllers.slide", &hw.controllers.slide},
-      {"controllers.hand", &hw.controllers.hand},
-      {"controllers.hold", &hw.controllers.hold},
-      {"controllers.control_set", &hw.controllers.control_set},
-      {"operational_frame", &hw.operational_frame},
       {"force_frame", &hw.force_frame},
       {"motion_check.planner", &hw.motion_check.planner},
   };

@@ -5,8 +5,8 @@
 // (deliver) and the bin (Sec. 6.2.3: the hand grasped more than the order still needs, so
 // all of it goes back into the pile).
 //
-// The automaton, in the controller classes and roles the grasp planner writes
-// (services/grasp_planner/README.md "Hybrid automaton"), so the same executor runs both:
+// The automaton, written by the Soma conventions the grasp planner's automata share
+// (common/hybrid_automaton/soma_conventions.hpp), so the same executor runs both:
 //
 //   raise        relative move up by raise_m (role guarded_move, reference_frame world)  -> raised
 //   move_above   Cartesian move to the place's absolute hand pose (role cartesian_move)  -> above_reached
@@ -19,6 +19,7 @@
 
 #include "common/core/result.hpp"
 #include "common/hybrid_automaton/hybrid_automaton.hpp"
+#include "common/hybrid_automaton/soma_conventions.hpp"
 
 #include <Eigen/Core>
 
@@ -27,35 +28,7 @@
 
 namespace ece::task {
 
-enum class SafeMode { kHold, kGravityCompensation };
-
-// The hardware values a Soma manager needs in every controller. Defaults are the grasp
-// planner's (config/hardware.yaml there, hatools' gains, Soma's safety limits): keep the two
-// files in agreement, since both automata run on the same arm.
-struct HardwareParams {
-  std::string cartesian_move = "InterpolatedHTransformController";
-  std::string hand = "SoftHandController";  // or SimpleRBOHandController
-  int hand_valves = 6;
-  std::string hold = "InterpolatedJointController";
-  std::string control_set = "NakamuraControlSet";
-  std::string operational_frame = "EE";
-  std::vector<double> joint_kp = {300, 200, 150, 20, 10, 10, 10};
-  std::vector<double> joint_kv = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
-  double joint_v_max_rad_s = 0.2;
-  std::vector<double> cartesian_kp = {0, 0, 0, 0, 0, 0};
-  std::vector<double> cartesian_kv = {10, 10, 10, 10, 10, 10};
-  std::vector<double> control_set_js_kp = {300, 200, 150, 20, 10, 10, 10};
-  std::vector<double> control_set_js_kd = {2, 4, 2, 0.8, 0.2, 0.2, 0.02};
-  double joint_priority = 0.0;
-  double cartesian_priority = 1.0;
-  double rotation_speed_rad_s = 0.5;
-  double convergence_epsilon = 0.005;  // NORM_TRANSFORM with weights [0.1, 1]: 5 mm or 0.05 rad
-  // Safety switches (Sec. 7.2.3); the joint count of the hold controllers is this list's length.
-  std::vector<double> max_joint_speed_rad_s = {3, 3, 3, 3, 3, 3, 4};
-  double max_force_l1_n = 35.0;
-  double max_torque_l1_nm = 2.0;
-  SafeMode safe_mode = SafeMode::kHold;
-};
+using SafeMode = soma::SafeMode;
 
 // Where the hand lets go: X_W_EE, the hand pose above the place (palm down by default).
 struct DropOffPlace {
@@ -64,7 +37,10 @@ struct DropOffPlace {
 };
 
 struct DropOffParams {
-  HardwareParams hardware;
+  // The arm's controllers, gains and safety limits (YAML hardware:). The defaults are the
+  // grasp planner's: both write their automata with the same conventions, and the arm's
+  // values in the two config files must agree, since both automata run on the same arm.
+  soma::Conventions hardware;
   double raise_m = 0.10;          // first straight up out of the bin (0: no raise mode)
   double move_speed_m_s = 0.2;    // v_max of the moves
   double hand_open_time_s = 1.5;  // valve_times of the open, and how long open_hand lasts

@@ -29,10 +29,6 @@ Eigen::Matrix4d readPose(const YAML::Node& n, const std::string& where) {
   return X;
 }
 
-void readNumbers(const YAML::Node& parent, const std::string& where, const char* key, std::vector<double>* out) {
-  if (parent[key]) *out = yaml::numbers(parent[key], yaml::child(where, key));
-}
-
 void readSeconds(const YAML::Node& parent, const std::string& where, const char* key, double* out) {
   yaml::read(parent, where, key, out);
 }
@@ -165,43 +161,9 @@ Result<TaskConfig> parseTaskConfig(const YAML::Node& root, const std::string& so
         if (d["bin_pose"]) c.bin.X_W_EE = readPose(d["bin_pose"], "drop_off.bin_pose");
       }
       if (const YAML::Node h = section(root, w, "hardware"); h && h.IsMap()) {
-        HardwareParams& hw = c.drop_off.hardware;
-        if (const YAML::Node k = section(h, "hardware", "controllers"); k && k.IsMap()) {
-          const std::string kw = "hardware.controllers";
-          yaml::read(k, kw, "cartesian_move", &hw.cartesian_move);
-          yaml::read(k, kw, "hand", &hw.hand);
-          yaml::read(k, kw, "hand_valves", &hw.hand_valves);
-          yaml::read(k, kw, "hold", &hw.hold);
-          yaml::read(k, kw, "control_set", &hw.control_set);
-        }
-        if (const YAML::Node g = section(h, "hardware", "gains"); g && g.IsMap()) {
-          const std::string gw = "hardware.gains";
-          readNumbers(g, gw, "joint_kp", &hw.joint_kp);
-          readNumbers(g, gw, "joint_kv", &hw.joint_kv);
-          yaml::read(g, gw, "joint_v_max_rad_s", &hw.joint_v_max_rad_s);
-          readNumbers(g, gw, "cartesian_kp", &hw.cartesian_kp);
-          readNumbers(g, gw, "cartesian_kv", &hw.cartesian_kv);
-          readNumbers(g, gw, "control_set_js_kp", &hw.control_set_js_kp);
-          readNumbers(g, gw, "control_set_js_kd", &hw.control_set_js_kd);
-          yaml::read(g, gw, "joint_priority", &hw.joint_priority);
-          yaml::read(g, gw, "cartesian_priority", &hw.cartesian_priority);
-        }
-        if (const YAML::Node s = section(h, "hardware", "safety"); s && s.IsMap()) {
-          const std::string sw = "hardware.safety";
-          readNumbers(s, sw, "max_joint_speed_rad_s", &hw.max_joint_speed_rad_s);
-          yaml::read(s, sw, "max_force_l1_n", &hw.max_force_l1_n);
-          yaml::read(s, sw, "max_torque_l1_nm", &hw.max_torque_l1_nm);
-          if (s["safe_mode"]) {
-            const std::string m = yaml::text(s["safe_mode"], "hardware.safety.safe_mode");
-            if (m == "hold") {
-              hw.safe_mode = SafeMode::kHold;
-            } else if (m == "gravity_compensation") {
-              hw.safe_mode = SafeMode::kGravityCompensation;
-            } else {
-              yaml::fail("hardware.safety.safe_mode", "expected hold or gravity_compensation, got '" + m + "'");
-            }
-          }
-        }
+        soma::Conventions& hw = c.drop_off.hardware;
+        // The same sections as the grasp planner's hardware file, read the same way.
+        soma::readSections(h, "hardware", &hw.controllers, &hw.gains, &hw.safety);
         yaml::read(h, "hardware", "operational_frame", &hw.operational_frame);
         yaml::read(h, "hardware", "rotation_speed_rad_s", &hw.rotation_speed_rad_s);
         yaml::read(h, "hardware", "convergence_epsilon", &hw.convergence_epsilon);

@@ -39,7 +39,7 @@ drop_off:                      # the drop-off automata (README "Drop-off motions
   tote_pose: {xyz: [0.5, -0.3, 0.35], rpy: [3.141592653589793, 0, 0]}   # above the simulator's tote
   bin_pose: {xyz: [0.0, 0.0, 0.40], rpy: [3.141592653589793, 0, 0]}
 
-hardware:                      # as the grasp planner's config/hardware.yaml (same arm, same manager)
+hardware:                      # as the grasp planner's config/hardware.yaml (same arm, same manager; common/hybrid_automaton/soma_conventions.hpp)
   controllers:
     cartesian_move: InterpolatedHTransformController
     hand: SoftHandController   # or SimpleRBOHandController

@@ -150,8 +150,8 @@ TEST(DropOff, SwitchesFireOnTheExpectedReadings) {
 TEST(DropOff, VariantsValidate) {
   TaskConfig cfg;
   cfg.drop_off.raise_m = 0.0;
-  cfg.drop_off.hardware.hand = "SimpleRBOHandController";
-  cfg.drop_off.hardware.safe_mode = SafeMode::kGravityCompensation;
+  cfg.drop_off.hardware.controllers.hand = "SimpleRBOHandController";
+  cfg.drop_off.hardware.safety.safe_mode = SafeMode::kGravityCompensation;
   const HybridAutomaton ha = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
   EXPECT_EQ(ha.initial_mode, "move_above");
@@ -165,14 +165,14 @@ TEST(DropOff, BadParametersNameTheKey) {
   p.hand_open_time_s = 0.0;
   EXPECT_EQ(validate(p).error(), "drop_off.hand_open_time_s must be > 0");
   p = {};
-  p.hardware.hand = "Gripper";
-  EXPECT_NE(validate(p).error().find("hardware.controllers.hand: \"Gripper\""), std::string::npos);
+  p.hardware.controllers.hand = "Gripper";
+  EXPECT_NE(validate(p).error().find("hardware.controllers.hand \"Gripper\""), std::string::npos);
   p = {};
-  p.hardware.joint_kp = {1, 2};
+  p.hardware.gains.joint_kp = {1, 2};
   EXPECT_EQ(validate(p).error(),
-            "hardware.gains.joint_kp must have 7 finite values (one per joint of safety.max_joint_speed_rad_s)");
+            "hardware.gains.joint_kp has 2 values but hardware.safety.max_joint_speed_rad_s has 7 joints");
   p = {};
-  p.hardware.max_joint_speed_rad_s[3] = -1;
+  p.hardware.safety.max_joint_speed_rad_s[3] = -1;
   EXPECT_EQ(validate(p).error(), "hardware.safety.max_joint_speed_rad_s[3] must be > 0");
   DropOffPlace bad{"tote_pose", Eigen::Matrix4d::Identity()};
   bad.X_W_EE(0, 0) = 2.0;

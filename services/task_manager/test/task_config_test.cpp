@@ -21,7 +21,7 @@ TEST(TaskConfig, TheShippedFileIsTheDefaults) {
   EXPECT_EQ(shipped->grasp.end_effector, d.grasp.end_effector);
   EXPECT_TRUE(shipped->tote.X_W_EE.isApprox(d.tote.X_W_EE, 1e-12));
   EXPECT_TRUE(shipped->bin.X_W_EE.isApprox(d.bin.X_W_EE, 1e-12));
-  EXPECT_EQ(shipped->drop_off.hardware.joint_kp, d.drop_off.hardware.joint_kp);
+  EXPECT_EQ(shipped->drop_off.hardware.gains.joint_kp, d.drop_off.hardware.gains.joint_kp);
   // Every leaf of the shipped file is a key the runner accepts.
   const auto& keys = taskConfigKeys();
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& p) {
@@ -56,8 +56,8 @@ hardware: {controllers: {hand: SimpleRBOHandController}, safety: {safe_mode: gra
   const Eigen::Matrix3d R = c->tote.X_W_EE.topLeftCorner<3, 3>();
   EXPECT_TRUE(R.isIdentity());  // rpy left out: identity
   EXPECT_EQ(c->tote.X_W_EE(0, 3), 0.5);
-  EXPECT_EQ(c->drop_off.hardware.hand, "SimpleRBOHandController");
-  EXPECT_EQ(c->drop_off.hardware.safe_mode, SafeMode::kGravityCompensation);
+  EXPECT_EQ(c->drop_off.hardware.controllers.hand, "SimpleRBOHandController");
+  EXPECT_EQ(c->drop_off.hardware.safety.safe_mode, SafeMode::kGravityCompensation);
 }
 
 TEST(TaskConfig, BadValuesNameTheKey) {
@@ -79,10 +79,11 @@ TEST(TaskConfig, BadValuesNameTheKey) {
             "t.yaml: drop_off.bin_pose.quat: unknown key (expected xyz, rpy)");
   EXPECT_EQ(error("drop_off: {tote_pose: {rpy: [0, 0, 0]}}"), "t.yaml: drop_off.tote_pose.xyz: missing");
   EXPECT_EQ(error("hardware: {safety: {safe_mode: float}}"),
-            "t.yaml: hardware.safety.safe_mode: expected hold or gravity_compensation, got 'float'");
-  EXPECT_EQ(
-      error("hardware: {safety: {max_joint_speed_rad_s: [3, 3]}}"),
-      "t.yaml: hardware.gains.joint_kp must have 2 finite values (one per joint of safety.max_joint_speed_rad_s)");
+            "t.yaml: hardware.safety.safe_mode: \"float\" is not hold or gravity_compensation");
+  EXPECT_EQ(error("hardware: {safety: {max_joint_speed_rad_s: [3, 3]}}"),
+            "t.yaml: hardware.gains.joint_kp has 7 values but hardware.safety.max_joint_speed_rad_s has 2 joints");
+  EXPECT_EQ(error("hardware: {controllers: {hold: \"\"}}"), "t.yaml: hardware.controllers.hold is empty");
+  EXPECT_EQ(error("hardware: {gains: 3}"), "t.yaml: hardware.gains: expected a map");
   EXPECT_EQ(error("source: tote"), "t.yaml: source and destination must differ");
   EXPECT_EQ(error("timeouts: 5"), "t.yaml: timeouts: expected a map");
   EXPECT_EQ(error("[1, 2]"), "t.yaml: the document must be a map");
