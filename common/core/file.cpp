@@ -35,4 +35,11 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
   return Result<std::string>::ok(std::move(text));
 }
 
+std::string realDirectoryOf(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(fs::path(path), ec);
+  return (ec ? fs::path(path) : real).parent_path().string();
+}
+
 }  // namespace ece

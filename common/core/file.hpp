@@ -12,4 +12,8 @@ namespace ece {
 // max_bytes, before reading it.
 Result<std::string> readFile(const std::string& path, std::size_t max_bytes = std::size_t(1) << 30);
 
+// The folder of the file at `path`, symlinks resolved: relative paths inside a file are
+// relative to it (an installed config links to the source tree's, whose neighbours it names).
+std::string realDirectoryOf(const std::string& path);
+
 }  // namespace ece

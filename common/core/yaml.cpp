@@ -123,6 +123,20 @@ bool read(const YAML::Node& parent, const std::string& where, const char* key, b
   return true;
 }
 
+bool read(const YAML::Node& parent, const std::string& where, const char* key, std::vector<double>* out) {
+  const YAML::Node n = parent[key];
+  if (!n) return false;
+  *out = numbers(n, child(where, key));
+  return true;
+}
+
+YAML::Node section(const YAML::Node& parent, const std::string& where, const char* key) {
+  const YAML::Node n = parent[key];
+  if (!n || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  if (!n.IsMap()) fail(child(where, key), "expected a map");
+  return n;
+}
+
 bool read(const YAML::Node& parent, const std::string& where, const char* key, std::string* out) {
   const YAML::Node n = parent[key];
   if (!n) return false;

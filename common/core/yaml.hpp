@@ -39,6 +39,11 @@ bool read(const YAML::Node& parent, const std::string& where, const char* key, d
 bool read(const YAML::Node& parent, const std::string& where, const char* key, int* out);
 bool read(const YAML::Node& parent, const std::string& where, const char* key, bool* out);
 bool read(const YAML::Node& parent, const std::string& where, const char* key, std::string* out);
+bool read(const YAML::Node& parent, const std::string& where, const char* key, std::vector<double>* out);
+
+// parent[key] as a section of the file: absent or null is an empty map, anything else but a
+// map fails ("<where>.<key>: expected a map").
+YAML::Node section(const YAML::Node& parent, const std::string& where, const char* key);
 
 // parent[key], which must be present.
 YAML::Node required(const YAML::Node& parent, const std::string& where, const char* key);

@@ -16,17 +16,6 @@ Eigen::MatrixXd column(std::initializer_list<double> values) {
   return m;
 }
 
-// parent[key]: absent or null is an empty map, present must be a map.
-YAML::Node section(const YAML::Node& parent, const std::string& where, const char* key) {
-  const YAML::Node n = parent[key];
-  if (!n || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
-  if (!n.IsMap()) yaml::fail(where, "expected a map");
-  return n;
-}
-
-void readList(const YAML::Node& parent, const std::string& where, const char* key, std::vector<double>* out) {
-  if (const YAML::Node n = parent[key]) *out = yaml::numbers(n, yaml::child(where, key));
-}
 
 }  // namespace
 
@@ -38,7 +27,7 @@ KeyPaths KeyPaths::under(const std::string& prefix) {
 void readSections(const YAML::Node& parent, const std::string& prefix, ControllerTypes* ct, ControllerGains* cg,
                   SafetyLimits* sl) {
   const std::string cw = yaml::child(prefix, "controllers");
-  const YAML::Node c = section(parent, cw, "controllers");
+  const YAML::Node c = yaml::section(parent, prefix, "controllers");
   const std::pair<const char*, std::string*> names[] = {
       {"joint_move", &ct->joint_move}, {"cartesian_move", &ct->cartesian_move}, {"guarded_move", &ct->guarded_move},
       {"slide", &ct->slide},           {"hand", &ct->hand},                     {"hold", &ct->hold},
@@ -47,19 +36,19 @@ void readSections(const YAML::Node& parent, const std::string& prefix, Controlle
   yaml::read(c, cw, "hand_valves", &ct->hand_valves);
 
   const std::string gw = yaml::child(prefix, "gains");
-  const YAML::Node g = section(parent, gw, "gains");
+  const YAML::Node g = yaml::section(parent, prefix, "gains");
   const std::pair<const char*, std::vector<double>*> lists[] = {
       {"joint_kp", &cg->joint_kp},         {"joint_kv", &cg->joint_kv},
       {"cartesian_kp", &cg->cartesian_kp}, {"cartesian_kv", &cg->cartesian_kv},
       {"control_set_js_kp", &cg->control_set_js_kp}, {"control_set_js_kd", &cg->control_set_js_kd}};
-  for (const auto& [key, v] : lists) readList(g, gw, key, v);
+  for (const auto& [key, v] : lists) yaml::read(g, gw, key, v);
   yaml::read(g, gw, "joint_v_max_rad_s", &cg->joint_v_max_rad_s);
   yaml::read(g, gw, "joint_priority", &cg->joint_priority);
   yaml::read(g, gw, "cartesian_priority", &cg->cartesian_priority);
 
   const std::string sw = yaml::child(prefix, "safety");
-  const YAML::Node s = section(parent, sw, "safety");
-  readList(s, sw, "max_joint_speed_rad_s", &sl->max_joint_speed_rad_s);
+  const YAML::Node s = yaml::section(parent, prefix, "safety");
+  yaml::read(s, sw, "max_joint_speed_rad_s", &sl->max_joint_speed_rad_s);
   yaml::read(s, sw, "max_force_l1_n", &sl->max_force_l1_n);
   yaml::read(s, sw, "max_torque_l1_nm", &sl->max_torque_l1_nm);
   std::string safe_mode;

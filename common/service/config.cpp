@@ -1,5 +1,8 @@
 #include "common/service/config.hpp"
 
+#include "common/core/file.hpp"
+
+#include <filesystem>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -14,6 +17,11 @@ std::vector<std::string> split(const std::string& path) {
   return parts;
 }
 }  // namespace
+
+std::string Config::directory() const {
+  if (source_ == "<defaults>" || source_ == "<string>") return std::filesystem::current_path().string();
+  return realDirectoryOf(source_);
+}
 
 Config Config::fromFile(const std::string& path) {
   Config c;

@@ -43,6 +43,10 @@ class Config {
 
   const YAML::Node& root() const { return root_; }
   const std::string& source() const { return source_; }
+  // The folder relative paths in the file are relative to: the file's own, symlinks resolved
+  // (an installed config links to the source tree's, whose neighbours it names); the current
+  // directory for a config that is not from a file.
+  std::string directory() const;
 
  private:
   YAML::Node lookup(const std::string& path) const;

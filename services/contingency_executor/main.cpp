@@ -23,7 +23,6 @@
 
 #include <chrono>
 #include <deque>
-#include <filesystem>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -34,7 +33,6 @@
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace ex = ece::executor;
 using ece::service::Context;
 using ece::service::HealthLevel;
@@ -98,18 +96,10 @@ Settings readSettings(const ece::service::Config& config) {
   return s;
 }
 
-// The robot: section. A relative URDF path is relative to the config file as it lies on
-// disk (symlinks resolved), so the shipped config in build/share/ece finds the source tree's
-// shared data like the source config does.
+// The robot: section; a relative URDF path is relative to the config file (Config::directory).
 ece::robot::RobotSetup readRobot(const ece::service::Config& config) {
   if (!config.has("robot")) throw ece::Error(config.source() + ": robot: missing (urdf, tcp_link, ...)");
-  std::string dir;
-  if (config.source() != "<defaults>" && config.source() != "<string>") {
-    std::error_code ec;
-    const fs::path real = fs::weakly_canonical(fs::path(config.source()), ec);
-    dir = (ec ? fs::path(config.source()) : real).parent_path().string();
-  }
-  auto setup = ece::robot::loadRobotSetup(config.root()["robot"], dir);
+  auto setup = ece::robot::loadRobotSetup(config.root()["robot"], config.directory());
   if (!setup) throw ece::Error(config.source() + ": " + setup.error());
   return std::move(*setup);
 }

@@ -11,22 +11,9 @@ namespace ece::grasp {
 
 namespace {
 
-// A section of the file (strategy:, safety:, ...): absent is empty, present must be a map.
-YAML::Node section(const YAML::Node& root, const char* key) {
-  const YAML::Node n = root[key];
-  if (!n || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
-  if (!n.IsMap()) yaml::fail(key, "expected a map");
-  return n;
-}
-
-// parent[key] into *out when present, as ece::yaml::read does for scalars.
-void readList(const YAML::Node& parent, const std::string& where, const char* key, std::vector<double>* out) {
-  if (const YAML::Node n = parent[key]) *out = yaml::numbers(n, yaml::child(where, key));
-}
-
 HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
   HardwareConfig hw;  // every key is optional: the defaults are the thesis / Soma values
-  const YAML::Node s = section(root, "strategy");
+  const YAML::Node s = yaml::section(root, "", "strategy");
   StrategyParams& p = hw.strategy;
   const std::pair<const char*, double*> strategy_numbers[] = {{"hand_speed_m_s", &p.hand_speed_m_s},
                                                               {"heavy_hand_speed_m_s", &p.heavy_hand_speed_m_s},
@@ -53,7 +40,7 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
                                                               {"convergence_epsilon", &p.convergence_epsilon}};
   for (const auto& [key, v] : strategy_numbers) yaml::read(s, "strategy", key, v);
   soma::readSections(root, "", &hw.controllers, &hw.gains, &hw.safety);
-  const YAML::Node mc = section(root, "motion_check");
+  const YAML::Node mc = yaml::section(root, "", "motion_check");
   MotionCheckParams& m = hw.motion_check;
   const std::pair<const char*, double*> motion_numbers[] = {
       {"hand_length_m", &m.hand_length_m},       {"hand_width_m", &m.hand_width_m},
@@ -66,16 +53,16 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
   for (const auto& [key, v] : motion_numbers) yaml::read(mc, "motion_check", key, v);
   yaml::read(mc, "motion_check", "planner", &m.planner);
   yaml::read(mc, "motion_check", "particles", &m.particles);
-  readList(root, "", "home_joint_config_rad", &hw.home_joint_config_rad);
+  yaml::read(root, "", "home_joint_config_rad", &hw.home_joint_config_rad);
   yaml::read(root, "", "wall_clearance_m", &hw.wall_clearance_m);
   yaml::read(root, "", "operational_frame", &hw.operational_frame);
   yaml::read(root, "", "force_frame", &hw.force_frame);
-  const YAML::Node arm = section(root, "arm");
+  const YAML::Node arm = yaml::section(root, "", "arm");
   if (arm.size() > 0) {
     auto setup = robot::loadRobotSetup(yaml::required(arm, "arm", "robot"), base_dir, "arm.robot");
     if (!setup) throw Error(setup.error());
     hw.arm.robot = std::make_shared<const robot::RobotSetup>(std::move(*setup));
-    readList(arm, "arm", "seed_rad", &hw.arm.seed_rad);
+    yaml::read(arm, "arm", "seed_rad", &hw.arm.seed_rad);
     yaml::read(arm, "arm", "position_tolerance_m", &hw.arm.position_tolerance_m);
     yaml::read(arm, "arm", "orientation_tolerance_rad", &hw.arm.orientation_tolerance_rad);
   }
@@ -196,10 +183,7 @@ Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const s
   HardwareConfig hw;
   try {
     // A relative arm.robot.urdf is relative to the hardware file's folder.
-    // (symlinks resolved: the installed configs link to the source tree's).
-    std::error_code ec;
-    const std::filesystem::path source = std::filesystem::weakly_canonical(source_name, ec);
-    hw = parse(root, !ec && std::filesystem::is_regular_file(source) ? source.parent_path().string() : std::string("."));
+    hw = parse(root, std::filesystem::is_regular_file(source_name) ? realDirectoryOf(source_name) : std::string("."));
   } catch (const Error& e) {
     return R::fail(source_name + ": " + e.what());
   } catch (const YAML::Exception& e) {

@@ -19,13 +19,11 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <filesystem>
 #include <mutex>
 #include <thread>
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace sim = ece::simulator;
 using ece::service::Context;
 using ece::service::HealthLevel;
@@ -34,15 +32,6 @@ using ece::service::HealthLevel;
 const std::vector<std::string> kKnownKeys = {
     "control_rate_hz", "camera_rate_hz", "command_timeout_s", "robot",     "scene", "faults", "arm",
     "noise",           "hand",           "contact",           "pile_model"};
-
-// Paths in the config are relative to the file itself (its real folder: the build tree
-// links share/ece/config/simulator to the source folder).
-std::string baseDir(const ece::service::Config& config) {
-  if (config.source() == "<defaults>") return fs::current_path().string();
-  std::error_code ec;
-  const fs::path real = fs::weakly_canonical(fs::path(config.source()), ec);
-  return (ec ? fs::path(config.source()) : real).parent_path().string();
-}
 
 template <class T>
 T orFail(ece::Result<T> r, const std::string& source) {
@@ -117,7 +106,7 @@ int main(int argc, char** argv) {
     const double camera_hz = config.get<double>("camera_rate_hz", 0.5);
     if (!(camera_hz >= 0 && camera_hz <= 30))
       throw ece::Error(src + ": camera_rate_hz: must be in [0, 30] (0: only on scene changes)");
-    const std::string dir = baseDir(config);
+    const std::string dir = config.directory();
     const YAML::Node& root = config.root();
     auto setup = orFail(ece::robot::loadRobotSetup(root["robot"], dir), src);
     auto spec = orFail(sim::parseSceneSpec(root["scene"], dir), src);

@@ -29,16 +29,6 @@ Eigen::Matrix4d readPose(const YAML::Node& n, const std::string& where) {
   return X;
 }
 
-void readSeconds(const YAML::Node& parent, const std::string& where, const char* key, double* out) {
-  yaml::read(parent, where, key, out);
-}
-
-YAML::Node section(const YAML::Node& root, const std::string& where, const char* key) {
-  const YAML::Node n = root[key];
-  if (n && !n.IsMap() && !n.IsNull()) yaml::fail(yaml::child(where, key), "expected a map");
-  return n;
-}
-
 }  // namespace
 
 TaskConfig::TaskConfig() {
@@ -108,7 +98,7 @@ Result<TaskConfig> parseTaskConfig(const YAML::Node& root, const std::string& so
     if (root && !root.IsNull()) {
       if (!root.IsMap()) yaml::fail("", "the document must be a map");
       const std::string w;
-      if (const YAML::Node g = section(root, w, "grasp"); g && g.IsMap()) {
+      if (const YAML::Node g = yaml::section(root, w, "grasp"); g.size() > 0) {
         yaml::read(g, "grasp", "end_effector", &c.grasp.end_effector);
         yaml::read(g, "grasp", "mode", &c.grasp.mode);
         yaml::read(g, "grasp", "min_probability", &c.grasp.min_probability);
@@ -121,14 +111,14 @@ Result<TaskConfig> parseTaskConfig(const YAML::Node& root, const std::string& so
           c.grasp.seed = static_cast<std::uint64_t>(seed);
         }
       }
-      if (const YAML::Node t = section(root, w, "timeouts"); t && t.IsMap()) {
-        readSeconds(t, "timeouts", "detect_s", &c.timeouts.detect_s);
-        readSeconds(t, "timeouts", "plan_s", &c.timeouts.plan_s);
-        readSeconds(t, "timeouts", "execute_s", &c.timeouts.execute_s);
-        readSeconds(t, "timeouts", "drop_off_s", &c.timeouts.drop_off_s);
-        readSeconds(t, "timeouts", "held_s", &c.timeouts.held_s);
-        readSeconds(t, "timeouts", "held_settle_s", &c.timeouts.held_settle_s);
-        readSeconds(t, "timeouts", "order_s", &c.timeouts.order_s);
+      if (const YAML::Node t = yaml::section(root, w, "timeouts"); t.size() > 0) {
+        yaml::read(t, "timeouts", "detect_s", &c.timeouts.detect_s);
+        yaml::read(t, "timeouts", "plan_s", &c.timeouts.plan_s);
+        yaml::read(t, "timeouts", "execute_s", &c.timeouts.execute_s);
+        yaml::read(t, "timeouts", "drop_off_s", &c.timeouts.drop_off_s);
+        yaml::read(t, "timeouts", "held_s", &c.timeouts.held_s);
+        yaml::read(t, "timeouts", "held_settle_s", &c.timeouts.held_settle_s);
+        yaml::read(t, "timeouts", "order_s", &c.timeouts.order_s);
       }
       yaml::read(root, w, "max_attempts", &c.max_attempts);
       yaml::read(root, w, "max_plan_failures", &c.max_plan_failures);
@@ -153,14 +143,14 @@ Result<TaskConfig> parseTaskConfig(const YAML::Node& root, const std::string& so
         if (n < 1 || n > 4096) yaml::fail("max_order_id_chars", "must be in [1, 4096]");
         c.max_order_id_chars = static_cast<std::size_t>(n);
       }
-      if (const YAML::Node d = section(root, w, "drop_off"); d && d.IsMap()) {
+      if (const YAML::Node d = yaml::section(root, w, "drop_off"); d.size() > 0) {
         yaml::read(d, "drop_off", "raise_m", &c.drop_off.raise_m);
         yaml::read(d, "drop_off", "move_speed_m_s", &c.drop_off.move_speed_m_s);
         yaml::read(d, "drop_off", "hand_open_time_s", &c.drop_off.hand_open_time_s);
         if (d["tote_pose"]) c.tote.X_W_EE = readPose(d["tote_pose"], "drop_off.tote_pose");
         if (d["bin_pose"]) c.bin.X_W_EE = readPose(d["bin_pose"], "drop_off.bin_pose");
       }
-      if (const YAML::Node h = section(root, w, "hardware"); h && h.IsMap()) {
+      if (const YAML::Node h = yaml::section(root, w, "hardware"); h.size() > 0) {
         soma::Conventions& hw = c.drop_off.hardware;
         // The same sections as the grasp planner's hardware file, read the same way.
         soma::readSections(h, "hardware", &hw.controllers, &hw.gains, &hw.safety);
