@@ -181,6 +181,7 @@ ece::msg::EceNode toMsg(const ece::EceNode& node) {
   m.pile_cardinality(node.pile_cardinality);
   m.object_type(node.object_type);
   m.extent(node.extent_m);
+  m.height(node.height_m);
   return m;
 }
 
@@ -203,6 +204,7 @@ Result<ece::EceNode> fromMsg(const ece::msg::EceNode& msg, const std::string& fi
   n.pile_cardinality = msg.pile_cardinality();
   n.object_type = msg.object_type();
   n.extent_m = msg.extent();
+  n.height_m = msg.height();
   return Result<ece::EceNode>::ok(std::move(n));
 }
 

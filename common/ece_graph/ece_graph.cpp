@@ -171,6 +171,9 @@ std::string problemOf(const EceGraph& graph) {
     if (has_extent && (!std::isfinite(n.extent_m) || n.extent_m < 0.0)) {
       return fieldError(i, "extent_m", "must be finite and >= 0 for a " + std::string(toString(n.kind)));
     }
+    if (n.kind == EcKind::kWall && (!std::isfinite(n.height_m) || n.height_m < 0.0)) {
+      return fieldError(i, "height_m", "must be finite and >= 0 for a wall");
+    }
     if (n.kind == EcKind::kPile || n.kind == EcKind::kObject) {
       if (n.pile_cardinality < 1)
         return fieldError(i, "pile_cardinality", "must be >= 1 for a " + std::string(toString(n.kind)));

@@ -50,6 +50,7 @@ struct EceNode {
   int pile_cardinality = 0;       // pile/object: number of objects (1 for a single object)
   std::string object_type;        // pile/object: e.g. "tennis_ball_60g" (Table 6.1)
   double extent_m = 0.0;          // surface/wall/edge: largest side length of the EC
+  double height_m = 0.0;          // wall: its top above the support (what the arm must clear); 0 = unknown
 };
 
 struct EceEdge {

@@ -3,6 +3,7 @@
 #include "common/core/pose.hpp"
 #include "common/core/yaml.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 
@@ -21,6 +22,36 @@ Eigen::MatrixXd RobotSetup::tcpJacobian(const Eigen::VectorXd& q) const {
   J.topRows(3) = R * J.topRows(3);
   J.bottomRows(3) = R * J.bottomRows(3);
   return J;
+}
+
+std::vector<int> RobotSetup::handLinks() const {
+  const auto& links = model.links();
+  const auto& joints = model.joints();
+  std::vector<int> out;
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+    for (int x = l; x >= 0;) {
+      if (x == tcp_link) {
+        out.push_back(l);
+        break;
+      }
+      const int j = links[static_cast<size_t>(x)].parent_joint;
+      x = j < 0 ? -1 : joints[static_cast<size_t>(j)].parent_link;
+    }
+  }
+  return out;
+}
+
+std::vector<int> RobotSetup::armDofs() const {
+  const auto& links = model.links();
+  const auto& joints = model.joints();
+  std::vector<int> dofs;
+  for (int link = tcp_link; link >= 0 && links[static_cast<std::size_t>(link)].parent_joint >= 0;) {
+    const Joint& j = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(link)].parent_joint)];
+    if (j.dof >= 0) dofs.push_back(j.dof);
+    link = j.parent_link;
+  }
+  std::sort(dofs.begin(), dofs.end());
+  return dofs;
 }
 
 namespace {

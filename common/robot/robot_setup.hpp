@@ -22,6 +22,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+#include <vector>
 
 namespace ece::robot {
 
@@ -36,6 +37,10 @@ struct RobotSetup {
   Eigen::Isometry3d tcpPose(const Eigen::VectorXd& q) const;
   // 6 x dof geometric Jacobian of the TCP, [v_W; w_W].
   Eigen::MatrixXd tcpJacobian(const Eigen::VectorXd& q) const;
+  // The links the TCP link carries (the hand): the TCP link and its descendants, ascending.
+  std::vector<int> handLinks() const;
+  // The dofs on the chain from the root to the TCP link (the arm; the hand's are not), ascending.
+  std::vector<int> armDofs() const;
 };
 
 // The `robot:` section; relative URDF paths are resolved against `base_dir`. Errors name the

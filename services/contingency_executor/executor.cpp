@@ -96,15 +96,7 @@ std::vector<int> ApproachPolicy::outgoing(int node) const {
 }
 
 ArmJoints armJoints(const robot::RobotSetup& setup) {
-  const auto& links = setup.model.links();
-  const auto& joints = setup.model.joints();
-  std::vector<int> dofs;
-  for (int link = setup.tcp_link; link >= 0 && links[static_cast<std::size_t>(link)].parent_joint >= 0;) {
-    const robot::Joint& j = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(link)].parent_joint)];
-    if (j.dof >= 0) dofs.push_back(j.dof);
-    link = j.parent_link;
-  }
-  std::sort(dofs.begin(), dofs.end());
+  const std::vector<int> dofs = setup.armDofs();
   const std::vector<std::string> all = setup.model.jointNames();
   ArmJoints arm;
   arm.dofs = dofs;

@@ -7,7 +7,8 @@ ece_library(ece_grasp_planner
     automaton_builder.cpp
     pddl_export.cpp
     bin_picking.cpp
-  HEADERS grasp_planner.hpp grasp_model.hpp strategy_geometry.hpp config.hpp strategy.hpp pddl_export.hpp bin_picking.hpp
+    graph_environment.cpp
+  HEADERS graph_environment.hpp grasp_planner.hpp grasp_model.hpp strategy_geometry.hpp config.hpp strategy.hpp pddl_export.hpp bin_picking.hpp
   PUBLIC_LIBS ece_core ece_ece_graph ece_hybrid_automaton ece_robot Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)
 

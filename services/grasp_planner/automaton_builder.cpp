@@ -161,8 +161,9 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     R0.col(0) = fingers;
     R0.col(2) = g.up_W;
     R0.col(1) = g.up_W.cross(fingers);
-    // Tilt the fingers up by theta: the slope objects roll onto (Fig. 6.4).
-    g.R_WH = R0 * Eigen::AngleAxisd(-g.finger_slope_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    // Theta is the slope objects roll up onto the fingers (Fig. 6.4): a ramp that starts at
+    // the surface, so the fingertips point down by theta and the palm is raised behind them.
+    g.R_WH = R0 * Eigen::AngleAxisd(g.finger_slope_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
   } else {
     Eigen::Matrix3d R;
     R.col(0) = fingers;
@@ -228,17 +229,18 @@ class AutomatonBuilder {
         palm_up_(strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) {}
 
   // Optional joint move to a configured home pose, so that every grasp starts from the
-  // same arm configuration (Soma's first mode).
+  // same arm configuration (Soma's first mode). With an arm whose path was checked from its
+  // home (arm.seed_rad), the grasp starts there too, wherever the last motion left the arm.
   void addHome() {
-    if (hw_.home_joint_config_rad.empty()) return;
-    HaController home = w_.jointController("go_home", hw_.controllers.joint_move, "joint_move");
-    home.goal = soma::columnOf(hw_.home_joint_config_rad);
-    HaJumpCondition at_home;
-    at_home.sensor_type = "JointConfigurationSensor";
-    at_home.criterion = JumpCriterion::kNormLInf;
-    at_home.controller = "go_home";
-    at_home.epsilon = 0.05;
-    addMode("home", {home}, {{"home_reached", sp_.approach_above_m > 0.0 ? "above" : "approach", at_home}});
+    std::vector<double> q = hw_.home_joint_config_rad;
+    if (q.empty() && !strategy_.arm_q.empty() && hw_.arm.robot) {
+      std::vector<double> seed = hw_.arm.seed_rad;
+      seed.resize(static_cast<std::size_t>(hw_.arm.robot->model.dof()), 0.0);
+      q = armJoints(seed);
+    }
+    if (q.empty()) return;
+    const HaController home = jointMove("go_home", q);
+    addMode("home", {home}, {{"home_reached", sp_.approach_above_m > 0.0 ? "above" : "approach", atJoints(home, 0.05)}});
   }
 
   // MoveHand(free, surface), the approach of Sec. 6.1.2: a free-space move to the
@@ -246,11 +248,26 @@ class AutomatonBuilder {
   // through a pose approach_above_m higher first, so that the straight Cartesian moves come
   // down into a bin from above its rim instead of through a wall (until the arm's approach
   // is planned in joint space).
+  // With an arm, the first of these poses is a joint move to the configuration the arm check
+  // found (GraspStrategy::arm_q): the arm's approach in joint space, on the IK branch whose
+  // path the check cleared; the Cartesian moves after it stay on that branch.
   void addApproach() {
+    const bool by_joints = !strategy_.arm_q.empty() && hw_.arm.robot;
     if (sp_.approach_above_m > 0.0) {
-      const HaController above = w_.cartesianMove(
-          "go_above", pose(geo_.R_WH, geo_.p_pre_W + geo_.up_W * sp_.approach_above_m), sp_.hand_speed_m_s);
-      addMode("above", {above}, {{"above_reached", "approach", converged(above)}});
+      if (by_joints) {
+        const HaController above = jointMove("go_above", armJoints(strategy_.arm_q));
+        addMode("above", {above}, {{"above_reached", "approach", atJoints(above, kJointTolerance)}});
+      } else {
+        const HaController above = w_.cartesianMove(
+            "go_above", pose(geo_.R_WH, geo_.p_pre_W + geo_.up_W * sp_.approach_above_m), sp_.hand_speed_m_s);
+        addMode("above", {above}, {{"above_reached", "approach", converged(above)}});
+      }
+    }
+    if (by_joints && sp_.approach_above_m <= 0.0) {
+      const HaController move = jointMove("go_to_pre_approach", armJoints(strategy_.arm_q));
+      addMode("approach", {move, hand("open_hand", false)},
+              {{"pre_approach_reached", "descend", atJoints(move, kJointTolerance)}});
+      return;
     }
     const HaController move = w_.cartesianMove("go_to_pre_approach", pose(geo_.R_WH, geo_.p_pre_W), sp_.hand_speed_m_s);
     addMode("approach", {move, hand("open_hand", false)}, {{"pre_approach_reached", "descend", converged(move)}});
@@ -362,6 +379,27 @@ class AutomatonBuilder {
 
   // --- jump conditions (their meaning: common/hybrid_automaton/evaluator.hpp)
   HaJumpCondition converged(const HaController& c) const { return w_.converged(c); }
+  // Joint moves: to `q` (one value per arm joint), done within `tolerance_rad` of it.
+  static constexpr double kJointTolerance = 0.01;  // [rad]: ~1 cm at the hand of a 1 m arm
+  HaController jointMove(const std::string& name, const std::vector<double>& q) const {
+    HaController c = w_.jointController(name, hw_.controllers.joint_move, "joint_move");
+    c.goal = soma::columnOf(q);
+    return c;
+  }
+  static HaJumpCondition atJoints(const HaController& c, double tolerance_rad) {
+    HaJumpCondition j;
+    j.sensor_type = "JointConfigurationSensor";
+    j.criterion = JumpCriterion::kNormLInf;
+    j.controller = c.name;
+    j.epsilon = tolerance_rad;
+    return j;
+  }
+  // The arm joints' values of a full configuration of the arm's model.
+  std::vector<double> armJoints(const std::vector<double>& q) const {
+    std::vector<double> out;
+    for (int d : hw_.arm.robot->armDofs()) out.push_back(q[static_cast<std::size_t>(d)]);
+    return out;
+  }
   // The hand moved more than `distance` (less the convergence tolerance) since the mode
   // started: the slide's length trigger (FrameDisplacementSensor, NORM_L2, negated).
   HaJumpCondition travelled(double distance) const {

@@ -53,6 +53,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
   constexpr double hx = 0.30;
   constexpr double hy = 0.20;
   constexpr double band = 0.05;  // depth of the hand region in front of a wall
+  constexpr double depth = 0.20;
   EceGraph g;
   g.frame_id = "world";
 
@@ -77,6 +78,7 @@ EceGraph makeBinPickingGraph(int pile_cardinality, const std::string& object_typ
     w.hand_region = axisBox(wall_points[i] + wall_normals[i] * (band / 2) + Eigen::Vector3d(0, 0, band), half);
     w.orientations_deg = yawsFacing(wall_normals[i]);
     w.extent_m = along_y ? 2 * hy : 2 * hx;
+    w.height_m = depth;
     g.nodes.push_back(w);
   }
   // Corners C0 (-x,-y), C1 (-x,+y), C2 (+x,+y), C3 (+x,-y): 90 deg concave.

@@ -58,7 +58,7 @@ struct MotionCheckParams {
   double hand_length_m = 0.16;          // box along the fingers (hand x)
   double hand_width_m = 0.10;           // across the palm (hand y)
   double hand_thickness_m = 0.05;       // along the palm normal (hand z)
-  double wall_height_m = 0.30;          // perception gives a wall's foot, not its height
+  double wall_height_m = 0.30;          // walls whose graph node has no height_m
   double slab_thickness_m = 0.05;       // depth of the surface / wall slabs
   double approach_clearance_m = 0.02;   // approach goal: this far above the touch-down point
   double contact_gap_m = 0.002;         // slide: hand this far above the surface (< contact_tolerance_m)
@@ -81,6 +81,9 @@ struct ArmReach {
   std::vector<double> seed_rad;                    // IK start (the arm's home); empty = zeros
   double position_tolerance_m = 0.005;
   double orientation_tolerance_rad = 0.05;
+  double clearance_m = 0.003;  // the arm (and the hand in free space) stays this far from every wall and support
+  double path_step_m = 0.02;  // the hand's path is checked at this spacing
+  int ik_attempts = 16;        // IK starts for the first pose: the seed, then random ones
 };
 
 struct HardwareConfig {
@@ -102,7 +105,10 @@ struct PlannerConfig {
 };
 
 // Both YAML files; the error names the file and key ("hw.yaml: strategy.grasp_force_n must be > 0").
-Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path);
+// arm_yaml_path (optional): a file whose arm: section replaces the hardware file's (the
+// robot cell's, e.g. deploy/cell/grasp_arm.yaml).
+Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path,
+                                        const std::string& arm_yaml_path = "");
 Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const std::string& source_name = "<string>");
 // The first out-of-range value, by key ("strategy.grasp_force_n must be > 0").
 Status validate(const HardwareConfig& hw);

@@ -3,7 +3,9 @@
 #include "services/grasp_planner/strategy_geometry.hpp"
 
 #include "common/core/format.hpp"
+#include "common/robot/collision.hpp"
 #include "common/robot/inverse_kinematics.hpp"
+#include "services/grasp_planner/graph_environment.hpp"
 
 #include <algorithm>
 #include <array>
@@ -26,6 +28,13 @@ bool isSupport(const EceNode& n) { return n.kind == EcKind::kWall || n.kind == E
 
 // A wall is a 180 deg corner (Sec. 6.2.2).
 double cornerAngle(const EceNode& n) { return n.kind == EcKind::kWall ? 180.0 : n.corner_angle_deg; }
+
+std::string fmtMm(double m) {
+  std::ostringstream os;
+  os.precision(1);
+  os << std::fixed << m * 1000.0 << " mm";
+  return os.str();
+}
 
 std::string fmtProbability(double p) {
   std::ostringstream os;
@@ -447,49 +456,165 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   return Status::ok();
 }
 
-Status GraspPlanner::armCheck(const EceGraph& graph, const GraspStrategy& strategy,
-                              const GraspRequest& request) const {
+// The arm check. Decisions (ours; the thesis' Soma GUI checked motions with the real arm):
+// - The automaton's first hand pose ("above", or "pre-approach") is reached by a joint move
+//   from the arm's home (arm.seed_rad), every later one by straight Cartesian moves that the
+//   executor tracks with inverse kinematics, as here: IK from the previous configuration,
+//   every arm.path_step_m.
+// - IK is local, so the first pose is tried from several starts: the home, then
+//   arm.ik_attempts - 1 random configurations (a fixed seed: the same graph gives the same
+//   plan); the first start whose whole path is clear wins.
+// - Clear: no link comes within arm.clearance_m of a wall or the support, except the hand
+//   (the TCP link and below), which must clear the walls on the free moves (to the first
+//   pose, then down to touch-down) and touches the support and the walls on purpose after.
+//   The joint move is checked every path_step_m / 0.1 m radians of its largest joint motion.
+Result<std::vector<double>> GraspPlanner::armCheck(const EceGraph& graph, const GraspStrategy& strategy,
+                                                   const GraspRequest& request) const {
+  using R = Result<std::vector<double>>;
   const ArmReach& arm = config_.hardware.arm;
-  if (!arm.robot) return Status::ok();
+  if (!arm.robot) return R::ok({});
   const StrategyParams& sp = config_.hardware.strategy;
   const StrategyGeometry g = computeGeometry(graph, strategy, request, config_.hardware);
-  // The hand poses of toHybridAutomaton(), in the order the automaton visits them.
-  std::vector<std::pair<const char*, Eigen::Vector3d>> points;
-  if (sp.approach_above_m > 0.0) points.emplace_back("above", g.p_pre_W + g.up_W * sp.approach_above_m);
-  points.emplace_back("pre-approach", g.p_pre_W);
-  points.emplace_back("touch-down", g.p_touch_W);
+  const robot::RobotSetup& setup = *arm.robot;
+  const robot::RobotModel& model = setup.model;
+  Eigen::VectorXd home = Eigen::VectorXd::Zero(model.dof());
+  for (std::size_t i = 0; i < arm.seed_rad.size(); ++i) home(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
+
+  struct Waypoint {
+    const char* name;
+    Eigen::Vector3d p;
+    bool free;  // the hand moves through free space on the way to it
+  };
+  std::vector<Waypoint> path;
+  if (sp.approach_above_m > 0.0) path.push_back({"above", g.p_pre_W + g.up_W * sp.approach_above_m, true});
+  path.push_back({"pre-approach", g.p_pre_W, true});
+  path.push_back({"touch-down", g.p_touch_W, true});
   Eigen::Vector3d p = g.p_touch_W;
   if (g.push_m > 0.0) {
-    points.emplace_back("end of the push", p + g.slide_dir_W * g.push_m);
+    path.push_back({"end of the push", p + g.slide_dir_W * g.push_m, false});
     p += g.slide_dir_W * (g.push_m - sp.connect_pile_retreat_m);
+    path.push_back({"retreat", p, false});
   }
   if (g.slide_m > 0.0) {
     p += g.slide_dir_W * g.slide_m;
-    points.emplace_back("end of the slide", p);
+    path.push_back({"end of the slide", p, false});
   }
-  points.emplace_back("lift", p + g.up_W * sp.lift_height_m);
+  path.push_back({"lift", p + g.up_W * sp.lift_height_m, false});
 
-  const robot::RobotSetup& setup = *arm.robot;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(setup.model.dof());
-  for (std::size_t i = 0; i < arm.seed_rad.size(); ++i) q(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
+  // The graph's support slabs and walls (as tall as perception saw them) in the arm's base frame.
+  robot::Environment env = motionEnvironment(graph, config_.hardware.motion_check);
+  const Eigen::Isometry3d X_BW = setup.X_WB.inverse();
+  std::vector<bool> is_wall;
+  for (robot::Obstacle& o : env.obstacles) {
+    o.X_WO = X_BW * o.X_WO;
+    const auto node = graph.find(o.name);
+    is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
+  }
+  robot::CollisionChecker checker(std::shared_ptr<const robot::RobotModel>(arm.robot, &model), env, {}, 1e-3);
+  const std::vector<int> hand = setup.handLinks();
+  const auto& links = model.links();
+  // Links that no joint moves (the base) stand where the cell puts them: not the plan's business.
+  std::vector<bool> moves(links.size(), false);
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    for (int x = static_cast<int>(l); x >= 0 && !moves[l];) {
+      const int j = links[static_cast<std::size_t>(x)].parent_joint;
+      if (j < 0) break;
+      moves[l] = model.joints()[static_cast<std::size_t>(j)].dof >= 0;
+      x = model.joints()[static_cast<std::size_t>(j)].parent_link;
+    }
+  }
+  const auto clash = [&](const Eigen::VectorXd& qc, bool hand_free) -> std::string {
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (links[static_cast<size_t>(l)].collision.empty() || !moves[static_cast<std::size_t>(l)]) continue;
+      const bool is_hand = std::binary_search(hand.begin(), hand.end(), l);
+      if (is_hand && !hand_free) continue;
+      for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
+        if (is_hand && !is_wall[o]) continue;  // the hand reaches down to the support on the way in
+        bool penetrating = false;
+        const double d = checker.linkSurfaceDistance(qc, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
+        if (penetrating || d < arm.clearance_m) {
+          return links[static_cast<size_t>(l)].name + (penetrating ? " hits " : " comes within " + fmtMm(d) + " of ") +
+                 env.obstacles[o].name;
+        }
+      }
+    }
+    return "";
+  };
+  const auto at = [](const Eigen::Vector3d& v) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
+    return os.str();
+  };
+
   robot::IkOptions options;
   options.position_tolerance_m = arm.position_tolerance_m / 5.0;
   options.orientation_tolerance_rad = arm.orientation_tolerance_rad / 5.0;
-  for (const auto& [name, point] : points) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = g.R_WH;
-    X.translation() = point;
-    const robot::IkResult r = robot::solveIk(setup, q, X, options);
-    if (r.position_error_m > arm.position_tolerance_m || r.orientation_error_rad > arm.orientation_tolerance_rad) {
-      std::ostringstream os;
-      os.precision(3);
-      os << "the arm cannot reach the " << name << " pose (" << point.x() << ", " << point.y() << ", " << point.z()
-         << ") m: " << r.position_error_m * 1000.0 << " mm, " << r.orientation_error_rad << " rad off";
-      return Status::fail(os.str());
+  options.locked.assign(static_cast<std::size_t>(model.dof()), true);
+  for (int d : setup.armDofs()) options.locked[static_cast<std::size_t>(d)] = false;  // the fingers stay
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = g.R_WH;
+  const auto reached = [&](const robot::IkResult& r) {
+    return r.position_error_m <= arm.position_tolerance_m && r.orientation_error_rad <= arm.orientation_tolerance_rad;
+  };
+  const auto missed = [&](const robot::IkResult& r, const Eigen::Vector3d& where, const std::string& on_the_way) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the arm cannot reach " << at(where) << on_the_way << ": " << r.position_error_m * 1000.0 << " mm, "
+       << r.orientation_error_rad << " rad off";
+    return os.str();
+  };
+
+  // One start: "" if the whole path is clear from it, else why not.
+  const auto tryFrom = [&](const Eigen::VectorXd& start, Eigen::VectorXd* q_first) -> std::string {
+    X.translation() = path.front().p;
+    const robot::IkResult first = robot::solveIk(setup, start, X, options);
+    if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");
+    // The joint move from home.
+    const double span = (first.q - home).cwiseAbs().maxCoeff();
+    const int joint_steps = std::max(1, static_cast<int>(std::ceil(span / (arm.path_step_m / 0.1))));
+    for (int k = 1; k <= joint_steps; ++k) {
+      const Eigen::VectorXd qk = home + (first.q - home) * (static_cast<double>(k) / joint_steps);
+      if (const std::string c = clash(qk, true); !c.empty()) {
+        return "on the joint move from home to the " + std::string(path.front().name) + " pose, " + c;
+      }
     }
-    q = r.q;
+    *q_first = first.q;
+    Eigen::VectorXd q = first.q;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Waypoint& from = path[i - 1];
+      const Waypoint& w = path[i];
+      const std::string way = " on the way from the " + std::string(from.name) + " to the " + w.name + " pose";
+      const int steps = std::max(1, static_cast<int>(std::ceil((w.p - from.p).norm() / arm.path_step_m)));
+      for (int k = 1; k <= steps; ++k) {
+        X.translation() = from.p + (w.p - from.p) * (static_cast<double>(k) / steps);
+        const robot::IkResult r = robot::solveIk(setup, q, X, options);
+        if (!reached(r)) return missed(r, X.translation(), way);
+        q = r.q;
+        if (const std::string c = clash(q, w.free); !c.empty()) return way.substr(1) + ", at " + at(X.translation()) + ", " + c;
+      }
+    }
+    return "";
+  };
+
+  std::mt19937 rng(1);
+  std::string first_reason;
+  Eigen::VectorXd start = home;
+  for (int attempt = 0; attempt < arm.ik_attempts; ++attempt) {
+    if (attempt > 0) {
+      for (int d : setup.armDofs()) {
+        const double lo = model.lowerLimits()(d), hi = model.upperLimits()(d);
+        start(d) = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+    }
+    Eigen::VectorXd q_first;
+    const std::string why = tryFrom(start, &q_first);
+    if (why.empty()) return R::ok(std::vector<double>(q_first.data(), q_first.data() + q_first.size()));
+    if (attempt == 0) first_reason = why;
   }
-  return Status::ok();
+  return R::fail(first_reason + (arm.ik_attempts > 1 ? " (and from " + std::to_string(arm.ik_attempts - 1) +
+                                                            " other IK starts)"
+                                                      : ""));
 }
 
 namespace {
@@ -531,10 +656,12 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         result.error = budget.why();
         return result;
       }
-      if (Status reached = armCheck(graph, g, request); !reached) {
-        result.rejected.push_back(g.describe() + ": " + reached.error());
+      Result<std::vector<double>> arm_q = armCheck(graph, g, request);
+      if (!arm_q) {
+        result.rejected.push_back(g.describe() + ": " + arm_q.error());
         continue;
       }
+      g.arm_q = std::move(*arm_q);
     }
     feasible.push_back(std::move(g));
   }

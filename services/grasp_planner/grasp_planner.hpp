@@ -97,9 +97,12 @@ class GraspPlanner {
   // object within wall_clearance_m of a wall it does not use).
   Status geometricCheck(const EceGraph& graph, const GraspStrategy& strategy) const;
 
-  // With an `arm:` in the hardware config: ok if inverse kinematics reaches every hand pose
-  // of the strategy's automaton in order, else the first pose missed and by how much.
-  Status armCheck(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request) const;
+  // With an `arm:` in the hardware config: the arm configuration at the strategy's first hand
+  // pose if the arm can follow the automaton's whole path without touching a wall or the
+  // support with anything but the hand (details in grasp_planner.cpp), else why not: the
+  // first pose missed and by how much, or the link and the obstacle. Without an arm: empty.
+  Result<std::vector<double>> armCheck(const EceGraph& graph, const GraspStrategy& strategy,
+                                       const GraspRequest& request) const;
 
   // CONVERT(pi) of Alg. 8.
   HybridAutomaton toHybridAutomaton(const EceGraph& graph, const GraspStrategy& strategy,

@@ -9,6 +9,7 @@
 // Config keys (all optional; relative paths are relative to the config file):
 //   grasp_model: PATH          grasp-success model (default: the shipped config/grasp_model.yaml)
 //   hardware: PATH             hardware parameters  (default: the shipped config/hardware.yaml)
+//   arm: PATH                  a file whose arm: section replaces the hardware file's (the robot cell)
 //   max_graph_nodes: N         larger graphs are rejected (validation and search grow with it)
 //   max_graph_edges: N
 //   world_frame: NAME          the planner's frame; a graph in another frame is rejected
@@ -48,6 +49,7 @@ using ece::service::Context;
 
 const std::vector<std::string> kKnownKeys = {"grasp_model",
                                              "hardware",
+                                             "arm",
                                              "max_graph_nodes",
                                              "max_graph_edges",
                                              "world_frame",
@@ -61,6 +63,7 @@ const std::vector<std::string> kKnownKeys = {"grasp_model",
 struct Settings {
   std::string model_path;
   std::string hardware_path;
+  std::string arm_path;
   int max_graph_nodes = 1000;
   int max_graph_edges = 100000;
   ece::grasp::GraphRules rules;
@@ -83,6 +86,7 @@ Settings readSettings(const ece::service::Config& config, const std::string& pdd
                                            : dir + "/grasp_model.yaml";
   s.hardware_path =
       config.has("hardware") ? resolvePath(config, config.get<std::string>("hardware", "")) : dir + "/hardware.yaml";
+  if (config.has("arm")) s.arm_path = resolvePath(config, config.get<std::string>("arm", ""));
   s.max_graph_nodes = config.get<int>("max_graph_nodes", s.max_graph_nodes);
   s.max_graph_edges = config.get<int>("max_graph_edges", s.max_graph_edges);
   if (s.max_graph_nodes < 1) throw ece::Error(config.source() + ": max_graph_nodes: must be >= 1");
@@ -182,7 +186,7 @@ int main(int argc, char** argv) {
   return ece::service::run(info, argc, argv, [&pddl_flag](Context& ctx) {
     const Settings settings = readSettings(ctx.config(), pddl_flag);
     const ece::Result<ece::grasp::PlannerConfig> loaded =
-        ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path);
+        ece::grasp::loadPlannerConfig(settings.model_path, settings.hardware_path, settings.arm_path);
     if (!loaded) throw ece::Error(loaded.error());
     ece::grasp::GraspPlanner planner(*loaded);
     planner.setGraphRules(settings.rules);

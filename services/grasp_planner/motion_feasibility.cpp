@@ -16,13 +16,6 @@ namespace {
 
 constexpr double kLimitPadding = 0.3;  // joint range beyond the obstacles and the phase ends [m]
 
-Eigen::Vector3d supportUp(const EceGraph& graph) {
-  for (const EceNode& n : graph.nodes) {
-    if (n.kind == EcKind::kSurface) return n.X_WN.linear().col(2);
-  }
-  return Eigen::Vector3d::UnitZ();
-}
-
 // Half the extent of the hand box along unit direction u (its support function).
 double handSupport(const Eigen::Matrix3d& R_WH, const MotionCheckParams& p, const Eigen::Vector3d& u) {
   const Eigen::Vector3d half(p.hand_length_m / 2, p.hand_width_m / 2, p.hand_thickness_m / 2);
@@ -38,52 +31,6 @@ std::string fmtM(double v) {
 }
 
 }  // namespace
-
-robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& p) {
-  robot::Environment env;
-  const Eigen::Vector3d up = supportUp(graph);
-  const EceNode* support = nullptr;
-  for (const EceNode& n : graph.nodes) {
-    if (n.kind != EcKind::kSurface) continue;
-    if (!support) support = &n;
-    const Eigen::Vector3d n_up = n.X_WN.linear().col(2);
-    robot::Obstacle o;
-    o.name = n.id;
-    o.kind = robot::Obstacle::Kind::kBox;
-    // The hand region spans the surface's footprint (perception: the whole support).
-    o.X_WO.linear() = n.hand_region.X_WB.linear();
-    double lx = 2 * n.hand_region.half_extents_m.x(), ly = 2 * n.hand_region.half_extents_m.y();
-    if (lx <= 0 || ly <= 0) {
-      o.X_WO.linear() = n.X_WN.linear();
-      lx = ly = n.extent_m > 0 ? n.extent_m : 2.0;
-    }
-    o.X_WO.translation() = n.X_WN.translation() - n_up * (p.slab_thickness_m / 2);
-    o.size = Eigen::Vector3d(lx, ly, p.slab_thickness_m);
-    env.obstacles.push_back(o);
-  }
-  const Eigen::Vector3d o_S = support ? Eigen::Vector3d(support->X_WN.translation()) : Eigen::Vector3d::Zero();
-  for (const EceNode& n : graph.nodes) {
-    if (n.kind != EcKind::kWall) continue;
-    Eigen::Vector3d normal = n.X_WN.linear().col(2);  // into free space
-    normal -= up * up.dot(normal);
-    if (normal.norm() < 1e-6) continue;  // not a wall we can model
-    normal.normalize();
-    const Eigen::Vector3d along = normal.cross(up);  // (along, normal, up) right-handed
-    Eigen::Vector3d foot = n.X_WN.translation();
-    foot -= up * (foot - o_S).dot(up);  // onto the support plane
-    const double length = n.extent_m > 0 ? n.extent_m : 2 * n.hand_region.half_extents_m.x();
-    robot::Obstacle o;
-    o.name = n.id;
-    o.kind = robot::Obstacle::Kind::kBox;
-    o.X_WO.linear().col(0) = along;
-    o.X_WO.linear().col(1) = normal;
-    o.X_WO.linear().col(2) = up;
-    o.X_WO.translation() = foot - normal * (p.slab_thickness_m / 2) + up * (p.wall_height_m / 2);
-    o.size = Eigen::Vector3d(length > 0 ? length : 2.0, p.slab_thickness_m, p.wall_height_m);
-    env.obstacles.push_back(o);
-  }
-  return env;
-}
 
 std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& p, const Eigen::Vector3d& lower,
                              const Eigen::Vector3d& upper) {

@@ -13,9 +13,7 @@
 // - robot: `floatingHandUrdf`, three prismatic joints x, y, z (world frame) carrying one
 //   box link "hand" rotated by the strategy's hand orientation R_WH; q is the box centre.
 //   The hand is the sensing link: touching the support surface or the EC's wall is allowed.
-// - environment: support surfaces as slabs below their plane over the surface's hand-region
-//   footprint; walls as slabs behind their plane, from the support surface up to
-//   wall_height_m, as long as the wall. Piles and objects are not obstacles.
+// - environment: motionEnvironment() (graph_environment.hpp).
 // - approach: from the pre-approach point to approach_clearance_m above touch-down (the
 //   guarded descent covers the rest).
 // - slide (strategies that slide): a straight sweep from touch-down along the slide
@@ -23,6 +21,7 @@
 //   after the strategy's slide distance otherwise; a wall met earlier by a strategy that
 //   does not use one makes it infeasible. The planner is then asked for that segment.
 #include "common/planning/request.hpp"
+#include "services/grasp_planner/graph_environment.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
 
 #include <Eigen/Geometry>
@@ -41,9 +40,6 @@ struct MotionQueries {
   std::vector<MotionPhase> phases;
   std::string infeasible;  // non-empty: the strategy fails before any planning, and why
 };
-
-// Support surfaces and walls of the graph as box obstacles named by node id.
-robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& params);
 
 // URDF text of the translating hand; joint limits [lower, upper] per axis.
 std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& params, const Eigen::Vector3d& lower,

@@ -9,6 +9,8 @@
 
 namespace ece::grasp {
 
+ArmReach readArm(const YAML::Node& root, const std::string& base_dir);
+
 namespace {
 
 HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
@@ -57,19 +59,27 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
   yaml::read(root, "", "wall_clearance_m", &hw.wall_clearance_m);
   yaml::read(root, "", "operational_frame", &hw.operational_frame);
   yaml::read(root, "", "force_frame", &hw.force_frame);
-  const YAML::Node arm = yaml::section(root, "", "arm");
-  if (arm.size() > 0) {
-    auto setup = robot::loadRobotSetup(yaml::required(arm, "arm", "robot"), base_dir, "arm.robot");
-    if (!setup) throw Error(setup.error());
-    hw.arm.robot = std::make_shared<const robot::RobotSetup>(std::move(*setup));
-    yaml::read(arm, "arm", "seed_rad", &hw.arm.seed_rad);
-    yaml::read(arm, "arm", "position_tolerance_m", &hw.arm.position_tolerance_m);
-    yaml::read(arm, "arm", "orientation_tolerance_rad", &hw.arm.orientation_tolerance_rad);
-  }
+  hw.arm = readArm(root, base_dir);
   return hw;
 }
 
 }  // namespace
+
+ArmReach readArm(const YAML::Node& root, const std::string& base_dir) {
+  ArmReach out;
+  const YAML::Node arm = yaml::section(root, "", "arm");
+  if (arm.size() == 0) return out;
+  auto setup = robot::loadRobotSetup(yaml::required(arm, "arm", "robot"), base_dir, "arm.robot");
+  if (!setup) throw Error(setup.error());
+  out.robot = std::make_shared<const robot::RobotSetup>(std::move(*setup));
+  yaml::read(arm, "arm", "seed_rad", &out.seed_rad);
+  yaml::read(arm, "arm", "position_tolerance_m", &out.position_tolerance_m);
+  yaml::read(arm, "arm", "orientation_tolerance_rad", &out.orientation_tolerance_rad);
+  yaml::read(arm, "arm", "clearance_m", &out.clearance_m);
+  yaml::read(arm, "arm", "path_step_m", &out.path_step_m);
+  yaml::read(arm, "arm", "ik_attempts", &out.ik_attempts);
+  return out;
+}
 
 soma::Conventions somaConventions(const HardwareConfig& hw) {
   return {hw.controllers, hw.gains, hw.safety, hw.operational_frame, hw.strategy.rotation_speed_rad_s,
@@ -148,6 +158,10 @@ Status validate(const HardwareConfig& hw) {
     if (!(hw.arm.position_tolerance_m > 0.0) || !(hw.arm.orientation_tolerance_rad > 0.0)) {
       return Status::fail("arm.position_tolerance_m and arm.orientation_tolerance_rad must be > 0");
     }
+    if (!(hw.arm.clearance_m >= 0.0) || !(hw.arm.path_step_m > 0.0)) {
+      return Status::fail("arm.clearance_m must be >= 0 and arm.path_step_m > 0");
+    }
+    if (hw.arm.ik_attempts < 1 || hw.arm.ik_attempts > 1000) return Status::fail("arm.ik_attempts must be in [1, 1000]");
   }
   if (hw.force_frame != "world" && hw.force_frame != "EE") {
     return Status::fail("force_frame \"" + hw.force_frame + "\" must be world or EE (what a ForceTorqueSensor supports)");
@@ -193,7 +207,8 @@ Result<HardwareConfig> parseHardwareConfig(const std::string& yaml_text, const s
   return R::ok(std::move(hw));
 }
 
-Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path) {
+Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, const std::string& hardware_yaml_path,
+                                        const std::string& arm_yaml_path) {
   using R = Result<PlannerConfig>;
   Result<GraspModel> model = loadGraspModel(model_yaml_path);
   if (!model) return R::fail(model.error());
@@ -201,6 +216,21 @@ Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, cons
   if (!text) return R::fail(text.error());
   Result<HardwareConfig> hw = parseHardwareConfig(*text, hardware_yaml_path);
   if (!hw) return R::fail(hw.error());
+  if (!arm_yaml_path.empty()) {
+    // The robot cell's arm: section, in place of the hardware file's.
+    const Result<std::string> arm_text = readFile(arm_yaml_path);
+    if (!arm_text) return R::fail(arm_text.error());
+    try {
+      const YAML::Node root = yaml::load(*arm_text, arm_yaml_path + ": YAML syntax error");
+      if (!root.IsMap() || !root["arm"]) return R::fail(arm_yaml_path + ": expected a map with an arm: section");
+      hw->arm = readArm(root, realDirectoryOf(arm_yaml_path));
+    } catch (const Error& e) {
+      return R::fail(arm_yaml_path + ": " + e.what());
+    } catch (const YAML::Exception& e) {
+      return R::fail(arm_yaml_path + ": " + e.what());
+    }
+    if (Status v = validate(*hw); !v) return R::fail(arm_yaml_path + ": " + v.error());
+  }
   return R::ok(PlannerConfig{std::move(*model), std::move(*hw)});
 }
 

@@ -71,6 +71,9 @@ struct GraspStrategy {
   int hand_yaw_deg = 0;           // chosen hand yaw from the ECE's R set
   bool heavy = false;             // heavy strategy parameters in use
   double expected_objects = 1.0;  // 1 + multi-object rate (Sec. 6.1.4)
+  // With an arm (hardware arm:): its configuration at the strategy's first hand pose, where
+  // the automaton's joint move takes it (GraspPlanner::armCheck); empty otherwise.
+  std::vector<double> arm_q;
 
   int stepCount() const { return static_cast<int>(steps.size()); }
   bool usesConnectPile() const;

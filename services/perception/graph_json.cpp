@@ -34,6 +34,7 @@ std::string toJson(const ece::EceGraph& g, int indent) {
       o["object_type"] = n.object_type;
     }
     if (n.extent_m > 0) o["extent_m"] = n.extent_m;
+    if (n.height_m > 0) o["height_m"] = n.height_m;
     j["nodes"].push_back(o);
   }
   j["edges"] = nlohmann::json::array();

@@ -83,23 +83,12 @@ Simulator::Simulator(robot::RobotSetup setup, SimScene scene, SimulatorConfig co
       rng_(config_.seed) {
   const robot::RobotModel& m = setup_.model;
   const int n = m.dof();
-  // Links carried by the TCP link (the hand): the TCP link and its descendants.
-  const auto& links = m.links();
-  const auto& joints = m.joints();
-  auto below = [&](int l) {
-    for (int x = l; x >= 0;) {
-      if (x == setup_.tcp_link) return true;
-      const int j = links[static_cast<size_t>(x)].parent_joint;
-      x = j < 0 ? -1 : joints[static_cast<size_t>(j)].parent_link;
-    }
-    return false;
-  };
-  for (int l = 0; l < static_cast<int>(links.size()); ++l)
-    if (below(l)) hand_links_.push_back(l);
+  hand_links_ = setup_.handLinks();
   const auto names = m.jointNames();
   if (config_.hand_joints.empty()) {
-    for (const robot::Joint& j : joints)
-      if (j.dof >= 0 && below(j.child_link)) hand_dofs_.push_back(j.dof);
+    for (const robot::Joint& j : m.joints())
+      if (j.dof >= 0 && std::binary_search(hand_links_.begin(), hand_links_.end(), j.child_link))
+        hand_dofs_.push_back(j.dof);
   } else {
     for (const auto& name : config_.hand_joints) {
       const auto it = std::find(names.begin(), names.end(), name);

@@ -35,7 +35,7 @@ TaskConfig::TaskConfig() {
   // The demo's bin (default_bin.yaml): inner 0.595 x 0.395 m at the origin, walls 0.19 m
   // high. Let go 0.40 m above its floor; the tote is the simulator's, beside the bin.
   bin.X_W_EE = palmDownAt(Eigen::Vector3d(0.0, 0.0, 0.40));
-  tote.X_W_EE = palmDownAt(Eigen::Vector3d(0.5, -0.3, 0.35));
+  tote.X_W_EE = palmDownAt(Eigen::Vector3d(0.5, -0.3, 0.50));
 }
 
 const std::vector<std::string>& taskConfigKeys() {

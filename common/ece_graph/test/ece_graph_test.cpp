@@ -198,8 +198,20 @@ TEST_F(Validate, CornerAngleAndExtentAndHalfExtents) {
   g.nodes[0].extent_m = -1.0;
   EXPECT_EQ(validate(g).error(), "nodes[0].extent_m must be finite and >= 0 for a surface");
   g.nodes[0].extent_m = 0.5;
+  g.nodes[0].height_m = std::nan("");  // a surface has no height
+  EXPECT_TRUE(validate(g)) << validate(g).error();
   g.nodes[0].hand_region.half_extents_m.z() = -0.1;
   EXPECT_EQ(validate(g).error(), "nodes[0].hand_region.half_extents_m has a negative component");
+}
+
+TEST_F(Validate, WallHeight) {
+  g.nodes.push_back(node("wall", EcKind::kWall, box({0.3, 0, 0.1}, {0.02, 0.3, 0.1})));
+  g.nodes.back().height_m = 0.18;
+  EXPECT_TRUE(validate(g)) << validate(g).error();
+  g.nodes.back().height_m = -0.01;
+  EXPECT_EQ(validate(g).error(), "nodes[3].height_m must be finite and >= 0 for a wall");
+  g.nodes.back().height_m = std::nan("");
+  EXPECT_EQ(validate(g).error(), "nodes[3].height_m must be finite and >= 0 for a wall");
 }
 
 TEST_F(Validate, NotApplicablePropertiesMayBeNan) {

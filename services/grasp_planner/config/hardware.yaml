@@ -55,13 +55,15 @@ gains:                         # written into every controller (hatools' default
 
 home_joint_config_rad: []      # e.g. [0, 0.7, 0, 1.57, 0, 0, 0]; empty = no home move
 wall_clearance_m: 0.05         # epsilon of the geometric filter (Sec. 7.2.3)
-# arm:                         # optional: drop strategies the arm cannot reach (IK within joint limits)
-#   robot: {urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.4, 0],
-#           base_rpy: [0, 0, 1.5707963267948966], tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034],
-#           tcp_rpy: [0, -1.5707963267948966, 0]}   # the simulator's robot: section
-#   seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]   # IK starts here (the arm's home)
+# arm:                         # optional: drop strategies the arm cannot execute (GraspPlanner::armCheck);
+#                              # deploy/cell/grasp_arm.yaml is the simulator's cell (the grasp planner's arm: key)
+#   robot: {urdf: ..., base_xyz: [...], base_rpy: [...], tcp_link: ..., tcp_xyz: [...], tcp_rpy: [...]}
+#   seed_rad: [...]              # the arm's home: the joint move to the first hand pose starts here
 #   position_tolerance_m: 0.005
 #   orientation_tolerance_rad: 0.05
+#   clearance_m: 0.003           # from walls and the support (a URDF's spheres are already padded)
+#   path_step_m: 0.02
+#   ik_attempts: 16              # IK starts for the first pose: the home, then random ones
 
 operational_frame: EE          # frame_id of pose sensors and task-space controllers
 force_frame: world             # frame_id of the contact conditions' ForceTorqueSensor: world | EE
@@ -70,7 +72,7 @@ motion_check:                  # requests with check_motion (not in the thesis: 
   hand_length_m: 0.16          # the hand as a box: along the fingers,
   hand_width_m: 0.10           #   across the palm,
   hand_thickness_m: 0.05       #   along the palm normal
-  wall_height_m: 0.30          # perception reports a wall's foot, not its height
+  wall_height_m: 0.30          # walls whose ECE graph node has no height_m
   slab_thickness_m: 0.05       # surfaces and walls become slabs this deep
   approach_clearance_m: 0.02   # approach goal above the touch-down point (the guarded move does the rest)
   contact_gap_m: 0.002         # sliding hand above the surface (in contact: < contact_tolerance_m)

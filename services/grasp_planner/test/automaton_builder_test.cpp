@@ -180,10 +180,11 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_NEAR(controllerIn(ha, "above", "cartesian_move").goal(2, 3) - controllerIn(ha, "approach", "cartesian_move").goal(2, 3),
               0.20, 1e-9);
 
-  // Approach: palm up, fingers towards the wall (+x) and tilted up by theta = 15 deg.
+  // Approach: palm up, fingers towards the wall (+x), the tips down by theta = 15 deg (the ramp).
   const HaController& go = controllerIn(ha, "approach", "cartesian_move");
   const Eigen::Matrix3d R = go.goal.topLeftCorner(3, 3);
-  EXPECT_NEAR(R.col(0).z(), std::sin(15.0 * M_PI / 180.0), 1e-9);
+  EXPECT_NEAR(R.col(0).z(), -std::sin(15.0 * M_PI / 180.0), 1e-9);
+  EXPECT_GT(R.col(2).z(), 0.9);  // palm up
   EXPECT_NEAR(R.col(0).x(), std::cos(15.0 * M_PI / 180.0), 1e-9);
   EXPECT_EQ(r.strategy.hand_yaw_deg, 0);
   controllerIn(ha, "approach", "hand_open");
@@ -288,7 +289,7 @@ TEST_F(Automaton, PileAloneAndSurfaceAndBin) {
   ASSERT_TRUE(bin.success) << bin.error;
   checkStructure(bin.automaton, config.hardware);
   const Eigen::MatrixXd B = controllerIn(bin.automaton, "approach", "cartesian_move").goal;
-  EXPECT_NEAR(Eigen::Vector3d(B.block<3, 1>(0, 0)).z(), std::sin(30.0 * M_PI / 180.0), 1e-9);
+  EXPECT_NEAR(Eigen::Vector3d(B.block<3, 1>(0, 0)).z(), -std::sin(30.0 * M_PI / 180.0), 1e-9);
   // Corner C0 at (-0.3, -0.2): the hand slides along the bisector towards it, yaw 225 deg.
   EXPECT_EQ(bin.strategy.ec_node, "C0");
   EXPECT_EQ(bin.strategy.hand_yaw_deg, 225);
@@ -344,13 +345,14 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
   }
 }
 
-// With an arm in the hardware config, strategies whose hand poses the arm cannot reach are
-// dropped with the pose and the miss; reachable ones are kept.
+// With an arm in the hardware config, strategies whose hand poses the arm cannot reach, or
+// whose path takes the arm into a wall, are dropped with the pose or the link and the wall;
+// the rest are kept, and the automaton takes the arm to the checked configuration first.
 TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
-  const auto withArm = [&](const std::string& base_xyz) {
+  const auto withArm = [&](const std::string& base_xyz, const std::string& yaw = "1.5707963267948966") {
     auto hw = parseHardwareConfig("arm:\n  robot: {urdf: " + std::string(ECE_SHARED_DIR) +
                                   "/data/robots/panda/panda_arm_hand.urdf, base_xyz: " + base_xyz +
-                                  ", base_rpy: [0, 0, 1.5707963267948966],\n"
+                                  ", base_rpy: [0, 0, " + yaw + "],\n"
                                   "          tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034], tcp_rpy: [0, -1.5707963267948966, 0]}\n"
                                   "  seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]\n");
     EXPECT_TRUE(hw) << hw.error();
@@ -362,12 +364,49 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   const GraspPlanResult far = GraspPlanner(withArm("[3.0, 0, 0]")).plan(bin, request);
   EXPECT_FALSE(far.success);
   ASSERT_FALSE(far.rejected.empty());
-  EXPECT_NE(far.rejected.front().find("the arm cannot reach the above pose"), std::string::npos) << far.rejected.front();
-  const PlannerConfig near_cfg = withArm("[0, -0.4, 0]");
+  EXPECT_NE(far.rejected.front().find("(the above pose)"), std::string::npos) << far.rejected.front();
+  EXPECT_EQ(far.rejected.front().rfind("MoveHand(free,S) MoveHand(S,C0) GraspObject(P,C0): the arm cannot reach (", 0), 0u)
+      << far.rejected.front();
+
+  // Beside the -y wall the arm reaches over it, but the corner grasps of P (in the -x, -y
+  // corner, next to the robot) take the wrist into the walls.
+  const GraspPlanResult beside = GraspPlanner(withArm("[0, -0.4, 0]")).plan(bin, request);
+  bool hit_wall = false;
+  for (const std::string& why : beside.rejected) {
+    if (why.rfind("MoveHand(free,S) MoveHand(S,C0) GraspObject(P,C0): ", 0) == 0) {
+      hit_wall = why.find(" hits W") != std::string::npos || why.find(" mm of W") != std::string::npos;
+      EXPECT_TRUE(hit_wall) << why;
+    }
+  }
+  EXPECT_TRUE(hit_wall);
+
+  // Facing the pile from +x: the wall grasp is kept (the corner grasps bring the hand's back
+  // into the side walls); its automaton goes home, then by a joint move to the configuration
+  // the check found.
+  const PlannerConfig near_cfg = withArm("[0.5, -0.1, 0]", "3.141592653589793");
   const GraspPlanner near(near_cfg);
   const GraspPlanResult r = near.plan(bin, request);
   ASSERT_TRUE(r.success) << r.error;
-  EXPECT_TRUE(near.armCheck(bin, r.strategy, request)) << near.armCheck(bin, r.strategy, request).error();
+  EXPECT_EQ(r.strategy.ec_node, "W0");
+  ASSERT_EQ(r.strategy.arm_q.size(), 9u);
+  const auto again = near.armCheck(bin, r.strategy, request);
+  ASSERT_TRUE(again) << again.error();
+  EXPECT_EQ(*again, r.strategy.arm_q);  // deterministic
+  EXPECT_EQ(r.automaton.initial_mode, "home");
+  const HaController& above = controllerIn(r.automaton, "above", "joint_move");
+  ASSERT_EQ(above.goal.rows(), 7);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(above.goal(i, 0), r.strategy.arm_q[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(controllerIn(r.automaton, "home", "joint_move").goal(3, 0), -2.2);
+  // The cell's arm file (the grasp planner's arm: key) replaces the hardware file's section.
+  const std::string dir = test::configDir();
+  const auto cell = loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml",
+                                      std::string(ECE_SOURCE_DIR) + "/deploy/cell/grasp_arm.yaml");
+  ASSERT_TRUE(cell) << cell.error();
+  ASSERT_TRUE(cell->hardware.arm.robot);
+  EXPECT_EQ(cell->hardware.arm.robot->model.dof(), 9);
+  EXPECT_EQ(cell->hardware.arm.ik_attempts, 16);
+  EXPECT_EQ(loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml", dir + "/grasp_model.yaml").error(),
+            dir + "/grasp_model.yaml: expected a map with an arm: section");
   EXPECT_EQ(parseHardwareConfig("arm: {robot: {urdf: nope.urdf, tcp_link: a}}", "hw.yaml").error().rfind(
                 "hw.yaml: arm.robot.urdf: cannot read URDF file", 0),
             0u);

@@ -128,6 +128,12 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   EXPECT_EQ(count(g, ece::EcKind::kWall), 4);
   EXPECT_EQ(count(g, ece::EcKind::kCorner), 4);
   EXPECT_EQ(count(g, ece::EcKind::kEdge), 0);
+  // The wall tops the arm must clear: 0.18 m bin walls above the floor.
+  for (const ece::EceNode& n : g.nodes) {
+    if (n.kind == ece::EcKind::kWall) {
+      EXPECT_NEAR(n.height_m, 0.18, 0.01) << n.id;
+    }
+  }
   ASSERT_EQ(count(g, ece::EcKind::kPile), 1);
   const ece::EceNode& pile = g.nodes[*g.find("pile_0")];
   EXPECT_NEAR(pile.pile_cardinality, 7, 2);  // height-map estimate of 7 tennis balls

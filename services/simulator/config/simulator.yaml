@@ -92,7 +92,7 @@ scene:
   bin_tilt_toward: +y       # the far wall, seen from the robot
   piles:
     - {type: tennis_ball_60g, count: 15, at: wall, side: +y}
-  tote: {xyz: [0.5, -0.3, 0.15], size: [0.3, 0.3, 0.5]}   # region beside the bin [m]
+  tote: {xyz: [0.5, -0.3, 0.3], size: [0.3, 0.3, 0.6]}     # region beside the bin [m]; the drop-off opens the hand at 0.5 m
 
 faults: []
 # faults:

@@ -42,6 +42,7 @@ struct Peer {
     for (int i = 0; i < 200 && !js; ++i) js = joints.takeFor(100ms);
     EXPECT_TRUE(js) << service.output();
     EXPECT_TRUE(commands.waitForSubscribers(1, 10s)) << service.output();
+    EXPECT_TRUE(health.waitForPublishers(1, 10s)) << service.output();  // bad-command reports must not be lost
     return js.value_or(ece::msg::JointState{});
   }
   // The newest sample of a stream that never pauses (100 Hz): read for 100 ms, keep the last.

@@ -36,7 +36,7 @@ drop_off:                      # the drop-off automata (README "Drop-off motions
   hand_open_time_s: 1.5
   # X_W_EE, the hand above each place: palm down (rpy [pi, 0, 0]). The defaults fit the demo
   # scene (common/render/scenes/default_bin.yaml: the bin at the origin); set them for yours.
-  tote_pose: {xyz: [0.5, -0.3, 0.35], rpy: [3.141592653589793, 0, 0]}   # above the simulator's tote
+  tote_pose: {xyz: [0.5, -0.3, 0.50], rpy: [3.141592653589793, 0, 0]}   # above the simulator's tote
   bin_pose: {xyz: [0.0, 0.0, 0.40], rpy: [3.141592653589793, 0, 0]}
 
 hardware:                      # as the grasp planner's config/hardware.yaml (same arm, same manager; common/hybrid_automaton/soma_conventions.hpp)

@@ -1,0 +1,62 @@
+#include "services/grasp_planner/graph_environment.hpp"
+
+namespace ece::grasp {
+namespace {
+
+Eigen::Vector3d supportUp(const EceGraph& graph) {
+  for (const EceNode& n : graph.nodes) {
+    if (n.kind == EcKind::kSurface) return n.X_WN.linear().col(2);
+  }
+  return Eigen::Vector3d::UnitZ();
+}
+
+}  // namespace
+
+robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& p) {
+  robot::Environment env;
+  const Eigen::Vector3d up = supportUp(graph);
+  const EceNode* support = nullptr;
+  for (const EceNode& n : graph.nodes) {
+    if (n.kind != EcKind::kSurface) continue;
+    if (!support) support = &n;
+    const Eigen::Vector3d n_up = n.X_WN.linear().col(2);
+    robot::Obstacle o;
+    o.name = n.id;
+    o.kind = robot::Obstacle::Kind::kBox;
+    // The hand region spans the surface's footprint (perception: the whole support).
+    o.X_WO.linear() = n.hand_region.X_WB.linear();
+    double lx = 2 * n.hand_region.half_extents_m.x(), ly = 2 * n.hand_region.half_extents_m.y();
+    if (lx <= 0 || ly <= 0) {
+      o.X_WO.linear() = n.X_WN.linear();
+      lx = ly = n.extent_m > 0 ? n.extent_m : 2.0;
+    }
+    o.X_WO.translation() = n.X_WN.translation() - n_up * (p.slab_thickness_m / 2);
+    o.size = Eigen::Vector3d(lx, ly, p.slab_thickness_m);
+    env.obstacles.push_back(o);
+  }
+  const Eigen::Vector3d o_S = support ? Eigen::Vector3d(support->X_WN.translation()) : Eigen::Vector3d::Zero();
+  for (const EceNode& n : graph.nodes) {
+    if (n.kind != EcKind::kWall) continue;
+    Eigen::Vector3d normal = n.X_WN.linear().col(2);  // into free space
+    normal -= up * up.dot(normal);
+    if (normal.norm() < 1e-6) continue;  // not a wall we can model
+    normal.normalize();
+    const Eigen::Vector3d along = normal.cross(up);  // (along, normal, up) right-handed
+    Eigen::Vector3d foot = n.X_WN.translation();
+    foot -= up * (foot - o_S).dot(up);  // onto the support plane
+    const double length = n.extent_m > 0 ? n.extent_m : 2 * n.hand_region.half_extents_m.x();
+    robot::Obstacle o;
+    o.name = n.id;
+    o.kind = robot::Obstacle::Kind::kBox;
+    o.X_WO.linear().col(0) = along;
+    o.X_WO.linear().col(1) = normal;
+    o.X_WO.linear().col(2) = up;
+    const double height = n.height_m > 0 ? n.height_m : p.wall_height_m;  // perception's, else the config's
+    o.X_WO.translation() = foot - normal * (p.slab_thickness_m / 2) + up * (height / 2);
+    o.size = Eigen::Vector3d(length > 0 ? length : 2.0, p.slab_thickness_m, height);
+    env.obstacles.push_back(o);
+  }
+  return env;
+}
+
+}  // namespace ece::grasp

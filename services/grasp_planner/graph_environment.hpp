@@ -1,0 +1,16 @@
+#pragma once
+// The ECE graph as collision geometry, for the motion check (motion_feasibility.hpp) and the
+// arm check (GraspPlanner::armCheck): support surfaces become slabs below their plane over
+// the surface's hand-region footprint; walls slabs behind their plane, from the support up
+// to the node's height_m (motion_check.wall_height_m where perception gave none), as long
+// as the wall. Piles and objects are not obstacles: the hand pushes into piles on purpose.
+#include "common/ece_graph/ece_graph.hpp"
+#include "common/robot/collision.hpp"
+#include "services/grasp_planner/config.hpp"
+
+namespace ece::grasp {
+
+// Box obstacles in the graph's frame, named by node id.
+robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckParams& params);
+
+}  // namespace ece::grasp
