@@ -119,7 +119,7 @@ done
   for r in "${rows[@]}"; do
     IFS='|' read -r o n p a t s <<< "$r"
     rn=$(awk -v a="$a" -v n="$n" 'BEGIN { printf "%.2f", a / n }')
-    tn=$( [ "$t" = - ] && echo - || awk -v t="$t" -v n="$n" 'BEGIN { printf "%s/%d", t, n }')
+    tn=$( [ "$t" = - ] && echo - || echo "$t/4")  # the thesis ordered N = 4
     printf '%-18s %7s %6s %9s %7s %12s %8s\n' "$o" "$n" "$p" "$a" "$rn" "$tn" "$s"
   done
   echo "R = grasp attempts for the order (Table 6.3: the mean of four orders of N = 4 each, real robot)."
