@@ -24,7 +24,6 @@ Result<T> fail(std::string why) {
   return Result<T>::fail(std::move(why));
 }
 
-std::string indexed(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
 
 }  // namespace
 

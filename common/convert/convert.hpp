@@ -25,10 +25,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <cstddef>
 #include <string>
 #include <utility>
 
 namespace ece::convert {
+
+// "field[i]": the path of a sequence element in error messages.
+inline std::string indexed(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
 
 // A quaternion counts as unit when | |q| - 1 | <= this; it is normalised on the way in.
 inline constexpr double kUnitQuaternionTolerance = 1e-4;

@@ -22,7 +22,6 @@ Result<T> fail(std::string why) {
   return Result<T>::fail(std::move(why));
 }
 
-std::string indexed(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
 
 // "is NaN" / "is not finite (inf)" for a bad number, "" for a good one.
 std::string numberProblem(double v) {
@@ -244,6 +243,33 @@ Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const rob
     out.contacts.push_back(c);
   }
   std::sort(out.contacts.begin(), out.contacts.end());  // the domain's canonical order
+  return R::ok(std::move(out));
+}
+
+ece::msg::ContactState toMsg(const robot::NamedContacts& contacts) {
+  ece::msg::ContactState m;
+  for (const robot::NamedContact& c : contacts) {
+    ece::msg::Contact mc;
+    mc.robot_link(c.robot_link);
+    mc.surface(c.surface);
+    mc.normal(toMsg(c.normal_W));
+    m.contacts().push_back(std::move(mc));
+  }
+  return m;
+}
+
+Result<robot::NamedContacts> fromMsg(const ece::msg::ContactState& msg, const std::string& field) {
+  using R = Result<robot::NamedContacts>;
+  robot::NamedContacts out;
+  for (std::size_t i = 0; i < msg.contacts().size(); ++i) {
+    const ece::msg::Contact& mc = msg.contacts()[i];
+    const std::string f = indexed(field + ".contacts", i);
+    if (mc.robot_link().empty()) return R::fail(f + ".robot_link is empty");
+    if (mc.surface().empty()) return R::fail(f + ".surface is empty");
+    auto n = fromMsg(mc.normal(), f + ".normal");
+    if (!n) return R::fail(n.error());
+    out.push_back({mc.robot_link(), mc.surface(), *n});
+  }
   return R::ok(std::move(out));
 }
 

@@ -15,6 +15,7 @@
 
 #include "common/convert/convert.hpp"
 #include "common/planning/request.hpp"
+#include "common/robot/named_contact.hpp"
 
 #include <ece/msg/Planning.h>
 
@@ -40,6 +41,11 @@ ece::msg::ContactState toMsg(const robot::ContactState& contact, const robot::Ro
 // kept). Closest points and distances are not on the wire and stay zero.
 Result<robot::ContactState> fromMsg(const ece::msg::ContactState& msg, const robot::RobotModel& model,
                                     const robot::Environment& env, const std::string& field = "contact_state");
+
+// Contacts by name (robot::NamedContact), as robots and executors report them: no model to
+// check against, so only names non-empty and normals finite.
+ece::msg::ContactState toMsg(const robot::NamedContacts& contacts);
+Result<robot::NamedContacts> fromMsg(const ece::msg::ContactState& msg, const std::string& field = "contact_state");
 
 // ---- beliefs --------------------------------------------------------------------------
 // Covariance row-major (DOF x DOF).

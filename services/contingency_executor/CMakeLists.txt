@@ -15,7 +15,7 @@ if(TARGET ece_convert)
   ece_library(ece_contingency_executor_wire
     SOURCES wire.cpp
     HEADERS wire.hpp
-    PUBLIC_LIBS ece_contingency_executor ece_convert)
+    PUBLIC_LIBS ece_contingency_executor ece_convert_planning)
   ece_gtest(contingency_executor_wire_test
     SOURCES test/wire_test.cpp
     LIBS ece_contingency_executor_wire yaml-cpp

@@ -7,6 +7,8 @@
 // tests a simulated one. Readings carry the time they were *received* on that clock, so
 // sensor silence is judged without trusting the robot's clock.
 
+#include "common/robot/named_contact.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -29,12 +31,8 @@ struct RobotCommand {
 const char* toString(RobotCommand::Type type);
 
 // One (robot link, surface) contact, as contact events and policies name them.
-struct Contact {
-  std::string robot_link;
-  std::string surface;
-  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  // carried, not compared
-};
-using ContactSet = std::vector<Contact>;
+using Contact = robot::NamedContact;
+using ContactSet = robot::NamedContacts;
 
 // Observations are compared as sets of (robot_link, surface): normals and order do not
 // matter (a policy's normals come from the planner's model, the robot's from its sensing).

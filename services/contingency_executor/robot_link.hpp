@@ -7,6 +7,7 @@
 // that only sends bad samples goes silent, and a run stops.
 
 #include "common/bus/bus.hpp"
+#include "common/convert/planning.hpp"
 #include "services/contingency_executor/executor.hpp"
 #include "services/contingency_executor/wire.hpp"
 
@@ -94,7 +95,7 @@ class RobotLink : public RobotInterface {
   }
 
   void onContact(const msg::ContactEvent& m) {
-    auto c = fromMsg(m.contact_state(), "contact_state");
+    auto c = ece::convert::fromMsg(m.contact_state(), "contact_state");
     if (!c) {
       report_("input:ece/contact_events", c.error());
       return;

@@ -1,6 +1,7 @@
 #include "services/contingency_executor/wire.hpp"
 
 #include "common/convert/convert.hpp"
+#include "common/convert/planning.hpp"
 
 #include <cmath>
 #include <map>
@@ -9,7 +10,7 @@ namespace ece::executor {
 
 namespace {
 
-std::string idx(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
+using ece::convert::indexed;
 
 Status tooMany(const std::string& field, std::size_t n, const char* key, std::size_t limit) {
   return Status::fail(field + " has " + std::to_string(n) + " entries, more than " + key + " = " +
@@ -44,13 +45,13 @@ Result<ApproachPolicy> policyFromMsg(const ece::msg::Policy& msg, const WireLimi
   p.root = msg.root() > static_cast<std::uint32_t>(p.node_count) ? p.node_count : static_cast<int>(msg.root());
   for (std::size_t i = 0; i < msg.nodes().size(); ++i) {
     if (msg.nodes()[i].id() != i) {
-      return R::fail(idx("approach.nodes", i) + ".id = " + std::to_string(msg.nodes()[i].id()) +
+      return R::fail(indexed("approach.nodes", i) + ".id = " + std::to_string(msg.nodes()[i].id()) +
                      " is not its index (node ids are indices into approach.nodes)");
     }
   }
   for (std::size_t i = 0; i < msg.edges().size(); ++i) {
     const ece::msg::PolicyEdge& m = msg.edges()[i];
-    const std::string f = idx("approach.edges", i);
+    const std::string f = indexed("approach.edges", i);
     ApproachEdge e;
     // Out-of-range ids are kept out of int range trouble and named by Executor::check.
     e.from = m.from_node() > static_cast<std::uint32_t>(p.node_count) ? p.node_count : static_cast<int>(m.from_node());
@@ -60,7 +61,7 @@ Result<ApproachPolicy> policyFromMsg(const ece::msg::Policy& msg, const WireLimi
     e.action = *action;
     e.target =
         Eigen::Map<const Eigen::VectorXd>(m.target().q().data(), static_cast<Eigen::Index>(m.target().q().size()));
-    auto expected = fromMsg(m.expected_contact(), f + ".expected_contact");
+    auto expected = ece::convert::fromMsg(m.expected_contact(), f + ".expected_contact");
     if (!expected) return R::fail(expected.error());
     e.expected = std::move(*expected);
     p.edges.push_back(std::move(e));
@@ -128,7 +129,7 @@ ece::msg::ExecutionEvent toMsg(const ExecutionEventRecord& e, const std::string&
   }
   m.mode(e.mode);
   m.switch_name(e.switch_name);
-  m.contact_state(toMsg(e.contacts));
+  m.contact_state(ece::convert::toMsg(e.contacts));
   m.detail(e.detail);
   return m;
 }
@@ -152,31 +153,6 @@ ece::msg::RobotCommand toMsg(const RobotCommand& c) {
   return m;
 }
 
-ece::msg::ContactState toMsg(const ContactSet& contacts) {
-  ece::msg::ContactState m;
-  for (const Contact& c : contacts) {
-    ece::msg::Contact x;
-    x.robot_link(c.robot_link);
-    x.surface(c.surface);
-    x.normal(ece::convert::toMsg(c.normal_W));
-    m.contacts().push_back(std::move(x));
-  }
-  return m;
-}
-
-Result<ContactSet> fromMsg(const ece::msg::ContactState& msg, const std::string& field) {
-  ContactSet out;
-  for (std::size_t i = 0; i < msg.contacts().size(); ++i) {
-    const ece::msg::Contact& c = msg.contacts()[i];
-    const std::string f = idx(field + ".contacts", i);
-    if (c.robot_link().empty()) return Result<ContactSet>::fail(f + ".robot_link is empty");
-    if (c.surface().empty()) return Result<ContactSet>::fail(f + ".surface is empty");
-    auto n = ece::convert::fromMsg(c.normal(), f + ".normal");
-    if (!n) return Result<ContactSet>::fail(n.error());
-    out.push_back({c.robot_link(), c.surface(), *n});
-  }
-  return Result<ContactSet>::ok(std::move(out));
-}
 
 Result<JointSample> fromMsg(const ece::msg::JointState& msg, const std::vector<std::string>& model_joints) {
   using R = Result<JointSample>;
@@ -192,7 +168,7 @@ Result<JointSample> fromMsg(const ece::msg::JointState& msg, const std::vector<s
   }
   std::map<std::string, std::size_t> at;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    if (!at.emplace(names[i], i).second) return R::fail(idx("name", i) + " = \"" + names[i] + "\" is listed twice");
+    if (!at.emplace(names[i], i).second) return R::fail(indexed("name", i) + " = \"" + names[i] + "\" is listed twice");
   }
   JointSample s;
   s.q.resize(static_cast<Eigen::Index>(model_joints.size()));
@@ -201,11 +177,11 @@ Result<JointSample> fromMsg(const ece::msg::JointState& msg, const std::vector<s
     const auto it = at.find(model_joints[j]);
     if (it == at.end()) return R::fail("name lacks joint \"" + model_joints[j] + "\" of the robot model");
     const double q = msg.position()[it->second];
-    if (!std::isfinite(q)) return R::fail(idx("position", it->second) + " is not finite");
+    if (!std::isfinite(q)) return R::fail(indexed("position", it->second) + " is not finite");
     s.q[static_cast<Eigen::Index>(j)] = q;
     if (has_velocity) {
       const double v = msg.velocity()[it->second];
-      if (!std::isfinite(v)) return R::fail(idx("velocity", it->second) + " is not finite");
+      if (!std::isfinite(v)) return R::fail(indexed("velocity", it->second) + " is not finite");
       qdot[static_cast<Eigen::Index>(j)] = v;
     }
   }

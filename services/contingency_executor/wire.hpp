@@ -37,9 +37,6 @@ ece::msg::ExecutionEvent toMsg(const ExecutionEventRecord& event, const std::str
 // header.frame_id "world" (the pose's frame); stamp and sequence_number are the caller's.
 ece::msg::RobotCommand toMsg(const RobotCommand& command);
 
-ece::msg::ContactState toMsg(const ContactSet& contacts);
-// Names non-empty, normals finite.
-Result<ContactSet> fromMsg(const ece::msg::ContactState& msg, const std::string& field = "contact_state");
 
 struct JointSample {
   Eigen::VectorXd q;     // model order

@@ -456,6 +456,38 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   return Status::ok();
 }
 
+// The graph's support slabs and walls (as tall as perception saw them) in the arm's base
+// frame, and which links the check holds to them: the same for every strategy of a graph.
+struct GraspPlanner::ArmScene {
+  ArmScene(const EceGraph& graph, const HardwareConfig& hw)
+      : env(motionEnvironment(graph, hw.motion_check)), hand(hw.arm.robot->handLinks()) {
+    const robot::RobotSetup& setup = *hw.arm.robot;
+    const Eigen::Isometry3d X_BW = setup.X_WB.inverse();
+    for (robot::Obstacle& o : env.obstacles) {
+      o.X_WO = X_BW * o.X_WO;
+      const auto node = graph.find(o.name);
+      is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
+    }
+    checker.emplace(std::shared_ptr<const robot::RobotModel>(hw.arm.robot, &setup.model), env,
+                    std::vector<std::string>{}, 1e-3);
+    // Links that no joint moves (the base) stand where the cell puts them: not the plan's business.
+    const auto& links = setup.model.links();
+    const auto& joints = setup.model.joints();
+    moves.assign(links.size(), false);
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      for (int j = links[l].parent_joint; j >= 0 && !moves[l];) {
+        moves[l] = joints[static_cast<std::size_t>(j)].dof >= 0;
+        j = links[static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].parent_link)].parent_joint;
+      }
+    }
+  }
+  robot::Environment env;
+  std::vector<bool> is_wall;  // per obstacle
+  std::optional<robot::CollisionChecker> checker;
+  std::vector<int> hand;    // RobotSetup::handLinks()
+  std::vector<bool> moves;  // per link: a joint moves it
+};
+
 // The arm check. Decisions (ours; the thesis' Soma GUI checked motions with the real arm):
 // - The automaton's first hand pose ("above", or "pre-approach") is reached by a joint move
 //   from the arm's home (arm.seed_rad), every later one by straight Cartesian moves that the
@@ -470,9 +502,15 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
 //   The joint move is checked every path_step_m / 0.1 m radians of its largest joint motion.
 Result<std::vector<double>> GraspPlanner::armCheck(const EceGraph& graph, const GraspStrategy& strategy,
                                                    const GraspRequest& request) const {
+  if (!config_.hardware.arm.robot) return Result<std::vector<double>>::ok({});
+  ArmScene scene(graph, config_.hardware);
+  return armCheck(scene, graph, strategy, request);
+}
+
+Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGraph& graph,
+                                                   const GraspStrategy& strategy, const GraspRequest& request) const {
   using R = Result<std::vector<double>>;
   const ArmReach& arm = config_.hardware.arm;
-  if (!arm.robot) return R::ok({});
   const StrategyParams& sp = config_.hardware.strategy;
   const StrategyGeometry g = computeGeometry(graph, strategy, request, config_.hardware);
   const robot::RobotSetup& setup = *arm.robot;
@@ -501,35 +539,16 @@ Result<std::vector<double>> GraspPlanner::armCheck(const EceGraph& graph, const 
   }
   path.push_back({"lift", p + g.up_W * sp.lift_height_m, false});
 
-  // The graph's support slabs and walls (as tall as perception saw them) in the arm's base frame.
-  robot::Environment env = motionEnvironment(graph, config_.hardware.motion_check);
-  const Eigen::Isometry3d X_BW = setup.X_WB.inverse();
-  std::vector<bool> is_wall;
-  for (robot::Obstacle& o : env.obstacles) {
-    o.X_WO = X_BW * o.X_WO;
-    const auto node = graph.find(o.name);
-    is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
-  }
-  robot::CollisionChecker checker(std::shared_ptr<const robot::RobotModel>(arm.robot, &model), env, {}, 1e-3);
-  const std::vector<int> hand = setup.handLinks();
+  const robot::Environment& env = scene.env;
+  robot::CollisionChecker& checker = *scene.checker;
   const auto& links = model.links();
-  // Links that no joint moves (the base) stand where the cell puts them: not the plan's business.
-  std::vector<bool> moves(links.size(), false);
-  for (std::size_t l = 0; l < links.size(); ++l) {
-    for (int x = static_cast<int>(l); x >= 0 && !moves[l];) {
-      const int j = links[static_cast<std::size_t>(x)].parent_joint;
-      if (j < 0) break;
-      moves[l] = model.joints()[static_cast<std::size_t>(j)].dof >= 0;
-      x = model.joints()[static_cast<std::size_t>(j)].parent_link;
-    }
-  }
   const auto clash = [&](const Eigen::VectorXd& qc, bool hand_free) -> std::string {
     for (int l = 0; l < static_cast<int>(links.size()); ++l) {
-      if (links[static_cast<size_t>(l)].collision.empty() || !moves[static_cast<std::size_t>(l)]) continue;
-      const bool is_hand = std::binary_search(hand.begin(), hand.end(), l);
+      if (links[static_cast<size_t>(l)].collision.empty() || !scene.moves[static_cast<std::size_t>(l)]) continue;
+      const bool is_hand = std::binary_search(scene.hand.begin(), scene.hand.end(), l);
       if (is_hand && !hand_free) continue;
       for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
-        if (is_hand && !is_wall[o]) continue;  // the hand reaches down to the support on the way in
+        if (is_hand && !scene.is_wall[o]) continue;  // the hand reaches down to the support on the way in
         bool penetrating = false;
         const double d = checker.linkSurfaceDistance(qc, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
         if (penetrating || d < arm.clearance_m) {
@@ -640,6 +659,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   rest.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   Budget budget(rest, request.cancel);
   std::vector<GraspStrategy> feasible;
+  std::optional<ArmScene> arm_scene;  // with an arm: built at its first check
   for (GraspStrategy& g : *all) {
     if (request.check_motion) {
       if (!budget.tick()) {
@@ -656,7 +676,8 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         result.error = budget.why();
         return result;
       }
-      Result<std::vector<double>> arm_q = armCheck(graph, g, request);
+      if (!arm_scene) arm_scene.emplace(graph, config_.hardware);
+      Result<std::vector<double>> arm_q = armCheck(*arm_scene, graph, g, request);
       if (!arm_q) {
         result.rejected.push_back(g.describe() + ": " + arm_q.error());
         continue;

@@ -109,6 +109,10 @@ class GraspPlanner {
                                     const GraspRequest& request) const;
 
  private:
+  struct ArmScene;  // what the arm check needs of a graph, built once per plan()
+  Result<std::vector<double>> armCheck(ArmScene& scene, const EceGraph& graph, const GraspStrategy& strategy,
+                                       const GraspRequest& request) const;
+
   PlannerConfig config_;
   MotionChecker motion_checker_;
   GraphRules rules_;

@@ -16,7 +16,7 @@ ece_gtest(simulator_test
 
 # The simulator process: ece_simulator_fastdds and ece_simulator_cyclonedds.
 if(TARGET ece_convert AND TARGET ece_service_runner)
-  ece_service(simulator SOURCES main.cpp LIBS ece_simulator ece_convert)
+  ece_service(simulator SOURCES main.cpp LIBS ece_simulator ece_convert_planning)
   ece_service_config(simulator)
   # Integration: each vendor's test client against the other vendor's process (domains 200-219).
   ece_service_test(SERVICE simulator SOURCES test/simulator_service_test.cpp

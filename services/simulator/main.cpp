@@ -8,6 +8,7 @@
 //   ece_simulator_fastdds [--config FILE] [--set key=value] [--faults FILE] [--domain N]
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
+#include "common/convert/planning.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/core/paths.hpp"
 #include "common/core/yaml.hpp"
@@ -66,18 +67,6 @@ ece::msg::Wrench toMsg(const sim::Wrench6& w) {
   m.force(ece::convert::toMsg(w.force));
   m.torque(ece::convert::toMsg(w.torque));
   return m;
-}
-
-ece::msg::ContactState toMsg(const std::vector<sim::ReportedContact>& contacts) {
-  ece::msg::ContactState s;
-  for (const auto& c : contacts) {
-    ece::msg::Contact m;
-    m.robot_link(c.link);
-    m.surface(c.surface);
-    m.normal(ece::convert::toMsg(c.normal_W));
-    s.contacts().push_back(m);
-  }
-  return s;
 }
 
 ece::msg::Header header(const std::string& frame) {
@@ -213,7 +202,7 @@ int main(int argc, char** argv) {
       for (const sim::ContactEventOut& e : out.contact_events) {
         ece::msg::ContactEvent msg;
         msg.header(header("EE"));
-        msg.contact_state(toMsg(e.contacts));
+        msg.contact_state(ece::convert::toMsg(e.contacts));
         msg.wrench(toMsg(e.wrench));
         msg.made(e.made);
         contact_events.publish(msg);

@@ -426,7 +426,7 @@ StepOutput Simulator::step(double dt) {
   }
 
   // The reported contact set: the physical contacts and the active phantoms.
-  std::vector<ReportedContact> now;
+  robot::NamedContacts now;
   const robot::Environment& env = scene_.environment();
   for (const SimContact& c : contacts_)
     now.push_back(
@@ -436,13 +436,13 @@ StepOutput Simulator::step(double dt) {
       now.push_back({f.spec.link, f.spec.surface, f.spec.normal_W});
   std::sort(now.begin(), now.end());
   now.erase(std::unique(now.begin(), now.end(),
-                        [](const ReportedContact& a, const ReportedContact& b) { return !(a < b) && !(b < a); }),
+                        [](const robot::NamedContact& a, const robot::NamedContact& b) { return !(a < b) && !(b < a); }),
             now.end());
-  std::vector<ReportedContact> lost, made;
+  robot::NamedContacts lost, made;
   std::set_difference(reported_.begin(), reported_.end(), now.begin(), now.end(), std::back_inserter(lost));
   std::set_difference(now.begin(), now.end(), reported_.begin(), reported_.end(), std::back_inserter(made));
   if (!lost.empty()) {
-    std::vector<ReportedContact> after;
+    robot::NamedContacts after;
     std::set_difference(reported_.begin(), reported_.end(), lost.begin(), lost.end(), std::back_inserter(after));
     out.contact_events.push_back({false, after, wrench_});
   }

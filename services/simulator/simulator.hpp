@@ -9,6 +9,7 @@
 //   StepOutput out = sim->step(0.01);      // one control cycle
 //   sim->q(), sim->wrench(), sim->contacts(), sim->held() ...
 #include "common/core/result.hpp"
+#include "common/robot/named_contact.hpp"
 #include "common/robot/robot_setup.hpp"
 #include "services/simulator/contact_model.hpp"
 #include "services/simulator/pile_model.hpp"
@@ -97,15 +98,10 @@ struct SimulatorConfig {
 // unknown ones under `arm`, `hand`, `contact`, `pile_model`, `noise`.
 Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root);
 
-struct ReportedContact {
-  std::string link, surface;
-  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();
-  bool operator<(const ReportedContact& o) const { return link != o.link ? link < o.link : surface < o.surface; }
-};
 
 struct ContactEventOut {
   bool made = false;
-  std::vector<ReportedContact> contacts;  // after the event
+  robot::NamedContacts contacts;  // after the event
   Wrench6 wrench;                         // measured at the event, TCP frame
 };
 
@@ -143,7 +139,7 @@ class Simulator {
   Eigen::Isometry3d tcpPose() const { return setup_.tcpPose(q_); }
   double closure() const { return closure_; }
   const Wrench6& wrench() const { return wrench_; }  // measured: contact + faults + noise
-  const std::vector<ReportedContact>& contacts() const { return reported_; }
+  const robot::NamedContacts& contacts() const { return reported_; }
   const std::vector<SimContact>& physicalContacts() const { return contacts_; }
   const Held& held() const { return held_; }
   int delivered() const { return delivered_; }
@@ -190,7 +186,7 @@ class Simulator {
   std::vector<SimContact> contacts_;
   std::set<std::pair<int, int>> contact_pairs_;
   std::vector<Eigen::Isometry3d> X_WL_prev_;
-  std::vector<ReportedContact> reported_;
+  robot::NamedContacts reported_;
   Wrench6 contact_wrench_, wrench_;
   bool any_contact_made_ = false;
 

@@ -5,6 +5,7 @@
 // + 0..4 (210-219 over both client vendors); every process is reaped by PID.
 #include "common/bus/bus.hpp"
 #include "common/convert/convert.hpp"
+#include "common/convert/planning.hpp"
 #include "fake_robot.hpp"
 #include "services/contingency_executor/wire.hpp"
 #include "tests/support/service_process.hpp"
@@ -118,7 +119,7 @@ class RobotPeer {
         if (r.contact_events != events) {
           events = r.contact_events;
           event.emplace();
-          event->contact_state(executor::toMsg(r.contacts));
+          event->contact_state(ece::convert::toMsg(r.contacts));
           event->made(!r.contacts.empty());
         }
       }

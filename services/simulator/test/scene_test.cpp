@@ -177,7 +177,7 @@ TEST(Faults, PhantomContactIsReportedButNotFelt) {
   EXPECT_TRUE(events[0].made);
   ASSERT_EQ(events[0].contacts.size(), 1u);
   EXPECT_EQ(events[0].contacts[0].surface, "bin_wall_1");
-  EXPECT_EQ(events[0].contacts[0].link, "panda_leftfinger");
+  EXPECT_EQ(events[0].contacts[0].robot_link, "panda_leftfinger");
   EXPECT_LT(events[0].wrench.force.norm(), 1e-9);
   EXPECT_FALSE(events[1].made);
   EXPECT_TRUE(events[1].contacts.empty());

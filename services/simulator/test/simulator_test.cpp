@@ -68,7 +68,7 @@ TEST(Simulator, DescendingOntoTheBinFloorYieldsForceAtThePenetration) {
   ASSERT_FALSE(all.contact_events.empty());
   EXPECT_TRUE(all.contact_events.front().made);
   bool floor = false;
-  for (const ReportedContact& c : sim->contacts())
+  for (const robot::NamedContact& c : sim->contacts())
     if (c.surface == "bin_floor") {
       floor = true;
       EXPECT_GT(c.normal_W.z(), 0.99);
@@ -91,7 +91,7 @@ TEST(Simulator, SlidingIntoAWallPushesBackAgainstTheMotion) {
   EXPECT_LT(f_W.x(), -4.0);           // against the +x motion
   EXPECT_LT(std::abs(f_W.z()), 0.5);  // no floor contact
   bool wall = false;
-  for (const ReportedContact& c : sim->contacts())
+  for (const robot::NamedContact& c : sim->contacts())
     if (c.surface == "bin_wall_0") {
       wall = true;
       EXPECT_LT(c.normal_W.x(), -0.99);  // outward from the wall's inner face: -x
