@@ -214,6 +214,21 @@ HaController Writer::hold(const std::string& name) const {
   return c;
 }
 
+HaController Writer::jointMove(const std::string& name, const std::string& type, const std::vector<double>& q) const {
+  HaController c = jointController(name, type, "joint_move");
+  c.goal = columnOf(q);
+  return c;
+}
+
+HaJumpCondition Writer::atJoints(const HaController& c, double tolerance_rad) {
+  HaJumpCondition j;
+  j.sensor_type = "JointConfigurationSensor";
+  j.criterion = JumpCriterion::kNormLInf;
+  j.controller = c.name;
+  j.epsilon = tolerance_rad;
+  return j;
+}
+
 HaJumpCondition Writer::converged(const HaController& c) const {
   HaJumpCondition j;
   j.sensor_type = "FramePoseSensor";

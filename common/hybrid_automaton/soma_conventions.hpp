@@ -135,6 +135,8 @@ class Writer {
   HaController hand(const std::string& name, bool close, double valve_time_s) const;
   // Hold the joints where the mode started (controllers.hold, role hold).
   HaController hold(const std::string& name) const;
+  // Joint move to the absolute arm configuration q (one value per arm joint), role joint_move.
+  HaController jointMove(const std::string& name, const std::string& type, const std::vector<double>& q) const;
 
   // Controller c reached its pose goal (FramePoseSensor of the operational frame, in c's
   // reference_frame, NORM_TRANSFORM weights [rotation, translation] = [0.1, 1]); a relative
@@ -142,6 +144,8 @@ class Writer {
   HaJumpCondition converged(const HaController& c) const;
   // `seconds` since the mode started (ClockSensor).
   static HaJumpCondition elapsed(double seconds);
+  // Joint move c is within tolerance_rad of its goal in every joint (NORM_L_INF).
+  static HaJumpCondition atJoints(const HaController& c, double tolerance_rad);
 
   // The control set's js_kp / js_kd for the Nakamura control sets (the others read none).
   std::map<std::string, Eigen::MatrixXd> controlSetGains() const;

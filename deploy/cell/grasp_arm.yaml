@@ -2,7 +2,7 @@
 # robot: section, which the contingency executor's config repeats): grasp_planner --set
 # arm=deploy/cell/grasp_arm.yaml. Keys: services/grasp_planner/README.md, "The arm".
 arm:
-  robot: {urdf: ../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.4, 0],
+  robot: {urdf: ../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.55, 0],
           base_rpy: [0, 0, 1.5707963267948966], tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034],
           tcp_rpy: [0, -1.5707963267948966, 0]}
   seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]   # the simulator's initial_positions, fingers open
@@ -11,3 +11,11 @@ arm:
   clearance_m: 0.003
   path_step_m: 0.02
   ik_attempts: 16
+
+# What this arm needs of the strategies (keys of the hardware file's strategy: section).
+# Sec. 6.2.3 raised theta from 15 to 30 deg for the thesis' arm "due to kinematic and
+# environmental limitations"; the Panda palm up, fingers pointing away from its base, reaches
+# the bin floor 0.4-0.65 m in front of it only at 45 deg (IK over the cell's workspace), and
+# pile strategies start there.
+strategy:
+  finger_slope_bin_deg: 45

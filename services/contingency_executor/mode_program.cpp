@@ -178,7 +178,9 @@ Result<ModeProgram> ModeProgram::compile(const HaControlMode& mode, const ArmJoi
         return R::fail(in.where() + ": v_max must be finite and >= 0");
       }
       if (Status s = in.interpolation(&m.cubic); !s) return R::fail(s);
-      if (role == "guarded_move") m.max_force_n = options.guard_force_n;
+      // A wrist rotation rolls the hand while it presses on the wall and the support (the
+      // wall grasp's last phase): guarded like a guarded move, so it gives way to contact.
+      if (role == "guarded_move" || role == "wrist_rotation") m.max_force_n = options.guard_force_n;
       p.motion_ = m;
     } else if (role == "slide") {
       Slide m;

@@ -319,10 +319,12 @@ class AutomatonBuilder {
     std::vector<HaController> grasp_set{hand("close_hand", true)};
     if (strategy_.kind == StrategyKind::kWall || strategy_.kind == StrategyKind::kCorner) {
       // Sec. 7.2.4 / 7.3.3: a task-space controller rolls the wrist while the fingers close,
-      // about the hand's own y axis (the palm's side axis): an EE-frame relative goal.
+      // about the hand's own y axis (the palm's side axis): an EE-frame relative goal. It
+      // raises the fingertips, so that the objects roll towards the palm (Sec. 7.3.3); a
+      // positive angle about y would press them into the support instead.
       HaController wrist = w_.taskController("rotate_wrist", hw_.controllers.cartesian_move, "wrist_rotation", 0.0);
       wrist.attributes["interpolation_type"] = "cubic";
-      wrist.goal = pose(Eigen::AngleAxisd(sp_.wrist_pitch_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+      wrist.goal = pose(Eigen::AngleAxisd(-sp_.wrist_pitch_deg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(),
                         Eigen::Vector3d::Zero());
       wrist.goal_is_relative = true;
       wrist.attributes["reference_frame"] = "EE";
@@ -382,17 +384,10 @@ class AutomatonBuilder {
   // Joint moves: to `q` (one value per arm joint), done within `tolerance_rad` of it.
   static constexpr double kJointTolerance = 0.01;  // [rad]: ~1 cm at the hand of a 1 m arm
   HaController jointMove(const std::string& name, const std::vector<double>& q) const {
-    HaController c = w_.jointController(name, hw_.controllers.joint_move, "joint_move");
-    c.goal = soma::columnOf(q);
-    return c;
+    return w_.jointMove(name, hw_.controllers.joint_move, q);
   }
   static HaJumpCondition atJoints(const HaController& c, double tolerance_rad) {
-    HaJumpCondition j;
-    j.sensor_type = "JointConfigurationSensor";
-    j.criterion = JumpCriterion::kNormLInf;
-    j.controller = c.name;
-    j.epsilon = tolerance_rad;
-    return j;
+    return soma::Writer::atJoints(c, tolerance_rad);
   }
   // The arm joints' values of a full configuration of the arm's model.
   std::vector<double> armJoints(const std::vector<double>& q) const {

@@ -13,10 +13,10 @@ ArmReach readArm(const YAML::Node& root, const std::string& base_dir);
 
 namespace {
 
-HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
-  HardwareConfig hw;  // every key is optional: the defaults are the thesis / Soma values
+// The strategy: section's keys present in root, over *p.
+void readStrategy(const YAML::Node& root, StrategyParams* out) {
   const YAML::Node s = yaml::section(root, "", "strategy");
-  StrategyParams& p = hw.strategy;
+  StrategyParams& p = *out;
   const std::pair<const char*, double*> strategy_numbers[] = {{"hand_speed_m_s", &p.hand_speed_m_s},
                                                               {"heavy_hand_speed_m_s", &p.heavy_hand_speed_m_s},
                                                               {"grasp_force_n", &p.grasp_force_n},
@@ -41,6 +41,11 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
                                                               {"rotation_speed_rad_s", &p.rotation_speed_rad_s},
                                                               {"convergence_epsilon", &p.convergence_epsilon}};
   for (const auto& [key, v] : strategy_numbers) yaml::read(s, "strategy", key, v);
+}
+
+HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
+  HardwareConfig hw;  // every key is optional: the defaults are the thesis / Soma values
+  readStrategy(root, &hw.strategy);
   soma::readSections(root, "", &hw.controllers, &hw.gains, &hw.safety);
   const YAML::Node mc = yaml::section(root, "", "motion_check");
   MotionCheckParams& m = hw.motion_check;
@@ -223,7 +228,15 @@ Result<PlannerConfig> loadPlannerConfig(const std::string& model_yaml_path, cons
     try {
       const YAML::Node root = yaml::load(*arm_text, arm_yaml_path + ": YAML syntax error");
       if (!root.IsMap() || !root["arm"]) return R::fail(arm_yaml_path + ": expected a map with an arm: section");
+      for (const auto& kv : root) {
+        const std::string key = kv.first.as<std::string>();
+        if (key != "arm" && key != "strategy")
+          return R::fail(arm_yaml_path + ": unknown section '" + key + "' (an arm file has arm: and strategy:)");
+      }
       hw->arm = readArm(root, realDirectoryOf(arm_yaml_path));
+      // What the arm needs of the strategies (Sec. 6.2.3 raised theta "due to kinematic and
+      // environmental limitations"): these keys override the hardware file's.
+      readStrategy(root, &hw->strategy);
     } catch (const Error& e) {
       return R::fail(arm_yaml_path + ": " + e.what());
     } catch (const YAML::Exception& e) {

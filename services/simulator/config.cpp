@@ -62,7 +62,7 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node f = list[i];
       const std::string w = yaml::item(where, i);
-      if (!f.IsMap()) yaml::fail(w, "expected a map {type: force_spike | phantom_contact, ...}");
+      if (!f.IsMap()) yaml::fail(w, "expected a map {type: force_spike | phantom_contact | grasp_count, ...}");
       FaultSpec s;
       const std::string type = yaml::text(yaml::required(f, w, "type"), yaml::child(w, "type"));
       if (type == "force_spike") {
@@ -80,8 +80,19 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
         if (!(s.normal_W.norm() > 0)) yaml::fail(yaml::child(w, "normal"), "must not be zero");
         s.normal_W.normalize();
         s.duration_s = 0.5;
+      } else if (type == "grasp_count") {
+        s.kind = FaultSpec::Kind::kGraspCount;
+        onlyKeys(f, w, {"type", "name", "grasp", "count"});
+        yaml::read(f, w, "grasp", &s.grasp);
+        if (s.grasp < 1) yaml::fail(yaml::child(w, "grasp"), "must be >= 1 (the first grasp is 1)");
+        yaml::read(f, w, "count", &s.count);
+        if (s.count < 0) yaml::fail(yaml::child(w, "count"), "must be >= 0");
+        s.name = type + " #" + std::to_string(i);
+        yaml::read(f, w, "name", &s.name);
+        out.push_back(s);
+        continue;
       } else {
-        yaml::fail(yaml::child(w, "type"), "expected force_spike or phantom_contact, got '" + type + "'");
+        yaml::fail(yaml::child(w, "type"), "expected force_spike, phantom_contact or grasp_count, got '" + type + "'");
       }
       yaml::read(f, w, "at_s", &s.at_s);
       if (f["at_s"] && !(s.at_s >= 0)) yaml::fail(yaml::child(w, "at_s"), "must be >= 0");

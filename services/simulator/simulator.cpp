@@ -383,7 +383,8 @@ StepOutput Simulator::step(double dt) {
 
   if (X_WL_prev_.empty()) X_WL_prev_ = linkPoses(q_);
   // Guard: while the measured force exceeds max_force, the arm holds -- unless the step
-  // lowers the force (backing out of a contact stays possible).
+  // does not raise the force (backing out of a contact, or lifting along a wall the hand is
+  // pressed against, whose friction keeps the force as it is, stays possible).
   guard_holding_ = false;
   if (max_force_ > 0 && wrench_.force.norm() > max_force_ && dq.cwiseAbs().maxCoeff() > 0) {
     Eigen::VectorXd q_try = q_next;
@@ -391,7 +392,7 @@ StepOutput Simulator::step(double dt) {
     const Eigen::Isometry3d X_WT_try = setup_.tcpPose(q_try);
     const auto c_try = contact_model_->evaluate(X_try, &X_WL_prev_, dt, contact_pairs_, X_WT_try.translation());
     const Wrench6 w_try = measure(c_try, X_WT_try);
-    if (w_try.force.norm() >= wrench_.force.norm() - 1e-9) {
+    if (w_try.force.norm() > wrench_.force.norm() + 1e-9) {
       for (int i = 0; i < q_next.size(); ++i)
         if (std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) q_next[i] = q_[i];
       guard_holding_ = true;
@@ -483,11 +484,21 @@ void Simulator::graspOrRelease(double previous_closure, StepOutput* out) {
       for (std::size_t b = a + 1; b < wall_normals.size(); ++b)
         if (std::abs(wall_normals[a].dot(wall_normals[b])) < 0.5) support = Support::kCorner;
     const PileSituation s{static_cast<int>(pile.size()), support, type, config_.end_effector};
-    const int k = pile_model_.draw(s, rng_);
+    int k = pile_model_.draw(s, rng_);
+    ++grasps_;
     std::ostringstream os;
     os << "hand closed in a pile of " << pile.size() << " " << objectSpec(type).name
        << " (support: " << toString(support)
-       << ", P(>=1) = " << std::round(pile_model_.successProbability(s) * 1000) / 1000 << "): holds " << k;
+       << ", P(>=1) = " << std::round(pile_model_.successProbability(s) * 1000) / 1000 << "): holds ";
+    for (ActiveFault& f : faults_) {  // a grasp_count fault replaces the draw of its grasp
+      if (f.spec.kind != FaultSpec::Kind::kGraspCount || f.done || f.spec.grasp != grasps_) continue;
+      f.done = true;
+      os << "(drawn " << k << ", fault '" << f.spec.name << "') ";
+      k = std::min(f.spec.count, static_cast<int>(pile.size()));
+      out->health.push_back({false, "fault", "injected " + f.spec.name + ": grasp " + std::to_string(grasps_) +
+                                                 " holds " + std::to_string(k)});
+    }
+    os << k;
     out->health.push_back({false, "grasp", os.str()});
     if (k == 0) return;
     held_objects_ = scene_.take(std::vector<int>(pile.begin(), pile.begin() + k));

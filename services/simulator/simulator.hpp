@@ -47,7 +47,7 @@ struct Command {
 };
 
 struct FaultSpec {
-  enum class Kind { kForceSpike, kPhantomContact };
+  enum class Kind { kForceSpike, kPhantomContact, kGraspCount };
   Kind kind = Kind::kForceSpike;
   std::string name;
   double at_s = -1;                                    // seconds after the first command (< 0: not time-triggered)
@@ -57,6 +57,8 @@ struct FaultSpec {
   Eigen::Vector3d torque_T = Eigen::Vector3d::Zero();  // [N m]
   std::string link, surface;                           // phantom contact
   Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();
+  int grasp = 1;  // grasp count: the n-th closing of the hand in a pile (1-based) ...
+  int count = 2;  // ... holds this many (at most the pile's), in place of the pile model's draw
 };
 // The `faults:` list (config or --faults FILE); errors name the entry and key.
 Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::string& where = "faults");
@@ -196,6 +198,7 @@ class Simulator {
     bool done = false;
   };
   std::vector<ActiveFault> faults_;
+  int grasps_ = 0;  // closings of the hand in a pile so far
 
   std::vector<render::Object> held_objects_;
   Held held_;

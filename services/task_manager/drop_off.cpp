@@ -16,7 +16,16 @@ Status validate(const DropOffParams& p) {
   if (!std::isfinite(p.raise_m) || p.raise_m < 0.0) return Status::fail("drop_off.raise_m must be >= 0");
   if (!positive(p.move_speed_m_s)) return Status::fail("drop_off.move_speed_m_s must be > 0");
   if (!positive(p.hand_open_time_s)) return Status::fail("drop_off.hand_open_time_s must be > 0");
-  return soma::validate(p.hardware, soma::KeyPaths::under("hardware"));
+  if (!positive(p.home_tolerance_rad)) return Status::fail("drop_off.home_tolerance_rad must be > 0");
+  if (Status s = soma::validate(p.hardware, soma::KeyPaths::under("hardware")); !s) return s;
+  const std::size_t joints = p.hardware.safety.max_joint_speed_rad_s.size();
+  if (!p.home_joint_config_rad.empty() && p.home_joint_config_rad.size() != joints) {
+    return Status::fail("drop_off.home_joint_config_rad has " + std::to_string(p.home_joint_config_rad.size()) +
+                        " values, the arm " + std::to_string(joints) + " joints (hardware.safety.max_joint_speed_rad_s)");
+  }
+  for (double v : p.home_joint_config_rad)
+    if (!std::isfinite(v)) return Status::fail("drop_off.home_joint_config_rad must be finite");
+  return Status::ok();
 }
 
 Status validate(const DropOffPlace& place) {
@@ -40,17 +49,26 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
   ha.name = "drop_off_" + place.name;
 
   std::vector<soma::Step> steps;
+  const bool home = !params.home_joint_config_rad.empty();
   if (params.raise_m > 0.0) {
     // Straight up out of the bin; the Cartesian move's class (the task manager configures
     // no guarded_move).
     const HaController up =
         w.guardedMove("raise_hand", types.cartesian_move, Eigen::Vector3d(0, 0, params.raise_m), params.move_speed_m_s);
-    steps.push_back({w.mode("raise", {up}), {{"raised", "move_above", w.converged(up)}}});
+    steps.push_back({w.mode("raise", {up}), {{"raised", home ? "home" : "move_above", w.converged(up)}}});
+  }
+  if (home) {
+    const HaController go = w.jointMove("go_home", types.hold, params.home_joint_config_rad);
+    steps.push_back({w.mode("home", {go}), {{"home_reached", "move_above", w.atJoints(go, params.home_tolerance_rad)}}});
   }
   const HaController move = w.cartesianMove("go_above_place", place.X_W_EE, params.move_speed_m_s);
   steps.push_back({w.mode("move_above", {move}), {{"above_reached", "open_hand", w.converged(move)}}});
   steps.push_back({w.mode("open_hand", {w.hand("open_hand", false, params.hand_open_time_s)}),
-                   {{"hand_opened", "finished", soma::Writer::elapsed(params.hand_open_time_s)}}});
+                   {{"hand_opened", home ? "return" : "finished", soma::Writer::elapsed(params.hand_open_time_s)}}});
+  if (home) {
+    const HaController back = w.jointMove("go_back_home", types.hold, params.home_joint_config_rad);
+    steps.push_back({w.mode("return", {back}), {{"returned", "finished", w.atJoints(back, params.home_tolerance_rad)}}});
+  }
   steps.push_back({w.mode("finished", {w.hold("hold_pose")}), {}});
   w.finish(ha, std::move(steps));
   return ha;

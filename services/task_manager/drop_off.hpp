@@ -9,8 +9,10 @@
 // (common/hybrid_automaton/soma_conventions.hpp), so the same executor runs both:
 //
 //   raise        relative move up by raise_m (role guarded_move, reference_frame world)  -> raised
+//   home         joint move to home_joint_config_rad (role joint_move), when set         -> home_reached
 //   move_above   Cartesian move to the place's absolute hand pose (role cartesian_move)  -> above_reached
 //   open_hand    hand open (SoftHandController rows [-1, 0], valve_times [0, t])         -> hand_opened (ClockSensor)
+//   return       joint move back to home_joint_config_rad, when set                      -> returned
 //   finished     hold the joints (terminal: only safety switches leave it)
 //   safety_stop  the safe mode (ControlSet role="safety"); every other mode has a joint
 //                speed, force and torque switch to it
@@ -30,7 +32,7 @@ namespace ece::task {
 
 using SafeMode = soma::SafeMode;
 
-// Where the hand lets go: X_W_EE, the hand pose above the place (palm down by default).
+// Where the hand lets go: X_W_EE, the hand pose above the place (TaskConfig: fingers down).
 struct DropOffPlace {
   std::string name;  // "tote", "bin"
   Eigen::Matrix4d X_W_EE = Eigen::Matrix4d::Identity();
@@ -44,6 +46,12 @@ struct DropOffParams {
   double raise_m = 0.10;          // first straight up out of the bin (0: no raise mode)
   double move_speed_m_s = 0.2;    // v_max of the moves
   double hand_open_time_s = 1.5;  // valve_times of the open, and how long open_hand lasts
+  // The arm's home (one value per arm joint; empty: no home moves). Through home, the
+  // Cartesian move to the place starts from a known configuration whatever the grasp left,
+  // and the next grasp starts from home too. A Cartesian move from the grasp's end (palm up)
+  // could end on an IK branch whose way back runs into the joint limits.
+  std::vector<double> home_joint_config_rad{0, -0.3, 0, -2.2, 0, 1.9, 0.785};
+  double home_tolerance_rad = 0.05;  // home_reached / returned within this of home in every joint
 };
 
 // The first out-of-range value, by its config key ("drop_off.hand_open_time_s must be > 0").

@@ -9,10 +9,13 @@ namespace ece::task {
 
 namespace {
 
-// Palm down (hand z against gravity, fingers along world x) at p_W.
-Eigen::Matrix4d palmDownAt(const Eigen::Vector3d& p_W) {
+// Fingers (hand x) down, palm normal (hand z) along world -y, towards the cell's arm: the
+// orientation of the arm's home above the bin, so that carrying to a place and back keeps
+// the wrist near home instead of flipping it (a palm-down hand with horizontal fingers put
+// the Panda's wrist at its joint limit above the tote).
+Eigen::Matrix4d fingersDownAt(const Eigen::Vector3d& p_W) {
   Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
-  X.topLeftCorner<3, 3>() = rotationFromRpy(Eigen::Vector3d(M_PI, 0, 0));
+  X.topLeftCorner<3, 3>() = rotationFromRpy(Eigen::Vector3d(0, M_PI / 2, -M_PI / 2));
   X.topRightCorner<3, 1>() = p_W;
   return X;
 }
@@ -34,8 +37,8 @@ Eigen::Matrix4d readPose(const YAML::Node& n, const std::string& where) {
 TaskConfig::TaskConfig() {
   // The demo's bin (default_bin.yaml): inner 0.595 x 0.395 m at the origin, walls 0.19 m
   // high. Let go 0.40 m above its floor; the tote is the simulator's, beside the bin.
-  bin.X_W_EE = palmDownAt(Eigen::Vector3d(0.0, 0.0, 0.40));
-  tote.X_W_EE = palmDownAt(Eigen::Vector3d(0.5, -0.3, 0.50));
+  bin.X_W_EE = fingersDownAt(Eigen::Vector3d(0.0, 0.0, 0.40));
+  tote.X_W_EE = fingersDownAt(Eigen::Vector3d(0.5, -0.3, 0.50));
 }
 
 const std::vector<std::string>& taskConfigKeys() {
@@ -66,6 +69,8 @@ const std::vector<std::string>& taskConfigKeys() {
                                                 "drop_off.raise_m",
                                                 "drop_off.move_speed_m_s",
                                                 "drop_off.hand_open_time_s",
+                                                "drop_off.home_joint_config_rad",
+                                                "drop_off.home_tolerance_rad",
                                                 "drop_off.tote_pose",
                                                 "drop_off.bin_pose",
                                                 "hardware.controllers.cartesian_move",
@@ -147,6 +152,8 @@ Result<TaskConfig> parseTaskConfig(const YAML::Node& root, const std::string& so
         yaml::read(d, "drop_off", "raise_m", &c.drop_off.raise_m);
         yaml::read(d, "drop_off", "move_speed_m_s", &c.drop_off.move_speed_m_s);
         yaml::read(d, "drop_off", "hand_open_time_s", &c.drop_off.hand_open_time_s);
+        yaml::read(d, "drop_off", "home_joint_config_rad", &c.drop_off.home_joint_config_rad);
+        yaml::read(d, "drop_off", "home_tolerance_rad", &c.drop_off.home_tolerance_rad);
         if (d["tote_pose"]) c.tote.X_W_EE = readPose(d["tote_pose"], "drop_off.tote_pose");
         if (d["bin_pose"]) c.bin.X_W_EE = readPose(d["bin_pose"], "drop_off.bin_pose");
       }

@@ -57,7 +57,7 @@ struct TaskConfig {
   DropOffPlace tote{"tote", Eigen::Matrix4d::Identity()};
   DropOffPlace bin{"bin", Eigen::Matrix4d::Identity()};
 
-  TaskConfig();  // the default poses (palm down above the demo's bin and tote)
+  TaskConfig();  // the default poses (fingers down above the simulator's bin and tote)
 };
 
 // Every key parseTaskConfig() reads (dotted), for the service runner's unknown-key check.

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -139,10 +140,12 @@ class Loop {
     return true;
   }
 
-  std::optional<msg::ExecuteResult> run(const HybridAutomaton& ha, std::string* error) {
+  std::optional<msg::ExecuteResult> run(const HybridAutomaton& ha, std::string* error,
+                                        const std::optional<msg::Policy>& approach = std::nullopt) {
     msg::ExecuteRequest req;
     req.plan_id(ha.name);
     req.automaton(convert::toMsg(ha));
+    if (approach) req.approach(*approach);
     req.time_limit_s(40);
     std::optional<msg::ExecuteResult> r;
     for (int i = 0; i < 5 && !r; ++i) {  // the executor may not have heard the robot yet
@@ -194,6 +197,43 @@ TEST(RobotLoop, AnInjectedForceSpikeTripsTheSafetySwitch) {
   EXPECT_FALSE(r->success());
   EXPECT_EQ(r->final_mode(), "safety_stop");
   EXPECT_NE(r->error().find("down_force_limit"), std::string::npos) << r->error();
+}
+
+// A sensing fault against a motion policy: the simulator reports a finger touching a bin
+// wall that it does not touch. The policy's one edge expects free space, so the executor
+// stops the robot after the edge and names what it got and what the policy expects; the
+// automaton after the approach never starts.
+TEST(RobotLoop, APhantomContactTheApproachPolicyDoesNotContainStopsTheRobot) {
+  const auto faults = std::filesystem::path(testing::TempDir()) / "robot_loop_phantom.yaml";
+  std::ofstream(faults) << "faults:\n  - {type: phantom_contact, at_s: 0, duration_s: 0, link: panda_leftfinger, "
+                           "surface: bin_wall_1, normal: [1, 0, 0]}\n";
+  Loop loop(143, "phantom", {"--faults", faults.string()});
+  ASSERT_TRUE(loop.ready()) << loop.logs();
+  const std::optional<msg::JointState> js = loop.joints().takeFor(5s);
+  ASSERT_TRUE(js);
+  msg::Policy approach;
+  approach.planner("robot_loop_test");
+  for (std::size_t i = 0; i < 7; ++i) approach.joint_names().push_back(js->name()[i]);
+  approach.nodes().resize(2);
+  approach.nodes()[1].id(1);
+  approach.nodes()[1].is_goal(true);
+  msg::PolicyEdge e;
+  e.from_node(0);
+  e.to_node(1);
+  e.action(msg::ACTION_CONNECT);
+  std::vector<double> q(js->position().begin(), js->position().begin() + 7);
+  q[0] += 0.05;  // a small turn of the base joint, in free space
+  e.target().q(q);
+  e.probability(1.0);
+  approach.edges().push_back(e);  // expected_contact empty: free space
+  std::string error;
+  const auto r = loop.run(goDown(), &error, approach);
+  ASSERT_TRUE(r) << error << "\n" << loop.logs();
+  EXPECT_FALSE(r->success());
+  EXPECT_EQ(r->error(), "unexpected observation: got {panda_leftfinger/bin_wall_1}, policy expects free space")
+      << loop.logs();
+  EXPECT_EQ(r->final_mode(), "approach:node_0");
+  EXPECT_EQ(std::count(r->modes().begin(), r->modes().end(), "above"), 0) << "the automaton must not start";
 }
 
 // The executor killed in the middle of the descent: no more set-points, and the arm stays put.

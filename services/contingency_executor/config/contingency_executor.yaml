@@ -5,7 +5,7 @@
 # pose by "EE" (common/robot/robot_setup.hpp). A relative urdf is relative to this file.
 robot:
   urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf
-  base_xyz: [0.0, -0.4, 0.0]    # the simulator's default placement, beside the bin
+  base_xyz: [0.0, -0.55, 0.0]   # the simulator's default placement, beside the bin
   base_rpy: [0, 0, 1.5707963267948966]
   tcp_link: panda_hand
   tcp_xyz: [0, 0, 0.1034]
@@ -16,7 +16,7 @@ sensor_timeout_s: 0.2        # no joint state or no wrench for this long: CMD_ST
 default_time_limit_s: 60     # a request with time_limit_s = 0 gets this
 max_time_limit_s: 600        # longer requests are clamped to it
 ready_timeout_s: 1.0         # a request waits this long for the robot's first readings
-guard_force_n: 0             # RobotCommand.max_force of guarded moves and slides [N]; 0 = none
+guard_force_n: 20            # RobotCommand.max_force of guarded moves and slides [N]; 0 = none
 
 # Approach policies (joint space).
 policy_joint_speed_rad_s: 0.5     # speed of the interpolated set-points along an edge

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
 
 namespace ece::grasp {
@@ -235,7 +236,11 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_EQ(fires(ha, "slide", slide_start, hit), "slide_force_limit");
   // Grasp: fingers close while the wrist rotates (Sec. 7.2.4), then a timed switch.
   controllerIn(ha, "grasp", "hand_close");
-  controllerIn(ha, "grasp", "wrist_rotation");
+  const HaController& roll = controllerIn(ha, "grasp", "wrist_rotation");
+  // The roll raises the fingertips (objects roll towards the palm), about the hand's y.
+  const Eigen::Matrix3d R_roll = roll.goal.topLeftCorner<3, 3>();
+  EXPECT_GT((R_roll * Eigen::Vector3d::UnitX()).z(), 0.2) << "the fingertips must rise, not dig into the support";
+  EXPECT_NEAR((R_roll * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);
   EXPECT_EQ(switchNamed(ha, "hand_closed").conditions[0].sensor_type, "ClockSensor");
 }
 
@@ -405,6 +410,13 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   ASSERT_TRUE(cell->hardware.arm.robot);
   EXPECT_EQ(cell->hardware.arm.robot->model.dof(), 9);
   EXPECT_EQ(cell->hardware.arm.ik_attempts, 16);
+  // ... and its strategy: keys override the hardware file's (the Panda needs a steeper ramp).
+  EXPECT_EQ(cell->hardware.strategy.finger_slope_bin_deg, 45.0);
+  EXPECT_EQ(cell->hardware.strategy.finger_slope_deg, config.hardware.strategy.finger_slope_deg);
+  const std::string bad = testing::TempDir() + "/arm_bad_section.yaml";
+  std::ofstream(bad) << "arm: {}\nstrategy: {finger_slope_bin_deg: 45}\nsafety: {max_force_l1_n: 1}\n";
+  EXPECT_EQ(loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml", bad).error(),
+            bad + ": unknown section 'safety' (an arm file has arm: and strategy:)");
   EXPECT_EQ(loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml", dir + "/grasp_model.yaml").error(),
             dir + "/grasp_model.yaml: expected a map with an arm: section");
   EXPECT_EQ(parseHardwareConfig("arm: {robot: {urdf: nope.urdf, tcp_link: a}}", "hw.yaml").error().rfind(

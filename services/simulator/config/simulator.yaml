@@ -9,7 +9,7 @@ command_timeout_s: 0.5    # watchdog: no command for this long while moving -> s
 # The robot (common/robot/robot_setup.hpp): the contingency executor reads the same section.
 robot:
   urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf
-  base_xyz: [0.0, -0.4, 0.0]    # beside the bin's -y wall, facing +y: the whole floor in reach
+  base_xyz: [0.0, -0.55, 0.0]   # beside the bin's -y wall, facing +y: the bin floor 0.35-0.75 m away
   base_rpy: [0, 0, 1.5707963267948966]
   tcp_link: panda_hand
   tcp_xyz: [0, 0, 0.1034]       # between the fingertips
@@ -85,7 +85,7 @@ scene:
     - name: bin
       pose: {xyz: [0, 0, 0.01], yaw_deg: 0}
       inner_size: [0.595, 0.395]
-      wall_height: 0.18
+      wall_height: 0.12        # a 600 x 400 x 120 mm crate: the Panda, palm up, reaches over its near wall
       wall_thickness: 0.01
       floor_thickness: 0.01
   bin_tilt_deg: 5           # Sec. 6.2.3: the pile stays by the low wall

@@ -102,6 +102,34 @@ TEST(Simulator, ClosingInAPileHoldsObjectsThatLeaveTheSceneAndAreDeliveredInTheT
   EXPECT_GE(successes, 4);  // P(>= 1) = 0.97 for 15 light balls by a wall
 }
 
+// How the e2e tests make the hand take too many: the first grasp holds 2 whatever the draw,
+// the second is the pile model's again.
+TEST(Faults, GraspCountReplacesThePileModelsDrawOfThatGrasp) {
+  auto sim = makeSim("faults: [{type: grasp_count, grasp: 1, count: 2, name: two}]");
+  placeAt(*sim, atPile(*sim));
+  StepOutput out;
+  stream(*sim, hand(1.0), 1.0, &out);
+  EXPECT_EQ(sim->held().count, 2);
+  bool reported = false;
+  for (const HealthOut& h : out.health) reported |= h.source == "fault" && h.message == "injected two: grasp 1 holds 2";
+  EXPECT_TRUE(reported);
+  StepOutput open;
+  stream(*sim, hand(0.0), 1.0, &open);  // released over the bin: back into the pile
+  EXPECT_EQ(sim->held().count, 0);
+  StepOutput again;
+  stream(*sim, hand(1.0), 1.0, &again);
+  for (const HealthOut& h : again.health) {
+    EXPECT_NE(h.source, "fault") << h.message;
+    if (h.source == "grasp") {
+      EXPECT_EQ(h.message.find("fault"), std::string::npos) << h.message;
+    }
+  }
+  auto err = [](const std::string& text) { return parseFaults(yaml::load(text, "t")).error(); };
+  EXPECT_EQ(err("[{type: grasp_count, grasp: 0}]"), "faults[0].grasp: must be >= 1 (the first grasp is 1)");
+  EXPECT_EQ(err("[{type: grasp_count, count: -1}]"), "faults[0].count: must be >= 0");
+  EXPECT_EQ(err("[{type: grasp_count, at_s: 1}]").rfind("faults[0].at_s: unknown key", 0), 0u);
+}
+
 TEST(Simulator, ObjectsReleasedOverTheBinReturnToThePile) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     auto sim = makeSim("noise: {seed: " + std::to_string(seed) + "}");
@@ -186,7 +214,7 @@ TEST(Faults, PhantomContactIsReportedButNotFelt) {
 TEST(Faults, ErrorsNameTheEntry) {
   auto err = [](const std::string& text) { return parseFaults(yaml::load(text, "t")).error(); };
   EXPECT_EQ(err("[{type: earthquake, at_s: 1}]"),
-            "faults[0].type: expected force_spike or phantom_contact, got 'earthquake'");
+            "faults[0].type: expected force_spike, phantom_contact or grasp_count, got 'earthquake'");
   EXPECT_EQ(err("[{type: force_spike}]"),
             "faults[0]: needs at_s (seconds after the first command) or on_contact: true");
   EXPECT_EQ(err("[{type: phantom_contact, at_s: 1, surface: x}]"), "faults[0].link: missing");

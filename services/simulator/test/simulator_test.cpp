@@ -78,7 +78,11 @@ TEST(Simulator, DescendingOntoTheBinFloorYieldsForceAtThePenetration) {
 }
 
 TEST(Simulator, SlidingIntoAWallPushesBackAgainstTheMotion) {
-  auto sim = makeSim("noise: {relative: 0.0, wrench_n: 0.0}");
+  // A wall higher than the hand, so that only its face (not its top) is touched.
+  auto sim = makeSim(
+      "noise: {relative: 0.0, wrench_n: 0.0}\n"
+      "scene: {bins: [{name: bin, pose: {xyz: [0, 0, 0.01], yaw_deg: 0}, inner_size: [0.595, 0.395], "
+      "wall_height: 0.25, wall_thickness: 0.01, floor_thickness: 0.01}]}");
   const render::Bin& b = sim->scene().renderScene().bins.front();
   const double x_wall = b.X_WB.translation().x() + b.inner_length / 2;  // +x wall's inner face
   const Eigen::Vector2d xy(x_wall - 0.05, 0.0);

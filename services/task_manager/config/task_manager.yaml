@@ -34,10 +34,15 @@ drop_off:                      # the drop-off automata (README "Drop-off motions
   raise_m: 0.10                # straight up out of the bin first
   move_speed_m_s: 0.2
   hand_open_time_s: 1.5
-  # X_W_EE, the hand above each place: palm down (rpy [pi, 0, 0]). The defaults fit the demo
-  # scene (common/render/scenes/default_bin.yaml: the bin at the origin); set them for yours.
-  tote_pose: {xyz: [0.5, -0.3, 0.50], rpy: [3.141592653589793, 0, 0]}   # above the simulator's tote
-  bin_pose: {xyz: [0.0, 0.0, 0.40], rpy: [3.141592653589793, 0, 0]}
+  # The arm's home (the simulator's initial_positions): the drop-off goes there by a joint
+  # move before the place and back after it ([] = no home moves).
+  home_joint_config_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785]
+  home_tolerance_rad: 0.05
+  # X_W_EE, the hand above each place: fingers down, palm towards the arm (the arm's home
+  # orientation). The defaults fit the simulator's cell (the bin at the origin, the tote
+  # beside it, the arm at -y); set them for yours.
+  tote_pose: {xyz: [0.5, -0.3, 0.50], rpy: [0, 1.5707963267948966, -1.5707963267948966]}   # above the simulator's tote
+  bin_pose: {xyz: [0.0, 0.0, 0.40], rpy: [0, 1.5707963267948966, -1.5707963267948966]}
 
 hardware:                      # as the grasp planner's config/hardware.yaml (same arm, same manager; common/hybrid_automaton/soma_conventions.hpp)
   controllers:

@@ -54,7 +54,8 @@ TEST(DropOff, TheToteAndBinAutomataValidateAndHaveTheirModes) {
     ASSERT_TRUE(validate(ha)) << validate(ha).error();
     EXPECT_EQ(ha.name, "drop_off_" + place.name);
     EXPECT_EQ(ha.initial_mode, "raise");
-    EXPECT_EQ(modeNames(ha), (std::vector<std::string>{"raise", "move_above", "open_hand", "finished", "safety_stop"}));
+    EXPECT_EQ(modeNames(ha), (std::vector<std::string>{"raise", "home", "move_above", "open_hand", "return", "finished",
+                                                       "safety_stop"}));
     EXPECT_TRUE(ha.findMode("safety_stop")->is_safe);
     EXPECT_TRUE(ha.switchesFrom("safety_stop").empty());
     // Only safety switches leave the final hold.
@@ -64,6 +65,23 @@ TEST(DropOff, TheToteAndBinAutomataValidateAndHaveTheirModes) {
     ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(toXml(*back), toXml(ha));
   }
+  // Through the arm's home by joint moves, before the place and after it.
+  const HybridAutomaton ha = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
+  for (const char* mode : {"home", "return"}) {
+    ASSERT_NE(ha.findMode(mode), nullptr) << mode;
+    const HaController& go = ha.findMode(mode)->controllers.at(0);
+    EXPECT_EQ(go.attributes.at("role"), "joint_move");
+    EXPECT_EQ(go.goal, soma::columnOf(cfg.drop_off.home_joint_config_rad));
+    EXPECT_FALSE(go.goal_is_relative);
+  }
+  DropOffParams no_home = cfg.drop_off;
+  no_home.home_joint_config_rad.clear();
+  EXPECT_EQ(modeNames(buildDropOffAutomaton(no_home, cfg.tote)),
+            (std::vector<std::string>{"raise", "move_above", "open_hand", "finished", "safety_stop"}));
+  DropOffParams short_home = cfg.drop_off;
+  short_home.home_joint_config_rad = {0, 0, 0};
+  EXPECT_EQ(validate(short_home).error(),
+            "drop_off.home_joint_config_rad has 3 values, the arm 7 joints (hardware.safety.max_joint_speed_rad_s)");
 }
 
 TEST(DropOff, ControllersAreTheGraspPlannersClassesAndRoles) {
@@ -154,7 +172,7 @@ TEST(DropOff, VariantsValidate) {
   cfg.drop_off.hardware.safety.safe_mode = SafeMode::kGravityCompensation;
   const HybridAutomaton ha = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
-  EXPECT_EQ(ha.initial_mode, "move_above");
+  EXPECT_EQ(ha.initial_mode, "home");  // no raise: straight to the home move
   EXPECT_EQ(only(ha, "open_hand").goal, (Eigen::MatrixXd(1, 1) << 0.0).finished());
   EXPECT_EQ(ha.findMode("safety_stop")->control_set_type, "rxControlSet");
   EXPECT_TRUE(ha.findMode("safety_stop")->controllers.empty());

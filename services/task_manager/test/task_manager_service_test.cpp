@@ -8,6 +8,7 @@
 #include "services/task_manager/test/fake_world.hpp"
 #include "services/task_manager/wire.hpp"
 #include "tests/support/service_process.hpp"
+#include "tests/support/task_client.hpp"
 
 #include <gtest/gtest.h>
 
@@ -51,74 +52,8 @@ ece::msg::EceGraph binGraph(std::uint32_t in_bin, const std::string& type = "ten
   return ece::convert::toMsg(g);
 }
 
-// The order side: orders out, statuses and health in.
-struct Client {
-  explicit Client(int domain)
-      : participant(bus::createParticipant({.domain_id = domain, .name = "task_manager_test", .profile_file = ""})),
-        orders(*participant, bus::topics::kTaskOrder),
-        statuses(*participant, bus::topics::kTaskStatus,
-                 [this](ece::msg::TaskStatus&& s) {
-                   std::lock_guard lock(mutex);
-                   seen.push_back(std::move(s));
-                   cv.notify_all();
-                 }),
-        health(*participant, bus::topics::kHealth) {}
-
-  // The service is up when its idle status (transient local) has reached us and it reads
-  // our orders.
-  void connect(ChildProcess& service) {
-    ASSERT_TRUE(orders.waitForSubscribers(1, 20s)) << service.output();
-    ASSERT_TRUE(waitFor([](const ece::msg::TaskStatus&) { return true; }, 20s)) << service.output();
-  }
-  // Publishes the order (again every second: a reader that matched us late misses a volatile
-  // sample) until a status of that order satisfies `pred`. A repeat of a running order's id
-  // is ignored by the task manager.
-  std::optional<ece::msg::TaskStatus> send(const ece::msg::TaskOrder& order,
-                                           const std::function<bool(const ece::msg::TaskStatus&)>& pred,
-                                           std::chrono::seconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    bool answered = false;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (!answered) orders.publish(order);
-      const auto id_match = [&](const ece::msg::TaskStatus& s) { return s.order_id() == order.order_id(); };
-      if (!answered) answered = waitFor(id_match, 1s).has_value();
-      if (auto s = waitFor([&](const ece::msg::TaskStatus& x) { return id_match(x) && pred(x); }, 1s)) return s;
-    }
-    return std::nullopt;
-  }
-  std::optional<ece::msg::TaskStatus> waitFor(const std::function<bool(const ece::msg::TaskStatus&)>& pred,
-                                              std::chrono::milliseconds timeout) {
-    std::unique_lock lock(mutex);
-    std::optional<ece::msg::TaskStatus> found;
-    cv.wait_for(lock, timeout, [&] {
-      for (const auto& s : seen) {
-        if (pred(s)) return found = s, true;
-      }
-      return false;
-    });
-    return found;
-  }
-  std::vector<ece::msg::TaskStatus> of(const std::string& id) {
-    std::lock_guard lock(mutex);
-    std::vector<ece::msg::TaskStatus> out;
-    for (const auto& s : seen) {
-      if (s.order_id() == id) out.push_back(s);
-    }
-    return out;
-  }
-
-  std::shared_ptr<bus::Participant> participant;
-  bus::Publisher<ece::msg::TaskOrder> orders;
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::vector<ece::msg::TaskStatus> seen;
-  bus::Subscriber<ece::msg::TaskStatus> statuses;
-  bus::Subscriber<ece::msg::Health> health;
-};
-
-bool ended(const ece::msg::TaskStatus& s) {
-  return s.state() == ece::msg::TASK_DONE || s.state() == ece::msg::TASK_FAILED;
-}
+using Client = ece::test::TaskClient;
+using ece::test::ended;
 
 TEST(TaskManagerService, BadOrdersAreRefusedOnTheStatusTopic) {
   const int domain = ECE_TASK_DOMAIN_BASE + 0;
@@ -127,7 +62,7 @@ TEST(TaskManagerService, BadOrdersAreRefusedOnTheStatusTopic) {
   ASSERT_EQ(std::string(client.participant->vendor()), ECE_CLIENT_VENDOR);
   bus::Subscriber<ece::msg::Heartbeat> heartbeats(*client.participant, bus::topics::kHeartbeat);
   bus::Publisher<ece::msg::EceGraph> graphs(*client.participant, bus::topics::kEceGraph);
-  client.connect(*service);
+  ASSERT_TRUE(client.connect()) << service->output();
   ece::test::expectHeartbeatFromOtherVendor(heartbeats, "task_manager", ECE_CLIENT_VENDOR);
 
   // The bin holds 7 tennis balls (state topic: the late-joining reader still gets it).
@@ -253,7 +188,7 @@ TEST(TaskManagerService, AFullOrderAgainstFakePeersDropsBackTooManyAndCompletes)
   Client client(domain);
   FakePeers peers(*client.participant, 7);
   peers.grasps = {3, 1};  // 3 > 2 needed: back into the bin; then 1, then the default 1
-  client.connect(*service);
+  ASSERT_TRUE(client.connect()) << service->output();
 
   auto end = client.send(orderMsg("o-full", "tennis_ball_60g", 2), ended, 90s);
   ASSERT_TRUE(end) << service->output();
@@ -281,7 +216,7 @@ TEST(TaskManagerService, NoPeersFailsTheOrderWithTheReasonAndABadConfigExitsTwo)
   auto service = startService(domain, "nopeers", {"--set", "timeouts.plan_s=1"});
   Client client(domain);
   bus::Publisher<ece::msg::EceGraph> graphs(*client.participant, bus::topics::kEceGraph);
-  client.connect(*service);
+  ASSERT_TRUE(client.connect()) << service->output();
   ASSERT_TRUE(graphs.waitForSubscribers(1, 20s));
   ASSERT_TRUE(graphs.publish(binGraph(3)));
   std::this_thread::sleep_for(500ms);
