@@ -42,7 +42,7 @@ struct TaskConfig {
   GraspSettings grasp;
   Timeouts timeouts;
   int max_attempts = 20;                // grasp executions per order
-  int max_plan_failures = 3;            // planner failures in a row end the order
+  int max_plan_failures = 10;           // planner failures in a row end the order
   double execute_time_limit_s = 0.0;    // ExecuteRequest.time_limit_s (0: the executor's default)
   bool safety_stop_fails_order = true;  // Sec. 7.2.3: a safety switch sends the system to idle
   // A graph counts as a new look at the scene when its stamp (or our receipt of it) is

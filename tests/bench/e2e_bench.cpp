@@ -10,7 +10,8 @@
 //   executor       ExecuteRequest            -> first RobotCommand
 //
 // Times are when this process receives each sample (one steady clock), so each stage holds
-// the transport of its output too. Every order after the first waits for a cloud taken after
+// the transport of its output too. Samples are matched by request id and plan id; one that
+// overtakes its cause on the way here counts as arriving with it (that stage: 0 ms). Every order after the first waits for a cloud taken after
 // the last motion, so that cloud is the start; a run whose cloud came before its order was
 // sent (the first, which uses the graph already there) is reported with "stale": true and
 // left out of the summary.
@@ -42,6 +43,8 @@ namespace bus = ece::bus;
 namespace msg = ece::msg;
 using Clock = std::chrono::steady_clock;
 
+std::string idOf(const msg::RequestId& r) { return r.client_id() + "#" + std::to_string(r.sequence_number()); }
+
 std::int64_t stampNs(const msg::Header& h) {
   return std::int64_t(h.stamp().sec()) * 1000000000 + std::int64_t(h.stamp().nanosec());
 }
@@ -51,13 +54,11 @@ struct Trace {
   std::mutex mutex;
   std::map<std::int64_t, Clock::time_point> clouds;                       // by stamp
   std::vector<std::pair<std::int64_t, Clock::time_point>> graphs;         // stamp, received
-  std::vector<Clock::time_point> requests, plans, commands;
+  std::vector<std::pair<std::string, Clock::time_point>> requests;  // request id, received
+  std::map<std::string, std::pair<Clock::time_point, bool>> plans;   // by request id: received, success
+  std::vector<Clock::time_point> commands;
   std::vector<std::pair<std::string, Clock::time_point>> executes;        // plan_id, received
 
-  void add(std::vector<Clock::time_point>& v) {
-    std::lock_guard lock(mutex);
-    v.push_back(Clock::now());
-  }
 };
 
 std::optional<Clock::time_point> firstAfter(const std::vector<Clock::time_point>& v, Clock::time_point t) {
@@ -122,17 +123,26 @@ int main(int argc, char** argv) {
     std::lock_guard lock(tr.mutex);
     tr.graphs.emplace_back(stampNs(g.header()), Clock::now());
   });
+  // A reply may overtake its request on the way to this process: match them by request id.
   bus::Subscriber<msg::GraspRequest> requests(*client.participant, bus::topics::kGraspRequest,
-                                              [&](msg::GraspRequest&&) { tr.add(tr.requests); });
-  bus::Subscriber<msg::GraspPlan> plans(*client.participant, bus::topics::kGraspReply,
-                                        [&](msg::GraspPlan&&) { tr.add(tr.plans); });
+                                              [&](msg::GraspRequest&& r) {
+                                                std::lock_guard lock(tr.mutex);
+                                                tr.requests.emplace_back(idOf(r.request()), Clock::now());
+                                              });
+  bus::Subscriber<msg::GraspPlan> plans(*client.participant, bus::topics::kGraspReply, [&](msg::GraspPlan&& p) {
+    std::lock_guard lock(tr.mutex);
+    tr.plans.emplace(idOf(p.request()), std::make_pair(Clock::now(), p.success()));
+  });
   bus::Subscriber<msg::ExecuteRequest> executes(*client.participant, bus::topics::kExecuteRequest,
                                                 [&](msg::ExecuteRequest&& r) {
                                                   std::lock_guard lock(tr.mutex);
                                                   tr.executes.emplace_back(r.plan_id(), Clock::now());
                                                 });
   bus::Subscriber<msg::RobotCommand> commands(*client.participant, bus::topics::kRobotCommand,
-                                              [&](msg::RobotCommand&&) { tr.add(tr.commands); });
+                                              [&](msg::RobotCommand&&) {
+                                                std::lock_guard lock(tr.mutex);
+                                                tr.commands.push_back(Clock::now());
+                                              });
 
   std::cerr << "e2e_bench: starting the processes (logs in " << dir.string() << ")\n";
   if (!client.connect(std::chrono::seconds(30))) {
@@ -159,26 +169,42 @@ int main(int argc, char** argv) {
     }
     j["order_state"] = end->state() == msg::TASK_DONE ? "done" : "failed";
     std::lock_guard lock(tr.mutex);
-    const auto t2 = firstAfter(tr.requests, sent);
-    std::optional<Clock::time_point> t1, t0, t3, t4, t5;
+    // The first request of this order that got a plan: failed plans before it (no feasible
+    // strategy on that graph) are the task manager waiting for a new look, not reaction time.
+    std::optional<Clock::time_point> t0, t1, t2, t3, t4, t5;
+    for (const auto& [id, t] : tr.requests) {
+      const auto p = tr.plans.find(id);
+      if (t < sent || p == tr.plans.end() || !p->second.second) continue;
+      t2 = t;
+      t3 = std::max(p->second.first, t);
+      break;
+    }
     std::int64_t stamp = 0;
     if (t2) {
       for (const auto& [s, t] : tr.graphs)
         if (t <= *t2) t1 = t, stamp = s;
       if (const auto c = tr.clouds.find(stamp); t1 && c != tr.clouds.end()) t0 = c->second;
-      t3 = firstAfter(tr.plans, *t2);
     }
-    if (t3) {
+    if (t3) {  // the grasp of attempt 1 (the task manager's plan ids: <order>/<attempt>)
       for (const auto& [id, t] : tr.executes)
-        if (t >= *t3 && id.find("drop_off") == std::string::npos) {
-          t4 = t;
-          break;
+        if (id == order.order_id() + "/1") {
+          t4 = std::max(t, *t3);
+          break;  // the first sample of it (a client may send a request again)
         }
     }
+    if (t2) j["plan_failures_before"] = std::count_if(tr.requests.begin(), tr.requests.end(), [&](const auto& r) {
+      return r.second >= sent && r.second < *t2;
+    });
     if (t4) t5 = firstAfter(tr.commands, *t4);
+    if (t1 && !t0) {  // planned on a graph whose cloud came before this bench listened
+      j["stale"] = true;
+      if (!summary_only) std::cout << j.dump() << std::endl;
+      continue;
+    }
     if (!t0 || !t5) {
-      j["error"] = !t2 ? "no grasp request" : !t0 ? "no cloud for the graph" : !t3 ? "no grasp plan"
-                   : !t4 ? "no execute request (the plan failed: " + end->detail() + ")"
+      j["error"] = !t2   ? "no successful grasp plan (" + end->detail() + ")"
+                   : !t0 ? "no graph before the grasp request"
+                   : !t4 ? "no execute request of attempt 1"
                          : "no robot command";
       if (!summary_only) std::cout << j.dump() << std::endl;
       ++failed;

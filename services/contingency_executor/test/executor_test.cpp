@@ -12,7 +12,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
+#include <set>
 
 namespace {
 
@@ -183,6 +185,35 @@ TEST(Executor, SomaCornerGraspRunsToFinished) {
   const RobotCommand& last = b.robot.sent.back().command;
   EXPECT_EQ(last.type, RobotCommand::Type::kJointPosition);
   EXPECT_EQ(last.joint_names, b.exec.arm().names);
+}
+
+// guard_force_n goes with the commands that press on a surface: guarded moves, slides and
+// the wall grasp's wrist roll (the robot then holds instead of pressing on); free moves
+// carry none.
+TEST(Executor, GuardedMovesSlidesAndWristRollsCarryTheGuardForce) {
+  ExecutorConfig config;
+  config.guard_force_n = 20;
+  CornerGrasp g(config);
+  const HaControlMode* grasp = g.ha.findMode("grasp");
+  ASSERT_NE(grasp->findController("rotate_wrist"), nullptr);  // the Soma fixture rolls the wrist
+  EXPECT_EQ(grasp->findController("rotate_wrist")->attributes.at("role"), "wrist_rotation");
+  Bench& b = *g.bench;
+  const Status started = b.exec.start(g.plan(), b.t);
+  ASSERT_TRUE(started) << started.error();
+  b.run();
+  ASSERT_TRUE(b.exec.result());
+  EXPECT_TRUE(b.exec.result()->success) << b.exec.result()->error;
+  // The mode each command was sent in, from the mode switch events.
+  std::map<std::string, std::set<double>> guard_by_mode;
+  for (const auto& s : b.robot.sent) {
+    if (s.command.type != RobotCommand::Type::kCartesianPose) continue;
+    std::string mode = "approach";
+    for (const Seen& e : b.events)
+      if (e.event.type == ExecutionEventRecord::Type::kModeSwitched && e.t <= s.t) mode = e.event.mode;
+    guard_by_mode[mode].insert(s.command.max_force_n);
+  }
+  EXPECT_EQ(guard_by_mode["approach"], (std::set<double>{0.0}));
+  for (const char* mode : {"descend", "slide", "grasp"}) EXPECT_EQ(guard_by_mode[mode], (std::set<double>{20.0})) << mode;
 }
 
 TEST(Executor, SlideKeepsThePressForceInItsBand) {

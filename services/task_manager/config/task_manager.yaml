@@ -20,7 +20,7 @@ timeouts:                      # seconds; each bounds one state
   order_s: 0                   # the whole order; 0 = no limit
 
 max_attempts: 20               # grasp executions per order (Table 6.3's R)
-max_plan_failures: 3           # planner failures in a row end the order
+max_plan_failures: 10          # planner failures in a row end the order (~2 s per look at 0.5 Hz)
 execute_time_limit_s: 0        # ExecuteRequest.time_limit_s; 0 = the executor's default
 safety_stop_fails_order: true  # Sec. 7.2.3: a safety switch sends the system to idle
 fresh_by: stamp                # stamp | receipt: how a graph is judged newer than the last motion
