@@ -59,6 +59,7 @@ set(ECE_FOLDERS
   common/pointcloud
   common/render
   common/hybrid_automaton
+  common/vis
   common/robot
   common/belief
   common/policy

@@ -10,8 +10,9 @@
 #                  [--count N] [--order-timeout S]
 #
 # --mixed-vendors: perception and grasp planner on Cyclone DDS, the rest on Fast DDS (default:
-# all Fast DDS). --json: one line per order on stdout, progress on stderr. Logs and the status
-# of each order go to <build>/demo/. Exit 0 when every order completed, 1 otherwise.
+# all Fast DDS). --json: one line per order on stdout, progress on stderr. Logs, the status
+# of each order and its picture (order_<object>.png, `ece picture`) go to <build>/demo/.
+# Exit 0 when every order completed, 1 otherwise.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${ECE_BUILD_DIR:-$here/build}
@@ -21,7 +22,7 @@ json=0
 objects=tennis_ball_60g,tennis_ball_180g,cylinder,lime_net_bag,apple
 count=4
 order_timeout=900
-usage() { sed -n '9,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '9,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build=$(cd "$2" && pwd); shift 2 ;;
@@ -90,6 +91,11 @@ for obj in "${types[@]}"; do
     continue
   fi
   say "order: pick $count $obj (seed $seed)"
+  # The order's picture: its first successful grasp plan drawn on the camera image.
+  "$bin/ece" picture --out "$out/order_$obj.png" --caption "$obj" --timeout "$order_timeout" \
+    > /dev/null 2> "$out/picture_$obj.log" &
+  picture_pid=$!
+  pids+=($picture_pid)
   t0=$(date +%s.%N)
   order_id=$("$bin/ece" order pick --object "$obj" --count "$count")
   last=""
@@ -99,6 +105,9 @@ for obj in "${types[@]}"; do
     echo "$line" >> "$out/order_$obj.txt"
   done < <("$bin/ece" status --order-id "$order_id" --timeout "$order_timeout" 2>&1 || true)
   t1=$(date +%s.%N)
+  kill "$picture_pid" 2>/dev/null || true  # still waiting when no plan succeeded
+  wait "$picture_pid" 2>/dev/null || true
+  if [ -s "$out/order_$obj.png" ]; then say "$obj: picture $out/order_$obj.png"; fi
   seconds=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
   picked=$(sed -n 's/.* picked \([0-9]*\)\/[0-9]* .*/\1/p' <<< "$last")
   attempts=$(sed -n 's/.* attempts \([0-9]*\).*/\1/p' <<< "$last")

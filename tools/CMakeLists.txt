@@ -1,7 +1,8 @@
 # `ece` is the Fast DDS build; `ece_cyclonedds` the same tool on Cyclone DDS.
 foreach(vendor IN LISTS ECE_VENDORS)
   add_executable(ece_cli_${vendor} ece.cpp)
-  target_link_libraries(ece_cli_${vendor} PRIVATE ece_bus_${vendor} ece_idl CLI11::CLI11)
+  # ece_convert, ece_render (lookAt) and ece_vis: `ece picture`.
+  target_link_libraries(ece_cli_${vendor} PRIVATE ece_bus_${vendor} ece_idl ece_convert ece_render ece_vis CLI11::CLI11)
   ece_warnings(ece_cli_${vendor})
 endforeach()
 set_target_properties(ece_cli_fastdds PROPERTIES OUTPUT_NAME ece)
@@ -25,4 +26,13 @@ if(ECE_BUILD_TESTS AND TARGET ece_task_manager_cyclonedds)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/ece_order_status_test.sh $<TARGET_FILE:ece_cli_fastdds>
       $<TARGET_FILE:ece_cli_cyclonedds> $<TARGET_FILE:ece_task_manager_cyclonedds> 224)
   set_tests_properties(ece_cli_order_status PROPERTIES LABELS integration TIMEOUT 120)
+endif()
+
+# `ece picture` exit codes, and a picture from a cloud, graph and plan the other vendor's
+# `ece topic pub` publishes (domain 133).
+if(ECE_BUILD_TESTS)
+  add_test(NAME ece_cli_picture
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/ece_picture_test.sh $<TARGET_FILE:ece_cli_fastdds>
+      $<TARGET_FILE:ece_cli_cyclonedds> 133)
+  set_tests_properties(ece_cli_picture PROPERTIES LABELS integration TIMEOUT 120)
 endif()

@@ -11,28 +11,38 @@
 //   ece order pick --object T --count N [--order-id ID] [--source S] [--destination D] [--timeout S]
 //                                               send a bin-picking order, print its id
 //   ece status [--order-id ID] [--timeout S]    follow the order's TaskStatus until it ends
+//   ece picture --out FILE.png [--camera EX EY EZ TX TY TZ] [--timeout S] [--caption TEXT]
+//                                               on the first successful grasp plan: a PNG of the
+//                                               latest cloud with the ECE graph and the strategy
 // Every verb takes --domain N (else $ECE_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0).
 // Exit codes: 0 done, 1 error (bad input, unknown topic/type, DDS failure), 2 bad flags,
 // 3 timed out (`call` without a reply, `echo` short of --count, no task manager or no end
-// of the order), 4 the order failed or was refused (`order`, `status`).
+// of the order, `picture` without a plan, cloud or graph), 4 the order failed or was
+// refused (`order`, `status`).
 // Types come from the topic registry (common/bus/topics.hpp), --type or discovery; decoding
 // uses the IDL at run time, so every message type works without per-type code.
 #include "common/bus/bus.hpp"
+#include "common/convert/convert.hpp"
+#include "common/convert/point_cloud.hpp"
 #include "common/core/file.hpp"
 #include "common/core/format.hpp"
 #include "common/core/paths.hpp"
 #include "common/idl/dynamic.hpp"
+#include "common/render/scene.hpp"
+#include "common/vis/grasp_picture.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <iterator>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 
 namespace bus = ece::bus;
 using namespace std::chrono_literals;
@@ -478,6 +488,100 @@ int status(const Common& c, std::string id, double timeout_s) {
   return kExitTimeout;
 }
 
+// ------------------------------------------------------------------------------------ picture
+
+struct PictureOptions {
+  std::string out;
+  // Camera eye and look-at target in the world: the simulator's (services/simulator/config/simulator.yaml).
+  std::vector<double> camera = {0.05, -0.08, 1.15, 0.0, 0.0, 0.0};
+  double timeout_s = 600;
+  std::string caption;
+};
+
+// Keeps the latest cloud and graph (decoded only when the picture is drawn: clouds are
+// large and come at the camera's rate) and waits for the first successful grasp plan.
+int picture(const Common& c, const PictureOptions& o) {
+  const std::filesystem::path folder = std::filesystem::path(o.out).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw ece::Error("--out " + o.out + ": folder '" + folder.string() + "' does not exist");
+  const Eigen::Vector3d eye(o.camera[0], o.camera[1], o.camera[2]), target(o.camera[3], o.camera[4], o.camera[5]);
+  const Eigen::Isometry3d X_W_camera = ece::render::lookAt(eye, target);
+
+  auto p = participant(c);
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<ece::msg::PointCloud> cloud;
+  std::optional<ece::msg::EceGraph> graph;
+  std::optional<ece::msg::GraspPlan> plan;
+  int failed_plans = 0;
+  std::string last_failure;
+  bus::Subscriber<ece::msg::PointCloud> points(*p, bus::topics::kPoints, [&](ece::msg::PointCloud&& msg) {
+    std::lock_guard lock(m);
+    if (plan && cloud) return;  // the picture shows the scene the plan was made for
+    cloud = std::move(msg);
+    cv.notify_all();
+  });
+  bus::Subscriber<ece::msg::EceGraph> graphs_sub(*p, bus::topics::kEceGraph, [&](ece::msg::EceGraph&& msg) {
+    std::lock_guard lock(m);
+    if (plan && graph) return;
+    graph = std::move(msg);
+    cv.notify_all();
+  });
+  bus::Subscriber<ece::msg::GraspPlan> plans(*p, bus::topics::kGraspReply, [&](ece::msg::GraspPlan&& msg) {
+    std::lock_guard lock(m);
+    if (plan) return;
+    if (!msg.success()) {
+      ++failed_plans;
+      last_failure = msg.error();
+      return;
+    }
+    plan = std::move(msg);
+    cv.notify_all();
+  });
+
+  std::unique_lock lock(m);
+  if (!cv.wait_for(lock, limitOrForever(o.timeout_s), [&] { return plan && cloud && graph; })) {
+    std::string missing;
+    const auto add = [&](const std::string& what) { missing += (missing.empty() ? "" : ", ") + what; };
+    if (!plan) {
+      add("no successful grasp plan on " + std::string(bus::topics::kGraspReply.name) +
+          (failed_plans ? " (" + std::to_string(failed_plans) + " failed, the last: " + last_failure + ")" : ""));
+    }
+    if (!cloud) add("no point cloud on " + std::string(bus::topics::kPoints.name));
+    if (!graph) add("no ECE graph on " + std::string(bus::topics::kEceGraph.name));
+    std::cerr << "ece: " << missing << " within " << o.timeout_s << " s\n";
+    return kExitTimeout;
+  }
+  // Later samples are ignored from here on (the callbacks see plan, cloud and graph set).
+  ece::msg::PointCloud cloud_msg = *cloud;
+  const ece::msg::EceGraph graph_msg = *graph;
+  const ece::msg::GraspPlan plan_msg = *plan;
+  lock.unlock();
+
+  const auto decoded = ece::decodePointCloud2(ece::convert::toLayout(std::move(cloud_msg)));
+  if (!decoded) throw ece::Error(std::string(bus::topics::kPoints.name) + ": " + decoded.error());
+  const auto g = ece::convert::fromMsg(graph_msg);
+  if (!g) throw ece::Error(std::string(bus::topics::kEceGraph.name) + ": " + g.error());
+  const auto ha = ece::convert::fromMsg(plan_msg.automaton());
+  if (!ha) throw ece::Error(std::string(bus::topics::kGraspReply.name) + ": automaton: " + ha.error());
+
+  ece::vis::GraspPictureStrategy strategy;
+  for (const ece::msg::StrategyStep& step : plan_msg.strategy().steps()) {
+    for (const std::string& id : {step.from_node(), step.to_node()}) {
+      if (!id.empty()) strategy.node_ids.push_back(id);
+    }
+  }
+  strategy.hand_path_W = ece::vis::handPath(*ha);
+  std::ostringstream caption;
+  if (!o.caption.empty()) caption << o.caption << "  ";
+  caption << ece::convert::describe(plan_msg.strategy()) << "  p=" << std::fixed << std::setprecision(2)
+          << plan_msg.strategy().probability();
+  const ece::Status st = ece::vis::writeGraspPicture(o.out, *decoded, X_W_camera, *g, strategy, caption.str());
+  if (!st) throw ece::Error(st.error());
+  std::cout << o.out << std::endl;
+  return 0;
+}
+
 // ------------------------------------------------------------------------------------ flags
 
 // A number flag that must be finite and above (or at least) `lo`.
@@ -498,6 +602,20 @@ CLI::Validator finiteNumber(double lo, bool inclusive) {
         return "";
       },
       "NUMBER " + bound);
+}
+
+// A number flag that must be finite.
+CLI::Validator finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        try {
+          if (std::isfinite(std::stod(text, &used)) && used == text.size()) return "";
+        } catch (const std::exception&) {
+        }
+        return "'" + text + "' is not a finite number";
+      },
+      "NUMBER");
 }
 
 void addInput(CLI::App* cmd, Input& in) {
@@ -602,6 +720,24 @@ int main(int argc, char** argv) {
   status_cmd->add_option("--timeout", status_timeout_s, "give up after S seconds, exit 3 (default 0: no limit)")
       ->check(non_negative);
 
+  PictureOptions pic;
+  auto* picture_cmd =
+      app.add_subcommand("picture", "on the first successful grasp plan, a PNG of the scene, ECE graph and strategy");
+  picture_cmd->add_option("--out", pic.out, "the PNG file to write")->required()->check(CLI::Validator(
+      [](std::string& path) -> std::string {
+        return path.size() > 4 && path.ends_with(".png") ? "" : "'" + path + "' must end in .png";
+      },
+      "FILE.png"));
+  picture_cmd
+      ->add_option("--camera", pic.camera,
+                   "camera eye and look-at target in the world, z up (default 0.05 -0.08 1.15 0 0 0: the simulator's)")
+      ->expected(6)
+      ->check(finite());
+  picture_cmd
+      ->add_option("--timeout", pic.timeout_s, "give up after S seconds, exit 3 (default 600, 0: no limit)")
+      ->check(non_negative);
+  picture_cmd->add_option("--caption", pic.caption, "text before the strategy in the caption, e.g. the object type");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -616,6 +752,15 @@ int main(int argc, char** argv) {
     if (call_cmd->parsed()) return checkInput(co.input, "call") ? call(c, topic, co) : kExitUsage;
     if (pick_cmd->parsed()) return order(c, oo);
     if (status_cmd->parsed()) return status(c, status_id, status_timeout_s);
+    if (picture_cmd->parsed()) {
+      if ((Eigen::Vector3d(pic.camera[0], pic.camera[1], pic.camera[2]) -
+           Eigen::Vector3d(pic.camera[3], pic.camera[4], pic.camera[5]))
+              .norm() < 1e-6) {
+        std::cerr << "ece picture: --camera: the eye is the target\n";
+        return kExitUsage;
+      }
+      return picture(c, pic);
+    }
   } catch (const std::exception& e) {
     std::cerr << "ece: " << e.what() << "\n";
     return kExitError;

@@ -518,4 +518,29 @@ Result<ece::HybridAutomaton> fromMsg(const ece::msg::HybridAutomaton& msg) {
   return Result<ece::HybridAutomaton>::ok(std::move(ha));
 }
 
+// ---- grasp strategy -------------------------------------------------------------------
+
+std::string describe(const ece::msg::GraspStrategy& strategy) {
+  const auto action = [](ece::msg::StepAction a) {
+    switch (a) {
+      case ece::msg::STEP_MOVE_HAND: return "MoveHand";
+      case ece::msg::STEP_CONNECT_PILE: return "ConnectPile";
+      case ece::msg::STEP_GRASP_OBJECT: return "GraspObject";
+    }
+    return "Step?";
+  };
+  std::string out;
+  for (const ece::msg::StrategyStep& step : strategy.steps()) {
+    if (!out.empty()) out += ' ';
+    out += action(step.action());
+    out += '(';
+    if (step.action() != ece::msg::STEP_CONNECT_PILE || !step.from_node().empty()) {
+      out += step.from_node().empty() ? "free" : step.from_node();
+      out += ',';
+    }
+    out += step.to_node() + ')';
+  }
+  return out;
+}
+
 }  // namespace ece::convert

@@ -84,4 +84,10 @@ ece::msg::HybridAutomaton toMsg(const ece::HybridAutomaton& ha);
 // Every field checked, then ece::validate() (mode names, switch endpoints, ...).
 Result<ece::HybridAutomaton> fromMsg(const ece::msg::HybridAutomaton& msg);
 
+// ---- grasp strategy -----------------------------------------------------------------
+// As the grasp planner's GraspStrategy::describe() writes it, for status lines and pictures:
+// "MoveHand(free,S) MoveHand(S,W) GraspObject(P,W)" (an empty from_node is "free", except
+// that a ConnectPile without one is "ConnectPile(P)").
+std::string describe(const ece::msg::GraspStrategy& strategy);
+
 }  // namespace ece::convert

@@ -64,35 +64,6 @@ ece::msg::GraspRequest toMsg(const GraspQuery& q) {
   return msg;
 }
 
-namespace {
-
-const char* actionName(ece::msg::StepAction a) {
-  switch (a) {
-    case ece::msg::STEP_MOVE_HAND: return "MoveHand";
-    case ece::msg::STEP_CONNECT_PILE: return "ConnectPile";
-    case ece::msg::STEP_GRASP_OBJECT: return "GraspObject";
-  }
-  return "Step?";
-}
-
-// The grasp planner's GraspStrategy::describe() form: "MoveHand(free,S) GraspObject(S,P)".
-std::string describe(const ece::msg::GraspStrategy& s) {
-  std::string out;
-  for (const ece::msg::StrategyStep& step : s.steps()) {
-    if (!out.empty()) out += ' ';
-    out += actionName(step.action());
-    out += '(';
-    if (step.action() != ece::msg::STEP_CONNECT_PILE || !step.from_node().empty()) {
-      out += step.from_node().empty() ? "free" : step.from_node();
-      out += ',';
-    }
-    out += step.to_node() + ')';
-  }
-  return out;
-}
-
-}  // namespace
-
 GraspPlanReply fromMsg(const ece::msg::GraspPlan& msg) {
   GraspPlanReply r;
   if (!msg.success()) {
@@ -110,7 +81,7 @@ GraspPlanReply fromMsg(const ece::msg::GraspPlan& msg) {
   }
   r.success = true;
   r.automaton = std::move(*ha);
-  r.strategy = describe(msg.strategy());
+  r.strategy = ece::convert::describe(msg.strategy());
   r.probability = msg.strategy().probability();
   return r;
 }

@@ -596,5 +596,23 @@ TEST(ConvertAutomaton, RejectsBadValuesNamingTheField) {
   }
 }
 
+TEST(ConvertStrategy, DescribedAsTheGraspPlannerWritesIt) {
+  const auto step = [](ece::msg::StepAction a, const std::string& from, const std::string& to) {
+    ece::msg::StrategyStep s;
+    s.action(a);
+    s.from_node(from);
+    s.to_node(to);
+    return s;
+  };
+  ece::msg::GraspStrategy s;
+  EXPECT_EQ(describe(s), "");
+  s.steps({step(ece::msg::STEP_MOVE_HAND, "", "surface"), step(ece::msg::STEP_MOVE_HAND, "surface", "pile_2"),
+           step(ece::msg::STEP_CONNECT_PILE, "", "wall_0"), step(ece::msg::STEP_CONNECT_PILE, "pile_2", "wall_0"),
+           step(ece::msg::STEP_GRASP_OBJECT, "pile_2", "wall_0")});
+  EXPECT_EQ(describe(s),
+            "MoveHand(free,surface) MoveHand(surface,pile_2) ConnectPile(wall_0) ConnectPile(pile_2,wall_0) "
+            "GraspObject(pile_2,wall_0)");
+}
+
 }  // namespace
 }  // namespace ece::convert
