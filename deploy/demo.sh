@@ -81,7 +81,8 @@ for obj in "${types[@]}"; do
   start "simulator_$obj" "$bin/ece_simulator_fastdds" --set "scene.seed=$seed" \
     --set "scene.piles=[{type: $obj, count: 15, at: wall, side: +y}]"
   sim_pid=$last_pid
-  start "perception_$obj" "$bin/ece_perception_$pv"
+  # One type of good per bin, known before grasping (Sec. 6.2.3): perception counts piles in it.
+  start "perception_$obj" "$bin/ece_perception_$pv" --set "objects.object_type=$obj"
   perception_pid=$last_pid
   if ! "$bin/ece" topic echo ece/ece_graph --count 1 --timeout 60 > /dev/null 2>&1; then
     say "$obj: perception published no ECE graph within 60 s (see $out/perception_$obj.log)"
@@ -97,13 +98,17 @@ for obj in "${types[@]}"; do
   picture_pid=$!
   pids+=($picture_pid)
   t0=$(date +%s.%N)
-  order_id=$("$bin/ece" order pick --object "$obj" --count "$count")
   last=""
-  while IFS= read -r line; do
-    [ "$line" != "$last" ] && echo "demo:   $line" >&2
-    last=$line
-    echo "$line" >> "$out/order_$obj.txt"
-  done < <("$bin/ece" status --order-id "$order_id" --timeout "$order_timeout" 2>&1 || true)
+  if order_id=$("$bin/ece" order pick --object "$obj" --count "$count" 2> "$out/order_$obj.err"); then
+    while IFS= read -r line; do
+      [ "$line" != "$last" ] && echo "demo:   $line" >&2
+      last=$line
+      echo "$line" >> "$out/order_$obj.txt"
+    done < <("$bin/ece" status --order-id "$order_id" --timeout "$order_timeout" 2>&1 || true)
+  else  # refused (or no task manager): the reason is the tool's last line
+    last=$(tail -n 1 "$out/order_$obj.err")
+    echo "demo:   $last" >&2
+  fi
   t1=$(date +%s.%N)
   kill "$picture_pid" 2>/dev/null || true  # still waiting when no plan succeeded
   wait "$picture_pid" 2>/dev/null || true

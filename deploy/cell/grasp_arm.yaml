@@ -19,3 +19,7 @@ arm:
 # pile strategies start there.
 strategy:
   finger_slope_bin_deg: 45
+  # The wall grasp's wrist roll (Sec. 7.3.3) turns the hand about the fingertips while they
+  # press on wall and floor; the RBO Hand 2 gives way, the Panda's rigid fingers press the
+  # floor instead (15 deg tripped the 35 N safety limit in simulated orders).
+  wrist_pitch_deg: 5

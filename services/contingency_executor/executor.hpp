@@ -34,7 +34,7 @@ struct ExecutorConfig {
   double sensor_timeout_s = 0.2;
   double default_time_limit_s = 60.0;  // a request's time_limit_s = 0
   double max_time_limit_s = 600.0;     // longer requests are clamped to it
-  double guard_force_n = 0.0;          // RobotCommand.max_force of guarded moves and slides; 0 = none
+  double guard_force_n = 0.0;          // RobotCommand.max_force of guarded moves and wrist rotations; 0 = none
   // Approach policies: joint speed of the interpolated set-points, how close "reached" is,
   // how long past the nominal duration the robot may take, and how long it rests at the
   // target before the contact state is observed (contact events are asynchronous).

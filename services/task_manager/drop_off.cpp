@@ -51,10 +51,12 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
   std::vector<soma::Step> steps;
   const bool home = !params.home_joint_config_rad.empty();
   if (params.raise_m > 0.0) {
-    // Straight up out of the bin; the Cartesian move's class (the task manager configures
-    // no guarded_move).
-    const HaController up =
+    // Straight up out of the bin: a relative Cartesian move (role cartesian_move, not
+    // guarded_move): it leaves whatever the hand still touches, and a robot-side guard would
+    // hold it while that contact's friction grows with the first step.
+    HaController up =
         w.guardedMove("raise_hand", types.cartesian_move, Eigen::Vector3d(0, 0, params.raise_m), params.move_speed_m_s);
+    up.attributes["role"] = "cartesian_move";
     steps.push_back({w.mode("raise", {up}), {{"raised", home ? "home" : "move_above", w.converged(up)}}});
   }
   if (home) {

@@ -34,6 +34,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 namespace {
@@ -192,9 +193,12 @@ int main(int argc, char** argv) {
           break;  // the first sample of it (a client may send a request again)
         }
     }
-    if (t2) j["plan_failures_before"] = std::count_if(tr.requests.begin(), tr.requests.end(), [&](const auto& r) {
-      return r.second >= sent && r.second < *t2;
-    });
+    if (t2) {  // distinct requests (a client sends a request again until answered)
+      std::set<std::string> before;
+      for (const auto& [id, t] : tr.requests)
+        if (t >= sent && t < *t2) before.insert(id);
+      j["plan_failures_before"] = before.size();
+    }
     if (t4) t5 = firstAfter(tr.commands, *t4);
     if (t1 && !t0) {  // planned on a graph whose cloud came before this bench listened
       j["stale"] = true;

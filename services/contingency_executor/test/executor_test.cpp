@@ -187,10 +187,9 @@ TEST(Executor, SomaCornerGraspRunsToFinished) {
   EXPECT_EQ(last.joint_names, b.exec.arm().names);
 }
 
-// guard_force_n goes with the commands that press on a surface: guarded moves, slides and
-// the wall grasp's wrist roll (the robot then holds instead of pressing on); free moves
-// carry none.
-TEST(Executor, GuardedMovesSlidesAndWristRollsCarryTheGuardForce) {
+// guard_force_n goes with guarded moves and the wall grasp's wrist roll (the robot then holds
+// instead of pressing on); free moves and slides (ended by the wall's F_grasp) carry none.
+TEST(Executor, GuardedMovesAndWristRollsCarryTheGuardForce) {
   ExecutorConfig config;
   config.guard_force_n = 20;
   CornerGrasp g(config);
@@ -213,7 +212,8 @@ TEST(Executor, GuardedMovesSlidesAndWristRollsCarryTheGuardForce) {
     guard_by_mode[mode].insert(s.command.max_force_n);
   }
   EXPECT_EQ(guard_by_mode["approach"], (std::set<double>{0.0}));
-  for (const char* mode : {"descend", "slide", "grasp"}) EXPECT_EQ(guard_by_mode[mode], (std::set<double>{20.0})) << mode;
+  EXPECT_EQ(guard_by_mode["slide"], (std::set<double>{0.0}));
+  for (const char* mode : {"descend", "grasp"}) EXPECT_EQ(guard_by_mode[mode], (std::set<double>{20.0})) << mode;
 }
 
 TEST(Executor, SlideKeepsThePressForceInItsBand) {

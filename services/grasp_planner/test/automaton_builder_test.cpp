@@ -232,6 +232,9 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   const HaReadings lift_start = at(grasp_start.ee_pose, 12.0);
   EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.10}), 13.0)), "");
   EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.15}), 13.5)), "lifted");
+  // The lift leaves the wall and the support: not a guarded move (a robot-side guard would
+  // hold it while the wall's friction rises with the first step).
+  EXPECT_EQ(controllerIn(ha, "lift", "cartesian_move").goal_is_relative, true);
   HaReadings hit = pushed(at(X_touch), {30, 10, 0});  // 40 N: the safety switch
   EXPECT_EQ(fires(ha, "slide", slide_start, hit), "slide_force_limit");
   // Grasp: fingers close while the wrist rotates (Sec. 7.2.4), then a timed switch.

@@ -89,7 +89,7 @@ TEST(DropOff, ControllersAreTheGraspPlannersClassesAndRoles) {
   const HybridAutomaton ha = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
   const HaController& up = only(ha, "raise");
   EXPECT_EQ(up.type, "InterpolatedHTransformController");
-  EXPECT_EQ(up.attributes.at("role"), "guarded_move");
+  EXPECT_EQ(up.attributes.at("role"), "cartesian_move");  // leaves contact: not guarded
   EXPECT_EQ(up.attributes.at("reference_frame"), "world");
   EXPECT_TRUE(up.goal_is_relative);
   const HaController& move = only(ha, "move_above");
