@@ -199,15 +199,31 @@ Status Executor::checkPolicy(const ApproachPolicy& p) const {
   return Status::ok();
 }
 
+ModeOptions Executor::modeOptions(const HybridAutomaton& ha, const std::string& mode) const {
+  ModeOptions o{config_.guard_force_n, config_.guard_force_n};
+  if (config_.guard_force_n <= 0.0) return o;
+  // A slide ends on a force switch (the wall pushing back with F_grasp): its guard must stay
+  // above that switch's threshold, or the robot would hold before the switch can fire. Decision:
+  // 1.2 x the highest force threshold of the mode's regular switches, at least guard_force_n.
+  for (const HaControlSwitch& sw : ha.switches) {
+    if (sw.is_safety || sw.source != mode) continue;
+    for (const HaJumpCondition& c : sw.conditions) {
+      if (c.sensor_type != "ForceTorqueSensor" || c.negate || c.goal.size() < 3) continue;
+      const Eigen::Map<const Eigen::VectorXd> g(c.goal.data(), c.goal.size());
+      o.slide_guard_force_n = std::max(o.slide_guard_force_n, 1.2 * g.head<3>().norm());
+    }
+  }
+  return o;
+}
+
 Status Executor::check(const ExecutionPlan& plan) const {
   const HybridAutomaton& ha = plan.automaton;
   if (Status s = validate(ha); !s) return Status::fail("automaton: " + s.error());
   if (!std::isfinite(plan.time_limit_s) || plan.time_limit_s < 0) {
     return Status::fail("time_limit_s = " + num(plan.time_limit_s) + " must be finite and >= 0 (0: the default)");
   }
-  const ModeOptions options{config_.guard_force_n};
   for (const HaControlMode& m : ha.modes) {
-    auto p = ModeProgram::compile(m, arm_, options);
+    auto p = ModeProgram::compile(m, arm_, modeOptions(ha, m.name));
     if (!p) return Status::fail("automaton: " + p.error());
   }
   // Every condition once on neutral readings shaped like this robot's: the evaluator
@@ -266,9 +282,8 @@ Status Executor::start(ExecutionPlan plan, double now_s) {
 
   plan_ = std::move(plan);
   programs_.clear();
-  const ModeOptions options{config_.guard_force_n};
   for (const HaControlMode& m : plan_.automaton.modes) {
-    programs_.emplace(m.name, ModeProgram::compile(m, arm_, options).value());
+    programs_.emplace(m.name, ModeProgram::compile(m, arm_, modeOptions(plan_.automaton, m.name)).value());
   }
   extra_frames_.clear();
   for (const HaControlSwitch& sw : plan_.automaton.switches) {

@@ -34,7 +34,7 @@ struct ExecutorConfig {
   double sensor_timeout_s = 0.2;
   double default_time_limit_s = 60.0;  // a request's time_limit_s = 0
   double max_time_limit_s = 600.0;     // longer requests are clamped to it
-  double guard_force_n = 0.0;          // RobotCommand.max_force of guarded moves and wrist rotations; 0 = none
+  double guard_force_n = 0.0;          // RobotCommand.max_force of guarded moves, wrist rotations, slides (at least); 0 = none
   // Approach policies: joint speed of the interpolated set-points, how close "reached" is,
   // how long past the nominal duration the robot may take, and how long it rests at the
   // target before the contact state is observed (contact events are asynchronous).
@@ -109,6 +109,8 @@ class Executor {
   // (evaluated once by HaModeMonitor on neutral readings, so a shape the evaluator cannot use
   // is refused now, not mid-motion), the policy against the URDF, the time limit.
   Status check(const ExecutionPlan& plan) const;
+  // The robot-side guards of `mode`'s commands (guard_force_n; a slide's above its force switch).
+  ModeOptions modeOptions(const HybridAutomaton& ha, const std::string& mode) const;
 
   // check(), then the run begins with this cycle (readings must be fresh). Fails without
   // touching the robot when a run is active or the plan is refused.

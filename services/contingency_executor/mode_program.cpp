@@ -221,8 +221,7 @@ Result<ModeProgram> ModeProgram::compile(const HaControlMode& mode, const ArmJoi
         return R::fail(in.where() + ": desired_force_dimension must select a force direction (torque part zero)");
       }
       m.press_EE = d.head<3>().normalized();
-      // No robot-side guard: a slide ends when the wall pushes back with F_grasp (17 N, 25 N
-      // for heavy objects), which a guard below it would never let happen.
+      m.guard_force_n = options.slide_guard_force_n;
       p.motion_ = m;
     } else if (role == "joint_move" || role == "hold") {
       Joint m;
@@ -329,6 +328,7 @@ std::vector<RobotCommand> ModeProgram::commands(double now_s, const Vector6d& wr
         speed > 0 ? Eigen::Vector3d(sl->velocity_EE / speed * travelled) : Eigen::Vector3d::Zero();
     arm.type = RobotCommand::Type::kCartesianPose;
     arm.X_W_EE = sl->X0 * Eigen::Translation3d(along + sl->offset_EE);
+    arm.max_force_n = sl->guard_force_n;
   } else if (auto* j = std::get_if<Joint>(&motion_)) {
     const double s = interpolationProgress(t, j->duration_s, j->cubic);
     arm.type = RobotCommand::Type::kJointPosition;

@@ -37,7 +37,8 @@ struct ArmJoints {
 };
 
 struct ModeOptions {
-  double guard_force_n = 0.0;  // max_force of guarded_move and wrist_rotation commands; 0 = none
+  double guard_force_n = 0.0;        // max_force of guarded_move and wrist_rotation commands; 0 = none
+  double slide_guard_force_n = 0.0;  // max_force of slide commands; 0 = none
 };
 
 class ModeProgram {
@@ -77,6 +78,7 @@ class ModeProgram {
     Eigen::Vector3d press_EE = Eigen::Vector3d::Zero();  // unit
     double min_force_n = 0.0, max_force_n = 0.0;
     Eigen::Vector3d gradient_EE = Eigen::Vector3d::Zero();  // correction per second
+    double guard_force_n = 0.0;
     Eigen::Isometry3d X0 = Eigen::Isometry3d::Identity();
     Eigen::Vector3d offset_EE = Eigen::Vector3d::Zero();  // accumulated press correction
     double last_s = 0.0;

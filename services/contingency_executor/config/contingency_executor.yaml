@@ -16,7 +16,7 @@ sensor_timeout_s: 0.2        # no joint state or no wrench for this long: CMD_ST
 default_time_limit_s: 60     # a request with time_limit_s = 0 gets this
 max_time_limit_s: 600        # longer requests are clamped to it
 ready_timeout_s: 1.0         # a request waits this long for the robot's first readings
-guard_force_n: 20            # RobotCommand.max_force of guarded moves and wrist rotations [N]; 0 = none
+guard_force_n: 20            # RobotCommand.max_force of guarded moves, wrist rotations and (at least) slides [N]; 0 = none
 
 # Approach policies (joint space).
 policy_joint_speed_rad_s: 0.5     # speed of the interpolated set-points along an edge

@@ -188,8 +188,9 @@ TEST(Executor, SomaCornerGraspRunsToFinished) {
 }
 
 // guard_force_n goes with guarded moves and the wall grasp's wrist roll (the robot then holds
-// instead of pressing on); free moves and slides (ended by the wall's F_grasp) carry none.
-TEST(Executor, GuardedMovesAndWristRollsCarryTheGuardForce) {
+// instead of pressing on); a slide's guard stays above its own force switch (F_grasp), so
+// that the switch can fire; free moves carry none.
+TEST(Executor, GuardedMovesWristRollsAndSlidesCarryTheGuardForce) {
   ExecutorConfig config;
   config.guard_force_n = 20;
   CornerGrasp g(config);
@@ -212,7 +213,10 @@ TEST(Executor, GuardedMovesAndWristRollsCarryTheGuardForce) {
     guard_by_mode[mode].insert(s.command.max_force_n);
   }
   EXPECT_EQ(guard_by_mode["approach"], (std::set<double>{0.0}));
-  EXPECT_EQ(guard_by_mode["slide"], (std::set<double>{0.0}));
+  const HaJumpCondition& wall = findSwitch(g.ha, "grasp_force")->conditions.at(0);
+  const double f_grasp = Eigen::Map<const Eigen::VectorXd>(wall.goal.data(), wall.goal.size()).head<3>().norm();
+  ASSERT_EQ(guard_by_mode["slide"].size(), 1u);
+  EXPECT_NEAR(*guard_by_mode["slide"].begin(), std::max(20.0, 1.2 * f_grasp), 1e-9);
   for (const char* mode : {"descend", "grasp"}) EXPECT_EQ(guard_by_mode[mode], (std::set<double>{20.0})) << mode;
 }
 
