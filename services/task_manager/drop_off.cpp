@@ -57,7 +57,13 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
     HaController up =
         w.guardedMove("raise_hand", types.cartesian_move, Eigen::Vector3d(0, 0, params.raise_m), params.move_speed_m_s);
     up.attributes["role"] = "cartesian_move";
-    steps.push_back({w.mode("raise", {up}), {{"raised", home ? "home" : "move_above", w.converged(up)}}});
+    // Or after three times its nominal duration: at the edge of the arm's reach (a grasp by
+    // the far wall, already lifted) the last centimetres may not come, and the joint move
+    // home starts from there.
+    const std::string next = home ? "home" : "move_above";
+    steps.push_back({w.mode("raise", {up}),
+                     {{"raised", next, w.converged(up)},
+                      {"raise_timed_out", next, soma::Writer::elapsed(3.0 * params.raise_m / params.move_speed_m_s + 1.0)}}});
   }
   if (home) {
     const HaController go = w.jointMove("go_home", types.hold, params.home_joint_config_rad);

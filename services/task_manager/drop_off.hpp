@@ -8,7 +8,8 @@
 // The automaton, written by the Soma conventions the grasp planner's automata share
 // (common/hybrid_automaton/soma_conventions.hpp), so the same executor runs both:
 //
-//   raise        relative move up by raise_m (role cartesian_move, reference_frame world) -> raised
+//   raise        relative move up by raise_m (role cartesian_move, reference_frame world) -> raised,
+//                or raise_timed_out after 3x its nominal duration + 1 s
 //   home         joint move to home_joint_config_rad (role joint_move), when set         -> home_reached
 //   move_above   Cartesian move to the place's absolute hand pose (role cartesian_move)  -> above_reached
 //   open_hand    hand open (SoftHandController rows [-1, 0], valve_times [0, t])         -> hand_opened (ClockSensor)

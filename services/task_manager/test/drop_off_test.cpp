@@ -65,6 +65,12 @@ TEST(DropOff, TheToteAndBinAutomataValidateAndHaveTheirModes) {
     ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(toXml(*back), toXml(ha));
   }
+  // The raise also ends after 3x its nominal time (at the edge of reach it may not converge).
+  const HybridAutomaton tote = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
+  std::vector<std::string> from_raise;
+  for (const HaControlSwitch* s : tote.switchesFrom("raise"))
+    if (!s->is_safety) from_raise.push_back(s->name + "->" + s->target);
+  EXPECT_EQ(from_raise, (std::vector<std::string>{"raised->home", "raise_timed_out->home"}));
   // Through the arm's home by joint moves, before the place and after it.
   const HybridAutomaton ha = buildDropOffAutomaton(cfg.drop_off, cfg.tote);
   for (const char* mode : {"home", "return"}) {
