@@ -28,4 +28,4 @@ add_dependencies(e2e_bench ece_simulator_fastdds ece_perception_fastdds ece_gras
 add_test(NAME bench_smoke_e2e_bench
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:e2e_bench> "-DARGS=--runs;2;--domain;146;--timeout;240;--summary-only"
           "-DEXPECT=summary" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
-set_tests_properties(bench_smoke_e2e_bench PROPERTIES LABELS bench-smoke TIMEOUT 600)
+set_tests_properties(bench_smoke_e2e_bench PROPERTIES LABELS bench-smoke TIMEOUT 600 RUN_SERIAL TRUE)

@@ -13,3 +13,6 @@ set(ECE_ORDER_TEST_BINS ece_simulator_fastdds ece_perception_fastdds ece_percept
 ece_gtest(order_test SOURCES order_test.cpp LIBS ece_bus_fastdds ece_test_support LABELS e2e TIMEOUT 1500)
 target_compile_definitions(order_test PRIVATE ECE_BIN_DIR="$<TARGET_FILE_DIR:ece_simulator_fastdds>")
 add_dependencies(order_test ${ECE_ORDER_TEST_BINS})
+# Five processes with a 100 Hz control loop each: alone on the CI machine's two cores, so that
+# another suite's load does not turn into control overruns.
+set_tests_properties(order_test PROPERTIES RUN_SERIAL TRUE)
