@@ -178,7 +178,14 @@ HaController Writer::cartesianMove(const std::string& name, const Eigen::Matrix4
 
 HaController Writer::guardedMove(const std::string& name, const std::string& type, const Eigen::Vector3d& t_W,
                                  double v_m_s) const {
-  HaController c = taskController(name, type, "guarded_move", v_m_s);
+  HaController c = relativeMove(name, type, t_W, v_m_s);
+  c.attributes["role"] = "guarded_move";
+  return c;
+}
+
+HaController Writer::relativeMove(const std::string& name, const std::string& type, const Eigen::Vector3d& t_W,
+                                  double v_m_s) const {
+  HaController c = taskController(name, type, "cartesian_move", v_m_s);
   Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
   X.topRightCorner<3, 1>() = t_W;
   c.goal = X;

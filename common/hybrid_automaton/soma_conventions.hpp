@@ -127,9 +127,13 @@ class Writer {
   // Cubic Cartesian move to the absolute world pose X_goal (controllers.cartesian_move, role cartesian_move).
   HaController cartesianMove(const std::string& name, const Eigen::Matrix4d& X_goal, double v_m_s) const;
   // Straight linear move by the world displacement t_W from where the mode starts
-  // (X_goal = [I, t] X_entry: a relative goal in reference_frame world), role guarded_move.
+  // (X_goal = [I, t] X_entry: a relative goal in reference_frame world), role guarded_move:
+  // a move into contact, which the executor guards.
   HaController guardedMove(const std::string& name, const std::string& type, const Eigen::Vector3d& t_W,
                            double v_m_s) const;
+  // The same move with role cartesian_move: a move out of contact (lift, raise), unguarded.
+  HaController relativeMove(const std::string& name, const std::string& type, const Eigen::Vector3d& t_W,
+                            double v_m_s) const;
   // The hand: SoftHandController (goal rows [1, 0] inflate, [-1, 0] vent; valve_times rows
   // [0, valve_time_s]) or SimpleRBOHandController (goal [1] closed, [0] open).
   HaController hand(const std::string& name, bool close, double valve_time_s) const;

@@ -334,9 +334,8 @@ class AutomatonBuilder {
     // The lift leaves the contacts: a relative Cartesian move, not a guarded one. A robot-side
     // guard would hold it while the fingers still press on the wall, since the wall's
     // friction grows with the first step up.
-    HaController lift = guardedMove("lift_up", geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s);
-    lift.type = hw_.controllers.cartesian_move;
-    lift.attributes["role"] = "cartesian_move";
+    const HaController lift =
+        w_.relativeMove("lift_up", hw_.controllers.cartesian_move, geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s);
     addMode("lift", {lift}, {{"lifted", "finished", converged(lift)}});
     addMode("finished", {hold("hold_pose")}, {});
   }

@@ -87,19 +87,17 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
         if (s.grasp < 1) yaml::fail(yaml::child(w, "grasp"), "must be >= 1 (the first grasp is 1)");
         yaml::read(f, w, "count", &s.count);
         if (s.count < 0) yaml::fail(yaml::child(w, "count"), "must be >= 0");
-        s.name = type + " #" + std::to_string(i);
-        yaml::read(f, w, "name", &s.name);
-        out.push_back(s);
-        continue;
       } else {
         yaml::fail(yaml::child(w, "type"), "expected force_spike, phantom_contact or grasp_count, got '" + type + "'");
       }
-      yaml::read(f, w, "at_s", &s.at_s);
-      if (f["at_s"] && !(s.at_s >= 0)) yaml::fail(yaml::child(w, "at_s"), "must be >= 0");
-      if (!f["at_s"] && !s.on_contact)
-        yaml::fail(w, "needs at_s (seconds after the first command) or on_contact: true");
-      yaml::read(f, w, "duration_s", &s.duration_s);
-      if (!(s.duration_s >= 0)) yaml::fail(yaml::child(w, "duration_s"), "must be >= 0 (0 = until the end)");
+      if (s.kind != FaultSpec::Kind::kGraspCount) {  // triggered by time or contact
+        yaml::read(f, w, "at_s", &s.at_s);
+        if (f["at_s"] && !(s.at_s >= 0)) yaml::fail(yaml::child(w, "at_s"), "must be >= 0");
+        if (!f["at_s"] && !s.on_contact)
+          yaml::fail(w, "needs at_s (seconds after the first command) or on_contact: true");
+        yaml::read(f, w, "duration_s", &s.duration_s);
+        if (!(s.duration_s >= 0)) yaml::fail(yaml::child(w, "duration_s"), "must be >= 0 (0 = until the end)");
+      }
       s.name = type + " #" + std::to_string(i);
       yaml::read(f, w, "name", &s.name);
       out.push_back(s);

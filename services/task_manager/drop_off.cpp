@@ -54,9 +54,8 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
     // Straight up out of the bin: a relative Cartesian move (role cartesian_move, not
     // guarded_move): it leaves whatever the hand still touches, and a robot-side guard would
     // hold it while that contact's friction grows with the first step.
-    HaController up =
-        w.guardedMove("raise_hand", types.cartesian_move, Eigen::Vector3d(0, 0, params.raise_m), params.move_speed_m_s);
-    up.attributes["role"] = "cartesian_move";
+    const HaController up =
+        w.relativeMove("raise_hand", types.cartesian_move, Eigen::Vector3d(0, 0, params.raise_m), params.move_speed_m_s);
     // Or after three times its nominal duration: at the edge of the arm's reach (a grasp by
     // the far wall, already lifted) the last centimetres may not come, and the joint move
     // home starts from there.
