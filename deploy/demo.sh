@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: bin-picking orders on the simulated cell (thesis Sec. 6.2.3, Table 6.3).
 # Sets everything up (deploy/setup.sh), starts every process on this host — simulator (a
-# stand-in for the robot, its sensors and the bin), perception, grasp planner, contingency
+# stand-in for the robot, its sensors and the bin), perception, grasp planner, motion planner, contingency
 # executor, task manager — and for each object type runs one order "pick N from the bin into
 # the tote", a fresh simulated bin of 15 of that type per order. Prints the grasp attempts R
 # beside the thesis' and stops every process it started.
@@ -68,10 +68,11 @@ thesis_r() {
   esac
 }
 
-start grasp_planner "$bin/ece_grasp_planner_$pv" --set "arm=$here/deploy/cell/grasp_arm.yaml"
+start grasp_planner "$bin/ece_grasp_planner_$pv" --config "$here/deploy/cell/grasp_planner.yaml"
+start motion_planner "$bin/ece_motion_planner_fastdds"
 start contingency_executor "$bin/ece_contingency_executor_fastdds"
-start task_manager "$bin/ece_task_manager_fastdds"
-say "grasp_planner ($pv), contingency_executor and task_manager (fastdds) on domain $ECE_DOMAIN_ID; logs in $out/"
+start task_manager "$bin/ece_task_manager_fastdds" --config "$here/deploy/cell/task_manager.yaml"
+say "grasp_planner ($pv), motion_planner, contingency_executor and task_manager (fastdds) on domain $ECE_DOMAIN_ID; logs in $out/"
 
 rows=()
 failed=0

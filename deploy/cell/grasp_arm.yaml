@@ -2,13 +2,13 @@
 # robot: section, which the contingency executor's config repeats): grasp_planner --set
 # arm=deploy/cell/grasp_arm.yaml. Keys: services/grasp_planner/README.md, "The arm".
 arm:
-  robot: {urdf: ../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.55, 0],
+  robot: {urdf: ../../../shared/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0, -0.45, 0],
           base_rpy: [0, 0, 1.5707963267948966], tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034],
           tcp_rpy: [0, -1.5707963267948966, 0]}
   seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]   # the simulator's initial_positions, fingers open
   position_tolerance_m: 0.005
   orientation_tolerance_rad: 0.05
-  clearance_m: 0.003
+  clearance_m: 0.008     # the crate's walls lean 5 deg with the tilted bin (1 cm over their height); perception fits them vertical
   path_step_m: 0.02
   ik_attempts: 16
 
@@ -23,3 +23,7 @@ strategy:
   # press on wall and floor; the RBO Hand 2 gives way, the Panda's rigid fingers press the
   # floor instead (15 deg tripped the 35 N safety limit in simulated orders).
   wrist_pitch_deg: 5
+  # The motion planner plans the arm's way into the bin (grasp.check_motion with a
+  # motion_planner on the bus), so the hand need not first go to a pose above the rim, which
+  # the Panda cannot reach over the far half of the bin.
+  approach_above_m: 0.0

@@ -211,6 +211,16 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
 
 namespace {
 
+// The safety force limit stays above what the strategy itself commands: the wall's push of
+// F_grasp, measured in the hand's frame tilted by up to 45 deg, counts up to sqrt(2) times in
+// the L1 norm, and 25 % on top for the pile's resistance (the executor's guard takes 20 %).
+// Our decision: heavy objects' 25 N (Sec. 6.1.4) read 35.4 N L1 at 45 deg, past Soma's 35.
+soma::Conventions strategyConventions(const HardwareConfig& hw, double f_grasp) {
+  soma::Conventions c = somaConventions(hw);
+  c.safety.max_force_l1_n = std::max(c.safety.max_force_l1_n, std::sqrt(2.0) * 1.25 * f_grasp);
+  return c;
+}
+
 // The modes of one automaton as they are built: each mode with its regular exits. Safety
 // switches and the safe mode are added by finish(), because every mode needs them.
 // CONVERT maps each ECE of the strategy to a set of controllers and each transition
@@ -220,7 +230,7 @@ class AutomatonBuilder {
  public:
   AutomatonBuilder(const HardwareConfig& hw, const GraspStrategy& strategy, const StrategyGeometry& geo)
       : hw_(hw),
-        w_(somaConventions(hw)),
+        w_(strategyConventions(hw, strategy.heavy ? hw.strategy.heavy_grasp_force_n : hw.strategy.grasp_force_n)),
         sp_(hw.strategy),
         strategy_(strategy),
         geo_(geo),
@@ -240,7 +250,23 @@ class AutomatonBuilder {
     }
     if (q.empty()) return;
     const HaController home = jointMove("go_home", q);
-    addMode("home", {home}, {{"home_reached", sp_.approach_above_m > 0.0 ? "above" : "approach", atJoints(home, 0.05)}});
+    const std::string next = !strategy_.arm_path.empty() ? "via_1" : sp_.approach_above_m > 0.0 ? "above" : "approach";
+    // The arm's way on was checked from the home itself: 0.05 rad off at the shoulder is
+    // 3 cm at the hand, more than the walls' clearance.
+    addMode("home", {home}, {{"home_reached", next, atJoints(home, strategy_.arm_q.empty() ? 0.05 : kJointTolerance)}});
+  }
+
+  // The motion planner's way from the home round what the straight joint move would hit
+  // (GraspStrategy::arm_path): one joint move per waypoint, via_1 ... via_n, then on to the
+  // first hand pose.
+  void addArmPath() {
+    const std::size_t n = strategy_.arm_path.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string k = std::to_string(i + 1);
+      const std::string next = i + 1 < n ? "via_" + std::to_string(i + 2) : sp_.approach_above_m > 0.0 ? "above" : "approach";
+      const HaController move = jointMove("go_via_" + k, armJoints(strategy_.arm_path[i]));
+      addMode("via_" + k, {move}, {{"via_" + k + "_reached", next, atJoints(move, kJointTolerance)}});
+    }
   }
 
   // MoveHand(free, surface), the approach of Sec. 6.1.2: a free-space move to the
@@ -452,6 +478,7 @@ HybridAutomaton GraspPlanner::toHybridAutomaton(const EceGraph& graph, const Gra
   const StrategyGeometry geo = computeGeometry(graph, strategy, request, config_.hardware);
   AutomatonBuilder b(config_.hardware, strategy, geo);
   b.addHome();
+  b.addArmPath();
   b.addApproach();
   b.addDescent();
   b.addConnectPile();

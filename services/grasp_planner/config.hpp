@@ -65,6 +65,7 @@ struct MotionCheckParams {
   double contact_tolerance_m = 0.01;    // the motion planner's contact distance
   double slide_step_m = 0.005;          // resolution of the straight-slide sweep
   std::string planner = "rrt_connect";  // any motion_planner planner; belief planners use the sigmas
+  std::string arm_planner = "rrt_connect";  // with an arm: its approach in joint space, home to the first pose
   double time_limit_s = 2.0;            // per phase
   int particles = 1;
   double sigma_init_m = 0.0;
@@ -75,9 +76,12 @@ struct MotionCheckParams {
 // The arm that will execute the strategies (optional, `arm:`): a strategy whose hand poses
 // (above, pre-approach, touch-down, end of push and slide, lift) inverse kinematics cannot
 // reach within the joint limits, from `seed_rad` and then pose to pose, is dropped with the
-// pose and the miss. Not checked: collisions of the arm's links with the bin.
+// pose and the miss, or the link that comes too close to a wall or the support (details in
+// GraspPlanner::armCheck); with check_motion the motion planner plans the joint move to the
+// first pose (motion_check.arm_planner).
 struct ArmReach {
   std::shared_ptr<const robot::RobotSetup> robot;  // null: no check
+  std::string urdf;                                // its URDF text, for the motion planner's requests
   std::vector<double> seed_rad;                    // IK start (the arm's home); empty = zeros
   double position_tolerance_m = 0.005;
   double orientation_tolerance_rad = 0.05;

@@ -1,7 +1,11 @@
 #include "services/grasp_planner/graph_environment.hpp"
 
+#include <algorithm>
+
 namespace ece::grasp {
 namespace {
+
+constexpr double kBorderTolerance = 0.03;  // support this far behind a wall still counts as in front [m]
 
 Eigen::Vector3d supportUp(const EceGraph& graph) {
   for (const EceNode& n : graph.nodes) {
@@ -44,7 +48,26 @@ robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckPar
     const Eigen::Vector3d along = normal.cross(up);  // (along, normal, up) right-handed
     Eigen::Vector3d foot = n.X_WN.translation();
     foot -= up * (foot - o_S).dot(up);  // onto the support plane
-    const double length = n.extent_m > 0 ? n.extent_m : 2 * n.hand_region.half_extents_m.x();
+    double length = n.extent_m > 0 ? n.extent_m : 2 * n.hand_region.half_extents_m.x();
+    if (length <= 0) length = 2.0;
+    // A wall at the border of the support (all of the support in front of it: a bin's)
+    // runs at least along the whole side: a camera sees part of a bin's near wall
+    // (occlusion, grazing view), and the arm must not meet the rest. Our decision.
+    if (support && support->hand_region.half_extents_m.x() > 0 && support->hand_region.half_extents_m.y() > 0) {
+      const Eigen::Isometry3d& X = support->hand_region.X_WB;
+      const Eigen::Vector3d& h = support->hand_region.half_extents_m;
+      double lo = -length / 2, hi = length / 2, behind = 0.0;
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector3d corner = X * Eigen::Vector3d(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), 0.0);
+        lo = std::min(lo, (corner - foot).dot(along));
+        hi = std::max(hi, (corner - foot).dot(along));
+        behind = std::max(behind, -(corner - foot).dot(normal));
+      }
+      if (behind <= kBorderTolerance) {
+        foot += along * ((lo + hi) / 2);
+        length = hi - lo;
+      }
+    }
     robot::Obstacle o;
     o.name = n.id;
     o.kind = robot::Obstacle::Kind::kBox;
@@ -53,9 +76,16 @@ robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckPar
     o.X_WO.linear().col(2) = up;
     const double height = n.height_m > 0 ? n.height_m : p.wall_height_m;  // perception's, else the config's
     o.X_WO.translation() = foot - normal * (p.slab_thickness_m / 2) + up * (height / 2);
-    o.size = Eigen::Vector3d(length > 0 ? length : 2.0, p.slab_thickness_m, height);
+    o.size = Eigen::Vector3d(length, p.slab_thickness_m, height);
     env.obstacles.push_back(o);
   }
+  return env;
+}
+
+robot::Environment armEnvironment(const EceGraph& graph, const HardwareConfig& hw) {
+  robot::Environment env = motionEnvironment(graph, hw.motion_check);
+  const Eigen::Isometry3d X_BW = hw.arm.robot->X_WB.inverse();
+  for (robot::Obstacle& o : env.obstacles) o.X_WO = X_BW * o.X_WO;
   return env;
 }
 

@@ -460,11 +460,9 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
 // frame, and which links the check holds to them: the same for every strategy of a graph.
 struct GraspPlanner::ArmScene {
   ArmScene(const EceGraph& graph, const HardwareConfig& hw)
-      : env(motionEnvironment(graph, hw.motion_check)), hand(hw.arm.robot->handLinks()) {
+      : arm(hw.arm), env(armEnvironment(graph, hw)), hand(hw.arm.robot->handLinks()) {
     const robot::RobotSetup& setup = *hw.arm.robot;
-    const Eigen::Isometry3d X_BW = setup.X_WB.inverse();
-    for (robot::Obstacle& o : env.obstacles) {
-      o.X_WO = X_BW * o.X_WO;
+    for (const robot::Obstacle& o : env.obstacles) {
       const auto node = graph.find(o.name);
       is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
     }
@@ -480,17 +478,59 @@ struct GraspPlanner::ArmScene {
         j = links[static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].parent_link)].parent_joint;
       }
     }
+    home = Eigen::VectorXd::Zero(setup.model.dof());
+    for (std::size_t i = 0; i < arm.seed_rad.size() && i < static_cast<std::size_t>(home.size()); ++i) {
+      home(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
+    }
+    // Joint moves are checked every joint_step_rad of their largest joint motion: a step of
+    // that size turns the TCP, as far from the base as at home, by about path_step_m.
+    const double reach = (setup.tcpPose(home).translation() - setup.X_WB.translation()).norm();
+    joint_step_rad = arm.path_step_m / std::max(reach, 0.1);
   }
+
+  // "" if q keeps every moving link clear of the walls and supports, else the link and the
+  // obstacle; with hand_free the hand too, but only of the walls (it reaches down to the support).
+  std::string clash(const Eigen::VectorXd& q, bool hand_free) {
+    const auto& links = arm.robot->model.links();
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (links[static_cast<size_t>(l)].collision.empty() || !moves[static_cast<std::size_t>(l)]) continue;
+      const bool is_hand = std::binary_search(hand.begin(), hand.end(), l);
+      if (is_hand && !hand_free) continue;
+      for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
+        if (is_hand && !is_wall[o]) continue;
+        bool penetrating = false;
+        const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
+        if (penetrating || d < arm.clearance_m) {
+          return links[static_cast<size_t>(l)].name + (penetrating ? " hits " : " comes within " + fmtMm(d) + " of ") +
+                 env.obstacles[o].name;
+        }
+      }
+    }
+    return "";
+  }
+
+  // The straight joint move from a to b, the hand free: "" if clear, else where it is not.
+  std::string jointMoveClash(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / joint_step_rad)));
+    for (int k = 1; k <= steps; ++k) {
+      if (std::string c = clash(a + (b - a) * (static_cast<double>(k) / steps), true); !c.empty()) return c;
+    }
+    return "";
+  }
+
+  const ArmReach& arm;
   robot::Environment env;
   std::vector<bool> is_wall;  // per obstacle
   std::optional<robot::CollisionChecker> checker;
   std::vector<int> hand;    // RobotSetup::handLinks()
   std::vector<bool> moves;  // per link: a joint moves it
+  Eigen::VectorXd home;     // arm.seed_rad, zeros beyond it
+  double joint_step_rad = 0.02;
 };
 
 // The arm check. Decisions (ours; the thesis' Soma GUI checked motions with the real arm):
-// - The automaton's first hand pose ("above", or "pre-approach") is reached by a joint move
-//   from the arm's home (arm.seed_rad), every later one by straight Cartesian moves that the
+// - The automaton's first hand pose ("above", or "pre-approach") is reached from the arm's
+//   home (arm.seed_rad) by a joint move, every later one by straight Cartesian moves that the
 //   executor tracks with inverse kinematics, as here: IK from the previous configuration,
 //   every arm.path_step_m.
 // - IK is local, so the first pose is tried from several starts: the home, then
@@ -499,24 +539,27 @@ struct GraspPlanner::ArmScene {
 // - Clear: no link comes within arm.clearance_m of a wall or the support, except the hand
 //   (the TCP link and below), which must clear the walls on the free moves (to the first
 //   pose, then down to touch-down) and touches the support and the walls on purpose after.
-//   The joint move is checked every path_step_m / 0.1 m radians of its largest joint motion.
+// - The joint move from the home is straight, checked every ArmScene::joint_step_rad. When
+//   the motion planner plans it instead (joint_move_clash given: check_motion), a start whose
+//   Cartesian path is clear but whose straight joint move is not is kept as a fall-back (the
+//   first such), with the clash in *joint_move_clash; a start clear all the way still wins.
 Result<std::vector<double>> GraspPlanner::armCheck(const EceGraph& graph, const GraspStrategy& strategy,
                                                    const GraspRequest& request) const {
   if (!config_.hardware.arm.robot) return Result<std::vector<double>>::ok({});
   ArmScene scene(graph, config_.hardware);
-  return armCheck(scene, graph, strategy, request);
+  return armCheck(scene, graph, strategy, request, nullptr);
 }
 
 Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGraph& graph,
-                                                   const GraspStrategy& strategy, const GraspRequest& request) const {
+                                                   const GraspStrategy& strategy, const GraspRequest& request,
+                                                   std::string* joint_move_clash) const {
   using R = Result<std::vector<double>>;
   const ArmReach& arm = config_.hardware.arm;
   const StrategyParams& sp = config_.hardware.strategy;
   const StrategyGeometry g = computeGeometry(graph, strategy, request, config_.hardware);
   const robot::RobotSetup& setup = *arm.robot;
   const robot::RobotModel& model = setup.model;
-  Eigen::VectorXd home = Eigen::VectorXd::Zero(model.dof());
-  for (std::size_t i = 0; i < arm.seed_rad.size(); ++i) home(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
+  const Eigen::VectorXd& home = scene.home;
 
   struct Waypoint {
     const char* name;
@@ -539,26 +582,6 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   }
   path.push_back({"lift", p + g.up_W * sp.lift_height_m, false});
 
-  const robot::Environment& env = scene.env;
-  robot::CollisionChecker& checker = *scene.checker;
-  const auto& links = model.links();
-  const auto clash = [&](const Eigen::VectorXd& qc, bool hand_free) -> std::string {
-    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
-      if (links[static_cast<size_t>(l)].collision.empty() || !scene.moves[static_cast<std::size_t>(l)]) continue;
-      const bool is_hand = std::binary_search(scene.hand.begin(), scene.hand.end(), l);
-      if (is_hand && !hand_free) continue;
-      for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
-        if (is_hand && !scene.is_wall[o]) continue;  // the hand reaches down to the support on the way in
-        bool penetrating = false;
-        const double d = checker.linkSurfaceDistance(qc, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
-        if (penetrating || d < arm.clearance_m) {
-          return links[static_cast<size_t>(l)].name + (penetrating ? " hits " : " comes within " + fmtMm(d) + " of ") +
-                 env.obstacles[o].name;
-        }
-      }
-    }
-    return "";
-  };
   const auto at = [](const Eigen::Vector3d& v) {
     std::ostringstream os;
     os.precision(3);
@@ -584,19 +607,15 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     return os.str();
   };
 
-  // One start: "" if the whole path is clear from it, else why not.
-  const auto tryFrom = [&](const Eigen::VectorXd& start, Eigen::VectorXd* q_first) -> std::string {
+  // One start: "" if the Cartesian path is clear from it, else why not; *straight: the
+  // joint move's clash from home ("" when clear).
+  const auto tryFrom = [&](const Eigen::VectorXd& start, Eigen::VectorXd* q_first, std::string* straight) -> std::string {
     X.translation() = path.front().p;
     const robot::IkResult first = robot::solveIk(setup, start, X, options);
     if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");
-    // The joint move from home.
-    const double span = (first.q - home).cwiseAbs().maxCoeff();
-    const int joint_steps = std::max(1, static_cast<int>(std::ceil(span / (arm.path_step_m / 0.1))));
-    for (int k = 1; k <= joint_steps; ++k) {
-      const Eigen::VectorXd qk = home + (first.q - home) * (static_cast<double>(k) / joint_steps);
-      if (const std::string c = clash(qk, true); !c.empty()) {
-        return "on the joint move from home to the " + std::string(path.front().name) + " pose, " + c;
-      }
+    if (const std::string c = scene.jointMoveClash(home, first.q); !c.empty()) {
+      *straight = "on the joint move from home to the " + std::string(path.front().name) + " pose, " + c;
+      if (!joint_move_clash) return *straight;
     }
     *q_first = first.q;
     Eigen::VectorXd q = first.q;
@@ -610,7 +629,9 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
         const robot::IkResult r = robot::solveIk(setup, q, X, options);
         if (!reached(r)) return missed(r, X.translation(), way);
         q = r.q;
-        if (const std::string c = clash(q, w.free); !c.empty()) return way.substr(1) + ", at " + at(X.translation()) + ", " + c;
+        if (const std::string c = scene.clash(q, w.free); !c.empty()) {
+          return way.substr(1) + ", at " + at(X.translation()) + ", " + c;
+        }
       }
     }
     return "";
@@ -619,6 +640,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   std::mt19937 rng(1);
   std::string first_reason;
   Eigen::VectorXd start = home;
+  std::optional<std::pair<Eigen::VectorXd, std::string>> planned;  // the fall-back, with its clash
   for (int attempt = 0; attempt < arm.ik_attempts; ++attempt) {
     if (attempt > 0) {
       for (int d : setup.armDofs()) {
@@ -627,13 +649,61 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
       }
     }
     Eigen::VectorXd q_first;
-    const std::string why = tryFrom(start, &q_first);
-    if (why.empty()) return R::ok(std::vector<double>(q_first.data(), q_first.data() + q_first.size()));
-    if (attempt == 0) first_reason = why;
+    std::string straight;
+    const std::string why = tryFrom(start, &q_first, &straight);
+    if (why.empty() && straight.empty()) {
+      if (joint_move_clash) joint_move_clash->clear();
+      return R::ok(std::vector<double>(q_first.data(), q_first.data() + q_first.size()));
+    }
+    if (why.empty() && !planned) planned.emplace(q_first, straight);
+    if (attempt == 0) first_reason = why.empty() ? straight : why;
+  }
+  if (planned) {
+    *joint_move_clash = planned->second;
+    return R::ok(std::vector<double>(planned->first.data(), planned->first.data() + planned->first.size()));
   }
   return R::fail(first_reason + (arm.ik_attempts > 1 ? " (and from " + std::to_string(arm.ik_attempts - 1) +
                                                             " other IK starts)"
                                                       : ""));
+}
+
+// The motion planner's joint path from the home to strategy.arm_q, as the executor will
+// move: the hand's joints (the fingers) held at the home's values, which the planner was
+// free to vary, and every segment straight. Shortened greedily (from each waypoint the
+// farthest one whose straight move is clear) and checked by the same rules as the arm check.
+Result<std::vector<std::vector<double>>> GraspPlanner::armPath(ArmScene& scene, const GraspStrategy& strategy,
+                                                               const std::vector<std::vector<double>>& planned) const {
+  using R = Result<std::vector<std::vector<double>>>;
+  const Eigen::Index dof = scene.home.size();
+  std::vector<bool> arm_dof(static_cast<std::size_t>(dof), false);
+  for (int d : config_.hardware.arm.robot->armDofs()) arm_dof[static_cast<std::size_t>(d)] = true;
+  const auto asArm = [&](const std::vector<double>& v) {
+    Eigen::VectorXd q = scene.home;
+    for (Eigen::Index i = 0; i < dof && i < static_cast<Eigen::Index>(v.size()); ++i) {
+      if (arm_dof[static_cast<std::size_t>(i)]) q(i) = v[static_cast<std::size_t>(i)];
+    }
+    return q;
+  };
+  std::vector<Eigen::VectorXd> way{scene.home};
+  for (std::size_t i = 1; i + 1 < planned.size(); ++i) way.push_back(asArm(planned[i]));
+  way.push_back(asArm(strategy.arm_q));
+  std::vector<std::vector<double>> out;
+  std::size_t i = 0;
+  while (i + 1 < way.size()) {
+    std::size_t j = way.size() - 1;
+    std::string why;
+    for (; j > i; --j) {
+      why = scene.jointMoveClash(way[i], way[j]);
+      if (why.empty()) break;
+    }
+    if (j == i) {
+      return R::fail("the planned arm path is not clear after waypoint " + std::to_string(i) + " of " +
+                     std::to_string(way.size() - 1) + ": " + why);
+    }
+    if (j + 1 < way.size()) out.emplace_back(way[j].data(), way[j].data() + dof);
+    i = j;
+  }
+  return R::ok(std::move(out));
 }
 
 namespace {
@@ -677,7 +747,10 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         return result;
       }
       if (!arm_scene) arm_scene.emplace(graph, config_.hardware);
-      Result<std::vector<double>> arm_q = armCheck(*arm_scene, graph, g, request);
+      // With check_motion the motion planner plans the joint move to the first pose.
+      const bool planned = request.check_motion && motion_checker_;
+      Result<std::vector<double>> arm_q =
+          armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
       if (!arm_q) {
         result.rejected.push_back(g.describe() + ": " + arm_q.error());
         continue;
@@ -717,6 +790,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   double waited_s = 0.0;
   int motion_checked = 0;
   bool over_budget = false;
+  std::map<const GraspStrategy*, std::vector<std::vector<double>>> arm_paths;  // checked, per candidate
   const auto motionOk = [&](const GraspStrategy& g) {
     if (!request.check_motion || !motion_checker_) return true;
     if (cancelled || (request.cancel && request.cancel())) {
@@ -728,9 +802,20 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       over_budget = true;
       return false;
     }
-    const MotionVerdict v = motion_checker_(graph, g, request);
+    MotionVerdict v = motion_checker_(graph, g, request);
     waited_s += v.waited_s;
     ++motion_checked;
+    if (v.outcome == MotionOutcome::kFeasible && !v.arm_path.empty() && arm_scene) {
+      Result<std::vector<std::vector<double>>> path = armPath(*arm_scene, g, v.arm_path);
+      if (path) {
+        arm_paths[&g] = std::move(*path);
+      } else {
+        v = MotionVerdict::infeasible("arm approach: " + path.error());
+      }
+    } else if (v.outcome == MotionOutcome::kFeasible && !g.arm_straight_clash.empty()) {
+      // No motion planner planned the way round (none on the bus): the straight move it is.
+      v = MotionVerdict::infeasible(g.arm_straight_clash + " (and no arm approach was planned)");
+    }
     switch (v.outcome) {
       case MotionOutcome::kFeasible: return true;
       case MotionOutcome::kInfeasible:
@@ -807,6 +892,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     return result;
   }
   result.strategy = *chosen;
+  if (const auto it = arm_paths.find(chosen); it != arm_paths.end()) result.strategy.arm_path = it->second;
   result.automaton = toHybridAutomaton(graph, result.strategy, request);
   if (Status v = validate(result.automaton); !v) {
     result.error = "internal error: generated hybrid automaton is invalid: " + v.error();

@@ -41,10 +41,13 @@ struct MotionVerdict {
   // Time spent waiting for another process (the motion planner): bounded by its own
   // timeouts, so plan() does not charge it to the SearchLimits.
   double waited_s = 0.0;
+  // With an arm: the motion planner's joint path of its approach, from the home to
+  // GraspStrategy::arm_q (both included); empty when none was planned.
+  std::vector<std::vector<double>> arm_path;
 
   static MotionVerdict feasible() { return {}; }
-  static MotionVerdict infeasible(std::string why) { return {MotionOutcome::kInfeasible, std::move(why)}; }
-  static MotionVerdict noAnswer(std::string why) { return {MotionOutcome::kNoAnswer, std::move(why)}; }
+  static MotionVerdict infeasible(std::string why) { return {MotionOutcome::kInfeasible, std::move(why), 0.0, {}}; }
+  static MotionVerdict noAnswer(std::string why) { return {MotionOutcome::kNoAnswer, std::move(why), 0.0, {}}; }
 };
 
 // Called only for requests with check_motion.
@@ -111,7 +114,9 @@ class GraspPlanner {
  private:
   struct ArmScene;  // what the arm check needs of a graph, built once per plan()
   Result<std::vector<double>> armCheck(ArmScene& scene, const EceGraph& graph, const GraspStrategy& strategy,
-                                       const GraspRequest& request) const;
+                                       const GraspRequest& request, std::string* joint_move_clash) const;
+  Result<std::vector<std::vector<double>>> armPath(ArmScene& scene, const GraspStrategy& strategy,
+                                                   const std::vector<std::vector<double>>& planned) const;
 
   PlannerConfig config_;
   MotionChecker motion_checker_;

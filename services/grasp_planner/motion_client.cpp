@@ -51,6 +51,7 @@ MotionVerdict MotionClient::check(const EceGraph& graph, const GraspStrategy& st
     return waited(MotionVerdict::feasible());
   }
   std::vector<ece::msg::Policy> policies;
+  MotionVerdict verdict = MotionVerdict::feasible();
   for (const MotionPhase& phase : q.phases) {
     std::string error;
     const auto reply = client_.call(convert::toMsg(phase.request), reply_timeout_, &error, request.cancel);
@@ -59,10 +60,23 @@ MotionVerdict MotionClient::check(const EceGraph& graph, const GraspStrategy& st
       return waited(MotionVerdict::noAnswer(phase.name + ": " + error));
     }
     if (!reply->success()) return waited(MotionVerdict::infeasible(phase.name + ": " + reply->error()));
+    if (phase.name == kArmApproachPhase) {
+      Result<policy::Policy> plan =
+          convert::fromMsg(reply->policy(), hw_.arm.robot->model, phase.request.environment);
+      if (!plan) return waited(MotionVerdict::infeasible(phase.name + ": the motion planner's plan: " + plan.error()));
+      // A chain (rrt_connect's and every conformant planner's): its nodes' means, in order.
+      for (int n = plan->root(); n >= 0;) {
+        const Eigen::VectorXd& m = plan->nodes()[static_cast<std::size_t>(n)].mean;
+        verdict.arm_path.emplace_back(m.data(), m.data() + m.size());
+        const std::vector<int> next = plan->outgoing(n);
+        n = next.empty() ? -1 : plan->edges()[static_cast<std::size_t>(next.front())].to;
+        if (verdict.arm_path.size() > plan->nodes().size()) break;  // fromMsg refuses cycles; belt and braces
+      }
+    }
     policies.push_back(reply->policy());
   }
   trajectories_[strategy.describe()] = std::move(policies);
-  return waited(MotionVerdict::feasible());
+  return waited(std::move(verdict));
 }
 
 std::vector<ece::msg::Policy> MotionClient::trajectories(const GraspStrategy& strategy) const {

@@ -32,6 +32,36 @@ std::string fmtM(double v) {
 
 }  // namespace
 
+MotionPhase armApproach(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
+                        const HardwareConfig& hw) {
+  const robot::RobotSetup& setup = *hw.arm.robot;
+  const robot::RobotModel& model = setup.model;
+  MotionPhase ph;
+  ph.name = kArmApproachPhase;
+  planning::PlanRequest& r = ph.request;
+  r.robot_urdf = hw.arm.urdf;
+  r.tool_link = model.links()[static_cast<std::size_t>(setup.tcp_link)].name;
+  r.environment = armEnvironment(graph, hw);
+  // The base frame's workspace box: what the arm can reach, and every obstacle.
+  r.workspace_min = Eigen::Vector3d::Constant(-2.0);
+  r.workspace_max = Eigen::Vector3d::Constant(2.0);
+  r.q_start = Eigen::VectorXd::Zero(model.dof());
+  for (std::size_t i = 0; i < hw.arm.seed_rad.size() && i < static_cast<std::size_t>(model.dof()); ++i) {
+    r.q_start(static_cast<Eigen::Index>(i)) = hw.arm.seed_rad[i];
+  }
+  r.q_goal = Eigen::Map<const Eigen::VectorXd>(strategy.arm_q.data(), static_cast<Eigen::Index>(strategy.arm_q.size()));
+  r.planner = hw.motion_check.arm_planner;
+  r.params.particles = 1;
+  r.params.sigma_init = Eigen::VectorXd::Zero(model.dof());
+  r.params.sigma_motion = Eigen::VectorXd::Zero(model.dof());
+  // No link may touch anything on the way: the arm check's clearance is the contact distance.
+  r.params.contact_tolerance = std::max(hw.arm.clearance_m, 1e-3);
+  r.params.epsilon_goal = 1e-3;
+  r.time_limit_s = hw.motion_check.time_limit_s;
+  r.seed = request.seed + 1;
+  return ph;
+}
+
 std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& p, const Eigen::Vector3d& lower,
                              const Eigen::Vector3d& upper) {
   // URDF rpy is R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -60,6 +90,7 @@ std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParam
 MotionQueries motionQueries(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
                             const HardwareConfig& hw) {
   const MotionCheckParams& p = hw.motion_check;
+  if (hw.arm.robot && !strategy.arm_q.empty()) return {{armApproach(graph, strategy, request, hw)}, ""};
   const StrategyGeometry geo = computeGeometry(graph, strategy, request, hw);
   MotionQueries out;
   const robot::Environment env = motionEnvironment(graph, p);

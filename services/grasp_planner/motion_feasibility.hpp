@@ -32,7 +32,7 @@
 namespace ece::grasp {
 
 struct MotionPhase {
-  std::string name;  // "approach" or "slide"
+  std::string name;  // "approach" or "slide", with an arm kArmApproachPhase
   planning::PlanRequest request;
 };
 
@@ -40,6 +40,15 @@ struct MotionQueries {
   std::vector<MotionPhase> phases;
   std::string infeasible;  // non-empty: the strategy fails before any planning, and why
 };
+
+// With an arm (hw.arm.robot) and a strategy the arm check kept (arm_q): the one phase,
+// "arm approach", the arm in joint space from its home (arm.seed_rad) to arm_q among the
+// graph's slabs (armEnvironment), no link within arm.clearance_m of them; planner
+// motion_check.arm_planner. motionQueries() returns it in place of the hand's phases: the
+// arm check has followed the hand's path from the first pose on.
+inline constexpr const char* kArmApproachPhase = "arm approach";
+MotionPhase armApproach(const EceGraph& graph, const GraspStrategy& strategy, const GraspRequest& request,
+                        const HardwareConfig& hw);
 
 // URDF text of the translating hand; joint limits [lower, upper] per axis.
 std::string floatingHandUrdf(const Eigen::Matrix3d& R_WH, const MotionCheckParams& params, const Eigen::Vector3d& lower,

@@ -59,6 +59,7 @@ HardwareConfig parse(const YAML::Node& root, const std::string& base_dir) {
       {"server_wait_s", &m.server_wait_s}};
   for (const auto& [key, v] : motion_numbers) yaml::read(mc, "motion_check", key, v);
   yaml::read(mc, "motion_check", "planner", &m.planner);
+  yaml::read(mc, "motion_check", "arm_planner", &m.arm_planner);
   yaml::read(mc, "motion_check", "particles", &m.particles);
   yaml::read(root, "", "home_joint_config_rad", &hw.home_joint_config_rad);
   yaml::read(root, "", "wall_clearance_m", &hw.wall_clearance_m);
@@ -76,6 +77,9 @@ ArmReach readArm(const YAML::Node& root, const std::string& base_dir) {
   if (arm.size() == 0) return out;
   auto setup = robot::loadRobotSetup(yaml::required(arm, "arm", "robot"), base_dir, "arm.robot");
   if (!setup) throw Error(setup.error());
+  Result<std::string> urdf = readFile(setup->urdf_path);
+  if (!urdf) throw Error("arm.robot.urdf: " + urdf.error());
+  out.urdf = std::move(*urdf);
   out.robot = std::make_shared<const robot::RobotSetup>(std::move(*setup));
   yaml::read(arm, "arm", "seed_rad", &out.seed_rad);
   yaml::read(arm, "arm", "position_tolerance_m", &out.position_tolerance_m);
@@ -177,6 +181,7 @@ Status validate(const HardwareConfig& hw) {
   const std::pair<const char*, const std::string*> names[] = {
       {"force_frame", &hw.force_frame},
       {"motion_check.planner", &hw.motion_check.planner},
+      {"motion_check.arm_planner", &hw.motion_check.arm_planner},
   };
   for (const auto& [key, v] : names) {
     if (v->empty()) return Status::fail(std::string(key) + " is empty");

@@ -74,6 +74,13 @@ struct GraspStrategy {
   // With an arm (hardware arm:): its configuration at the strategy's first hand pose, where
   // the automaton's joint move takes it (GraspPlanner::armCheck); empty otherwise.
   std::vector<double> arm_q;
+  // Why the straight joint move from the home to arm_q is not clear, when the arm check let
+  // the motion planner find the way (requests with check_motion); "" when it is clear.
+  std::string arm_straight_clash;
+  // The arm's approach as the motion planner planned it (check_motion with an arm): the
+  // joint configurations between the home and arm_q, shortened and checked by the arm
+  // check; the automaton passes them in order. Empty: the straight joint move.
+  std::vector<std::vector<double>> arm_path;
 
   int stepCount() const { return static_cast<int>(steps.size()); }
   bool usesConnectPile() const;

@@ -18,8 +18,9 @@
 //
 //   e2e_bench [--runs N] [--arm] [--build-dir DIR] [--domain N] [--timeout S] [--summary-only]
 //
-// --arm gives the grasp planner the cell's arm (deploy/cell/grasp_arm.yaml): the approach is
-// then checked along the arm's whole path (joint move from home, IK tracking, collisions).
+// --arm runs the cell's grasp planner and task manager (deploy/cell/: the Panda, check_motion)
+// and a motion planner: the approach is then checked along the arm's whole path (IK tracking,
+// collisions) and its joint move from home planned by the motion planner.
 // Prints one JSON object per run, then {"summary": ...}.
 #include "common/bus/bus.hpp"
 #include "tests/support/child_process.hpp"
@@ -105,14 +106,19 @@ int main(int argc, char** argv) {
     procs.push_back(std::make_unique<ece::test::ChildProcess>(bin + name, args, std::vector<std::string>{},
                                                               (dir / (name + ".log")).string()));
   };
-  std::vector<std::string> planner_args;
-  if (arm) planner_args = {"--set", "arm=" ECE_SOURCE_DIR "/deploy/cell/grasp_arm.yaml"};
+  std::vector<std::string> planner_args, manager_args;
+  if (arm) {
+    planner_args = {"--config", ECE_SOURCE_DIR "/deploy/cell/grasp_planner.yaml"};
+    manager_args = {"--config", ECE_SOURCE_DIR "/deploy/cell/task_manager.yaml"};
+  }
+  // One attempt per order: a run measures one grasp's chain, whatever its outcome.
+  manager_args.insert(manager_args.end(), {"--set", "max_attempts=1"});
   start("ece_simulator_fastdds", {});
   start("ece_perception_fastdds", {});
   start("ece_grasp_planner_fastdds", planner_args);
+  if (arm) start("ece_motion_planner_fastdds", {});
   start("ece_contingency_executor_fastdds", {});
-  // One attempt per order: a run measures one grasp's chain, whatever its outcome.
-  start("ece_task_manager_fastdds", {"--set", "max_attempts=1"});
+  start("ece_task_manager_fastdds", manager_args);
 
   Trace tr;
   ece::test::TaskClient client(domain, "e2e_bench");

@@ -1,5 +1,6 @@
 // Whole orders on the wire: the simulator, perception, the grasp planner (with the cell's
-// arm), the contingency executor and the task manager as real processes, the test as the
+// arm), the motion planner (the arm's approach), the contingency executor and the task
+// manager as real processes, as deploy/demo.sh runs them (deploy/cell/), the test as the
 // order client. What it proves: an order of the README's kind completes with the right count;
 // a grasp that holds too many is dropped back and the order still ends with the right count;
 // bad orders are refused with the reason on the status topic; the same order completes with
@@ -20,13 +21,13 @@ namespace {
 using namespace std::chrono_literals;
 
 struct Binaries {
-  std::string simulator, perception, grasp_planner, executor, task_manager;
+  std::string simulator, perception, grasp_planner, motion_planner, executor, task_manager;
 };
 
 Binaries fastdds() {
-  return {ECE_BIN_DIR "/ece_simulator_fastdds", ECE_BIN_DIR "/ece_perception_fastdds",
-          ECE_BIN_DIR "/ece_grasp_planner_fastdds", ECE_BIN_DIR "/ece_contingency_executor_fastdds",
-          ECE_BIN_DIR "/ece_task_manager_fastdds"};
+  return {ECE_BIN_DIR "/ece_simulator_fastdds",   ECE_BIN_DIR "/ece_perception_fastdds",
+          ECE_BIN_DIR "/ece_grasp_planner_fastdds", ECE_BIN_DIR "/ece_motion_planner_fastdds",
+          ECE_BIN_DIR "/ece_contingency_executor_fastdds", ECE_BIN_DIR "/ece_task_manager_fastdds"};
 }
 
 // --mixed-vendors of deploy/demo.sh: perception and grasp planner on Cyclone DDS.
@@ -48,12 +49,14 @@ class System {
       args.insert(args.begin(), on.begin(), on.end());
       procs_.push_back(std::make_unique<test::ChildProcess>(binary, args, std::vector<std::string>{},
                                                             (dir_ / (log + ".log")).string()));
+      names_.push_back(log);
     };
     start(bin.simulator, "simulator", std::move(sim_args));
     start(bin.perception, "perception", {});
-    start(bin.grasp_planner, "grasp_planner", {"--set", "arm=" ECE_SOURCE_DIR "/deploy/cell/grasp_arm.yaml"});
+    start(bin.grasp_planner, "grasp_planner", {"--config", ECE_SOURCE_DIR "/deploy/cell/grasp_planner.yaml"});
+    start(bin.motion_planner, "motion_planner", {});
     start(bin.executor, "executor", {});
-    start(bin.task_manager, "task_manager", {});
+    start(bin.task_manager, "task_manager", {"--config", ECE_SOURCE_DIR "/deploy/cell/task_manager.yaml"});
     client_ = std::make_unique<test::TaskClient>(domain, "order_test");
   }
 
@@ -68,6 +71,11 @@ class System {
     }
     return out;
   }
+  std::string output(const std::string& name) const {
+    for (std::size_t i = 0; i < names_.size(); ++i)
+      if (names_[i] == name) return procs_[i]->output();
+    return "";
+  }
   bool allRunning() const {
     for (const auto& p : procs_)
       if (!p->running()) return false;
@@ -77,6 +85,7 @@ class System {
  private:
   std::filesystem::path dir_;
   std::vector<std::unique_ptr<test::ChildProcess>> procs_;  // stopped by their destructors
+  std::vector<std::string> names_;                           // their logs' names
   std::unique_ptr<test::TaskClient> client_;
 };
 
@@ -108,6 +117,8 @@ TEST(Order, BadOrdersAreRefusedAndAnOrderOfOneCompletes) {
   EXPECT_EQ(done->state(), msg::TASK_DONE) << done->detail() << "\n" << sys.logs();
   EXPECT_EQ(done->picked(), 1u);
   EXPECT_GE(done->attempts(), 1u);
+  // The arm's approach was planned by the motion planner (rrt_connect, the cell's arm_planner).
+  EXPECT_NE(sys.output("motion_planner").find("(rrt_connect): solved"), std::string::npos) << sys.logs();
   EXPECT_TRUE(sys.allRunning()) << sys.logs();
 }
 

@@ -115,7 +115,17 @@ TEST_F(MotionFeasibility, EnvironmentHasTheSurfaceAndWallSlabs) {
   // Behind the wall plane x = 0.1 (normal -x), from the table up to wall_height_m.
   EXPECT_NEAR(env.obstacles[1].X_WO.translation().x(), 0.1 + p.slab_thickness_m / 2, 1e-12);
   EXPECT_NEAR(env.obstacles[1].X_WO.translation().z(), p.wall_height_m / 2, 1e-12);
-  EXPECT_NEAR(env.obstacles[1].size.x(), 0.6, 1e-12);
+  EXPECT_NEAR(env.obstacles[1].size.x(), 0.6, 1e-12);  // on the table: as long as seen
+
+  // A wall at the table's border, seen over a third of it (a bin's near wall, occluded):
+  // the slab runs along the whole side, so the arm check cannot pass the unseen part.
+  EceGraph border = g;
+  EceNode& w = border.nodes[*border.find("W")];
+  w.X_WN.translation() = Eigen::Vector3d(0.5, 0.2, 0.0);
+  w.extent_m = 0.3;
+  const robot::Environment bin = motionEnvironment(border, p);
+  EXPECT_NEAR(bin.obstacles[1].size.x(), 1.0, 1e-9);
+  EXPECT_NEAR(bin.obstacles[1].X_WO.translation().y(), 0.0, 1e-9);
 }
 
 TEST_F(MotionFeasibility, FloatingHandUrdfLoadsWithTheStrategyOrientation) {

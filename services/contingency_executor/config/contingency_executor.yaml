@@ -5,7 +5,7 @@
 # pose by "EE" (common/robot/robot_setup.hpp). A relative urdf is relative to this file.
 robot:
   urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf
-  base_xyz: [0.0, -0.55, 0.0]   # the simulator's default placement, beside the bin
+  base_xyz: [0.0, -0.45, 0.0]   # the simulator's default placement, beside the bin
   base_rpy: [0, 0, 1.5707963267948966]
   tcp_link: panda_hand
   tcp_xyz: [0, 0, 0.1034]

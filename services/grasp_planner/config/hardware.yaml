@@ -79,6 +79,7 @@ motion_check:                  # requests with check_motion (not in the thesis: 
   contact_tolerance_m: 0.01
   slide_step_m: 0.005          # straight-slide sweep resolution
   planner: rrt_connect         # motion_planner planner per phase; belief planners use the sigmas
+  arm_planner: rrt_connect     # with an arm: its approach in joint space (home to the first hand pose)
   time_limit_s: 2.0            # per phase
   particles: 1
   sigma_init_m: 0.0

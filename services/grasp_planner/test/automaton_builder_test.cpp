@@ -113,9 +113,9 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
       // The limits fire where the hardware config says, and not before.
       HaReadings r = at(Eigen::Matrix4d::Identity());
       if (c.sensor_type == "ForceTorqueSensor" && c.epsilon == hw.safety.max_force_l1_n) {
-        r.wrench << 20, -14.5, 0, 5, 5, 5;  // L1 force 34.5 N; torques ignored here
+        r.wrench << 20, -(c.epsilon - 20.5), 0, 5, 5, 5;  // L1 force 0.5 N below the limit; torques ignored here
         EXPECT_FALSE(holdsNow(c, r)) << s->name;
-        r.wrench(2) = 1.0;  // 35.5 N
+        r.wrench(2) = 1.0;  // 0.5 N above
         EXPECT_TRUE(holdsNow(c, r)) << s->name;
       }
       if (c.sensor_type == "ForceTorqueSensor" && c.epsilon == hw.safety.max_torque_l1_nm) {
@@ -139,9 +139,9 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
         EXPECT_EQ(c.criterion, JumpCriterion::kNormLInf);
       }
     }
-    // joint speed, force L1 > 35 N, torque L1 > 2 Nm on every working mode.
-    EXPECT_EQ(kinds, (std::set<std::string>{"ForceTorqueSensor/" + std::to_string(35.0),
-                                            "ForceTorqueSensor/" + std::to_string(2.0),
+    // joint speed, force L1 > 35 N (the config's), torque L1 > 2 Nm on every working mode.
+    EXPECT_EQ(kinds, (std::set<std::string>{"ForceTorqueSensor/" + std::to_string(hw.safety.max_force_l1_n),
+                                            "ForceTorqueSensor/" + std::to_string(hw.safety.max_torque_l1_nm),
                                             "JointVelocitySensor/" + std::to_string(1.0)}))
         << m.name;
   }
@@ -252,9 +252,17 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside, "tennis_ball_180g"), request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_TRUE(r.strategy.heavy);
-  checkStructure(r.automaton, config.hardware);
+  HardwareConfig heavy = config.hardware;
+  heavy.safety.max_force_l1_n = std::sqrt(2.0) * 1.25 * 25.0;
+  checkStructure(r.automaton, heavy);
   EXPECT_DOUBLE_EQ(controllerIn(r.automaton, "slide", "slide").matrices.at("v_max")(0, 0), 0.25);
   EXPECT_NEAR(switchNamed(r.automaton, "grasp_force").conditions[0].goal(2, 0), 25.0, 1e-9);
+  // The safety limit stays above the strategy's own 25 N push, seen in the tilted hand frame
+  // (sqrt(2) x 1.25 x 25 N); light objects keep Soma's 35 N.
+  EXPECT_NEAR(switchNamed(r.automaton, "slide_force_limit").conditions[0].epsilon, std::sqrt(2.0) * 1.25 * 25.0, 1e-9);
+  const GraspPlanResult light = planner.plan(tableScene(5, WallSetup::kBeside), GraspRequest{});
+  ASSERT_TRUE(light.success) << light.error;
+  EXPECT_DOUBLE_EQ(switchNamed(light.automaton, "slide_force_limit").conditions[0].epsilon, 35.0);
 }
 
 TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
@@ -405,6 +413,17 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   ASSERT_EQ(above.goal.rows(), 7);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(above.goal(i, 0), r.strategy.arm_q[static_cast<std::size_t>(i)]);
   EXPECT_EQ(controllerIn(r.automaton, "home", "joint_move").goal(3, 0), -2.2);
+  // A path the motion planner found round an obstacle (GraspStrategy::arm_path): one joint
+  // move per waypoint between home and the first pose, in order.
+  GraspStrategy detour = r.strategy;
+  detour.arm_path = {std::vector<double>(9, 0.1), std::vector<double>(9, 0.2)};
+  const HybridAutomaton via = near.toHybridAutomaton(bin, detour, request);
+  checkStructure(via, near_cfg.hardware);
+  EXPECT_EQ(switchNamed(via, "home_reached").target, "via_1");
+  EXPECT_EQ(switchNamed(via, "via_1_reached").target, "via_2");
+  EXPECT_EQ(switchNamed(via, "via_2_reached").target, "above");
+  EXPECT_EQ(controllerIn(via, "via_1", "joint_move").goal, Eigen::MatrixXd::Constant(7, 1, 0.1));
+  EXPECT_EQ(controllerIn(via, "via_2", "joint_move").goal, Eigen::MatrixXd::Constant(7, 1, 0.2));
   // The cell's arm file (the grasp planner's arm: key) replaces the hardware file's section.
   const std::string dir = test::configDir();
   const auto cell = loadPlannerConfig(dir + "/grasp_model.yaml", dir + "/hardware.yaml",

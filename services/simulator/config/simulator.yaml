@@ -9,7 +9,7 @@ command_timeout_s: 0.5    # watchdog: no command for this long while moving -> s
 # The robot (common/robot/robot_setup.hpp): the contingency executor reads the same section.
 robot:
   urdf: ../../../../shared/data/robots/panda/panda_arm_hand.urdf
-  base_xyz: [0.0, -0.55, 0.0]   # beside the bin's -y wall, facing +y: the bin floor 0.35-0.75 m away
+  base_xyz: [0.0, -0.45, 0.0]   # beside the bin's -y wall, facing +y: the bin floor 0.25-0.65 m away
   base_rpy: [0, 0, 1.5707963267948966]
   tcp_link: panda_hand
   tcp_xyz: [0, 0, 0.1034]       # between the fingertips
