@@ -1,6 +1,7 @@
 // Motion feasibility of grasp strategies: the approach and slide phases built from the
 // strategy geometry, solved in-process by the motion planner (the service sends the same
 // requests over DDS).
+#include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/motion_feasibility.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 #include "services/motion_planner/motion_planner.hpp"
@@ -147,6 +148,53 @@ TEST_F(MotionFeasibility, FloatingHandUrdfLoadsWithTheStrategyOrientation) {
   // Translation only: the link pose at q is the translation q.
   const Eigen::Vector3d q(0.2, -0.1, 0.4);
   EXPECT_TRUE(m.linkPose(q, hand).translation().isApprox(q, 1e-12));
+}
+
+// With an arm the motion planner plans the arm's approach in joint space: one phase, the
+// arm's URDF from its home to the first pose's configuration among the bin's slabs, which
+// rrt_connect solves; its path is what plan() checks and keeps.
+TEST_F(MotionFeasibility, WithAnArmTheApproachIsTheArmInJointSpace) {
+  auto hw = parseHardwareConfig("arm:\n  robot: {urdf: " + std::string(ECE_SHARED_DIR) +
+                                "/data/robots/panda/panda_arm_hand.urdf, base_xyz: [0.5, -0.1, 0], base_rpy: [0, 0, "
+                                "3.141592653589793],\n          tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034], tcp_rpy: "
+                                "[0, -1.5707963267948966, 0]}\n  seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]\n");
+  ASSERT_TRUE(hw) << hw.error();
+  PlannerConfig config = test::defaultConfig();
+  config.hardware = *hw;
+  GraspPlanner arm(config);
+  const EceGraph bin = makeBinPickingGraph(10);
+  std::vector<MotionPhase> asked;
+  arm.setMotionChecker([&](const EceGraph& g, const GraspStrategy& s, const GraspRequest& r) {
+    const MotionQueries q = motionQueries(g, s, r, config.hardware);
+    if (!q.infeasible.empty()) return MotionVerdict::infeasible(q.infeasible);
+    MotionVerdict v;
+    for (const MotionPhase& ph : q.phases) {
+      asked.push_back(ph);
+      const motion_planner::PlanResult plan = motion_planner::planMotion(ph.request);
+      if (!plan.solved()) return MotionVerdict::infeasible(ph.name + ": " + plan.error);
+      for (const policy::PolicyNode& n : plan.policy.nodes()) v.arm_path.emplace_back(n.mean.data(), n.mean.data() + n.mean.size());
+    }
+    return v;
+  });
+  GraspRequest with_motion = request;
+  with_motion.check_motion = true;
+  const GraspPlanResult r = arm.plan(bin, with_motion);
+  ASSERT_TRUE(r.success) << r.error;
+  ASSERT_FALSE(asked.empty());
+  const planning::PlanRequest& a = asked.back().request;
+  EXPECT_EQ(asked.back().name, kArmApproachPhase);
+  EXPECT_EQ(a.robot_urdf, config.hardware.arm.urdf);
+  EXPECT_EQ(a.tool_link, "panda_hand");
+  EXPECT_DOUBLE_EQ(a.q_start(3), -2.2);  // the home
+  ASSERT_EQ(a.q_goal.size(), 9);
+  for (int i = 0; i < 9; ++i) EXPECT_DOUBLE_EQ(a.q_goal(i), r.strategy.arm_q[static_cast<std::size_t>(i)]);
+  EXPECT_DOUBLE_EQ(a.params.contact_tolerance, config.hardware.arm.clearance_m);
+  // The walls and the floor, in the arm's base frame (the robot stands 0.5 m along +x, turned).
+  EXPECT_EQ(a.environment.obstacles.size(), armEnvironment(bin, config.hardware).obstacles.size());
+  // Where the straight move is clear the checked path needs no waypoints; every kept one is
+  // a whole arm configuration.
+  for (const auto& q : r.strategy.arm_path) EXPECT_EQ(q.size(), 9u);
+  EXPECT_TRUE(r.strategy.arm_straight_clash.empty() || !r.strategy.arm_path.empty()) << r.strategy.arm_straight_clash;
 }
 
 }  // namespace
