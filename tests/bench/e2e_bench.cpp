@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   double timeout_s = 300;
   bool summary_only = false;
   app.add_option("--runs", runs, "orders of one object (the first is a warm-up: stale)")->check(CLI::Range(1, 1000));
-  app.add_flag("--arm", arm, "the grasp planner checks the approach with the cell's arm");
+  app.add_flag("--arm", arm, "the cell's grasp planner and task manager (deploy/cell/) and a motion planner: the approach checked along the arm and planned in joint space");
   app.add_option("--build-dir", build_dir, "where bin/ has the service binaries");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--timeout", timeout_s, "per order [s]");
