@@ -83,7 +83,8 @@ for obj in "${types[@]}"; do
     --set "scene.piles=[{type: $obj, count: 15, at: wall, side: +y}]"
   sim_pid=$last_pid
   # One type of good per bin, known before grasping (Sec. 6.2.3): perception counts piles in it.
-  start "perception_$obj" "$bin/ece_perception_$pv" --set "objects.object_type=$obj"
+  start "perception_$obj" "$bin/ece_perception_$pv" --config "$here/deploy/cell/perception.yaml" \
+    --set "objects.object_type=$obj"
   perception_pid=$last_pid
   if ! "$bin/ece" topic echo ece/ece_graph --count 1 --timeout 60 > /dev/null 2>&1; then
     say "$obj: perception published no ECE graph within 60 s (see $out/perception_$obj.log)"

@@ -493,7 +493,7 @@ int status(const Common& c, std::string id, double timeout_s) {
 struct PictureOptions {
   std::string out;
   // Camera eye and look-at target in the world: the simulator's (services/simulator/config/simulator.yaml).
-  std::vector<double> camera = {0.05, -0.08, 1.15, 0.0, 0.0, 0.0};
+  std::vector<double> camera = {0.05, 0.0, 1.15, 0.0, 0.02, 0.0};
   double timeout_s = 600;
   std::string caption;
 };
@@ -730,7 +730,7 @@ int main(int argc, char** argv) {
       "FILE.png"));
   picture_cmd
       ->add_option("--camera", pic.camera,
-                   "camera eye and look-at target in the world, z up (default 0.05 -0.08 1.15 0 0 0: the simulator's)")
+                   "camera eye and look-at target in the world, z up (default 0.05 0 1.15 0 0.02 0: the simulator's)")
       ->expected(6)
       ->check(finite());
   picture_cmd

@@ -212,12 +212,13 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
 namespace {
 
 // The safety force limit stays above what the strategy itself commands: the wall's push of
-// F_grasp, measured in the hand's frame tilted by up to 45 deg, counts up to sqrt(2) times in
-// the L1 norm, and 25 % on top for the pile's resistance (the executor's guard takes 20 %).
-// Our decision: heavy objects' 25 N (Sec. 6.1.4) read 35.4 N L1 at 45 deg, past Soma's 35.
+// F_grasp may reach 1.4 F_grasp (the executor's guard lets it to 1.2 F_grasp, and a control
+// cycle of the heavy slide, 2.5 mm into a 2000 N/m contact, adds 5 N), and measured in the
+// hand's frame tilted by up to 45 deg it counts up to sqrt(2) times in the L1 norm. Our
+// decision: heavy objects' 25 N (Sec. 6.1.4) read 35.4 N L1 at 45 deg, past Soma's 35.
 soma::Conventions strategyConventions(const HardwareConfig& hw, double f_grasp) {
   soma::Conventions c = somaConventions(hw);
-  c.safety.max_force_l1_n = std::max(c.safety.max_force_l1_n, std::sqrt(2.0) * 1.25 * f_grasp);
+  c.safety.max_force_l1_n = std::max(c.safety.max_force_l1_n, std::sqrt(2.0) * 1.4 * f_grasp);
   return c;
 }
 

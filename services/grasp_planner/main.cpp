@@ -20,6 +20,7 @@
 //   pddl_dir: DIR              same as --pddl
 //   pddl_end_effector: NAME    end-effector whose probabilities the PDDL problems use
 #include "common/bus/bus.hpp"
+#include "common/core/format.hpp"
 #include "common/convert/convert.hpp"
 #include "common/core/paths.hpp"
 #include "common/service/runner.hpp"
@@ -165,6 +166,13 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
   } else {
     ctx.log().info("request {} ({}, {}): {} p={:.3f}", who, request->object_type, request->end_effector,
                    r.strategy.describe(), r.strategy.probability);
+    if (!r.strategy.arm_q.empty()) {
+      std::string q;
+      for (double v : r.strategy.arm_q) q += (q.empty() ? "" : ", ") + ece::formatNumber(v);
+      ctx.log().debug("request {}: arm at the first pose [{}], {} waypoint(s) from home{}", who, q,
+                      r.strategy.arm_path.size(),
+                      r.strategy.arm_straight_clash.empty() ? "" : " (straight: " + r.strategy.arm_straight_clash + ")");
+    }
   }
   ece::msg::GraspPlan plan = ece::grasp::toMsg(r);
   if (r.success && request->check_motion) plan.trajectories(motion.trajectories(r.strategy));

@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
   // One attempt per order: a run measures one grasp's chain, whatever its outcome.
   manager_args.insert(manager_args.end(), {"--set", "max_attempts=1"});
   start("ece_simulator_fastdds", {});
-  start("ece_perception_fastdds", {});
+  start("ece_perception_fastdds", {"--config", ECE_SOURCE_DIR "/deploy/cell/perception.yaml"});
   start("ece_grasp_planner_fastdds", planner_args);
   if (arm) start("ece_motion_planner_fastdds", {});
   start("ece_contingency_executor_fastdds", {});

@@ -52,7 +52,7 @@ class System {
       names_.push_back(log);
     };
     start(bin.simulator, "simulator", std::move(sim_args));
-    start(bin.perception, "perception", {});
+    start(bin.perception, "perception", {"--config", ECE_SOURCE_DIR "/deploy/cell/perception.yaml"});
     start(bin.grasp_planner, "grasp_planner", {"--config", ECE_SOURCE_DIR "/deploy/cell/grasp_planner.yaml"});
     start(bin.motion_planner, "motion_planner", {});
     start(bin.executor, "executor", {});

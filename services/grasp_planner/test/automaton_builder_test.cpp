@@ -253,13 +253,13 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_TRUE(r.strategy.heavy);
   HardwareConfig heavy = config.hardware;
-  heavy.safety.max_force_l1_n = std::sqrt(2.0) * 1.25 * 25.0;
+  heavy.safety.max_force_l1_n = std::sqrt(2.0) * 1.4 * 25.0;
   checkStructure(r.automaton, heavy);
   EXPECT_DOUBLE_EQ(controllerIn(r.automaton, "slide", "slide").matrices.at("v_max")(0, 0), 0.25);
   EXPECT_NEAR(switchNamed(r.automaton, "grasp_force").conditions[0].goal(2, 0), 25.0, 1e-9);
   // The safety limit stays above the strategy's own 25 N push, seen in the tilted hand frame
-  // (sqrt(2) x 1.25 x 25 N); light objects keep Soma's 35 N.
-  EXPECT_NEAR(switchNamed(r.automaton, "slide_force_limit").conditions[0].epsilon, std::sqrt(2.0) * 1.25 * 25.0, 1e-9);
+  // (sqrt(2) x 1.4 x 25 N); light objects keep Soma's 35 N.
+  EXPECT_NEAR(switchNamed(r.automaton, "slide_force_limit").conditions[0].epsilon, std::sqrt(2.0) * 1.4 * 25.0, 1e-9);
   const GraspPlanResult light = planner.plan(tableScene(5, WallSetup::kBeside), GraspRequest{});
   ASSERT_TRUE(light.success) << light.error;
   EXPECT_DOUBLE_EQ(switchNamed(light.automaton, "slide_force_limit").conditions[0].epsilon, 35.0);

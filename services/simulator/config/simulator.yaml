@@ -79,7 +79,9 @@ scene:
     fy: 525
     cx: 319.5
     cy: 239.5
-    look_at: {eye: [0.05, -0.08, 1.15], target: [0, 0, 0]}
+    # Above the bin's centre: from the embedded demo's eye (y = -0.08) the near wall's inner
+    # face is seen within 6 deg of edge-on, and perception took it for an edge in 5 of 8 looks.
+    look_at: {eye: [0.05, 0.0, 1.15], target: [0, 0.02, 0]}
   noise: {sigma_m: 0.0008, sigma_quadratic: 0.0012, dropout: 0.01, seed: 7}
   bins:
     - name: bin
