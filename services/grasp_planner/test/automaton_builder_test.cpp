@@ -433,7 +433,7 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   EXPECT_EQ(cell->hardware.arm.robot->model.dof(), 9);
   EXPECT_EQ(cell->hardware.arm.ik_attempts, 16);
   // ... and its strategy: keys override the hardware file's (the Panda needs a steeper ramp).
-  EXPECT_EQ(cell->hardware.strategy.finger_slope_bin_deg, 45.0);
+  EXPECT_EQ(cell->hardware.strategy.finger_slope_bin_deg, 60.0);
   EXPECT_EQ(cell->hardware.strategy.finger_slope_deg, config.hardware.strategy.finger_slope_deg);
   const std::string bad = testing::TempDir() + "/arm_bad_section.yaml";
   std::ofstream(bad) << "arm: {}\nstrategy: {finger_slope_bin_deg: 45}\nsafety: {max_force_l1_n: 1}\n";
