@@ -245,9 +245,8 @@ class AutomatonBuilder {
   void addHome() {
     std::vector<double> q = hw_.home_joint_config_rad;
     if (q.empty() && !strategy_.arm_q.empty() && hw_.arm.robot) {
-      std::vector<double> seed = hw_.arm.seed_rad;
-      seed.resize(static_cast<std::size_t>(hw_.arm.robot->model.dof()), 0.0);
-      q = armJoints(seed);
+      const Eigen::VectorXd home = hw_.arm.home();
+      q = armJoints(std::vector<double>(home.data(), home.data() + home.size()));
     }
     if (q.empty()) return;
     const HaController home = jointMove("go_home", q);

@@ -88,6 +88,9 @@ struct ArmReach {
   double clearance_m = 0.003;  // the arm (and the hand in free space) stays this far from every wall and support
   double path_step_m = 0.02;  // the hand's path is checked at this spacing
   int ik_attempts = 16;        // IK starts for the first pose: the seed, then random ones
+
+  // The home as a whole configuration (robot's dof): seed_rad, or zeros when it is empty.
+  Eigen::VectorXd home() const;
 };
 
 struct HardwareConfig {

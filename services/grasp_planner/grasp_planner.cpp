@@ -478,10 +478,7 @@ struct GraspPlanner::ArmScene {
         j = links[static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].parent_link)].parent_joint;
       }
     }
-    home = Eigen::VectorXd::Zero(setup.model.dof());
-    for (std::size_t i = 0; i < arm.seed_rad.size() && i < static_cast<std::size_t>(home.size()); ++i) {
-      home(static_cast<Eigen::Index>(i)) = arm.seed_rad[i];
-    }
+    home = arm.home();
     // Joint moves are checked every joint_step_rad of their largest joint motion: a step of
     // that size turns the TCP, as far from the base as at home, by about path_step_m.
     const double reach = (setup.tcpPose(home).translation() - setup.X_WB.translation()).norm();
@@ -524,7 +521,7 @@ struct GraspPlanner::ArmScene {
   std::optional<robot::CollisionChecker> checker;
   std::vector<int> hand;    // RobotSetup::handLinks()
   std::vector<bool> moves;  // per link: a joint moves it
-  Eigen::VectorXd home;     // arm.seed_rad, zeros beyond it
+  Eigen::VectorXd home;     // ArmReach::home()
   double joint_step_rad = 0.02;
 };
 
@@ -759,8 +756,8 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     }
     feasible.push_back(std::move(g));
   }
-  std::vector<const GraspStrategy*> eligible;
-  for (const GraspStrategy& g : feasible) {
+  std::vector<GraspStrategy*> eligible;  // a motion check adds the arm's planned path
+  for (GraspStrategy& g : feasible) {
     if (g.probability + 1e-12 >= request.min_probability) eligible.push_back(&g);
   }
   if (eligible.empty()) {
@@ -790,8 +787,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   double waited_s = 0.0;
   int motion_checked = 0;
   bool over_budget = false;
-  std::map<const GraspStrategy*, std::vector<std::vector<double>>> arm_paths;  // checked, per candidate
-  const auto motionOk = [&](const GraspStrategy& g) {
+  const auto motionOk = [&](GraspStrategy& g) {
     if (!request.check_motion || !motion_checker_) return true;
     if (cancelled || (request.cancel && request.cancel())) {
       cancelled = true;
@@ -808,7 +804,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     if (v.outcome == MotionOutcome::kFeasible && !v.arm_path.empty() && arm_scene) {
       Result<std::vector<std::vector<double>>> path = armPath(*arm_scene, g, v.arm_path);
       if (path) {
-        arm_paths[&g] = std::move(*path);
+        g.arm_path = std::move(*path);
       } else {
         v = MotionVerdict::infeasible("arm approach: " + path.error());
       }
@@ -835,7 +831,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   };
   const GraspStrategy* chosen = nullptr;
   if (request.mode == SelectionMode::kBest) {
-    for (const GraspStrategy* g : eligible) {
+    for (GraspStrategy* g : eligible) {
       if (motionOk(*g)) {
         chosen = g;
         break;
@@ -844,7 +840,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     }
   } else {
     std::vector<const GraspStrategy*> ok;
-    for (const GraspStrategy* g : eligible) {
+    for (GraspStrategy* g : eligible) {
       if (motionOk(*g)) ok.push_back(g);
       if (cancelled || over_budget) break;
     }
@@ -892,7 +888,6 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     return result;
   }
   result.strategy = *chosen;
-  if (const auto it = arm_paths.find(chosen); it != arm_paths.end()) result.strategy.arm_path = it->second;
   result.automaton = toHybridAutomaton(graph, result.strategy, request);
   if (Status v = validate(result.automaton); !v) {
     result.error = "internal error: generated hybrid automaton is invalid: " + v.error();

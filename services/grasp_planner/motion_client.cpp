@@ -69,8 +69,7 @@ MotionVerdict MotionClient::check(const EceGraph& graph, const GraspStrategy& st
         const Eigen::VectorXd& m = plan->nodes()[static_cast<std::size_t>(n)].mean;
         verdict.arm_path.emplace_back(m.data(), m.data() + m.size());
         const std::vector<int> next = plan->outgoing(n);
-        n = next.empty() ? -1 : plan->edges()[static_cast<std::size_t>(next.front())].to;
-        if (verdict.arm_path.size() > plan->nodes().size()) break;  // fromMsg refuses cycles; belt and braces
+        n = next.empty() ? -1 : plan->edges()[static_cast<std::size_t>(next.front())].to;  // fromMsg refuses cycles
       }
     }
     policies.push_back(reply->policy());

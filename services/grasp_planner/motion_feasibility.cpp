@@ -45,10 +45,7 @@ MotionPhase armApproach(const EceGraph& graph, const GraspStrategy& strategy, co
   // The base frame's workspace box: what the arm can reach, and every obstacle.
   r.workspace_min = Eigen::Vector3d::Constant(-2.0);
   r.workspace_max = Eigen::Vector3d::Constant(2.0);
-  r.q_start = Eigen::VectorXd::Zero(model.dof());
-  for (std::size_t i = 0; i < hw.arm.seed_rad.size() && i < static_cast<std::size_t>(model.dof()); ++i) {
-    r.q_start(static_cast<Eigen::Index>(i)) = hw.arm.seed_rad[i];
-  }
+  r.q_start = hw.arm.home();
   r.q_goal = Eigen::Map<const Eigen::VectorXd>(strategy.arm_q.data(), static_cast<Eigen::Index>(strategy.arm_q.size()));
   r.planner = hw.motion_check.arm_planner;
   r.params.particles = 1;

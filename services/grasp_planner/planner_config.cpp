@@ -90,6 +90,11 @@ ArmReach readArm(const YAML::Node& root, const std::string& base_dir) {
   return out;
 }
 
+Eigen::VectorXd ArmReach::home() const {
+  if (seed_rad.empty()) return Eigen::VectorXd::Zero(robot->model.dof());
+  return Eigen::Map<const Eigen::VectorXd>(seed_rad.data(), static_cast<Eigen::Index>(seed_rad.size()));
+}
+
 soma::Conventions somaConventions(const HardwareConfig& hw) {
   return {hw.controllers, hw.gains, hw.safety, hw.operational_frame, hw.strategy.rotation_speed_rad_s,
           hw.strategy.convergence_epsilon};
