@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace ece {
 
@@ -158,22 +159,42 @@ Result<HaModeMonitor> HaModeMonitor::enter(const HybridAutomaton& ha, const std:
   return Result<HaModeMonitor>::ok(HaModeMonitor(*m, ha.switchesFrom(mode), at_entry));
 }
 
+const Eigen::MatrixXd* HaModeMonitor::goalOf(const HaJumpCondition& c) const {
+  if (c.controller.empty()) return &c.goal;
+  const HaController* ctrl = mode_->findController(c.controller);
+  return ctrl ? &ctrl->goal : nullptr;
+}
+
+std::string HaModeMonitor::measured(const HaControlSwitch& sw, const HaReadings& now) const {
+  std::ostringstream os;
+  os.precision(3);
+  for (const HaJumpCondition& c : sw.conditions) {
+    if (os.tellp() > 0) os << "; ";
+    os << c.sensor_type << " " << toString(c.criterion) << " ";
+    const Eigen::MatrixXd* goal = goalOf(c);
+    auto v = c.goal_is_relative ? relativeSensorValue(c, entry_, now) : sensorValue(c, now);
+    auto crit = goal && v ? criterionValue(c, *v, *goal) : Result<double>::fail("");
+    if (!crit) {
+      os << "(not evaluable)";
+      continue;
+    }
+    os << *crit << (*crit > c.epsilon ? " > " : " <= ") << c.epsilon;
+  }
+  return os.str();
+}
+
 Result<const HaControlSwitch*> HaModeMonitor::firstActive(const HaReadings& now) const {
   using R = Result<const HaControlSwitch*>;
   for (const HaControlSwitch* s : switches_) {
     bool all = true;
     for (std::size_t k = 0; k < s->conditions.size() && all; ++k) {
       const HaJumpCondition& c = s->conditions[k];
-      Eigen::MatrixXd goal = c.goal;
-      if (!c.controller.empty()) {
-        const HaController* ctrl = mode_->findController(c.controller);
-        if (!ctrl) {
-          return R::fail("switch \"" + s->name + "\" condition " + std::to_string(k) + ": controller \"" +
-                         c.controller + "\" is not in mode \"" + mode_->name + "\"");
-        }
-        goal = ctrl->goal;
+      const Eigen::MatrixXd* goal = goalOf(c);
+      if (!goal) {
+        return R::fail("switch \"" + s->name + "\" condition " + std::to_string(k) + ": controller \"" +
+                       c.controller + "\" is not in mode \"" + mode_->name + "\"");
       }
-      auto holds = conditionHolds(c, goal, entry_, now);
+      auto holds = conditionHolds(c, *goal, entry_, now);
       if (!holds) {
         return R::fail("switch \"" + s->name + "\" condition " + std::to_string(k) + ": " + holds.error());
       }

@@ -92,11 +92,16 @@ class HaModeMonitor {
   // condition that cannot be evaluated.
   Result<const HaControlSwitch*> firstActive(const HaReadings& now) const;
 
+  // What the conditions of `sw` (a switch of this mode) measure now, for the reason a
+  // switch fired: "ForceTorqueSensor NORM_L1 52.1 > 49.5" per condition, "; "-separated.
+  std::string measured(const HaControlSwitch& sw, const HaReadings& now) const;
+
   const HaControlMode& mode() const { return *mode_; }
   const HaReadings& entry() const { return entry_; }
 
  private:
   HaModeMonitor(const HaControlMode& mode, std::vector<const HaControlSwitch*> switches, HaReadings entry);
+  const Eigen::MatrixXd* goalOf(const HaJumpCondition& c) const;  // nullptr: its controller is not in the mode
 
   const HaControlMode* mode_;
   HaReadings entry_;

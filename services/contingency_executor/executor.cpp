@@ -416,7 +416,8 @@ void Executor::stepAutomaton(const RobotReadings& r, double now_s) {
       const std::string from = mode_name_;
       mode_name_ = sw->target;
       modes_.push_back(sw->target);
-      const std::string why = "safety switch " + quoted(sw->name) + " fired in mode " + quoted(from);
+      const std::string why = "safety switch " + quoted(sw->name) + " fired in mode " + quoted(from) + " (" +
+                              monitor_->measured(*sw, h) + ")";
       emit(ExecutionEventRecord::Type::kSafetyStop, sw->name, why);
       finish(false, why, now_s, false);
       return;

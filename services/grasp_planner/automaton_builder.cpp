@@ -185,6 +185,7 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     } else if (strategy.kind == StrategyKind::kCorner) {
       to_support = (onSurface(o_E) - g.p_touch_W).dot(d);
     }
+    g.support_m = std::max(0.0, to_support);
     if (strategy.kind == StrategyKind::kPileAlone) {
       // Through the pile: the max-distance trigger of Sec. 6.1.4 for unsupported piles.
       g.slide_m = std::max(sp.slide_distance_m, 2.0 * r_t + sp.approach_standoff_m);
@@ -216,9 +217,16 @@ namespace {
 // cycle of the heavy slide, 2.5 mm into a 2000 N/m contact, adds 5 N), and measured in the
 // hand's frame tilted by up to 45 deg it counts up to sqrt(2) times in the L1 norm. Our
 // decision: heavy objects' 25 N (Sec. 6.1.4) read 35.4 N L1 at 45 deg, past Soma's 35.
+// The torque limit follows the same force at kContactLeverM from the TCP, where the wall,
+// the floor and the pile touch fingers and palm while the hand closes: against Soma's
+// 2 N m, a simulated apple wall grasp (17 N) read 2.28 N m and stopped the order.
+constexpr double kContactLeverM = 0.1;  // our estimate: the Panda's fingers and palm, the RBO Hand 2's fingers
+
 soma::Conventions strategyConventions(const HardwareConfig& hw, double f_grasp) {
   soma::Conventions c = somaConventions(hw);
-  c.safety.max_force_l1_n = std::max(c.safety.max_force_l1_n, std::sqrt(2.0) * 1.4 * f_grasp);
+  const double f_max = std::sqrt(2.0) * 1.4 * f_grasp;
+  c.safety.max_force_l1_n = std::max(c.safety.max_force_l1_n, f_max);
+  c.safety.max_torque_l1_nm = std::max(c.safety.max_torque_l1_nm, f_max * kContactLeverM);
   return c;
 }
 

@@ -567,16 +567,24 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   if (sp.approach_above_m > 0.0) path.push_back({"above", g.p_pre_W + g.up_W * sp.approach_above_m, true});
   path.push_back({"pre-approach", g.p_pre_W, true});
   path.push_back({"touch-down", g.p_touch_W, true});
-  Eigen::Vector3d p = g.p_touch_W;
+  // The push and the slide are guarded moves: their targets lie wall_overshoot_m past the
+  // wall (0.30 m slides even farther), but the force guard stops the hand where it meets the
+  // wall, so the arm is checked only that far (s: distance along the slide from touch-down).
+  const auto along = [&](double s) {
+    if (g.support_m > 0.0) s = std::min(s, g.support_m);
+    return g.p_touch_W + g.slide_dir_W * s;
+  };
+  double s = 0.0;
   if (g.push_m > 0.0) {
-    path.push_back({"end of the push", p + g.slide_dir_W * g.push_m, false});
-    p += g.slide_dir_W * (g.push_m - sp.connect_pile_retreat_m);
-    path.push_back({"retreat", p, false});
+    path.push_back({"end of the push", along(g.push_m), false});
+    s = std::min(g.push_m, g.support_m > 0.0 ? g.support_m : g.push_m) - sp.connect_pile_retreat_m;
+    path.push_back({"retreat", along(s), false});
   }
   if (g.slide_m > 0.0) {
-    p += g.slide_dir_W * g.slide_m;
-    path.push_back({"end of the slide", p, false});
+    s += g.slide_m;
+    path.push_back({"end of the slide", along(s), false});
   }
+  const Eigen::Vector3d p = along(s);
   path.push_back({"lift", p + g.up_W * sp.lift_height_m, false});
 
   const auto at = [](const Eigen::Vector3d& v) {

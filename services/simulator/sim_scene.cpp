@@ -314,6 +314,45 @@ std::vector<render::Object> SimScene::take(std::vector<int> indices) {
   return out;
 }
 
+// Pushing, our model (the objects are not rigid bodies here): the thesis' wall and corner
+// grasps slide the hand along the floor until the objects in front of it meet the wall
+// (Sec. 6.1.3), and ConnectPile moves a pile that way. An object is in the hand's way when,
+// after the step, its centre is within hand_width_m / 2 (plus its radius) of the TCP's line
+// of motion, less than its radius ahead of the TCP (the fingertips) and not behind the
+// hand (kHandLengthM), at the hand's height (the TCP below the object's top). It moves
+// with the step, and stays inside its bin, kept its radius from the walls: pressed against a
+// wall, it ends on the fingers, where the closing hand finds it. Objects do not push each
+// other; each one in the way moves on its own.
+int SimScene::push(const Eigen::Vector3d& tcp_from, const Eigen::Vector3d& tcp_to, double hand_width_m) {
+  constexpr double kHandLengthM = 0.12;  // fingers and palm behind the TCP, where objects ride
+  int moved = 0;
+  for (render::Object& o : scene_.objects) {
+    const int bi = binAt(o.X_WO.translation());
+    if (bi < 0) continue;
+    const render::Bin& b = scene_.bins[static_cast<size_t>(bi)];
+    const Eigen::Isometry3d X_BW = b.X_WB.inverse();
+    const Eigen::Vector3d from_B = X_BW * tcp_from, to_B = X_BW * tcp_to;
+    Eigen::Vector3d o_B = X_BW * o.X_WO.translation();
+    Eigen::Vector2d u = (to_B - from_B).head<2>();
+    const double step = u.norm();
+    const double r = objectSpec(o.type).radius_m;
+    // Not while it moves more up or down than along the floor (a world-vertical lift in the
+    // tilted bin has a small component along it), nor above the object's top.
+    if (step < 1e-9 || step < std::abs(to_B.z() - from_B.z()) || to_B.z() > o_B.z() + r) continue;
+    u /= step;
+    const Eigen::Vector2d d = o_B.head<2>() - to_B.head<2>();
+    const double ahead = d.dot(u);
+    const double lateral = std::abs(d.x() * u.y() - d.y() * u.x());
+    if (ahead >= r || ahead < -kHandLengthM || lateral > hand_width_m / 2 + r) continue;
+    o_B.head<2>() += u * step;
+    o_B.x() = std::clamp(o_B.x(), -b.inner_length / 2 + r, b.inner_length / 2 - r);
+    o_B.y() = std::clamp(o_B.y(), -b.inner_width / 2 + r, b.inner_width / 2 - r);
+    o.X_WO.translation() = b.X_WB * o_B;
+    ++moved;
+  }
+  return moved;
+}
+
 DropOutcome SimScene::drop(std::vector<render::Object> objects, const Eigen::Vector3d& p_W) {
   if (tote_ && tote_->contains(p_W)) return DropOutcome::kDelivered;
   // Only the first bin takes objects back (piles live there); others count as lost.

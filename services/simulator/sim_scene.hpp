@@ -77,6 +77,9 @@ class SimScene {
   // of the same type touching them and every object of their named piles (transitively).
   // Empty when none is near.
   std::vector<int> pileAt(const Eigen::Vector3d& p_W, double radius) const;
+  // The open hand sliding along a bin floor from tcp_from to tcp_to pushes the objects in
+  // its way ahead of it (see push() in sim_scene.cpp); returns how many moved.
+  int push(const Eigen::Vector3d& tcp_from, const Eigen::Vector3d& tcp_to, double hand_width_m);
   // Removes objects (indices into renderScene().objects) and returns them.
   std::vector<render::Object> take(std::vector<int> indices);
   // Released at p_W: into the tote (delivered), back into a bin (placed near the drop

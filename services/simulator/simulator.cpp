@@ -382,27 +382,52 @@ StepOutput Simulator::step(double dt) {
   setHandJoints(&q_next, closure_);
 
   if (X_WL_prev_.empty()) X_WL_prev_ = linkPoses(q_);
-  // Guard: while the measured force exceeds max_force, the arm holds -- unless the step
-  // does not raise the force (backing out of a contact, or lifting along a wall the hand is
-  // pressed against, whose friction keeps the force as it is, stays possible).
+  // Guard: the arm holds while the measured force exceeds max_force, unless the step does not
+  // raise the force (backing out of a contact, or lifting along a wall the hand is pressed
+  // against, whose friction keeps the force as it is, stays possible). A step that would
+  // raise it past max_force is cut where it reaches it (bisection to 1/64 of the step): a
+  // robot's own guard runs faster than our control cycle, and one heavy slide step (2.5 mm
+  // into three 2000 N/m contacts of hand and fingers on a wall) added 30 N.
   guard_holding_ = false;
-  if (max_force_ > 0 && wrench_.force.norm() > max_force_ && dq.cwiseAbs().maxCoeff() > 0) {
-    Eigen::VectorXd q_try = q_next;
-    const auto X_try = linkPoses(q_try);
-    const Eigen::Isometry3d X_WT_try = setup_.tcpPose(q_try);
-    const auto c_try = contact_model_->evaluate(X_try, &X_WL_prev_, dt, contact_pairs_, X_WT_try.translation());
-    const Wrench6 w_try = measure(c_try, X_WT_try);
-    if (w_try.force.norm() > wrench_.force.norm() + 1e-9) {
-      for (int i = 0; i < q_next.size(); ++i)
-        if (std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) q_next[i] = q_[i];
+  const bool arm_moves = [&] {
+    for (int i = 0; i < dq.size(); ++i)
+      if (dq[i] != 0 && std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) return true;
+    return false;
+  }();
+  if (max_force_ > 0 && arm_moves) {
+    const Eigen::VectorXd q_full = q_next;
+    const auto forceAt = [&](double s) {  // |F| after the fraction s of the arm's step
+      Eigen::VectorXd q_try = q_full;
+      for (int i = 0; i < q_try.size(); ++i)
+        if (std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) q_try[i] = q_[i] + s * (q_full[i] - q_[i]);
+      const Eigen::Isometry3d X_WT_try = setup_.tcpPose(q_try);
+      const auto c_try = contact_model_->evaluate(linkPoses(q_try), &X_WL_prev_, dt, contact_pairs_, X_WT_try.translation());
+      return std::make_pair(measure(c_try, X_WT_try).force.norm(), q_try);
+    };
+    const double f_now = wrench_.force.norm();
+    const double f_full = forceAt(1.0).first;
+    if (f_full > std::max(max_force_, f_now) + 1e-9) {
+      double lo = 0.0, hi = 1.0;
+      if (f_now <= max_force_) {
+        for (int k = 0; k < 6; ++k) {
+          const double mid = 0.5 * (lo + hi);
+          (forceAt(mid).first > max_force_ ? hi : lo) = mid;
+        }
+      }
+      q_next = forceAt(lo).second;
       guard_holding_ = true;
     }
   }
   qd_ = (q_next - q_) / dt;
+  const Eigen::Vector3d tcp_before = setup_.tcpPose(q_).translation();
   q_ = q_next;
 
   const auto X_WL = linkPoses(q_);
   const Eigen::Isometry3d X_WT = setup_.tcpPose(q_);
+  if (held_.count == 0 && closure_ < config_.grasp_closure) {  // the open, empty hand pushes what is in its way
+    scene_.push(tcp_before, X_WT.translation(),
+                config_.end_effector == EndEffector::kShovel ? config_.pile.shovel_width_m : config_.pile.hand_width_m);
+  }
   contacts_ = contact_model_->evaluate(X_WL, &X_WL_prev_, dt, contact_pairs_, X_WT.translation());
   X_WL_prev_ = X_WL;
   std::set<std::pair<int, int>> pairs;

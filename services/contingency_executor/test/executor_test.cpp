@@ -257,8 +257,10 @@ TEST(Executor, ForceSpikeTripsTheSafetySwitchWithinOneCycle) {
   const RunResult& r = *b.exec.result();
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.final_mode, "safety_stop");
-  EXPECT_NE(r.error.find("safety switch \"descend_force_limit\" fired in mode \"descend\""), std::string::npos)
+  EXPECT_NE(r.error.find("safety switch \"descend_force_limit\" fired in mode \"descend\" (ForceTorqueSensor NORM_L1 "),
+            std::string::npos)
       << r.error;
+  EXPECT_NE(r.error.find(" > 35)"), std::string::npos) << r.error;  // what it measured, against the limit
   ASSERT_TRUE(b.event(ExecutionEventRecord::Type::kSafetyStop, "descend_force_limit"));
   // The stop went out in the cycle whose readings carried the spike.
   std::optional<double> stop_at;

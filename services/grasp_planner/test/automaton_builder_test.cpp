@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -81,8 +82,13 @@ Eigen::Vector3d slideWorld(const HaController& slide, const Eigen::Matrix3d& R_W
   return R_WH * per_s.normalized() * slide.parameters.at("desired_distance");
 }
 
-// Structure every generated automaton must have.
-void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
+// Structure every generated automaton must have. The safety limits are the hardware
+// config's, raised to what the strategy's own push reaches: sqrt(2) x 1.4 F_grasp in the
+// L1 force, and that at 0.1 m in the L1 torque (17 N: 33.7 N, 3.37 N m).
+void checkStructure(const HybridAutomaton& ha, HardwareConfig hw, bool heavy = false) {
+  const double f_max = std::sqrt(2.0) * 1.4 * (heavy ? hw.strategy.heavy_grasp_force_n : hw.strategy.grasp_force_n);
+  hw.safety.max_force_l1_n = std::max(hw.safety.max_force_l1_n, f_max);
+  hw.safety.max_torque_l1_nm = std::max(hw.safety.max_torque_l1_nm, 0.1 * f_max);
   ASSERT_TRUE(validate(ha)) << validate(ha).error();
   ASSERT_NE(ha.findMode("safety_stop"), nullptr);
   EXPECT_TRUE(ha.switchesFrom("safety_stop").empty());
@@ -119,9 +125,9 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
         EXPECT_TRUE(holdsNow(c, r)) << s->name;
       }
       if (c.sensor_type == "ForceTorqueSensor" && c.epsilon == hw.safety.max_torque_l1_nm) {
-        r.wrench << 100, 100, 100, 1.0, -0.9, 0;
+        r.wrench << 100, 100, 100, c.epsilon / 2, -(c.epsilon / 2 - 0.1), 0;  // L1 torque 0.1 N m below
         EXPECT_FALSE(holdsNow(c, r)) << s->name;
-        r.wrench(5) = 0.2;
+        r.wrench(5) = 0.2;  // 0.1 N m above
         EXPECT_TRUE(holdsNow(c, r)) << s->name;
       }
       if (c.sensor_type == "JointVelocitySensor") {
@@ -139,7 +145,7 @@ void checkStructure(const HybridAutomaton& ha, const HardwareConfig& hw) {
         EXPECT_EQ(c.criterion, JumpCriterion::kNormLInf);
       }
     }
-    // joint speed, force L1 > 35 N (the config's), torque L1 > 2 Nm on every working mode.
+    // joint speed, force L1 and torque L1 (the limits above) on every working mode.
     EXPECT_EQ(kinds, (std::set<std::string>{"ForceTorqueSensor/" + std::to_string(hw.safety.max_force_l1_n),
                                             "ForceTorqueSensor/" + std::to_string(hw.safety.max_torque_l1_nm),
                                             "JointVelocitySensor/" + std::to_string(1.0)}))
@@ -252,9 +258,7 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside, "tennis_ball_180g"), request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_TRUE(r.strategy.heavy);
-  HardwareConfig heavy = config.hardware;
-  heavy.safety.max_force_l1_n = std::sqrt(2.0) * 1.4 * 25.0;
-  checkStructure(r.automaton, heavy);
+  checkStructure(r.automaton, config.hardware, true);
   EXPECT_DOUBLE_EQ(controllerIn(r.automaton, "slide", "slide").matrices.at("v_max")(0, 0), 0.25);
   EXPECT_NEAR(switchNamed(r.automaton, "grasp_force").conditions[0].goal(2, 0), 25.0, 1e-9);
   // The safety limit stays above the strategy's own 25 N push, seen in the tilted hand frame
@@ -263,6 +267,11 @@ TEST_F(Automaton, HeavyObjectsGetFasterHandAndHigherForce) {
   const GraspPlanResult light = planner.plan(tableScene(5, WallSetup::kBeside), GraspRequest{});
   ASSERT_TRUE(light.success) << light.error;
   EXPECT_DOUBLE_EQ(switchNamed(light.automaton, "slide_force_limit").conditions[0].epsilon, 35.0);
+  // The torque limit: that push 0.1 m from the TCP, above Soma's 2 N m for both.
+  EXPECT_NEAR(switchNamed(r.automaton, "grasp_torque_limit").conditions[0].epsilon, 0.1 * std::sqrt(2.0) * 1.4 * 25.0,
+              1e-9);
+  EXPECT_NEAR(switchNamed(light.automaton, "grasp_torque_limit").conditions[0].epsilon,
+              0.1 * std::sqrt(2.0) * 1.4 * 17.0, 1e-9);
 }
 
 TEST_F(Automaton, ConnectPileAddsPushAndRetreat) {
@@ -413,6 +422,14 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   ASSERT_EQ(above.goal.rows(), 7);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(above.goal(i, 0), r.strategy.arm_q[static_cast<std::size_t>(i)]);
   EXPECT_EQ(controllerIn(r.automaton, "home", "joint_move").goal(3, 0), -2.2);
+  // The slide is a guarded move that the wall stops: the arm is checked as far as the wall,
+  // not to the slide's target (1 m past it here, out of the arm's reach).
+  PlannerConfig long_slide = near_cfg;
+  long_slide.hardware.strategy.slide_distance_m = 1.0;
+  const GraspPlanResult to_wall = GraspPlanner(long_slide).plan(bin, request);
+  ASSERT_TRUE(to_wall.success) << to_wall.error;
+  EXPECT_EQ(to_wall.strategy.ec_node, "W0");
+  EXPECT_NEAR(switchNamed(to_wall.automaton, "slide_distance").conditions[0].epsilon, 1.0, 0.01);  // the target
   // A path the motion planner found round an obstacle (GraspStrategy::arm_path): one joint
   // move per waypoint between home and the first pose, in order.
   GraspStrategy detour = r.strategy;

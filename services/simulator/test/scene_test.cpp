@@ -59,6 +59,48 @@ TEST(Scene, ErrorsNameTheKey) {
       std::string::npos);
 }
 
+// The open hand sliding along the floor pushes what is in its way to the wall (the wall
+// grasp's premise, Sec. 6.1.3), and leaves the rest where it is.
+TEST(Scene, TheSlidingHandPushesObjectsInItsWayToTheWall) {
+  SimScene s = defaultScene();
+  const render::Bin& b = s.renderScene().bins.front();
+  const auto& objs = s.renderScene().objects;
+  std::size_t target = 0;  // the object nearest the -y half, pushed across the bin to +y
+  for (std::size_t i = 0; i < objs.size(); ++i)
+    if (objs[i].X_WO.translation().y() < objs[target].X_WO.translation().y()) target = i;
+  const Eigen::Isometry3d X_BW = b.X_WB.inverse();
+  const Eigen::Vector3d o0_B = X_BW * objs[target].X_WO.translation();
+  const double r = objectSpec(objs[target].type).radius_m;
+  std::vector<Eigen::Vector3d> before;
+  for (const auto& o : objs) before.push_back(o.X_WO.translation());
+  // Along +y in the bin's frame, 1 mm above the floor, from 0.1 m before the object to 5 cm
+  // past the wall (the TCP itself would stop at the wall; the objects stop on their own).
+  Eigen::Vector3d tcp_B(o0_B.x(), o0_B.y() - 0.1, o0_B.z() - r + 0.001);
+  int moved = 0;
+  while (tcp_B.y() < b.inner_width / 2 + 0.05) {
+    const Eigen::Vector3d next = tcp_B + Eigen::Vector3d(0, 0.002, 0);
+    moved = std::max(moved, s.push(b.X_WB * tcp_B, b.X_WB * next, 0.10));
+    tcp_B = next;
+  }
+  EXPECT_GE(moved, 1);
+  const Eigen::Vector3d o1_B = X_BW * objs[target].X_WO.translation();
+  EXPECT_NEAR(o1_B.y(), b.inner_width / 2 - r, 1e-9);  // at the wall, its radius off it
+  EXPECT_NEAR(o1_B.x(), o0_B.x(), 1e-9);               // straight ahead
+  EXPECT_NEAR(o1_B.z(), o0_B.z(), 1e-9);
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    const Eigen::Vector3d p0_B = X_BW * before[i];
+    if (std::abs(p0_B.x() - o0_B.x()) > 0.05 + objectSpec(objs[i].type).radius_m + 1e-6)  // out of the hand's way
+      EXPECT_TRUE(objs[i].X_WO.translation().isApprox(before[i])) << i;
+  }
+  // Lifted above the objects, or moving straight up, the hand pushes nothing.
+  double top_B = 0.0;
+  for (const auto& o : objs) top_B = std::max(top_B, (X_BW * o.X_WO.translation()).z() + objectSpec(o.type).radius_m);
+  const Eigen::Vector3d high = b.X_WB * Eigen::Vector3d(o0_B.x(), 0.0, top_B + 0.01);
+  EXPECT_EQ(s.push(high, high + b.X_WB.linear() * Eigen::Vector3d(0, 0.01, 0), 0.10), 0);
+  const Eigen::Vector3d low = b.X_WB * Eigen::Vector3d(o1_B.x(), o1_B.y() - 0.02, o0_B.z() - r);
+  EXPECT_EQ(s.push(low, low + Eigen::Vector3d(0, 0, 0.01), 0.10), 0);
+}
+
 // The TCP at the pile object nearest the low (+y) wall, fingers down around it.
 Eigen::Isometry3d atPile(const Simulator& sim) {
   const auto& objs = sim.scene().renderScene().objects;

@@ -169,8 +169,9 @@ TEST(Simulator, GuardHoldsWhileTheForceExceedsMaxForce) {
   // Commanded 2 cm into the floor (40 N unguarded), guarded at 3 N.
   stream(*sim, pose(topDown({xy.x(), xy.y(), z0 - 0.01}), 3.0), 2.0);
   const double f = sim->wrench().force.norm();
-  EXPECT_GT(f, 3.0);
-  EXPECT_LT(f, 3.0 + 2000 * 0.25 * 0.01 * 2 + 0.1);  // at most one cycle's step past the limit
+  // The step that would pass the limit is cut where it reaches it (1/64 of a step: 0.08 N).
+  EXPECT_GT(f, 3.0 - 0.2);
+  EXPECT_LT(f, 3.0 + 0.2);
   EXPECT_TRUE(sim->guardHolding());
   const Eigen::VectorXd q_hold = sim->q();
   stream(*sim, pose(topDown({xy.x(), xy.y(), z0 - 0.01}), 3.0), 0.5);
