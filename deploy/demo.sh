@@ -86,8 +86,12 @@ for obj in "${types[@]}"; do
   start "perception_$obj" "$bin/ece_perception_$pv" --config "$here/deploy/cell/perception.yaml" \
     --set "objects.object_type=$obj"
   perception_pid=$last_pid
-  if ! "$bin/ece" topic echo ece/ece_graph --count 1 --timeout 60 > /dev/null 2>&1; then
-    say "$obj: perception published no ECE graph within 60 s (see $out/perception_$obj.log)"
+  # The task manager still holds the last bin's graph: wait for the second graph of this one,
+  # so that it has seen the first, and for this type in it (else the order is refused as
+  # "more than the bin holds").
+  if ! "$bin/ece" topic echo ece/ece_graph --count 2 --timeout 60 2> /dev/null | tail -n 1 |
+    grep -q "\"object_type\":\"$obj\""; then
+    say "$obj: perception published no ECE graph with $obj within 60 s (see $out/perception_$obj.log)"
     rows+=("$obj|$count|0|0|-|0")
     failed=1
     kill "$sim_pid" "$perception_pid" 2>/dev/null || true

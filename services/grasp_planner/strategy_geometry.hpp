@@ -23,7 +23,7 @@ struct StrategyGeometry {
   double descent_m = 0.0;                                  // guarded move length (to below the surface)
   double slide_m = 0.0;                                    // slide length (pile strategies, edge push)
   double push_m = 0.0;                                     // ConnectPile push length (0 when no ConnectPile)
-  double support_m = 0.0;  // from p_touch_W along slide_dir_W to the wall plane or corner point (0: none)
+  double support_m = 0.0;                                  // along slide_dir_W to the wall / corner (0: none)
   double finger_slope_deg = 0.0;                           // theta
   int hand_yaw_deg = 0;                                    // yaw of the fingers about world z, snapped to R
   bool in_bin = false;                                     // theta of Sec. 6.2.3 applies

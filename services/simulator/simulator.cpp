@@ -389,20 +389,18 @@ StepOutput Simulator::step(double dt) {
   // robot's own guard runs faster than our control cycle, and one heavy slide step (2.5 mm
   // into three 2000 N/m contacts of hand and fingers on a wall) added 30 N.
   guard_holding_ = false;
-  const bool arm_moves = [&] {
-    for (int i = 0; i < dq.size(); ++i)
-      if (dq[i] != 0 && std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) return true;
-    return false;
-  }();
+  const auto is_arm = [&](int i) { return std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end(); };
+  bool arm_moves = false;
+  for (int i = 0; i < dq.size(); ++i) arm_moves = arm_moves || (dq[i] != 0 && is_arm(i));
   if (max_force_ > 0 && arm_moves) {
     const Eigen::VectorXd q_full = q_next;
     const auto forceAt = [&](double s) {  // |F| after the fraction s of the arm's step
       Eigen::VectorXd q_try = q_full;
       for (int i = 0; i < q_try.size(); ++i)
-        if (std::find(hand_dofs_.begin(), hand_dofs_.end(), i) == hand_dofs_.end()) q_try[i] = q_[i] + s * (q_full[i] - q_[i]);
-      const Eigen::Isometry3d X_WT_try = setup_.tcpPose(q_try);
-      const auto c_try = contact_model_->evaluate(linkPoses(q_try), &X_WL_prev_, dt, contact_pairs_, X_WT_try.translation());
-      return std::make_pair(measure(c_try, X_WT_try).force.norm(), q_try);
+        if (is_arm(i)) q_try[i] = q_[i] + s * (q_full[i] - q_[i]);
+      const Eigen::Isometry3d X_WT = setup_.tcpPose(q_try);
+      const auto c = contact_model_->evaluate(linkPoses(q_try), &X_WL_prev_, dt, contact_pairs_, X_WT.translation());
+      return std::make_pair(measure(c, X_WT).force.norm(), q_try);
     };
     const double f_now = wrench_.force.norm();
     const double f_full = forceAt(1.0).first;
