@@ -468,6 +468,9 @@ struct GraspPlanner::ArmScene {
     }
     checker.emplace(std::shared_ptr<const robot::RobotModel>(hw.arm.robot, &setup.model), env,
                     std::vector<std::string>{}, 1e-3);
+    // The motion planner's test of the approach's goal (armApproach(): no sensing link, the
+    // clearance as contact distance): also self-collision and the hand near the support.
+    goal_checker.emplace(checker->modelPtr(), env, std::vector<std::string>{}, std::max(arm.clearance_m, 1e-3));
     // Links that no joint moves (the base) stand where the cell puts them: not the plan's business.
     const auto& links = setup.model.links();
     const auto& joints = setup.model.joints();
@@ -519,6 +522,7 @@ struct GraspPlanner::ArmScene {
   robot::Environment env;
   std::vector<bool> is_wall;  // per obstacle
   std::optional<robot::CollisionChecker> checker;
+  std::optional<robot::CollisionChecker> goal_checker;
   std::vector<int> hand;    // RobotSetup::handLinks()
   std::vector<bool> moves;  // per link: a joint moves it
   Eigen::VectorXd home;     // ArmReach::home()
@@ -618,6 +622,9 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     X.translation() = path.front().p;
     const robot::IkResult first = robot::solveIk(setup, start, X, options);
     if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");
+    if (const robot::StateCheck c = scene.goal_checker->check(first.q); !c.valid()) {
+      return "the arm at the " + std::string(path.front().name) + " pose: " + robot::toString(c.reason);
+    }
     if (const std::string c = scene.jointMoveClash(home, first.q); !c.empty()) {
       *straight = "on the joint move from home to the " + std::string(path.front().name) + " pose, " + c;
       if (!joint_move_clash) return *straight;
@@ -756,6 +763,19 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       const bool planned = request.check_motion && motion_checker_;
       Result<std::vector<double>> arm_q =
           armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
+      // A pile filling half the bin leaves the hand no room in front of it at the standoff
+      // (15 tennis balls reach 0.2 m into the 0.395 m bin): then the palm-up hand touches
+      // down at the pile region's edge, its fingertips under the pile's first row. Our decision.
+      const bool palm_up = g.kind != StrategyKind::kSurface && g.kind != StrategyKind::kEdge;
+      if (!arm_q && palm_up && config_.hardware.strategy.approach_standoff_m > 0.0) {
+        GraspStrategy at_edge = g;
+        at_edge.approach_standoff_m = 0.0;
+        auto q = armCheck(*arm_scene, graph, at_edge, request, planned ? &at_edge.arm_straight_clash : nullptr);
+        if (q) {
+          g = std::move(at_edge);
+          arm_q = std::move(q);
+        }
+      }
       if (!arm_q) {
         result.rejected.push_back(g.describe() + ": " + arm_q.error());
         continue;

@@ -81,6 +81,10 @@ struct GraspStrategy {
   // joint configurations between the home and arm_q, shortened and checked by the arm
   // check; the automaton passes them in order. Empty: the straight joint move.
   std::vector<std::vector<double>> arm_path;
+  // Where the hand touches down in front of the target, as in strategy.approach_standoff_m;
+  // < 0: that value. The arm check sets 0 (at the target region's edge) for a palm-up grasp
+  // whose hand does not fit in front of a large pile at the standoff.
+  double approach_standoff_m = -1.0;
 
   int stepCount() const { return static_cast<int>(steps.size()); }
   bool usesConnectPile() const;

@@ -87,13 +87,11 @@ RrtConnectPlanner::Extend RrtConnectPlanner::extend(Tree& t, const Eigen::Vector
 }
 
 bool RrtConnectPlanner::solve(const Termination& termination) {
-  if (!checker_->isValid(problem_.q_start)) {
-    failure_ = "start configuration invalid";
-    return false;
-  }
-  if (!checker_->isValid(problem_.q_goal)) {
-    failure_ = "goal configuration invalid";
-    return false;
+  for (const auto& [what, q] : {std::pair{"start", &problem_.q_start}, std::pair{"goal", &problem_.q_goal}}) {
+    if (const robot::StateCheck c = checker_->check(*q); !c.valid()) {
+      failure_ = std::string(what) + " configuration invalid: " + robot::toString(c.reason);
+      return false;
+    }
   }
   ta_ = {{problem_.q_start}, {-1}};
   tb_ = {{problem_.q_goal}, {-1}};

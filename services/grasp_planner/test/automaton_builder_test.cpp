@@ -174,7 +174,8 @@ class Automaton : public ::testing::Test {
 };
 
 TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
-  const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kBeside), request);
+  const EceGraph scene = tableScene(5, WallSetup::kBeside);
+  const GraspPlanResult r = planner.plan(scene, request);
   ASSERT_TRUE(r.success) << r.error;
   const HybridAutomaton& ha = r.automaton;
   checkStructure(ha, config.hardware);
@@ -195,6 +196,14 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_NEAR(R.col(0).x(), std::cos(15.0 * M_PI / 180.0), 1e-9);
   EXPECT_EQ(r.strategy.hand_yaw_deg, 0);
   controllerIn(ha, "approach", "hand_open");
+  // The strategy's own standoff (the arm check's fall-back for a hand with no room in front
+  // of a pile): 0 touches down at the target region's edge, standoff closer along the slide.
+  GraspStrategy at_edge = r.strategy;
+  at_edge.approach_standoff_m = 0.0;
+  const HybridAutomaton edge = planner.toHybridAutomaton(scene, at_edge, request);
+  const HaController& go_edge = controllerIn(edge, "approach", "cartesian_move");
+  EXPECT_NEAR(go_edge.goal(0, 3) - go.goal(0, 3), config.hardware.strategy.approach_standoff_m, 1e-9);
+  EXPECT_NEAR(go_edge.goal(1, 3), go.goal(1, 3), 1e-9);
 
   // Guarded descent until the table pushes back; slide at 0.1 m/s for 0.30 m; F_grasp = 17 N.
   const HaControlSwitch& contact = switchNamed(ha, "support_contact");
