@@ -154,7 +154,7 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
     g.in_bin = walls >= 3;
   }
 
-  const bool palm_up = strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge;
+  const bool palm_up = palmUp(strategy.kind);
   if (palm_up) {
     g.finger_slope_deg = g.in_bin ? sp.finger_slope_bin_deg : sp.finger_slope_deg;
     Eigen::Matrix3d R0;
@@ -246,7 +246,7 @@ class AutomatonBuilder {
         geo_(geo),
         speed_(strategy.heavy ? sp_.heavy_hand_speed_m_s : sp_.hand_speed_m_s),
         f_grasp_(strategy.heavy ? sp_.heavy_grasp_force_n : sp_.grasp_force_n),
-        palm_up_(strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) {}
+        palm_up_(palmUp(strategy.kind)) {}
 
   // Optional joint move to a configured home pose, so that every grasp starts from the
   // same arm configuration (Soma's first mode). With an arm whose path was checked from its

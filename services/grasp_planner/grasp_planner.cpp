@@ -421,7 +421,7 @@ Status GraspPlanner::geometricCheck(const EceGraph& graph, const GraspStrategy& 
   // distance from a wall of the bin". We apply the same rule to edge grasps, whose palm-down
   // approach has the same clearance problem; granular strategies push through piles
   // next to walls on purpose and are not filtered.
-  if (strategy.kind != StrategyKind::kSurface && strategy.kind != StrategyKind::kEdge) return Status::ok();
+  if (palmUp(strategy.kind)) return Status::ok();
   const auto ti = graph.find(strategy.target_node);
   if (!ti) return Status::fail("target " + strategy.target_node + " is not in the graph");
   const EceNode& t = graph.nodes[*ti];
@@ -466,11 +466,11 @@ struct GraspPlanner::ArmScene {
       const auto node = graph.find(o.name);
       is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
     }
+    // Its distances serve the clearance tests; its check() is the motion planner's test of the
+    // approach's goal (armApproach(): no sensing link, the clearance as contact distance),
+    // which adds self-collision and the hand near the support.
     checker.emplace(std::shared_ptr<const robot::RobotModel>(hw.arm.robot, &setup.model), env,
-                    std::vector<std::string>{}, 1e-3);
-    // The motion planner's test of the approach's goal (armApproach(): no sensing link, the
-    // clearance as contact distance): also self-collision and the hand near the support.
-    goal_checker.emplace(checker->modelPtr(), env, std::vector<std::string>{}, std::max(arm.clearance_m, 1e-3));
+                    std::vector<std::string>{}, std::max(arm.clearance_m, 1e-3));
     // Links that no joint moves (the base) stand where the cell puts them: not the plan's business.
     const auto& links = setup.model.links();
     const auto& joints = setup.model.joints();
@@ -522,7 +522,6 @@ struct GraspPlanner::ArmScene {
   robot::Environment env;
   std::vector<bool> is_wall;  // per obstacle
   std::optional<robot::CollisionChecker> checker;
-  std::optional<robot::CollisionChecker> goal_checker;
   std::vector<int> hand;    // RobotSetup::handLinks()
   std::vector<bool> moves;  // per link: a joint moves it
   Eigen::VectorXd home;     // ArmReach::home()
@@ -574,14 +573,12 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   // The push and the slide are guarded moves: their targets lie wall_overshoot_m past the
   // wall (0.30 m slides even farther), but the force guard stops the hand where it meets the
   // wall, so the arm is checked only that far (s: distance along the slide from touch-down).
-  const auto along = [&](double s) {
-    if (g.support_m > 0.0) s = std::min(s, g.support_m);
-    return g.p_touch_W + g.slide_dir_W * s;
-  };
+  const auto toWall = [&](double s) { return g.support_m > 0.0 ? std::min(s, g.support_m) : s; };
+  const auto along = [&](double s) -> Eigen::Vector3d { return g.p_touch_W + g.slide_dir_W * toWall(s); };
   double s = 0.0;
   if (g.push_m > 0.0) {
     path.push_back({"end of the push", along(g.push_m), false});
-    s = std::min(g.push_m, g.support_m > 0.0 ? g.support_m : g.push_m) - sp.connect_pile_retreat_m;
+    s = toWall(g.push_m) - sp.connect_pile_retreat_m;
     path.push_back({"retreat", along(s), false});
   }
   if (g.slide_m > 0.0) {
@@ -622,7 +619,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     X.translation() = path.front().p;
     const robot::IkResult first = robot::solveIk(setup, start, X, options);
     if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");
-    if (const robot::StateCheck c = scene.goal_checker->check(first.q); !c.valid()) {
+    if (const robot::StateCheck c = scene.checker->check(first.q); !c.valid()) {
       return "the arm at the " + std::string(path.front().name) + " pose: " + robot::toString(c.reason);
     }
     if (const std::string c = scene.jointMoveClash(home, first.q); !c.empty()) {
@@ -766,8 +763,7 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       // A pile filling half the bin leaves the hand no room in front of it at the standoff
       // (15 tennis balls reach 0.2 m into the 0.395 m bin): then the palm-up hand touches
       // down at the pile region's edge, its fingertips under the pile's first row. Our decision.
-      const bool palm_up = g.kind != StrategyKind::kSurface && g.kind != StrategyKind::kEdge;
-      if (!arm_q && palm_up && config_.hardware.strategy.approach_standoff_m > 0.0) {
+      if (!arm_q && palmUp(g.kind) && config_.hardware.strategy.approach_standoff_m > 0.0) {
         GraspStrategy at_edge = g;
         at_edge.approach_standoff_m = 0.0;
         auto q = armCheck(*arm_scene, graph, at_edge, request, planned ? &at_edge.arm_straight_clash : nullptr);

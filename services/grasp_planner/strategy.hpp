@@ -60,6 +60,9 @@ enum class StrategyKind {
   kEdge,       // edge grasp of a single flat object
 };
 const char* toString(StrategyKind kind);
+// The granular strategies slide the hand palm up along the support (Fig. 6.4's ramp);
+// surface and edge grasps come down palm down onto a single object.
+inline bool palmUp(StrategyKind kind) { return kind != StrategyKind::kSurface && kind != StrategyKind::kEdge; }
 
 struct GraspStrategy {
   StrategyKind kind = StrategyKind::kPileAlone;

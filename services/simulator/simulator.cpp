@@ -394,35 +394,40 @@ StepOutput Simulator::step(double dt) {
   for (int i = 0; i < dq.size(); ++i) arm_moves = arm_moves || (dq[i] != 0 && is_arm(i));
   if (max_force_ > 0 && arm_moves) {
     const Eigen::VectorXd q_full = q_next;
-    const auto forceAt = [&](double s) {  // |F| after the fraction s of the arm's step
-      Eigen::VectorXd q_try = q_full;
-      for (int i = 0; i < q_try.size(); ++i)
-        if (is_arm(i)) q_try[i] = q_[i] + s * (q_full[i] - q_[i]);
-      const Eigen::Isometry3d X_WT = setup_.tcpPose(q_try);
-      const auto c = contact_model_->evaluate(linkPoses(q_try), &X_WL_prev_, dt, contact_pairs_, X_WT.translation());
-      return std::make_pair(measure(c, X_WT).force.norm(), q_try);
+    const auto partial = [&](double s) {  // the fraction s of the arm's step, the hand's whole
+      Eigen::VectorXd q = q_full;
+      for (int i = 0; i < q.size(); ++i)
+        if (is_arm(i)) q[i] = q_[i] + s * (q_full[i] - q_[i]);
+      return q;
+    };
+    const auto forceAt = [&](double s) {  // |F| after it
+      const Eigen::VectorXd q = partial(s);
+      const Eigen::Isometry3d X_WT = setup_.tcpPose(q);
+      const auto c = contact_model_->evaluate(linkPoses(q), &X_WL_prev_, dt, contact_pairs_, X_WT.translation());
+      return measure(c, X_WT).force.norm();
     };
     const double f_now = wrench_.force.norm();
-    const double f_full = forceAt(1.0).first;
-    if (f_full > std::max(max_force_, f_now) + 1e-9) {
+    if (forceAt(1.0) > std::max(max_force_, f_now) + 1e-9) {
       double lo = 0.0, hi = 1.0;
       if (f_now <= max_force_) {
         for (int k = 0; k < 6; ++k) {
           const double mid = 0.5 * (lo + hi);
-          (forceAt(mid).first > max_force_ ? hi : lo) = mid;
+          (forceAt(mid) > max_force_ ? hi : lo) = mid;
         }
       }
-      q_next = forceAt(lo).second;
+      q_next = partial(lo);
       guard_holding_ = true;
     }
   }
   qd_ = (q_next - q_) / dt;
-  const Eigen::Vector3d tcp_before = setup_.tcpPose(q_).translation();
+  const bool pushes = held_.count == 0 && closure_ < config_.grasp_closure;  // the open, empty hand
+  const Eigen::Vector3d tcp_before =
+      pushes ? Eigen::Vector3d(setup_.tcpPose(q_).translation()) : Eigen::Vector3d::Zero();
   q_ = q_next;
 
   const auto X_WL = linkPoses(q_);
   const Eigen::Isometry3d X_WT = setup_.tcpPose(q_);
-  if (held_.count == 0 && closure_ < config_.grasp_closure) {  // the open, empty hand pushes what is in its way
+  if (pushes) {  // what is in its way
     scene_.push(tcp_before, X_WT.translation(),
                 config_.end_effector == EndEffector::kShovel ? config_.pile.shovel_width_m : config_.pile.hand_width_m);
   }
