@@ -80,7 +80,8 @@ Simulator::Simulator(robot::RobotSetup setup, SimScene scene, SimulatorConfig co
       scene_(std::move(scene)),
       config_(std::move(config)),
       pile_model_(config_.pile),
-      rng_(config_.seed) {
+      rng_(config_.seed),
+      outcome_rng_(config_.seed ^ 0x9e3779b97f4a7c15ULL) {
   const robot::RobotModel& m = setup_.model;
   const int n = m.dof();
   hand_links_ = setup_.handLinks();
@@ -512,7 +513,7 @@ void Simulator::graspOrRelease(double previous_closure, StepOutput* out) {
       for (std::size_t b = a + 1; b < wall_normals.size(); ++b)
         if (std::abs(wall_normals[a].dot(wall_normals[b])) < 0.5) support = Support::kCorner;
     const PileSituation s{static_cast<int>(pile.size()), support, type, config_.end_effector};
-    int k = pile_model_.draw(s, rng_);
+    int k = pile_model_.draw(s, outcome_rng_);
     ++grasps_;
     std::ostringstream os;
     os << "hand closed in a pile of " << pile.size() << " " << objectSpec(type).name

@@ -171,7 +171,10 @@ class Simulator {
   std::vector<int> hand_links_, hand_dofs_;
   Eigen::VectorXd hand_open_, hand_closed_;  // per hand dof
   Eigen::VectorXd vmax_;
-  std::mt19937_64 rng_;
+  std::mt19937_64 rng_;          // motion and wrench noise: one draw per control cycle
+  // The pile draws, one per grasp, in a stream of their own: the number of control cycles
+  // before a grasp depends on timing, and would otherwise change what the same seed holds.
+  std::mt19937_64 outcome_rng_;
 
   double t_ = 0;
   Eigen::VectorXd q_, qd_;

@@ -42,13 +42,12 @@ Status validate(const DropOffPlace& place) {
   return Status::ok();
 }
 
-HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOffPlace& place) {
-  const soma::Writer w(params.hardware);
-  const soma::ControllerTypes& types = params.hardware.controllers;
-  HybridAutomaton ha;
-  ha.name = "drop_off_" + place.name;
+namespace {
 
-  std::vector<soma::Step> steps;
+// raise, then home: the way out of the bin that both automata start with. `next` follows.
+void addRaiseAndHome(const DropOffParams& params, const soma::Writer& w, const std::string& next,
+                     std::vector<soma::Step>* steps) {
+  const soma::ControllerTypes& types = params.hardware.controllers;
   const bool home = !params.home_joint_config_rad.empty();
   if (params.raise_m > 0.0) {
     // Straight up out of the bin: a relative Cartesian move (role cartesian_move, not
@@ -59,15 +58,28 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
     // Or after three times its nominal duration: at the edge of the arm's reach (a grasp by
     // the far wall, already lifted) the last centimetres may not come, and the joint move
     // home starts from there.
-    const std::string next = home ? "home" : "move_above";
-    steps.push_back({w.mode("raise", {up}),
-                     {{"raised", next, w.converged(up)},
-                      {"raise_timed_out", next, soma::Writer::elapsed(3.0 * params.raise_m / params.move_speed_m_s + 1.0)}}});
+    const std::string after = home ? "home" : next;
+    steps->push_back({w.mode("raise", {up}),
+                      {{"raised", after, w.converged(up)},
+                       {"raise_timed_out", after, soma::Writer::elapsed(3.0 * params.raise_m / params.move_speed_m_s + 1.0)}}});
   }
   if (home) {
     const HaController go = w.jointMove("go_home", types.hold, params.home_joint_config_rad);
-    steps.push_back({w.mode("home", {go}), {{"home_reached", "move_above", w.atJoints(go, params.home_tolerance_rad)}}});
+    steps->push_back({w.mode("home", {go}), {{"home_reached", next, w.atJoints(go, params.home_tolerance_rad)}}});
   }
+}
+
+}  // namespace
+
+HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOffPlace& place) {
+  const soma::Writer w(params.hardware);
+  const soma::ControllerTypes& types = params.hardware.controllers;
+  HybridAutomaton ha;
+  ha.name = "drop_off_" + place.name;
+
+  std::vector<soma::Step> steps;
+  const bool home = !params.home_joint_config_rad.empty();
+  addRaiseAndHome(params, w, "move_above", &steps);
   const HaController move = w.cartesianMove("go_above_place", place.X_W_EE, params.move_speed_m_s);
   steps.push_back({w.mode("move_above", {move}), {{"above_reached", "open_hand", w.converged(move)}}});
   steps.push_back({w.mode("open_hand", {w.hand("open_hand", false, params.hand_open_time_s)}),
@@ -76,6 +88,17 @@ HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOff
     const HaController back = w.jointMove("go_back_home", types.hold, params.home_joint_config_rad);
     steps.push_back({w.mode("return", {back}), {{"returned", "finished", w.atJoints(back, params.home_tolerance_rad)}}});
   }
+  steps.push_back({w.mode("finished", {w.hold("hold_pose")}), {}});
+  w.finish(ha, std::move(steps));
+  return ha;
+}
+
+HybridAutomaton buildRetreatAutomaton(const DropOffParams& params) {
+  const soma::Writer w(params.hardware);
+  HybridAutomaton ha;
+  ha.name = "retreat";
+  std::vector<soma::Step> steps;
+  addRaiseAndHome(params, w, "finished", &steps);
   steps.push_back({w.mode("finished", {w.hold("hold_pose")}), {}});
   w.finish(ha, std::move(steps));
   return ha;

@@ -63,4 +63,10 @@ Status validate(const DropOffPlace& place);
 // ece::validate() for any params and place that pass validate() above.
 HybridAutomaton buildDropOffAutomaton(const DropOffParams& params, const DropOffPlace& place);
 
+// The automaton "retreat": raise and home as above, then finished; the hand stays as it is.
+// After a grasp that held nothing, the arm leaves the bin this way before the next grasp,
+// whose first mode is an unchecked joint move to home (from the bin, it swept through a wall).
+// With raise_m 0 and no home it is finished alone, and the task manager runs none.
+HybridAutomaton buildRetreatAutomaton(const DropOffParams& params);
+
 }  // namespace ece::task

@@ -256,6 +256,18 @@ TaskStatus TaskManager::runOrder(const Order& order) {
       clock.sleepForNs(toNs(cfg.poll_s));
     }
   };
+  // Out of the bin and home, after a grasp that held nothing.
+  const auto retreat = [&](std::uint32_t attempt) -> Status {
+    ExecuteCall call;
+    call.plan_id = order.order_id + "/" + std::to_string(attempt) + "/retreat";
+    call.automaton = buildRetreatAutomaton(cfg.drop_off);
+    call.time_limit_s = cfg.execute_time_limit_s;
+    const Result<ExecuteOutcome> out = c_.executor->execute(call, toNs(cfg.timeouts.drop_off_s));
+    scene_changed_ns_ = clock.nowNs();
+    if (!out) return Status::fail("the contingency executor did not answer: " + out.error());
+    if (!out->success) return Status::fail("the retreat failed in mode " + quoted(out->final_mode) + ": " + out->error);
+    return Status::ok();
+  };
   // Carry to `place` and let go; then the hand must be empty.
   const auto dropOff = [&](const DropOffPlace& place, std::uint32_t attempt) -> Status {
     ExecuteCall call;
@@ -386,6 +398,12 @@ TaskStatus TaskManager::runOrder(const Order& order) {
     if (held->count == 0) {
       last_failure = failure.empty() ? "the grasp held nothing" : failure;
       note = attemptName(attempt) + " failed: " + last_failure;
+      if (cfg.drop_off.raise_m > 0.0 || !cfg.drop_off.home_joint_config_rad.empty()) {
+        set(TaskState::kDropOff, note + "; the arm leaves the " + cfg.source);
+        if (Status ok = retreat(attempt); !ok) {
+          return end(TaskState::kFailed, "leaving the " + cfg.source + " after " + attemptName(attempt) + " failed: " + ok.error());
+        }
+      }
       continue;
     }
     if (held->object_type != type || held->count > needed) {

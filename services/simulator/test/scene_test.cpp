@@ -89,8 +89,9 @@ TEST(Scene, TheSlidingHandPushesObjectsInItsWayToTheWall) {
   EXPECT_NEAR(o1_B.z(), o0_B.z(), 1e-9);
   for (std::size_t i = 0; i < objs.size(); ++i) {
     const Eigen::Vector3d p0_B = X_BW * before[i];
-    if (std::abs(p0_B.x() - o0_B.x()) > 0.05 + objectSpec(objs[i].type).radius_m + 1e-6)  // out of the hand's way
+    if (std::abs(p0_B.x() - o0_B.x()) > 0.05 + objectSpec(objs[i].type).radius_m + 1e-6) {  // out of the hand's way
       EXPECT_TRUE(objs[i].X_WO.translation().isApprox(before[i])) << i;
+    }
   }
   // Lifted above the objects, or moving straight up, the hand pushes nothing.
   double top_B = 0.0;
@@ -142,6 +143,23 @@ TEST(Simulator, ClosingInAPileHoldsObjectsThatLeaveTheSceneAndAreDeliveredInTheT
     EXPECT_EQ(sim->scene().renderScene().objects.size(), n0 - static_cast<std::size_t>(k));
   }
   EXPECT_GE(successes, 4);  // P(>= 1) = 0.97 for 15 light balls by a wall
+}
+
+// Same seed, same outcome: how many control cycles come before a grasp (timing, in the
+// processes) does not change what it holds, although every cycle draws wrench noise.
+TEST(Simulator, WhatAGraspHoldsDoesNotDependOnTheCyclesBeforeIt) {
+  std::vector<int> counts[2];
+  for (int wait_cycles : {0, 37}) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      auto sim = makeSim("noise: {seed: " + std::to_string(seed) + ", wrench_n: 0.05}");
+      placeAt(*sim, atPile(*sim));
+      stream(*sim, hand(0.0), wait_cycles / 100.0);
+      stream(*sim, hand(1.0), 1.0);
+      counts[wait_cycles == 0 ? 0 : 1].push_back(sim->held().count);
+    }
+  }
+  EXPECT_EQ(counts[0], counts[1]);
+  EXPECT_NE(std::count(counts[0].begin(), counts[0].end(), counts[0].front()), 8) << "the seeds all drew the same";
 }
 
 // How the e2e tests make the hand take too many: the first grasp holds 2 whatever the draw,

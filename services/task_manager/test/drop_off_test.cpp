@@ -184,6 +184,26 @@ TEST(DropOff, VariantsValidate) {
   EXPECT_TRUE(ha.findMode("safety_stop")->controllers.empty());
 }
 
+TEST(DropOff, TheRetreatRaisesAndGoesHomeWithTheHandAsItIs) {
+  TaskConfig cfg;
+  const HybridAutomaton ha = buildRetreatAutomaton(cfg.drop_off);
+  ASSERT_TRUE(validate(ha)) << validate(ha).error();
+  EXPECT_EQ(ha.name, "retreat");
+  EXPECT_EQ(modeNames(ha), (std::vector<std::string>{"raise", "home", "finished", "safety_stop"}));
+  const Eigen::Matrix4d X = cfg.bin.X_W_EE;
+  EXPECT_EQ(fires(ha, "raise", at(X), at(moved(X, Eigen::Vector3d(0, 0, cfg.drop_off.raise_m)))), "raised");
+  EXPECT_EQ(only(ha, "home").goal, soma::columnOf(cfg.drop_off.home_joint_config_rad));
+  for (const HaControlMode& m : ha.modes)
+    for (const HaController& c : m.controllers) EXPECT_EQ(c.attributes.at("role").rfind("hand", 0), std::string::npos) << m.name;
+  // Without a raise, only the home move; with neither, nothing but the final hold.
+  cfg.drop_off.raise_m = 0.0;
+  EXPECT_EQ(modeNames(buildRetreatAutomaton(cfg.drop_off)), (std::vector<std::string>{"home", "finished", "safety_stop"}));
+  cfg.drop_off.home_joint_config_rad.clear();
+  const HybridAutomaton none = buildRetreatAutomaton(cfg.drop_off);
+  EXPECT_TRUE(validate(none)) << validate(none).error();
+  EXPECT_EQ(none.initial_mode, "finished");
+}
+
 TEST(DropOff, BadParametersNameTheKey) {
   DropOffParams p;
   p.hand_open_time_s = 0.0;

@@ -43,6 +43,7 @@ class FakeWorld : public Clock,
   bool planner_silent = false;
   bool executor_silent_on_drop_off = false;
   bool drop_off_fails = false;
+  bool retreat_fails = false;
   bool held_silent = false;           // never publishes HeldObjects
   bool camera_on = true;              // false: no graphs at all
   std::int64_t camera_stops_at = -1;  // frames after this time are never published
@@ -131,7 +132,12 @@ class FakeWorld : public Clock,
     executed.push_back(call);
     const bool drop = call.automaton.name.rfind("drop_off_", 0) == 0;
     ExecuteOutcome out;
-    if (drop) {
+    if (call.automaton.name == "retreat") {
+      now_ += drop_off_duration_ns;
+      out.success = !retreat_fails;
+      out.final_mode = retreat_fails ? "safety_stop" : "finished";
+      if (retreat_fails) out.error = "safety switch home_force_limit fired";
+    } else if (drop) {
       if (executor_silent_on_drop_off) return silent(timeout_ns);
       now_ += drop_off_duration_ns;
       if (drop_off_fails) {

@@ -113,6 +113,10 @@ TEST(TaskManager, AFailedGraspIsRetriedWithTheReasonInTheStatus) {
                            "attempt 1 failed: execution failed in mode \"slide\": slide: no contact within "
                            "0.3 m; waiting for a new ECE graph"));
   EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the grasp held nothing"));
+  // After each empty grasp the arm leaves the bin before the next grasp's home move.
+  EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "retreat", "grasp_wall_P", "retreat", "grasp_wall_P",
+                                                   "drop_off_tote", "grasp_wall_P", "drop_off_tote"}));
+  EXPECT_TRUE(anyDetailHas(s, "attempt 2 failed: the grasp held nothing; the arm leaves the bin"));
   EXPECT_TRUE(std::any_of(s.begin(), s.end(), [](const TaskStatus& x) {
     return x.state == TaskState::kDetect && x.attempts == 1 && x.detail.find("attempt 1 failed") != std::string::npos;
   }));
@@ -296,6 +300,18 @@ TEST(TaskManager, DropOffTimesOutOrFails) {
               "dropping back into the bin failed: the drop-off over the bin failed in mode \"safety_stop\": "
               "safety switch open_hand_force_limit fired");
   }
+}
+
+TEST(TaskManager, AFailedRetreatEndsTheOrderWithItsReason) {
+  FakeWorld w(7);
+  w.grasps = {{.held = 0}};
+  w.retreat_fails = true;
+  const TaskStatus end = runOrder(w, order(1));
+  EXPECT_EQ(end.state, TaskState::kFailed);
+  EXPECT_EQ(end.detail,
+            "leaving the bin after attempt 1 failed: the retreat failed in mode \"safety_stop\": safety switch "
+            "home_force_limit fired");
+  EXPECT_EQ(automata(w), (std::vector<std::string>{"grasp_wall_P", "retreat"}));
 }
 
 TEST(TaskManager, TheWholeOrderTimesOut) {
