@@ -76,6 +76,7 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
 
   const Eigen::Vector3d c_t = target->X_WN.translation();
   g.up_W = surface ? Eigen::Vector3d(surface->X_WN.linear().col(2)) : Eigen::Vector3d::UnitZ();
+  g.lift_W = g.up_W * sp.lift_height_m;
   const double h_t = supportAlong(target->hand_region, g.up_W);
   const Eigen::Vector3d o_S =
       surface ? Eigen::Vector3d(surface->X_WN.translation()) : Eigen::Vector3d(c_t - g.up_W * h_t);
@@ -198,6 +199,11 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
       g.slide_m = std::max(sp.slide_distance_m, to_support > 0.0 ? to_support + sp.wall_overshoot_m : 0.0);
       if (pushed) g.push_m = g.slide_m;
     }
+    // The lift starts where the guard stopped the hand, pressed onto the wall or corner with
+    // up to the slide's force limit. Decision (the thesis lifts straight up): back off by
+    // the overshoot while lifting, so that the fingers leave the wall instead of dragging up
+    // it, and the drop-off, whose limits are the arm's unscaled ones, starts out of contact.
+    if (g.support_m > 0.0) g.lift_W -= g.slide_dir_W * sp.wall_overshoot_m;
   } else {
     g.p_touch_W = c_t + g.up_W * h_t;
     g.p_pre_W = g.p_touch_W + g.up_W * sp.approach_height_m;
@@ -369,8 +375,7 @@ class AutomatonBuilder {
     // The lift leaves the contacts: a relative Cartesian move, not a guarded one. A robot-side
     // guard would hold it while the fingers still press on the wall, since the wall's
     // friction grows with the first step up.
-    const HaController lift =
-        w_.relativeMove("lift_up", hw_.controllers.cartesian_move, geo_.up_W * sp_.lift_height_m, sp_.hand_speed_m_s);
+    const HaController lift = w_.relativeMove("lift_up", hw_.controllers.cartesian_move, geo_.lift_W, sp_.hand_speed_m_s);
     addMode("lift", {lift}, {{"lifted", "finished", converged(lift)}});
     addMode("finished", {hold("hold_pose")}, {});
   }

@@ -586,7 +586,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     path.push_back({"end of the slide", along(s), false});
   }
   const Eigen::Vector3d p = along(s);
-  path.push_back({"lift", p + g.up_W * sp.lift_height_m, false});
+  path.push_back({"lift", p + g.lift_W, false});
 
   const auto at = [](const Eigen::Vector3d& v) {
     std::ostringstream os;

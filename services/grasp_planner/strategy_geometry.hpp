@@ -24,6 +24,7 @@ struct StrategyGeometry {
   double slide_m = 0.0;                                    // slide length (pile strategies, edge push)
   double push_m = 0.0;                                     // ConnectPile push length (0 when no ConnectPile)
   double support_m = 0.0;                                  // along slide_dir_W to the wall / corner (0: none)
+  Eigen::Vector3d lift_W = Eigen::Vector3d::Zero();        // the lift after the grasp, relative
   double finger_slope_deg = 0.0;                           // theta
   int hand_yaw_deg = 0;                                    // yaw of the fingers about world z, snapped to R
   bool in_bin = false;                                     // theta of Sec. 6.2.3 applies

@@ -245,8 +245,11 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
   EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 11.5)), "");
   EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 12.0)), "hand_closed");
   const HaReadings lift_start = at(grasp_start.ee_pose, 12.0);
-  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.10}), 13.0)), "");
-  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.15}), 13.5)), "lifted");
+  // Up, and back from the wall (+x) by the overshoot that the guard stopped the hand short of.
+  const double back = config.hardware.strategy.wall_overshoot_m;
+  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {-back, 0, 0.10}), 13.0)), "");
+  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {0, 0, 0.15}), 13.5)), "");
+  EXPECT_EQ(fires(ha, "lift", lift_start, at(moved(lift_start.ee_pose, {-back, 0, 0.15}), 13.5)), "lifted");
   // The lift leaves the wall and the support: not a guarded move (a robot-side guard would
   // hold it while the wall's friction rises with the first step).
   EXPECT_EQ(controllerIn(ha, "lift", "cartesian_move").goal_is_relative, true);
