@@ -333,7 +333,8 @@ class AutomatonBuilder {
     const Eigen::Vector3d& d = geo_.slide_dir_W;
     addMode("push_pile", {slide("push_to_support", d, geo_.push_m, speed_)},
             {{"push_contact", "retreat", forceAlong(-d, f_grasp_)},
-             {"push_done", "retreat", travelled(geo_.push_m)}});
+             {"push_done", "retreat", travelled(geo_.push_m)},
+             {"push_timed_out", "retreat", stalled(geo_.push_m)}});
     const HaController back_off = guardedMove("back_off", -d * sp_.connect_pile_retreat_m, speed_);
     addMode("retreat", {back_off}, {{"retreat_done", "slide", converged(back_off)}});
   }
@@ -347,10 +348,11 @@ class AutomatonBuilder {
     if (palm_up_) {
       addMode("slide", {slide("slide_into_pile", d, geo_.slide_m, speed_)},
               {{"grasp_force", "grasp", forceAlong(-d, f_grasp_)},
-               {"slide_distance", "grasp", travelled(geo_.slide_m)}});
+               {"slide_distance", "grasp", travelled(geo_.slide_m)},
+               {"slide_timed_out", "grasp", stalled(geo_.slide_m)}});
     } else if (strategy_.kind == StrategyKind::kEdge) {
       addMode("slide", {slide("push_over_edge", d, geo_.slide_m, speed_)},
-              {{"over_edge", "grasp", travelled(geo_.slide_m)}});
+              {{"over_edge", "grasp", travelled(geo_.slide_m)}, {"slide_timed_out", "grasp", stalled(geo_.slide_m)}});
     }
   }
 
@@ -473,6 +475,12 @@ class AutomatonBuilder {
     return j;
   }
   static HaJumpCondition elapsed(double seconds) { return soma::Writer::elapsed(seconds); }
+  // A push or slide that neither feels F_grasp nor travels its length within 1.5 x its
+  // nominal time + 2 s is held by the robot-side guard, which acts on the force's norm:
+  // pressed on the support and the wall, the norm reaches the guard before the component
+  // against the motion reaches F_grasp (a 180 g ball order waited out the 60 s time limit).
+  // Decision: the contact it stalled at is the one it was heading for, so go on.
+  HaJumpCondition stalled(double distance_m) const { return elapsed(1.5 * distance_m / speed_ + 2.0); }
 
   const HardwareConfig& hw_;
   const soma::Writer w_;

@@ -241,6 +241,11 @@ TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
             "grasp_force");  // the wall pushes back
   EXPECT_EQ(fires(ha, "slide", slide_start, pushed(at(moved(X_touch, {0.299, 0, 0}), 6.0), {-2, 0, 3})),
             "slide_distance");
+  // Held at the wall by the robot-side guard, short of F_grasp along the motion: on after
+  // 1.5 x the slide's 3 s + 2 s, not before.
+  const HaReadings held = pushed(at(moved(X_touch, {0.2, 0, 0}), 9.0), {-12, 1, 12});
+  EXPECT_EQ(fires(ha, "slide", slide_start, held), "");
+  EXPECT_EQ(fires(ha, "slide", slide_start, at(held.ee_pose, 9.6)), "slide_timed_out");
   const HaReadings grasp_start = at(moved(X_touch, {0.2, 0, 0}), 10.0);
   EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 11.5)), "");
   EXPECT_EQ(fires(ha, "grasp", grasp_start, at(grasp_start.ee_pose, 12.0)), "hand_closed");
