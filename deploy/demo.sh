@@ -78,8 +78,9 @@ rows=()
 failed=0
 IFS=, read -r -a types <<< "$objects"
 for obj in "${types[@]}"; do
-  # A fresh bin per order: 15 objects of the type by the low (+y) wall, the same seed.
-  start "simulator_$obj" "$bin/ece_simulator_fastdds" --set "scene.seed=$seed" \
+  # A fresh bin per order: 15 objects of the type by the low (+y) wall; the seed sets the
+  # piles and the world's draws (motion and sensor noise, what each grasp holds).
+  start "simulator_$obj" "$bin/ece_simulator_fastdds" --set "scene.seed=$seed" --set "noise.seed=$seed" \
     --set "scene.piles=[{type: $obj, count: 15, at: wall, side: +y}]"
   sim_pid=$last_pid
   # One type of good per bin, known before grasping (Sec. 6.2.3): perception counts piles in it.

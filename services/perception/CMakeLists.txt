@@ -9,6 +9,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 ece_library(ece_perception
   SOURCES detector.cpp detector_planes.cpp detector_support.cpp detector_walls.cpp detector_objects.cpp
           detector_known_bin.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
+          point_labels.cpp evaluation.cpp
   PUBLIC_LIBS ece_core ece_ece_graph ece_pointcloud Eigen3::Eigen
   PRIVATE_LIBS pcl_common pcl_io pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_segmentation
                opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
@@ -25,6 +26,10 @@ if(ECE_BUILD_TESTS)
   add_executable(perception_bench tools/perception_bench.cpp)
   target_link_libraries(perception_bench PRIVATE ece_perception ece_render CLI11::CLI11 nlohmann_json::nlohmann_json)
   ece_warnings(perception_bench)
+  # Accuracy on labelled real scans (mOSD labels).
+  add_executable(perception_eval tools/perception_eval.cpp)
+  target_link_libraries(perception_eval PRIVATE ece_perception CLI11::CLI11 nlohmann_json::nlohmann_json)
+  ece_warnings(perception_eval)
 endif()
 
 ece_gtest(ece_perception_test

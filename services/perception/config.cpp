@@ -83,8 +83,10 @@ DetectorConfig parse(const YAML::Node& root) {
     else
       bad("gravity", "'" + g + "' is not 'frame' or 'scene'");
   }
-  if (root["up_hint"]) c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");
-  if (c.up_hint.norm() < 1e-9) bad("up_hint", "zero vector");
+  if (root["up_hint"] && !(root["up_hint"].IsSequence() && root["up_hint"].size() == 0)) {
+    c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");
+    if (!c.up_hint->allFinite() || c.up_hint->norm() < 1e-9) bad("up_hint", "must be a finite, non-zero vector (or [])");
+  }
   if (const YAML::Node n = section(root, "input")) {
     get(n, "input", "organized_stride", c.organized_stride);
     get(n, "input", "voxel_leaf_m", c.voxel_leaf_m);
@@ -106,11 +108,13 @@ DetectorConfig parse(const YAML::Node& root) {
     get(n, s, "vertical_tolerance_deg", c.vertical_tolerance_deg);
     get(n, s, "max_horizontal_planes", c.max_horizontal_planes);
     get(n, s, "min_support_fraction", c.min_support_fraction);
+    get(n, s, "min_platform_m", c.support_min_platform_m);
     get(n, s, "max_walls", c.max_walls);
     get(n, s, "min_wall_points", c.min_wall_points);
     get(n, s, "min_wall_height_m", c.min_wall_height_m);
     get(n, s, "min_wall_length_m", c.min_wall_length_m);
     get(n, s, "max_wall_gap_m", c.max_wall_gap_m);
+    get(n, s, "max_wall_thickness_m", c.max_wall_thickness_m);
     get(n, s, "connect_cell_m", c.connect_cell_m);
     get(n, s, "corner_max_gap_m", c.corner_max_gap_m);
     get(n, s, "side_tolerance_m", c.side_tolerance_m);
@@ -118,6 +122,8 @@ DetectorConfig parse(const YAML::Node& root) {
     get(n, s, "edge_min_points", c.edge_min_points);
     positive(c.plane_distance_m, "planes.distance_m");
     positive(c.connect_cell_m, "planes.connect_cell_m");
+    positive(c.support_min_platform_m, "planes.min_platform_m");
+    positive(c.max_wall_thickness_m, "planes.max_wall_thickness_m");
     positive(c.horizontal_tolerance_deg, "planes.horizontal_tolerance_deg");
     positive(c.vertical_tolerance_deg, "planes.vertical_tolerance_deg");
     if (c.ransac_points < 10) bad("planes.ransac_points", "must be >= 10");

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <iterator>
 #include <numeric>
+#include <sstream>
 
 namespace ece::perception {
 
@@ -86,7 +87,7 @@ struct Detector::Impl {
   DetectorConfig cfg;
 
   Detection run(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS_in, const DetectOptions& opt) const;
-  bool estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why) const;
+  bool estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why, std::string& up_choice) const;
   void general(const Points& pts, const Eigen::Vector3d& sensor_W, const DetectOptions& opt, Detection& r) const;
   void knownBin(const ece::PointCloud& cloud, const Eigen::Isometry3d& X_WS, const DetectOptions& opt,
                 Detection& r) const;
@@ -147,6 +148,7 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
   Detection r;
   r.input_points = cloud.size();
   Eigen::Isometry3d X_WS = X_WS_in;
+  std::string up_choice;  // gravity: scene: which plane was taken as horizontal
   if (cloud.points.size() != std::size_t(cloud.width) * cloud.height) {
     r.error = DetectError::kEmptyCloud;
     r.reason = "cloud has " + std::to_string(cloud.points.size()) +
@@ -154,7 +156,7 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
   } else if (cloud.countFinite() == 0) {
     r.error = DetectError::kEmptyCloud;
     r.reason = cloud.points.empty() ? "empty cloud" : "cloud has no finite point";
-  } else if (cfg.gravity == DetectorConfig::Gravity::kScene && !estimateUp(cloud, X_WS, r.reason)) {
+  } else if (cfg.gravity == DetectorConfig::Gravity::kScene && !estimateUp(cloud, X_WS, r.reason, up_choice)) {
     r.error = DetectError::kNoSupportSurface;
   } else {
     r.X_W_sensor = X_WS;
@@ -171,6 +173,8 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
       }
     }
   }
+  // A failure after a guessed "up" may come from the guess: say what it was.
+  if (!up_choice.empty() && r.error == DetectError::kNoSupportSurface) r.reason += " (" + up_choice + ")";
   if (r.graph) {
     // With gravity: scene the "world" is the gravity-aligned frame at the sensor.
     r.graph->frame_id = cfg.world_frame;
@@ -180,14 +184,22 @@ Detection Detector::Impl::run(const ece::PointCloud& cloud, const Eigen::Isometr
   return r;
 }
 
-// Recorded scans carry no extrinsics: take as "up" the normal of the largest plane within
-// 60 deg of the sensor-frame hint, oriented towards the sensor. The world frame then has
-// its origin at the sensor and z along that normal (yaw arbitrary).
-bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why) const {
+// Recorded scans carry no extrinsics: "up" is the normal of a large plane, turned towards
+// the sensor (the world frame then has its origin at the sensor, z along that normal, yaw
+// arbitrary). Of the four largest planes (each >= 5 % of the points): with up_hint, the
+// largest within 60 deg of it; without, the largest, where one within 1.5x of its size and
+// nearer image up (0 -1 0 in an optical frame) breaks the tie. The choice is described in
+// up_choice, so that a failure further on can say which plane was taken as horizontal.
+bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d& X_WS, std::string& why,
+                                std::string& up_choice) const {
   const Points pts = prepare(cloud, Eigen::Isometry3d::Identity(), std::max(cfg.organized_stride, 4), cfg);
   std::vector<int> idx(pts.size());
   std::iota(idx.begin(), idx.end(), 0);
-  const Eigen::Vector3d hint = cfg.up_hint.normalized();
+  struct Candidate {
+    Eigen::Vector3d n;
+    std::size_t inliers;
+  };
+  std::vector<Candidate> planes;
   for (int k = 0; k < 4 && idx.size() > 100; ++k) {
     auto pl = detail::ransac(pts, idx, PlaneModel::kAny, Eigen::Vector3d::Zero(), 0, cfg, cfg.plane_distance_m * 2);
     if (!pl) break;
@@ -196,16 +208,38 @@ bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d&
     detail::refit(pts, pl->inliers, *pl);
     Eigen::Vector3d n = pl->n;
     if (pl->d > 0) n = -n;  // towards the sensor at the origin: n . 0 - d > 0 after flip
-    if (n.dot(hint) > std::cos(60 * kPi / 180)) {
-      X_WS = Eigen::Isometry3d(Eigen::Quaterniond::FromTwoVectors(n, kUp));
-      return true;
-    }
+    planes.push_back({n, pl->inliers.size()});
     std::vector<int> rest;
     std::set_difference(idx.begin(), idx.end(), pl->inliers.begin(), pl->inliers.end(), std::back_inserter(rest));
     idx.swap(rest);
   }
-  why = "gravity: scene: no large plane within 60 deg of up_hint";
-  return false;
+  const Candidate* best = nullptr;
+  const Eigen::Vector3d hint = cfg.up_hint.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
+  for (const Candidate& c : planes) {
+    if (cfg.up_hint) {
+      if (c.n.dot(hint) > std::cos(60 * kPi / 180) && (!best || c.inliers > best->inliers)) best = &c;
+    } else if (!best || (c.inliers * 2 > best->inliers * 3 ? true
+                         : best->inliers * 2 > c.inliers * 3 ? false
+                                                             : c.n.dot(hint) > best->n.dot(hint))) {
+      best = &c;
+    }
+  }
+  if (!best) {
+    why = planes.empty() ? "gravity: scene: no plane with 5 % of the points to take as horizontal"
+                         : "gravity: scene: none of the " + std::to_string(planes.size()) +
+                               " largest planes lies within 60 deg of up_hint";
+    why += "; give the sensor's pose (frames: in the config, ece_detect --camera-pose) or another up_hint";
+    return false;
+  }
+  std::ostringstream os;
+  os.precision(2);
+  os << std::fixed << "gravity: scene took the plane with sensor-frame normal (" << best->n.x() << ", " << best->n.y()
+     << ", " << best->n.z() << "), " << best->inliers << " of " << pts.size()
+     << " points, as horizontal; if that is not the floor or table, give the sensor's pose (frames: in the config, "
+        "ece_detect --camera-pose) or up_hint";
+  up_choice = os.str();
+  X_WS = Eigen::Isometry3d(Eigen::Quaterniond::FromTwoVectors(best->n, kUp));
+  return true;
 }
 
 // General mode (README "Algorithm", steps 2-7): horizontal planes, the support surface among
@@ -220,7 +254,7 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
                std::to_string(pts.size()) + " points";
     return;
   }
-  ece::Result<SupportSurface> support =
+  ece::Result<detail::ChosenSupport> support =
       detail::chooseSupport(pts, std::move(horiz.planes), horiz.off_planes, sensor_W, cfg);
   if (!support) {
     r.error = DetectError::kNoSupportSurface;
@@ -228,10 +262,10 @@ void Detector::Impl::general(const Points& pts, const Eigen::Vector3d& sensor_W,
     return;
   }
   SceneGeometry& g = r.geometry;
-  g.support = *support;
+  g.support = support->surface;
   // Walls and objects are looked for among the same points above the support.
   const std::vector<int> above = detail::pointsAboveSupport(pts, g.support, cfg);
-  g.walls = detail::findWalls(pts, above, g.support, sensor_W, cfg);
+  g.walls = detail::findWalls(pts, above, *support, sensor_W, cfg);
   detail::addCornersAndEdges(pts, cfg, g);
   detail::Objects objects = detail::findObjects(pts, above, g, cfg, opt);
   g.clusters = std::move(objects.clusters);

@@ -11,8 +11,8 @@
 //   if (r.ok()) publish(*r.graph); else report(r.reason);  // r.error says which failure
 //
 // Frames: the cloud's frame_id is looked up in cfg.frames (X_W<frame>, world z up); the world
-// frame itself maps to identity. `gravity: scene` instead estimates "up" from the dominant
-// plane closest to cfg.up_hint (for recorded scans without extrinsics).
+// frame itself maps to identity. `gravity: scene` instead estimates "up" from the largest
+// planes (for recorded scans without extrinsics; cfg.up_hint narrows the choice).
 // Modes: general (support surface, walls, corners, edges, objects/piles) or known-bin
 // (cfg.known_bin.enabled: only the bin pose from two perpendicular walls, then the
 // predefined bin graph; Sec. 7.2.2's task-tailored detector).
@@ -44,7 +44,10 @@ struct DetectorConfig {
   std::string world_frame = "world";
   std::map<std::string, Eigen::Isometry3d> frames;
   enum class Gravity { kFrame, kScene } gravity = Gravity::kFrame;
-  Eigen::Vector3d up_hint = Eigen::Vector3d(0, -1, 0);  // sensor frame; optical frames: image up
+  // gravity: scene: a sensor-frame hint of "up" (optical frames: (0 -1 0) is image up). Set,
+  // "up" is the largest plane within 60 deg of it; unset, the largest plane, with image up
+  // breaking ties (Detector::Impl::estimateUp).
+  std::optional<Eigen::Vector3d> up_hint;
 
   // Input filtering.
   // Every n-th pixel in u and v. 3 (640x480 -> 214x160) meets the 30 ms budget with all
@@ -62,11 +65,16 @@ struct DetectorConfig {
   double vertical_tolerance_deg = 6;
   int max_horizontal_planes = 5;
   double min_support_fraction = 0.04;  // of the filtered points
+  // A horizontal plane standing on the support replaces it when its short side is at least
+  // this (a table over the floor) or walls rise around it (a bin floor); smaller, unwalled
+  // ones are object tops (README "Algorithm", step 3).
+  double support_min_platform_m = 0.35;
   int max_walls = 6;
   std::size_t min_wall_points = 60;
   double min_wall_height_m = 0.08;  // above the support surface (cube faces are not walls)
   double min_wall_length_m = 0.12;
   double max_wall_gap_m = 0.05;  // wall foot above the support surface / beyond its side
+  double max_wall_thickness_m = 0.03;  // a vertical face whose top reaches farther back is an object's side
   double connect_cell_m = 0.03;  // connected-component grid for plane inliers (> 2x point spacing)
   double corner_max_gap_m = 0.08;
   double side_tolerance_m = 0.05;

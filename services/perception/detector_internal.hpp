@@ -97,8 +97,13 @@ HorizontalPlanes findHorizontalPlanes(const Points& pts, const DetectorConfig& c
 
 // ---- Phase 2: support surface (step 3; detector_support.cpp) ---------------------------
 
-// The plane objects rest on, or why there is none ("no support surface: ...").
-ece::Result<SupportSurface> chooseSupport(const Points& pts, std::vector<Plane> planes,
+// The plane objects rest on, with its inliers (indices into pts), or why there is none
+// ("no support surface: ...").
+struct ChosenSupport {
+  SupportSurface surface;
+  std::vector<int> inliers;
+};
+ece::Result<ChosenSupport> chooseSupport(const Points& pts, std::vector<Plane> planes,
                                           const std::vector<int>& off_planes, const Eigen::Vector3d& sensor_W,
                                           const DetectorConfig& cfg);
 // Points above the support (beyond the inlier band) and near its rectangle, in index
@@ -107,7 +112,7 @@ std::vector<int> pointsAboveSupport(const Points& pts, const SupportSurface& S, 
 
 // ---- Phase 3: walls, corners, edges (steps 4-6; detector_walls.cpp) --------------------
 
-std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& above, const SupportSurface& S,
+std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& above, const ChosenSupport& support,
                                  const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg);
 // Corners and convex edges of g (support and walls set); an edge needs evidence of a drop.
 void addCornersAndEdges(const Points& pts, const DetectorConfig& cfg, SceneGeometry& g);

@@ -111,9 +111,16 @@ Objects findObjects(const Points& pts, const std::vector<int>& above, const Scen
     const double h = heightAbove(S, p);
     if (h < cfg.object_min_height_m || h > cfg.max_object_height_m) continue;
     if (inS(p.cast<double>()) > -0.002) continue;
+    // On a wall's face or behind it, over the wall's length (not the whole half-space
+    // behind its plane: a wall at one side of a table does not hide what stands elsewhere).
     bool near_wall = false;
-    for (const WallPlane& w : g.walls)
-      if (w.inward_normal.dot(p.cast<double>()) - w.offset < cfg.wall_clearance_m) near_wall = true;
+    for (const WallPlane& w : g.walls) {
+      const Eigen::Vector3d along = (w.p1 - w.p0).normalized();
+      const double t = along.dot(p.cast<double>() - w.p0);
+      if (w.inward_normal.dot(p.cast<double>()) - w.offset < cfg.wall_clearance_m && t > -cfg.wall_clearance_m &&
+          t < w.length() + cfg.wall_clearance_m)
+        near_wall = true;
+    }
     if (!near_wall) obj.push_back(i);
   }
   for (const auto& c : euclideanClusters(pts, obj, cfg)) out.clusters.push_back(makeCluster(pts, c, S, cfg, opt));

@@ -1,10 +1,14 @@
 // PCD reading through PCL (any encoding, incl. binary_compressed) for the offline tool and
 // the real-scan tests. Kept apart from detector.cpp so pcl/io stays out of the detector.
 #include "services/perception/detector.hpp"
+#include "services/perception/evaluation.hpp"
 
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -30,6 +34,19 @@ ece::PointCloud loadPcd(const std::string& path) {
     c.height = 1;
   }
   return c;
+}
+
+std::vector<std::uint32_t> loadPcdLabels(const std::string& path) {
+  pcl::PCLPointCloud2 blob;
+  if (pcl::PCDReader().read(path, blob) < 0) throw std::runtime_error("cannot read PCD file '" + path + "'");
+  if (std::none_of(blob.fields.begin(), blob.fields.end(), [](const pcl::PCLPointField& f) { return f.name == "label"; }))
+    return {};
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
+  std::vector<std::uint32_t> out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud) out.push_back(p.label);
+  return out;
 }
 
 }  // namespace ece::perception

@@ -8,11 +8,11 @@ world_frame: world
 # with error "unknown_frame". The embedded demo camera: 1.15 m above the Sec. 7.2.2 bin.
 frames:
   camera_depth_optical_frame: {xyz: [0.05, -0.08, 1.15], look_at: [0.0, 0.0, 0.0]}
-# frame: use the frame's pose (above). scene: estimate "up" as the largest plane within
-# 60 deg of up_hint (sensor frame; 0 -1 0 = image up for optical frames) - for recorded
-# scans without extrinsics.
+# frame: use the frame's pose (above). scene: estimate "up" from the scene, for recorded
+# scans without extrinsics: the largest plane (image up breaks ties), or with up_hint
+# (sensor frame; [0, -1, 0] = image up for optical frames) the largest within 60 deg of it.
 gravity: frame
-up_hint: [0, -1, 0]
+up_hint: []
 
 input:
   organized_stride: 3       # organized clouds: every n-th pixel in u and v (640x480 -> 214x160)
@@ -29,11 +29,13 @@ planes:
   vertical_tolerance_deg: 6
   max_horizontal_planes: 5
   min_support_fraction: 0.04   # of the filtered points
+  min_platform_m: 0.35      # a plane on the support replaces it if this large (short side) or walled
   max_walls: 6
   min_wall_points: 60
   min_wall_height_m: 0.08   # above the support surface; lower vertical faces are objects
   min_wall_length_m: 0.12
   max_wall_gap_m: 0.05      # wall foot to support surface (height and horizontal)
+  max_wall_thickness_m: 0.03  # a vertical face whose top reaches farther back is an object's side
   connect_cell_m: 0.03      # grid of the connected-component test on plane inliers (> 2x point spacing)
   corner_max_gap_m: 0.08    # two wall feet meet within this -> corner
   side_tolerance_m: 0.05    # a wall this close to a support side closes it (no edge)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <limits>
 
@@ -177,6 +179,41 @@ TEST(Detector, TableAgainstAWall) {
   int piles = 0;
   for (const auto& c : r.geometry.clusters) piles += c.cardinality > 1 ? 1 : 0;
   EXPECT_EQ(piles, 1);  // the five cubes; the cylinder stands alone
+}
+
+// Boxes standing on the support (rendered as small tables: filled tops) are objects: the
+// table carries them, also under a stack, and their faces are no walls. In a bin, its floor.
+TEST(Detector, BoxesOnATableOrInABinAreObjectsNotTheSupportOrWalls) {
+  const auto box = [](double x, double y, double top, double l, double w, double h) {
+    ece::render::Table b;
+    b.length = l;
+    b.width = w;
+    b.thickness = h;
+    b.X_WT = Eigen::Translation3d(x, y, top) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+    return b;
+  };
+  ece::render::Scene table;
+  table.ground_z = 0;
+  ece::render::Table t;
+  t.length = 1.0;
+  t.width = 0.8;
+  t.X_WT.translation() = Eigen::Vector3d(0, 0, 0.72);
+  // Box tops of 9 % and 8 % of the table (mOSD's boxes fill as much of the view).
+  table.tables = {t, box(-0.22, 0.08, 0.84, 0.30, 0.24, 0.12), box(0.2, -0.12, 0.80, 0.30, 0.22, 0.08),
+                  box(0.2, -0.12, 0.86, 0.16, 0.12, 0.06)};  // the last stands on the second
+  table.noise = {0.001, 0.0, 0.01, 5};
+  table.camera.X_WC = ece::render::lookAt({0.0, -0.55, 1.35}, {0.0, 0.0, 0.72});
+  ece::render::Scene bin = ece::render::defaultBinScene();
+  bin.objects.clear();
+  bin.tables = {box(-0.14, 0.04, 0.13, 0.24, 0.2, 0.12), box(0.15, -0.06, 0.09, 0.22, 0.2, 0.08)};
+  for (const auto& [scene, support_z, walls] :
+       {std::tuple{table, 0.72, std::size_t(0)}, std::tuple{bin, 0.01, std::size_t(4)}}) {
+    const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(scene), scene.camera.X_WC);
+    ASSERT_TRUE(r.ok()) << r.reason;
+    EXPECT_NEAR(r.geometry.support.height(), support_z, 0.005);
+    EXPECT_EQ(r.geometry.walls.size(), walls);
+    EXPECT_GE(r.geometry.clusters.size(), 2u);
+  }
 }
 
 // Fig. 6.9's outside corner: two faces of a box on a table, seen from outside.

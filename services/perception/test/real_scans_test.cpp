@@ -3,10 +3,12 @@
 // and checked against the overlays (ece_detect --overlay): the table plane is found, its
 // pose in the sensor frame is stable to a few millimetres / a fraction of a degree.
 #include "services/perception/detector.hpp"
+#include "services/perception/evaluation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 namespace ece::perception {
@@ -79,6 +81,50 @@ TEST(RealScans, RoomScanFloor) {
   EXPECT_LT(angleDeg(s.normal_sensor, Eigen::Vector3d(-0.0214, 0.0051, 0.9998)), 1.0);
   EXPECT_NEAR(s.distance_m, 1.273, 0.02);
   EXPECT_EQ(s.result.error, DetectError::kNoObject);
+  // The floor-to-ceiling wall beside it, although furniture hides its foot and the floor's
+  // rectangle ends 0.56 m short of it.
+  double longest = 0, height = 0;
+  for (const WallPlane& w : s.result.geometry.walls)
+    if (w.length() > longest) {
+      longest = w.length();
+      height = w.top_z - s.result.geometry.support.height();
+    }
+  EXPECT_GT(longest, 3.5);
+  EXPECT_GT(height, 2.3);
+}
+
+// The twelve labelled mOSD tabletop scans (Kinect-class, boxes, stacked boxes, occluded and
+// cylindric objects; floor and walls cropped away): the table is the support in every scene
+// (not a box top), no walls (no object's side), nearly every object in an object node.
+TEST(RealScans, LabelledTabletopsTheTableNoWallsTheObjects) {
+  const std::string dir = kData + "mosd-learn/";
+  int scenes = 0, found = 0, total = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".pcd") continue;
+    DetectorConfig cfg;
+    cfg.gravity = DetectorConfig::Gravity::kScene;  // no hint: the largest plane is the table
+    const ece::PointCloud cloud = loadPcd(e.path().string());
+    const std::vector<std::uint32_t> labels = loadPcdLabels(e.path().string());
+    ASSERT_EQ(labels.size(), cloud.points.size()) << e.path();
+    const Detection r = Detector(cfg).detect(cloud);
+    const LabelScore sc = scoreAgainstLabels(cloud, labels, r, cfg);
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(r.ok()) << name << ": " << r.reason;
+    EXPECT_GE(sc.support_iou, 0.9) << name;
+    EXPECT_GE(sc.support_precision, 0.95) << name;
+    EXPECT_EQ(sc.walls, 0) << name;
+    EXPECT_GE(sc.object_nodes, 1) << name;
+    found += sc.objects_found;
+    total += sc.objects_total;
+    ++scenes;
+  }
+  EXPECT_EQ(scenes, 12);
+  EXPECT_GE(found, 0.9 * total) << found << " of " << total << " objects";
+}
+
+// A scan without a label field has no labels.
+TEST(RealScans, AScanWithoutLabelsHasNone) {
+  EXPECT_TRUE(loadPcdLabels(kData + "table_scene_mug_stereo_textured.pcd").empty());
 }
 
 // Stability: the same scan twice gives the same graph (RANSAC is seeded).
