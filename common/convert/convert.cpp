@@ -181,6 +181,7 @@ ece::msg::EceNode toMsg(const ece::EceNode& node) {
   m.object_type(node.object_type);
   m.extent(node.extent_m);
   m.height(node.height_m);
+  m.support_angle_deg(node.support_angle_deg);
   return m;
 }
 
@@ -204,6 +205,7 @@ Result<ece::EceNode> fromMsg(const ece::msg::EceNode& msg, const std::string& fi
   n.object_type = msg.object_type();
   n.extent_m = msg.extent();
   n.height_m = msg.height();
+  n.support_angle_deg = msg.support_angle_deg();
   return Result<ece::EceNode>::ok(std::move(n));
 }
 

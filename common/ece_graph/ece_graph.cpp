@@ -174,6 +174,10 @@ std::string problemOf(const EceGraph& graph) {
     if (n.kind == EcKind::kWall && (!std::isfinite(n.height_m) || n.height_m < 0.0)) {
       return fieldError(i, "height_m", "must be finite and >= 0 for a wall");
     }
+    if (n.kind == EcKind::kWall && (!std::isfinite(n.support_angle_deg) || n.support_angle_deg < 0.0 ||
+                                    n.support_angle_deg >= 180.0)) {
+      return fieldError(i, "support_angle_deg", "must be in [0, 180) for a wall (0 = unknown)");
+    }
     if (n.kind == EcKind::kPile || n.kind == EcKind::kObject) {
       if (n.pile_cardinality < 1)
         return fieldError(i, "pile_cardinality", "must be >= 1 for a " + std::string(toString(n.kind)));

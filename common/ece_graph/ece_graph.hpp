@@ -51,6 +51,9 @@ struct EceNode {
   std::string object_type;        // pile/object: e.g. "tennis_ball_60g" (Table 6.1)
   double extent_m = 0.0;          // surface/wall/edge: largest side length of the EC
   double height_m = 0.0;          // wall: its top above the support (what the arm must clear); 0 = unknown
+  // wall: the measured angle between its face and the support, on the free side (90 upright,
+  // more where it leans back, as a bin's sloped side); 0 = unknown.
+  double support_angle_deg = 0.0;
 };
 
 struct EceEdge {

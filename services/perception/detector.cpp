@@ -109,8 +109,10 @@ Detector::Detector(DetectorConfig config) : impl_(std::make_unique<Impl>()) {
   need(config.known_bin.stride >= 1 && config.known_bin.pile_stride >= 1, "known_bin.stride/pile_stride: must be >= 1");
   need(config.known_bin.inner_length_m >= config.known_bin.inner_width_m && config.known_bin.inner_width_m > 0,
        "known_bin.inner_size: length >= width > 0");
-  need(ece::objectTypeFromString(config.object_type).has_value() || config.pile_cardinality > 0,
-       "objects.object_type: unknown Table 6.1 type (" + ece::objectTypeNames() + ") and no pile_cardinality given");
+  need(config.object_type.empty() || ece::objectTypeFromString(config.object_type).has_value() ||
+           config.pile_cardinality > 0,
+       "objects.object_type: unknown Table 6.1 type (" + ece::objectTypeNames() +
+           ") and no pile_cardinality given (\"\" = unknown)");
   impl_->cfg = std::move(config);
 }
 Detector::~Detector() = default;

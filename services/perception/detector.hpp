@@ -88,7 +88,10 @@ struct DetectorConfig {
   double cluster_tolerance_m = 0.02;
   std::size_t min_cluster_points = 12;
   double heightmap_cell_m = 0.006;
-  std::string object_type = "tennis_ball_60g";  // Table 6.1 name; sizes for the cardinality
+  // The bin's good (Table 6.1 name; one type per bin, Sec. 6.2.3): its size turns a cluster's
+  // volume into a pile cardinality. "" = unknown: every cluster is one object with its
+  // measured box (a tennis ball's size says nothing about a box's count).
+  std::string object_type;
   int pile_cardinality = 0;                     // > 0: given by the order, not estimated
 
   GraphParams graph;

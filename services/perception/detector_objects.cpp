@@ -87,7 +87,9 @@ ObjectCluster makeCluster(const Points& pts, const std::vector<int>& idx, const 
     c.cardinality = *opt.pile_cardinality;
   } else if (cfg.pile_cardinality > 0) {
     c.cardinality = cfg.pile_cardinality;
-  } else if (type) {
+  } else if (!type) {
+    c.cardinality = 1;  // unknown type: the measured box is all there is
+  } else {
     // Height-map volume of one resting object: a spheroid shows its upper half over a
     // cylinder of its lower half's height, (5/3) pi a^2 c; a cylinder or cube its full volume.
     const ece::ObjectSpec& spec = ece::objectSpec(*type);

@@ -182,6 +182,8 @@ std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& abov
     w.p0.z() = w.p1.z() = zs;
     w.top_z = zs + h1;
     w.inliers = comp.size();
+    // The dihedral angle in free space between the support and the fitted face.
+    w.support_angle_deg = 180.0 - std::acos(std::clamp(n.dot(S.normal()), -1.0, 1.0)) * 180.0 / kPi;
     if (h1 < cfg.min_wall_height_m || w.length() < cfg.min_wall_length_m) continue;
     // Adjacent to the support surface: the foot comes within max_wall_gap of the rectangle,
     // or farther (up to 1 m) where nothing drops below the support in between: the

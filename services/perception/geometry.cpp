@@ -224,6 +224,7 @@ ece::EceGraph buildGraph(const SceneGeometry& g, const GraphParams& p) {
     n.corner_angle_deg = 180.0;  // a single wall is a corner of 180 deg (Sec. 6.2.2, GraspProbability)
     n.extent_m = w.length();
     n.height_m = std::max(0.0, w.top_z - zs);
+    n.support_angle_deg = w.support_angle_deg;
     graph.nodes.push_back(n);
   }
 

@@ -26,6 +26,9 @@ struct WallPlane {
   double offset = 0;                                         // inward_normal . p = offset on the face
   Eigen::Vector3d p0, p1;  // ends of the wall's foot on the support surface (p0 -> p1 along the wall)
   double top_z = 0;        // highest inlier
+  // The fitted face's angle to the support on the free side (90 upright); the wall's frame
+  // and foot line stay vertical-projected (README "Algorithm", step 4).
+  double support_angle_deg = 90;
   std::size_t inliers = 0;
   double length() const { return (p1 - p0).norm(); }
 };

@@ -35,6 +35,7 @@ std::string toJson(const ece::EceGraph& g, int indent) {
     }
     if (n.extent_m > 0) o["extent_m"] = n.extent_m;
     if (n.height_m > 0) o["height_m"] = n.height_m;
+    if (n.support_angle_deg > 0) o["support_angle_deg"] = n.support_angle_deg;
     j["nodes"].push_back(o);
   }
   j["edges"] = nlohmann::json::array();

@@ -42,6 +42,7 @@ void expectNodeEq(const EceNode& a, const EceNode& b) {
   EXPECT_EQ(a.object_type, b.object_type);
   EXPECT_EQ(a.extent_m, b.extent_m);
   EXPECT_EQ(a.height_m, b.height_m);
+  EXPECT_EQ(a.support_angle_deg, b.support_angle_deg);
 }
 
 void expectGraphEq(const EceGraph& a, const EceGraph& b) {
@@ -82,7 +83,10 @@ EceGraph randomGraph(std::mt19937& rng, int n_nodes) {
       n.object_type = "type_" + std::to_string(i % 3);
     }
     if (n.kind == EcKind::kSurface || n.kind == EcKind::kWall || n.kind == EcKind::kEdge) n.extent_m = u01(rng);
-    if (n.kind == EcKind::kWall) n.height_m = u01(rng);
+    if (n.kind == EcKind::kWall) {
+      n.height_m = u01(rng);
+      n.support_angle_deg = 60.0 + 60.0 * u01(rng);
+    }
     g.nodes.push_back(std::move(n));
   }
   buildEdges(g, HandParams{});

@@ -212,6 +212,11 @@ TEST_F(Validate, WallHeight) {
   EXPECT_EQ(validate(g).error(), "nodes[3].height_m must be finite and >= 0 for a wall");
   g.nodes.back().height_m = std::nan("");
   EXPECT_EQ(validate(g).error(), "nodes[3].height_m must be finite and >= 0 for a wall");
+  g.nodes.back().height_m = 0.18;
+  g.nodes.back().support_angle_deg = 92.5;  // measured, leaning back a little
+  EXPECT_TRUE(validate(g)) << validate(g).error();
+  g.nodes.back().support_angle_deg = 180.0;
+  EXPECT_EQ(validate(g).error(), "nodes[3].support_angle_deg must be in [0, 180) for a wall (0 = unknown)");
 }
 
 TEST_F(Validate, NotApplicablePropertiesMayBeNan) {

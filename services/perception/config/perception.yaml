@@ -49,7 +49,7 @@ objects:
   cluster_tolerance_m: 0.02 # Euclidean clustering
   min_cluster_points: 12
   heightmap_cell_m: 0.006   # cardinality: height-map volume / one object's (Table 6.1)
-  object_type: tennis_ball_60g  # tennis_ball_60g | cylinder | cube | apple | lime_net_bag
+  object_type: ""           # the bin's good: tennis_ball_60g | tennis_ball_180g | cylinder | cube | apple | lime_net_bag; "" = unknown (one object per cluster, measured box)
   pile_cardinality: 0       # > 0: given by the order instead of estimated
 
 graph:                      # end effector and EC regions (Eq. 6.2 connectivity)

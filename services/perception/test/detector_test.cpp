@@ -119,7 +119,9 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   const ece::PointCloud2Layout msg = ece::encodePointCloud2(ece::render::renderCloud(s));
   const auto in = ece::decodePointCloud2(msg);
   ASSERT_TRUE(in) << in.error();
-  const Detector det(loadDetectorConfig(kConfig));
+  DetectorConfig cfg = loadDetectorConfig(kConfig);
+  cfg.object_type = "tennis_ball_60g";  // the bin's good
+  const Detector det(cfg);
   const Detection r = det.detect(*in);
   ASSERT_TRUE(r.ok()) << r.reason;
   const ece::EceGraph& g = *r.graph;
@@ -162,6 +164,25 @@ TEST(Detector, DefaultBinSceneThroughPointCloud2) {
   EXPECT_EQ(det.detect(*in, opt).graph->nodes[p].pile_cardinality, 12);
 }
 
+// Without the bin's good, a cluster is one object with its measured box, not a pile whose
+// count assumes tennis balls; with it, the count follows from its size.
+TEST(Detector, AnUnknownObjectTypeGivesObjectsNotPiles) {
+  const ece::render::Scene s = ece::render::defaultBinScene();  // 7 tennis balls in a corner
+  const Detection unknown = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC);
+  ASSERT_TRUE(unknown.ok()) << unknown.reason;
+  ASSERT_EQ(unknown.geometry.clusters.size(), 1u);
+  EXPECT_EQ(unknown.geometry.clusters[0].cardinality, 1);
+  EXPECT_EQ(unknown.geometry.clusters[0].object_type, "");
+  EXPECT_EQ(count(*unknown.graph, ece::EcKind::kObject), 1);
+  EXPECT_EQ(count(*unknown.graph, ece::EcKind::kPile), 0);
+  EXPECT_GT(unknown.geometry.clusters[0].box.half_extents_m.x(), 0.05);  // the measured box: the whole pile
+  DetectOptions balls;
+  balls.object_type = "tennis_ball_60g";
+  const Detection known = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, balls);
+  ASSERT_EQ(known.geometry.clusters.size(), 1u);
+  EXPECT_NEAR(known.geometry.clusters[0].cardinality, 7, 2);
+}
+
 TEST(Detector, TableAgainstAWall) {
   const ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml").value();
   DetectOptions opt;
@@ -179,6 +200,22 @@ TEST(Detector, TableAgainstAWall) {
   int piles = 0;
   for (const auto& c : r.geometry.clusters) piles += c.cardinality > 1 ? 1 : 0;
   EXPECT_EQ(piles, 1);  // the five cubes; the cylinder stands alone
+  EXPECT_NEAR(r.geometry.walls[0].support_angle_deg, 90.0, 0.5);
+}
+
+// The wall's angle to the support is measured, not assumed: the same wall leaning back 4 deg
+// (about its length, x, away from the table) meets it at 94 deg on the free side, in the
+// graph too.
+TEST(Detector, AWallsAngleToTheSupportIsMeasured) {
+  ece::render::Scene s = ece::render::loadSceneFile(kScenes + "table_wall.yaml").value();
+  s.walls[0].X_WW = s.walls[0].X_WW * Eigen::AngleAxisd(-4.0 * 3.14159265358979 / 180, Eigen::Vector3d::UnitX());
+  DetectOptions opt;
+  opt.object_type = "cube";
+  const Detection r = Detector(DetectorConfig{}).detect(ece::render::renderCloud(s), s.camera.X_WC, opt);
+  ASSERT_TRUE(r.graph) << r.reason;
+  ASSERT_EQ(r.geometry.walls.size(), 1u);
+  EXPECT_NEAR(r.geometry.walls[0].support_angle_deg, 94.0, 0.7);
+  EXPECT_NEAR(r.graph->nodes[*r.graph->find("wall_0")].support_angle_deg, 94.0, 0.7);
 }
 
 // Boxes standing on the support (rendered as small tables: filled tops) are objects: the
@@ -254,6 +291,7 @@ TEST(Detector, KnownBinFindsThePoseAndEmitsThePredefinedGraph) {
     for (auto& o : s.objects) o.X_WO = X * o.X_WO;
     DetectorConfig cfg;
     cfg.known_bin.enabled = true;
+    cfg.object_type = "tennis_ball_60g";  // the installation's good
     const Detection r = Detector(cfg).detect(ece::render::renderCloud(s), s.camera.X_WC);
     ASSERT_TRUE(r.ok()) << yaw_deg << ": " << r.reason;
     const SupportSurface& S = r.geometry.support;

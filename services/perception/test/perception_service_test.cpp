@@ -25,7 +25,9 @@ class PerceptionService : public ::testing::Test {
     const std::string domain = std::to_string(ECE_DOMAIN_BASE + next_offset++);
     setenv("ECE_DOMAIN_ID", domain.c_str(), 1);
     service_ = std::make_unique<ece::test::ChildProcess>(
-        ECE_SERVICE_BIN, std::vector<std::string>{}, std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
+        // The bin's good, as a cell configures it: the pile's cardinality needs its size.
+        ECE_SERVICE_BIN, std::vector<std::string>{"--set", "objects.object_type=tennis_ball_60g"},
+        std::vector<std::string>{"ECE_DOMAIN_ID=" + domain},
         std::string(ECE_BINARY_DIR) + "/perception_service_test_" + domain + ".log");
     bus::ParticipantOptions o;
     o.name = "perception-test";
