@@ -7,13 +7,23 @@
 #include <iterator>
 
 namespace ece {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Why `path` cannot be read at all ("<path>: cannot read (...)"), empty when it may be.
+std::string missingOrDirectory(const std::string& path, const fs::file_status& st, const std::error_code& ec) {
+  if (ec || !fs::exists(st)) return path + ": cannot read (no such file)";
+  if (fs::is_directory(st)) return path + ": cannot read (a directory, not a file)";
+  return "";
+}
+
+}  // namespace
 
 Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) return Result<std::string>::fail(path + ": cannot read (no such file)");
-  if (fs::is_directory(st)) return Result<std::string>::fail(path + ": cannot read (a directory, not a file)");
+  if (std::string why = missingOrDirectory(path, st, ec); !why.empty()) return Result<std::string>::fail(why);
   if (fs::is_regular_file(st)) {
     const auto size = fs::file_size(path, ec);
     if (!ec && size > max_bytes) {
@@ -35,8 +45,17 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
   return Result<std::string>::ok(std::move(text));
 }
 
+Result<std::uint64_t> regularFileSize(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (std::string why = missingOrDirectory(path, st, ec); !why.empty()) return Result<std::uint64_t>::fail(why);
+  if (!fs::is_regular_file(st)) return Result<std::uint64_t>::fail(path + ": cannot read (not a regular file)");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Result<std::uint64_t>::fail(path + ": cannot read (" + ec.message() + ")");
+  return Result<std::uint64_t>::ok(size);
+}
+
 std::string realDirectoryOf(const std::string& path) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path real = fs::weakly_canonical(fs::path(path), ec);
   return (ec ? fs::path(path) : real).parent_path().string();

@@ -57,6 +57,20 @@ TEST(File, ReadsAndNamesTheFileOnFailure) {
   EXPECT_NE(big.error().find("exceed the limit of 4"), std::string::npos) << big.error();
 }
 
+TEST(File, RegularFileSizeRefusesWhatIsNotAFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "ece_core_test_size";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "a.bin").string();
+  std::ofstream(path) << "12345";
+  const auto size = ece::regularFileSize(path);
+  ASSERT_TRUE(size) << size.error();
+  EXPECT_EQ(*size, 5u);
+  EXPECT_EQ(ece::regularFileSize(dir.string()).error(), dir.string() + ": cannot read (a directory, not a file)");
+  EXPECT_EQ(ece::regularFileSize(path + ".no").error(), path + ".no: cannot read (no such file)");
+  EXPECT_EQ(ece::regularFileSize("/dev/null").error(), "/dev/null: cannot read (not a regular file)");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Yaml, ErrorsNameTheKeyPath) {
   const YAML::Node n = ece::yaml::load("a: {b: fast, c: [1, 2], d: [1, x, 3], e: .nan}", "test.yaml");
   EXPECT_EQ(errorOf([&] { ece::yaml::number(n["a"]["b"], "a.b"); }), "a.b: expected a number, got 'fast'");
