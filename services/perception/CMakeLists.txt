@@ -8,7 +8,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 ece_library(ece_perception
   SOURCES detector.cpp detector_planes.cpp detector_support.cpp detector_walls.cpp detector_objects.cpp
-          detector_known_bin.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_io.cpp
+          detector_known_bin.cpp config.cpp geometry.cpp graph_json.cpp depth_image.cpp pcd_header.cpp pcd_io.cpp
           point_labels.cpp evaluation.cpp
   PUBLIC_LIBS ece_core ece_ece_graph ece_pointcloud Eigen3::Eigen
   PRIVATE_LIBS pcl_common pcl_io pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_segmentation
@@ -38,6 +38,11 @@ ece_gtest(ece_perception_test
   LABELS unit)
 ece_gtest(ece_perception_real_scans_test
   SOURCES test/real_scans_test.cpp
+  LIBS ece_perception
+  LABELS unit)
+# PCD files: the checks before PCL, the loader, the real scans.
+ece_gtest(ece_perception_pcd_test
+  SOURCES test/pcd_test.cpp
   LIBS ece_perception
   LABELS unit)
 # 100 rendered scenes take a few seconds: cheap enough for the unit run as well.

@@ -28,6 +28,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace ece::perception {
 
@@ -148,7 +149,14 @@ struct BaselineResult {
 };
 BaselineResult runRansacBaseline(const ece::PointCloud& cloud, int max_planes, double distance_m, int max_iterations);
 
-// Unorganized/organized PCD (x, y, z fields, any encoding) via PCL; throws std::runtime_error.
+// Unorganized/organized PCD files (pcd_io.cpp): x, y, z fields (float or double), ascii,
+// binary or binary_compressed. The file is checked first (pcd_header.hpp: a regular file,
+// its header, POINTS <= DecodeLimits::max_points, the body's size, every ascii row), then
+// PCL reads binary bodies. Frame "sensor"; points with a non-finite coordinate are NaN.
+// Throws ece::Error (a std::runtime_error) naming the file and the problem, e.g.
+// "scan.pcd: header claims 1000000000 points, the limit is 50000000".
 ece::PointCloud loadPcd(const std::string& path);
+// The same from the file's bytes (tests, fuzzing); the error has no file name.
+Result<ece::PointCloud> parsePcd(std::string_view bytes);
 
 }  // namespace ece::perception

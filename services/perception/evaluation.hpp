@@ -26,8 +26,9 @@ struct LabelScore {
 LabelScore scoreAgainstLabels(const ece::PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                               const Detection& r, const DetectorConfig& cfg);
 
-// The `label` field of a PCD file, one per point; empty when the file has none. Throws
-// std::runtime_error when the file cannot be read.
+// The `label` field of a PCD file, one per point; empty when the file has none. The file is
+// checked as by loadPcd (pcd_io.cpp) and the field must be TYPE U, SIZE 1, 2 or 4, COUNT 1;
+// throws ece::Error (a std::runtime_error) naming the file and the problem.
 std::vector<std::uint32_t> loadPcdLabels(const std::string& path);
 
 }  // namespace ece::perception
