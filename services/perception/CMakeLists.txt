@@ -45,6 +45,18 @@ ece_gtest(ece_perception_pcd_test
   SOURCES test/pcd_test.cpp
   LIBS ece_perception
   LABELS unit)
+# ece_detect run as a user runs it (bad files and flags exit 1, never a signal). The
+# process helper lives in tests/support, absent from a domain-only build (ECE_ONLY).
+if(ECE_ONLY STREQUAL "" OR "tests" IN_LIST ECE_ONLY)
+  ece_gtest(ece_detect_test
+    SOURCES test/ece_detect_test.cpp
+    LIBS ece_test_support
+    LABELS unit TIMEOUT 120)
+  if(TARGET ece_detect_test)
+    target_compile_definitions(ece_detect_test PRIVATE ECE_DETECT_BIN="$<TARGET_FILE:ece_detect>")
+    add_dependencies(ece_detect_test ece_detect)
+  endif()
+endif()
 # 100 rendered scenes take a few seconds: cheap enough for the unit run as well.
 ece_gtest(ece_perception_accuracy_test
   SOURCES test/accuracy_test.cpp

@@ -1,5 +1,7 @@
 #include "services/perception/depth_image.hpp"
 
+#include "common/core/file.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -43,6 +45,8 @@ ece::PointCloud fromMat(const cv::Mat& metres, const PinholeIntrinsics& K, const
 
 ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics& K, const DepthFilter& filter,
                                const std::string& frame_id) {
+  // OpenCV says only "cannot read" for a missing file or a directory: say which.
+  if (const Result<std::uint64_t> size = ece::regularFileSize(path); !size) throw std::runtime_error(size.error());
   const cv::Mat raw = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (raw.empty()) throw std::runtime_error("cannot read depth image '" + path + "'");
   cv::Mat m;

@@ -18,7 +18,8 @@ struct DepthFilter {
 };
 
 // Reads a 16UC1 (mm) PNG or a 32FC1 (m) image (TIFF/EXR/...); 0 and non-finite = invalid.
-// Throws std::runtime_error naming the file and the problem (missing, wrong type, empty).
+// Throws std::runtime_error naming the file and the problem (missing, a directory, wrong
+// type, unreadable).
 ece::PointCloud loadDepthImage(const std::string& path, const PinholeIntrinsics& K, const DepthFilter& filter = {},
                                const std::string& frame_id = "camera_depth_optical_frame");
 

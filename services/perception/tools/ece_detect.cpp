@@ -5,7 +5,12 @@
 // The cloud's frame ("sensor" for PCD, "camera_depth_optical_frame" for depth images) is
 // looked up under `frames:` in the config; when it is not there the tool estimates gravity
 // from the scene (gravity: scene), as recorded scans carry no extrinsics.
-// Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config.
+// Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config: a
+// bad flag (--up-hint without a direction, an unknown --object-type, non-finite or
+// non-positive intrinsics), a file that cannot be read (loadPcd checks a PCD file before
+// PCL reads it), --overlay on an unorganized cloud. Exit 1 prints the reason on stderr and
+// nothing on stdout: the overlay is checked before detection and written before the
+// result is printed, so a printed result is never followed by exit 1.
 #include "common/core/object_catalog.hpp"
 #include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
@@ -19,6 +24,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 namespace {
 
@@ -28,10 +34,9 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }
 
 // Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
-// object/pile boxes, yellow along convex edges.
+// object/pile boxes, yellow along convex edges. The cloud is organized (checked in main).
 void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Detection& r,
                   const ece::perception::DetectorConfig& cfg) {
-  if (!cloud.organized()) throw std::runtime_error("--overlay needs an organized cloud (an image)");
   cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
   float zmin = 1e9f, zmax = -1e9f;
   for (const auto& p : cloud.points)
@@ -93,11 +98,32 @@ int main(int argc, char** argv) {
   app.add_option("--cx", K.cx, "depth image principal point x [px]");
   app.add_option("--cy", K.cy, "depth image principal point y [px]");
   app.add_option("--object-type", object_type, "Table 6.1 type of the order (" + ece::objectTypeNames() + ")");
-  app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)");
+  app.add_option("--cardinality", cardinality, "pile cardinality from the order (skips the estimate)")
+      ->check(CLI::NonNegativeNumber);
   std::vector<double> up_hint;
   app.add_option("--up-hint", up_hint, "sensor-frame 'up' hint for gravity: scene (default from config: 0 -1 0)")
       ->expected(3);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;  // --help, or the flag's error on stderr
+  }
+  // What CLI11 does not check: each is a bad input, refused before anything is read.
+  std::ostringstream bad;
+  const Eigen::Vector3d up =
+      up_hint.size() == 3 ? Eigen::Vector3d(up_hint[0], up_hint[1], up_hint[2]) : Eigen::Vector3d::UnitZ();
+  if (!up.allFinite() || up.norm() < 1e-9)  // the config's up_hint check, and NaN/inf from the shell
+    bad << "--up-hint " << up_hint[0] << " " << up_hint[1] << " " << up_hint[2]
+        << ": expected a finite, non-zero direction";
+  else if (!Eigen::Vector4d(K.fx, K.fy, K.cx, K.cy).allFinite() || !(K.fx > 0 && K.fy > 0))
+    bad << "--fx " << K.fx << " --fy " << K.fy << " --cx " << K.cx << " --cy " << K.cy
+        << ": expected finite intrinsics, focal lengths > 0";
+  else if (!object_type.empty() && !ece::objectTypeFromString(object_type))
+    bad << "--object-type " << object_type << ": expected one of " << ece::objectTypeNames();
+  if (!bad.str().empty()) {
+    std::cerr << "ece_detect: " << bad.str() << "\n";
+    return 1;
+  }
   try {
     ece::perception::DetectorConfig cfg =
         config_file.empty() ? ece::perception::DetectorConfig{} : ece::perception::loadDetectorConfig(config_file);
@@ -105,7 +131,13 @@ int main(int argc, char** argv) {
         endsWith(input, ".pcd") ? ece::perception::loadPcd(input) : ece::perception::loadDepthImage(input, K);
     if (cloud.frame_id != cfg.world_frame && !cfg.frames.count(cloud.frame_id))
       cfg.gravity = ece::perception::DetectorConfig::Gravity::kScene;
-    if (up_hint.size() == 3) cfg.up_hint = Eigen::Vector3d(up_hint[0], up_hint[1], up_hint[2]);
+    if (!overlay.empty() && !cloud.organized()) {
+      throw std::runtime_error("--overlay needs an organized cloud (an image); " + input + " is unorganized (" +
+                               std::to_string(cloud.width) + " x " + std::to_string(cloud.height) + " points)");
+    }
+    if (!overlay.empty() && !cv::haveImageWriter(overlay))
+      throw std::runtime_error("--overlay " + overlay + ": no image format for this file name (use .png)");
+    if (up_hint.size() == 3) cfg.up_hint = up;
     const ece::perception::Detector det(cfg);
     ece::perception::DetectOptions opt;
     if (!object_type.empty()) opt.object_type = object_type;
@@ -118,6 +150,7 @@ int main(int argc, char** argv) {
     out["time_ms"] = r.time_ms;
     out["input"] = input;
     out["points"] = r.input_points;
+    if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
     if (json) {
       std::cout << out.dump(2) << "\n";
     } else {
@@ -125,7 +158,6 @@ int main(int argc, char** argv) {
                 << (r.graph ? r.graph->nodes.size() : 0) << " nodes, " << (r.graph ? r.graph->edges.size() : 0)
                 << " edges, " << r.time_ms << " ms" << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
     }
-    if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
     return r.ok() ? 0 : 2;
   } catch (const std::exception& e) {
     std::cerr << "ece_detect: " << e.what() << "\n";
