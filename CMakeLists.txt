@@ -14,6 +14,7 @@ endif()
 
 option(ECE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(ECE_BUILD_TESTS "Build tests and benchmarks" ON)
+option(ECE_FUZZ "Build libFuzzer targets (needs clang: -DCMAKE_CXX_COMPILER=clang++-14)" OFF)
 # Development aid: build only some top-level folders (e.g. "common/ece_graph;services/grasp_planner").
 # Empty (the default) builds everything.
 set(ECE_ONLY "" CACHE STRING "Semicolon list of source folders to build; empty builds all")

@@ -57,6 +57,32 @@ if(ECE_ONLY STREQUAL "" OR "tests" IN_LIST ECE_ONLY)
     add_dependencies(ece_detect_test ece_detect)
   endif()
 endif()
+# The PCD fuzz driver (test/pcd_fuzz.cpp): a bounded, seeded mutation run over the bad
+# cases, small good files and the real scans' headers; a crash or an exception fails it.
+if(ECE_BUILD_TESTS)
+  add_executable(pcd_fuzz test/pcd_fuzz.cpp)
+  target_link_libraries(pcd_fuzz PRIVATE ece_perception)
+  ece_include_interface(pcd_fuzz HEADERS test/pcd_test_files.hpp)
+  ece_warnings(pcd_fuzz)
+  file(GLOB pcd_seeds ${ECE_SHARED_DIR}/data/pointclouds/*.pcd ${ECE_SHARED_DIR}/data/pointclouds/mosd-learn/learn0.pcd)
+  add_test(NAME pcd_fuzz COMMAND pcd_fuzz --seconds 20 --iterations 1000000 ${pcd_seeds})
+  set_tests_properties(pcd_fuzz PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()
+# The same source as a libFuzzer target, with the checks and the loader instrumented
+# (README "Fuzzing"). PCL itself is not instrumented.
+if(ECE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ECE_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_executable(pcd_fuzz_libfuzzer test/pcd_fuzz.cpp pcd_header.cpp pcd_io.cpp)
+  target_compile_definitions(pcd_fuzz_libfuzzer PRIVATE ECE_LIBFUZZER)
+  target_compile_options(pcd_fuzz_libfuzzer PRIVATE -fsanitize=fuzzer,address)
+  target_link_options(pcd_fuzz_libfuzzer PRIVATE -fsanitize=fuzzer,address)
+  target_include_directories(pcd_fuzz_libfuzzer PRIVATE $<TARGET_PROPERTY:ece_perception,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(pcd_fuzz_libfuzzer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  ece_include_interface(pcd_fuzz_libfuzzer HEADERS test/pcd_test_files.hpp)
+  target_link_libraries(pcd_fuzz_libfuzzer PRIVATE ece_core ece_pointcloud ece_ece_graph pcl_common pcl_io)
+endif()
 # 100 rendered scenes take a few seconds: cheap enough for the unit run as well.
 ece_gtest(ece_perception_accuracy_test
   SOURCES test/accuracy_test.cpp
