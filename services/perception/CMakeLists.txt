@@ -50,7 +50,7 @@ ece_gtest(ece_perception_pcd_test
 if(ECE_ONLY STREQUAL "" OR "tests" IN_LIST ECE_ONLY)
   ece_gtest(ece_detect_test
     SOURCES test/ece_detect_test.cpp
-    LIBS ece_test_support
+    LIBS ece_test_support ece_perception
     LABELS unit TIMEOUT 120)
   if(TARGET ece_detect_test)
     target_compile_definitions(ece_detect_test PRIVATE ECE_DETECT_BIN="$<TARGET_FILE:ece_detect>")

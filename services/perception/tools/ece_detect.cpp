@@ -1,10 +1,14 @@
-// ece_detect FILE.pcd|depth.png [--config FILE] [--json] [--overlay out.png]
-//            [--fx F --fy F --cx C --cy C] [--object-type T] [--cardinality N] [--up-hint X Y Z]
+// ece_detect FILE.pcd|depth.png [--config FILE] [--json] [--overlay out.png] [--labels-out FILE]
+//            [--fx F --fy F --cx C --cy C] [--object-type T] [--cardinality N]
+//            [--up-hint X Y Z | --camera-pose X Y Z QW QX QY QZ]
 // Offline EC detection. Prints the ECE graph as JSON (nodes with "kind" among surface,
 // wall, corner, edge, pile, object) plus "ok", "error", "reason", "time_ms".
-// The cloud's frame ("sensor" for PCD, "camera_depth_optical_frame" for depth images) is
-// looked up under `frames:` in the config; when it is not there the tool estimates gravity
-// from the scene (gravity: scene), as recorded scans carry no extrinsics.
+// The sensor's pose: --camera-pose (X_W_sensor, world z up), else the cloud's frame ("sensor"
+// for PCD, "camera_depth_optical_frame" for depth images) under `frames:` in the config;
+// when neither gives it the tool estimates gravity from the scene (gravity: scene), as
+// recorded scans carry no extrinsics. --labels-out writes one integer per input point
+// (row-major, in input order, one per line): the index in the JSON's "nodes" of the node
+// the point belongs to (assignPoints, point_labels.hpp), or -1.
 // Exit status: 0 detected, 2 detection failed (JSON still printed), 1 bad input/config: a
 // bad flag (--up-hint without a direction, an unknown --object-type, non-finite or
 // non-positive intrinsics), a file that cannot be read (loadPcd checks a PCD file before
@@ -15,6 +19,7 @@
 #include "services/perception/depth_image.hpp"
 #include "services/perception/detector.hpp"
 #include "services/perception/graph_json.hpp"
+#include "services/perception/point_labels.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -23,6 +28,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -33,10 +39,11 @@ bool endsWith(const std::string& s, const std::string& suffix) {
                                                  [](char a, char b) { return std::tolower(a) == std::tolower(b); });
 }
 
-// Per pixel: grey depth, tinted green on the support surface, blue on walls, red inside
-// object/pile boxes, yellow along convex edges. The cloud is organized (checked in main).
+// Per pixel: grey depth, tinted by the node the point belongs to (`node`, assignPoints):
+// green on the support surface, blue on walls, red in objects and piles; yellow along convex
+// edges. The cloud is organized (checked in main).
 void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const ece::perception::Detection& r,
-                  const ece::perception::DetectorConfig& cfg) {
+                  const std::vector<int>& node) {
   cv::Mat img(int(cloud.height), int(cloud.width), CV_8UC3, cv::Scalar(0, 0, 0));
   float zmin = 1e9f, zmax = -1e9f;
   for (const auto& p : cloud.points)
@@ -55,16 +62,10 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
       cv::Vec3b c{gv, gv, gv};
       const Eigen::Vector3d q = r.X_W_sensor * p.cast<double>();
       const Eigen::Vector3d s = S_inv * q;
-      if (r.graph && std::abs(s.z()) < 2 * cfg.plane_distance_m && std::abs(s.x()) <= g.support.size.x() / 2 &&
-          std::abs(s.y()) <= g.support.size.y() / 2)
-        c = cv::Vec3b(uchar(grey / 2), 200, uchar(grey / 2));
-      for (const auto& w : g.walls) {
-        const Eigen::Vector3d along = (w.p1 - w.p0).normalized();
-        const double t = along.dot(q - w.p0);
-        if (std::abs(w.inward_normal.dot(q) - w.offset) < 2 * cfg.plane_distance_m && t >= 0 && t <= w.length() &&
-            q.z() <= w.top_z + 0.01)
-          c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
-      }
+      const int k = node[std::size_t(v) * cloud.width + u];
+      const ece::EcKind kind = k >= 0 ? r.graph->nodes[std::size_t(k)].kind : ece::EcKind::kCorner;
+      if (k >= 0 && kind == ece::EcKind::kSurface) c = cv::Vec3b(uchar(grey / 2), 200, uchar(grey / 2));
+      if (k >= 0 && kind == ece::EcKind::kWall) c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
       for (const auto& e : g.edges) {
         const Eigen::Vector3d along = (e.p1 - e.p0).normalized();
         const Eigen::Vector3d d = q - e.p0;
@@ -72,10 +73,7 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
             std::abs(s.z()) < 0.02)
           c = cv::Vec3b(0, 230, 230);
       }
-      for (const auto& k : g.clusters) {
-        const Eigen::Vector3d b = k.box.X_WB.inverse() * q;
-        if ((b.cwiseAbs().array() <= k.box.half_extents_m.array() + 0.003).all()) c = cv::Vec3b(40, 40, 230);
-      }
+      if (k >= 0 && (kind == ece::EcKind::kObject || kind == ece::EcKind::kPile)) c = cv::Vec3b(40, 40, 230);
       img.at<cv::Vec3b>(int(v), int(u)) = c;
     }
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write overlay '" + path + "'");
@@ -85,7 +83,7 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
 
 int main(int argc, char** argv) {
   CLI::App app{"ece_detect: environmental constraints and the ECE graph from a PCD file or a depth image"};
-  std::string input, config_file, overlay, object_type;
+  std::string input, config_file, overlay, labels_out, object_type;
   bool json = false;
   int cardinality = 0;
   ece::perception::PinholeIntrinsics K;
@@ -93,6 +91,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "perception YAML config (services/perception/config/perception.yaml)");
   app.add_flag("--json", json, "print the graph as JSON (default: a one-line summary)");
   app.add_option("--overlay", overlay, "write a PNG overlay of the detected ECs");
+  app.add_option("--labels-out", labels_out, "write the node index (or -1) of every input point, one per line");
+  std::vector<double> camera_pose;
+  app.add_option("--camera-pose", camera_pose, "the sensor's pose in the world (z up): X Y Z QW QX QY QZ")->expected(7);
   app.add_option("--fx", K.fx, "depth image focal length x [px]");
   app.add_option("--fy", K.fy, "depth image focal length y [px]");
   app.add_option("--cx", K.cx, "depth image principal point x [px]");
@@ -120,6 +121,12 @@ int main(int argc, char** argv) {
         << ": expected finite intrinsics, focal lengths > 0";
   else if (!object_type.empty() && !ece::objectTypeFromString(object_type))
     bad << "--object-type " << object_type << ": expected one of " << ece::objectTypeNames();
+  else if (camera_pose.size() == 7 && up_hint.size() == 3)
+    bad << "--camera-pose and --up-hint: give one (the pose says where up is)";
+  else if (camera_pose.size() == 7 &&
+           (!Eigen::Map<const Eigen::Matrix<double, 7, 1>>(camera_pose.data()).allFinite() ||
+            Eigen::Vector4d(camera_pose[3], camera_pose[4], camera_pose[5], camera_pose[6]).norm() < 1e-9))
+    bad << "--camera-pose: expected 7 finite numbers, X Y Z and a non-zero quaternion QW QX QY QZ";
   if (!bad.str().empty()) {
     std::cerr << "ece_detect: " << bad.str() << "\n";
     return 1;
@@ -138,11 +145,19 @@ int main(int argc, char** argv) {
     if (!overlay.empty() && !cv::haveImageWriter(overlay))
       throw std::runtime_error("--overlay " + overlay + ": no image format for this file name (use .png)");
     if (up_hint.size() == 3) cfg.up_hint = up;
+    if (camera_pose.size() == 7) cfg.gravity = ece::perception::DetectorConfig::Gravity::kFrame;
     const ece::perception::Detector det(cfg);
     ece::perception::DetectOptions opt;
     if (!object_type.empty()) opt.object_type = object_type;
     if (cardinality > 0) opt.pile_cardinality = cardinality;
-    const ece::perception::Detection r = det.detect(cloud, opt);
+    Eigen::Isometry3d X_W_sensor = Eigen::Isometry3d::Identity();
+    if (camera_pose.size() == 7) {
+      X_W_sensor.translation() = Eigen::Vector3d(camera_pose[0], camera_pose[1], camera_pose[2]);
+      X_W_sensor.linear() =
+          Eigen::Quaterniond(camera_pose[3], camera_pose[4], camera_pose[5], camera_pose[6]).normalized().toRotationMatrix();
+    }
+    const ece::perception::Detection r =
+        camera_pose.size() == 7 ? det.detect(cloud, X_W_sensor, opt) : det.detect(cloud, opt);
     nlohmann::json out = r.graph ? nlohmann::json::parse(ece::perception::toJson(*r.graph)) : nlohmann::json::object();
     out["ok"] = r.ok();
     out["error"] = ece::perception::toString(r.error);
@@ -150,7 +165,14 @@ int main(int argc, char** argv) {
     out["time_ms"] = r.time_ms;
     out["input"] = input;
     out["points"] = r.input_points;
-    if (!overlay.empty()) writeOverlay(overlay, cloud, r, cfg);
+    const std::vector<int> node =
+        overlay.empty() && labels_out.empty() ? std::vector<int>{} : ece::perception::assignPoints(cloud, r, cfg);
+    if (!overlay.empty()) writeOverlay(overlay, cloud, r, node);
+    if (!labels_out.empty()) {
+      std::ofstream f(labels_out);
+      for (int k : node) f << k << "\n";
+      if (!f.flush()) throw std::runtime_error("--labels-out " + labels_out + ": cannot write the file");
+    }
     if (json) {
       std::cout << out.dump(2) << "\n";
     } else {
