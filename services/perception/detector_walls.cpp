@@ -118,18 +118,16 @@ std::vector<WallPlane> mergeDuplicates(std::vector<WallPlane> walls, const Detec
   return out;
 }
 
-}  // namespace
-
-// Vertical planes among the points above the support surface near its extent, with the
-// same component/refit scheme as the horizontal planes.
-std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& above, const ChosenSupport& support,
-                                 const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg) {
+// One round of searches (max_walls) for vertical planes among `candidates`; accepted walls
+// are appended to out.
+void addWalls(const Points& pts, const std::vector<int>& candidates, const ChosenSupport& support,
+              const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg, std::vector<WallPlane>* out) {
   const SupportSurface& S = support.surface;
   const double thr = cfg.plane_distance_m;
   const double zs = S.height();
   const RectTest inS(S);
-  std::vector<WallPlane> walls;
-  std::vector<int> rest = above;
+  std::vector<WallPlane>& walls = *out;
+  std::vector<int> rest = candidates;
   for (int k = 0; k < cfg.max_walls && rest.size() >= cfg.min_wall_points; ++k) {
     auto pl = ransac(pts, rest, PlaneModel::kParallelToAxis, kUp, cfg.vertical_tolerance_deg, cfg, thr);
     if (!pl) break;
@@ -199,6 +197,22 @@ std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& abov
     if (objectSide(pts, support, w, u, h1, cfg)) continue;
     walls.push_back(w);
   }
+}
+
+}  // namespace
+
+// Vertical planes among the points above the support surface near its extent, with the
+// same component/refit scheme as the horizontal planes: first within 15 cm of its rectangle
+// (walls stand at its sides), then, with max_walls searches of their own, farther out up to
+// 1 m (a wall beyond a floor whose view furniture cut short), so that what stands farther
+// out (an arm, a tote beside a bin) does not use up the searches for the walls at its sides.
+std::vector<WallPlane> findWalls(const Points& pts, const std::vector<int>& above, const ChosenSupport& support,
+                                 const Eigen::Vector3d& sensor_W, const DetectorConfig& cfg) {
+  const RectTest inS(support.surface);
+  std::vector<int> near, far;
+  for (int i : above) (inS(pts[std::size_t(i)].cast<double>()) < 0.15 ? near : far).push_back(i);
+  std::vector<WallPlane> walls;
+  for (const std::vector<int>* set : {&near, &far}) addWalls(pts, *set, support, sensor_W, cfg, &walls);
   return mergeDuplicates(std::move(walls), cfg);
 }
 

@@ -26,7 +26,7 @@ planes:
   ransac_iterations: 400
   distance_m: 0.006         # inlier band (refits use half of it)
   horizontal_tolerance_deg: 10
-  vertical_tolerance_deg: 6
+  vertical_tolerance_deg: 6  # walls: face within this of vertical (raise it for sloped bin sides; the angle is measured)
   max_horizontal_planes: 5
   min_support_fraction: 0.04   # of the filtered points
   min_platform_m: 0.35      # a plane on the support replaces it if this large (short side) or walled

@@ -216,6 +216,18 @@ TEST(Detector, AWallsAngleToTheSupportIsMeasured) {
   ASSERT_EQ(r.geometry.walls.size(), 1u);
   EXPECT_NEAR(r.geometry.walls[0].support_angle_deg, 94.0, 0.7);
   EXPECT_NEAR(r.graph->nodes[*r.graph->find("wall_0")].support_angle_deg, 94.0, 0.7);
+  // A board standing on the table's far edge, leaning back 15 deg, is no wall for the
+  // default search (vertical within 6 deg); a wider vertical_tolerance_deg finds it, at 105.
+  s.walls[0].X_WW = Eigen::Translation3d(0, 0.31, 0.72) *
+                    Eigen::AngleAxisd(-15.0 * 3.14159265358979 / 180, Eigen::Vector3d::UnitX());
+  s.walls[0].height = 0.4;
+  const ece::PointCloud sloped = ece::render::renderCloud(s);
+  EXPECT_TRUE(Detector(DetectorConfig{}).detect(sloped, s.camera.X_WC, opt).geometry.walls.empty());
+  DetectorConfig wide;
+  wide.vertical_tolerance_deg = 20;
+  const Detection w = Detector(wide).detect(sloped, s.camera.X_WC, opt);
+  ASSERT_EQ(w.geometry.walls.size(), 1u);
+  EXPECT_NEAR(w.geometry.walls[0].support_angle_deg, 105.0, 1.0);
 }
 
 // Boxes standing on the support (rendered as small tables: filled tops) are objects: the
