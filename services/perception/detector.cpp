@@ -215,16 +215,15 @@ bool Detector::Impl::estimateUp(const ece::PointCloud& cloud, Eigen::Isometry3d&
     std::set_difference(idx.begin(), idx.end(), pl->inliers.begin(), pl->inliers.end(), std::back_inserter(rest));
     idx.swap(rest);
   }
-  const Candidate* best = nullptr;
   const Eigen::Vector3d hint = cfg.up_hint.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
+  const auto better = [&](const Candidate& c, const Candidate& b) {
+    if (cfg.up_hint || c.inliers * 2 > b.inliers * 3 || b.inliers * 2 > c.inliers * 3) return c.inliers > b.inliers;
+    return c.n.dot(hint) > b.n.dot(hint);  // within 1.5x of each other: nearer image up
+  };
+  const Candidate* best = nullptr;
   for (const Candidate& c : planes) {
-    if (cfg.up_hint) {
-      if (c.n.dot(hint) > std::cos(60 * kPi / 180) && (!best || c.inliers > best->inliers)) best = &c;
-    } else if (!best || (c.inliers * 2 > best->inliers * 3 ? true
-                         : best->inliers * 2 > c.inliers * 3 ? false
-                                                             : c.n.dot(hint) > best->n.dot(hint))) {
-      best = &c;
-    }
+    if (cfg.up_hint && c.n.dot(hint) <= std::cos(60 * kPi / 180)) continue;
+    if (!best || better(c, *best)) best = &c;
   }
   if (!best) {
     why = planes.empty() ? "gravity: scene: no plane with 5 % of the points to take as horizontal"

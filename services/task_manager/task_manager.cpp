@@ -256,31 +256,28 @@ TaskStatus TaskManager::runOrder(const Order& order) {
       clock.sleepForNs(toNs(cfg.poll_s));
     }
   };
-  // Out of the bin and home, after a grasp that held nothing.
-  const auto retreat = [&](std::uint32_t attempt) -> Status {
+  // Runs one of the task manager's own motions (plan_id <order>/<attempt>/<automaton name>);
+  // `what` names it in the failure ("the retreat", "the drop-off over the tote").
+  const auto runMotion = [&](HybridAutomaton automaton, std::uint32_t attempt, const std::string& what) -> Status {
     ExecuteCall call;
-    call.plan_id = order.order_id + "/" + std::to_string(attempt) + "/retreat";
-    call.automaton = buildRetreatAutomaton(cfg.drop_off);
+    call.plan_id = order.order_id + "/" + std::to_string(attempt) + "/" + automaton.name;
+    call.automaton = std::move(automaton);
     call.time_limit_s = cfg.execute_time_limit_s;
     const Result<ExecuteOutcome> out = c_.executor->execute(call, toNs(cfg.timeouts.drop_off_s));
     scene_changed_ns_ = clock.nowNs();
     if (!out) return Status::fail("the contingency executor did not answer: " + out.error());
-    if (!out->success) return Status::fail("the retreat failed in mode " + quoted(out->final_mode) + ": " + out->error);
+    if (!out->success) return Status::fail(what + " failed in mode " + quoted(out->final_mode) + ": " + out->error);
     return Status::ok();
+  };
+  // Out of the bin and home, after a grasp that held nothing.
+  const auto retreat = [&](std::uint32_t attempt) -> Status {
+    return runMotion(buildRetreatAutomaton(cfg.drop_off), attempt, "the retreat");
   };
   // Carry to `place` and let go; then the hand must be empty.
   const auto dropOff = [&](const DropOffPlace& place, std::uint32_t attempt) -> Status {
-    ExecuteCall call;
-    call.plan_id = order.order_id + "/" + std::to_string(attempt) + "/drop_off_" + place.name;
-    call.automaton = buildDropOffAutomaton(cfg.drop_off, place);
-    call.time_limit_s = cfg.execute_time_limit_s;
-    const Result<ExecuteOutcome> out = c_.executor->execute(call, toNs(cfg.timeouts.drop_off_s));
-    scene_changed_ns_ = clock.nowNs();
-    if (!out) return Status::fail("the contingency executor did not answer: " + out.error());
-    if (!out->success) {
-      return Status::fail("the drop-off over the " + place.name + " failed in mode " + quoted(out->final_mode) + ": " +
-                          out->error);
-    }
+    if (Status moved = runMotion(buildDropOffAutomaton(cfg.drop_off, place), attempt, "the drop-off over the " + place.name);
+        !moved)
+      return moved;
     const Result<HeldSample> after = waitHeld(scene_changed_ns_);
     if (!after) return Status::fail(after.error());
     if (after->count > 0) {

@@ -19,16 +19,7 @@ namespace fs = std::filesystem;
 
 class EceDetect : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ece_detect_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path;
-  }
+  std::string write(const std::string& name, const std::string& bytes) const { return tmp_.write(name, bytes); }
   struct Run {
     int code = -1;
     std::string output;
@@ -40,7 +31,8 @@ class EceDetect : public ::testing::Test {
     r.output = p.output();
     return r;
   }
-  fs::path dir_;
+  test::TempDir tmp_{"ece_detect_test"};
+  const fs::path& dir_ = tmp_.path();
 };
 
 TEST_F(EceDetect, BadFilesExitOneWithTheReason) {

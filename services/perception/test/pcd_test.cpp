@@ -23,16 +23,7 @@ using test::PcdHeaderText;
 
 class PcdFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ece_pcd_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path;
-  }
+  std::string write(const std::string& name, const std::string& bytes) const { return tmp_.write(name, bytes); }
   // loadPcd's error, "" when it loaded.
   static std::string loadError(const std::string& path) {
     try {
@@ -42,7 +33,8 @@ class PcdFiles : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
+  test::TempDir tmp_{"ece_pcd_test"};
+  const fs::path& dir_ = tmp_.path();
 };
 
 TEST_F(PcdFiles, BadFilesAreRefusedWithTheirReason) {

@@ -63,9 +63,9 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
       const Eigen::Vector3d q = r.X_W_sensor * p.cast<double>();
       const Eigen::Vector3d s = S_inv * q;
       const int k = node[std::size_t(v) * cloud.width + u];
-      const ece::EcKind kind = k >= 0 ? r.graph->nodes[std::size_t(k)].kind : ece::EcKind::kCorner;
-      if (k >= 0 && kind == ece::EcKind::kSurface) c = cv::Vec3b(uchar(grey / 2), 200, uchar(grey / 2));
-      if (k >= 0 && kind == ece::EcKind::kWall) c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
+      const ece::EcKind* kind = k >= 0 ? &r.graph->nodes[std::size_t(k)].kind : nullptr;  // none: no node
+      if (kind && *kind == ece::EcKind::kSurface) c = cv::Vec3b(uchar(grey / 2), 200, uchar(grey / 2));
+      if (kind && *kind == ece::EcKind::kWall) c = cv::Vec3b(220, uchar(grey / 2), uchar(grey / 2));
       for (const auto& e : g.edges) {
         const Eigen::Vector3d along = (e.p1 - e.p0).normalized();
         const Eigen::Vector3d d = q - e.p0;
@@ -73,7 +73,7 @@ void writeOverlay(const std::string& path, const ece::PointCloud& cloud, const e
             std::abs(s.z()) < 0.02)
           c = cv::Vec3b(0, 230, 230);
       }
-      if (k >= 0 && (kind == ece::EcKind::kObject || kind == ece::EcKind::kPile)) c = cv::Vec3b(40, 40, 230);
+      if (kind && (*kind == ece::EcKind::kObject || *kind == ece::EcKind::kPile)) c = cv::Vec3b(40, 40, 230);
       img.at<cv::Vec3b>(int(v), int(u)) = c;
     }
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write overlay '" + path + "'");

@@ -6,6 +6,7 @@
 // the same cloud in the same run, so the ratio is measured under the same machine load.
 #include "common/render/depth_camera.hpp"
 #include "services/perception/detector.hpp"
+#include "tool_stats.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -17,18 +18,14 @@
 
 namespace {
 
+using ece::perception::tools::median;
+
 // CPU time of this thread: on a shared, oversubscribed machine it is what "on one core"
 // means; wall time (time_ms, from the detector) is printed as well.
 double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 // and a last line with "summary": true. Exit status 0 when every scene was read, 1 otherwise.
 #include "services/perception/detector.hpp"
 #include "services/perception/evaluation.hpp"
+#include "tool_stats.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,8 @@
 #include <vector>
 
 namespace {
+
+using ece::perception::tools::median;
 
 namespace fs = std::filesystem;
 
@@ -35,12 +38,6 @@ bool byName(const fs::path& a, const fs::path& b) {
     if (nx.size() != ny.size()) return nx.size() < ny.size();
   }
   return x < y;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
 }
 
 }  // namespace
