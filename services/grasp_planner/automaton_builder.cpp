@@ -176,7 +176,7 @@ StrategyGeometry computeGeometry(const EceGraph& graph, const GraspStrategy& str
   const double r_t = supportAlong(target->hand_region, d);
   if (palm_up) {
     const double standoff = strategy.approach_standoff_m >= 0.0 ? strategy.approach_standoff_m : sp.approach_standoff_m;
-    g.p_touch_W = onSurface(c_t) - d * (r_t + standoff);
+    g.p_touch_W = onSurface(c_t) - d * (r_t + standoff) + g.up_W.cross(d) * strategy.lateral_offset_m;
     g.p_pre_W = g.p_touch_W + g.up_W * sp.approach_height_m;
     g.descent_m = sp.approach_height_m + sp.descent_overshoot_m;
     // Distance along d from the touch-down point to the wall plane / corner point.

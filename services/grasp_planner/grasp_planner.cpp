@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -128,7 +129,31 @@ Status validateRequest(const GraspModel& model, const GraspRequest& request) {
   return Status::ok();
 }
 
-GraspPlanner::GraspPlanner(PlannerConfig config) : config_(std::move(config)) {}
+// The IK starts that worked before. A bin changes little between grasps, so a configuration
+// that reached one strategy's first pose and cleared its path is a better start for the next
+// check than a random one: without them a thinned pile left every strategy to 15 random
+// starts, and ten requests in a row found none that cleared the walls, where the same
+// strategy had passed from another start one grasp earlier. Our decision.
+struct GraspPlanner::ArmSeeds {
+  static constexpr std::size_t kMax = 8;
+  std::mutex mutex;
+  std::vector<Eigen::VectorXd> q;  // most recent first
+
+  std::vector<Eigen::VectorXd> get() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return q;
+  }
+  void add(const Eigen::VectorXd& v) {
+    std::lock_guard<std::mutex> lock(mutex);
+    q.erase(std::remove_if(q.begin(), q.end(), [&](const Eigen::VectorXd& o) { return (o - v).norm() < 1e-6; }),
+            q.end());
+    q.insert(q.begin(), v);
+    if (q.size() > kMax) q.resize(kMax);
+  }
+};
+
+GraspPlanner::GraspPlanner(PlannerConfig config)
+    : arm_seeds_(std::make_shared<ArmSeeds>()), config_(std::move(config)) {}
 
 Status GraspPlanner::checkGraph(const EceGraph& graph) const {
   if (Status v = validate(graph); !v) return v;
@@ -509,6 +534,24 @@ struct GraspPlanner::ArmScene {
     return "";
   }
 
+  // Which link is in or within clearance of which obstacle at q (every link, the hand and
+  // the base included: what the checker's check() holds to), to name a failed check.
+  std::string culprit(const Eigen::VectorXd& q) {
+    const auto& links = arm.robot->model.links();
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (links[static_cast<size_t>(l)].collision.empty()) continue;
+      for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
+        bool penetrating = false;
+        const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
+        if (penetrating || d < checker->contactTolerance()) {
+          return links[static_cast<size_t>(l)].name + (penetrating ? " in " : " within " + fmtMm(d) + " of ") +
+                 env.obstacles[o].name;
+        }
+      }
+    }
+    return "";
+  }
+
   // The straight joint move from a to b, the hand free: "" if clear, else where it is not.
   std::string jointMoveClash(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / joint_step_rad)));
@@ -533,9 +576,11 @@ struct GraspPlanner::ArmScene {
 //   home (arm.seed_rad) by a joint move, every later one by straight Cartesian moves that the
 //   executor tracks with inverse kinematics, as here: IK from the previous configuration,
 //   every arm.path_step_m.
-// - IK is local, so the first pose is tried from several starts: the home, then
-//   arm.ik_attempts - 1 random configurations (a fixed seed: the same graph gives the same
-//   plan); the first start whose whole path is clear wins.
+// - IK is local, so the first pose is tried from several starts: the home, the first-pose
+//   configurations of the last ArmSeeds::kMax strategies that passed (this planner's memory,
+//   see ArmSeeds), then arm.ik_attempts - 1 random configurations (a fixed seed: the same
+//   graph after the same history gives the same plan); the first start whose whole path is
+//   clear wins, and its configuration joins the memory.
 // - Clear: no link comes within arm.clearance_m of a wall or the support, except the hand
 //   (the TCP link and below), which must clear the walls on the free moves (to the first
 //   pose, then down to touch-down) and touches the support and the walls on purpose after.
@@ -620,7 +665,9 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     const robot::IkResult first = robot::solveIk(setup, start, X, options);
     if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");
     if (const robot::StateCheck c = scene.checker->check(first.q); !c.valid()) {
-      return "the arm at the " + std::string(path.front().name) + " pose: " + robot::toString(c.reason);
+      const std::string who = scene.culprit(first.q);
+      return "the arm at the " + std::string(path.front().name) + " pose: " + robot::toString(c.reason) +
+             (who.empty() ? "" : " (" + who + ")");
     }
     if (const std::string c = scene.jointMoveClash(home, first.q); !c.empty()) {
       *straight = "on the joint move from home to the " + std::string(path.front().name) + " pose, " + c;
@@ -650,8 +697,17 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   std::string first_reason;
   Eigen::VectorXd start = home;
   std::optional<std::pair<Eigen::VectorXd, std::string>> planned;  // the fall-back, with its clash
-  for (int attempt = 0; attempt < arm.ik_attempts; ++attempt) {
-    if (attempt > 0) {
+  const std::vector<Eigen::VectorXd> seeds = arm_seeds_->get();
+  const int n_seeds = static_cast<int>(seeds.size());
+  const auto accept = [&](const Eigen::VectorXd& q) {
+    arm_seeds_->add(q);
+    return R::ok(std::vector<double>(q.data(), q.data() + q.size()));
+  };
+  for (int attempt = 0; attempt < arm.ik_attempts + n_seeds; ++attempt) {
+    if (attempt > 0 && attempt <= n_seeds) {
+      start = seeds[static_cast<std::size_t>(attempt - 1)];
+      if (start.size() != home.size()) continue;
+    } else if (attempt > n_seeds) {
       for (int d : setup.armDofs()) {
         const double lo = model.lowerLimits()(d), hi = model.upperLimits()(d);
         start(d) = std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -662,18 +718,17 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     const std::string why = tryFrom(start, &q_first, &straight);
     if (why.empty() && straight.empty()) {
       if (joint_move_clash) joint_move_clash->clear();
-      return R::ok(std::vector<double>(q_first.data(), q_first.data() + q_first.size()));
+      return accept(q_first);
     }
     if (why.empty() && !planned) planned.emplace(q_first, straight);
     if (attempt == 0) first_reason = why.empty() ? straight : why;
   }
   if (planned) {
     *joint_move_clash = planned->second;
-    return R::ok(std::vector<double>(planned->first.data(), planned->first.data() + planned->first.size()));
+    return accept(planned->first);
   }
-  return R::fail(first_reason + (arm.ik_attempts > 1 ? " (and from " + std::to_string(arm.ik_attempts - 1) +
-                                                            " other IK starts)"
-                                                      : ""));
+  const int others = arm.ik_attempts - 1 + n_seeds;
+  return R::fail(first_reason + (others > 0 ? " (and from " + std::to_string(others) + " other IK starts)" : ""));
 }
 
 // The motion planner's joint path from the home to strategy.arm_q, as the executor will
@@ -724,6 +779,54 @@ std::string label(const GraspStrategy& g) {
 
 }  // namespace
 
+// Other touch-down points for a palm-up grasp whose hand failed the arm check at the
+// target's centre, in the order tried:
+// - A pile filling half the bin leaves the hand no room in front of it at the standoff
+//   (15 tennis balls reach 0.2 m into the 0.395 m bin): the hand touches down at the pile
+//   region's edge, its fingertips under the pile's first row.
+// - A pile by a side wall (apples along a crate's long wall, a thinned pile in a corner of
+//   the row) leaves the Panda's 0.2 m hand no room at its centre: a wall or lone-pile grasp
+//   (the corner fixes a corner grasp's place) touches down beside the centre, at half the
+//   region's half-width along the wall, then at its whole, towards the support's centre
+//   first, so that the pile still lies across the fingers' path.
+std::vector<GraspStrategy> GraspPlanner::fallbacks(const EceGraph& graph, const GraspStrategy& g,
+                                                   const GraspRequest& request) const {
+  std::vector<GraspStrategy> out;
+  if (!palmUp(g.kind)) return out;
+  const bool at_edge = config_.hardware.strategy.approach_standoff_m > 0.0;
+  if (at_edge) {
+    out.push_back(g);
+    out.back().approach_standoff_m = 0.0;
+  }
+  if (g.kind != StrategyKind::kWall && g.kind != StrategyKind::kPileAlone) return out;
+  const auto t = graph.find(g.target_node);
+  if (!t) return out;
+  const EceNode& target = graph.nodes[*t];
+  const StrategyGeometry geo = computeGeometry(graph, g, request, config_.hardware);
+  const Eigen::Vector3d side = geo.up_W.cross(geo.slide_dir_W);
+  double half_width = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    half_width += std::abs(side.dot(target.hand_region.X_WB.linear().col(k))) * target.hand_region.half_extents_m[k];
+  }
+  if (half_width < 1e-3) return out;
+  double inward = 1.0;  // towards the support's centre
+  if (const auto s = graph.find(g.surface_node)) {
+    const Eigen::Vector3d to_centre = graph.nodes[*s].hand_region.X_WB.translation() - geo.p_touch_W;
+    if (to_centre.dot(side) < 0.0) inward = -1.0;
+  }
+  for (const double fraction : {0.5, 1.0}) {
+    for (const double sign : {inward, -inward}) {
+      for (const bool edge : {false, true}) {
+        if (edge && !at_edge) continue;
+        out.push_back(g);
+        out.back().lateral_offset_m = sign * fraction * half_width;
+        if (edge) out.back().approach_standoff_m = 0.0;
+      }
+    }
+  }
+  return out;
+}
+
 GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& request) const {
   GraspPlanResult result;
   const auto started = std::chrono::steady_clock::now();
@@ -760,16 +863,17 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
       const bool planned = request.check_motion && motion_checker_;
       Result<std::vector<double>> arm_q =
           armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
-      // A pile filling half the bin leaves the hand no room in front of it at the standoff
-      // (15 tennis balls reach 0.2 m into the 0.395 m bin): then the palm-up hand touches
-      // down at the pile region's edge, its fingertips under the pile's first row. Our decision.
-      if (!arm_q && palmUp(g.kind) && config_.hardware.strategy.approach_standoff_m > 0.0) {
-        GraspStrategy at_edge = g;
-        at_edge.approach_standoff_m = 0.0;
-        auto q = armCheck(*arm_scene, graph, at_edge, request, planned ? &at_edge.arm_straight_clash : nullptr);
-        if (q) {
-          g = std::move(at_edge);
-          arm_q = std::move(q);
+      // Where the hand does not fit in front of the target's centre, other touch-down points
+      // that still meet it (fallbacks(), our decisions), in order; the first that passes wins.
+      if (!arm_q) {
+        for (GraspStrategy& other : fallbacks(graph, g, request)) {
+          if (!budget.tick()) break;
+          auto q = armCheck(*arm_scene, graph, other, request, planned ? &other.arm_straight_clash : nullptr);
+          if (q) {
+            g = std::move(other);
+            arm_q = std::move(q);
+            break;
+          }
         }
       }
       if (!arm_q) {

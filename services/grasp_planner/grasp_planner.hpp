@@ -115,8 +115,15 @@ class GraspPlanner {
   struct ArmScene;  // what the arm check needs of a graph, built once per plan()
   Result<std::vector<double>> armCheck(ArmScene& scene, const EceGraph& graph, const GraspStrategy& strategy,
                                        const GraspRequest& request, std::string* joint_move_clash) const;
+  std::vector<GraspStrategy> fallbacks(const EceGraph& graph, const GraspStrategy& g,
+                                       const GraspRequest& request) const;
   Result<std::vector<std::vector<double>>> armPath(ArmScene& scene, const GraspStrategy& strategy,
                                                    const std::vector<std::vector<double>>& planned) const;
+
+  // First-pose configurations of strategies that passed the arm check, most recent first:
+  // IK starts for the next checks (see armCheck()). Shared so that the planner stays copyable.
+  struct ArmSeeds;
+  std::shared_ptr<ArmSeeds> arm_seeds_;
 
   PlannerConfig config_;
   MotionChecker motion_checker_;

@@ -169,9 +169,15 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
     if (!r.strategy.arm_q.empty()) {
       std::string q;
       for (double v : r.strategy.arm_q) q += (q.empty() ? "" : ", ") + ece::formatNumber(v);
-      ctx.log().debug("request {}: arm at the first pose [{}], {} waypoint(s) from home{}", who, q,
+      std::string touch;  // a fallback's touch-down point (GraspPlanner::fallbacks)
+      if (r.strategy.approach_standoff_m == 0.0) touch += ", touch-down at the target's edge";
+      if (r.strategy.lateral_offset_m != 0.0) {
+        touch += ", touch-down " + ece::formatNumber(r.strategy.lateral_offset_m) + " m beside its centre";
+      }
+      ctx.log().debug("request {}: arm at the first pose [{}], {} waypoint(s) from home{}{}", who, q,
                       r.strategy.arm_path.size(),
-                      r.strategy.arm_straight_clash.empty() ? "" : " (straight: " + r.strategy.arm_straight_clash + ")");
+                      r.strategy.arm_straight_clash.empty() ? "" : " (straight: " + r.strategy.arm_straight_clash + ")",
+                      touch);
     }
   }
   ece::msg::GraspPlan plan = ece::grasp::toMsg(r);

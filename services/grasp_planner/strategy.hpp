@@ -88,6 +88,10 @@ struct GraspStrategy {
   // < 0: that value. The arm check sets 0 (at the target region's edge) for a palm-up grasp
   // whose hand does not fit in front of a large pile at the standoff.
   double approach_standoff_m = -1.0;
+  // How far the touch-down point lies beside the target's centre, along up x slide direction
+  // (palm-up grasps). The arm check sets it for a wall or pile grasp whose hand does not fit
+  // in front of the centre (a pile by a side wall), within the target region's width.
+  double lateral_offset_m = 0.0;
 
   int stepCount() const { return static_cast<int>(steps.size()); }
   bool usesConnectPile() const;

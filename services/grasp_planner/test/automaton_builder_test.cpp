@@ -171,6 +171,19 @@ class Automaton : public ::testing::Test {
   PlannerConfig config = test::defaultConfig();
   GraspPlanner planner{config};
   GraspRequest request;
+
+  // The config with the cell's Panda (hand and TCP as deploy/cell/grasp_arm.yaml) at base_xyz.
+  PlannerConfig withArm(const std::string& base_xyz, const std::string& yaw = "1.5707963267948966") const {
+    auto hw = parseHardwareConfig("arm:\n  robot: {urdf: " + std::string(ECE_SHARED_DIR) +
+                                  "/data/robots/panda/panda_arm_hand.urdf, base_xyz: " + base_xyz +
+                                  ", base_rpy: [0, 0, " + yaw + "],\n"
+                                  "          tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034], tcp_rpy: [0, -1.5707963267948966, 0]}\n"
+                                  "  seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]\n");
+    EXPECT_TRUE(hw) << hw.error();
+    PlannerConfig c = config;
+    c.hardware = *hw;
+    return c;
+  }
 };
 
 TEST_F(Automaton, WallGraspUsesTheSection613Parameters) {
@@ -391,17 +404,6 @@ TEST_F(Automaton, SomaXmlRoundTrip) {
 // whose path takes the arm into a wall, are dropped with the pose or the link and the wall;
 // the rest are kept, and the automaton takes the arm to the checked configuration first.
 TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
-  const auto withArm = [&](const std::string& base_xyz, const std::string& yaw = "1.5707963267948966") {
-    auto hw = parseHardwareConfig("arm:\n  robot: {urdf: " + std::string(ECE_SHARED_DIR) +
-                                  "/data/robots/panda/panda_arm_hand.urdf, base_xyz: " + base_xyz +
-                                  ", base_rpy: [0, 0, " + yaw + "],\n"
-                                  "          tcp_link: panda_hand, tcp_xyz: [0, 0, 0.1034], tcp_rpy: [0, -1.5707963267948966, 0]}\n"
-                                  "  seed_rad: [0, -0.3, 0, -2.2, 0, 1.9, 0.785, 0.04, 0.04]\n");
-    EXPECT_TRUE(hw) << hw.error();
-    PlannerConfig c = config;
-    c.hardware = *hw;
-    return c;
-  };
   const EceGraph bin = makeBinPickingGraph(10);
   const GraspPlanResult far = GraspPlanner(withArm("[3.0, 0, 0]")).plan(bin, request);
   EXPECT_FALSE(far.success);
@@ -478,6 +480,45 @@ TEST_F(Automaton, StrategiesTheArmCannotReachAreDropped) {
   EXPECT_EQ(parseHardwareConfig("arm: {robot: {urdf: nope.urdf, tcp_link: a}}", "hw.yaml").error().rfind(
                 "hw.yaml: arm.robot.urdf: cannot read URDF file", 0),
             0u);
+}
+
+// A pile along the wall W0 but pushed into its corner with W1: the Panda's hand does not fit
+// in front of the pile's centre, so the wall grasp touches down beside it, towards the bin's
+// centre and within the pile's width, and the automaton goes there.
+TEST_F(Automaton, AHandThatDoesNotFitAtThePilesCentreTouchesDownBesideIt) {
+  EceGraph bin = makeBinPickingGraph(10);
+  EceNode& pile = bin.nodes[*bin.find("P")];
+  pile.X_WN.translation() = Eigen::Vector3d(-0.25, 0.12, 0.03);
+  pile.hand_region.X_WB.translation() = pile.X_WN.translation();
+  pile.hand_region.half_extents_m = Eigen::Vector3d(0.05, 0.08, 0.03);
+  const PlannerConfig c = withArm("[0.5, -0.1, 0]", "3.141592653589793");
+  const GraspPlanner p(c);
+  const GraspPlanResult r = p.plan(bin, request);
+  ASSERT_TRUE(r.success) << r.error;
+  const GraspStrategy* wall = nullptr;
+  for (const GraspStrategy& g : r.candidates) {
+    if (g.kind == StrategyKind::kWall && g.ec_node == "W0" && g.target_node == "P" && !g.usesConnectPile()) wall = &g;
+  }
+  ASSERT_NE(wall, nullptr) << "the wall grasp of P with W0 was dropped";
+  // At the centre the hand meets W1 ...
+  GraspStrategy centre = *wall;
+  centre.lateral_offset_m = 0.0;
+  centre.approach_standoff_m = -1.0;
+  const auto at_centre = p.armCheck(bin, centre, request);
+  ASSERT_FALSE(at_centre);
+  EXPECT_NE(at_centre.error().find("W1"), std::string::npos) << at_centre.error();
+  // It was tried from the home, the configuration of the one strategy that passed before
+  // (the planner remembers the last 8) and 15 random starts; a fresh planner has no memory.
+  ASSERT_EQ(r.candidates.size(), 1u);
+  EXPECT_NE(at_centre.error().find("(and from 16 other IK starts)"), std::string::npos) << at_centre.error();
+  EXPECT_NE(GraspPlanner(c).armCheck(bin, centre, request).error().find("(and from 15 other IK starts)"),
+            std::string::npos);
+  // ... beside it, towards -y (the bin's centre), within the pile's half-width, it does not.
+  EXPECT_TRUE(p.armCheck(bin, *wall, request));
+  const HybridAutomaton ha = p.toHybridAutomaton(bin, *wall, request);
+  const double y_touch = controllerIn(ha, "approach", "cartesian_move").goal(1, 3);
+  EXPECT_LT(y_touch, 0.12 - 0.03) << wall->lateral_offset_m;
+  EXPECT_GT(y_touch, 0.12 - 0.08 - 1e-6) << wall->lateral_offset_m;
 }
 
 TEST_F(Automaton, HandTypeAndSafeModeFromTheHardwareConfig) {
