@@ -161,7 +161,12 @@ struct CollisionChecker::Impl {
     return false;
   }
 
+  // The robot's shapes at q. The last q is kept: callers ask one configuration about many
+  // link / surface pairs (linkSurfaceDistance), and the forward kinematics dominated.
+  Eigen::VectorXd placed_q;
   void place(const RobotModel& model, const Eigen::VectorXd& q) {
+    if (placed_q.size() == q.size() && placed_q == q) return;
+    placed_q = q;
     const auto X_WL = model.forwardKinematics(q);
     for (auto& s : robot) {
       const Eigen::Isometry3d X_WS = X_WL[static_cast<size_t>(s.link)] * s.X_LS;

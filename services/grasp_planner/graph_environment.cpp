@@ -84,6 +84,19 @@ robot::Environment motionEnvironment(const EceGraph& graph, const MotionCheckPar
 
 robot::Environment armEnvironment(const EceGraph& graph, const HardwareConfig& hw) {
   robot::Environment env = motionEnvironment(graph, hw.motion_check);
+  // The arm's way to the first hand pose must not meet the goods either: a joint move that
+  // swept the hand through a crate's apples stopped the order on the force limit.
+  for (const EceNode& n : graph.nodes) {
+    if (n.kind != EcKind::kPile && n.kind != EcKind::kObject) continue;
+    const OrientedBox& b = n.hand_region;
+    if (!(b.half_extents_m.minCoeff() > 0.0)) continue;
+    robot::Obstacle o;
+    o.name = n.id;
+    o.kind = robot::Obstacle::Kind::kBox;
+    o.X_WO = b.X_WB;
+    o.size = 2.0 * b.half_extents_m;
+    env.obstacles.push_back(o);
+  }
   const Eigen::Isometry3d X_BW = hw.arm.robot->X_WB.inverse();
   for (robot::Obstacle& o : env.obstacles) o.X_WO = X_BW * o.X_WO;
   return env;

@@ -489,7 +489,9 @@ struct GraspPlanner::ArmScene {
     const robot::RobotSetup& setup = *hw.arm.robot;
     for (const robot::Obstacle& o : env.obstacles) {
       const auto node = graph.find(o.name);
-      is_wall.push_back(node && graph.nodes[*node].kind == EcKind::kWall);
+      const EcKind kind = node ? graph.nodes[*node].kind : EcKind::kSurface;
+      is_wall.push_back(kind == EcKind::kWall);
+      is_good.push_back(kind == EcKind::kPile || kind == EcKind::kObject);
     }
     // Its distances serve the clearance tests; its check() is the motion planner's test of the
     // approach's goal (armApproach(): no sensing link, the clearance as contact distance),
@@ -513,16 +515,24 @@ struct GraspPlanner::ArmScene {
     joint_step_rad = arm.path_step_m / std::max(reach, 0.1);
   }
 
-  // "" if q keeps every moving link clear of the walls and supports, else the link and the
-  // obstacle; with hand_free the hand too, but only of the walls (it reaches down to the support).
-  std::string clash(const Eigen::VectorXd& q, bool hand_free) {
+  // What a move is held to (see armCheck()): on the free moves to the first pose every moving
+  // link to the walls, supports and goods, the hand only to the walls and goods (it reaches
+  // down to the support); on the descent to touch-down the same without the goods (the hand
+  // comes down beside them, and the pile gives way: holding it to their boxes dropped most
+  // strategies of a full crate); in contact (push, slide, lift) the arm without the hand to
+  // the walls and supports.
+  enum class Phase { kFree, kDescent, kContact };
+
+  // "" if q keeps the links clear of what the phase holds them to, else the link and the obstacle.
+  std::string clash(const Eigen::VectorXd& q, Phase phase) {
     const auto& links = arm.robot->model.links();
     for (int l = 0; l < static_cast<int>(links.size()); ++l) {
       if (links[static_cast<size_t>(l)].collision.empty() || !moves[static_cast<std::size_t>(l)]) continue;
       const bool is_hand = std::binary_search(hand.begin(), hand.end(), l);
-      if (is_hand && !hand_free) continue;
+      if (is_hand && phase == Phase::kContact) continue;
       for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
-        if (is_hand && !is_wall[o]) continue;
+        if (is_good[o] && phase != Phase::kFree) continue;
+        if (is_hand && !is_wall[o] && !is_good[o]) continue;
         bool penetrating = false;
         const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
         if (penetrating || d < arm.clearance_m) {
@@ -556,7 +566,7 @@ struct GraspPlanner::ArmScene {
   std::string jointMoveClash(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / joint_step_rad)));
     for (int k = 1; k <= steps; ++k) {
-      if (std::string c = clash(a + (b - a) * (static_cast<double>(k) / steps), true); !c.empty()) return c;
+      if (std::string c = clash(a + (b - a) * (static_cast<double>(k) / steps), Phase::kFree); !c.empty()) return c;
     }
     return "";
   }
@@ -564,6 +574,7 @@ struct GraspPlanner::ArmScene {
   const ArmReach& arm;
   robot::Environment env;
   std::vector<bool> is_wall;  // per obstacle
+  std::vector<bool> is_good;  // per obstacle: a pile or an object
   std::optional<robot::CollisionChecker> checker;
   std::vector<int> hand;    // RobotSetup::handLinks()
   std::vector<bool> moves;  // per link: a joint moves it
@@ -581,9 +592,10 @@ struct GraspPlanner::ArmScene {
 //   see ArmSeeds), then arm.ik_attempts - 1 random configurations (a fixed seed: the same
 //   graph after the same history gives the same plan); the first start whose whole path is
 //   clear wins, and its configuration joins the memory.
-// - Clear: no link comes within arm.clearance_m of a wall or the support, except the hand
-//   (the TCP link and below), which must clear the walls on the free moves (to the first
-//   pose, then down to touch-down) and touches the support and the walls on purpose after.
+// - Clear (ArmScene::Phase): no link comes within arm.clearance_m of a wall or the support,
+//   nor on the way to the first pose of a pile or object, except the hand (the TCP link and
+//   below), which must clear the walls (and the goods, on the way to the first pose) down to
+//   touch-down, and touches the support, the walls and the pile on purpose after.
 // - The joint move from the home is straight, checked every ArmScene::joint_step_rad. When
 //   the motion planner plans it instead (joint_move_clash given: check_motion), a start whose
 //   Cartesian path is clear but whose straight joint move is not is kept as a fall-back (the
@@ -597,7 +609,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(const EceGraph& graph, const 
 
 Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGraph& graph,
                                                    const GraspStrategy& strategy, const GraspRequest& request,
-                                                   std::string* joint_move_clash) const {
+                                                   std::string* joint_move_clash, int random_starts) const {
   using R = Result<std::vector<double>>;
   const ArmReach& arm = config_.hardware.arm;
   const StrategyParams& sp = config_.hardware.strategy;
@@ -606,15 +618,16 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   const robot::RobotModel& model = setup.model;
   const Eigen::VectorXd& home = scene.home;
 
+  using Phase = ArmScene::Phase;
   struct Waypoint {
     const char* name;
     Eigen::Vector3d p;
-    bool free;  // the hand moves through free space on the way to it
+    Phase phase;  // of the move to it
   };
   std::vector<Waypoint> path;
-  if (sp.approach_above_m > 0.0) path.push_back({"above", g.p_pre_W + g.up_W * sp.approach_above_m, true});
-  path.push_back({"pre-approach", g.p_pre_W, true});
-  path.push_back({"touch-down", g.p_touch_W, true});
+  if (sp.approach_above_m > 0.0) path.push_back({"above", g.p_pre_W + g.up_W * sp.approach_above_m, Phase::kFree});
+  path.push_back({"pre-approach", g.p_pre_W, Phase::kFree});
+  path.push_back({"touch-down", g.p_touch_W, Phase::kDescent});
   // The push and the slide are guarded moves: their targets lie wall_overshoot_m past the
   // wall (0.30 m slides even farther), but the force guard stops the hand where it meets the
   // wall, so the arm is checked only that far (s: distance along the slide from touch-down).
@@ -622,16 +635,16 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   const auto along = [&](double s) -> Eigen::Vector3d { return g.p_touch_W + g.slide_dir_W * toWall(s); };
   double s = 0.0;
   if (g.push_m > 0.0) {
-    path.push_back({"end of the push", along(g.push_m), false});
+    path.push_back({"end of the push", along(g.push_m), Phase::kContact});
     s = toWall(g.push_m) - sp.connect_pile_retreat_m;
-    path.push_back({"retreat", along(s), false});
+    path.push_back({"retreat", along(s), Phase::kContact});
   }
   if (g.slide_m > 0.0) {
     s += g.slide_m;
-    path.push_back({"end of the slide", along(s), false});
+    path.push_back({"end of the slide", along(s), Phase::kContact});
   }
   const Eigen::Vector3d p = along(s);
-  path.push_back({"lift", p + g.lift_W, false});
+  path.push_back({"lift", p + g.lift_W, Phase::kContact});
 
   const auto at = [](const Eigen::Vector3d& v) {
     std::ostringstream os;
@@ -685,7 +698,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
         const robot::IkResult r = robot::solveIk(setup, q, X, options);
         if (!reached(r)) return missed(r, X.translation(), way);
         q = r.q;
-        if (const std::string c = scene.clash(q, w.free); !c.empty()) {
+        if (const std::string c = scene.clash(q, w.phase); !c.empty()) {
           return way.substr(1) + ", at " + at(X.translation()) + ", " + c;
         }
       }
@@ -703,7 +716,8 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     arm_seeds_->add(q);
     return R::ok(std::vector<double>(q.data(), q.data() + q.size()));
   };
-  for (int attempt = 0; attempt < arm.ik_attempts + n_seeds; ++attempt) {
+  const int randoms = random_starts >= 0 ? std::min(random_starts, arm.ik_attempts - 1) : arm.ik_attempts - 1;
+  for (int attempt = 0; attempt < 1 + n_seeds + randoms; ++attempt) {
     if (attempt > 0 && attempt <= n_seeds) {
       start = seeds[static_cast<std::size_t>(attempt - 1)];
       if (start.size() != home.size()) continue;
@@ -727,7 +741,7 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
     *joint_move_clash = planned->second;
     return accept(planned->first);
   }
-  const int others = arm.ik_attempts - 1 + n_seeds;
+  const int others = randoms + n_seeds;
   return R::fail(first_reason + (others > 0 ? " (and from " + std::to_string(others) + " other IK starts)" : ""));
 }
 
@@ -784,19 +798,22 @@ std::string label(const GraspStrategy& g) {
 // - A pile filling half the bin leaves the hand no room in front of it at the standoff
 //   (15 tennis balls reach 0.2 m into the 0.395 m bin): the hand touches down at the pile
 //   region's edge, its fingertips under the pile's first row.
-// - A pile by a side wall (apples along a crate's long wall, a thinned pile in a corner of
+// - lateral (plan() asks for these only when no strategy passed without them): a pile by a side wall (apples along a crate's long wall, a thinned pile in a corner of
 //   the row) leaves the Panda's 0.2 m hand no room at its centre: a wall or lone-pile grasp
 //   (the corner fixes a corner grasp's place) touches down beside the centre, at half the
 //   region's half-width along the wall, then at its whole, towards the support's centre
 //   first, so that the pile still lies across the fingers' path.
 std::vector<GraspStrategy> GraspPlanner::fallbacks(const EceGraph& graph, const GraspStrategy& g,
-                                                   const GraspRequest& request) const {
+                                                   const GraspRequest& request, bool lateral) const {
   std::vector<GraspStrategy> out;
   if (!palmUp(g.kind)) return out;
   const bool at_edge = config_.hardware.strategy.approach_standoff_m > 0.0;
-  if (at_edge) {
-    out.push_back(g);
-    out.back().approach_standoff_m = 0.0;
+  if (!lateral) {
+    if (at_edge) {
+      out.push_back(g);
+      out.back().approach_standoff_m = 0.0;
+    }
+    return out;
   }
   if (g.kind != StrategyKind::kWall && g.kind != StrategyKind::kPileAlone) return out;
   const auto t = graph.find(g.target_node);
@@ -842,6 +859,33 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   Budget budget(rest, request.cancel);
   std::vector<GraspStrategy> feasible;
   std::optional<ArmScene> arm_scene;  // with an arm: built at its first check
+  // With check_motion the motion planner plans the joint move to the first pose.
+  const bool planned = request.check_motion && motion_checker_;
+  // The arm check of g at its own touch-down point and then its fallbacks() (lateral: those
+  // beside the target's centre); the first that passes replaces g, with its configuration.
+  const auto armPass = [&](GraspStrategy& g, bool lateral) -> Result<std::vector<double>> {
+    Result<std::vector<double>> arm_q = Result<std::vector<double>>::fail("");
+    if (!lateral) arm_q = armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
+    if (!arm_q) {
+      // Beside the centre from the remembered starts and kLateralRandomStarts random ones:
+      // eight variants at the full count would take a full bin's candidates past the budget.
+      constexpr int kLateralRandomStarts = 7;
+      for (GraspStrategy& other : fallbacks(graph, g, request, lateral)) {
+        if (!budget.tick()) break;
+        auto q = armCheck(*arm_scene, graph, other, request, planned ? &other.arm_straight_clash : nullptr,
+                          lateral ? kLateralRandomStarts : -1);
+        if (q) {
+          g = std::move(other);
+          arm_q = std::move(q);
+          break;
+        }
+        if (!lateral) arm_q = Result<std::vector<double>>::fail(arm_q.error() + "; at the target's edge: " + q.error());
+      }
+    }
+    if (arm_q) g.arm_q = *arm_q;
+    return arm_q;
+  };
+  std::vector<std::pair<GraspStrategy, std::string>> arm_failed;  // with the reason at g's own point
   for (GraspStrategy& g : *all) {
     if (request.check_motion) {
       if (!budget.tick()) {
@@ -859,30 +903,23 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         return result;
       }
       if (!arm_scene) arm_scene.emplace(graph, config_.hardware);
-      // With check_motion the motion planner plans the joint move to the first pose.
-      const bool planned = request.check_motion && motion_checker_;
-      Result<std::vector<double>> arm_q =
-          armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
-      // Where the hand does not fit in front of the target's centre, other touch-down points
-      // that still meet it (fallbacks(), our decisions), in order; the first that passes wins.
-      if (!arm_q) {
-        for (GraspStrategy& other : fallbacks(graph, g, request)) {
-          if (!budget.tick()) break;
-          auto q = armCheck(*arm_scene, graph, other, request, planned ? &other.arm_straight_clash : nullptr);
-          if (q) {
-            g = std::move(other);
-            arm_q = std::move(q);
-            break;
-          }
-        }
-      }
-      if (!arm_q) {
-        result.rejected.push_back(g.describe() + ": " + arm_q.error());
+      if (Result<std::vector<double>> arm_q = armPass(g, false); !arm_q) {
+        arm_failed.emplace_back(std::move(g), arm_q.error());
         continue;
       }
-      g.arm_q = std::move(*arm_q);
     }
     feasible.push_back(std::move(g));
+  }
+  // Touch-down points beside the targets' centres only when no strategy passed at them: it
+  // costs up to eight more arm checks per strategy, which the search budget cannot pay for
+  // every candidate of a full bin.
+  // Best first, and the first that passes is the plan's only candidate.
+  for (auto& [g, why] : arm_failed) {
+    if (feasible.empty() && budget.tick() && armPass(g, true)) {
+      feasible.push_back(std::move(g));
+    } else {
+      result.rejected.push_back(g.describe() + ": " + why);
+    }
   }
   std::vector<GraspStrategy*> eligible;  // a motion check adds the arm's planned path
   for (GraspStrategy& g : feasible) {

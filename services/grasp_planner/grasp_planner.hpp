@@ -114,9 +114,10 @@ class GraspPlanner {
  private:
   struct ArmScene;  // what the arm check needs of a graph, built once per plan()
   Result<std::vector<double>> armCheck(ArmScene& scene, const EceGraph& graph, const GraspStrategy& strategy,
-                                       const GraspRequest& request, std::string* joint_move_clash) const;
-  std::vector<GraspStrategy> fallbacks(const EceGraph& graph, const GraspStrategy& g,
-                                       const GraspRequest& request) const;
+                                       const GraspRequest& request, std::string* joint_move_clash,
+                                       int random_starts = -1) const;  // < 0: arm.ik_attempts - 1
+  std::vector<GraspStrategy> fallbacks(const EceGraph& graph, const GraspStrategy& g, const GraspRequest& request,
+                                       bool lateral) const;
   Result<std::vector<std::vector<double>>> armPath(ArmScene& scene, const GraspStrategy& strategy,
                                                    const std::vector<std::vector<double>>& planned) const;
 

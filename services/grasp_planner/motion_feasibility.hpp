@@ -43,7 +43,7 @@ struct MotionQueries {
 
 // With an arm (hw.arm.robot) and a strategy the arm check kept (arm_q): the one phase,
 // "arm approach", the arm in joint space from its home (arm.seed_rad) to arm_q among the
-// graph's slabs (armEnvironment), no link within arm.clearance_m of them; planner
+// graph's slabs and goods (armEnvironment), no link within arm.clearance_m of them; planner
 // motion_check.arm_planner. motionQueries() returns it in place of the hand's phases: the
 // arm check has followed the hand's path from the first pose on.
 inline constexpr const char* kArmApproachPhase = "arm approach";
