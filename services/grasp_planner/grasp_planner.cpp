@@ -798,11 +798,12 @@ std::string label(const GraspStrategy& g) {
 // - A pile filling half the bin leaves the hand no room in front of it at the standoff
 //   (15 tennis balls reach 0.2 m into the 0.395 m bin): the hand touches down at the pile
 //   region's edge, its fingertips under the pile's first row.
-// - lateral (plan() asks for these only when no strategy passed without them): a pile by a side wall (apples along a crate's long wall, a thinned pile in a corner of
-//   the row) leaves the Panda's 0.2 m hand no room at its centre: a wall or lone-pile grasp
-//   (the corner fixes a corner grasp's place) touches down beside the centre, at half the
-//   region's half-width along the wall, then at its whole, towards the support's centre
-//   first, so that the pile still lies across the fingers' path.
+// - lateral (plan() asks for these only when no strategy passed without them): a pile by a
+//   side wall (apples along a crate's long wall, a thinned pile at the end of its row) leaves
+//   the Panda's 0.2 m hand no room at its centre, so a wall or lone-pile grasp (a corner fixes
+//   a corner grasp's place) touches down beside the centre, by half the region's half-width
+//   along the wall, then by all of it, towards the support's centre first, each at the
+//   standoff and at the edge, so that the pile still lies across the fingers' path.
 std::vector<GraspStrategy> GraspPlanner::fallbacks(const EceGraph& graph, const GraspStrategy& g,
                                                    const GraspRequest& request, bool lateral) const {
   std::vector<GraspStrategy> out;
@@ -910,10 +911,9 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
     }
     feasible.push_back(std::move(g));
   }
-  // Touch-down points beside the targets' centres only when no strategy passed at them: it
-  // costs up to eight more arm checks per strategy, which the search budget cannot pay for
-  // every candidate of a full bin.
-  // Best first, and the first that passes is the plan's only candidate.
+  // Touch-down points beside the targets' centres only when no strategy passed at them (up to
+  // eight more arm checks per strategy, more than the search budget holds for every candidate
+  // of a full bin), best first; the first that passes is the plan's only candidate.
   for (auto& [g, why] : arm_failed) {
     if (feasible.empty() && budget.tick() && armPass(g, true)) {
       feasible.push_back(std::move(g));

@@ -1,6 +1,7 @@
 #include "common/hybrid_automaton/evaluator.hpp"
 #include "services/grasp_planner/bin_picking.hpp"
 #include "services/grasp_planner/grasp_planner.hpp"
+#include "services/grasp_planner/strategy_geometry.hpp"
 #include "services/grasp_planner/test/test_graphs.hpp"
 
 #include <gtest/gtest.h>
@@ -519,6 +520,19 @@ TEST_F(Automaton, AHandThatDoesNotFitAtThePilesCentreTouchesDownBesideIt) {
   const double y_touch = controllerIn(ha, "approach", "cartesian_move").goal(1, 3);
   EXPECT_LT(y_touch, 0.12 - 0.03) << wall->lateral_offset_m;
   EXPECT_GT(y_touch, 0.12 - 0.08 - 1e-6) << wall->lateral_offset_m;
+
+  // Goods are obstacles on the way to the first hand pose: an object standing where the hand
+  // would be there drops the strategy (from every IK start; the reason is the home's).
+  EceGraph crowded = bin;
+  EceNode box;
+  box.id = "O";
+  box.kind = EcKind::kObject;
+  box.X_WN.translation() = computeGeometry(bin, *wall, request, c.hardware).p_pre_W;
+  box.hand_region.X_WB.translation() = box.X_WN.translation();
+  box.hand_region.half_extents_m = Eigen::Vector3d(0.03, 0.03, 0.03);
+  crowded.nodes.push_back(box);
+  EXPECT_TRUE(GraspPlanner(c).armCheck(bin, *wall, request));
+  EXPECT_FALSE(GraspPlanner(c).armCheck(crowded, *wall, request));
 }
 
 TEST_F(Automaton, HandTypeAndSafeModeFromTheHardwareConfig) {
