@@ -533,12 +533,7 @@ struct GraspPlanner::ArmScene {
       for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
         if (is_good[o] && phase != Phase::kFree) continue;
         if (is_hand && !is_wall[o] && !is_good[o]) continue;
-        bool penetrating = false;
-        const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
-        if (penetrating || d < arm.clearance_m) {
-          return links[static_cast<size_t>(l)].name + (penetrating ? " hits " : " comes within " + fmtMm(d) + " of ") +
-                 env.obstacles[o].name;
-        }
+        if (std::string c = near(q, l, o, arm.clearance_m); !c.empty()) return c;
       }
     }
     return "";
@@ -551,15 +546,20 @@ struct GraspPlanner::ArmScene {
     for (int l = 0; l < static_cast<int>(links.size()); ++l) {
       if (links[static_cast<size_t>(l)].collision.empty()) continue;
       for (std::size_t o = 0; o < env.obstacles.size(); ++o) {
-        bool penetrating = false;
-        const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
-        if (penetrating || d < checker->contactTolerance()) {
-          return links[static_cast<size_t>(l)].name + (penetrating ? " in " : " within " + fmtMm(d) + " of ") +
-                 env.obstacles[o].name;
-        }
+        if (std::string c = near(q, l, o, checker->contactTolerance()); !c.empty()) return c;
       }
     }
     return "";
+  }
+
+  // "<link> hits <obstacle>" or "<link> comes within X mm of <obstacle>" when link l at q is
+  // in obstacle o or closer than limit to it, else "".
+  std::string near(const Eigen::VectorXd& q, int l, std::size_t o, double limit) {
+    bool penetrating = false;
+    const double d = checker->linkSurfaceDistance(q, l, static_cast<int>(o) * 6, nullptr, nullptr, &penetrating);
+    if (!penetrating && d >= limit) return "";
+    return arm.robot->model.links()[static_cast<std::size_t>(l)].name +
+           (penetrating ? " hits " : " comes within " + fmtMm(d) + " of ") + env.obstacles[o].name;
   }
 
   // The straight joint move from a to b, the hand free: "" if clear, else where it is not.
@@ -720,7 +720,6 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
   for (int attempt = 0; attempt < 1 + n_seeds + randoms; ++attempt) {
     if (attempt > 0 && attempt <= n_seeds) {
       start = seeds[static_cast<std::size_t>(attempt - 1)];
-      if (start.size() != home.size()) continue;
     } else if (attempt > n_seeds) {
       for (int d : setup.armDofs()) {
         const double lo = model.lowerLimits()(d), hi = model.upperLimits()(d);
@@ -793,30 +792,19 @@ std::string label(const GraspStrategy& g) {
 
 }  // namespace
 
-// Other touch-down points for a palm-up grasp whose hand failed the arm check at the
-// target's centre, in the order tried:
-// - A pile filling half the bin leaves the hand no room in front of it at the standoff
-//   (15 tennis balls reach 0.2 m into the 0.395 m bin): the hand touches down at the pile
-//   region's edge, its fingertips under the pile's first row.
-// - lateral (plan() asks for these only when no strategy passed without them): a pile by a
-//   side wall (apples along a crate's long wall, a thinned pile at the end of its row) leaves
-//   the Panda's 0.2 m hand no room at its centre, so a wall or lone-pile grasp (a corner fixes
-//   a corner grasp's place) touches down beside the centre, by half the region's half-width
-//   along the wall, then by all of it, towards the support's centre first, each at the
-//   standoff and at the edge, so that the pile still lies across the fingers' path.
-std::vector<GraspStrategy> GraspPlanner::fallbacks(const EceGraph& graph, const GraspStrategy& g,
-                                                   const GraspRequest& request, bool lateral) const {
+// Touch-down points beside the target's centre for a palm-up wall or lone-pile grasp whose
+// hand failed the arm check at the centre and at the target's edge (plan() asks for these only
+// when no strategy passed without them): a pile by a side wall (apples along a crate's long
+// wall, a thinned pile at the end of its row) leaves the Panda's 0.2 m hand no room at its
+// centre, so the hand touches down beside it, by half the region's half-width along the wall,
+// then by all of it, towards the support's centre first, each at the standoff and at the
+// edge, so that the pile still lies across the fingers' path. A corner fixes a corner grasp's
+// place. Our decision.
+std::vector<GraspStrategy> GraspPlanner::besideCentre(const EceGraph& graph, const GraspStrategy& g,
+                                                      const GraspRequest& request) const {
   std::vector<GraspStrategy> out;
-  if (!palmUp(g.kind)) return out;
-  const bool at_edge = config_.hardware.strategy.approach_standoff_m > 0.0;
-  if (!lateral) {
-    if (at_edge) {
-      out.push_back(g);
-      out.back().approach_standoff_m = 0.0;
-    }
-    return out;
-  }
   if (g.kind != StrategyKind::kWall && g.kind != StrategyKind::kPileAlone) return out;
+  const bool at_edge = config_.hardware.strategy.approach_standoff_m > 0.0;
   const auto t = graph.find(g.target_node);
   if (!t) return out;
   const EceNode& target = graph.nodes[*t];
@@ -862,29 +850,12 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
   std::optional<ArmScene> arm_scene;  // with an arm: built at its first check
   // With check_motion the motion planner plans the joint move to the first pose.
   const bool planned = request.check_motion && motion_checker_;
-  // The arm check of g at its own touch-down point and then its fallbacks() (lateral: those
-  // beside the target's centre); the first that passes replaces g, with its configuration.
-  const auto armPass = [&](GraspStrategy& g, bool lateral) -> Result<std::vector<double>> {
-    Result<std::vector<double>> arm_q = Result<std::vector<double>>::fail("");
-    if (!lateral) arm_q = armCheck(*arm_scene, graph, g, request, planned ? &g.arm_straight_clash : nullptr);
-    if (!arm_q) {
-      // Beside the centre from the remembered starts and kLateralRandomStarts random ones:
-      // eight variants at the full count would take a full bin's candidates past the budget.
-      constexpr int kLateralRandomStarts = 7;
-      for (GraspStrategy& other : fallbacks(graph, g, request, lateral)) {
-        if (!budget.tick()) break;
-        auto q = armCheck(*arm_scene, graph, other, request, planned ? &other.arm_straight_clash : nullptr,
-                          lateral ? kLateralRandomStarts : -1);
-        if (q) {
-          g = std::move(other);
-          arm_q = std::move(q);
-          break;
-        }
-        if (!lateral) arm_q = Result<std::vector<double>>::fail(arm_q.error() + "; at the target's edge: " + q.error());
-      }
-    }
-    if (arm_q) g.arm_q = *arm_q;
-    return arm_q;
+  // The arm check of the variant v of a strategy (random_starts: as armCheck()); on success
+  // v carries its configuration.
+  const auto passes = [&](GraspStrategy& v, int random_starts) -> Result<std::vector<double>> {
+    auto q = armCheck(*arm_scene, graph, v, request, planned ? &v.arm_straight_clash : nullptr, random_starts);
+    if (q) v.arm_q = *q;
+    return q;
   };
   std::vector<std::pair<GraspStrategy, std::string>> arm_failed;  // with the reason at g's own point
   for (GraspStrategy& g : *all) {
@@ -904,22 +875,49 @@ GraspPlanResult GraspPlanner::plan(const EceGraph& graph, const GraspRequest& re
         return result;
       }
       if (!arm_scene) arm_scene.emplace(graph, config_.hardware);
-      if (Result<std::vector<double>> arm_q = armPass(g, false); !arm_q) {
-        arm_failed.emplace_back(std::move(g), arm_q.error());
-        continue;
+      const Result<std::vector<double>> at_centre = passes(g, -1);
+      // A pile filling half the bin leaves the hand no room in front of it at the standoff
+      // (15 tennis balls reach 0.2 m into the 0.395 m bin): then the palm-up hand touches
+      // down at the pile region's edge, its fingertips under the pile's first row. Our decision.
+      if (!at_centre) {
+        std::string why = at_centre.error();
+        bool kept = false;
+        if (palmUp(g.kind) && config_.hardware.strategy.approach_standoff_m > 0.0 && budget.tick()) {
+          GraspStrategy at_edge = g;
+          at_edge.approach_standoff_m = 0.0;
+          if (const auto q = passes(at_edge, -1); q) {
+            g = std::move(at_edge);
+            kept = true;
+          } else {
+            why += "; at the target's edge: " + q.error();
+          }
+        }
+        if (!kept) {
+          arm_failed.emplace_back(std::move(g), why);
+          continue;
+        }
       }
     }
     feasible.push_back(std::move(g));
   }
   // Touch-down points beside the targets' centres only when no strategy passed at them (up to
   // eight more arm checks per strategy, more than the search budget holds for every candidate
-  // of a full bin), best first; the first that passes is the plan's only candidate.
+  // of a full bin), best first; the first that passes is the plan's only candidate. Each from
+  // the remembered IK starts and kBesideRandomStarts random ones, for the same reason.
+  constexpr int kBesideRandomStarts = 7;
   for (auto& [g, why] : arm_failed) {
-    if (feasible.empty() && budget.tick() && armPass(g, true)) {
-      feasible.push_back(std::move(g));
-    } else {
-      result.rejected.push_back(g.describe() + ": " + why);
+    bool kept = false;
+    if (feasible.empty()) {
+      for (GraspStrategy& v : besideCentre(graph, g, request)) {
+        if (!budget.tick()) break;
+        if (passes(v, kBesideRandomStarts)) {
+          feasible.push_back(std::move(v));
+          kept = true;
+          break;
+        }
+      }
     }
+    if (!kept) result.rejected.push_back(g.describe() + ": " + why);
   }
   std::vector<GraspStrategy*> eligible;  // a motion check adds the arm's planned path
   for (GraspStrategy& g : feasible) {

@@ -117,8 +117,8 @@ class GraspPlanner {
   Result<std::vector<double>> armCheck(ArmScene& scene, const EceGraph& graph, const GraspStrategy& strategy,
                                        const GraspRequest& request, std::string* joint_move_clash,
                                        int random_starts = -1) const;  // < 0: arm.ik_attempts - 1
-  std::vector<GraspStrategy> fallbacks(const EceGraph& graph, const GraspStrategy& g, const GraspRequest& request,
-                                       bool lateral) const;
+  std::vector<GraspStrategy> besideCentre(const EceGraph& graph, const GraspStrategy& g,
+                                          const GraspRequest& request) const;
   Result<std::vector<std::vector<double>>> armPath(ArmScene& scene, const GraspStrategy& strategy,
                                                    const std::vector<std::vector<double>>& planned) const;
 

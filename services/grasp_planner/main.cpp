@@ -169,7 +169,7 @@ ece::msg::GraspPlan answer(Context& ctx, const ece::grasp::GraspPlanner& planner
     if (!r.strategy.arm_q.empty()) {
       std::string q;
       for (double v : r.strategy.arm_q) q += (q.empty() ? "" : ", ") + ece::formatNumber(v);
-      std::string touch;  // a fallback's touch-down point (GraspPlanner::fallbacks)
+      std::string touch;  // a fallback's touch-down point (GraspPlanner::plan)
       if (r.strategy.approach_standoff_m == 0.0) touch += ", touch-down at the target's edge";
       if (r.strategy.lateral_offset_m != 0.0) {
         touch += ", touch-down " + ece::formatNumber(r.strategy.lateral_offset_m) + " m beside its centre";

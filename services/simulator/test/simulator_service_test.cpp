@@ -88,6 +88,17 @@ struct Peer {
   std::optional<ece::msg::Health> waitHealth(const std::string& source, const std::string& needle) {
     return ece::test::waitHealth(health, source, needle, 10s);
   }
+  // Sends c once a second until its health report arrives (10 s at most): our health reader
+  // can match the service's writer before that writer matches it, and a report published in
+  // between is lost. Within the services' health burst (5 a second per source).
+  std::optional<ece::msg::Health> sendUntilHealth(const sim::Command& c, const std::string& source,
+                                                  const std::string& needle) {
+    for (int i = 0; i < 10; ++i) {
+      send(c);
+      if (auto h = ece::test::waitHealth(health, source, needle, 1s)) return h;
+    }
+    return std::nullopt;
+  }
 
   std::shared_ptr<ece::bus::Participant> participant;
   ece::bus::Publisher<ece::msg::RobotCommand> commands;
@@ -145,18 +156,15 @@ TEST(SimulatorService, BadCommandsAreReportedAndTheProcessKeepsRunning) {
   auto service = startService(d, "bad");
   peer.waitJoints(*service);
   const std::string source = "input:ece/robot_command";
-  peer.send(jointCommand("elbow", 0.1));
-  EXPECT_TRUE(peer.waitHealth(source, "'elbow' is not an active joint of panda")) << service->output();
+  EXPECT_TRUE(peer.sendUntilHealth(jointCommand("elbow", 0.1), source, "'elbow' is not an active joint of panda")) << service->output();
   sim::Command p;
   p.type = sim::CommandType::kCartesianPose;
   p.orientation_xyzw = Eigen::Vector4d(0, 0, 0, 2);
-  peer.send(p);
-  EXPECT_TRUE(peer.waitHealth(source, "not a unit quaternion (norm 2)")) << service->output();
+  EXPECT_TRUE(peer.sendUntilHealth(p, source, "not a unit quaternion (norm 2)")) << service->output();
   sim::Command h;
   h.type = sim::CommandType::kHand;
   h.positions = {std::nan("")};
-  peer.send(h);
-  EXPECT_TRUE(peer.waitHealth(source, "closure must be in [0, 1]")) << service->output();
+  EXPECT_TRUE(peer.sendUntilHealth(h, source, "closure must be in [0, 1]")) << service->output();
   EXPECT_TRUE(service->running());
   EXPECT_TRUE(peer.joints.takeFor(2s));
   service->signal(SIGTERM);
