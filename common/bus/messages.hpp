@@ -24,6 +24,7 @@
   X(ece::msg::Policy)            \
   X(ece::msg::PlanRequest)       \
   X(ece::msg::PlanResult)        \
+  X(ece::msg::PlanProgress)      \
   X(ece::msg::GraspRequest)      \
   X(ece::msg::GraspPlan)         \
   X(ece::msg::GraspStrategy)     \

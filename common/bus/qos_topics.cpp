@@ -36,7 +36,7 @@ std::optional<QosProfile> qosProfileFromString(std::string_view name) {
 namespace {
 constexpr std::array kRegistry{
     topics::kPoints,       topics::kRosPoints,  topics::kDepth,        topics::kJointStates,   topics::kWrench,
-    topics::kEceGraph,     topics::kBelief,     topics::kPolicy,       topics::kPlanRequest,   topics::kPlanReply,
+    topics::kEceGraph,     topics::kBelief,     topics::kPolicy,       topics::kPlanRequest,   topics::kPlanReply,   topics::kPlanProgress,
     topics::kGraspRequest, topics::kGraspReply, topics::kRobotCommand, topics::kContactEvents, topics::kExecutionEvents,
     topics::kExecuteRequest, topics::kExecuteReply, topics::kHeldObjects,
     topics::kTaskOrder,    topics::kTaskStatus, topics::kHeartbeat,    topics::kHealth,

@@ -38,6 +38,8 @@ inline constexpr TopicSpec kPlanRequest{"ece/plan/request", "ece::msg::PlanReque
                                         "motion planning requests"};
 inline constexpr TopicSpec kPlanReply{"ece/plan/reply", "ece::msg::PlanResult", QosProfile::kCommand,
                                       "motion planning results"};
+inline constexpr TopicSpec kPlanProgress{"ece/plan/progress", "ece::msg::PlanProgress", QosProfile::kState,
+                                         "contingent planning progress: iterations, best P(pi), each better policy"};
 inline constexpr TopicSpec kGraspRequest{"ece/grasp/request", "ece::msg::GraspRequest", QosProfile::kCommand,
                                          "grasp planning requests"};
 inline constexpr TopicSpec kGraspReply{"ece/grasp/reply", "ece::msg::GraspPlan", QosProfile::kCommand, "grasp plans"};

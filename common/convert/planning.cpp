@@ -354,6 +354,38 @@ Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotMo
 
 // ---- policies -------------------------------------------------------------------------
 
+ece::msg::ContactSensing toMsg(const policy::SensorModel& s) {
+  ece::msg::ContactSensing m;
+  m.model(policy::toString(s.kind));
+  for (const auto& [link, patch] : s.patches) {
+    ece::msg::SensorPatch p;
+    p.link(link);
+    p.patch(patch);
+    m.patches().push_back(std::move(p));
+  }
+  m.normal_tolerance(s.normal_tolerance_deg);
+  return m;
+}
+
+Result<policy::SensorModel> fromMsg(const ece::msg::ContactSensing& msg, const std::string& field) {
+  using R = Result<policy::SensorModel>;
+  policy::SensorModel s;
+  if (!msg.model().empty() && !policy::sensorKindFromString(msg.model(), &s.kind))
+    return R::fail(field + ".model = '" + msg.model() + "' is not a sensor model (contact_state, tactile or force)");
+  for (std::size_t i = 0; i < msg.patches().size(); ++i) {
+    const auto& p = msg.patches()[i];
+    const std::string f = field + ".patches[" + std::to_string(i) + "]";
+    if (p.link().empty() || p.patch().empty()) return R::fail(f + " has an empty link or patch name");
+    if (!s.patches.emplace(p.link(), p.patch()).second) return R::fail(f + ": link '" + p.link() + "' is listed twice");
+  }
+  if (msg.normal_tolerance() != 0.0) {
+    if (auto pr = numberProblem(msg.normal_tolerance()); !pr.empty()) return R::fail(field + ".normal_tolerance " + pr);
+    s.normal_tolerance_deg = msg.normal_tolerance();
+  }
+  if (auto st = s.check(); !st) return R::fail(field + ": " + st.error());
+  return R::ok(std::move(s));
+}
+
 ece::msg::ActionType toMsg(policy::ActionType type) {
   switch (type) {
     case policy::ActionType::kConnect: return ece::msg::ACTION_CONNECT;
@@ -388,8 +420,14 @@ ece::msg::Policy toMsg(const policy::Policy& p, const robot::RobotModel& model, 
     n.id(static_cast<std::uint32_t>(i));
     n.belief(toBeliefMsg(p.nodes()[i], model, env));
     n.is_goal(p.nodes()[i].is_goal);
+    n.unsolved(p.nodes()[i].unsolved);
     m.nodes().push_back(std::move(n));
   }
+  m.sensing(toMsg(p.sensing));
+  bool contingent = false;
+  for (const policy::PolicyEdge& e : p.edges()) contingent = contingent || e.action.contingent;
+  m.contingent(contingent);
+  m.success_probability(policy::successProbability(p));
   for (const policy::PolicyEdge& e : p.edges()) {
     ece::msg::PolicyEdge me;
     me.from_node(static_cast<std::uint32_t>(e.from));
@@ -429,10 +467,16 @@ Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotMo
     node.sqrt_trace = parts->sqrt_trace;
     node.contact = std::move(parts->contact);
     node.is_goal = mn.is_goal();
+    node.unsolved = mn.unsolved();
     out.addNode(std::move(node));
   }
-  std::vector<int> first_edge_from(n_nodes, -1);
-  std::vector<int> indegree(n_nodes, 0);
+  auto sensing = fromMsg(msg.sensing(), "sensing");
+  if (!sensing) return R::fail(sensing.error());
+  out.sensing = std::move(*sensing);
+  // Structure first, on the names the wire carries (the rules the executor checks too).
+  std::vector<policy::GraphNode> graph_nodes;
+  for (const auto& mn : msg.nodes()) graph_nodes.push_back({mn.is_goal(), mn.unsolved()});
+  std::vector<policy::GraphEdge> graph_edges;
   for (std::size_t i = 0; i < msg.edges().size(); ++i) {
     const ece::msg::PolicyEdge& me = msg.edges()[i];
     const std::string f = indexed("edges", i);
@@ -442,52 +486,37 @@ Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotMo
                        std::to_string(n_nodes) + " nodes)");
       }
     }
-    if (me.from_node() == me.to_node())
-      return R::fail(f + " loops from node " + std::to_string(me.from_node()) + " to itself");
-    policy::PolicyEdge e;
-    e.from = static_cast<int>(me.from_node());
-    e.to = static_cast<int>(me.to_node());
+    policy::GraphEdge g;
+    g.from = static_cast<int>(me.from_node());
+    g.to = static_cast<int>(me.to_node());
     auto type = fromMsg(me.action(), f + ".action");
     if (!type) return R::fail(type.error());
-    e.action.type = *type;
+    g.type = *type;
     auto target = fromMsg(me.target(), model.dof(), f + ".target");
     if (!target) return R::fail(target.error());
-    e.action.q_target = std::move(*target);
+    g.target = std::move(*target);
+    auto named = fromMsg(me.expected_contact(), f + ".expected_contact");
+    if (!named) return R::fail(named.error());
+    g.observation = std::move(*named);
+    g.probability = me.probability();
+    graph_edges.push_back(std::move(g));
+  }
+  if (auto st = policy::checkPolicyGraph(graph_nodes, graph_edges, out.sensing, ""); !st) return R::fail(st);
+  for (std::size_t i = 0; i < msg.edges().size(); ++i) {
+    const ece::msg::PolicyEdge& me = msg.edges()[i];
+    policy::PolicyEdge e;
+    e.from = graph_edges[i].from;
+    e.to = graph_edges[i].to;
+    e.action.type = graph_edges[i].type;
+    e.action.q_target = graph_edges[i].target;
     e.action.dq = e.action.q_target - out.nodes()[static_cast<std::size_t>(e.from)].mean;
-    auto observation = fromMsg(me.expected_contact(), model, env, f + ".expected_contact");
+    e.action.contingent = msg.contingent();
+    auto observation = fromMsg(me.expected_contact(), model, env, indexed("edges", i) + ".expected_contact");
     if (!observation) return R::fail(observation.error());
     e.observation = std::move(*observation);
-    if (!(me.probability() >= 0.0 && me.probability() <= 1.0)) {
-      return R::fail(f + ".probability = " + formatNumber(me.probability()) + " is not in [0, 1]");
-    }
     e.probability = me.probability();
-    int& first = first_edge_from[static_cast<std::size_t>(e.from)];
-    if (first >= 0) {
-      const policy::PolicyEdge& other = out.edges()[static_cast<std::size_t>(first)];
-      if (other.action.type != e.action.type || other.action.q_target != e.action.q_target) {
-        return R::fail(f + ": its action differs from " + indexed("edges", static_cast<std::size_t>(first)) +
-                       ", which leaves the same node (one action per node, branches differ by observation)");
-      }
-    } else {
-      first = static_cast<int>(i);
-    }
-    ++indegree[static_cast<std::size_t>(e.to)];
     out.addEdge(std::move(e));
   }
-  // Kahn's algorithm: a cycle would make the executor run forever.
-  std::vector<int> ready;
-  for (std::size_t i = 0; i < n_nodes; ++i)
-    if (indegree[i] == 0) ready.push_back(static_cast<int>(i));
-  std::size_t visited = 0;
-  while (!ready.empty()) {
-    const int v = ready.back();
-    ready.pop_back();
-    ++visited;
-    for (int ei : out.outgoing(v))
-      if (--indegree[static_cast<std::size_t>(out.edges()[static_cast<std::size_t>(ei)].to)] == 0)
-        ready.push_back(out.edges()[static_cast<std::size_t>(ei)].to);
-  }
-  if (visited != n_nodes) return R::fail("edges form a cycle (a policy is a DAG)");
   return R::ok(std::move(out));
 }
 
@@ -560,6 +589,7 @@ ece::msg::PlanRequest toMsg(const planning::PlanRequest& r) {
   }
   m.robot_urdf(urdf);
   m.sensing_links(r.sensing_links);
+  m.sensing(toMsg(r.sensing));
   m.tool_frame(r.tool_link);
   m.surfaces(toSurfaceMsgs(r.environment));
   m.start(toConfigurationMsg(r.q_start));
@@ -666,6 +696,13 @@ Result<planning::PlanRequest> fromMsg(const ece::msg::PlanRequest& msg, const st
 
   if (!msg.tool_frame().empty()) req.tool_link = msg.tool_frame();
   if (!msg.sensing_links().empty()) req.sensing_links = msg.sensing_links();
+  if (!msg.sensing().model().empty()) {
+    auto sensing = fromMsg(msg.sensing(), "sensing");
+    if (!sensing) return R::fail(sensing.error());
+    req.sensing = std::move(*sensing);
+  } else if (!msg.sensing().patches().empty()) {
+    return R::fail("sensing.patches are given but sensing.model is empty");
+  }
 
   // start / goal: the wire's, or the scene's when the wire leaves them empty.
   for (const auto& [name, wire, q] :
@@ -762,11 +799,14 @@ std::size_t estimatePlanResultBytes(const planning::PlanResult& result, const pl
   bytes += 3 * kLength;  // root, nodes, edges
   for (const policy::PolicyNode& n : result.policy.nodes()) {
     bytes += 4 + kLength + n.particles.size() * doublesBytes(dof) + doublesBytes(dof) + doublesBytes(dof * dof) +
-             kAlign + 8 + contactStateBytes(n.contact, model, request.environment) + 1;
+             kAlign + 8 + contactStateBytes(n.contact, model, request.environment) + 2;
   }
   for (const policy::PolicyEdge& e : result.policy.edges()) {
     bytes += 3 * 4 + doublesBytes(dof) + contactStateBytes(e.observation, model, request.environment) + kAlign + 8;
   }
+  // sensing (model name, patches, tolerance), contingent, success_probability
+  bytes += stringBytes(16) + kLength + kAlign + 8 + 1 + kAlign + 8;
+  for (const auto& [link, patch] : result.policy.sensing.patches) bytes += stringBytes(link.size()) + stringBytes(patch.size());
   return bytes;
 }
 

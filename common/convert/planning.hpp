@@ -58,6 +58,12 @@ ece::msg::Belief toBeliefMsg(const policy::PolicyNode& node, const robot::RobotM
 Result<belief::Belief> fromMsg(const ece::msg::Belief& msg, const robot::RobotModel& model,
                                const robot::Environment& env, const std::string& field = "belief");
 
+// ---- contact sensing ------------------------------------------------------------------
+ece::msg::ContactSensing toMsg(const policy::SensorModel& sensing);
+// model "" is contact_state, normal_tolerance 0 the default 15 deg; names non-empty, a link at
+// most once (SensorModel::check). Whether the links are sensing links is the request's check.
+Result<policy::SensorModel> fromMsg(const ece::msg::ContactSensing& msg, const std::string& field = "sensing");
+
 // ---- policies -------------------------------------------------------------------------
 ece::msg::ActionType toMsg(policy::ActionType type);
 Result<policy::ActionType> fromMsg(ece::msg::ActionType type, const std::string& field = "action");
@@ -66,10 +72,12 @@ Result<policy::ActionType> fromMsg(ece::msg::ActionType type, const std::string&
 ece::msg::Policy toMsg(const policy::Policy& policy, const robot::RobotModel& model, const robot::Environment& env,
                        const std::string& planner);
 // joint_names must equal the model's; node ids must equal their index with root 0 (the
-// domain policy is rooted at node 0); edges must name existing, distinct nodes, form no
-// cycle, and edges leaving one node must share one action (the executor runs it once and
-// branches on the observation); probability in [0, 1]. Each action's dq is rebuilt as
-// target - mean of the source node, which is how the planners define it.
+// domain policy is rooted at node 0); the structure must pass policy::checkPolicyGraph (the
+// executor's rules: existing distinct nodes, one action per node, probabilities per action
+// summing to 1, distinct sibling observations, an action at every node that is neither a
+// goal nor unsolved, no cycle). Each action's dq is rebuilt as target - mean of the source
+// node, which is how the planners define it; `contingent` goes to every action.
+// success_probability is not trusted: policy::successProbability recomputes it.
 Result<policy::Policy> fromMsg(const ece::msg::Policy& msg, const robot::RobotModel& model,
                                const robot::Environment& env);
 

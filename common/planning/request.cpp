@@ -65,6 +65,7 @@ Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
                      "' is not a link of the robot");
     }
   }
+  if (auto s = req.sensing.check(req.sensing_links); !s) return R::fail(s);
   if (auto s = validate(req.params, dof); !s) return R::fail("parameters: " + s.error());
   for (std::size_t i = 0; i < req.environment.obstacles.size(); ++i) {
     const robot::Obstacle& o = req.environment.obstacles[i];
@@ -88,6 +89,8 @@ Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
   p.workspace_min = req.workspace_min;
   p.workspace_max = req.workspace_max;
   p.params = req.params;
+  p.sensing = req.sensing;
+  p.progress = req.progress;
   return R::ok(std::move(p));
 }
 

@@ -23,6 +23,15 @@
 
 namespace ece::planning {
 
+// What a planner reports while it plans (PlanRequest::progress).
+struct PlanProgress {
+  double elapsed_s = 0.0;
+  long iterations = 0;
+  double success_probability = 0.0;  // P(pi) of the best policy so far (conformant: 0 or 1)
+  int open_contingencies = 0;        // unsolved branches of that policy
+  const policy::Policy* policy = nullptr;  // the new best policy; nullptr when it did not change
+};
+
 struct PlanRequest {
   std::string robot_urdf;  // URDF XML text; when empty, robot_urdf_path is read
   std::string robot_urdf_path;
@@ -31,6 +40,9 @@ struct PlanRequest {
   // parsing the URDF a second time.
   std::shared_ptr<const robot::RobotModel> robot;
   std::vector<std::string> sensing_links;
+  // How contact is observed (tactile patches, force normals): what contingent planners
+  // branch on and what the returned policy's observations mean.
+  policy::SensorModel sensing;
   std::string tool_link;
   robot::Environment environment;
   Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
@@ -44,6 +56,9 @@ struct PlanRequest {
   // Optional: polled while planning; returning true ends the plan as kNotSolved
   // ("cancelled"), so a service can shut down without waiting out the time limit.
   std::function<bool()> cancel;
+  // Optional: called by the contingent planners (concerrt, concet) with every better policy
+  // (anytime planning) and otherwise at most once per second.
+  std::function<void(const PlanProgress&)> progress;
   // Memory cap of the search: tree nodes x particles x dof (a belief tree node holds a
   // belief of particles x dof numbers; an RRT node one configuration). A plan whose tree
   // reaches it stops as kNotSolved naming the limit. 0: no cap.
@@ -63,6 +78,9 @@ struct PlanResult {
   Status status = Status::kBadRequest;
   std::string error;  // kBadRequest: what is wrong; kNotSolved: why planning stopped
   policy::Policy policy;
+  // P(pi) of the returned policy (policy::successProbability): 1 for a conformant plan, the
+  // probability mass that reaches the goal for a contingent one; 0 when not solved.
+  double success_probability = 0.0;
   double time_s = 0.0;
   PlannerStats stats;
   bool solved() const { return status == Status::kSolved; }
@@ -89,6 +107,7 @@ struct PlanningProblem {
   std::shared_ptr<const robot::RobotModel> model;
   robot::Environment environment;
   std::vector<std::string> sensing_links;
+  policy::SensorModel sensing;
   std::string tool_link;
   Eigen::VectorXd q_start;  // mean of the start belief N(q_start, sigma_init)
   Eigen::VectorXd q_goal;   // goal: every particle within epsilon_goal
@@ -97,6 +116,7 @@ struct PlanningProblem {
   Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-1.0);
   Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
   PlannerParams params;
+  std::function<void(const PlanProgress&)> progress;  // PlanRequest::progress
 };
 
 // The one validation of a request: the robot (request.robot, else the URDF parsed once),

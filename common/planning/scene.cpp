@@ -89,6 +89,27 @@ Result<robot::Environment> parseEnvironmentYaml(const std::string& yaml_text) {
   }
 }
 
+policy::SensorModel sensingFromNode(const YAML::Node& s) {
+  policy::SensorModel m;
+  for (const auto& kv : s) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "model" && key != "patches" && key != "normal_tolerance_deg")
+      throw Error("sensing." + key + ": unknown key (known: model, patches, normal_tolerance_deg)");
+  }
+  const std::string model = ece::yaml::text(ece::yaml::required(s, "sensing", "model"), "sensing.model");
+  if (!policy::sensorKindFromString(model, &m.kind))
+    throw Error("sensing.model: '" + model + "' is not a sensor model (contact_state, tactile or force)");
+  {
+    const YAML::Node patches = ece::yaml::section(s, "sensing", "patches");
+    for (const auto& kv : patches) {
+      const std::string link = kv.first.as<std::string>();
+      m.patches[link] = ece::yaml::text(kv.second, "sensing.patches." + link);
+    }
+  }
+  ece::yaml::read(s, "sensing", "normal_tolerance_deg", &m.normal_tolerance_deg);
+  return m;
+}
+
 Result<Scene> loadScene(const std::string& dir) {
   namespace fs = std::filesystem;
   const fs::path root(dir);
@@ -107,6 +128,7 @@ Result<Scene> loadScene(const std::string& dir) {
     file = problem_file;
     r.tool_link = ece::yaml::text(ece::yaml::required(p, "", "tool_link"), "tool_link");
     if (p["sensing_links"]) r.sensing_links = ece::yaml::texts(p["sensing_links"], "sensing_links");
+    if (p["sensing"]) r.sensing = sensingFromNode(ece::yaml::section(p, "", "sensing"));
     const YAML::Node ws = ece::yaml::required(p, "", "workspace");
     r.workspace_min = ece::yaml::vector3(ws["min"], "workspace.min");
     r.workspace_max = ece::yaml::vector3(ws["max"], "workspace.max");

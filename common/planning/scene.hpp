@@ -5,6 +5,8 @@
 #include "common/planning/request.hpp"
 #include "common/robot/collision.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 
 namespace ece::planning {
@@ -18,6 +20,10 @@ struct Scene {
 // ("<dir>/problem.yaml: parameters.gamma: expected a number, got 'high'"); unknown keys in
 // parameters are errors. Sizes against the robot are makePlanningProblem's check.
 Result<Scene> loadScene(const std::string& dir);
+// A `sensing:` section ({model: contact_state | tactile | force, patches: {link: patch},
+// normal_tolerance_deg}); throws ece::Error naming the key. Links are checked against the
+// sensing links by makePlanningProblem.
+policy::SensorModel sensingFromNode(const YAML::Node& sensing);
 // An environment YAML document ("obstacles: [{name, type: box|plane, position, size |
 // extent, rpy}]").
 Result<robot::Environment> parseEnvironmentYaml(const std::string& yaml_text);

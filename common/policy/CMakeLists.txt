@@ -1,5 +1,5 @@
 ece_library(ece_policy
-  SOURCES policy.cpp
+  SOURCES policy.cpp observation.cpp
   PUBLIC_LIBS ece_belief ece_robot Eigen3::Eigen)
 
 ece_gtest(ece_policy_test

@@ -3,7 +3,7 @@
 ece_library(ece_contingency_executor
   SOURCES mode_program.cpp executor.cpp
   HEADERS robot_interface.hpp mode_program.hpp executor.hpp
-  PUBLIC_LIBS ece_core ece_hybrid_automaton ece_robot Eigen3::Eigen)
+  PUBLIC_LIBS ece_core ece_hybrid_automaton ece_policy ece_robot Eigen3::Eigen)
 
 ece_gtest(contingency_executor_test
   SOURCES test/executor_test.cpp

@@ -132,14 +132,28 @@ Status Executor::checkPolicy(const ApproachPolicy& p) const {
                         std::to_string(p.node_count) + ")");
   }
   const int n = static_cast<int>(p.joint_names.size());
+  // The structure -- one action per node, probabilities summing to 1, distinct sibling
+  // observations, an action at every node that is neither a goal nor unsolved, no cycle --
+  // is the rule every policy reader shares (common/policy).
+  std::vector<policy::GraphNode> nodes(static_cast<std::size_t>(p.node_count));
+  for (std::size_t i = 0; i < p.nodes.size() && i < nodes.size(); ++i) nodes[i] = p.nodes[i];
+  static_assert(static_cast<int>(ApproachAction::kGuardedSlide) == static_cast<int>(policy::ActionType::kGuardedSlide) &&
+                static_cast<int>(ApproachAction::kGuardedMove) == static_cast<int>(policy::ActionType::kGuardedMove));
+  std::vector<policy::GraphEdge> graph;
+  for (const ApproachEdge& e : p.edges) {
+    policy::GraphEdge g;
+    g.from = e.from;
+    g.to = e.to;
+    g.type = static_cast<policy::ActionType>(e.action);
+    g.target = e.target;
+    g.observation = e.expected;
+    g.probability = e.probability;
+    graph.push_back(std::move(g));
+  }
+  if (auto s = policy::checkPolicyGraph(nodes, graph, p.sensing, "approach"); !s) return s;
   for (std::size_t i = 0; i < p.edges.size(); ++i) {
     const ApproachEdge& e = p.edges[i];
     const std::string f = "approach.edges[" + std::to_string(i) + "]";
-    if (e.from < 0 || e.from >= p.node_count || e.to < 0 || e.to >= p.node_count) {
-      return Status::fail(f + " joins nodes " + std::to_string(e.from) + " -> " + std::to_string(e.to) +
-                          ", but the policy has " + std::to_string(p.node_count) + " nodes");
-    }
-    if (e.from == e.to) return Status::fail(f + " is a loop on node " + std::to_string(e.from));
     if (e.target.size() != n) {
       return Status::fail(f + ".target has " + std::to_string(e.target.size()) + " values, approach.joint_names has " +
                           std::to_string(n));
@@ -158,42 +172,6 @@ Status Executor::checkPolicy(const ApproachPolicy& p) const {
       if (e.expected[c].robot_link.empty() || e.expected[c].surface.empty()) {
         return Status::fail(f + ".expected_contact.contacts[" + std::to_string(c) + "] has an empty name");
       }
-    }
-  }
-  for (int node = 0; node < p.node_count; ++node) {
-    const std::vector<int> out = p.outgoing(node);
-    for (std::size_t a = 1; a < out.size(); ++a) {
-      const ApproachEdge& first = p.edges[static_cast<std::size_t>(out[0])];
-      const ApproachEdge& e = p.edges[static_cast<std::size_t>(out[a])];
-      const std::string f = "approach.edges[" + std::to_string(out[a]) + "]";
-      // One action runs from a node; its children differ only in what is observed after it.
-      if (e.action != first.action || !(e.target - first.target).isZero(1e-9)) {
-        return Status::fail(f + " leaves node " + std::to_string(node) + " with another action or target than edges[" +
-                            std::to_string(out[0]) + "] (edges leaving one node share one action)");
-      }
-      for (std::size_t b = 0; b < a; ++b) {
-        if (sameContacts(e.expected, p.edges[static_cast<std::size_t>(out[b])].expected)) {
-          return Status::fail(f + " expects the same observation as edges[" + std::to_string(out[b]) + "] (" +
-                              describe(e.expected) + ") from node " + std::to_string(node));
-        }
-      }
-    }
-  }
-  // A cycle would let a run go round until its time limit: refuse it.
-  std::vector<int> state(static_cast<std::size_t>(p.node_count), 0);  // 0 new, 1 on stack, 2 done
-  std::function<bool(int)> cyclic = [&](int v) {
-    state[static_cast<std::size_t>(v)] = 1;
-    for (int e : p.outgoing(v)) {
-      const int w = p.edges[static_cast<std::size_t>(e)].to;
-      if (state[static_cast<std::size_t>(w)] == 1) return true;
-      if (state[static_cast<std::size_t>(w)] == 0 && cyclic(w)) return true;
-    }
-    state[static_cast<std::size_t>(v)] = 2;
-    return false;
-  };
-  for (int v = 0; v < p.node_count; ++v) {
-    if (state[static_cast<std::size_t>(v)] == 0 && cyclic(v)) {
-      return Status::fail("approach: the edges form a cycle through node " + std::to_string(v));
     }
   }
   return Status::ok();
@@ -442,6 +420,14 @@ void Executor::startPolicyNode(int node, const RobotReadings& r, double now_s) {
   mode_name_ = nodeName(node);
   modes_.push_back(mode_name_);
   const std::vector<int> out = plan_.approach.outgoing(node);
+  if (out.empty() && static_cast<std::size_t>(node) < plan_.approach.nodes.size() &&
+      plan_.approach.nodes[static_cast<std::size_t>(node)].unsolved) {
+    finish(false,
+           "unsolved contingency: the policy ends at node " + std::to_string(node) +
+               " without an action (its planner stopped before connecting it to the goal)",
+           now_s, true);
+    return;
+  }
   if (out.empty()) {
     // A leaf: the approach is done, the automaton takes over from where the arm is.
     phase_ = Phase::kAutomaton;
@@ -504,21 +490,26 @@ void Executor::stepPolicy(const RobotReadings& r, double now_s) {
     robot_.send(cmd);
     return;
   }
+  // The branch rule of every policy reader (common/policy): the policy's sensor model decides
+  // what of the contact state counts (patches, normals, surfaces).
   const ContactSet& observed = r.contacts;
-  std::string expected;
-  for (int i : out) {
+  const policy::SensorModel& sensing = plan_.approach.sensing;
+  std::vector<policy::Observation> candidates;
+  for (int i : out) candidates.push_back(policy::observe(sensing, plan_.approach.edges[static_cast<std::size_t>(i)].expected));
+  const int k = policy::selectBranch(sensing, candidates, policy::observe(sensing, observed));
+  if (k >= 0) {
+    const int i = out[static_cast<std::size_t>(k)];
     const ApproachEdge& child = plan_.approach.edges[static_cast<std::size_t>(i)];
-    if (sameContacts(child.expected, observed)) {
-      const std::string from = mode_name_;
-      mode_name_ = nodeName(child.to);
-      policy_node_ = child.to;
-      emit(ExecutionEventRecord::Type::kModeSwitched, "approach:edge_" + std::to_string(i),
-           quoted(from) + " -> " + quoted(mode_name_) + ", observed " + describe(observed));
-      startPolicyNode(child.to, r, now_s);
-      return;
-    }
-    expected += (expected.empty() ? "" : " or ") + describe(child.expected);
+    const std::string from = mode_name_;
+    mode_name_ = nodeName(child.to);
+    policy_node_ = child.to;
+    emit(ExecutionEventRecord::Type::kModeSwitched, "approach:edge_" + std::to_string(i),
+         quoted(from) + " -> " + quoted(mode_name_) + ", observed " + describe(observed));
+    startPolicyNode(child.to, r, now_s);
+    return;
   }
+  std::string expected;
+  for (int i : out) expected += (expected.empty() ? "" : " or ") + describe(plan_.approach.edges[static_cast<std::size_t>(i)].expected);
   finish(false, "unexpected observation: got " + describe(observed) + ", policy expects " + expected, now_s, true);
 }
 

@@ -17,6 +17,7 @@
 #include "common/hybrid_automaton/evaluator.hpp"
 #include "common/hybrid_automaton/hybrid_automaton.hpp"
 #include "common/robot/robot_setup.hpp"
+#include "common/policy/policy.hpp"
 #include "services/contingency_executor/mode_program.hpp"
 #include "services/contingency_executor/robot_interface.hpp"
 
@@ -54,7 +55,8 @@ struct ApproachEdge {
   int to = -1;
   ApproachAction action = ApproachAction::kConnect;
   Eigen::VectorXd target;  // joint_names order
-  ContactSet expected;     // the observation that leads to `to`
+  ContactSet expected;     // the observation that leads to `to` (compared under ApproachPolicy::sensing)
+  double probability = 1.0;
 };
 
 // A motion Policy (chains today, DAGs later) in joint space; empty = no approach.
@@ -62,6 +64,10 @@ struct ApproachPolicy {
   std::vector<std::string> joint_names;
   int root = 0;
   int node_count = 0;
+  // Per node (node_count entries; missing ones are neither): a goal, or a contingency the
+  // planner left unsolved (the run fails there). Every other node needs an action.
+  std::vector<policy::GraphNode> nodes;
+  policy::SensorModel sensing;  // how an observation selects the edge to follow
   std::vector<ApproachEdge> edges;
   bool empty() const { return node_count == 0; }
   std::vector<int> outgoing(int node) const;  // edge indices

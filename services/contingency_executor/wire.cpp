@@ -48,7 +48,11 @@ Result<ApproachPolicy> policyFromMsg(const ece::msg::Policy& msg, const WireLimi
       return R::fail(indexed("approach.nodes", i) + ".id = " + std::to_string(msg.nodes()[i].id()) +
                      " is not its index (node ids are indices into approach.nodes)");
     }
+    p.nodes.push_back({msg.nodes()[i].is_goal(), msg.nodes()[i].unsolved()});
   }
+  auto sensing = ece::convert::fromMsg(msg.sensing(), "approach.sensing");
+  if (!sensing) return R::fail(sensing.error());
+  p.sensing = std::move(*sensing);
   for (std::size_t i = 0; i < msg.edges().size(); ++i) {
     const ece::msg::PolicyEdge& m = msg.edges()[i];
     const std::string f = indexed("approach.edges", i);
@@ -64,6 +68,7 @@ Result<ApproachPolicy> policyFromMsg(const ece::msg::Policy& msg, const WireLimi
     auto expected = ece::convert::fromMsg(m.expected_contact(), f + ".expected_contact");
     if (!expected) return R::fail(expected.error());
     e.expected = std::move(*expected);
+    e.probability = m.probability();
     p.edges.push_back(std::move(e));
   }
   return R::ok(std::move(p));

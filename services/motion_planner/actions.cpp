@@ -134,7 +134,7 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // The margin covers the inflated belief that the planner checks (belief_inflation): a
   // sentinel at k times a particle's deviation needs k times its extra travel.
   const double margin = params_.guard_overshoot * std::max(1.0, params_.belief_inflation) * spread;
-  const double travel = guarded ? len + margin + 2.0 * params_.delta_step : len;
+  const double travel = guarded && !a.contingent ? len + margin + 2.0 * params_.delta_step : len;
   const int steps = std::max(1, static_cast<int>(std::ceil(travel / params_.delta_step - 1e-9)));
   const double step_len = travel / steps;
   // Decision (motion model): the noise of thesis Sec. 2.5 is drawn once per action, for the
@@ -181,10 +181,11 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
       return r;
     }
   }
-  // A guarded action is defined by its terminating contact event; running out of travel
-  // without one means the particle does not behave as planned.
-  r.ok = !guarded;
-  if (guarded) r.failure = "no contact change within the travel limit";
+  // A conformant guarded action is defined by its terminating contact event; running out of
+  // travel without one means the particle does not behave as planned. A contingent one has
+  // reached its target, and the observation there is an outcome like any other.
+  r.ok = !guarded || a.contingent;
+  if (!r.ok) r.failure = "no contact change within the travel limit";
   return r;
 }
 
@@ -303,6 +304,26 @@ void ActionSimulator::forEach(int begin, int end, const std::function<bool(Actio
   }
   worker_->wait();
   if (mine) std::rethrow_exception(mine);
+}
+
+std::vector<ActionSimulator::ParticleResult> ActionSimulator::simulateEach(
+    const std::vector<Eigen::VectorXd>& particles, const std::vector<robot::ContactState>& contacts,
+    const policy::Action& a, belief::Rng& rng) {
+  const int n = static_cast<int>(particles.size());
+  std::vector<std::uint64_t> seeds(static_cast<size_t>(n));
+  for (auto& s : seeds) s = rng();
+  std::vector<ParticleResult> res(static_cast<size_t>(n));
+  const double sqrt_trace = belief::Belief(particles).sqrtTrace();
+  auto run = [&](ActionSimulator& s, int i) {
+    belief::Rng prng(seeds[static_cast<size_t>(i)]);
+    auto& r = res[static_cast<size_t>(i)];
+    r = s.simulateParticle(particles[static_cast<size_t>(i)], a, contacts[static_cast<size_t>(i)], sqrt_trace, &prng);
+    if (!r.ok && r.failure.empty()) r.failure = "failed";
+    return r.ok;
+  };
+  run(*this, 0);  // the cheap reject, as in simulate()
+  if (res[0].ok) forEach(1, n, run);
+  return res;
 }
 
 ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b, const policy::Action& a,

@@ -68,6 +68,15 @@ class ActionSimulator {
   BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
                         const Eigen::VectorXd* model_var = nullptr, bool given_start = false);
 
+  // Contingent planners: every particle from its own contact state (particles of one
+  // observation may touch different surfaces), each with its own noise stream seeded from
+  // `rng`; no shared-contact test and no sentinels -- the caller partitions by observation.
+  // Particles after the first failure of either thread may be left unsimulated (ok = false,
+  // failure empty): one failure makes the belief invalid.
+  std::vector<ParticleResult> simulateEach(const std::vector<Eigen::VectorXd>& particles,
+                                           const std::vector<robot::ContactState>& contacts,
+                                           const policy::Action& a, belief::Rng& rng);
+
   // Task projection of q onto the contact manifold of every (link, surface) pair of
   // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved
   // past its face's edge (slid off) is dropped from the projection and does not count.

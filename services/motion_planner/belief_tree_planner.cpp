@@ -88,15 +88,7 @@ ActionSimulator::BeliefResult BeliefTreePlanner::simulateFrom(int node, const po
 }
 
 double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {
-  const auto& lo = problem_.model->lowerLimits();
-  const auto& hi = problem_.model->upperLimits();
-  double t = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < q.size(); ++i) {
-    if (dir[i] > 1e-12) t = std::min(t, (hi[i] - q[i]) / dir[i]);
-    if (dir[i] < -1e-12) t = std::min(t, (lo[i] - q[i]) / dir[i]);
-  }
-  // Continuous joints have infinite limits: one full turn at most.
-  return std::isfinite(t) ? std::max(t, 0.0) : 2.0 * M_PI;
+  return motion_planner::distanceToLimits(*problem_.model, q, dir);
 }
 
 int BeliefTreePlanner::nearestByConfiguration(const Eigen::VectorXd& q) const {

@@ -16,22 +16,8 @@ void CerrtPlanner::setup() {
 Eigen::VectorXd CerrtPlanner::sample() {
   if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < params_.goal_bias) return problem_.q_goal;
   if (!restrict_) return sampleUniform();
-  // Rejection sampling into S; give up after a bounded number of tries and keep the sample
-  // closest to a sphere, so a thin S (high-DOF arms) cannot stall the planner.
-  Eigen::VectorXd best = sampleUniform();
-  double best_gap = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 200; ++i) {
-    Eigen::VectorXd q = i == 0 ? best : sampleUniform();
-    const Eigen::Vector3d p = toolPosition(q);
-    double gap = std::numeric_limits<double>::infinity();
-    for (const auto& s : spheres_.spheres) gap = std::min(gap, (p - s.center).norm() - s.radius);
-    if (gap <= 0) return q;
-    if (gap < best_gap) {
-      best_gap = gap;
-      best = q;
-    }
-  }
-  return best;
+  return sampleInSpheres(
+      spheres_, [this] { return sampleUniform(); }, [this](const Eigen::VectorXd& q) { return toolPosition(q); });
 }
 
 bool CerrtPlanner::solve(const Termination& termination) {

@@ -40,6 +40,7 @@ PlanResult planMotion(const PlanRequest& request) {
     if (ok) {
       result.status = PlanResult::Status::kSolved;
       result.policy = planner->policy();
+      result.success_probability = policy::successProbability(result.policy);
     } else {
       result.status = PlanResult::Status::kNotSolved;
       if (tree_full) {

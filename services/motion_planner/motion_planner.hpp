@@ -12,7 +12,8 @@
 //
 // planMotion never throws for bad input: an unknown planner and everything
 // makePlanningProblem rejects come back as kBadRequest with a message.
-// Planners: rrt_connect, ompl_rrt_connect, cerrt, cet, ceet_b, ceet_e (plannerNames()).
+// Planners: rrt_connect, ompl_rrt_connect, cerrt, cet, ceet_b, ceet_e (conformant), concerrt, concet
+// (contingent) -- plannerNames().
 #include "common/planning/request.hpp"
 #include "common/policy/policy.hpp"
 

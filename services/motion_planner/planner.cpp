@@ -93,7 +93,10 @@ Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
 policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action& a, const policy::PolicyNode& from,
                                                            const Eigen::VectorXd& q, belief::Rng& rng) {
   Outcome o;
-  auto r = sim_.simulateParticle(q, a, from.contact, from.sqrt_trace, &rng);
+  // Slides keep, and guarded actions change, the particle's own contact state: after a
+  // contingent branch the particles of one observation may touch different surfaces.
+  const robot::ContactState own = a.contingent ? checker_.check(q).contact : from.contact;
+  auto r = sim_.simulateParticle(q, a, own, from.sqrt_trace, &rng);
   o.ok = r.ok;
   o.q = r.q;
   o.contact = r.state.contact;
@@ -102,5 +105,29 @@ policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action&
 }
 
 bool ProblemSimulator::reachedGoal(const Eigen::VectorXd& q) { return goal_.contains(q); }
+
+robot::NamedContacts ProblemSimulator::named(const robot::ContactState& c) const {
+  return namedContacts(c, *problem_.model, problem_.environment);
+}
+
+robot::NamedContacts namedContacts(const robot::ContactState& c, const robot::RobotModel& model,
+                                   const robot::Environment& env) {
+  robot::NamedContacts out;
+  for (const auto& x : c.contacts)
+    out.push_back({model.links()[static_cast<std::size_t>(x.link)].name, env.surfaceName(x.surface), x.normal_W});
+  return out;
+}
+
+double distanceToLimits(const robot::RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& dir) {
+  const auto& lo = model.lowerLimits();
+  const auto& hi = model.upperLimits();
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < q.size(); ++i) {
+    if (dir[i] > 1e-12) t = std::min(t, (hi[i] - q[i]) / dir[i]);
+    if (dir[i] < -1e-12) t = std::min(t, (lo[i] - q[i]) / dir[i]);
+  }
+  // Continuous joints have infinite limits: one full turn at most.
+  return std::isfinite(t) ? std::max(t, 0.0) : 2.0 * M_PI;
+}
 
 }  // namespace ece::motion_planner

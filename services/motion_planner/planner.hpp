@@ -65,6 +65,13 @@ int toolLinkIndex(const PlanningProblem& problem);
 // Joint-space sampler: uniform within the joint limits, one draw per joint in joint order.
 Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng);
 
+// Joint-space length from q along the unit direction dir to the joint-limit box (one full
+// turn for a continuous joint).
+double distanceToLimits(const robot::RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& dir);
+// The contact state by link and surface name (the sensor models' input).
+robot::NamedContacts namedContacts(const robot::ContactState& c, const robot::RobotModel& model,
+                                   const robot::Environment& env);
+
 // The problem's goal region, one test for the planners (GOAL_CONNECT) and the executor: a
 // configuration is in it within epsilon_goal of q_goal in joint space, or of q_goal's tool
 // position for goal_space: tool (PlannerParams::goalInToolSpace); a belief when every
@@ -99,6 +106,7 @@ class ProblemSimulator : public policy::PolicySimulator {
   Outcome execute(const policy::Action& a, const policy::PolicyNode& from, const Eigen::VectorXd& q,
                   belief::Rng& rng) override;
   bool reachedGoal(const Eigen::VectorXd& q) override;
+  robot::NamedContacts named(const robot::ContactState& c) const override;
 
  private:
   const PlanningProblem& problem_;

@@ -64,6 +64,94 @@ class CeetPlanner : public BeliefTreePlanner {
   Eigen::Matrix<bool, 3, 1> task_axes_;
 };
 
+// ConCERRT and ConCET (thesis Ch. 4, Alg. 6-7, concerrt.cpp): contingent planning with
+// contact sensing. A forest of belief trees, one per open contingency; every action's
+// outcome is partitioned by what the problem's sensor model observes, each partition a
+// child belief with probability |partition| / |parent|; a tree is solved when one of its
+// beliefs connects to the goal region or to a belief already connected to it (Mahalanobis
+// test), and the path's other partitions become new open contingencies. Anytime: the best
+// policy and its P(pi) are kept; solve() returns true once a policy reaches the goal with
+// any probability, at P(pi) = 1 or when time runs out. restrict_to_spheres: ConCET (samples
+// in the wavefront sphere sequence, as CET), otherwise ConCERRT.
+class ConcerrtPlanner : public Planner {
+ public:
+  ConcerrtPlanner(PlanningProblem problem, std::uint64_t seed, bool restrict_to_spheres);
+  std::string name() const override { return restrict_ ? "concet" : "concerrt"; }
+  void setup() override;
+  bool solve(const Termination& termination) override;
+  void clear() override;
+  const policy::Policy& policy() const override { return policy_; }
+  PlannerStats stats() const override;
+  const std::string& failure() const override { return failure_; }
+  long valuesPerNode() const override { return static_cast<long>(problem_.model->dof()) * params_.particles; }
+  double successProbability() const { return p_success_; }
+  int openContingencies() const;
+
+ private:
+  struct Node {
+    belief::Belief belief;                      // contact(): the first particle's (representative)
+    std::vector<robot::ContactState> contacts;  // per particle
+    policy::Observation observation;            // what the sensors report, shared by the particles
+    int tree = -1, parent = -1;
+    policy::Action action;                      // from the parent
+    double probability = 1.0;                   // |partition| / |parent's particles|
+    std::vector<int> siblings;                  // the partitions of the same action, this one included
+    double family_sigma = 0.0;                  // d_Sigma(b) + sum of the siblings' d_Sigma
+    bool is_goal = false, connected = false;
+    double reach = 0.0;                         // probability of reaching it from the start (in the policy)
+    Eigen::MatrixXd precision;                  // (Sigma + tol^2 I)^-1, for connected beliefs
+    // In the policy: the action taken here and the children it leads to.
+    policy::Action out_action;
+    std::vector<int> out_children;
+  };
+  struct Tree {
+    int root = -1;
+    std::vector<int> nodes;
+    bool solved = false;
+  };
+  int addNode(Node n);
+  Eigen::VectorXd sample();
+  Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
+  int nearest(const Tree& t, const Eigen::VectorXd& q) const;
+  void expand(int tree, const Termination& termination);
+  // Simulates `a` from node `from` and partitions the outcome; false when a particle fails.
+  bool simulatePartitioned(int from, const policy::Action& a, std::vector<Node>* partitions);
+  // GOAL_CONNECT of node x (Alg. 7 line 9); on success x's policy edges are set.
+  bool goalConnect(int x);
+  bool connectToGoalRegion(int x);
+  bool connectTo(int x, int target, const std::vector<char>& forbidden);
+  double mahalanobisMax(const std::vector<Eigen::VectorXd>& particles, const Eigen::VectorXd& shift,
+                        const Node& target) const;
+  // Policy UPDATE, B_open UPDATE and B_connected UPDATE (Alg. 6 lines 8-10) for tree t solved at x.
+  void solved(int t, int x);
+  void rebuildPolicy();
+  void reconnectOpen();
+  double edgeProbability(int from, int to) const;
+  // Policy nodes from which `node` can be reached (targets that would close a cycle).
+  std::vector<char> ancestors(int node) const;
+  void report(const Termination& termination, bool improved);
+  // The open tree to expand next (see concerrt.cpp).
+  int chooseTree();
+
+  PlanningProblem problem_;
+  const PlannerParams& params_;
+  bool restrict_;
+  belief::Rng rng_;
+  std::unique_ptr<robot::CollisionChecker> checker_;
+  std::unique_ptr<ActionSimulator> sim_;
+  int tool_ = -1;
+  GoalRegion goal_;
+  SphereSequence spheres_;
+  std::vector<Node> nodes_;
+  std::vector<Tree> trees_;
+  std::vector<int> connected_;  // B_connected without the goal region itself
+  policy::Policy policy_;
+  double p_success_ = 0.0;
+  long iterations_ = 0;
+  double last_report_s_ = 0.0;
+  std::string failure_;
+};
+
 // Uncertainty-unaware baseline (rrt_connect.cpp): RRT-Connect (Kuffner & LaValle 2000) on the
 // mean configuration; edges are CONNECT actions checked every delta_step.
 class RrtConnectPlanner : public Planner {

@@ -30,6 +30,14 @@ const std::map<std::string, PlannerFactory>& plannerRegistry() {
        [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
          return std::make_unique<CeetPlanner>(p, s, false);
        }},
+      {"concerrt",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<ConcerrtPlanner>(p, s, false);
+       }},
+      {"concet",
+       [](const PlanningProblem& p, std::uint64_t s) -> std::unique_ptr<Planner> {
+         return std::make_unique<ConcerrtPlanner>(p, s, true);
+       }},
   };
   return registry;
 }

@@ -155,4 +155,22 @@ SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng) 
   return computeWavefront(problem.environment, p0, pg, wp, rng);
 }
 
+Eigen::VectorXd sampleInSpheres(const SphereSequence& spheres, const std::function<Eigen::VectorXd()>& uniform,
+                                const std::function<Eigen::Vector3d(const Eigen::VectorXd&)>& tool) {
+  Eigen::VectorXd best = uniform();
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 200; ++i) {
+    Eigen::VectorXd q = i == 0 ? best : uniform();
+    const Eigen::Vector3d p = tool(q);
+    double gap = std::numeric_limits<double>::infinity();
+    for (const auto& s : spheres.spheres) gap = std::min(gap, (p - s.center).norm() - s.radius);
+    if (gap <= 0) return q;
+    if (gap < best_gap) {
+      best_gap = gap;
+      best = q;
+    }
+  }
+  return best;
+}
+
 }  // namespace ece::motion_planner

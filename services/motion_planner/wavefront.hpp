@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 namespace ece::motion_planner {
@@ -57,5 +58,11 @@ SphereSequence computeWavefront(const robot::Environment& env, const Eigen::Vect
 // The wavefront sphere sequence of a problem: from the tool position at q_start to the one at
 // q_goal, with the problem's workspace box and sphere parameters (CET and CEET).
 SphereSequence computeSpheres(const PlanningProblem& problem, belief::Rng& rng);
+
+// CET / ConCET sampling: rejection sampling of `uniform` into the spheres by the tool position;
+// after a bounded number of tries the sample closest to a sphere, so that a thin sequence
+// (high-DOF arms) cannot stall the planner.
+Eigen::VectorXd sampleInSpheres(const SphereSequence& spheres, const std::function<Eigen::VectorXd()>& uniform,
+                                const std::function<Eigen::Vector3d(const Eigen::VectorXd&)>& tool);
 
 }  // namespace ece::motion_planner

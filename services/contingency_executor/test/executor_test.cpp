@@ -438,6 +438,7 @@ TEST(Executor, ApproachChainThenAutomaton) {
   ApproachPolicy pol;
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
+  pol.nodes = {{}, {}, {true, false}};
   pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.1, 0.2), {}},
                {1, 2, ApproachAction::kConnect, p.at(0.2, 0.1), {}}};
   ASSERT_TRUE(b.exec.start({"chain", holdThenFinish(), pol, 0.0}, b.t));
@@ -459,9 +460,10 @@ TEST(Executor, ApproachBranchFollowsTheObservedContact) {
   ApproachPolicy pol;
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
+  pol.nodes = {{}, {true, false}, {true, false}};
   // A guarded move towards 5 cm below the floor: it stops at contact; the contact branch wins.
-  pol.edges = {{0, 1, ApproachAction::kGuardedMove, p.at(0.0, -0.05), {}},
-               {0, 2, ApproachAction::kGuardedMove, p.at(0.0, -0.05), p.floor()}};
+  pol.edges = {{0, 1, ApproachAction::kGuardedMove, p.at(0.0, -0.05), {}, 0.5},
+               {0, 2, ApproachAction::kGuardedMove, p.at(0.0, -0.05), p.floor(), 0.5}};
   ASSERT_TRUE(b.exec.start({"branch", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
   const RunResult& r = *b.exec.result();
@@ -480,8 +482,9 @@ TEST(Executor, UnexpectedObservationStopsTheRobot) {
   ApproachPolicy pol;
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
-  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}},
-               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), {{"tool", "wall", Eigen::Vector3d::UnitX()}}}};
+  pol.nodes = {{}, {true, false}, {true, false}};
+  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.5},
+               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), {{"tool", "wall", Eigen::Vector3d::UnitX()}}, 0.5}};
   b.robot.reported_contacts = ContactSet{{"tool", "table", Eigen::Vector3d::UnitZ()}};  // a sensing fault
   ASSERT_TRUE(b.exec.start({"fault", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
@@ -493,6 +496,44 @@ TEST(Executor, UnexpectedObservationStopsTheRobot) {
   EXPECT_TRUE(b.robot.stopped());
 }
 
+TEST(Executor, TactileSensingBranchesOnThePatchNotTheSurface) {
+  // The policy expects the tool patch in contact with the floor; the robot touches the table
+  // with it. Under tactile sensing that is the same observation (the patch is all a tactile
+  // sensor reports); under contact_state sensing it is not.
+  PolicyScene p;
+  Bench& b = *p.bench;
+  ApproachPolicy pol;
+  pol.joint_names = p.arm.names;
+  pol.node_count = 3;
+  pol.nodes = {{}, {true, false}, {true, false}};
+  pol.sensing.kind = policy::SensorKind::kTactile;
+  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.5},
+               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), p.floor(), 0.5}};
+  b.robot.reported_contacts = ContactSet{{"tool", "table", Eigen::Vector3d::UnitZ()}};
+  ASSERT_TRUE(b.exec.start({"tactile", holdThenFinish(), pol, 0.0}, b.t));
+  b.run();
+  const RunResult& r = *b.exec.result();
+  EXPECT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.modes[1], "approach:node_2");
+}
+
+TEST(Executor, AnUnsolvedContingencyEndsTheRun) {
+  PolicyScene p;
+  Bench& b = *p.bench;
+  ApproachPolicy pol;
+  pol.joint_names = p.arm.names;
+  pol.node_count = 3;
+  pol.nodes = {{}, {false, true}, {true, false}};
+  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.2},
+               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), p.floor(), 0.8}};
+  ASSERT_TRUE(b.exec.start({"unsolved", holdThenFinish(), pol, 0.0}, b.t));
+  b.run();
+  const RunResult& r = *b.exec.result();
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.error.find("unsolved contingency: the policy ends at node 1"), std::string::npos) << r.error;
+  EXPECT_TRUE(b.robot.stopped());
+}
+
 TEST(Executor, RefusesPoliciesItCannotRun) {
   PolicyScene p;
   Bench& b = *p.bench;
@@ -500,6 +541,7 @@ TEST(Executor, RefusesPoliciesItCannotRun) {
   ApproachPolicy good;
   good.joint_names = p.arm.names;
   good.node_count = 2;
+  good.nodes = {{}, {true, false}};
   good.edges = {{0, 1, ApproachAction::kConnect, p.at(0.1, 0.2), {}}};
 
   ApproachPolicy pol = good;
@@ -515,16 +557,25 @@ TEST(Executor, RefusesPoliciesItCannotRun) {
   EXPECT_EQ(refused(pol), "approach.edges[0].target[0] = 9 is outside the limits [-5, 5] of x");
   pol = good;
   pol.edges[0].to = 5;
-  EXPECT_EQ(refused(pol), "approach.edges[0] joins nodes 0 -> 5, but the policy has 2 nodes");
+  EXPECT_EQ(refused(pol), "approach.edges[0] joins nodes 0 -> 5, but approach has 2 nodes");
   pol = good;
   pol.edges.push_back({1, 0, ApproachAction::kConnect, p.at(0.0, 0.2), {}});
   EXPECT_EQ(refused(pol), "approach: the edges form a cycle through node 0");
   pol = good;
   pol.node_count = 3;
   pol.edges.push_back({0, 2, ApproachAction::kConnect, p.at(0.1, 0.2), {}});
-  EXPECT_EQ(refused(pol), "approach.edges[1] expects the same observation as edges[0] (free space) from node 0");
+  EXPECT_EQ(refused(pol), "approach.edges[1] expects the same observation as edges[0] (no contact) from node 0");
   pol.edges[1].action = ApproachAction::kGuardedMove;
   EXPECT_NE(refused(pol).find("with another action or target"), std::string::npos);
+  // A leaf that is neither a goal nor an unsolved contingency, and probabilities that do not add up.
+  pol = good;
+  pol.nodes[1].is_goal = false;
+  EXPECT_EQ(refused(pol), "approach.nodes[1] has no action but is neither a goal nor an unsolved contingency");
+  pol = good;
+  pol.node_count = 3;
+  pol.nodes.push_back({true, false});
+  pol.edges.push_back({0, 2, ApproachAction::kConnect, p.at(0.1, 0.2), p.floor(), 0.5});
+  EXPECT_EQ(refused(pol), "approach: the probabilities of the edges leaving node 0 sum to 1.500000, not 1");
   EXPECT_TRUE(b.robot.sent.empty());
 }
 

@@ -1,5 +1,7 @@
-// planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M] [--print-policy]
-// Prints one JSON object per run (fields as in issue 3). Run i uses seed K + i.
+// planner_bench --scene NAME --planner NAME --runs N --time-limit S --seed K [--validate M] [--sigma S]
+//               [--print-policy]
+// Prints one JSON object per run (fields as in issue 3, and issue 16's policy_success_probability,
+// contingencies and score). Run i uses seed K + i.
 // --print-policy adds the stats and the whole policy at full precision, so that two builds'
 // plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
@@ -35,6 +37,7 @@ nlohmann::json toJson(const ece::policy::Policy& p) {
     nodes.push_back({{"mean", toJson(n.mean)},
                      {"sqrt_trace", n.sqrt_trace},
                      {"is_goal", n.is_goal},
+                     {"unsolved", n.unsolved},
                      {"contact", toJson(n.contact)},
                      {"particles", particles}});
   }
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
   std::string scene_name, planner, scenes_dir = ece::dataPath("scenes");
   int runs = 1, validate = 0;
   bool verbose = false, print_policy = false;
-  double time_limit = 10.0;
+  double time_limit = 10.0, sigma = -1.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
   app.add_option("--planner", planner, "planner name")->required();
@@ -64,6 +67,10 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "seconds per run")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the first run");
   app.add_option("--validate", validate, "Monte-Carlo validation executions per solved plan")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--sigma", sigma,
+                 "uncertainty override: every non-zero entry of the scene's sigma_init and sigma_motion becomes S "
+                 "(entries the scene sets to 0 stay 0, as Table 4.1's 7-DOF column)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
@@ -77,7 +84,12 @@ int main(int argc, char** argv) {
     std::cerr << "planner_bench: " << loaded.error() << "\n";
     return 2;
   }
-  const ece::planning::Scene scene = std::move(*loaded);
+  ece::planning::Scene scene = std::move(*loaded);
+  if (sigma >= 0.0) {
+    for (Eigen::VectorXd* v : {&scene.request.params.sigma_init, &scene.request.params.sigma_motion})
+      for (int i = 0; i < v->size(); ++i)
+        if ((*v)[i] != 0.0) (*v)[i] = sigma;
+  }
   for (int run = 0; run < runs; ++run) {
     mp::PlanRequest req = scene.request;
     req.planner = planner;
@@ -93,6 +105,7 @@ int main(int argc, char** argv) {
     j["planner"] = planner;
     j["run"] = run;
     j["seed"] = req.seed;
+    if (sigma >= 0.0) j["sigma"] = sigma;
     j["solved"] = r.solved();
     j["time_s"] = r.time_s;
     j["nodes"] = r.stats.nodes;
@@ -111,8 +124,13 @@ int main(int argc, char** argv) {
                   << " contacts=" << to.contact.contacts.size() << "\n";
       }
     }
+    // P(pi) (1 for conformant plans), and the thesis' P_success = P(pi) N_succ / N per run.
+    j["policy_success_probability"] = r.success_probability;
+    j["contingencies"] = r.policy.branchCount();
+    double validated = 0.0;
     if (validate > 0 && r.solved()) {
       const auto v = mp::validatePlan(req, r.policy, validate, req.seed * 7919 + 17);
+      validated = v.success_rate();
       j["validated_success"] = v.success_rate();
       if (verbose) {
         for (const auto& [why, n] : v.failures) std::cerr << "  validation failure x" << n << ": " << why << "\n";
@@ -123,6 +141,7 @@ int main(int argc, char** argv) {
       j["validated_success"] = 0.0;
     else
       j["validated_success"] = nullptr;
+    j["score"] = validate > 0 ? nlohmann::json(r.success_probability * validated) : nlohmann::json(nullptr);
     if (print_policy) {
       j["iterations"] = r.stats.iterations;
       j["restarts"] = r.stats.restarts;

@@ -54,9 +54,9 @@ INSTANTIATE_TEST_SUITE_P(Registered, EachPlanner,
                          ::testing::Values("rrt_connect", "ompl_rrt_connect", "cerrt", "cet", "ceet_b", "ceet_e"));
 
 TEST(Planners, RegistryHoldsExactlyTheFinishedPlanners) {
-  EXPECT_EQ(mp::plannerNames(),
-            (std::vector<std::string>{"ceet_b", "ceet_e", "cerrt", "cet", "ompl_rrt_connect", "rrt_connect"}));
-  EXPECT_EQ(mp::makePlanner("concerrt", {}, 1), nullptr);
+  EXPECT_EQ(mp::plannerNames(), (std::vector<std::string>{"ceet_b", "ceet_e", "cerrt", "cet", "concerrt", "concet",
+                                                          "ompl_rrt_connect", "rrt_connect"}));
+  EXPECT_EQ(mp::makePlanner("pomdp", {}, 1), nullptr);
 }
 
 TEST(Planners, BeliefPlansSurviveNoiseAndMeanOnlyPlansDoNot) {

@@ -419,7 +419,7 @@ TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
   EXPECT_NE(err(m).find("edges[1].to_node = 99 refers to a missing node"), std::string::npos) << err(m);
   m = good;
   m.edges()[0].to_node(m.edges()[0].from_node());
-  EXPECT_EQ(err(m), "edges[0] loops from node 0 to itself");
+  EXPECT_EQ(err(m), "edges[0] is a loop on node 0");
   m = good;
   m.edges()[0].action(static_cast<ece::msg::ActionType>(9));
   EXPECT_EQ(err(m), "edges[0].action = 9 is not a known ActionType (0..3)");
@@ -428,7 +428,24 @@ TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
   EXPECT_EQ(err(m), "edges[0].target.q has 1 values, the robot has 2 joints");
   m = good;
   m.edges()[1].probability(1.5);
-  EXPECT_EQ(err(m), "edges[1].probability = 1.5 is not in [0, 1]");
+  EXPECT_EQ(err(m), "edges[1].probability = 1.500000 must be in [0, 1]");
+  m = good;
+  m.edges()[1].probability(0.5);
+  EXPECT_EQ(err(m), "policy: the probabilities of the edges leaving node 1 sum to 0.500000, not 1");
+  // A node without an action must be a goal or an unsolved contingency.
+  m = good;
+  m.nodes().back().is_goal(false);
+  EXPECT_EQ(err(m), "nodes[" + std::to_string(m.nodes().size() - 1) +
+                        "] has no action but is neither a goal nor an unsolved contingency");
+  m.nodes().back().unsolved(true);
+  EXPECT_TRUE(fromMsg(m, *model, env)) << fromMsg(m, *model, env).error();
+  ece::msg::PolicyEdge onward = m.edges()[0];
+  onward.from_node(static_cast<std::uint32_t>(m.nodes().size() - 1));
+  m.edges().push_back(onward);
+  EXPECT_NE(err(m).find("is an unsolved contingency but has an action"), std::string::npos) << err(m);
+  m = good;
+  m.sensing().model("sonar");
+  EXPECT_EQ(err(m), "sensing.model = 'sonar' is not a sensor model (contact_state, tactile or force)");
   m = good;
   m.edges()[1].expected_contact().contacts().resize(1);
   m.edges()[1].expected_contact().contacts()[0].robot_link("finger_left");
@@ -440,17 +457,28 @@ TEST(ConvertPlanning, PolicyRejectsBrokenGraphs) {
   back_edge.from_node(static_cast<std::uint32_t>(m.nodes().size() - 1));
   back_edge.to_node(0);
   m.edges().push_back(back_edge);
-  EXPECT_EQ(err(m), "edges form a cycle (a policy is a DAG)");
+  EXPECT_EQ(err(m), "policy: the edges form a cycle through node 0");
   // Two branches from one node with different actions.
   m = good;
   ece::msg::PolicyEdge branch = m.edges()[0];
   branch.to_node(static_cast<std::uint32_t>(m.nodes().size() - 1));
   branch.action(branch.action() == ece::msg::ACTION_CONNECT ? ece::msg::ACTION_SLIDE : ece::msg::ACTION_CONNECT);
   m.edges().push_back(branch);
-  EXPECT_NE(err(m).find("its action differs from edges[0], which leaves the same node"), std::string::npos) << err(m);
-  // The same action with another observation is a legal branch (contingent planners).
+  EXPECT_NE(err(m).find("with another action or target than edges[0]"), std::string::npos) << err(m);
+  // The same action with the same observation: the executor could not tell the branches apart.
   branch.action(good.edges()[0].action());
   m.edges().back() = branch;
+  m.edges()[0].probability(0.5);
+  m.edges().back().probability(0.5);
+  EXPECT_NE(err(m).find("expects the same observation as edges[0]"), std::string::npos) << err(m);
+  // With another observation it is a legal branch (contingent planners).
+  ece::msg::Contact wall;
+  wall.robot_link("finger_left");
+  wall.surface("left_wall/+x");
+  wall.normal().x(1.0);
+  ASSERT_TRUE(good.edges()[0].expected_contact().contacts().empty() ||
+              good.edges()[0].expected_contact().contacts()[0].surface() != "left_wall/+x");
+  m.edges().back().expected_contact().contacts({wall});
   EXPECT_TRUE(fromMsg(m, *model, env)) << fromMsg(m, *model, env).error();
 }
 
