@@ -106,7 +106,8 @@ Settings readSettings(Context& ctx, const std::string& scenes_flag) {
   return s;
 }
 
-ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::PlanRequest& msg) {
+ece::msg::PlanResult answer(Context& ctx, const Settings& s, ece::bus::Publisher<ece::msg::PlanProgress>& progress,
+                            const ece::msg::PlanRequest& msg) {
   const std::string who = msg.request().client_id() + "#" + std::to_string(msg.request().sequence_number());
   const std::string source = "input:" + std::string(ece::bus::topics::kPlanRequest.name);
   auto reject = [&](const std::string& why) {
@@ -131,6 +132,24 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, const ece::msg::Pla
   // Shutdown ends a running plan (reply "no solution: cancelled") instead of waiting it out.
   request.cancel = [&ctx] { return ctx.shutdownRequested(); };
   request.max_tree_values = s.limits.max_tree_values;
+  // Contingent planners report each better policy (anytime): a client may start executing it.
+  request.progress = [&](const ece::planning::PlanProgress& p) {
+    ece::msg::PlanProgress m;
+    m.request(msg.request());
+    m.header().stamp(ece::bus::timeNow());
+    m.planner(request.planner);
+    m.elapsed(p.elapsed_s);
+    m.iterations(static_cast<std::uint64_t>(std::max(0L, p.iterations)));
+    m.open_contingencies(static_cast<std::uint32_t>(std::max(0, p.open_contingencies)));
+    m.success_probability(p.success_probability);
+    if (p.policy && p.policy->nodes().size() <= static_cast<std::size_t>(s.limits.max_policy_nodes)) {
+      m.improved(true);
+      m.policy(ece::convert::toMsg(*p.policy, *request.robot, request.environment, request.planner));
+      ctx.log().info("request {}: P(pi) = {:.3f} after {:.2f} s ({} iterations, {} open contingencies)", who,
+                     p.success_probability, p.elapsed_s, p.iterations, p.open_contingencies);
+    }
+    progress.publish(m);
+  };
 
   const mp::PlanResult result = mp::planMotion(request);
   // Before serializing: a reply is built, written and kept by the DDS history in full.
@@ -193,9 +212,10 @@ int main(int argc, char** argv) {
     const std::string source = "input:" + std::string(ece::bus::topics::kPlanRequest.name);
     // One request at a time on the Server's own thread; requests that do not decode get
     // no reply (no request id to answer) but are reported.
+    ece::bus::Publisher<ece::msg::PlanProgress> progress(ctx.participant(), ece::bus::topics::kPlanProgress);
     ece::bus::Server<ece::msg::PlanRequest, ece::msg::PlanResult> server(
         ctx.participant(), ece::bus::topics::kPlanRequest, ece::bus::topics::kPlanReply,
-        [&ctx, &settings](const ece::msg::PlanRequest& req) { return answer(ctx, settings, req); },
+        [&ctx, &settings, &progress](const ece::msg::PlanRequest& req) { return answer(ctx, settings, progress, req); },
         [&ctx, &source](const std::string& err) { ctx.reportError(source, err); });
     ctx.waitForShutdown();
     return 0;

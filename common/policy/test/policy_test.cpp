@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <tuple>
+
 using namespace ece;
 
 namespace {
@@ -113,4 +116,137 @@ TEST(Policy, ValidationBatchesPool) {
   EXPECT_EQ(a.failures["goal not reached"], 7);
   EXPECT_EQ(a.failures["CONNECT: penetration"], 6);
   EXPECT_EQ(a.edge_failures, (std::vector<int>{7, 6}));
+}
+
+// ---- sensor models, partitioning and the branch rule (issue 16) --------------------------
+
+namespace {
+robot::NamedContacts contacts(std::initializer_list<std::tuple<const char*, const char*, Eigen::Vector3d>> list) {
+  robot::NamedContacts out;
+  for (const auto& [link, surface, n] : list) out.push_back({link, surface, n});
+  return out;
+}
+const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
+}  // namespace
+
+TEST(Observation, TactileSeesPatchesNotSurfaces) {
+  policy::SensorModel tactile{policy::SensorKind::kTactile, {{"fingertip_left", "left"}, {"finger_left", "left"}}};
+  const auto a = policy::observe(tactile, contacts({{"fingertip_left", "table", kUp}}));
+  const auto b = policy::observe(tactile, contacts({{"finger_left", "box/+x", Eigen::Vector3d::UnitX()},
+                                                   {"fingertip_left", "table", kUp}}));
+  EXPECT_EQ(policy::describe(a), "{left}");
+  EXPECT_TRUE(policy::sameObservation(tactile, a, b));  // one patch, whatever it touches
+  const auto c = policy::observe(tactile, contacts({{"finger_right", "box/-x", -Eigen::Vector3d::UnitX()}}));
+  EXPECT_FALSE(policy::sameObservation(tactile, a, c));
+  EXPECT_FALSE(policy::sameObservation(tactile, a, policy::observe(tactile, {})));
+  // contact_state tells the surfaces apart.
+  policy::SensorModel exact;
+  EXPECT_FALSE(policy::sameObservation(exact, policy::observe(exact, contacts({{"fingertip_left", "table", kUp}})),
+                                       policy::observe(exact, contacts({{"fingertip_left", "box/+z", kUp}}))));
+}
+
+TEST(Observation, ForceSplitsNormalsMoreThanFifteenDegreesApart) {
+  policy::SensorModel force{policy::SensorKind::kForce, {}};
+  auto tilted = [](double deg) {
+    const double r = deg * M_PI / 180.0;
+    return Eigen::Vector3d(std::sin(r), 0.0, std::cos(r));
+  };
+  const auto up = policy::observe(force, contacts({{"rod", "floor", kUp}}));
+  EXPECT_TRUE(policy::sameObservation(force, up, policy::observe(force, contacts({{"rod", "ramp", tilted(14.0)}}))));
+  EXPECT_FALSE(policy::sameObservation(force, up, policy::observe(force, contacts({{"rod", "ramp", tilted(16.0)}}))));
+  // Leader clustering: 0 and 10 degrees go together, 20 starts its own partition (it is
+  // within 15 of 10 but not of the partition's first member), 90 (a wall) its own.
+  std::vector<policy::Observation> obs;
+  for (double d : {0.0, 10.0, 20.0, 90.0, 5.0})
+    obs.push_back(policy::observe(force, contacts({{"rod", "s", tilted(d)}})));
+  obs.push_back(policy::observe(force, {}));
+  const auto groups = policy::partitionByObservation(force, obs);
+  ASSERT_EQ(groups.size(), 4u);
+  EXPECT_EQ(groups[0], (std::vector<int>{0, 1, 4}));
+  EXPECT_EQ(groups[1], (std::vector<int>{2}));
+  EXPECT_EQ(groups[2], (std::vector<int>{3}));
+  EXPECT_EQ(groups[3], (std::vector<int>{5}));
+}
+
+TEST(Observation, SensorModelChecksNameTheEntry) {
+  policy::SensorModel s{policy::SensorKind::kTactile, {{"palm", "p"}}};
+  EXPECT_EQ(s.check({"finger"}).error(), "sensing.patches.palm: 'palm' is not a sensing link (sensing links: finger)");
+  s.patches.clear();
+  s.normal_tolerance_deg = 200;
+  EXPECT_EQ(s.check({}).error(), "sensing.normal_tolerance_deg = 200.000000 must be in (0, 180)");
+  policy::SensorModel exact{policy::SensorKind::kContactState, {{"finger", "p"}}};
+  EXPECT_FALSE(exact.check({"finger"}));
+}
+
+namespace {
+// 1-D: a guarded move right from q ~ N(0, 0.3) ends on surface 0 when q > 0.05, on surface 1
+// when q < -0.05, in free space between (an outcome the test policy may leave out).
+class SplitWorld : public policy::PolicySimulator {
+ public:
+  Eigen::VectorXd sampleStart(belief::Rng& rng) override {
+    return Eigen::VectorXd::Constant(1, 0.3 * belief::standardNormal(rng));
+  }
+  Outcome execute(const policy::Action&, const policy::PolicyNode&, const Eigen::VectorXd& q, belief::Rng&) override {
+    Outcome o;
+    o.ok = true;
+    o.q = q;
+    if (std::abs(q[0]) > 0.05) o.contact.contacts.push_back(robot::Contact{0, q[0] > 0 ? 0 : 1, kUp, {}, 0.0});
+    return o;
+  }
+  bool reachedGoal(const Eigen::VectorXd&) override { return true; }
+};
+
+policy::Policy splitPolicy(bool with_free_branch, bool unsolved_right) {
+  policy::Policy p;
+  p.addNode(node(0.0));
+  for (int i = 0; i < 3; ++i) {
+    auto n = node(0.0);
+    n.is_goal = !(unsolved_right && i == 1);
+    n.unsolved = unsolved_right && i == 1;
+    p.addNode(n);
+  }
+  policy::Action a{policy::ActionType::kGuardedMove, Eigen::VectorXd::Constant(1, 1.0), {}, true};
+  robot::ContactState s0, s1;
+  s0.contacts.push_back(robot::Contact{0, 0, kUp, {}, 0.0});
+  s1.contacts.push_back(robot::Contact{0, 1, kUp, {}, 0.0});
+  p.addEdge({0, 1, a, s0, 0.45});
+  p.addEdge({0, 2, a, s1, with_free_branch ? 0.45 : 0.55});
+  if (with_free_branch) p.addEdge({0, 3, a, {}, 0.1});
+  return p;
+}
+}  // namespace
+
+TEST(Policy, ValidatorFollowsTheBranchTheObservationSelects) {
+  SplitWorld world;
+  const auto full = policy::validatePolicy(splitPolicy(true, false), world, 400, 5);
+  EXPECT_EQ(full.successes, 400);
+  // Without the free-space branch, runs that end in free space stop there.
+  const auto partial = policy::validatePolicy(splitPolicy(false, false), world, 400, 5);
+  ASSERT_EQ(partial.failures.size(), 1u);
+  EXPECT_GT(partial.failures.at("GUARDED_MOVE: unexpected observation"), 20);  // P(|q| < 0.05) = 0.13
+  EXPECT_LT(partial.failures.at("GUARDED_MOVE: unexpected observation"), 90);
+  // A run that reaches an unsolved contingency fails there.
+  const auto unsolved = policy::validatePolicy(splitPolicy(true, true), world, 400, 5);
+  EXPECT_GT(unsolved.failures.at("unsolved contingency"), 120);  // surface 0: P(q > 0.05) = 0.43
+  EXPECT_EQ(unsolved.successes + unsolved.failures.at("unsolved contingency"), 400);
+}
+
+TEST(Policy, SuccessProbabilityIsTheMassThatReachesAGoal) {
+  EXPECT_DOUBLE_EQ(policy::successProbability(policy::Policy()), 0.0);
+  EXPECT_NEAR(policy::successProbability(splitPolicy(true, false)), 1.0, 1e-12);
+  EXPECT_NEAR(policy::successProbability(splitPolicy(true, true)), 0.55, 1e-12);
+  // A DAG: two branches rejoin one node whose onward edge splits 0.5 / 0.5 (one unsolved).
+  policy::Policy q;
+  std::vector<policy::PolicyNode> ns(6, node(0.0));
+  ns[4].is_goal = true;
+  ns[5].unsolved = true;
+  for (auto& n : ns) q.addNode(n);
+  q.addEdge({0, 1, {}, {}, 0.3});
+  q.addEdge({0, 2, {}, {}, 0.7});
+  q.addEdge({1, 3, {}, {}, 1.0});
+  q.addEdge({2, 3, {}, {}, 1.0});
+  q.addEdge({3, 4, {}, {}, 0.5});
+  q.addEdge({3, 5, {}, {}, 0.5});
+  EXPECT_NEAR(policy::successProbability(q), 0.5, 1e-12);
+  EXPECT_EQ(q.branchCount(), 2);
 }

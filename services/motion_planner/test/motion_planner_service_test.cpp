@@ -174,6 +174,56 @@ TEST(MotionPlannerService, CrossVendorPlansGraspingPomdpDeterministically) {
   ece::test::expectHeartbeatFromOtherVendor(heartbeats, "motion_planner", peer.participant->vendor());
 }
 
+TEST(MotionPlannerService, ContingentPolicyAndItsProgressReachAClientOfTheOtherVendor) {
+  const int domain = ECE_DOMAIN_BASE + 8;
+  auto service = startService(domain, "concerrt");
+  Peer peer(domain);
+  ece::bus::Subscriber<ece::msg::PlanProgress> progress(*peer.participant, ece::bus::topics::kPlanProgress);
+  peer.connect(*service);
+  ASSERT_TRUE(progress.waitForPublishers(1, 10s));
+
+  ece::msg::PlanRequest req;
+  req.scene("gripper-2d-tactile");
+  req.planner("concerrt");
+  req.particles(50);
+  req.time_limit(3.0);
+  req.seed(1);
+  const ece::msg::PlanResult rep = peer.call(req);
+  ASSERT_TRUE(rep.success()) << rep.error() << "\n" << service->output();
+  const ece::msg::Policy& p = rep.policy();
+  EXPECT_EQ(p.planner(), "concerrt");
+  EXPECT_EQ(p.sensing().model(), "tactile");
+  EXPECT_TRUE(p.contingent());
+  // A DAG that branches on what the fingers feel, with P(pi) the mass that reaches a goal.
+  const ece::planning::Scene scene = ece::planning::loadScene(kScenes + "/gripper-2d-tactile").value();
+  const auto model = ece::robot::RobotModel::fromUrdfFile(scene.request.robot_urdf_path);
+  auto policy = ece::convert::fromMsg(p, model, scene.request.environment);
+  ASSERT_TRUE(policy) << policy.error();
+  EXPECT_GT(policy->branchCount(), 0);
+  EXPECT_GT(p.success_probability(), 0.0);
+  EXPECT_LE(p.success_probability(), 1.0 + 1e-9);
+  EXPECT_NEAR(p.success_probability(), ece::policy::successProbability(*policy), 1e-9);
+
+  // Every improvement went out while planning, for this request, P(pi) growing, the last
+  // one the returned policy's.
+  std::vector<ece::msg::PlanProgress> seen;
+  while (auto m = progress.takeFor(2s)) {
+    seen.push_back(std::move(*m));
+    if (seen.back().improved() && std::abs(seen.back().success_probability() - p.success_probability()) < 1e-12) break;
+  }
+  ASSERT_FALSE(seen.empty()) << service->output();
+  double last = 0.0;
+  for (const auto& m : seen) {
+    EXPECT_EQ(m.request().client_id(), peer.client.id());
+    EXPECT_EQ(m.planner(), "concerrt");
+    if (!m.improved()) continue;
+    EXPECT_GE(m.success_probability(), last - 1e-12);
+    last = m.success_probability();
+    EXPECT_TRUE(ece::convert::fromMsg(m.policy(), model, scene.request.environment));
+  }
+  EXPECT_NEAR(last, p.success_probability(), 1e-12);
+}
+
 TEST(MotionPlannerService, BadRequestsGetReasonsAndServiceKeepsServing) {
   const int domain = ECE_DOMAIN_BASE + 1;
   auto service = startService(domain, "bad_requests");

@@ -393,3 +393,77 @@ TEST(Planners, StartInsideAnObstacleIsNeverSolved) {
     }
   }
 }
+
+// ---- contingent planners (issue 16) -----------------------------------------------------
+
+namespace {
+// gripper-2d-tactile at sigma = 0.1, planned for a fixed number of iterations (not a time
+// limit, so the policy depends on the seed alone).
+struct Contingent {
+  mp::PlanningProblem problem;
+  ece::policy::Policy policy;
+  double p_success = 0.0;
+  int open = 0;
+  std::vector<double> improvements;
+};
+Contingent planContingent(const std::string& name, std::uint64_t seed, long iterations) {
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/gripper-2d-tactile").value().request;
+  req.params.sigma_init = Eigen::Vector2d::Constant(0.1);
+  req.params.sigma_motion = Eigen::Vector2d::Constant(0.1);
+  Contingent c;
+  req.progress = [&c](const ece::planning::PlanProgress& p) {
+    if (p.policy) c.improvements.push_back(p.success_probability);
+  };
+  c.problem = ece::planning::makePlanningProblem(req).value();
+  auto planner = mp::makePlanner(name, c.problem, seed);
+  planner->setup();
+  EXPECT_TRUE(planner->solve(mp::Termination(120.0, iterations))) << planner->failure();
+  c.policy = planner->policy();
+  auto* con = dynamic_cast<mp::ConcerrtPlanner*>(planner.get());
+  c.p_success = con->successProbability();
+  c.open = con->openContingencies();
+  return c;
+}
+}  // namespace
+
+TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
+  const Contingent a = planContingent("concerrt", 2, 300);
+  // A DAG with contingencies: the fingers' and fingertips' contacts select the branch.
+  EXPECT_GE(a.policy.branchCount(), 2);
+  EXPECT_FALSE(a.policy.isChain());
+  EXPECT_EQ(a.policy.sensing.kind, ece::policy::SensorKind::kTactile);
+  EXPECT_GT(a.p_success, 0.3);
+  EXPECT_NEAR(a.p_success, ece::policy::successProbability(a.policy), 1e-12);
+  // Anytime: every improvement was reported, P(pi) never decreased, the last is the result.
+  ASSERT_FALSE(a.improvements.empty());
+  for (std::size_t i = 1; i < a.improvements.size(); ++i) EXPECT_GE(a.improvements[i], a.improvements[i - 1] - 1e-12);
+  EXPECT_NEAR(a.improvements.back(), a.p_success, 1e-12);
+  // Each node's edges share one action and their probabilities sum to 1.
+  for (std::size_t v = 0; v < a.policy.nodes().size(); ++v) {
+    const auto out = a.policy.outgoing(static_cast<int>(v));
+    double sum = 0.0;
+    for (int e : out) sum += a.policy.edges()[static_cast<std::size_t>(e)].probability;
+    if (out.empty()) {
+      EXPECT_TRUE(a.policy.nodes()[v].is_goal || a.policy.nodes()[v].unsolved) << "node " << v;
+    } else {
+      EXPECT_NEAR(sum, 1.0, 1e-9) << "node " << v;
+    }
+  }
+  // Replayed against the model with fresh starts and noise, the policy succeeds about as
+  // often as its P(pi) says (the unsolved branches are the failures).
+  mp::ProblemSimulator world(a.problem);
+  const auto v = ece::policy::validatePolicy(a.policy, world, 300, 11);
+  EXPECT_NEAR(v.success_rate(), a.p_success, 0.15);
+  // Same seed, same policy.
+  const Contingent b = planContingent("concerrt", 2, 300);
+  ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
+  ASSERT_EQ(a.policy.edges().size(), b.policy.edges().size());
+  for (std::size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
+  EXPECT_EQ(a.p_success, b.p_success);
+}
+
+TEST(Planners, ConcetPlansInTheSphereSequence) {
+  const Contingent c = planContingent("concet", 3, 300);
+  EXPECT_GT(c.p_success, 0.3);
+  EXPECT_GE(c.policy.branchCount(), 2);
+}
