@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Issue 16's uncertainty sweep (thesis Fig. 4.6): runs planner_bench for each planner and
 sigma on a scene, writes the JSON lines, a PNG of the mean score P(pi) x validated success
 against sigma, and the markdown table for BENCHMARKS.md.
@@ -7,7 +7,7 @@ against sigma, and the markdown table for BENCHMARKS.md.
       --scene gripper-2d-tactile --runs 3 --time-limit 10 --out bench-out/gripper-2d-tactile
   services/motion_planner/bench/contingent_sweep.py --plot-only --out bench-out/gripper-2d-tactile
 
-Needs python3-matplotlib (Debian) for the plot; the table is written without it.
+Needs Debian's python3-matplotlib (for /usr/bin/python3) for the plot; the table is written without it.
 """
 import argparse
 import json
