@@ -99,12 +99,9 @@ policy::SensorModel sensingFromNode(const YAML::Node& s) {
   const std::string model = ece::yaml::text(ece::yaml::required(s, "sensing", "model"), "sensing.model");
   if (!policy::sensorKindFromString(model, &m.kind))
     throw Error("sensing.model: '" + model + "' is not a sensor model (contact_state, tactile or force)");
-  {
-    const YAML::Node patches = ece::yaml::section(s, "sensing", "patches");
-    for (const auto& kv : patches) {
-      const std::string link = kv.first.as<std::string>();
-      m.patches[link] = ece::yaml::text(kv.second, "sensing.patches." + link);
-    }
+  for (const auto& kv : ece::yaml::section(s, "sensing", "patches")) {
+    const std::string link = kv.first.as<std::string>();
+    m.patches[link] = ece::yaml::text(kv.second, "sensing.patches." + link);
   }
   ece::yaml::read(s, "sensing", "normal_tolerance_deg", &m.normal_tolerance_deg);
   return m;

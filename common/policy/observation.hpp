@@ -43,9 +43,6 @@ struct SensorModel {
   // check(), and every patch link is one of `sensing_links`
   // ("sensing.patches.palm: 'palm' is not a sensing link (sensing links: ...)").
   Status check(const std::vector<std::string>& sensing_links) const;
-  bool operator==(const SensorModel& o) const {
-    return kind == o.kind && patches == o.patches && normal_tolerance_deg == o.normal_tolerance_deg;
-  }
 };
 
 // One sensed contact: the patch, the surface (contact_state only, else empty) and the

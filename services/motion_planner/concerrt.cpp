@@ -57,6 +57,7 @@ void ConcerrtPlanner::clear() {
   nodes_.clear();
   trees_.clear();
   connected_.clear();
+  parents_.clear();
   policy_ = policy::Policy();
   p_success_ = 0.0;
   iterations_ = 0;
@@ -115,30 +116,20 @@ bool ConcerrtPlanner::simulatePartitioned(int from, const policy::Action& a, std
   const Node& f = nodes_[static_cast<std::size_t>(from)];
   const int n = static_cast<int>(f.belief.particles().size());
   const int target = params_.particles;
-  struct Group {
-    policy::Observation observation;
-    std::vector<ActionSimulator::ParticleResult> kept;
-    long count = 0;  // every draw with this observation, kept or not
-  };
-  std::vector<Group> groups;
-  long draws = 0;
-  auto add = [&](std::vector<ActionSimulator::ParticleResult>& res) {
+  std::vector<ActionSimulator::ParticleResult> draws;
+  std::vector<policy::Observation> obs;
+  std::vector<std::vector<int>> groups;
+  auto add = [&](std::vector<ActionSimulator::ParticleResult> res) {
     for (auto& r : res) {
       if (!r.ok) return false;
-      const auto o =
-          policy::observe(problem_.sensing, namedContacts(r.state.contact, *problem_.model, problem_.environment));
-      auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-        return policy::sameObservation(problem_.sensing, g.observation, o);
-      });
-      if (it == groups.end()) it = groups.insert(groups.end(), Group{o, {}, 0});
-      ++it->count;
-      ++draws;
-      if (static_cast<int>(it->kept.size()) < target) it->kept.push_back(std::move(r));
+      obs.push_back(
+          policy::observe(problem_.sensing, namedContacts(r.state.contact, *problem_.model, problem_.environment)));
+      draws.push_back(std::move(r));
     }
+    groups = policy::partitionByObservation(problem_.sensing, obs);
     return true;
   };
-  auto first = sim_->simulateEach(f.belief.particles(), f.contacts, a, rng_);
-  if (!add(first)) return false;
+  if (!add(sim_->simulateEach(f.belief.particles(), f.contacts, a, rng_))) return false;
   // Decision (regeneration): a partition smaller than N is refilled by drawing parent
   // particles again (with replacement, fresh motion noise) -- the bootstrap of a particle
   // filter -- for up to kRegenerationRounds x N more draws. Without it the small, rare
@@ -148,7 +139,7 @@ bool ConcerrtPlanner::simulatePartitioned(int from, const policy::Action& a, std
   // count for validity: one failing draw makes the action invalid.
   for (int round = 0; round < kRegenerationRounds; ++round) {
     if (std::all_of(groups.begin(), groups.end(),
-                    [&](const Group& g) { return static_cast<int>(g.kept.size()) >= target; }))
+                    [&](const std::vector<int>& g) { return static_cast<int>(g.size()) >= target; }))
       break;
     std::vector<Eigen::VectorXd> starts;
     std::vector<robot::ContactState> contacts;
@@ -157,23 +148,24 @@ bool ConcerrtPlanner::simulatePartitioned(int from, const policy::Action& a, std
       starts.push_back(f.belief.particles()[static_cast<std::size_t>(j)]);
       contacts.push_back(f.contacts[static_cast<std::size_t>(j)]);
     }
-    auto more = sim_->simulateEach(starts, contacts, a, rng_);
-    if (!add(more)) return false;
+    if (!add(sim_->simulateEach(starts, contacts, a, rng_))) return false;
   }
   partitions->clear();
   double family = 0.0;
-  for (auto& g : groups) {
+  for (const auto& g : groups) {
+    // Each partition keeps its first N draws; its probability counts all of them.
     Node c;
     std::vector<Eigen::VectorXd> particles;
-    for (auto& r : g.kept) {
+    for (std::size_t k = 0; k < g.size() && static_cast<int>(k) < target; ++k) {
+      auto& r = draws[static_cast<std::size_t>(g[k])];
       particles.push_back(std::move(r.q));
       c.contacts.push_back(std::move(r.state.contact));
     }
     c.belief = belief::Belief(std::move(particles), c.contacts.front());
-    c.observation = g.observation;
+    c.observation = obs[static_cast<std::size_t>(g.front())];
     c.parent = from;
     c.action = a;
-    c.probability = static_cast<double>(g.count) / static_cast<double>(draws);
+    c.probability = static_cast<double>(g.size()) / static_cast<double>(draws.size());
     family += c.belief.sqrtTrace();
     partitions->push_back(std::move(c));
   }
@@ -247,17 +239,15 @@ bool ConcerrtPlanner::connectTo(int x, int target, const std::vector<char>& forb
 }
 
 std::vector<char> ConcerrtPlanner::ancestors(int node) const {
-  // Reverse reachability over the policy edges.
-  std::vector<std::vector<int>> parents(nodes_.size());
-  for (std::size_t i = 0; i < nodes_.size(); ++i)
-    for (int c : nodes_[i].out_children) parents[static_cast<std::size_t>(c)].push_back(static_cast<int>(i));
+  // Reverse reachability over the policy edges (parents_, built with the policy).
   std::vector<char> seen(nodes_.size(), 0);
   std::vector<int> stack{node};
   seen[static_cast<std::size_t>(node)] = 1;
   while (!stack.empty()) {
     const int v = stack.back();
     stack.pop_back();
-    for (int p : parents[static_cast<std::size_t>(v)])
+    if (static_cast<std::size_t>(v) >= parents_.size()) continue;
+    for (int p : parents_[static_cast<std::size_t>(v)])
       if (!seen[static_cast<std::size_t>(p)]) {
         seen[static_cast<std::size_t>(p)] = 1;
         stack.push_back(p);
@@ -348,10 +338,15 @@ void ConcerrtPlanner::rebuildPolicy() {
     }
   }
   p_success_ = policy::successProbability(policy_);
-  // Probability of reaching each node from the start (Kahn order over the DAG).
+  // Parents in the policy (cycle-safe GOAL_CONNECT targets) and the probability of reaching
+  // each node from the start (Kahn order over the DAG).
+  parents_.assign(nodes_.size(), {});
   std::vector<int> indegree(nodes_.size(), 0);
   for (int v : order)
-    for (int c : nodes_[static_cast<std::size_t>(v)].out_children) ++indegree[static_cast<std::size_t>(c)];
+    for (int c : nodes_[static_cast<std::size_t>(v)].out_children) {
+      parents_[static_cast<std::size_t>(c)].push_back(v);
+      ++indegree[static_cast<std::size_t>(c)];
+    }
   for (auto& n : nodes_) n.reach = 0.0;
   nodes_[0].reach = 1.0;
   std::vector<int> ready{0};

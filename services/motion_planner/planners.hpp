@@ -145,6 +145,7 @@ class ConcerrtPlanner : public Planner {
   std::vector<Node> nodes_;
   std::vector<Tree> trees_;
   std::vector<int> connected_;  // B_connected without the goal region itself
+  std::vector<std::vector<int>> parents_;  // per node, its parents in the policy (rebuildPolicy)
   policy::Policy policy_;
   double p_success_ = 0.0;
   long iterations_ = 0;
