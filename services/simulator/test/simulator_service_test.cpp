@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
 #include <fstream>
 
@@ -206,7 +207,16 @@ TEST(SimulatorService, WatchdogStopsTheArmWhenCommandsStop) {
   Peer peer(d);
   auto service = startService(d, "watchdog");
   peer.waitJoints(*service);
-  peer.send(jointCommand("panda_joint1", 2.5));  // a 2 s move, then silence (a dead executor)
+  // A 2 s move, then silence (a dead executor). Resent until the arm moves: our writer can
+  // match the service's reader before that reader matches it, and a command sent in between
+  // is lost. Each resend restarts the 0.5 s watchdog, which the arm outlives.
+  const double q0 = peer.latestJoints().position().at(0);
+  bool moving = false;
+  for (int i = 0; i < 50 && !moving; ++i) {
+    peer.send(jointCommand("panda_joint1", 2.5));
+    moving = std::abs(peer.latestJoints().position().at(0) - q0) > 1e-3;
+  }
+  ASSERT_TRUE(moving) << service->output();
   EXPECT_TRUE(peer.waitHealth("watchdog", "no command for")) << service->output();
   const double q1 = peer.latestJoints().position().at(0);
   std::this_thread::sleep_for(300ms);
