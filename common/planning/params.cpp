@@ -90,6 +90,20 @@ std::vector<ParamField> makeFields() {
                    true, ECE_REAL(contact_tolerance)));
   f.push_back(
       real("goal_bias", "", "CERRT/CET/RRTConnect: P(sample = goal) (thesis: 10 %)", 0, 1, false, ECE_REAL(goal_bias)));
+  {
+    // Sec. 4.3.3: the soft hand's policy was planned without slides (sliding is unreliable
+    // with a soft manipulator); CERRT, CET and CEET need slides to reduce uncertainty and keep them.
+    ParamField g;
+    g.name = "slides";
+    g.meaning = "ConCERRT/ConCET: guarded slides among the contact actions (off: guarded moves only)";
+    g.kind = K::kChoice;
+    g.choices = {"off", "on"};
+    g.min = 0;
+    g.max = 1;
+    g.get = [](const P& p) { return p.slides ? 1.0 : 0.0; };
+    g.set = [](P& p, double v) { p.slides = v == 1; };
+    f.push_back(g);
+  }
   f.push_back(
       real("range", "", "max joint-space length of a CONNECT / SLIDE extension", 0, kInf, true, ECE_REAL(range)));
   f.push_back(real("epsilon_ec", "ε_EC", "wavefront: surfaces within r_s + robot_radius + ε_EC are a sphere's ECs [m]",

@@ -32,6 +32,7 @@ struct PlannerParams {
   // --- implementation parameters (meaning in params.cpp) ---
   double contact_tolerance = 0.01;
   double goal_bias = 0.1;
+  bool slides = true;  // ConCERRT/ConCET: guarded slides among the contact actions
   double range = 1.0;
   double epsilon_ec = 0.05;
   double epsilon_position = 0.0;

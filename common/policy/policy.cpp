@@ -89,6 +89,7 @@ void ValidationResult::add(const ValidationResult& other) {
   for (const auto& [why, n] : other.failures) failures[why] += n;
   if (edge_failures.size() < other.edge_failures.size()) edge_failures.resize(other.edge_failures.size(), 0);
   for (size_t e = 0; e < other.edge_failures.size(); ++e) edge_failures[e] += other.edge_failures[e];
+  ends.insert(ends.end(), other.ends.begin(), other.ends.end());
 }
 
 robot::NamedContacts PolicySimulator::named(const robot::ContactState& c) const {
@@ -224,6 +225,7 @@ ValidationResult validatePolicy(const Policy& policy, PolicySimulator& sim, int 
     }
     if (failure.empty() && policy.nodes()[static_cast<std::size_t>(node)].unsolved) failure = "unsolved contingency";
     if (failure.empty() && !sim.reachedGoal(q)) failure = "goal not reached";
+    r.ends.push_back({q, failure});
     if (failure.empty()) {
       ++r.successes;
     } else {

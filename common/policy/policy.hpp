@@ -136,6 +136,13 @@ struct ValidationResult {
   // Failed runs per policy edge (index into Policy::edges()): the edge whose action failed
   // or whose observation did not match; "goal not reached" counts on the last edge run.
   std::vector<int> edge_failures;
+  // Each run in order: where it stopped (the leaf it reached, else the configuration before
+  // the action that failed or met an unexpected observation) and why ("" for a success).
+  struct RunEnd {
+    Eigen::VectorXd q;
+    std::string failure;
+  };
+  std::vector<RunEnd> ends;
   // Pools another batch of replays of the same policy into this one.
   void add(const ValidationResult& other);
 };

@@ -134,7 +134,9 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // The margin covers the inflated belief that the planner checks (belief_inflation): a
   // sentinel at k times a particle's deviation needs k times its extra travel.
   const double margin = params_.guard_overshoot * std::max(1.0, params_.belief_inflation) * spread;
-  const double travel = guarded && !a.contingent ? len + margin + 2.0 * params_.delta_step : len;
+  // Contingent guarded actions get the same margin: particles that lag behind the mean reach
+  // the contact that ends the action instead of becoming a "no contact" outcome at |dq|.
+  const double travel = guarded ? len + margin + 2.0 * params_.delta_step : len;
   const int steps = std::max(1, static_cast<int>(std::ceil(travel / params_.delta_step - 1e-9)));
   const double step_len = travel / steps;
   // Decision (motion model): the noise of thesis Sec. 2.5 is drawn once per action, for the
@@ -182,8 +184,8 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
     }
   }
   // A conformant guarded action is defined by its terminating contact event; running out of
-  // travel without one means the particle does not behave as planned. A contingent one has
-  // reached its target, and the observation there is an outcome like any other.
+  // travel without one means the particle does not behave as planned. For a contingent one
+  // the observation there (no contact) is an outcome like any other.
   r.ok = !guarded || a.contingent;
   if (!r.ok) r.failure = "no contact change within the travel limit";
   return r;

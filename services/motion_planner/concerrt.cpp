@@ -1,11 +1,15 @@
 // ConCERRT and ConCET (thesis Ch. 4, Alg. 6 and 7). Decisions where the text is silent:
-// - Actions are those of CERRT (connect, guarded move, guarded slide), chosen with gamma as
-//   there; they are contingent (policy::Action::contingent): a guarded action runs to the
-//   sample and stops at the first contact change, and particles that reach the sample
-//   without one are an outcome ("no contact") like any other -- the thesis' real-robot policy
-//   (Fig. 4.9) has exactly such branches. Every action is capped at `range` (RRT step): unlike
-//   CERRT's, a contingent guarded move that finds no contact is a free-space motion whose
-//   noise grows with its length, and its simulation cost too.
+// - Actions are those of CERRT (connect, guarded move, guarded slide; slides only with
+//   `slides: on`), chosen with gamma as there and defined as there: a CONNECT goes at most
+//   `range`, a guarded action runs along the sample's direction towards the joint limits and
+//   stops at the first contact change. They are contingent (policy::Action::contingent):
+//   particles that end on different contacts are different outcomes; one that reaches the
+//   joint limits first makes the action invalid, as in CERRT. Measured (bench/RESULTS.md):
+//   guarded actions capped at `range` instead split the belief at the cap into contact and
+//   no-contact outcomes -- on wam-container-force P(pi) = 0.76 after 60 s against 1.0 in
+//   0.1 s, and 120-340 contingencies on the 2-D problem against 10-50.
+//   A CONNECT that touches something stays invalid (not an outcome): measured on the 2-D
+//   problem, such outcomes add many small contingencies and lower the score at sigma 0.2-0.4.
 // - Every particle is simulated from its own contact state: one observation (a tactile patch)
 //   may cover particles on different surfaces. A particle that fails (penetration, a
 //   non-sensing link in contact, joint limits) makes the action invalid (Alg. 7 line 5).
@@ -402,12 +406,17 @@ void ConcerrtPlanner::expand(int t, const Termination& termination) {
   if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= params_.gamma) {
     a.type = policy::ActionType::kConnect;
   } else {
-    a.type = nb.contact().empty() ? policy::ActionType::kGuardedMove : policy::ActionType::kGuardedSlide;
+    a.type = nb.contact().empty() || !params_.slides ? policy::ActionType::kGuardedMove
+                                                     : policy::ActionType::kGuardedSlide;
   }
   if (a.type == policy::ActionType::kGuardedSlide) dq = sim_->tangentialPart(nb.mean(), nb.contact(), dq);
   const double len = dq.norm();
   if (len < 1e-9) return;
-  if (len > params_.range) dq *= params_.range / len;
+  if (a.type == policy::ActionType::kConnect) {
+    if (len > params_.range) dq *= params_.range / len;
+  } else {
+    dq *= distanceToLimits(checker_->model(), nb.mean(), dq / len) / len;
+  }
   a.dq = dq;
   a.q_target = nb.mean() + dq;
   const Eigen::VectorXd mean_before = nb.mean();

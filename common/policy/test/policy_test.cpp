@@ -227,8 +227,18 @@ TEST(Policy, ValidatorFollowsTheBranchTheObservationSelects) {
   EXPECT_LT(partial.failures.at("GUARDED_MOVE: unexpected observation"), 90);
   // A run that reaches an unsolved contingency fails there.
   const auto unsolved = policy::validatePolicy(splitPolicy(true, true), world, 400, 5);
-  EXPECT_GT(unsolved.failures.at("unsolved contingency"), 120);  // surface 0: P(q > 0.05) = 0.43
+  EXPECT_GT(unsolved.failures.at("unsolved contingency"), 120);  // surface 1: P(q < -0.05) = 0.43
   EXPECT_EQ(unsolved.successes + unsolved.failures.at("unsolved contingency"), 400);
+  // Each run's end and reason, in order: the unsolved ones ended on surface 1 (q < -0.05).
+  ASSERT_EQ(unsolved.ends.size(), 400u);
+  int at_unsolved = 0;
+  for (const auto& end : unsolved.ends) {
+    if (end.failure.empty()) continue;
+    ++at_unsolved;
+    EXPECT_EQ(end.failure, "unsolved contingency");
+    EXPECT_LT(end.q[0], -0.05);
+  }
+  EXPECT_EQ(at_unsolved, unsolved.failures.at("unsolved contingency"));
 }
 
 TEST(Policy, SuccessProbabilityIsTheMassThatReachesAGoal) {

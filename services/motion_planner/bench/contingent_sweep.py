@@ -1,13 +1,20 @@
 #!/usr/bin/python3
-"""Issue 16's uncertainty sweep (thesis Fig. 4.6): runs planner_bench for each planner and
-sigma on a scene, writes the JSON lines, a PNG of the mean score P(pi) x validated success
-against sigma, and the markdown table for BENCHMARKS.md.
+"""Issue 16's experiments (thesis Sec. 4.3): for a scene, runs planner_bench and writes the JSON
+lines, a table for BENCHMARKS.md and a PNG.
+
+- gripper-2d-tactile (Fig. 4.6) and wam-container-force (Fig. 4.7): each planner at each
+  sigma; the plot is the mean score P(pi) x validated success against sigma.
+- box-localization (Figs. 4.9-4.10): one policy per planner, replayed from the same start
+  against the box displaced sideways; the plot is the hand's final lateral error per
+  displacement.
 
   services/motion_planner/bench/contingent_sweep.py --bench build/bin/planner_bench \\
-      --scene gripper-2d-tactile --runs 3 --time-limit 10 --out bench-out/gripper-2d-tactile
+      --scene gripper-2d-tactile --runs 3 --out bench-out/gripper-2d-tactile
   services/motion_planner/bench/contingent_sweep.py --plot-only --out bench-out/gripper-2d-tactile
+  services/motion_planner/bench/contingent_sweep.py --all --out bench-out/ch4   # all three
 
-Needs Debian's python3-matplotlib (for /usr/bin/python3) for the plot; the table is written without it.
+Time limits and sigmas default to the scene's (below). Needs Debian's python3-matplotlib (for
+/usr/bin/python3) for the plots; the tables are written without it.
 """
 import argparse
 import json
@@ -16,26 +23,50 @@ import statistics
 import subprocess
 import sys
 
-SIGMAS_2D = [0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5]
 PLANNERS = ["concet", "concerrt", "ceet_b", "cerrt", "rrt_connect"]
+# Per scene: the sigmas swept, seconds per plan (issue 16: 10 s for the 2-D problem, 60 s for
+# the 7-DOF one) and the x axis of the plot.
+SCENES = {
+    "gripper-2d-tactile": {"sigmas": [0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5], "time_limit": 10.0,
+                           "xlabel": "σ (initial and motion uncertainty)"},
+    # sigma_motion of joints 1-6 (sigma_init is 0, Table 4.1). Our motion model's variance is
+    # |dq| sigma^2 in radians; sigma = 0.1 already spreads the rod's tip by ~10 cm on the way
+    # into the container, so the sweep stops there (the thesis' sigmas are in its own units).
+    "wam-container-force": {"sigmas": [0.005, 0.01, 0.02, 0.05, 0.1], "time_limit": 60.0,
+                            "xlabel": "σ_motion of joints 1-6 [rad/√rad]"},
+    "box-localization": {"planners": ["concerrt", "rrt_connect"], "time_limit": 60.0,
+                         "offsets": [-0.06, -0.04, -0.02, 0.0, 0.02, 0.04, 0.06]},
+}
 
 
-def run(args):
-    os.makedirs(args.out, exist_ok=True)
-    path = os.path.join(args.out, "runs.jsonl")
+def bench(args, scene, planner, extra):
+    cmd = [args.bench, "--scene", scene, "--planner", planner, "--validate", str(args.validate), "--seed", "1"] + extra
+    print(" ".join(cmd), file=sys.stderr, flush=True)
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        sys.exit("planner_bench failed: " + res.stderr)
+    return res.stdout
+
+
+def run(args, scene, cfg, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(out_dir, "runs.jsonl")
+    time_limit = str(args.time_limit or cfg["time_limit"])
     with open(path, "w") as out:
-        for sigma in args.sigmas:
-            for planner in args.planners:
-                cmd = [args.bench, "--scene", args.scene, "--planner", planner, "--runs", str(args.runs),
-                       "--time-limit", str(args.time_limit), "--validate", str(args.validate),
-                       "--sigma", str(sigma), "--seed", "1"]
-                print(" ".join(cmd), file=sys.stderr, flush=True)
-                res = subprocess.run(cmd, capture_output=True, text=True)
-                if res.returncode != 0:
-                    sys.exit("planner_bench failed: " + res.stderr)
-                out.write(res.stdout)
+        if "offsets" in cfg:
+            displace = []
+            for x in cfg["offsets"]:
+                displace += ["--displace", "box=%g,0,0" % x]
+            for planner in args.planners or cfg["planners"]:
+                out.write(bench(args, scene, planner, ["--runs", "1", "--time-limit", time_limit, "--exact-start"] +
+                                displace))
                 out.flush()
-    return path
+            return
+        for sigma in args.sigmas or cfg["sigmas"]:
+            for planner in args.planners or PLANNERS:
+                out.write(bench(args, scene, planner, ["--runs", str(args.runs), "--time-limit", time_limit,
+                                                       "--sigma", str(sigma)]))
+                out.flush()
 
 
 def load(out_dir):
@@ -74,13 +105,20 @@ def markdown(table, planners, sigmas):
     return "\n".join(lines) + "\n"
 
 
-def plot(table, planners, sigmas, path, title):
+def pyplot():
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        return plt
     except ImportError:
         print("python3-matplotlib is not installed: no plot", file=sys.stderr)
+        return None
+
+
+def plot_sweep(table, planners, sigmas, path, title, xlabel):
+    plt = pyplot()
+    if not plt:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
     for p in planners:
@@ -91,7 +129,7 @@ def plot(table, planners, sigmas, path, title):
                 xs.append(s)
                 ys.append(statistics.mean(r["score"] or 0.0 for r in runs))
         ax.plot(xs, ys, marker="o", label=p)
-    ax.set_xlabel("σ (initial and motion uncertainty)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("score = P(π) × validated success")
     ax.set_ylim(-0.05, 1.05)
     ax.set_title(title)
@@ -102,30 +140,88 @@ def plot(table, planners, sigmas, path, title):
     print("wrote " + path, file=sys.stderr)
 
 
+def localization_markdown(rows):
+    offsets = [d["offset"][0] for d in next(r for r in rows if r["solved"])["displaced"]]
+    lines = ["| planner (P(π)) | " + " | ".join("%+g cm" % (100 * x) for x in offsets) + " |",
+             "| --- |" + " --- |" * len(offsets)]
+    for r in rows:
+        if not r["solved"]:
+            lines.append("| %s | not solved in %.0f s |" % (r["planner"], r["time_s"]))
+            continue
+        cells = []
+        for d in r["displaced"]:
+            lateral = [abs(e[0]) * 100 for e in d["tool_error_m"]]
+            cells.append("%.0f %%, %.1f cm (max %.1f)" % (100 * d["success"], statistics.median(lateral),
+                                                         max(lateral)))
+        lines.append("| %s (%.2f) | %s |" % (r["planner"], r["policy_success_probability"], " | ".join(cells)))
+    return "\n".join(lines) + "\n"
+
+
+def plot_localization(rows, path, title, bound):
+    plt = pyplot()
+    if not plt:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, r in enumerate(rows):
+        if not r["solved"]:
+            continue
+        xs, ys = [], []
+        for d in r["displaced"]:
+            for e in d["tool_error_m"]:
+                xs.append(100 * d["offset"][0] + 0.3 * (k - 0.5))
+                ys.append(100 * e[0])
+        ax.plot(xs, ys, "o", alpha=0.5, label="%s (P(π) = %.2f)" % (r["planner"], r["policy_success_probability"]))
+    ax.axhspan(-100 * bound, 100 * bound, color="green", alpha=0.1, label="goal region (ε_d)")
+    ax.set_xlabel("box displacement [cm]")
+    ax.set_ylabel("final hand − box lateral error [cm]")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print("wrote " + path, file=sys.stderr)
+
+
+def experiment(args, scene, out_dir):
+    cfg = SCENES.get(scene, SCENES["gripper-2d-tactile"])
+    if not args.plot_only:
+        run(args, scene, cfg, out_dir)
+    rows = load(out_dir)
+    if "offsets" in cfg:
+        md = localization_markdown(rows)
+        eps = 0.035
+        plot_localization(rows, os.path.join(out_dir, "error_vs_displacement.png"),
+                          "%s, one policy, %d replays per displacement" % (scene, args.validate), eps)
+    else:
+        table = summarize(rows)
+        sigmas = sorted({r["sigma"] for r in rows})
+        planners = [p for p in (args.planners or PLANNERS) if any(r["planner"] == p for r in rows)]
+        md = markdown(table, planners, sigmas)
+        plot_sweep(table, planners, sigmas, os.path.join(out_dir, "score_vs_sigma.png"),
+                   "%s, %g s per plan" % (scene, args.time_limit or cfg["time_limit"]), cfg["xlabel"])
+    with open(os.path.join(out_dir, "table.md"), "w") as f:
+        f.write(md)
+    print(md)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench", default="build/bin/planner_bench")
-    ap.add_argument("--scene", default="gripper-2d-tactile")
-    ap.add_argument("--planners", nargs="+", default=PLANNERS)
-    ap.add_argument("--sigmas", nargs="+", type=float, default=SIGMAS_2D)
-    ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--time-limit", type=float, default=10.0)
-    ap.add_argument("--validate", type=int, default=200)
+    ap.add_argument("--scene", default="gripper-2d-tactile", help="one of: " + ", ".join(SCENES))
+    ap.add_argument("--all", action="store_true", help="every scene above, each into --out/<scene>")
+    ap.add_argument("--planners", nargs="+", help="default: all five (box-localization: concerrt, rrt_connect)")
+    ap.add_argument("--sigmas", nargs="+", type=float, help="default: the scene's")
+    ap.add_argument("--runs", type=int, default=3, help="plans per planner and sigma")
+    ap.add_argument("--time-limit", type=float, help="seconds per plan (default: the scene's)")
+    ap.add_argument("--validate", type=int, default=200, help="replays per plan (box-localization: per displacement)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--plot-only", action="store_true", help="re-plot the runs.jsonl already in --out")
     args = ap.parse_args()
-    if not args.plot_only:
-        run(args)
-    rows = load(args.out)
-    table = summarize(rows)
-    sigmas = sorted({r["sigma"] for r in rows})
-    planners = [p for p in args.planners if any(r["planner"] == p for r in rows)]
-    md = markdown(table, planners, sigmas)
-    with open(os.path.join(args.out, "table.md"), "w") as f:
-        f.write(md)
-    print(md)
-    plot(table, planners, sigmas, os.path.join(args.out, "score_vs_sigma.png"),
-         "%s, %g s per plan" % (rows[0]["scene"], args.time_limit))
+    if args.all:
+        for scene in SCENES:
+            experiment(args, scene, os.path.join(args.out, scene))
+    else:
+        experiment(args, args.scene, args.out)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,10 @@
 //               [--print-policy]
 // Prints one JSON object per run (fields as in issue 3, and issue 16's policy_success_probability,
 // contingencies and score). Run i uses seed K + i.
+// --displace OBSTACLE=dx,dy,dz (repeatable) replays each solved policy --validate times more
+// with that obstacle moved by the offset [m] (--exact-start: from q_start itself, as the
+// thesis' box-localization runs, Sec. 4.3.3) and prints per offset the success rate and the
+// tool's error against the goal moved with the obstacle (field "displaced").
 // --print-policy adds the stats and the whole policy at full precision, so that two builds'
 // plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
@@ -11,7 +15,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
 
 namespace {
 
@@ -52,13 +61,74 @@ nlohmann::json toJson(const ece::policy::Policy& p) {
   return {{"nodes", nodes}, {"edges", edges}};
 }
 
+struct Displacement {
+  std::string obstacle;
+  Eigen::Vector3d offset;
+};
+
+// "box=0.02,0,0"
+std::optional<Displacement> parseDisplacement(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) return std::nullopt;
+  Displacement d{text.substr(0, eq), Eigen::Vector3d::Zero()};
+  std::stringstream in(text.substr(eq + 1));
+  for (int i = 0; i < 3; ++i) {
+    std::string item;
+    if (!std::getline(in, item, ',')) return std::nullopt;
+    try {
+      std::size_t used = 0;
+      d.offset[i] = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(d.offset[i])) return std::nullopt;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  std::string rest;
+  if (std::getline(in, rest)) return std::nullopt;
+  return d;
+}
+
+// Replays `policy` with d's obstacle moved. A run succeeds when it ends at a goal leaf of
+// the policy with the tool within epsilon_goal of where the goal puts it relative to the
+// moved obstacle (the tool position at q_goal plus the offset).
+nlohmann::json replayDisplaced(const ece::motion_planner::PlanRequest& request, const ece::policy::Policy& policy,
+                               const Displacement& d, bool exact_start, int runs, std::uint64_t seed) {
+  ece::motion_planner::PlanRequest req = request;
+  for (auto& o : req.environment.obstacles)
+    if (o.name == d.obstacle) o.X_WO.translation() += d.offset;
+  if (exact_start) req.params.sigma_init.setZero();
+  const auto v = ece::motion_planner::validatePlan(req, policy, runs, seed);
+  const auto problem = ece::planning::makePlanningProblem(req).value();
+  const int tool = problem.model->linkIndex(problem.tool_link);
+  const Eigen::Vector3d goal = problem.model->linkPose(problem.q_goal, tool).translation() + d.offset;
+  int successes = 0;
+  std::map<std::string, int> failures;
+  nlohmann::json errors = nlohmann::json::array();
+  for (const auto& end : v.ends) {
+    const Eigen::Vector3d e = problem.model->linkPose(end.q, tool).translation() - goal;
+    errors.push_back({e[0], e[1], e[2]});
+    const bool at_leaf = end.failure.empty() || end.failure == "goal not reached";
+    if (at_leaf && e.norm() <= req.params.epsilon_goal)
+      ++successes;
+    else
+      ++failures[at_leaf ? "tool error above epsilon_goal" : end.failure];
+  }
+  return {{"obstacle", d.obstacle},
+          {"offset", {d.offset[0], d.offset[1], d.offset[2]}},
+          {"runs", v.runs},
+          {"success", v.runs ? static_cast<double>(successes) / v.runs : 0.0},
+          {"failures", failures},
+          {"tool_error_m", errors}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Belief-space planner benchmark"};
   std::string scene_name, planner, scenes_dir = ece::dataPath("scenes");
   int runs = 1, validate = 0;
-  bool verbose = false, print_policy = false;
+  bool verbose = false, print_policy = false, exact_start = false;
+  std::vector<std::string> displace_args;
   double time_limit = 10.0, sigma = -1.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
@@ -72,6 +142,10 @@ int main(int argc, char** argv) {
                  "uncertainty override: every non-zero entry of the scene's sigma_init and sigma_motion becomes S "
                  "(entries the scene sets to 0 stay 0, as Table 4.1's 7-DOF column)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--displace", displace_args,
+                 "OBSTACLE=dx,dy,dz: also replay each solved policy --validate times with that obstacle moved [m] "
+                 "(repeatable)");
+  app.add_flag("--exact-start", exact_start, "--displace replays start at q_start itself (no initial spread)");
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
   app.add_flag("--print-policy", print_policy,
@@ -85,6 +159,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   ece::planning::Scene scene = std::move(*loaded);
+  std::vector<Displacement> displacements;
+  for (const auto& text : displace_args) {
+    auto d = parseDisplacement(text);
+    if (!d) {
+      std::cerr << "planner_bench: --displace '" << text << "': expected OBSTACLE=dx,dy,dz (metres)\n";
+      return 2;
+    }
+    const auto& obstacles = scene.request.environment.obstacles;
+    if (std::none_of(obstacles.begin(), obstacles.end(), [&](const auto& o) { return o.name == d->obstacle; })) {
+      std::string names;
+      for (const auto& o : obstacles) names += (names.empty() ? "" : ", ") + o.name;
+      std::cerr << "planner_bench: --displace '" << text << "': scene " << scene.name << " has no obstacle '"
+                << d->obstacle << "' (obstacles: " << names << ")\n";
+      return 2;
+    }
+    if (validate == 0) {
+      std::cerr << "planner_bench: --displace needs --validate M (the replays per offset)\n";
+      return 2;
+    }
+    displacements.push_back(*d);
+  }
   if (sigma >= 0.0) {
     for (Eigen::VectorXd* v : {&scene.request.params.sigma_init, &scene.request.params.sigma_motion})
       for (int i = 0; i < v->size(); ++i)
@@ -141,6 +236,14 @@ int main(int argc, char** argv) {
       j["validated_success"] = 0.0;
     else
       j["validated_success"] = nullptr;
+    if (!displacements.empty()) {
+      nlohmann::json displaced = nlohmann::json::array();
+      for (std::size_t k = 0; k < displacements.size(); ++k)
+        displaced.push_back(r.solved() ? replayDisplaced(req, r.policy, displacements[k], exact_start, validate,
+                                                         req.seed * 7919 + 31 + k)
+                                       : nlohmann::json(nullptr));
+      j["displaced"] = displaced;
+    }
     j["score"] = validate > 0 ? nlohmann::json(r.success_probability * validated) : nlohmann::json(nullptr);
     if (print_policy) {
       j["iterations"] = r.stats.iterations;

@@ -166,6 +166,32 @@ TEST(Actions, ConnectIntoTheWallIsInvalidAndMixedOutcomesAreRejected) {
   EXPECT_FALSE(m.valid);
 }
 
+TEST(Actions, ContingentGuardedMovesEndAtContactOrWithoutItAsAnOutcome) {
+  World w;
+  belief::Rng rng(8);
+  std::vector<motion_planner::ActionSimulator::ParticleResult> r;
+  // A contingent guarded move runs past its target (the guard margin) to the contact that
+  // ends it: the floor 0.1 below the target here.
+  policy::Action down = w.action(ActionType::kGuardedMove, 0.0, -0.4);
+  down.contingent = true;
+  r = w.sim.simulateEach({Eigen::Vector2d(-1.0, 0.55)}, {robot::ContactState{}}, down, rng);
+  ASSERT_TRUE(r[0].ok) << r[0].failure;
+  EXPECT_FALSE(r[0].state.contact.empty());
+  EXPECT_NEAR(r[0].q[1], 0.05, 0.011);
+  // Without a surface within the margin it ends beyond the target without contact: an
+  // outcome ("no contact"), not a failure.
+  policy::Action up = w.action(ActionType::kGuardedMove, 0.0, 0.3);
+  up.contingent = true;
+  r = w.sim.simulateEach({Eigen::Vector2d(-1.0, 0.5)}, {robot::ContactState{}}, up, rng);
+  ASSERT_TRUE(r[0].ok) << r[0].failure;
+  EXPECT_TRUE(r[0].state.contact.empty());
+  EXPECT_GT(r[0].q[1], 0.8);
+  up.contingent = false;  // a conformant one is defined by its contact event
+  r = w.sim.simulateEach({Eigen::Vector2d(-1.0, 0.5)}, {robot::ContactState{}}, up, rng);
+  EXPECT_FALSE(r[0].ok);
+  EXPECT_EQ(r[0].failure, "no contact change within the travel limit");
+}
+
 TEST(Actions, SimulationIsDeterministicForASeed) {
   World w;
   belief::Rng a(11), b(11);

@@ -397,8 +397,8 @@ TEST(Planners, StartInsideAnObstacleIsNeverSolved) {
 // ---- contingent planners (issue 16) -----------------------------------------------------
 
 namespace {
-// gripper-2d-tactile at sigma = 0.1, planned for a fixed number of iterations (not a time
-// limit, so the policy depends on the seed alone).
+// gripper-2d-tactile at sigma = 0.3 (at 0.1 a conformant chain is found at once), planned
+// for a fixed number of iterations (not a time limit, so the policy depends on the seed alone).
 struct Contingent {
   mp::PlanningProblem problem;
   ece::policy::Policy policy;
@@ -408,8 +408,8 @@ struct Contingent {
 };
 Contingent planContingent(const std::string& name, std::uint64_t seed, long iterations) {
   auto req = ece::planning::loadScene(mp::test::scenesDir() + "/gripper-2d-tactile").value().request;
-  req.params.sigma_init = Eigen::Vector2d::Constant(0.1);
-  req.params.sigma_motion = Eigen::Vector2d::Constant(0.1);
+  req.params.sigma_init = Eigen::Vector2d::Constant(0.3);
+  req.params.sigma_motion = Eigen::Vector2d::Constant(0.3);
   Contingent c;
   req.progress = [&c](const ece::planning::PlanProgress& p) {
     if (p.policy) c.improvements.push_back(p.success_probability);
@@ -427,7 +427,7 @@ Contingent planContingent(const std::string& name, std::uint64_t seed, long iter
 }  // namespace
 
 TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
-  const Contingent a = planContingent("concerrt", 2, 300);
+  const Contingent a = planContingent("concerrt", 1, 300);
   // A DAG with contingencies: the fingers' and fingertips' contacts select the branch.
   EXPECT_GE(a.policy.branchCount(), 2);
   EXPECT_FALSE(a.policy.isChain());
@@ -455,7 +455,7 @@ TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
   const auto v = ece::policy::validatePolicy(a.policy, world, 300, 11);
   EXPECT_NEAR(v.success_rate(), a.p_success, 0.15);
   // Same seed, same policy.
-  const Contingent b = planContingent("concerrt", 2, 300);
+  const Contingent b = planContingent("concerrt", 1, 300);
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
   ASSERT_EQ(a.policy.edges().size(), b.policy.edges().size());
   for (std::size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
@@ -463,7 +463,40 @@ TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
 }
 
 TEST(Planners, ConcetPlansInTheSphereSequence) {
-  const Contingent c = planContingent("concet", 3, 300);
+  const Contingent c = planContingent("concet", 1, 300);
   EXPECT_GT(c.p_success, 0.3);
   EXPECT_GE(c.policy.branchCount(), 2);
+}
+
+TEST(Planners, ConcerrtLocalizesADisplacedBoxByTouchWithoutSlides) {
+  // Sec. 4.3.3 in simulation: one policy, replayed from the start itself against the box
+  // moved 4 cm either way, ends with the hand centred in front of the box each time.
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/box-localization").value().request;
+  ASSERT_FALSE(req.params.slides);
+  const auto problem = ece::planning::makePlanningProblem(req).value();
+  auto planner = mp::makePlanner("concerrt", problem, 1);
+  planner->setup();
+  ASSERT_TRUE(planner->solve(mp::Termination(60.0, 2000))) << planner->failure();
+  const ece::policy::Policy policy = planner->policy();
+  EXPECT_GE(dynamic_cast<mp::ConcerrtPlanner*>(planner.get())->successProbability(), 0.9);
+  EXPECT_GE(policy.branchCount(), 2);
+  for (const auto& e : policy.edges()) {
+    EXPECT_NE(e.action.type, ece::policy::ActionType::kGuardedSlide);
+    EXPECT_NE(e.action.type, ece::policy::ActionType::kSlide);
+  }
+  const int hand = problem.model->linkIndex("hand");
+  for (const double dx : {-0.04, 0.04}) {
+    auto moved = req;
+    moved.environment.obstacles.at(0).X_WO.translation().x() += dx;
+    moved.params.sigma_init.setZero();
+    const auto v = mp::validatePlan(moved, policy, 20, 5);
+    ASSERT_EQ(v.ends.size(), 20u);
+    for (const auto& end : v.ends) {
+      EXPECT_TRUE(end.failure.empty() || end.failure == "goal not reached") << end.failure;
+      const Eigen::Vector3d error = problem.model->linkPose(end.q, hand).translation() -
+                                    problem.model->linkPose(problem.q_goal, hand).translation() -
+                                    Eigen::Vector3d(dx, 0, 0);
+      EXPECT_LT(error.norm(), req.params.epsilon_goal) << "box moved by " << dx;
+    }
+  }
 }

@@ -77,6 +77,7 @@ void expectParamsEq(const mp::PlannerParams& a, const mp::PlannerParams& b) {
   EXPECT_EQ(a.sigma_motion, b.sigma_motion);
   EXPECT_EQ(a.contact_tolerance, b.contact_tolerance);
   EXPECT_EQ(a.goal_bias, b.goal_bias);
+  EXPECT_EQ(a.slides, b.slides);
   EXPECT_EQ(a.range, b.range);
   EXPECT_EQ(a.epsilon_ec, b.epsilon_ec);
   EXPECT_EQ(a.epsilon_position, b.epsilon_position);
