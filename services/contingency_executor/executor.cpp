@@ -25,7 +25,9 @@ ContactKey keyOf(const ContactSet& c) {
   return k;
 }
 
-bool isGuarded(ApproachAction a) { return a == ApproachAction::kGuardedMove || a == ApproachAction::kGuardedSlide; }
+bool isGuarded(policy::ActionType a) {
+  return a == policy::ActionType::kGuardedMove || a == policy::ActionType::kGuardedSlide;
+}
 
 }  // namespace
 
@@ -35,16 +37,6 @@ const char* toString(RobotCommand::Type type) {
     case RobotCommand::Type::kCartesianPose: return "CMD_CARTESIAN_POSE";
     case RobotCommand::Type::kHand: return "CMD_HAND";
     case RobotCommand::Type::kStop: return "CMD_STOP";
-  }
-  return "?";
-}
-
-const char* toString(ApproachAction action) {
-  switch (action) {
-    case ApproachAction::kConnect: return "connect";
-    case ApproachAction::kGuardedMove: return "guarded_move";
-    case ApproachAction::kSlide: return "slide";
-    case ApproachAction::kGuardedSlide: return "guarded_slide";
   }
   return "?";
 }
@@ -137,14 +129,12 @@ Status Executor::checkPolicy(const ApproachPolicy& p) const {
   // is the rule every policy reader shares (common/policy).
   std::vector<policy::GraphNode> nodes(static_cast<std::size_t>(p.node_count));
   for (std::size_t i = 0; i < p.nodes.size() && i < nodes.size(); ++i) nodes[i] = p.nodes[i];
-  static_assert(static_cast<int>(ApproachAction::kGuardedSlide) == static_cast<int>(policy::ActionType::kGuardedSlide) &&
-                static_cast<int>(ApproachAction::kGuardedMove) == static_cast<int>(policy::ActionType::kGuardedMove));
   std::vector<policy::GraphEdge> graph;
   for (const ApproachEdge& e : p.edges) {
     policy::GraphEdge g;
     g.from = e.from;
     g.to = e.to;
-    g.type = static_cast<policy::ActionType>(e.action);
+    g.type = e.action;
     g.target = e.target;
     g.observation = e.expected;
     g.probability = e.probability;

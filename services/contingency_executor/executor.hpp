@@ -47,13 +47,10 @@ struct ExecutorConfig {
 // Ok, or the first bad key ("sensor_timeout_s = -1 must be > 0").
 Status validate(const ExecutorConfig& config);
 
-enum class ApproachAction { kConnect, kGuardedMove, kSlide, kGuardedSlide };
-const char* toString(ApproachAction action);
-
 struct ApproachEdge {
   int from = -1;
   int to = -1;
-  ApproachAction action = ApproachAction::kConnect;
+  policy::ActionType action = policy::ActionType::kConnect;
   Eigen::VectorXd target;  // joint_names order
   ContactSet expected;     // the observation that leads to `to` (compared under ApproachPolicy::sensing)
   double probability = 1.0;

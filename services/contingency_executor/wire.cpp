@@ -17,14 +17,15 @@ Status tooMany(const std::string& field, std::size_t n, const char* key, std::si
                       std::to_string(limit));
 }
 
-Result<ApproachAction> actionFromMsg(ece::msg::ActionType a, const std::string& field) {
+Result<policy::ActionType> actionFromMsg(ece::msg::ActionType a, const std::string& field) {
   switch (a) {
-    case ece::msg::ACTION_CONNECT: return Result<ApproachAction>::ok(ApproachAction::kConnect);
-    case ece::msg::ACTION_GUARDED_MOVE: return Result<ApproachAction>::ok(ApproachAction::kGuardedMove);
-    case ece::msg::ACTION_SLIDE: return Result<ApproachAction>::ok(ApproachAction::kSlide);
-    case ece::msg::ACTION_GUARDED_SLIDE: return Result<ApproachAction>::ok(ApproachAction::kGuardedSlide);
+    case ece::msg::ACTION_CONNECT: return Result<policy::ActionType>::ok(policy::ActionType::kConnect);
+    case ece::msg::ACTION_GUARDED_MOVE: return Result<policy::ActionType>::ok(policy::ActionType::kGuardedMove);
+    case ece::msg::ACTION_SLIDE: return Result<policy::ActionType>::ok(policy::ActionType::kSlide);
+    case ece::msg::ACTION_GUARDED_SLIDE: return Result<policy::ActionType>::ok(policy::ActionType::kGuardedSlide);
   }
-  return Result<ApproachAction>::fail(field + " = " + std::to_string(static_cast<int>(a)) + " is not an ActionType");
+  return Result<policy::ActionType>::fail(field + " = " + std::to_string(static_cast<int>(a)) +
+                                          " is not an ActionType");
 }
 
 Result<ApproachPolicy> policyFromMsg(const ece::msg::Policy& msg, const WireLimits& limits) {

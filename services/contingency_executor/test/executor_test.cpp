@@ -439,8 +439,8 @@ TEST(Executor, ApproachChainThenAutomaton) {
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
   pol.nodes = {{}, {}, {true, false}};
-  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.1, 0.2), {}},
-               {1, 2, ApproachAction::kConnect, p.at(0.2, 0.1), {}}};
+  pol.edges = {{0, 1, ece::policy::ActionType::kConnect, p.at(0.1, 0.2), {}},
+               {1, 2, ece::policy::ActionType::kConnect, p.at(0.2, 0.1), {}}};
   ASSERT_TRUE(b.exec.start({"chain", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
   const RunResult& r = *b.exec.result();
@@ -462,8 +462,8 @@ TEST(Executor, ApproachBranchFollowsTheObservedContact) {
   pol.node_count = 3;
   pol.nodes = {{}, {true, false}, {true, false}};
   // A guarded move towards 5 cm below the floor: it stops at contact; the contact branch wins.
-  pol.edges = {{0, 1, ApproachAction::kGuardedMove, p.at(0.0, -0.05), {}, 0.5},
-               {0, 2, ApproachAction::kGuardedMove, p.at(0.0, -0.05), p.floor(), 0.5}};
+  pol.edges = {{0, 1, ece::policy::ActionType::kGuardedMove, p.at(0.0, -0.05), {}, 0.5},
+               {0, 2, ece::policy::ActionType::kGuardedMove, p.at(0.0, -0.05), p.floor(), 0.5}};
   ASSERT_TRUE(b.exec.start({"branch", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
   const RunResult& r = *b.exec.result();
@@ -483,8 +483,9 @@ TEST(Executor, UnexpectedObservationStopsTheRobot) {
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
   pol.nodes = {{}, {true, false}, {true, false}};
-  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.5},
-               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), {{"tool", "wall", Eigen::Vector3d::UnitX()}}, 0.5}};
+  pol.edges = {
+      {0, 1, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), {}, 0.5},
+      {0, 2, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), {{"tool", "wall", Eigen::Vector3d::UnitX()}}, 0.5}};
   b.robot.reported_contacts = ContactSet{{"tool", "table", Eigen::Vector3d::UnitZ()}};  // a sensing fault
   ASSERT_TRUE(b.exec.start({"fault", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
@@ -507,8 +508,8 @@ TEST(Executor, TactileSensingBranchesOnThePatchNotTheSurface) {
   pol.node_count = 3;
   pol.nodes = {{}, {true, false}, {true, false}};
   pol.sensing.kind = policy::SensorKind::kTactile;
-  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.5},
-               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), p.floor(), 0.5}};
+  pol.edges = {{0, 1, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), {}, 0.5},
+               {0, 2, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), p.floor(), 0.5}};
   b.robot.reported_contacts = ContactSet{{"tool", "table", Eigen::Vector3d::UnitZ()}};
   ASSERT_TRUE(b.exec.start({"tactile", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
@@ -524,8 +525,8 @@ TEST(Executor, AnUnsolvedContingencyEndsTheRun) {
   pol.joint_names = p.arm.names;
   pol.node_count = 3;
   pol.nodes = {{}, {false, true}, {true, false}};
-  pol.edges = {{0, 1, ApproachAction::kConnect, p.at(0.0, 0.1), {}, 0.2},
-               {0, 2, ApproachAction::kConnect, p.at(0.0, 0.1), p.floor(), 0.8}};
+  pol.edges = {{0, 1, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), {}, 0.2},
+               {0, 2, ece::policy::ActionType::kConnect, p.at(0.0, 0.1), p.floor(), 0.8}};
   ASSERT_TRUE(b.exec.start({"unsolved", holdThenFinish(), pol, 0.0}, b.t));
   b.run();
   const RunResult& r = *b.exec.result();
@@ -542,7 +543,7 @@ TEST(Executor, RefusesPoliciesItCannotRun) {
   good.joint_names = p.arm.names;
   good.node_count = 2;
   good.nodes = {{}, {true, false}};
-  good.edges = {{0, 1, ApproachAction::kConnect, p.at(0.1, 0.2), {}}};
+  good.edges = {{0, 1, ece::policy::ActionType::kConnect, p.at(0.1, 0.2), {}}};
 
   ApproachPolicy pol = good;
   pol.joint_names[2] = "elbow";
@@ -559,13 +560,13 @@ TEST(Executor, RefusesPoliciesItCannotRun) {
   pol.edges[0].to = 5;
   EXPECT_EQ(refused(pol), "approach.edges[0] joins nodes 0 -> 5, but approach has 2 nodes");
   pol = good;
-  pol.edges.push_back({1, 0, ApproachAction::kConnect, p.at(0.0, 0.2), {}});
+  pol.edges.push_back({1, 0, ece::policy::ActionType::kConnect, p.at(0.0, 0.2), {}});
   EXPECT_EQ(refused(pol), "approach: the edges form a cycle through node 0");
   pol = good;
   pol.node_count = 3;
-  pol.edges.push_back({0, 2, ApproachAction::kConnect, p.at(0.1, 0.2), {}});
+  pol.edges.push_back({0, 2, ece::policy::ActionType::kConnect, p.at(0.1, 0.2), {}});
   EXPECT_EQ(refused(pol), "approach.edges[1] expects the same observation as edges[0] (no contact) from node 0");
-  pol.edges[1].action = ApproachAction::kGuardedMove;
+  pol.edges[1].action = ece::policy::ActionType::kGuardedMove;
   EXPECT_NE(refused(pol).find("with another action or target"), std::string::npos);
   // A leaf that is neither a goal nor an unsolved contingency, and probabilities that do not add up.
   pol = good;
@@ -574,7 +575,7 @@ TEST(Executor, RefusesPoliciesItCannotRun) {
   pol = good;
   pol.node_count = 3;
   pol.nodes.push_back({true, false});
-  pol.edges.push_back({0, 2, ApproachAction::kConnect, p.at(0.1, 0.2), p.floor(), 0.5});
+  pol.edges.push_back({0, 2, ece::policy::ActionType::kConnect, p.at(0.1, 0.2), p.floor(), 0.5});
   EXPECT_EQ(refused(pol), "approach: the probabilities of the edges leaving node 0 sum to 1.500000, not 1");
   EXPECT_TRUE(b.robot.sent.empty());
 }

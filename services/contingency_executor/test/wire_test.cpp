@@ -69,7 +69,7 @@ TEST(ExecutorWire, DecodesAPolicy) {
   EXPECT_EQ(plan->plan_id, "grasp-1");
   ASSERT_EQ(plan->approach.node_count, 2);
   ASSERT_EQ(plan->approach.edges.size(), 1u);
-  EXPECT_EQ(plan->approach.edges[0].action, ApproachAction::kGuardedMove);
+  EXPECT_EQ(plan->approach.edges[0].action, ece::policy::ActionType::kGuardedMove);
   EXPECT_EQ(plan->approach.edges[0].target, Eigen::Vector2d(0.1, 0.2));
   EXPECT_EQ(describe(plan->approach.edges[0].expected), "{tool/floor}");
 }

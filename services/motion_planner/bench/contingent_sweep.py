@@ -35,7 +35,8 @@ SCENES = {
     "wam-container-force": {"sigmas": [0.005, 0.01, 0.02, 0.05, 0.1], "time_limit": 60.0,
                             "xlabel": "σ_motion of joints 1-6 [rad/√rad]"},
     "box-localization": {"planners": ["concerrt", "rrt_connect"], "time_limit": 60.0,
-                         "offsets": [-0.06, -0.04, -0.02, 0.0, 0.02, 0.04, 0.06]},
+                         "offsets": [-0.06, -0.04, -0.02, 0.0, 0.02, 0.04, 0.06],
+                         "epsilon_goal": 0.035},  # the scene's, for the plot
 }
 
 
@@ -189,9 +190,9 @@ def experiment(args, scene, out_dir):
     rows = load(out_dir)
     if "offsets" in cfg:
         md = localization_markdown(rows)
-        eps = 0.035
         plot_localization(rows, os.path.join(out_dir, "error_vs_displacement.png"),
-                          "%s, one policy, %d replays per displacement" % (scene, args.validate), eps)
+                          "%s, one policy, %d replays per displacement" % (scene, args.validate),
+                          cfg["epsilon_goal"])
     else:
         table = summarize(rows)
         sigmas = sorted({r["sigma"] for r in rows})

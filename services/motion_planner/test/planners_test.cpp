@@ -458,7 +458,8 @@ TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
   const Contingent b = planContingent("concerrt", 1, 300);
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
   ASSERT_EQ(a.policy.edges().size(), b.policy.edges().size());
-  for (std::size_t i = 0; i < a.policy.nodes().size(); ++i) EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
+  for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
+    EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean);
   EXPECT_EQ(a.p_success, b.p_success);
 }
 
@@ -499,4 +500,34 @@ TEST(Planners, ConcerrtLocalizesADisplacedBoxByTouchWithoutSlides) {
       EXPECT_LT(error.norm(), req.params.epsilon_goal) << "box moved by " << dx;
     }
   }
+}
+
+TEST(Planners, ConcerrtBranchesOnForceNormalsOnTheWam) {
+  // 7-DOF, force sensing (Fig. 4.5 right): the rod's contacts with the container and the box
+  // are told apart by their normals alone (rod and tip are one patch).
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/wam-container-force").value().request;
+  ASSERT_EQ(req.sensing.kind, ece::policy::SensorKind::kForce);
+  const auto problem = ece::planning::makePlanningProblem(req).value();
+  auto planner = mp::makePlanner("concerrt", problem, 1);
+  planner->setup();
+  ASSERT_TRUE(planner->solve(mp::Termination(60.0, 5000))) << planner->failure();
+  const ece::policy::Policy policy = planner->policy();
+  EXPECT_GE(dynamic_cast<mp::ConcerrtPlanner*>(planner.get())->successProbability(), 0.9);
+  ASSERT_GE(policy.branchCount(), 1);
+  // Some node branches on two contacts whose normals differ (not on contact or none).
+  mp::ProblemSimulator world(problem);
+  int normal_branches = 0;
+  for (std::size_t n = 0; n < policy.nodes().size(); ++n) {
+    const auto out = policy.outgoing(static_cast<int>(n));
+    for (std::size_t i = 0; i < out.size(); ++i)
+      for (std::size_t k = i + 1; k < out.size(); ++k) {
+        const auto& a = policy.edges()[static_cast<std::size_t>(out[i])].observation.contacts;
+        const auto& b = policy.edges()[static_cast<std::size_t>(out[k])].observation.contacts;
+        if (a.size() == 1 && b.size() == 1 && a[0].normal_W.dot(b[0].normal_W) < std::cos(15.0 * M_PI / 180.0))
+          ++normal_branches;
+      }
+  }
+  EXPECT_GE(normal_branches, 1);
+  const auto v = ece::policy::validatePolicy(policy, world, 100, 3);
+  EXPECT_GE(v.success_rate(), 0.85);
 }
