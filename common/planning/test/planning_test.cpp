@@ -123,6 +123,12 @@ TEST_F(BadScene, ErrorsNameTheFileAndKey) {
   s = loadScene(write(problemYaml("  goal_space: world\n")));
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().find("parameters.goal_space: 'world' (expected joint or tool)"), std::string::npos) << s.error();
+  s = loadScene(write(problemYaml("  slides: sometimes\n")));
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().find("parameters.slides: 'sometimes' (expected off or on)"), std::string::npos) << s.error();
+  s = loadScene(write(problemYaml("  slides: off\n")));
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_FALSE(s->request.params.slides);
   s = loadScene(write(problemYaml("  sphere_samples: 2\n")));
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().find("parameters.sphere_samples: must be in [4, 10000]"), std::string::npos) << s.error();

@@ -535,6 +535,7 @@ TEST(ConvertPlanning, ExplicitRequestRoundTrips) {
   r.params.goal_space = ece::planning::GoalSpace::kTool;
   r.params.acceptance_runs = 10;
   r.params.restart_iterations = 777;
+  r.params.slides = false;
   r.planner = "cet";
   r.time_limit_s = 2.5;
   r.seed = 0xfeedbeefcafeULL;
