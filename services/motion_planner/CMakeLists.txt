@@ -12,6 +12,18 @@ if(ECE_BUILD_TESTS)
   add_executable(planner_bench bench/planner_bench.cpp)
   target_link_libraries(planner_bench PRIVATE ece_motion_planner CLI11::CLI11 nlohmann_json::nlohmann_json)
   ece_warnings(planner_bench)
+  # One box-localization policy replayed against a moved box (thesis Fig. 4.10), and a
+  # --displace that names no obstacle of the scene.
+  add_test(NAME bench_smoke_planner_bench_displaced
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:planner_bench>
+            "-DARGS=--scene;box-localization;--planner;concerrt;--time-limit;20;--validate;10;--exact-start;--displace;box=0.04,0,0"
+            "-DEXPECT=displaced" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  add_test(NAME bench_smoke_planner_bench_bad_displace
+    COMMAND planner_bench --scene box-localization --planner concerrt --validate 10 --displace lid=0,0,0)
+  set_tests_properties(bench_smoke_planner_bench_displaced bench_smoke_planner_bench_bad_displace
+    PROPERTIES LABELS bench-smoke TIMEOUT 120)
+  set_tests_properties(bench_smoke_planner_bench_bad_displace PROPERTIES
+    PASS_REGULAR_EXPRESSION "--displace 'lid=0,0,0': scene box-localization has no obstacle 'lid' \\(obstacles: box\\)")
 endif()
 
 ece_gtest(ece_motion_planner_test
