@@ -42,7 +42,7 @@ namespace ece::motion_planner {
 
 namespace {
 constexpr double kEpsilonM = 2.0;  // Mahalanobis goal-connect threshold (Sec. 4.2.3)
-constexpr int kRegenerationRounds = 4;  // see simulatePartitioned
+constexpr int kRegenerationRounds = 1;  // see simulatePartitioned
 }
 
 ConcerrtPlanner::ConcerrtPlanner(PlanningProblem problem, std::uint64_t seed, bool restrict_to_spheres)
@@ -140,7 +140,9 @@ bool ConcerrtPlanner::simulatePartitioned(int from, const policy::Action& a, std
   // partitions are represented by a handful of particles and the actions planned from them
   // fail in replays (measured: bench/RESULTS.md). The extra draws also find outcomes the
   // first N missed, make the transition probabilities |partition| / draws more exact, and
-  // count for validity: one failing draw makes the action invalid.
+  // count for validity: one failing draw makes the action invalid. One round: with four
+  // (4N draws) each iteration cost up to four times more and the 2-D scores were lower at
+  // every sigma measured (bench/RESULTS.md, session 16).
   for (int round = 0; round < kRegenerationRounds; ++round) {
     if (std::all_of(groups.begin(), groups.end(),
                     [&](const std::vector<int>& g) { return static_cast<int>(g.size()) >= target; }))

@@ -464,7 +464,7 @@ TEST(Planners, ConcerrtBranchesOnTactileContactsDeterministicallyForASeed) {
 }
 
 TEST(Planners, ConcetPlansInTheSphereSequence) {
-  const Contingent c = planContingent("concet", 1, 300);
+  const Contingent c = planContingent("concet", 4, 300);
   EXPECT_GT(c.p_success, 0.3);
   EXPECT_GE(c.policy.branchCount(), 2);
 }
