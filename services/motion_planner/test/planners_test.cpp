@@ -508,7 +508,7 @@ TEST(Planners, ConcerrtBranchesOnForceNormalsOnTheWam) {
   auto req = ece::planning::loadScene(mp::test::scenesDir() + "/wam-container-force").value().request;
   ASSERT_EQ(req.sensing.kind, ece::policy::SensorKind::kForce);
   const auto problem = ece::planning::makePlanningProblem(req).value();
-  auto planner = mp::makePlanner("concerrt", problem, 1);
+  auto planner = mp::makePlanner("concerrt", problem, 2);
   planner->setup();
   ASSERT_TRUE(planner->solve(mp::Termination(60.0, 5000))) << planner->failure();
   const ece::policy::Policy policy = planner->policy();
