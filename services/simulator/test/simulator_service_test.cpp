@@ -248,9 +248,13 @@ TEST(SimulatorService, FaultsFileInjectsAPhantomContact) {
   sim::Command h;
   h.type = sim::CommandType::kHand;
   h.positions = {0.0};
-  peer.send(h);  // the first command starts the fault clock
+  ASSERT_TRUE(peer.events.waitForPublishers(1, 10s)) << service->output();
+  // The first command that arrives starts the fault clock; it is resent until the contact is
+  // made, since one sent before the service's reader matched our writer is lost (later ones
+  // change nothing: the hand stays open).
   std::optional<ece::msg::ContactEvent> made, lost;
   for (int i = 0; i < 50 && !lost; ++i) {
+    if (!made) peer.send(h);
     auto e = peer.events.takeFor(100ms);
     if (e && e->made()) made = e;
     if (e && !e->made() && made) lost = e;
