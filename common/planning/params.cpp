@@ -43,6 +43,20 @@ ParamField integer(const char* name, const char* symbol, const char* meaning, do
   return f;
 }
 
+ParamField choice(const char* name, const char* meaning, std::vector<std::string> choices, double (*get)(const P&),
+                  void (*set)(P&, double)) {
+  ParamField f;
+  f.name = name;
+  f.meaning = meaning;
+  f.kind = K::kChoice;
+  f.min = 0;
+  f.max = static_cast<double>(choices.size()) - 1;
+  f.choices = std::move(choices);
+  f.get = get;
+  f.set = set;
+  return f;
+}
+
 ParamField jointVector(const char* name, const char* symbol, const char* meaning, Eigen::VectorXd P::*member) {
   ParamField f;
   f.name = name;
@@ -66,18 +80,10 @@ std::vector<ParamField> makeFields() {
   f.push_back(real("epsilon_goal", "ε_goal", "goal region: every particle within this distance of the goal", 0, kInf,
                    true, ECE_REAL(epsilon_goal)));
   f.back().wire_field = "goal_tolerance";
-  {
-    ParamField g;
-    g.name = "goal_space";
-    g.meaning = "goal metric: joint-space distance, or tool position distance [m]";
-    g.kind = K::kChoice;
-    g.choices = {"joint", "tool"};
-    g.min = 0;
-    g.max = 1;
-    g.get = [](const P& p) { return p.goal_space == GoalSpace::kTool ? 1.0 : 0.0; };
-    g.set = [](P& p, double v) { p.goal_space = v == 1 ? GoalSpace::kTool : GoalSpace::kJoint; };
-    f.push_back(g);
-  }
+  f.push_back(choice(
+      "goal_space", "goal metric: joint-space distance, or tool position distance [m]", {"joint", "tool"},
+      [](const P& p) { return p.goal_space == GoalSpace::kTool ? 1.0 : 0.0; },
+      [](P& p, double v) { p.goal_space = v == 1 ? GoalSpace::kTool : GoalSpace::kJoint; }));
   f.push_back(real("gamma", "γ", "NN weight of d_Σ; CERRT/CET: P(contact action)", 0, 1, false, ECE_REAL(gamma)));
   f.push_back(real("beta_init", "β_init", "initial exploration balance", 0, 1, true, ECE_REAL(beta_init)));
   f.push_back(real("alpha", "α", "rate of β increase", 0, kInf, false, ECE_REAL(alpha)));
@@ -90,20 +96,11 @@ std::vector<ParamField> makeFields() {
                    true, ECE_REAL(contact_tolerance)));
   f.push_back(
       real("goal_bias", "", "CERRT/CET/RRTConnect: P(sample = goal) (thesis: 10 %)", 0, 1, false, ECE_REAL(goal_bias)));
-  {
-    // Sec. 4.3.3: the soft hand's policy was planned without slides (sliding is unreliable
-    // with a soft manipulator); CERRT, CET and CEET need slides to reduce uncertainty and keep them.
-    ParamField g;
-    g.name = "slides";
-    g.meaning = "ConCERRT/ConCET: guarded slides among the contact actions (off: guarded moves only)";
-    g.kind = K::kChoice;
-    g.choices = {"off", "on"};
-    g.min = 0;
-    g.max = 1;
-    g.get = [](const P& p) { return p.slides ? 1.0 : 0.0; };
-    g.set = [](P& p, double v) { p.slides = v == 1; };
-    f.push_back(g);
-  }
+  // Sec. 4.3.3: the soft hand's policy was planned without slides (sliding is unreliable
+  // with a soft manipulator); CERRT, CET and CEET need slides to reduce uncertainty and keep them.
+  f.push_back(choice(
+      "slides", "ConCERRT/ConCET: guarded slides among the contact actions (off: guarded moves only)", {"off", "on"},
+      [](const P& p) { return p.slides ? 1.0 : 0.0; }, [](P& p, double v) { p.slides = v == 1; }));
   f.push_back(
       real("range", "", "max joint-space length of a CONNECT / SLIDE extension", 0, kInf, true, ECE_REAL(range)));
   f.push_back(real("epsilon_ec", "ε_EC", "wavefront: surfaces within r_s + robot_radius + ε_EC are a sphere's ECs [m]",
