@@ -117,6 +117,15 @@ def pyplot():
         return None
 
 
+def finish(fig, ax, title, path):
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print("wrote " + path, file=sys.stderr)
+
+
 def plot_sweep(table, planners, sigmas, path, title, xlabel):
     plt = pyplot()
     if not plt:
@@ -133,12 +142,7 @@ def plot_sweep(table, planners, sigmas, path, title, xlabel):
     ax.set_xlabel(xlabel)
     ax.set_ylabel("score = P(π) × validated success")
     ax.set_ylim(-0.05, 1.05)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    print("wrote " + path, file=sys.stderr)
+    finish(fig, ax, title, path)
 
 
 def localization_markdown(rows):
@@ -175,12 +179,7 @@ def plot_localization(rows, path, title, bound):
     ax.axhspan(-100 * bound, 100 * bound, color="green", alpha=0.1, label="goal region (ε_d)")
     ax.set_xlabel("box displacement [cm]")
     ax.set_ylabel("final hand − box lateral error [cm]")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    print("wrote " + path, file=sys.stderr)
+    finish(fig, ax, title, path)
 
 
 def experiment(args, scene, out_dir):
