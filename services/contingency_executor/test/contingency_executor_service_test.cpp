@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <iostream>
 #include <future>
 #include <mutex>
 #include <thread>
@@ -94,8 +95,15 @@ class RobotPeer {
         Eigen::Map<const Eigen::VectorXd>(m.positions().data(), static_cast<Eigen::Index>(m.positions().size()));
     if (auto X = convert::fromMsg(m.pose())) c.X_W_EE = *X;
     std::lock_guard lock(mutex_);
-    received_.push_back(m);
+    const std::size_t foreign = fake_.foreign.size();
     fake_.send(c);
+    if (fake_.foreign.size() == foreign) {
+      received_.push_back(m);
+      return;
+    }
+    std::string names;
+    for (const std::string& n : c.joint_names) names += " " + n;
+    std::cerr << "robot peer: ignored a joint command for joints the gantry lacks:" << names << "\n";
   }
   void loop() {
     const auto t0 = std::chrono::steady_clock::now();

@@ -62,7 +62,17 @@ class FakeRobot : public RobotInterface {
     planes_.push_back({name, normal_W.normalized(), point_W, stiffness_n_per_m});
   }
 
+  // A joint command naming a joint this robot lacks (or with a wrong number of positions) is kept in `foreign` and not applied: the
+  // service test's peer takes commands from the bus, where a stray sample must not abort it.
   void send(const RobotCommand& c) override {
+    if (c.type == RobotCommand::Type::kJointPosition) {
+      bool known = static_cast<std::size_t>(c.positions.size()) == c.joint_names.size();
+      for (const std::string& n : c.joint_names) known = known && index_.count(n) > 0;
+      if (!known) {
+        foreign.push_back(c);
+        return;
+      }
+    }
     sent.push_back({now_, c});
     switch (c.type) {
       case RobotCommand::Type::kStop:
@@ -86,7 +96,7 @@ class FakeRobot : public RobotInterface {
     if (arm_target_ && !stopped_ && !guarded) {
       if (arm_target_->type == RobotCommand::Type::kJointPosition) {
         for (std::size_t i = 0; i < arm_target_->joint_names.size(); ++i) {
-          q_[index_.at(arm_target_->joint_names[i])] = arm_target_->positions[static_cast<int>(i)];
+          q_[index_.at(arm_target_->joint_names[i])] = arm_target_->positions[static_cast<int>(i)];  // checked in send()
         }
       } else if (arm_target_->type == RobotCommand::Type::kCartesianPose) {
         q_ = solveIk(setup_, arm_, arm_target_->X_W_EE, q_);
@@ -135,6 +145,7 @@ class FakeRobot : public RobotInterface {
   std::optional<ContactSet> reported_contacts;
   double hand_closure = -1.0;  // never commanded
   std::vector<Sent> sent;
+  std::vector<RobotCommand> foreign;  // joint commands for joints this robot does not have
 
  private:
   const robot::RobotSetup& setup_;
