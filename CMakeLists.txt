@@ -56,6 +56,7 @@ endif()
 set(ECE_FOLDERS
   idl
   common/core
+  common/mcap
   common/ece_graph
   common/pointcloud
   common/render

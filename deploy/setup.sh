@@ -15,7 +15,7 @@ packages=(
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
-  libzstd-dev liblz4-dev iproute2 procps
+  libzstd-dev liblz4-dev zlib1g-dev iproute2 procps
 )
 
 if [ "${ECE_SKIP_APT:-0}" != 1 ]; then
