@@ -57,6 +57,7 @@ set(ECE_FOLDERS
   idl
   common/core
   common/mcap
+  common/foxglove
   common/ece_graph
   common/pointcloud
   common/render

@@ -5,7 +5,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${ECE_BUILD_DIR:-$here/build}
 "$here/deploy/setup.sh"
-# The MCAP third-party check (CTest mcap_third_party_reader) runs @mcap/core on Node.js.
+# The third-party checks (CTest mcap_third_party_reader, foxglove_schemas_match) run npm
+# packages (@mcap/core, @foxglove/schemas: tests/node) on Node.js.
 # NodeSource's nodejs package brings npm itself; Debian's needs the npm package beside it.
 if [ "${ECE_SKIP_APT:-0}" != 1 ] && { ! command -v node >/dev/null || ! command -v npm >/dev/null; }; then
   sudo_cmd=""
@@ -14,12 +15,12 @@ if [ "${ECE_SKIP_APT:-0}" != 1 ] && { ! command -v node >/dev/null || ! command 
   command -v node >/dev/null || DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends nodejs
   command -v npm >/dev/null || DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends npm
 fi
-# A failure here is not fatal: mcap_third_party_reader then fails and says what is missing.
+# A failure here is not fatal: those tests then fail and say what is missing.
 if command -v npm >/dev/null; then
   npm ci --prefix "$here/tests/node" --no-audit --no-fund --loglevel=error >/dev/null ||
-    echo "test.sh: npm ci --prefix tests/node failed; mcap_third_party_reader will fail" >&2
+    echo "test.sh: npm ci --prefix tests/node failed; the interop tests on Node.js will fail" >&2
 else
-  echo "test.sh: npm is missing; mcap_third_party_reader will fail" >&2
+  echo "test.sh: npm is missing; the interop tests on Node.js will fail" >&2
 fi
 # Leftover Fast DDS shared-memory segments of killed processes would only cost memory.
 fastdds shm clean >/dev/null 2>&1 || true
