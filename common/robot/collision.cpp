@@ -1,6 +1,6 @@
 #include "common/robot/collision.hpp"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/math/bv/AABB.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -102,7 +102,6 @@ struct CollisionChecker::Impl {
   std::vector<RobotShape> robot;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objects;
   std::vector<int> env_index;  // user data targets (stable storage)
-  fcl::DynamicAABBTreeCollisionManagerd manager;
   std::vector<std::pair<int, int>> self_links;         // link pairs checked for self-collision
   std::vector<std::pair<size_t, size_t>> self_shapes;  // their shape pairs (indices into robot)
 
@@ -123,25 +122,17 @@ struct CollisionChecker::Impl {
     const CollisionChecker* self;
     int link;
     double tolerance;
-    bool penetration = false;
     std::map<std::pair<int, int>, Contact>* hits;  // (link, obstacle) -> closest
   };
 
-  static bool distanceCallback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
-    auto* q = static_cast<Query*>(data);
-    fcl::CollisionObjectd* env_obj = a->getUserData() ? a : b;
-    fcl::CollisionObjectd* rob_obj = a->getUserData() ? b : a;
+  // The narrow phase of one robot shape against one obstacle; true: penetration (stop).
+  static bool pairDistance(fcl::CollisionObjectd* rob_obj, fcl::CollisionObjectd* env_obj, Query* q) {
     const int obstacle = *static_cast<int*>(env_obj->getUserData());
     fcl::DistanceRequestd req;
     req.enable_nearest_points = true;
     fcl::DistanceResultd res;
     fcl::distance(rob_obj, env_obj, req, res);
-    // Prune the broadphase at the contact tolerance: every pair closer than it is visited.
-    dist = q->tolerance;
-    if (res.min_distance <= 0.0) {
-      q->penetration = true;
-      return true;  // stop: the configuration is invalid
-    }
+    if (res.min_distance <= 0.0) return true;  // stop: the configuration is invalid
     if (res.min_distance <= q->tolerance) {
       const auto key = std::make_pair(q->link, obstacle);
       auto it = q->hits->find(key);
@@ -222,10 +213,8 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
     auto obj = std::make_unique<fcl::CollisionObjectd>(g, X.linear(), X.translation());
     obj->setUserData(&impl_->env_index[i]);
     obj->computeAABB();
-    impl_->manager.registerObject(obj.get());
     impl_->env_objects.push_back(std::move(obj));
   }
-  impl_->manager.setup();
 }
 
 void CollisionChecker::initSelfCollisionPairs() {
@@ -280,12 +269,21 @@ StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
   }
   impl_->place(*model_, q);
   std::map<std::pair<int, int>, Contact> hits;
+  // Only pairs whose bounding boxes, one grown by the tolerance, overlap can touch or
+  // penetrate; the narrow phase (GJK) runs for those alone. (FCL's broadphase distance query
+  // ran at least one narrow-phase distance per robot shape even in free space: 20 % more
+  // iterations of a contingent planner in the same time without it, bench/RESULTS.md.)
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(tolerance_);
   for (auto& s : impl_->robot) {
-    Impl::Query query{this, s.link, tolerance_, false, &hits};
-    impl_->manager.distance(s.object.get(), &query, &Impl::distanceCallback);
-    if (query.penetration) {
-      out.reason = Validity::kPenetration;
-      return out;
+    const fcl::AABBd& box = s.object->getAABB();
+    const fcl::AABBd reach(box.min_ - grow, box.max_ + grow);
+    Impl::Query query{this, s.link, tolerance_, &hits};
+    for (auto& e : impl_->env_objects) {
+      if (!reach.overlap(e->getAABB())) continue;
+      if (Impl::pairDistance(s.object.get(), e.get(), &query)) {
+        out.reason = Validity::kPenetration;
+        return out;
+      }
     }
   }
   for (auto& [key, c] : hits) {

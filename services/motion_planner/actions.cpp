@@ -1,5 +1,6 @@
 #include "services/motion_planner/actions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
@@ -19,6 +20,17 @@ ActionSimulator::ActionSimulator(robot::CollisionChecker& checker, const Planner
 }
 
 namespace {
+// True when `s` is valid and still touches every (link, surface) pair of `contact`.
+bool keepsContacts(const robot::StateCheck& s, const robot::ContactState& contact) {
+  if (!s.valid()) return false;
+  for (const auto& c : contact.contacts) {
+    const bool kept = std::any_of(s.contact.contacts.begin(), s.contact.contacts.end(),
+                                  [&](const robot::Contact& o) { return o.link == c.link && o.surface == c.surface; });
+    if (!kept) return false;
+  }
+  return true;
+}
+
 // True when the separation from the surface's closest point to the link's closest point is
 // not along the face normal: the link lies beyond the face's edge, not above the face.
 bool leftFace(const Eigen::Vector3d& p_robot, const Eigen::Vector3d& p_env, const Eigen::Vector3d& n) {
@@ -43,6 +55,21 @@ Eigen::VectorXd ActionSimulator::tangentialPart(const Eigen::VectorXd& q, const 
         contactRow(q, c.link, checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
   }
   return dq - dampedSolve(A, A * dq);
+}
+
+robot::ContactState ActionSimulator::heldContacts(const Eigen::VectorXd& q, const robot::ContactState& contact,
+                                                 const Eigen::VectorXd& dir) const {
+  // Decision: a contact is left when the contact point's velocity points away from the
+  // surface by more than ~6 degrees (normal part > 0.1 of its speed). A slide's direction is
+  // tangential at the belief's mean; at a particle beside it (an arm's other configuration)
+  // it is tangential only approximately, and the compliant controller keeps such a contact.
+  robot::ContactState held;
+  for (const auto& c : contact.contacts) {
+    const Eigen::Vector3d v = checker_.model().jacobianAtPoint(q, c.link, c.p_robot_W).topRows<3>() * dir;
+    const double away = checker_.environment().surfaceNormal(c.surface).dot(v);
+    if (away <= 0.1 * v.norm()) held.contacts.push_back(c);
+  }
+  return held;
 }
 
 bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactState& contact) {
@@ -146,22 +173,37 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // per delta_step instead gives the same end variance but a random walk whose step noise
   // (sqrt(delta_step) sigma = 0.045 for the 2-DOF scenes) is as large as the step itself:
   // no particle could leave a surface at less than ~45 degrees without penetrating it.
+  // A slide holds only the start contacts that its direction presses into or moves along:
+  // a contact is unilateral, a motion away from its surface releases it (and so ends a
+  // guarded slide at the first step, as a contact change). Particles of one belief can touch
+  // different surfaces with one patch, so this is per particle. Holding a released contact
+  // made the task projection fight the motion at every step (16 iterations, most of the time
+  // of a contingent plan: bench/RESULTS.md).
+  const robot::ContactState held = sliding ? heldContacts(q0, start_contact, dir) : start_contact;
+  // A slide's noise is only along the contact manifold (Sec. 2.3, Fig. 2.6: "if the arm
+  // slides on the surface, the state uncertainty only increases along the manifold"): the
+  // compliant controller keeps the contact, so the normal part of the draw is removed.
   Eigen::VectorXd rate = dir;  // displacement per unit of commanded travel
   if (rng) {
-    const Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;
+    Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;
+    if (sliding) noise = tangentialPart(q0, held, noise);
     rate = dir + (noise_scale * noise) / len;
   }
   r.state = checker_.check(r.q);
   for (int k = 0; k < steps; ++k) {
     Eigen::VectorXd next = r.q + rate * step_len;
-    // Task projection; where contact cannot be restored (slid off an edge) the contact
-    // state check below sees the change.
-    if (sliding) projectToContact(next, start_contact);
     auto s = checker_.check(next);
+    // Task projection onto the held contacts, where the step left their band (a step that
+    // keeps them is what the projection would return unchanged). Where contact cannot be
+    // restored (slid off an edge) the new check sees the change.
+    if (sliding && !held.empty() && !keepsContacts(s, held)) {
+      projectToContact(next, held);
+      s = checker_.check(next);
+    }
     if (!s.valid()) {
       if (s.reason == robot::Validity::kPenetration && (guarded || sliding)) {
         // A new surface was hit: end in contact with it.
-        bisect(r.q, r.state, next, sliding ? &start_contact : nullptr);
+        bisect(r.q, r.state, next, sliding && !held.empty() ? &held : nullptr);
         if (r.state.contact == start_contact || r.state.contact.empty()) {
           r.failure = "stopped before contact";
           return r;

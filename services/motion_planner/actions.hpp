@@ -85,6 +85,10 @@ class ActionSimulator {
   // through the contact Jacobians n^T J_p): the direction a slide can actually take.
   Eigen::VectorXd tangentialPart(const Eigen::VectorXd& q, const robot::ContactState& contact,
                                  const Eigen::VectorXd& dq) const;
+  // The pairs of `contact` that a motion along dir at q presses into or moves along; it
+  // leaves the others (their contact point moves away from the surface).
+  robot::ContactState heldContacts(const Eigen::VectorXd& q, const robot::ContactState& contact,
+                                   const Eigen::VectorXd& dir) const;
 
   robot::CollisionChecker& checker() { return checker_; }
   // Collision queries made by the second thread's checker (0 with one thread).

@@ -3,7 +3,9 @@
 lines, a table for BENCHMARKS.md and a PNG.
 
 - gripper-2d-tactile (Fig. 4.6) and wam-container-force (Fig. 4.7): each planner at each
-  sigma; the plot is the mean score P(pi) x validated success against sigma.
+  sigma; the plot is the mean score (the replayed success of what each run returned, 0 when
+  unsolved: the thesis' P(pi) N_succ / N) against sigma, and a second plot the contingent
+  planners' mean P(pi) against planning time (Fig. 4.8), with its table at a few times.
 - box-localization (Figs. 4.9-4.10): one policy per planner, replayed from the same start
   against the box displaced sideways; the plot is the hand's final lateral error per
   displacement.
@@ -140,7 +142,49 @@ def plot_sweep(table, planners, sigmas, path, title, xlabel):
                 ys.append(statistics.mean(r["score"] or 0.0 for r in runs))
         ax.plot(xs, ys, marker="o", label=p)
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("score = P(π) × validated success")
+    ax.set_ylabel("score (replayed success, 0 unsolved)")
+    ax.set_ylim(-0.05, 1.05)
+    finish(fig, ax, title, path)
+
+
+def p_at(run, t):
+    """P(pi) of the best policy a run had after t seconds (its p_trace; 0 before the first)."""
+    p = 0.0
+    for when, value in run.get("p_trace", []):
+        if when > t:
+            break
+        p = value
+    return p
+
+
+def anytime_markdown(table, planners, sigmas, times):
+    lines = ["| planner, σ | " + " | ".join("P(π) after %g s" % t for t in times) + " |",
+             "| --- |" + " --- |" * len(times)]
+    for p in planners:
+        for s in sigmas:
+            runs = table.get((p, s), [])
+            if runs and any("p_trace" in r for r in runs):
+                cells = ["%.2f" % statistics.mean(p_at(r, t) for r in runs) for t in times]
+                lines.append("| %s, %g | %s |" % (p, s, " | ".join(cells)))
+    return "\n".join(lines) + "\n"
+
+
+def plot_anytime(table, planners, sigmas, path, title, time_limit):
+    plt = pyplot()
+    if not plt:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ts = [time_limit * k / 200.0 for k in range(201)]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    styles = ["-", "--", ":", "-."]
+    for i, p in enumerate(planners):
+        for k, s in enumerate(sigmas):
+            runs = [r for r in table.get((p, s), []) if "p_trace" in r]
+            if runs:
+                ax.plot(ts, [statistics.mean(p_at(r, t) for r in runs) for t in ts], styles[i % len(styles)],
+                        color=colours[k % len(colours)], label="%s, σ = %g" % (p, s))
+    ax.set_xlabel("planning time [s]")
+    ax.set_ylabel("mean P(π) of the best policy so far")
     ax.set_ylim(-0.05, 1.05)
     finish(fig, ax, title, path)
 
@@ -196,9 +240,15 @@ def experiment(args, scene, out_dir):
         table = summarize(rows)
         sigmas = sorted({r["sigma"] for r in rows})
         planners = [p for p in (args.planners or PLANNERS) if any(r["planner"] == p for r in rows)]
+        time_limit = args.time_limit or cfg["time_limit"]
         md = markdown(table, planners, sigmas)
         plot_sweep(table, planners, sigmas, os.path.join(out_dir, "score_vs_sigma.png"),
-                   "%s, %g s per plan" % (scene, args.time_limit or cfg["time_limit"]), cfg["xlabel"])
+                   "%s, %g s per plan" % (scene, time_limit), cfg["xlabel"])
+        if any("p_trace" in r for r in rows):
+            times = sorted({t for t in (1.0, 10.0, time_limit) if t <= time_limit})
+            md += "\n" + anytime_markdown(table, planners, sigmas, times)
+            plot_anytime(table, planners, sigmas, os.path.join(out_dir, "p_vs_time.png"),
+                         "%s: P(π) while planning" % scene, time_limit)
     with open(os.path.join(out_dir, "table.md"), "w") as f:
         f.write(md)
     print(md)

@@ -190,6 +190,11 @@ int main(int argc, char** argv) {
     req.planner = planner;
     req.time_limit_s = time_limit;
     req.seed = seed + static_cast<std::uint64_t>(run);
+    // P(pi) at each improvement of an anytime (contingent) planner: thesis Fig. 4.8.
+    nlohmann::json trace = nlohmann::json::array();
+    req.progress = [&trace](const ece::planning::PlanProgress& p) {
+      if (p.policy) trace.push_back({p.elapsed_s, p.success_probability});
+    };
     const mp::PlanResult r = mp::planMotion(req);
     if (r.status == mp::PlanResult::Status::kBadRequest) {
       std::cerr << "planner_bench: bad request: " << r.error << "\n";
@@ -219,7 +224,7 @@ int main(int argc, char** argv) {
                   << " contacts=" << to.contact.contacts.size() << "\n";
       }
     }
-    // P(pi) (1 for conformant plans), and the thesis' P_success = P(pi) N_succ / N per run.
+    // P(pi) (1 for conformant plans).
     j["policy_success_probability"] = r.success_probability;
     j["contingencies"] = r.policy.branchCount();
     double validated = 0.0;
@@ -244,7 +249,14 @@ int main(int argc, char** argv) {
                                        : nlohmann::json(nullptr));
       j["displaced"] = displaced;
     }
-    j["score"] = validate > 0 ? nlohmann::json(r.success_probability * validated) : nlohmann::json(nullptr);
+    // Decision (score): Sec. 4.3.2's P_success = P(pi) N_succ(t) / N, with N_succ(t) / N "the
+    // ratio of found solutions", is per run the success probability of what was returned (0
+    // when nothing was). We estimate it by the replays for every planner: for a policy they
+    // estimate P(pi) itself, for a conformant plan (P(pi) = 1) and RRT-Connect's path they are
+    // what makes it a solution. Multiplying P(pi) by the replays would count a policy's
+    // unsolved mass twice (P(pi) = 0.5 would score 0.25 though half of its runs succeed).
+    j["score"] = validate > 0 ? nlohmann::json(validated) : nlohmann::json(nullptr);
+    if (!trace.empty()) j["p_trace"] = trace;
     if (print_policy) {
       j["iterations"] = r.stats.iterations;
       j["restarts"] = r.stats.restarts;

@@ -92,6 +92,44 @@ TEST(Actions, SlideKeepsContactByTaskProjection) {
   EXPECT_NEAR(r.belief.mean()[0], b.mean()[0] + 1.0, 0.15);
 }
 
+// Contacts are unilateral (Sec. 2.3): a guarded slide whose direction lifts off the floor
+// releases it at the first step -- a contact change -- instead of being held on the floor.
+TEST(Actions, AGuardedSlideThatLiftsOffReleasesTheContactAtOnce) {
+  World w;
+  belief::Rng rng(8);
+  belief::Belief b = rowOfParticles(-1.0, 0.02, 0.055);
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  const auto r = w.sim.simulate(b, w.action(ActionType::kGuardedSlide, 0.5, 0.5), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_TRUE(r.belief.contact().empty());
+  for (std::size_t i = 0; i < b.particles().size(); ++i) {
+    const Eigen::VectorXd d = r.belief.particles()[i] - b.particles()[i];
+    EXPECT_GT(d[1], 0.0) << "particle " << i << " left the floor upwards";
+    EXPECT_LT(d.norm(), 2.0 * w.params.delta_step) << "particle " << i << " ended at the first step";
+  }
+}
+
+// A slide's noise lies on the contact manifold (Fig. 2.6): with a large sigma_motion every
+// step along the floor stays in the contact band, so no step needs a task projection -- one
+// collision query per step and particle.
+TEST(Actions, SlideNoiseStaysOnTheSurface) {
+  World w;
+  w.params.sigma_motion = Eigen::Vector2d(0.3, 0.3);
+  ActionSimulator sim{w.checker, w.params};
+  belief::Rng rng(10);
+  belief::Belief b = rowOfParticles(-2.0, 0.02, 0.055);
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  const auto before = w.checker.queryCount() + sim.workerQueries();
+  const auto r = sim.simulate(b, w.action(ActionType::kSlide, 1.0, 0.0), rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_EQ(r.belief.contact(), b.contact());
+  for (const auto& p : r.belief.particles()) EXPECT_NEAR(p[1], 0.055, 1e-4);
+  EXPECT_GT(std::sqrt(r.belief.covariance()(0, 0)), 0.1);  // spread along the floor
+  const double steps = std::ceil(1.0 / w.params.delta_step);
+  const double queries = static_cast<double>(w.checker.queryCount() + sim.workerQueries() - before);
+  EXPECT_LT(queries, 1.5 * steps * 2.0 * static_cast<double>(b.particles().size()));  // particles + sentinels
+}
+
 TEST(Actions, GuardedSlideEndsInTheCornerWhereTheWallIsHit) {
   World w;
   belief::Rng rng(7);
