@@ -36,3 +36,17 @@ if(ECE_BUILD_TESTS)
       $<TARGET_FILE:ece_cli_cyclonedds> 133)
   set_tests_properties(ece_cli_picture PROPERTIES LABELS integration TIMEOUT 120)
 endif()
+
+# `ece-log`: inspect, export, repair, label and replay MCAP logs (replay publishes with Fast DDS).
+add_executable(ece_log ece_log.cpp)
+target_link_libraries(ece_log PRIVATE ece_bus_fastdds ece_idl ece_mcap CLI11::CLI11 nlohmann_json::nlohmann_json)
+ece_warnings(ece_log)
+set_target_properties(ece_log PROPERTIES OUTPUT_NAME ece-log)
+install(TARGETS ece_log RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(ECE_BUILD_TESTS)
+  ece_gtest(ece_log_test SOURCES test/ece_log_test.cpp LIBS ece_mcap ece_idl LABELS integration TIMEOUT 120)
+  # Replay across vendors: domain 185.
+  target_compile_definitions(ece_log_test PRIVATE ECE_LOG_BIN="$<TARGET_FILE:ece_log>"
+                             ECE_CLI_CYCLONEDDS="$<TARGET_FILE:ece_cli_cyclonedds>")
+  add_dependencies(ece_log_test ece_log ece_cli_cyclonedds)
+endif()
