@@ -77,6 +77,7 @@ set(ECE_FOLDERS
   services/simulator
   services/contingency_executor
   services/task_manager
+  services/logger
   tools
   tests)
 

@@ -39,13 +39,17 @@ class RawReader {
   virtual std::size_t matchedWriters() const = 0;
 };
 
-// A writer or reader seen on the domain (discovery), for `ece topic list`.
+// A writer or reader seen on the domain (discovery), for `ece topic list` and the logger.
 struct EndpointInfo {
   std::string topic;
   std::string type;
   std::string vendor;  // "fastdds", "cyclonedds", "rti", ... from the GUID's vendor id
   std::string guid;
   bool is_writer = true;
+  // The QoS the endpoint announced (a reader that asks for more than a writer offers does
+  // not match it). Durability TRANSIENT and PERSISTENT count as kTransientLocal.
+  Reliability reliability = Reliability::kBestEffort;
+  Durability durability = Durability::kVolatile;
 };
 
 struct ParticipantOptions {

@@ -38,9 +38,20 @@ ece_library(ece_foxglove_proto
   HEADERS schema.hpp
   PUBLIC_LIBS ece_core ece_foxglove_proto_generated protobuf::libprotobuf)
 
+# The system's views as Foxglove messages: ECE graph scene, clouds, particles, robot frames.
+ece_library(ece_foxglove_views
+  SOURCES views.cpp
+  HEADERS views.hpp
+  PUBLIC_LIBS ece_foxglove_proto ece_ece_graph ece_pointcloud ece_robot)
+
 ece_gtest(foxglove_proto_test
   SOURCES test/foxglove_proto_test.cpp
   LIBS ece_foxglove_proto
+  LABELS unit TIMEOUT 60)
+
+ece_gtest(foxglove_views_test
+  SOURCES test/foxglove_views_test.cpp
+  LIBS ece_foxglove_views
   LABELS unit TIMEOUT 60)
 
 # The third-party check: the message names, field names, numbers, types, repeated/optional

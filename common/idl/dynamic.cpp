@@ -763,6 +763,16 @@ std::string validate(const Type& type, const std::uint8_t* data, std::size_t siz
   return "";
 }
 
+Result<std::size_t> sampleSize(const Type& type, const std::uint8_t* data, std::size_t size) {
+  try {
+    Reader r(data, size);
+    readValue(r, type, "", false, 0);
+    return Result<std::size_t>::ok(size - r.left());
+  } catch (const Error& e) {
+    return Result<std::size_t>::fail(e.what());
+  }
+}
+
 std::vector<std::uint8_t> encode(const Type& type, const nlohmann::json& value, EncodeMode mode) {
   Writer w;
   writeValue(w, type, &value, Path{}, mode);

@@ -93,6 +93,13 @@ nlohmann::json decode(const Type& type, const std::uint8_t* data, std::size_t si
 // Returns "" or the reason. Cheap for large primitive sequences (bounds check only).
 std::string validate(const Type& type, const std::uint8_t* data, std::size_t size);
 
+// The bytes a well-formed sample of `type` occupies, encapsulation header included, or the
+// reason it is not one (as validate()). Received samples can be longer: RTPS pads the
+// payload to a multiple of 4, and neither vendor declares those bytes in the encapsulation
+// options (a Cyclone writer leaves them uninitialized), so `size - sampleSize` (0-3) is that
+// padding.
+Result<std::size_t> sampleSize(const Type& type, const std::uint8_t* data, std::size_t size);
+
 // What encode() does with a member the JSON leaves out.
 enum class EncodeMode : std::uint8_t {
   kZeroMissing,  // absent members take their zero value (0, 0.0, false, "", first enumerator, [])

@@ -345,8 +345,19 @@ class CycloneParticipant final : public Participant {
       if (std::memcmp(e->participant_key.v, guid_.v, 12) == 0) continue;  // our own endpoints
       char hex[33];
       for (int b = 0; b < 16; ++b) std::snprintf(hex + 2 * b, 3, "%02x", e->key.v[b]);
+      // Not announced: the DDS defaults (writers reliable, readers best effort; volatile).
+      dds_reliability_kind_t reliability = writers ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
+      dds_duration_t max_blocking = 0;
+      dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+      if (e->qos) {
+        if (!dds_qget_reliability(e->qos, &reliability, &max_blocking))
+          reliability = writers ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
+        if (!dds_qget_durability(e->qos, &durability)) durability = DDS_DURABILITY_VOLATILE;
+      }
       out.push_back(
-          EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers});
+          EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers,
+                       reliability == DDS_RELIABILITY_RELIABLE ? Reliability::kReliable : Reliability::kBestEffort,
+                       durability == DDS_DURABILITY_VOLATILE ? Durability::kVolatile : Durability::kTransientLocal});
     }
     if (n > 0) dds_return_loan(rd, samples, n);
   }

@@ -154,13 +154,15 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
     if (info.info.guid().guidPrefix == self->guid().guidPrefix) return;  // our own endpoint
     update(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), true,
            info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
-               info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER);
+               info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER,
+           info.info.m_qos.m_reliability.kind, info.info.m_qos.m_durability.kind);
   }
   void on_subscriber_discovery(dds::DomainParticipant* self, rtps::ReaderDiscoveryInfo&& info) override {
     if (info.info.guid().guidPrefix == self->guid().guidPrefix) return;  // our own endpoint
     update(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), false,
            info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
-               info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER);
+               info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER,
+           info.info.m_qos.m_reliability.kind, info.info.m_qos.m_durability.kind);
   }
   std::vector<EndpointInfo> snapshot() const {
     std::lock_guard lock(mutex_);
@@ -170,15 +172,22 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
   }
 
  private:
-  void update(const rtps::GUID_t& guid, std::string topic, std::string type, bool writer, bool alive) {
+  void update(const rtps::GUID_t& guid, std::string topic, std::string type, bool writer, bool alive,
+              dds::ReliabilityQosPolicyKind reliability, dds::DurabilityQosPolicyKind durability) {
     std::string id = guidToString(guid);
     std::lock_guard lock(mutex_);
     if (!alive) {
       endpoints_.erase(id);
       return;
     }
-    endpoints_[id] = EndpointInfo{std::move(topic), std::move(type),
-                                  vendorFromGuidPrefix(guid.guidPrefix.value[0], guid.guidPrefix.value[1]), id, writer};
+    endpoints_[id] =
+        EndpointInfo{std::move(topic),
+                     std::move(type),
+                     vendorFromGuidPrefix(guid.guidPrefix.value[0], guid.guidPrefix.value[1]),
+                     id,
+                     writer,
+                     reliability == dds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable : Reliability::kBestEffort,
+                     durability == dds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile : Durability::kTransientLocal};
   }
   mutable std::mutex mutex_;
   std::map<std::string, EndpointInfo> endpoints_;

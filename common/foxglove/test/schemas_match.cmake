@@ -10,15 +10,8 @@ foreach(var DUMP NODE_DIR WORK_DIR MODE)
   endif()
 endforeach()
 
-find_program(NODE node)
-if(NOT NODE)
-  message(FATAL_ERROR "FAIL: node is not on PATH. Install Node.js (apt-get install nodejs npm) and run "
-                      "`npm ci --prefix tests/node` (deploy/test.sh does both).")
-endif()
-if(NOT EXISTS ${NODE_DIR}/node_modules/@foxglove/schemas/package.json)
-  message(FATAL_ERROR "FAIL: ${NODE_DIR}/node_modules/@foxglove/schemas is missing: "
-                      "run `npm ci --prefix tests/node` (deploy/test.sh does it).")
-endif()
+include(${NODE_DIR}/require_node.cmake)
+ece_require_node(NODE_DIR ${NODE_DIR} PACKAGES @foxglove/schemas)
 
 file(MAKE_DIRECTORY ${WORK_DIR})
 set(ours ${WORK_DIR}/descriptors.json)

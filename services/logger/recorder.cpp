@@ -1,0 +1,313 @@
+#include "services/logger/recorder.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <set>
+
+namespace ece::logger {
+
+namespace {
+
+bool isUtf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8.
+    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+      return false;
+    i += n + 1;
+  }
+  return true;
+}
+
+std::string utcStamp(std::int64_t ns, const char* format) {
+  const std::time_t secs = static_cast<std::time_t>(ns >= 0 ? ns / 1'000'000'000 : 0);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::symlink_status(path, ec));
+}
+
+std::uint64_t ns(std::int64_t t) { return t > 0 ? static_cast<std::uint64_t>(t) : 0; }
+
+}  // namespace
+
+Recorder::Recorder(RecorderOptions options, std::shared_ptr<const IdlSchemas> schemas, FileObserver observer)
+    : options_(std::move(options)), schemas_(std::move(schemas)), observer_(std::move(observer)) {}
+
+Recorder::~Recorder() {
+  std::lock_guard lock(mutex_);
+  if (writer_) (void)closeFile("close");
+}
+
+std::string Recorder::fileName(const std::string& dir, const std::string& prefix, std::int64_t now_ns, int n) {
+  std::string name = prefix + "_" + utcStamp(now_ns, "%Y%m%d-%H%M%S");
+  if (n > 0) name += "_" + std::to_string(n);
+  return (std::filesystem::path(dir) / (name + ".mcap")).string();
+}
+
+Status Recorder::start(std::int64_t now_ns) {
+  std::lock_guard lock(mutex_);
+  if (started_) return Status::fail("recorder: already started");
+  started_ = true;
+  run_start_ns_ = now_ns;
+  if (options_.flush_interval_ns <= 0) return fail(Status::fail("recorder: flush interval must be > 0"));
+  if (options_.chunk_bytes == 0) return fail(Status::fail("recorder: chunk size must be > 0"));
+  // The folder is made at start; one that disappears later is an error (at the next file).
+  std::error_code ec;
+  std::filesystem::create_directories(options_.output_dir, ec);
+  if (ec) return fail(Status::fail(options_.output_dir + ": cannot create the output folder (" + ec.message() + ")"));
+  return openFile(now_ns);
+}
+
+Status Recorder::fail(const Status& s) {
+  if (failure_.empty()) {
+    failure_ = s.error() + "; recording stopped";
+    if (writer_) {
+      // The writer refuses everything after a disk error; destroying it closes the
+      // descriptor. What was flushed stays readable (ece::mcap::Reader, ece::mcap::recover).
+      writer_.reset();
+      if (observer_) observer_({FileEvent::kClosed, path_, file_messages_, "error: " + s.error()});
+    }
+  }
+  return Status::fail(failure_);
+}
+
+Status Recorder::openFile(std::int64_t now_ns) {
+  std::string path;
+  for (int n = 0; n < 100000; ++n) {
+    path = fileName(options_.output_dir, options_.prefix, now_ns, n);
+    if (!exists(path)) break;
+  }
+  mcap::WriterOptions wo;
+  wo.library = "ece_logger";
+  wo.compression = options_.compression;
+  wo.chunk_size = options_.chunk_bytes;
+  auto w = mcap::Writer::open(path, wo);
+  if (!w) return fail(Status::fail(w.error()));
+  writer_.emplace(std::move(*w));
+  const std::string previous = files_.empty() ? "" : std::filesystem::path(files_.back()).filename().string();
+  path_ = path;
+  files_.push_back(path);
+  file_start_ns_ = now_ns;
+  last_flush_ns_ = now_ns;
+  file_messages_ = 0;
+  file_schemas_.clear();
+  dirty_ = false;
+  if (observer_) observer_({FileEvent::kOpened, path_, 0, ""});
+  Status s = writer_->addMetadata("ece_logger", {{"run_start_utc", utcStamp(run_start_ns_, "%Y-%m-%dT%H:%M:%SZ")},
+                                                 {"file_index", std::to_string(files_.size() - 1)},
+                                                 {"previous_file", previous}});
+  if (!s) return fail(s);
+  for (const auto& name : topic_order_) {
+    if (!(s = declare(topics_.at(name)))) return fail(s);
+  }
+  return Status::ok();
+}
+
+Status Recorder::declare(Topic& t) {
+  if (t.schema_id != 0 && file_schemas_.insert(t.schema_id).second) {
+    mcap::Schema schema;
+    schema.id = t.schema_id;
+    schema.name = t.info.type;
+    schema.encoding = "omgidl";
+    const auto text = schemas_->schemaText(t.info.type);
+    schema.data = mcap::toBytes(*text);
+    if (Status s = writer_->addSchema(schema); !s) return s;
+  }
+  mcap::Channel c;
+  c.id = t.channel_id;
+  c.schema_id = t.schema_id;
+  c.topic = t.info.topic;
+  c.message_encoding = "cdr";
+  c.metadata["type"] = t.info.type;
+  c.metadata["qos"] = t.info.qos;
+  if (t.info.discovered) c.metadata["discovered"] = "true";
+  if (t.schema_id == 0) c.metadata["schema"] = t.schema_note + "; messages are CDR without a schema";
+  return writer_->addChannel(c);
+}
+
+Status Recorder::addTopicLocked(const TopicInfo& info, Topic** out) {
+  if (auto it = topics_.find(info.topic); it != topics_.end()) {
+    if (it->second.info.type != info.type) {
+      return Status::fail(info.topic + ": type '" + info.type + "' differs from the topic's '" + it->second.info.type +
+                          "' (one channel, one type)");
+    }
+    if (out) *out = &it->second;
+    return Status::ok();
+  }
+  if (info.topic.empty()) return Status::fail("topic: empty name");
+  if (!isUtf8(info.topic)) return Status::fail("topic name is not valid UTF-8 (MCAP strings are UTF-8)");
+  if (!isUtf8(info.type)) return Status::fail(info.topic + ": type name is not valid UTF-8");
+  if (!isUtf8(info.qos)) return Status::fail(info.topic + ": qos is not valid UTF-8");
+  if (topics_.size() >= 0xFFFF) return Status::fail(info.topic + ": more than 65535 topics (MCAP channel ids)");
+  Topic t;
+  t.info = info;
+  t.channel_id = static_cast<std::uint16_t>(topics_.size() + 1);
+  if (auto sid = schema_ids_.find(info.type); sid != schema_ids_.end()) {
+    t.schema_id = sid->second;
+  } else if (schemas_ && schemas_->schemaText(info.type)) {
+    std::uint16_t next = 1;
+    for (const auto& [type, id] : schema_ids_) next = std::max<std::uint16_t>(next, std::uint16_t(id + 1));
+    t.schema_id = next;
+    schema_ids_[info.type] = next;
+  } else {
+    schema_ids_[info.type] = 0;
+  }
+  if (schemas_) t.wire_type = schemas_->type(info.type);
+  if (t.schema_id == 0) {
+    t.schema_note = schemas_ ? schemas_->why(info.type) : "type '" + info.type + "': no IDL was loaded";
+  }
+  auto [it, inserted] = topics_.emplace(info.topic, std::move(t));
+  topic_order_.push_back(info.topic);
+  if (writer_) {
+    if (Status s = declare(it->second); !s) return fail(s);
+  }
+  if (out) *out = &it->second;
+  return Status::ok();
+}
+
+Status Recorder::addTopic(const TopicInfo& topic) {
+  std::lock_guard lock(mutex_);
+  if (!failure_.empty()) return Status::fail(failure_);
+  return addTopicLocked(topic, nullptr);
+}
+
+Status Recorder::closeFile(const std::string& reason) {
+  if (!writer_) return Status::ok();
+  Status s = writer_->close();
+  writer_.reset();
+  if (!s) return fail(s);
+  if (observer_) observer_({FileEvent::kClosed, path_, file_messages_, reason});
+  return Status::ok();
+}
+
+Status Recorder::rotate(std::int64_t now_ns, const std::string& reason) {
+  if (Status s = closeFile(reason); !s) return s;
+  return openFile(now_ns);
+}
+
+Status Recorder::write(const Sample& sample) {
+  std::lock_guard lock(mutex_);
+  if (!failure_.empty()) return Status::fail(failure_);
+  if (closed_) return Status::fail("recorder: closed");
+  if (!writer_) return Status::fail("recorder: not started");
+  if (options_.rotate_ns > 0 && sample.log_time_ns - file_start_ns_ >= options_.rotate_ns) {
+    if (Status s = rotate(sample.log_time_ns, "rotate_s"); !s) return s;
+  }
+  Topic* t = nullptr;
+  if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, &t); !s) return s;
+  mcap::Message m;
+  m.channel_id = t->channel_id;
+  m.sequence = t->sequence + 1;
+  m.log_time = ns(sample.log_time_ns);
+  m.publish_time = sample.source_timestamp_ns > 0 ? ns(sample.source_timestamp_ns) : m.log_time;
+  std::size_t size = sample.size;
+  if (t->wire_type) {
+    const auto used = idl::sampleSize(*t->wire_type, sample.data, sample.size);
+    if (used && sample.size - *used < 4) size = *used;
+  }
+  m.data.assign(sample.data, sample.data + size);
+  if (Status s = writer_->write(m); !s) return fail(s);
+  t->sequence = m.sequence;
+  ++t->messages;
+  t->bytes += size;
+  ++file_messages_;
+  dirty_ = true;
+  if (options_.rotate_bytes > 0) {
+    struct stat st {};
+    if (::stat(path_.c_str(), &st) == 0 && static_cast<std::uint64_t>(st.st_size) >= options_.rotate_bytes) {
+      return rotate(sample.log_time_ns, "rotate_mb");
+    }
+  }
+  return Status::ok();
+}
+
+Status Recorder::tick(std::int64_t now_ns) {
+  std::lock_guard lock(mutex_);
+  if (!failure_.empty()) return Status::fail(failure_);
+  if (!writer_) return Status::ok();
+  if (options_.rotate_ns > 0 && now_ns - file_start_ns_ >= options_.rotate_ns) return rotate(now_ns, "rotate_s");
+  if (dirty_ && now_ns - last_flush_ns_ >= options_.flush_interval_ns) {
+    if (Status s = writer_->flush(); !s) return fail(s);
+    dirty_ = false;
+    last_flush_ns_ = now_ns;
+  }
+  return Status::ok();
+}
+
+Status Recorder::flush() {
+  std::lock_guard lock(mutex_);
+  if (!failure_.empty()) return Status::fail(failure_);
+  if (!writer_) return Status::ok();
+  if (Status s = writer_->flush(); !s) return fail(s);
+  dirty_ = false;
+  return Status::ok();
+}
+
+Status Recorder::close() {
+  std::lock_guard lock(mutex_);
+  closed_ = true;
+  if (!failure_.empty()) return Status::fail(failure_);
+  return closeFile("close");
+}
+
+bool Recorder::recording() const {
+  std::lock_guard lock(mutex_);
+  return writer_.has_value() && failure_.empty() && !closed_;
+}
+
+std::string Recorder::failure() const {
+  std::lock_guard lock(mutex_);
+  return failure_;
+}
+
+std::string Recorder::currentPath() const {
+  std::lock_guard lock(mutex_);
+  return path_;
+}
+
+std::vector<std::string> Recorder::files() const {
+  std::lock_guard lock(mutex_);
+  return files_;
+}
+
+std::map<std::string, TopicCounts> Recorder::counts() const {
+  std::lock_guard lock(mutex_);
+  std::map<std::string, TopicCounts> out;
+  for (const auto& [name, t] : topics_) out[name] = {t.info.type, t.messages, t.bytes};
+  return out;
+}
+
+}  // namespace ece::logger
