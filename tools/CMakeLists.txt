@@ -45,7 +45,7 @@ set_target_properties(ece_log PROPERTIES OUTPUT_NAME ece-log)
 install(TARGETS ece_log RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(ECE_BUILD_TESTS)
   ece_gtest(ece_log_test SOURCES test/ece_log_test.cpp LIBS ece_mcap ece_idl LABELS integration TIMEOUT 120)
-  # Replay across vendors: domain 185.
+  # Replay across vendors: domain 52 (bus_bench picks random ids in 180-219).
   target_compile_definitions(ece_log_test PRIVATE ECE_LOG_BIN="$<TARGET_FILE:ece_log>"
                              ECE_CLI_CYCLONEDDS="$<TARGET_FILE:ece_cli_cyclonedds>")
   add_dependencies(ece_log_test ece_log ece_cli_cyclonedds)

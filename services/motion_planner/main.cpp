@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace {
@@ -133,6 +134,10 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, ece::bus::Publisher
   request.cancel = [&ctx] { return ctx.shutdownRequested(); };
   request.max_tree_values = s.limits.max_tree_values;
   // Contingent planners report each better policy (anytime): a client may start executing it.
+  // Every message carries the best policy so far: on a keep-last-1 topic a periodic report
+  // replaces an improvement the reader has not taken yet (seen under load), so the latest
+  // sample must be enough.
+  std::optional<ece::msg::Policy> best;
   request.progress = [&](const ece::planning::PlanProgress& p) {
     ece::msg::PlanProgress m;
     m.request(msg.request());
@@ -144,10 +149,11 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, ece::bus::Publisher
     m.success_probability(p.success_probability);
     if (p.policy && p.policy->nodes().size() <= static_cast<std::size_t>(s.limits.max_policy_nodes)) {
       m.improved(true);
-      m.policy(ece::convert::toMsg(*p.policy, *request.robot, request.environment, request.planner));
+      best = ece::convert::toMsg(*p.policy, *request.robot, request.environment, request.planner);
       ctx.log().info("request {}: P(pi) = {:.3f} after {:.2f} s ({} iterations, {} open contingencies)", who,
                      p.success_probability, p.elapsed_s, p.iterations, p.open_contingencies);
     }
+    if (best) m.policy(*best);
     progress.publish(m);
   };
 

@@ -169,18 +169,18 @@ TEST(EceLog, RecoverRepairsACutFile) {
 }
 
 // Replay publishes with Fast DDS; the Cyclone DDS build of `ece topic echo` receives every
-// order in order (domain 185).
+// order in order (domain 52).
 TEST(EceLog, ReplayRepublishesEveryMessageToAnotherVendorsReader) {
   const std::string dir = tempDir();
   const std::string f = writeFixture(dir + "/replay.mcap");
-  const std::string echo_cmd = "ECE_DOMAIN_ID=185 " + std::string(ECE_CLI_CYCLONEDDS) +
+  const std::string echo_cmd = "ECE_DOMAIN_ID=52 " + std::string(ECE_CLI_CYCLONEDDS) +
                                " topic echo ece/task/order --count 30 --timeout 30 > " + dir + "/echo.out 2>&1";
   FILE* echo = popen(echo_cmd.c_str(), "r");
   ASSERT_NE(echo, nullptr);
-  const ToolRun r = run("replay " + f + " --topic ece/task/order --domain 185 --rate 2 --wait 15");
+  const ToolRun r = run("replay " + f + " --topic ece/task/order --domain 52 --rate 2 --wait 15");
   const int echo_status = pclose(echo);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("replayed 30 message(s) on 1 topic(s) on domain 185"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("replayed 30 message(s) on 1 topic(s) on domain 52"), std::string::npos) << r.out;
   std::ifstream in(dir + "/echo.out");
   std::string line;
   int n = 0;

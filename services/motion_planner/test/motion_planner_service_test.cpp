@@ -204,22 +204,27 @@ TEST(MotionPlannerService, ContingentPolicyAndItsProgressReachAClientOfTheOtherV
   EXPECT_LE(p.success_probability(), 1.0 + 1e-9);
   EXPECT_NEAR(p.success_probability(), ece::policy::successProbability(*policy), 1e-9);
 
-  // Every improvement went out while planning, for this request, P(pi) growing, the last
-  // one the returned policy's.
+  // Progress went out while planning, for this request, each message with the best policy so
+  // far (a keep-last-1 topic: a slow reader may miss some, never the latest), P(pi) growing,
+  // the last one the returned policy's.
   std::vector<ece::msg::PlanProgress> seen;
   while (auto m = progress.takeFor(2s)) {
     seen.push_back(std::move(*m));
-    if (seen.back().improved() && std::abs(seen.back().success_probability() - p.success_probability()) < 1e-12) break;
+    if (!seen.back().policy().nodes().empty() &&
+        std::abs(seen.back().success_probability() - p.success_probability()) < 1e-12)
+      break;
   }
   ASSERT_FALSE(seen.empty()) << service->output();
   double last = 0.0;
   for (const auto& m : seen) {
     EXPECT_EQ(m.request().client_id(), peer.client.id());
     EXPECT_EQ(m.planner(), "concerrt");
-    if (!m.improved()) continue;
+    if (m.policy().nodes().empty()) continue;
     EXPECT_GE(m.success_probability(), last - 1e-12);
     last = m.success_probability();
-    EXPECT_TRUE(ece::convert::fromMsg(m.policy(), model, scene.request.environment));
+    auto mp = ece::convert::fromMsg(m.policy(), model, scene.request.environment);
+    ASSERT_TRUE(mp) << mp.error();
+    EXPECT_NEAR(ece::policy::successProbability(*mp), m.success_probability(), 1e-9);
   }
   EXPECT_NEAR(last, p.success_probability(), 1e-12);
 }
