@@ -11,7 +11,8 @@
 #
 # --mixed-vendors: perception and grasp planner on Cyclone DDS, the rest on Fast DDS (default:
 # all Fast DDS). --json: one line per order on stdout, progress on stderr. Logs, the status
-# of each order and its picture (order_<object>.png, `ece picture`) go to <build>/demo/.
+# of each order and its picture (order_<object>.png, `ece picture`) go to <build>/demo/, and
+# the logger's recording of every topic to <build>/demo/demo_<UTC>.mcap.
 # Exit 0 when every order completed, 1 otherwise.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,7 +23,7 @@ json=0
 objects=tennis_ball_60g,tennis_ball_180g,cylinder,lime_net_bag,apple
 count=4
 order_timeout=900
-usage() { sed -n '9,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '9,16p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build=$(cd "$2" && pwd); shift 2 ;;
@@ -68,11 +69,14 @@ thesis_r() {
   esac
 }
 
+# The logger first, so that it records every topic from the start: <out>/demo_<UTC>.mcap.
+start logger "$bin/ece_logger_fastdds" --set "output_dir=$out" --set prefix=demo
+logger_pid=$last_pid
 start grasp_planner "$bin/ece_grasp_planner_$pv" --config "$here/deploy/cell/grasp_planner.yaml"
 start motion_planner "$bin/ece_motion_planner_fastdds"
 start contingency_executor "$bin/ece_contingency_executor_fastdds"
 start task_manager "$bin/ece_task_manager_fastdds" --config "$here/deploy/cell/task_manager.yaml"
-say "grasp_planner ($pv), motion_planner, contingency_executor and task_manager (fastdds) on domain $ECE_DOMAIN_ID; logs in $out/"
+say "logger, grasp_planner ($pv), motion_planner, contingency_executor and task_manager (fastdds) on domain $ECE_DOMAIN_ID; logs in $out/"
 
 rows=()
 failed=0
@@ -134,6 +138,17 @@ for obj in "${types[@]}"; do
   kill "$sim_pid" "$perception_pid" 2>/dev/null || true
   wait "$sim_pid" "$perception_pid" 2>/dev/null || true
 done
+
+# SIGTERM: the logger closes its file (summary written).
+kill "$logger_pid" 2>/dev/null || true
+wait "$logger_pid" 2>/dev/null || true
+mcap=$(sed -n 's/.*writing \(.*\.mcap\).*/\1/p' "$out/logger.log" | tail -n 1)
+if [ -n "$mcap" ] && [ -s "$mcap" ]; then
+  say "recorded $("$bin/ece-log" info "$mcap" | sed -n 's/^messages: *//p') messages in $mcap"
+  say "  (ece-log info/cat/export on it, or open it in Foxglove: File > Open local file)"
+else
+  say "the logger wrote no file (see $out/logger.log)"
+fi
 
 {
   printf '\n%-18s %7s %6s %9s %7s %12s %8s\n' object ordered picked "attempts" R/N "thesis R/N" seconds
