@@ -201,7 +201,9 @@ int main(int argc, char** argv) {
     std::shared_ptr<const logger::IdlSchemas> shared =
         schemas ? std::make_shared<const logger::IdlSchemas>(std::move(*schemas)) : nullptr;
 
-    logger::Recorder recorder(logger::toRecorderOptions(*config), shared, [&ctx](const logger::FileEvent& e) {
+    logger::RecorderOptions options = logger::toRecorderOptions(*config);
+    options.domain = std::to_string(ctx.participant().domainId());
+    logger::Recorder recorder(options, shared, [&ctx](const logger::FileEvent& e) {
       std::error_code ec;
       const std::string shown = std::filesystem::absolute(e.path, ec).string();
       if (e.kind == logger::FileEvent::kOpened) {

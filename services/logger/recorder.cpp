@@ -1,5 +1,7 @@
 #include "services/logger/recorder.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -133,7 +135,39 @@ Status Recorder::openFile(std::int64_t now_ns) {
   for (const auto& name : topic_order_) {
     if (!(s = declare(topics_.at(name)))) return fail(s);
   }
+  // Every file names every process seen in the run, so that one file alone says who ran.
+  for (const auto& [key, record] : processes_) {
+    if (!(s = writer_->addMetadata("process", record))) return fail(s);
+  }
   return Status::ok();
+}
+
+Status Recorder::noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns) {
+  // Decision: "the configuration of each process seen" is what its heartbeats announce --
+  // process name, instance, vendor -- plus the domain the logger records and when it was
+  // first seen; one Metadata record "process" per (process, instance).
+  if (t.info.type != "ece::msg::Heartbeat" || !t.wire_type) return Status::ok();
+  nlohmann::json hb;
+  try {
+    hb = idl::decode(*t.wire_type, data.data(), data.size());
+  } catch (const std::exception&) {
+    return Status::ok();  // an undecodable heartbeat is still recorded as it came
+  }
+  const std::string process = hb.value("process", "");
+  const std::string instance = hb.value("instance", "");
+  // Bounded: a run has a handful of processes; past kMaxProcesses (a flood of made-up
+  // heartbeats) no more records are added.
+  constexpr std::size_t kMaxProcesses = 256;
+  if (process.empty() || processes_.count({process, instance}) || processes_.size() >= kMaxProcesses)
+    return Status::ok();
+  std::map<std::string, std::string> record{{"process", process},
+                                            {"instance", instance},
+                                            {"vendor", hb.value("vendor", "")},
+                                            {"topic", t.info.topic},
+                                            {"first_seen_utc", utcStamp(now_ns, "%Y-%m-%dT%H:%M:%SZ")}};
+  if (!options_.domain.empty()) record["domain"] = options_.domain;
+  processes_[{process, instance}] = record;
+  return writer_->addMetadata("process", record);
 }
 
 Status Recorder::declare(Topic& t) {
@@ -240,6 +274,7 @@ Status Recorder::write(const Sample& sample) {
   }
   m.data.assign(sample.data, sample.data + size);
   if (Status s = writer_->write(m); !s) return fail(s);
+  if (Status s = noteProcess(*t, m.data, sample.log_time_ns); !s) return fail(s);
   t->sequence = m.sequence;
   ++t->messages;
   t->bytes += size;

@@ -82,6 +82,7 @@ struct RecorderOptions {
   std::int64_t flush_interval_ns = 1'000'000'000;      // > 0
   std::uint64_t rotate_bytes = 0;                      // 0: no rotation by size
   std::int64_t rotate_ns = 0;                          // 0: no rotation by time
+  std::string domain;                                  // DDS domain, for the "process" metadata
 };
 
 // What the recorder knows about a topic before (or without) its first sample.
@@ -170,6 +171,8 @@ class Recorder {
   Status rotate(std::int64_t now_ns, const std::string& reason);
   Status declare(Topic& t);  // schema + channel into the open file
   Status fail(const Status& s);
+  // A heartbeat of a (process, instance) not seen before: a Metadata record "process".
+  Status noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns);
   Status addTopicLocked(const TopicInfo& topic, Topic** out);
 
   mutable std::mutex mutex_;
@@ -193,6 +196,7 @@ class Recorder {
   std::map<std::string, Topic> topics_;
   std::vector<std::string> topic_order_;             // declaration order = channel id order
   std::map<std::string, std::uint16_t> schema_ids_;  // type -> schema id (0: none)
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> processes_;  // (process, instance)
 };
 
 }  // namespace ece::logger

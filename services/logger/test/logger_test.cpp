@@ -8,6 +8,7 @@
 #include "services/logger/recorder.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/resource.h>
 
 #include <csignal>
@@ -260,8 +261,11 @@ TEST(Recorder, TwoTopicsReadBackWithBytesSequencesTimesChannelsAndSchemas) {
   EXPECT_EQ(thing.metadata.at("discovered"), "true");
   EXPECT_EQ(thing.metadata.at("qos"), "best_effort volatile keep_all");
   EXPECT_NE(thing.metadata.at("schema").find("'acme::Thing' is not defined in the IDL"), std::string::npos);
-  ASSERT_EQ(r->metadata().size(), 1u);
+  ASSERT_GE(r->metadata().size(), 1u);
   EXPECT_EQ(r->metadata()[0].name, "ece_logger");
+  // Then one "process" record per random heartbeat's (process, instance): at most 20.
+  EXPECT_LE(r->metadata().size(), 21u);
+  for (std::size_t i = 1; i < r->metadata().size(); ++i) EXPECT_EQ(r->metadata()[i].name, "process");
   EXPECT_EQ(r->metadata()[0].metadata.at("file_index"), "0");
   EXPECT_EQ(r->metadata()[0].metadata.at("run_start_utc"), "2024-01-02T03:04:05Z");
 
@@ -333,10 +337,11 @@ TEST(Recorder, RotationBySizeMakesSeveralFilesWithoutLossOrDuplicate) {
   const int n = 3000;
   std::vector<std::vector<std::uint8_t>> sent;
   for (int i = 0; i < n; ++i) {
+    // (Not heartbeats: each random one would be a new process, a metadata record per file.)
     const bool order = i % 2 == 0;
-    sent.push_back(sampleOf(order ? "ece::msg::TaskOrder" : "ece::msg::Heartbeat", 1000 + i));
+    sent.push_back(sampleOf(order ? "ece::msg::TaskOrder" : "ece::msg::TaskStatus", 1000 + i));
     ASSERT_TRUE(
-        rec.write({order ? "ece/task/order" : "ece/heartbeat", order ? "ece::msg::TaskOrder" : "ece::msg::Heartbeat",
+        rec.write({order ? "ece/task/order" : "ece/task/status", order ? "ece::msg::TaskOrder" : "ece::msg::TaskStatus",
                    sent.back().data(), sent.back().size(), t0() + i, t0() + i * 1000}));
   }
   ASSERT_TRUE(rec.close());
@@ -372,6 +377,49 @@ TEST(Recorder, RotationBySizeMakesSeveralFilesWithoutLossOrDuplicate) {
   EXPECT_EQ(opened, int(files.size()));
   EXPECT_EQ(closed, int(files.size()));
   EXPECT_EQ(events.back().reason, "close");
+}
+
+// Each process seen on ece/heartbeat gets one Metadata record "process" (name, instance,
+// vendor, domain, first seen), in every file of the run.
+TEST(Recorder, EveryProcessSeenIsAMetadataRecordInEveryFile) {
+  const auto dir = freshDir("processes");
+  RecorderOptions o = optionsIn(dir);
+  o.domain = "42";
+  o.rotate_ns = 4'000'000'000;
+  Recorder rec(o, schemas());
+  ASSERT_TRUE(rec.start(t0()));
+  const auto* hb = registry().find("ece::msg::Heartbeat");
+  ASSERT_NE(hb, nullptr);
+  auto beat = [&](const std::string& process, const std::string& instance, const std::string& vendor, int k) {
+    const auto data = ece::idl::encode(
+        *hb, nlohmann::json{{"process", process}, {"instance", instance}, {"vendor", vendor}, {"sequence_number", k}});
+    ASSERT_TRUE(rec.write({"ece/heartbeat", "ece::msg::Heartbeat", data.data(), data.size(), 0, t0() + k}));
+  };
+  beat("perception", "p-1", "cyclonedds", 1);
+  beat("perception", "p-1", "cyclonedds", 2);  // the same process again: no new record
+  beat("task_manager", "t-1", "fastdds", 3);
+  ASSERT_TRUE(rec.flush());
+  // A second file (rotation) names both again.
+  const auto data = sampleOf("ece::msg::TaskOrder", 7);
+  ASSERT_TRUE(rec.write({"ece/task/order", "ece::msg::TaskOrder", data.data(), data.size(), 0, t0() + 5'000'000'000}));
+  ASSERT_TRUE(rec.close());
+  auto check = [&](const std::string& path) {
+    auto r = mcap::Reader::open(path);
+    ASSERT_TRUE(r) << r.error();
+    std::vector<std::map<std::string, std::string>> procs;
+    for (const auto& m : r->metadata())
+      if (m.name == "process") procs.push_back(m.metadata);
+    ASSERT_EQ(procs.size(), 2u) << path;
+    EXPECT_EQ(procs[0].at("process"), "perception");
+    EXPECT_EQ(procs[0].at("instance"), "p-1");
+    EXPECT_EQ(procs[0].at("vendor"), "cyclonedds");
+    EXPECT_EQ(procs[0].at("domain"), "42");
+    EXPECT_EQ(procs[0].at("first_seen_utc"), "2024-01-02T03:04:05Z");
+    EXPECT_EQ(procs[1].at("process"), "task_manager");
+  };
+  ASSERT_EQ(rec.files().size(), 2u);
+  check(rec.files()[0]);
+  check(rec.files()[1]);
 }
 
 TEST(Recorder, RotationByTime) {
