@@ -299,47 +299,26 @@ int recoverFile(const std::string& in, std::string out) {
 
 // ------------------------------------------------------------------------------------ label
 
-// MCAP files are not appended to: the file is rewritten (to FILE.label.tmp, then renamed over
-// it) with every record it had and one Metadata record more.
+// MCAP files are not appended to: the file is copied (mcap::recover, to FILE.label.tmp) with
+// every record it had and one Metadata record more, then renamed over it.
 int label(const std::string& path, const std::string& text) {
   if (text.empty()) throw Fail{kExitUsage, "label: the text is empty"};
   mc::Reader r = openReader(path);
   if (r.truncated()) throw Fail{kExitUsage, path + ": truncated; run `ece-log recover` first and label the copy"};
-  mc::WriterOptions o;
-  o.profile = r.header().profile;
-  o.library = r.header().library;
-  if (!r.chunkIndexes().empty()) {
-    const std::string c = r.chunkIndexes().front().compression;
-    o.compression = c == "lz4" ? mc::Compression::kLz4 : c.empty() ? mc::Compression::kNone : mc::Compression::kZstd;
-  }
-  const std::string tmp = path + ".label.tmp";
-  auto w = mc::Writer::open(tmp, o);
-  if (!w) throw Fail{kExitFailed, w.error()};
-  auto check = [&](const Status& s) {
-    if (!s) {
-      std::remove(tmp.c_str());
-      throw Fail{kExitFailed, s.error()};
-    }
-  };
-  for (const auto& [id, s] : r.schemas()) check(w->addSchema(s));
-  for (const auto& [id, c] : r.channels()) check(w->addChannel(c));
-  for (const auto& m : r.metadata()) check(w->addMetadata(m.name, m.metadata));
-  for (const auto& a : r.attachments()) {
-    auto att = r.readAttachment(a);
-    if (!att) check(Status::fail(att.error()));
-    check(w->addAttachment(*att));
-  }
-  Status copied = Status::ok();
-  Status read = r.forEachMessage([&](const mc::Channel&, const mc::Message& m) {
-    if (copied) copied = w->write(m);
-  });
-  check(read);
-  check(copied);
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  check(w->addMetadata("label", {{"text", text},
-                                 {"time", isoTime(static_cast<std::uint64_t>(
-                                              std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()))}}));
-  check(w->close());
+  mc::RecoverOptions o;
+  o.library = r.header().library;
+  o.add_metadata.push_back(
+      {"label",
+       {{"text", text},
+        {"time", isoTime(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()))}}});
+  const std::string tmp = path + ".label.tmp";
+  auto rep = mc::recover(path, tmp, o);
+  if (!rep) throw Fail{kExitFailed, rep.error()};
+  if (!rep->problems.empty()) {  // a damaged chunk or attachment: the copy would lose it
+    std::remove(tmp.c_str());
+    throw Fail{kExitFailed, path + ": " + rep->problems.front() + "; not labelled (ece-log recover drops the damage)"};
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {

@@ -256,11 +256,17 @@ struct RecoverReport {
   std::vector<std::string> problems;  // each damaged chunk or attachment skipped
 };
 
+// What recover() changes in the copy besides repairing it.
+struct RecoverOptions {
+  std::vector<Metadata> add_metadata;  // written after the input's (ece-log label)
+  std::string library;                 // Header.library; "": the input's + " (recovered by ece_mcap)"
+};
+
 // Reads `in` (possibly truncated or with damaged chunks) up to its last complete record and
 // writes every message, schema, channel, metadata record and attachment it could read into a
-// complete, indexed file `out` (written as `out`.partial and renamed when complete). Fails
-// when `in` is not an MCAP file at all, when `out` cannot be written, or when both name the
-// same file.
-Result<RecoverReport> recover(const std::string& in, const std::string& out);
+// complete, indexed file `out` (written as `out`.partial and renamed when complete), chunks
+// compressed as the input's first chunk. Fails when `in` is not an MCAP file at all, when
+// `out` cannot be written, or when both name the same file.
+Result<RecoverReport> recover(const std::string& in, const std::string& out, const RecoverOptions& options = {});
 
 }  // namespace ece::mcap

@@ -10,7 +10,7 @@
 
 namespace ece::mcap {
 
-Result<RecoverReport> recover(const std::string& in, const std::string& out) {
+Result<RecoverReport> recover(const std::string& in, const std::string& out, const RecoverOptions& how) {
   using R = Result<RecoverReport>;
   if (out.empty()) return R::fail("mcap recover: the output path is empty");
   auto reader = Reader::open(in);
@@ -32,7 +32,13 @@ Result<RecoverReport> recover(const std::string& in, const std::string& out) {
   const std::string partial = out + ".partial";
   WriterOptions options;
   options.profile = r.header().profile;
-  options.library = r.header().library.empty() ? "ece_mcap recover" : r.header().library + " (recovered by ece_mcap)";
+  options.library = !how.library.empty()         ? how.library
+                    : r.header().library.empty() ? "ece_mcap recover"
+                                                 : r.header().library + " (recovered by ece_mcap)";
+  if (!r.chunkIndexes().empty()) {
+    const std::string& c = r.chunkIndexes().front().compression;
+    options.compression = c == "lz4" ? Compression::kLz4 : c.empty() ? Compression::kNone : Compression::kZstd;
+  }
   auto writer = Writer::open(partial, options);
   if (!writer) return R::fail(writer.error());
   Writer& w = *writer;
@@ -82,6 +88,9 @@ Result<RecoverReport> recover(const std::string& in, const std::string& out) {
     }
   }
   for (const auto& m : r.metadata()) {
+    if (Status s = w.addMetadata(m.name, m.metadata); !s) return fail(s);
+  }
+  for (const auto& m : how.add_metadata) {
     if (Status s = w.addMetadata(m.name, m.metadata); !s) return fail(s);
   }
   for (const auto& index : r.attachments()) {
