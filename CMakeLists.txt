@@ -58,6 +58,7 @@ set(ECE_FOLDERS
   common/core
   common/mcap
   common/foxglove
+  common/foxglove_ws
   common/ece_graph
   common/pointcloud
   common/render

@@ -38,15 +38,18 @@ if(ECE_BUILD_TESTS)
 endif()
 
 # `ece-log`: inspect, export, repair, label and replay MCAP logs (replay publishes with Fast DDS).
+find_package(Protobuf REQUIRED)
 add_executable(ece_log ece_log.cpp)
-target_link_libraries(ece_log PRIVATE ece_bus_fastdds ece_idl ece_mcap CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ece_log PRIVATE ece_bus_fastdds ece_idl ece_mcap protobuf::libprotobuf CLI11::CLI11 nlohmann_json::nlohmann_json)
 ece_warnings(ece_log)
 set_target_properties(ece_log PROPERTIES OUTPUT_NAME ece-log)
 install(TARGETS ece_log RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(ECE_BUILD_TESTS)
-  ece_gtest(ece_log_test SOURCES test/ece_log_test.cpp LIBS ece_mcap ece_idl LABELS integration TIMEOUT 120)
-  # Replay across vendors: domain 52 (bus_bench picks random ids in 180-219).
+  ece_gtest(ece_log_test SOURCES test/ece_log_test.cpp LIBS ece_mcap ece_idl ece_foxglove_proto ece_test_support LABELS integration TIMEOUT 120)
+  # Replay across vendors: domain 52 (bus_bench picks random ids in 180-219); the round trip
+  # through two real loggers: domains 50 and 51.
   target_compile_definitions(ece_log_test PRIVATE ECE_LOG_BIN="$<TARGET_FILE:ece_log>"
-                             ECE_CLI_CYCLONEDDS="$<TARGET_FILE:ece_cli_cyclonedds>")
-  add_dependencies(ece_log_test ece_log ece_cli_cyclonedds)
+                             ECE_CLI_CYCLONEDDS="$<TARGET_FILE:ece_cli_cyclonedds>"
+                             ECE_LOGGER_BIN="$<TARGET_FILE:ece_logger_cyclonedds>")
+  add_dependencies(ece_log_test ece_log ece_cli_cyclonedds ece_logger_cyclonedds)
 endif()

@@ -3,7 +3,8 @@
 //
 //   ece-log info FILE                          topics, types, counts, time range, rates, chunks
 //   ece-log cat FILE [--topic T ...] [--count N] [--max-array N]
-//                                              one JSON line per message (run-time IDL codec)
+//                                              one JSON line per message (run-time IDL codec;
+//                                              protobuf channels through their own schema)
 //   ece-log export FILE --topic T --csv [--out F] [--max-array N]
 //                                              one CSV row per message, one column per leaf field
 //   ece-log recover IN [OUT]                   a complete, indexed copy of a cut-off file
@@ -22,6 +23,10 @@
 #include "common/mcap/mcap.hpp"
 
 #include <CLI/CLI.hpp>
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
+#include <google/protobuf/dynamic_message.h>
+#include <google/protobuf/util/json_util.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -65,10 +70,62 @@ std::string typeOf(const mc::Reader& r, const mc::Channel& c) {
 }
 
 // Decoders per channel: the file's own omgidl schema first (the file describes itself), else
-// the IDL installed with the tools.
+// the IDL installed with the tools; protobuf channels (the logger's Foxglove views) through
+// the FileDescriptorSet of their schema.
 class Decoders {
  public:
   explicit Decoders(const mc::Reader& r) : reader_(r) {}
+
+  // One message as JSON; throws ece::Error when it does not decode (and Fail when the channel
+  // has no usable schema). Protobuf: proto3 JSON (bytes fields base64, 64-bit integers as
+  // strings), then arrays longer than max_array shortened as the IDL codec does.
+  nlohmann::json decode(const mc::Channel& c, const mc::Message& m, std::size_t max_array) {
+    if (c.message_encoding != "protobuf") return idl::decode(*find(c), m.data.data(), m.data.size(), max_array);
+    const google::protobuf::Message& prototype = protobuf(c);
+    std::unique_ptr<google::protobuf::Message> msg(prototype.New());
+    if (!msg->ParseFromArray(m.data.data(), static_cast<int>(m.data.size())))
+      throw ece::Error("not a valid " + prototype.GetTypeName() + " (protobuf)");
+    std::string text;
+    google::protobuf::util::JsonPrintOptions o;
+    o.preserve_proto_field_names = true;
+    if (!google::protobuf::util::MessageToJsonString(*msg, &text, o).ok())
+      throw ece::Error("cannot print " + prototype.GetTypeName() + " as JSON");
+    nlohmann::json j = nlohmann::json::parse(text);
+    if (max_array > 0) shorten(j, max_array);
+    return j;
+  }
+
+ private:
+  static void shorten(nlohmann::json& j, std::size_t max_array) {
+    if (j.is_array() && j.size() > max_array) {
+      j = "<" + std::to_string(j.size()) + " elements>";
+    } else if (j.is_structured()) {
+      for (auto& x : j) shorten(x, max_array);
+    }
+  }
+
+  const google::protobuf::Message& protobuf(const mc::Channel& c) {
+    if (auto it = messages_.find(c.id); it != messages_.end()) return *it->second;
+    const auto s = reader_.schemas().find(c.schema_id);
+    if (s == reader_.schemas().end() || s->second.encoding != "protobuf")
+      throw Fail{kExitUsage, "topic " + c.topic + ": a protobuf channel without a protobuf schema"};
+    google::protobuf::FileDescriptorSet set;
+    if (!set.ParseFromArray(s->second.data.data(), static_cast<int>(s->second.data.size())))
+      throw Fail{kExitUsage, "topic " + c.topic + ": schema " + s->second.name + " is not a FileDescriptorSet"};
+    auto pool = std::make_unique<google::protobuf::DescriptorPool>();
+    for (const auto& f : set.file()) {
+      if (!pool->BuildFile(f))
+        throw Fail{kExitUsage, "topic " + c.topic + ": schema " + s->second.name + ": cannot build " + f.name()};
+    }
+    const google::protobuf::Descriptor* d = pool->FindMessageTypeByName(s->second.name);
+    if (!d) throw Fail{kExitUsage, "topic " + c.topic + ": schema " + s->second.name + " does not define that message"};
+    if (!factory_) factory_ = std::make_unique<google::protobuf::DynamicMessageFactory>();
+    const google::protobuf::Message* prototype = factory_->GetPrototype(d);
+    pools_.push_back(std::move(pool));
+    return *(messages_[c.id] = prototype);
+  }
+
+ public:
   const idl::Type* find(const mc::Channel& c) {
     if (auto it = types_.find(c.id); it != types_.end()) return it->second;
     const std::string type = typeOf(reader_, c);
@@ -100,6 +157,10 @@ class Decoders {
   const mc::Reader& reader_;
   std::vector<std::unique_ptr<idl::TypeRegistry>> owned_;
   std::map<std::uint16_t, const idl::Type*> types_;
+  // The factory's prototypes refer to the pools' descriptors: declared first, destroyed last.
+  std::vector<std::unique_ptr<google::protobuf::DescriptorPool>> pools_;
+  std::unique_ptr<google::protobuf::DynamicMessageFactory> factory_;
+  std::map<std::uint16_t, const google::protobuf::Message*> messages_;
 };
 
 // Topics asked for must be in the file.
@@ -199,7 +260,7 @@ int cat(const std::string& path, const std::vector<std::string>& topics, long co
     line["publish_time"] = m.publish_time;
     line["sequence"] = m.sequence;
     try {
-      line["value"] = idl::decode(*decoders.find(c), m.data.data(), m.data.size(), max_array);
+      line["value"] = decoders.decode(c, m, max_array);
     } catch (const ece::Error& e) {
       line["error"] = e.what();  // one undecodable sample does not hide the others
     }
@@ -248,7 +309,7 @@ int exportCsv(const std::string& path, const std::string& topic, const std::stri
   std::uint64_t rows = 0;
   forEach(r, {topic}, [&](const mc::Channel& c, const mc::Message& m) {
     std::vector<std::pair<std::string, std::string>> fields;
-    flatten(idl::decode(*decoders.find(c), m.data.data(), m.data.size(), max_array), "", &fields);
+    flatten(decoders.decode(c, m, max_array), "", &fields);
     if (columns.empty()) {
       out << "log_time,publish_time,sequence";
       for (const auto& [k, v] : fields) {
@@ -339,8 +400,18 @@ int replay(const std::string& path, const std::vector<std::string>& topics, doub
   po.name = "ece-log-replay";
   auto p = bus::createParticipant(po);
   std::map<std::uint16_t, std::unique_ptr<bus::RawWriter>> writers;
+  std::vector<std::string> replayed;  // the DDS topics: channels of other encodings are not DDS samples
   for (const auto& [id, c] : r.channels()) {
-    if (!topics.empty() && std::find(topics.begin(), topics.end(), c.topic) == topics.end()) continue;
+    const bool listed = std::find(topics.begin(), topics.end(), c.topic) != topics.end();
+    if (!topics.empty() && !listed) continue;
+    if (c.message_encoding != "cdr") {
+      // The logger's Foxglove views (protobuf) are made again from their source topics.
+      if (listed)
+        throw Fail{kExitUsage, "topic " + c.topic + ": message encoding '" + c.message_encoding +
+                                   "' is not a DDS sample (views are made again by the logger from their sources)"};
+      continue;
+    }
+    replayed.push_back(c.topic);
     const std::string type = typeOf(r, c);
     if (type.empty()) throw Fail{kExitUsage, "topic " + c.topic + ": the file names no type for it"};
     // The registry's QoS for its topics (state topics stay transient local for late joiners),
@@ -363,7 +434,8 @@ int replay(const std::string& path, const std::vector<std::string>& topics, doub
   }
   std::uint64_t first = 0, n = 0, refused = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  forEach(r, topics, [&](const mc::Channel& c, const mc::Message& m) {
+  if (replayed.empty()) throw Fail{kExitUsage, path + ": no DDS topic (cdr channel) to replay"};
+  forEach(r, replayed, [&](const mc::Channel& c, const mc::Message& m) {
     if (n == 0) first = m.log_time;
     if (rate > 0 && m.log_time > first) {
       std::this_thread::sleep_until(t0 + std::chrono::duration<double>(static_cast<double>(m.log_time - first) * 1e-9 / rate));

@@ -1,5 +1,7 @@
 #include "common/core/yaml.hpp"
 
+#include "common/core/pose.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -149,6 +151,32 @@ YAML::Node required(const YAML::Node& parent, const std::string& where, const ch
   YAML::Node n = parent[key];
   if (!n) fail(child(where, key), "missing");
   return n;
+}
+
+Eigen::Isometry3d pose(const YAML::Node& n, const std::string& where) {
+  if (!n.IsMap()) fail(where, "expected {xyz: [..], rpy_deg: [..]}, {xyz: [..], quat_wxyz: [..]} or {xyz: [..], look_at: [..]}");
+  constexpr double kPi = 3.14159265358979323846;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (n["xyz"]) X.translation() = vector3(n["xyz"], child(where, "xyz"));
+  if (n["rpy_deg"]) {
+    X.linear() = rotationFromRpy(vector3(n["rpy_deg"], child(where, "rpy_deg")) * kPi / 180);
+  } else if (n["quat_wxyz"]) {
+    const std::vector<double> q = numbers(n["quat_wxyz"], child(where, "quat_wxyz"), 4);
+    Eigen::Quaterniond qq(q[0], q[1], q[2], q[3]);
+    if (qq.norm() < 1e-9) fail(child(where, "quat_wxyz"), "zero quaternion");
+    X.linear() = qq.normalized().toRotationMatrix();
+  } else if (n["look_at"]) {
+    const Eigen::Vector3d target = vector3(n["look_at"], child(where, "look_at"));
+    if ((target - X.translation()).norm() < 1e-9) fail(child(where, "look_at"), "equals xyz: no viewing direction");
+    const Eigen::Vector3d z = (target - X.translation()).normalized();
+    Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+    if (x.norm() < 1e-6) x = z.cross(Eigen::Vector3d::UnitY());
+    x.normalize();
+    X.linear().col(0) = x;
+    X.linear().col(1) = z.cross(x);
+    X.linear().col(2) = z;
+  }
+  return X;
 }
 
 }  // namespace ece::yaml

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ bool read(const YAML::Node& parent, const std::string& where, const char* key, s
 // parent[key] as a section of the file: absent or null is an empty map, anything else but a
 // map fails ("<where>.<key>: expected a map").
 YAML::Node section(const YAML::Node& parent, const std::string& where, const char* key);
+
+// A frame's pose X_W<frame>: {xyz: [..], rpy_deg: [..]} | {xyz, quat_wxyz: [w, x, y, z]} |
+// {xyz, look_at: [..]} (an optical frame at xyz looking at the point: z forward, x right, y
+// down); xyz defaults to 0 and the rotation to identity.
+Eigen::Isometry3d pose(const YAML::Node& node, const std::string& where);
 
 // parent[key], which must be present.
 YAML::Node required(const YAML::Node& parent, const std::string& where, const char* key);

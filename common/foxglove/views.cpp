@@ -7,9 +7,7 @@
 
 namespace ece::foxglove {
 
-namespace {
-
-void setTime(google::protobuf::Timestamp* t, std::int64_t ns) {
+void setTimestamp(google::protobuf::Timestamp* t, std::int64_t ns) {
   // Foxglove reads nanos in [0, 1e9): floor division for stamps before the epoch.
   std::int64_t sec = ns / 1000000000;
   std::int64_t nsec = ns % 1000000000;
@@ -20,6 +18,8 @@ void setTime(google::protobuf::Timestamp* t, std::int64_t ns) {
   t->set_seconds(sec);
   t->set_nanos(static_cast<std::int32_t>(nsec));
 }
+
+namespace {
 
 void setPose(::foxglove::Pose* p, const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
@@ -82,7 +82,7 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
 ::foxglove::SceneUpdate graphScene(const EceGraph& graph) {
   ::foxglove::SceneUpdate update;
   auto* e = update.add_entities();
-  setTime(e->mutable_timestamp(), graph.stamp_ns);
+  setTimestamp(e->mutable_timestamp(), graph.stamp_ns);
   e->set_frame_id(graph.frame_id);
   e->set_id("ece_graph");
   for (const EceNode& n : graph.nodes) {
@@ -135,7 +135,7 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
 
 ::foxglove::PointCloud cloud(const PointCloud& points) {
   ::foxglove::PointCloud c;
-  setTime(c.mutable_timestamp(), points.stamp_ns);
+  setTimestamp(c.mutable_timestamp(), points.stamp_ns);
   c.set_frame_id(points.frame_id);
   identityPose(&c);
   c.set_point_stride(12);
@@ -167,7 +167,7 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
                                                                        {70, 240, 240},
                                                                        {240, 50, 230}}};
   ::foxglove::PointCloud c;
-  setTime(c.mutable_timestamp(), stamp_ns);
+  setTimestamp(c.mutable_timestamp(), stamp_ns);
   c.set_frame_id(frame_id);
   identityPose(&c);
   c.set_point_stride(16);
@@ -194,27 +194,34 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
   return c;
 }
 
+::foxglove::FrameTransform frameTransform(const std::string& parent, const std::string& child,
+                                          const Eigen::Isometry3d& X_PC, std::int64_t stamp_ns) {
+  ::foxglove::FrameTransform t;
+  setTimestamp(t.mutable_timestamp(), stamp_ns);
+  t.set_parent_frame_id(parent);
+  t.set_child_frame_id(child);
+  t.mutable_translation()->set_x(X_PC.translation().x());
+  t.mutable_translation()->set_y(X_PC.translation().y());
+  t.mutable_translation()->set_z(X_PC.translation().z());
+  const Eigen::Quaterniond r(X_PC.linear());
+  t.mutable_rotation()->set_x(r.x());
+  t.mutable_rotation()->set_y(r.y());
+  t.mutable_rotation()->set_z(r.z());
+  t.mutable_rotation()->set_w(r.w());
+  return t;
+}
+
 ::foxglove::FrameTransforms robotTransforms(const robot::RobotModel& model, const Eigen::VectorXd& q,
-                                            std::int64_t stamp_ns, const std::string& world_frame) {
+                                            std::int64_t stamp_ns, const std::string& world_frame,
+                                            const Eigen::Isometry3d& X_W_root) {
   const std::vector<Eigen::Isometry3d> X_WL = model.forwardKinematics(q);
   ::foxglove::FrameTransforms out;
   auto add = [&](const std::string& parent, const std::string& child, const Eigen::Isometry3d& X_PC) {
-    auto* t = out.add_transforms();
-    setTime(t->mutable_timestamp(), stamp_ns);
-    t->set_parent_frame_id(parent);
-    t->set_child_frame_id(child);
-    t->mutable_translation()->set_x(X_PC.translation().x());
-    t->mutable_translation()->set_y(X_PC.translation().y());
-    t->mutable_translation()->set_z(X_PC.translation().z());
-    const Eigen::Quaterniond r(X_PC.linear());
-    t->mutable_rotation()->set_x(r.x());
-    t->mutable_rotation()->set_y(r.y());
-    t->mutable_rotation()->set_z(r.z());
-    t->mutable_rotation()->set_w(r.w());
+    *out.add_transforms() = frameTransform(parent, child, X_PC, stamp_ns);
   };
   for (std::size_t l = 0; l < model.links().size(); ++l)
     if (model.links()[l].parent_joint < 0 && model.links()[l].name != world_frame)
-      add(world_frame, model.links()[l].name, X_WL[l]);
+      add(world_frame, model.links()[l].name, X_W_root * X_WL[l]);
   for (const auto& j : model.joints()) {
     const auto p = static_cast<std::size_t>(j.parent_link), c = static_cast<std::size_t>(j.child_link);
     add(model.links()[p].name, model.links()[c].name, X_WL[p].inverse() * X_WL[c]);

@@ -38,10 +38,18 @@ namespace ece::foxglove {
 ::foxglove::PointCloud groupedPoints(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& groups,
                                      const std::string& frame_id, std::int64_t stamp_ns);
 
+// A Foxglove timestamp from ns since the Unix epoch (nanos in [0, 1e9) also before 1970).
+void setTimestamp(google::protobuf::Timestamp* t, std::int64_t ns);
+
+// One transform: the child frame's pose X_PC in the parent frame.
+::foxglove::FrameTransform frameTransform(const std::string& parent, const std::string& child,
+                                          const Eigen::Isometry3d& X_PC, std::int64_t stamp_ns);
+
 // One FrameTransform per joint of the model (parent link -> child link at q), with
-// `world_frame` -> the root link as the first one; Foxglove's URDF layer draws the links from
-// these.
+// `world_frame` -> the root link (at X_W_root, where the robot's base stands) as the first
+// one; Foxglove's URDF layer draws the links from these.
 ::foxglove::FrameTransforms robotTransforms(const robot::RobotModel& model, const Eigen::VectorXd& q,
-                                            std::int64_t stamp_ns, const std::string& world_frame = "world");
+                                            std::int64_t stamp_ns, const std::string& world_frame = "world",
+                                            const Eigen::Isometry3d& X_W_root = Eigen::Isometry3d::Identity());
 
 }  // namespace ece::foxglove

@@ -31,9 +31,11 @@ Status inRange(const char* key, double v, double lo, bool lo_open, double hi) {
 }  // namespace
 
 const std::vector<std::string>& loggerConfigKeys() {
-  static const std::vector<std::string> keys = {"output_dir", "prefix",           "compression",
-                                                "chunk_mb",   "flush_interval_s", "rotate_mb",
-                                                "rotate_s",   "topics",           "discover_s"};
+  static const std::vector<std::string> keys = {
+      "output_dir",     "prefix",         "compression",    "chunk_mb",      "flush_interval_s", "rotate_mb",
+      "rotate_s",       "topics",         "discover_s",     "views",         "frames",           "live_port",
+      "live_host",      "live_queue_mb",  "robot.urdf",     "robot.base_xyz", "robot.base_rpy",  "robot.tcp_link",
+      "robot.tcp_xyz",  "robot.tcp_rpy",  "stop_drain_s"};
   return keys;
 }
 
@@ -45,7 +47,7 @@ Result<LoggerConfig> parseLoggerConfig(const YAML::Node& root, const std::string
       for (const auto& kv : root) {
         const std::string key = kv.first.as<std::string>();
         const auto& known = loggerConfigKeys();
-        if (std::find(known.begin(), known.end(), key) == known.end()) yaml::fail(key, "unknown key");
+        if (key != "robot" && std::find(known.begin(), known.end(), key) == known.end()) yaml::fail(key, "unknown key");
       }
       const std::string w;
       yaml::read(root, w, "output_dir", &c.output_dir);
@@ -56,7 +58,17 @@ Result<LoggerConfig> parseLoggerConfig(const YAML::Node& root, const std::string
       yaml::read(root, w, "rotate_mb", &c.rotate_mb);
       yaml::read(root, w, "rotate_s", &c.rotate_s);
       yaml::read(root, w, "discover_s", &c.discover_s);
+      yaml::read(root, w, "stop_drain_s", &c.stop_drain_s);
       if (const YAML::Node t = root["topics"]; t && !t.IsNull()) c.topics = yaml::texts(t, "topics");
+      yaml::read(root, w, "views", &c.views);
+      for (const auto& kv : yaml::section(root, w, "frames")) {
+        const std::string name = yaml::text(kv.first, "frames");
+        c.frames[name] = yaml::pose(kv.second, "frames." + name);
+      }
+      c.has_robot = root["robot"] && !root["robot"].IsNull();
+      yaml::read(root, w, "live_port", &c.live_port);
+      yaml::read(root, w, "live_host", &c.live_host);
+      yaml::read(root, w, "live_queue_mb", &c.live_queue_mb);
     }
   } catch (const ece::Error& e) {
     return Result<LoggerConfig>::fail(source + ": " + e.what());
@@ -81,6 +93,11 @@ Status validate(const LoggerConfig& c) {
   if (Status s = inRange("rotate_mb", c.rotate_mb, 0.0, false, kMaxRotateMb); !s) return s;
   if (Status s = inRange("rotate_s", c.rotate_s, 0.0, false, kMaxSeconds); !s) return s;
   if (Status s = inRange("discover_s", c.discover_s, 0.0, false, kMaxSeconds); !s) return s;
+  if (Status s = inRange("stop_drain_s", c.stop_drain_s, 0.0, false, 3600.0); !s) return s;
+  if (c.live_port < 0 || c.live_port > 65535)
+    return Status::fail("live_port must be >= 0 and <= 65535 (0: no live view), got " + std::to_string(c.live_port));
+  if (c.live_port > 0 && c.live_host.empty()) return Status::fail("live_host must not be empty");
+  if (Status s = inRange("live_queue_mb", c.live_queue_mb, 0.0, true, kMaxChunkMb); !s) return s;
   if (c.chunk_mb * 1048576.0 < 1.0) return Status::fail("chunk_mb must be at least one byte, got " + shown(c.chunk_mb));
   std::set<std::string> seen;
   for (std::size_t i = 0; i < c.topics.size(); ++i) {

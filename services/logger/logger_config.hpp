@@ -4,8 +4,10 @@
 #include "common/core/result.hpp"
 #include "services/logger/recorder.hpp"
 
+#include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,18 @@ struct LoggerConfig {
   double rotate_s = 0.0;            // 0: off
   std::vector<std::string> topics;  // empty: every topic (registry and discovered)
   double discover_s = 1.0;          // 0: no discovery, registry topics only
+  double stop_drain_s = 5.0;        // at a stop, go on recording this long at most while behind
+  bool views = true;                // the foxglove/* view channels (views.hpp), in the file and live
+  // X_W<frame> of sensor frames (yaml::pose), for the views' foxglove/tf.
+  std::map<std::string, Eigen::Isometry3d> frames;
+  // The `robot:` section (common/robot/robot_setup.hpp) is read by the service, which knows
+  // the file's folder; its presence is all the parser checks.
+  bool has_robot = false;
+  int live_port = 8765;              // Foxglove WebSocket live view; 0: off
+  // Loopback by default: the live view serves every topic without authentication, so it is
+  // opened to the network (0.0.0.0) only when asked.
+  std::string live_host = "127.0.0.1";
+  double live_queue_mb = 64;         // per client: messages past this are dropped for that client
 };
 
 // Every key parseLoggerConfig() reads, for the service runner's unknown-key check.

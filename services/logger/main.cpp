@@ -1,6 +1,8 @@
 // logger: records every topic into one MCAP file per run (services/logger/README.md). A thin
 // shell around ece_logger's Recorder: one raw reader per topic (the topic registry's, and
-// those that discovery shows writers for), whose bytes go to the recorder unchanged.
+// those that discovery shows writers for), whose bytes go to the recorder unchanged, and
+// the Foxglove views of a few of them (views.hpp) beside them; the same channels go live to
+// Foxglove over a WebSocket (common/foxglove_ws) when live_port is set.
 //
 //   ece_logger_fastdds [--config FILE] [--set key=value] [--domain N] [--log-level L]
 //
@@ -8,10 +10,12 @@
 #include "common/bus/participant.hpp"
 #include "common/bus/topics.hpp"
 #include "common/core/paths.hpp"
+#include "common/foxglove_ws/server.hpp"
 #include "common/service/runner.hpp"
 #include "services/logger/idl_schema.hpp"
 #include "services/logger/logger_config.hpp"
 #include "services/logger/recorder.hpp"
+#include "services/logger/views.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -21,8 +25,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -57,8 +63,21 @@ std::string humanBytes(std::uint64_t b) {
 // One reader per recorded topic; every sample goes to the recorder as it comes.
 class Logger {
  public:
-  Logger(Context& ctx, const logger::LoggerConfig& config, logger::Recorder& recorder)
-      : ctx_(ctx), config_(config), recorder_(recorder) {}
+  // `views` (views: false), `schemas` (no IDL) and `live` (live_port: 0) may be null.
+  Logger(Context& ctx, const logger::LoggerConfig& config, logger::Recorder& recorder, const logger::ViewMaker* views,
+         const logger::IdlSchemas* schemas, ece::foxglove_ws::Server* live)
+      : ctx_(ctx), config_(config), recorder_(recorder), views_(views), schemas_(schemas), live_(live) {
+    if (live_ && views_) {
+      for (const logger::ViewChannel& c : views_->channels()) {
+        auto id = live_->addChannel({c.topic, "protobuf", c.schema_name, c.schema, "protobuf"});
+        if (id) {
+          live_views_[c.topic] = *id;
+        } else {
+          ctx_.reportError("live", c.topic + ": " + id.error());
+        }
+      }
+    }
+  }
   ~Logger() { stop(); }
 
   // The registry's topics, with the registry's reliability and durability (a stronger
@@ -116,6 +135,20 @@ class Logger {
     }
   }
 
+  // At a stop: goes on recording while the logger is behind -- the last sample arrived more
+  // than 0.2 s after its source time, and samples still arrive -- for at most max_s, so that
+  // what reliable writers still hold for it is not lost. Returns how far behind it stopped
+  // (0 when it caught up).
+  double drain(double max_s) {
+    constexpr std::int64_t kCaughtUp = 200'000'000;
+    const std::int64_t end = wallNs() + static_cast<std::int64_t>(max_s * 1e9);
+    while (wallNs() < end && recorder_.recording()) {
+      if (last_lag_ns_.load() < kCaughtUp || wallNs() - last_arrival_ns_.load() > kCaughtUp) return 0;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return static_cast<double>(std::max<std::int64_t>(last_lag_ns_.load(), 0)) * 1e-9;
+  }
+
   // Stops every reader (no callback runs after this returns).
   void stop() {
     std::lock_guard lock(mutex_);
@@ -150,21 +183,59 @@ class Logger {
       report(topic, s);
       return;
     }
+    const std::optional<ece::foxglove_ws::ChannelId> live = advertise(topic, type);
     try {
-      r.reader = ctx_.participant().createReader(topic, type, qos, [this, topic, type](const bus::RawView& v) {
+      r.reader = ctx_.participant().createReader(topic, type, qos, [this, topic, type, live](const bus::RawView& v) {
         const std::int64_t now = wallNs();
+        last_lag_ns_ = v.source_timestamp_ns > 0 ? now - v.source_timestamp_ns : 0;
+        last_arrival_ns_ = now;
+        if (live && live_->hasSubscribers(*live)) live_->publish(*live, static_cast<std::uint64_t>(now), v.data, v.size);
         if (!recorder_.recording()) {
           ++dropped_;
           return;
         }
         const ece::Status s = recorder_.write({topic, type, v.data, v.size, v.source_timestamp_ns, now});
         if (!s) report(topic, s);
+        if (views_ && views_->hasView(topic)) writeViews(topic, type, v, now);
       });
     } catch (const std::exception& e) {
       ctx_.reportError("input:" + topic, topic + ": cannot read it: " + e.what());
       return;
     }
     ctx_.log().info("recording {} ({}, {}{})", topic, type, qos_name, discovered ? ", discovered" : "");
+  }
+
+  void writeViews(const std::string& topic, const std::string& type, const bus::RawView& v, std::int64_t now) {
+    auto views = views_->make(topic, type, v.data, v.size, now);
+    if (!views) {
+      ctx_.reportHealth(HealthLevel::kWarn, "view:" + topic, views.error() + " (recorded, not drawn)");
+      return;
+    }
+    for (const logger::View& view : *views) {
+      const auto* data = reinterpret_cast<const std::uint8_t*>(view.data.data());
+      if (ece::Status s = recorder_.write({view.topic, view.type, data, view.data.size(), 0, now}); !s) {
+        report(view.topic, s);
+      }
+      if (auto it = live_views_.find(view.topic); it != live_views_.end())
+        live_->publish(it->second, static_cast<std::uint64_t>(now), data, view.data.size());
+    }
+  }
+
+  // A live channel for a DDS topic: its CDR with the type's omgidl schema, as in the file. A
+  // type without a schema is not served (Foxglove could not decode it).
+  std::optional<ece::foxglove_ws::ChannelId> advertise(const std::string& topic, const std::string& type) {
+    if (!live_) return std::nullopt;
+    const std::optional<std::string> text = schemas_ ? schemas_->schemaText(type) : std::nullopt;
+    if (!text) {
+      ctx_.log().info("live: {} not served ({}: no omgidl schema)", topic, type);
+      return std::nullopt;
+    }
+    auto id = live_->addChannel({topic, "cdr", type, std::vector<std::uint8_t>(text->begin(), text->end()), "omgidl"});
+    if (!id) {
+      ctx_.reportError("live", topic + ": " + id.error());
+      return std::nullopt;
+    }
+    return *id;
   }
 
   void report(const std::string& topic, const ece::Status& s) {
@@ -175,10 +246,16 @@ class Logger {
   Context& ctx_;
   const logger::LoggerConfig& config_;
   logger::Recorder& recorder_;
+  const logger::ViewMaker* views_;
+  const logger::IdlSchemas* schemas_;
+  ece::foxglove_ws::Server* live_;
+  std::map<std::string, ece::foxglove_ws::ChannelId> live_views_;  // view topic -> channel (set once)
   std::mutex mutex_;
   std::map<std::string, Reader> readers_;
   std::set<std::string> checked_;  // writer GUIDs already checked against our reader
   std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<std::int64_t> last_lag_ns_{0};      // arrival - source time of the last sample
+  std::atomic<std::int64_t> last_arrival_ns_{0};
   std::atomic<bool> failure_reported_{false};
 };
 
@@ -217,7 +294,43 @@ int main(int argc, char** argv) {
       return 1;
     }
 
-    Logger log(ctx, *config, recorder);
+    std::optional<logger::ViewMaker> views;
+    if (config->views) {
+      logger::ViewOptions vo;
+      vo.frames = config->frames;
+      if (config->has_robot) {
+        auto robot = ece::robot::loadRobotSetup(ctx.config().root()["robot"], ctx.config().directory());
+        if (!robot) throw ece::Error(ctx.config().source() + ": " + robot.error());
+        vo.robot = std::move(*robot);
+      }
+      ctx.log().info("views: {}", vo.robot ? "robot " + vo.robot->model.name() + ", " + std::to_string(vo.frames.size()) +
+                                                 " sensor frame(s)"
+                                           : "no robot: no frames, beliefs or policies drawn");
+      views.emplace(std::move(vo));
+      for (const logger::ViewChannel& c : views->channels()) {
+        if (ece::Status s = recorder.addTopic(c.topicInfo(), c.schema); !s) ctx.reportError("recorder", s.error());
+      }
+    }
+
+    // The live view: failing to listen (the port taken) leaves the recording as it is.
+    std::optional<ece::foxglove_ws::Server> live;
+    if (config->live_port > 0) {
+      ece::foxglove_ws::ServerOptions lo;
+      lo.host = config->live_host;
+      lo.port = static_cast<std::uint16_t>(config->live_port);
+      lo.name = "ece logger (" + std::string(ctx.participant().vendor()) + ", domain " + options.domain + ")";
+      lo.max_queue_bytes = static_cast<std::size_t>(config->live_queue_mb * 1048576.0);
+      lo.log = [&ctx](const std::string& line) { ctx.log().info("live: {}", line); };
+      live.emplace(lo);
+      if (ece::Status s = live->start(); !s) {
+        ctx.reportHealth(HealthLevel::kWarn, "live", s.error() + ": no live view (the recording goes on)");
+        live.reset();
+      } else {
+        ctx.log().info("live view for Foxglove on ws://{}:{}", config->live_host, live->port());
+      }
+    }
+
+    Logger log(ctx, *config, recorder, views ? &*views : nullptr, shared.get(), live ? &*live : nullptr);
     log.subscribeRegistry();
     const auto discover_every = std::chrono::duration<double>(config->discover_s);
     auto next_discovery = std::chrono::steady_clock::now();
@@ -230,7 +343,13 @@ int main(int argc, char** argv) {
                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(discover_every);
       }
     }
+    if (const double behind = log.drain(config->stop_drain_s); behind > 0) {
+      ctx.log().warn("stopped {:.1f} s behind the writers after waiting stop_drain_s = {} s: what they still held "
+                     "for the logger is not recorded",
+                     behind, config->stop_drain_s);
+    }
     log.stop();
+    if (live) live->stop();
     const ece::Status closed = recorder.close();
     std::uint64_t total = 0;
     std::string silent;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 namespace ece::logger {
@@ -170,20 +171,56 @@ Status Recorder::noteProcess(const Topic& t, const mcap::Bytes& data, std::int64
   return writer_->addMetadata("process", record);
 }
 
+void Recorder::noteAttempt(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns) {
+  const bool event = t.info.type == "ece::msg::ExecutionEvent", held = t.info.type == "ece::msg::HeldObjects",
+             task = t.info.type == "ece::msg::TaskStatus";
+  if ((!event && !held && !task) || !t.wire_type) return;
+  nlohmann::json j;
+  try {
+    j = idl::decode(*t.wire_type, data.data(), data.size());
+  } catch (const std::exception&) {
+    return;  // recorded as it came, not counted
+  }
+  if (event) {
+    attempts_.onExecutionEvent(j, now_ns);
+  } else if (held) {
+    attempts_.onHeldObjects(j, now_ns);
+  } else {
+    attempts_.onTaskStatus(j);
+  }
+}
+
+Status Recorder::writeAttempts(const std::vector<Attempt>& attempts) {
+  for (const Attempt& a : attempts) {
+    if (Status s = writer_->addMetadata("grasp_attempt", a.record()); !s) return s;
+    dirty_ = true;
+  }
+  return Status::ok();
+}
+
 Status Recorder::declare(Topic& t) {
   if (t.schema_id != 0 && file_schemas_.insert(t.schema_id).second) {
     mcap::Schema schema;
     schema.id = t.schema_id;
     schema.name = t.info.type;
-    schema.encoding = "omgidl";
-    const auto text = schemas_->schemaText(t.info.type);
-    schema.data = mcap::toBytes(*text);
+    if (auto pb = protobuf_schemas_.find(t.info.type); pb != protobuf_schemas_.end()) {
+      schema.encoding = "protobuf";
+      schema.data = pb->second;
+    } else {
+      schema.encoding = "omgidl";
+      schema.data = mcap::toBytes(*schemas_->schemaText(t.info.type));
+    }
     if (Status s = writer_->addSchema(schema); !s) return s;
   }
   mcap::Channel c;
   c.id = t.channel_id;
   c.schema_id = t.schema_id;
   c.topic = t.info.topic;
+  if (t.view) {
+    c.message_encoding = "protobuf";
+    c.metadata["view"] = "true";
+    return writer_->addChannel(c);
+  }
   c.message_encoding = "cdr";
   c.metadata["type"] = t.info.type;
   c.metadata["qos"] = t.info.qos;
@@ -192,8 +229,12 @@ Status Recorder::declare(Topic& t) {
   return writer_->addChannel(c);
 }
 
-Status Recorder::addTopicLocked(const TopicInfo& info, Topic** out) {
+Status Recorder::addTopicLocked(const TopicInfo& info, std::vector<std::uint8_t> protobuf_schema, Topic** out) {
   if (auto it = topics_.find(info.topic); it != topics_.end()) {
+    if (it->second.view != !protobuf_schema.empty()) {
+      return Status::fail(info.topic + ": is " + (it->second.view ? "a view channel" : "a DDS topic") +
+                          ", not also " + (it->second.view ? "a DDS topic" : "a view channel"));
+    }
     if (it->second.info.type != info.type) {
       return Status::fail(info.topic + ": type '" + info.type + "' differs from the topic's '" + it->second.info.type +
                           "' (one channel, one type)");
@@ -208,10 +249,12 @@ Status Recorder::addTopicLocked(const TopicInfo& info, Topic** out) {
   if (topics_.size() >= 0xFFFF) return Status::fail(info.topic + ": more than 65535 topics (MCAP channel ids)");
   Topic t;
   t.info = info;
+  t.view = !protobuf_schema.empty();
   t.channel_id = static_cast<std::uint16_t>(topics_.size() + 1);
   if (auto sid = schema_ids_.find(info.type); sid != schema_ids_.end()) {
     t.schema_id = sid->second;
-  } else if (schemas_ && schemas_->schemaText(info.type)) {
+  } else if (t.view || (schemas_ && schemas_->schemaText(info.type))) {
+    if (t.view) protobuf_schemas_[info.type] = std::move(protobuf_schema);
     std::uint16_t next = 1;
     for (const auto& [type, id] : schema_ids_) next = std::max<std::uint16_t>(next, std::uint16_t(id + 1));
     t.schema_id = next;
@@ -219,7 +262,7 @@ Status Recorder::addTopicLocked(const TopicInfo& info, Topic** out) {
   } else {
     schema_ids_[info.type] = 0;
   }
-  if (schemas_) t.wire_type = schemas_->type(info.type);
+  if (schemas_ && !t.view) t.wire_type = schemas_->type(info.type);
   if (t.schema_id == 0) {
     t.schema_note = schemas_ ? schemas_->why(info.type) : "type '" + info.type + "': no IDL was loaded";
   }
@@ -232,10 +275,10 @@ Status Recorder::addTopicLocked(const TopicInfo& info, Topic** out) {
   return Status::ok();
 }
 
-Status Recorder::addTopic(const TopicInfo& topic) {
+Status Recorder::addTopic(const TopicInfo& topic, std::vector<std::uint8_t> protobuf_schema) {
   std::lock_guard lock(mutex_);
   if (!failure_.empty()) return Status::fail(failure_);
-  return addTopicLocked(topic, nullptr);
+  return addTopicLocked(topic, std::move(protobuf_schema), nullptr);
 }
 
 Status Recorder::closeFile(const std::string& reason) {
@@ -261,7 +304,11 @@ Status Recorder::write(const Sample& sample) {
     if (Status s = rotate(sample.log_time_ns, "rotate_s"); !s) return s;
   }
   Topic* t = nullptr;
-  if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, &t); !s) return s;
+  if (auto it = topics_.find(std::string(sample.topic)); it != topics_.end() && it->second.info.type == sample.type) {
+    t = &it->second;  // declared before (also the view channels)
+  } else if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, {}, &t); !s) {
+    return s;
+  }
   mcap::Message m;
   m.channel_id = t->channel_id;
   m.sequence = t->sequence + 1;
@@ -275,6 +322,7 @@ Status Recorder::write(const Sample& sample) {
   m.data.assign(sample.data, sample.data + size);
   if (Status s = writer_->write(m); !s) return fail(s);
   if (Status s = noteProcess(*t, m.data, sample.log_time_ns); !s) return fail(s);
+  noteAttempt(*t, m.data, sample.log_time_ns);
   t->sequence = m.sequence;
   ++t->messages;
   t->bytes += size;
@@ -294,6 +342,7 @@ Status Recorder::tick(std::int64_t now_ns) {
   if (!failure_.empty()) return Status::fail(failure_);
   if (!writer_) return Status::ok();
   if (options_.rotate_ns > 0 && now_ns - file_start_ns_ >= options_.rotate_ns) return rotate(now_ns, "rotate_s");
+  if (Status s = writeAttempts(attempts_.due(now_ns)); !s) return fail(s);
   if (dirty_ && now_ns - last_flush_ns_ >= options_.flush_interval_ns) {
     if (Status s = writer_->flush(); !s) return fail(s);
     dirty_ = false;
@@ -315,6 +364,10 @@ Status Recorder::close() {
   std::lock_guard lock(mutex_);
   closed_ = true;
   if (!failure_.empty()) return Status::fail(failure_);
+  // Every attempt still settling is written now, with what was seen of it.
+  if (writer_) {
+    if (Status s = writeAttempts(attempts_.finish(std::numeric_limits<std::int64_t>::max())); !s) return fail(s);
+  }
   return closeFile("close");
 }
 

@@ -17,6 +17,11 @@
 // type name), "qos" (the registry's profile name, or for a discovered topic what the reader
 // asked for, e.g. "reliable transient_local keep_all"), "discovered" = "true" for a topic
 // that is not in the registry, "schema" = why there is none (only when schema_id is 0).
+// A view channel (addTopic with a protobuf schema) has message encoding "protobuf" and a schema
+// of encoding "protobuf" named by the message's full name, as Foxglove reads them.
+// Grasp attempts: one Metadata record "grasp_attempt" per run of the executor, labelled from
+// ece/execution_events, ece/held_objects and ece/task/status (attempts.hpp: the rule), written to the file that
+// is open when it is due (tick, or close for the last one).
 // Every file also has one Metadata record "ece_logger" (run_start_utc, file_index,
 // previous_file) so that the files of one run can be put in order.
 //
@@ -59,6 +64,7 @@
 // vendor threads). A write or tick that flushes holds it during the fsync.
 #include "common/core/result.hpp"
 #include "common/mcap/mcap.hpp"
+#include "services/logger/attempts.hpp"
 #include "services/logger/idl_schema.hpp"
 
 #include <cstdint>
@@ -130,7 +136,10 @@ class Recorder {
   Status start(std::int64_t now_ns);
   // Declares a topic: a channel in the current and every later file. A topic already
   // declared with the same type is fine (nothing changes); another type is refused.
-  Status addTopic(const TopicInfo& topic);
+  // With a protobuf schema it is a view channel (a Foxglove message the logger made from other
+  // topics): topic.type is the message's full name ("foxglove.SceneUpdate") and the schema its
+  // serialized FileDescriptorSet; a topic is either a view or a DDS topic, never both.
+  Status addTopic(const TopicInfo& topic, std::vector<std::uint8_t> protobuf_schema = {});
   // Writes one sample (declaring its topic first if needed, with an empty qos). Refused
   // (without stopping) when the sample's type differs from its topic's; a disk error stops
   // the recording.
@@ -157,6 +166,7 @@ class Recorder {
  private:
   struct Topic {
     TopicInfo info;
+    bool view = false;  // a protobuf view channel
     std::uint16_t channel_id = 0;
     std::uint16_t schema_id = 0;           // 0: none
     std::string schema_note;               // why there is none
@@ -173,7 +183,10 @@ class Recorder {
   Status fail(const Status& s);
   // A heartbeat of a (process, instance) not seen before: a Metadata record "process".
   Status noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns);
-  Status addTopicLocked(const TopicInfo& topic, Topic** out);
+  // Execution events and held objects feed the grasp attempts.
+  void noteAttempt(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns);
+  Status writeAttempts(const std::vector<Attempt>& attempts);
+  Status addTopicLocked(const TopicInfo& topic, std::vector<std::uint8_t> protobuf_schema, Topic** out);
 
   mutable std::mutex mutex_;
   RecorderOptions options_;
@@ -196,7 +209,9 @@ class Recorder {
   std::map<std::string, Topic> topics_;
   std::vector<std::string> topic_order_;             // declaration order = channel id order
   std::map<std::string, std::uint16_t> schema_ids_;  // type -> schema id (0: none)
+  std::map<std::string, std::vector<std::uint8_t>> protobuf_schemas_;  // view type -> FileDescriptorSet
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> processes_;  // (process, instance)
+  GraspAttempts attempts_;
 };
 
 }  // namespace ece::logger

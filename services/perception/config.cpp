@@ -1,5 +1,4 @@
 #include "common/core/file.hpp"
-#include "common/core/pose.hpp"
 #include "common/core/yaml.hpp"
 #include "services/perception/detector.hpp"
 
@@ -7,8 +6,6 @@
 
 namespace ece::perception {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) { ece::yaml::fail(key, what); }
 
@@ -37,31 +34,6 @@ void positive(double v, const std::string& key) {
   if (!(v > 0) || !std::isfinite(v)) bad(key, "must be > 0");
 }
 
-Eigen::Isometry3d pose(const YAML::Node& n, const std::string& key) {
-  if (!n.IsMap()) bad(key, "expected {xyz: [..], rpy_deg: [..]} or {xyz: [..], quat_wxyz: [..]}");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (n["xyz"]) X.translation() = ece::yaml::vector3(n["xyz"], key + ".xyz");
-  if (n["rpy_deg"]) {
-    X.linear() = ece::rotationFromRpy(ece::yaml::vector3(n["rpy_deg"], key + ".rpy_deg") * kPi / 180);
-  } else if (n["quat_wxyz"]) {
-    const std::vector<double> q = ece::yaml::numbers(n["quat_wxyz"], key + ".quat_wxyz", 4);
-    Eigen::Quaterniond qq(q[0], q[1], q[2], q[3]);
-    if (qq.norm() < 1e-9) bad(key + ".quat_wxyz", "zero quaternion");
-    X.linear() = qq.normalized().toRotationMatrix();
-  } else if (n["look_at"]) {
-    // Optical frame looking from xyz at the target (z forward, x right, y down).
-    const Eigen::Vector3d target = ece::yaml::vector3(n["look_at"], key + ".look_at");
-    const Eigen::Vector3d z = (target - X.translation()).normalized();
-    Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-    if (x.norm() < 1e-6) x = z.cross(Eigen::Vector3d::UnitY());
-    x.normalize();
-    X.linear().col(0) = x;
-    X.linear().col(1) = z.cross(x);
-    X.linear().col(2) = z;
-  }
-  return X;
-}
-
 DetectorConfig parse(const YAML::Node& root) {
   DetectorConfig c;
   if (root.IsNull()) return c;
@@ -71,7 +43,7 @@ DetectorConfig parse(const YAML::Node& root) {
     if (!f.IsMap()) bad("frames", "expected a map frame_id -> pose");
     for (const auto& kv : f) {
       const std::string name = ece::yaml::text(kv.first, "frames");
-      c.frames[name] = pose(kv.second, "frames." + name);
+      c.frames[name] = ece::yaml::pose(kv.second, "frames." + name);
     }
   }
   if (root["gravity"]) {

@@ -4,12 +4,18 @@
 // order client. What it proves: an order of the README's kind completes with the right count;
 // a grasp that holds too many is dropped back and the order still ends with the right count;
 // bad orders are refused with the reason on the status topic; the same order completes with
-// perception and grasp planner on the other vendor. Domains 140-142.
+// perception and grasp planner on the other vendor; the logger, recording the drop-back order,
+// labels each grasp attempt with the objects it held and draws the graph and the robot for
+// Foxglove. Domains 140-142.
+#include "common/mcap/mcap.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/task_client.hpp"
 
+#include "foxglove/SceneUpdate.pb.h"
+
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -22,12 +28,13 @@ using namespace std::chrono_literals;
 
 struct Binaries {
   std::string simulator, perception, grasp_planner, motion_planner, executor, task_manager;
+  std::string logger;  // "" = none
 };
 
 Binaries fastdds() {
   return {ECE_BIN_DIR "/ece_simulator_fastdds",   ECE_BIN_DIR "/ece_perception_fastdds",
           ECE_BIN_DIR "/ece_grasp_planner_fastdds", ECE_BIN_DIR "/ece_motion_planner_fastdds",
-          ECE_BIN_DIR "/ece_contingency_executor_fastdds", ECE_BIN_DIR "/ece_task_manager_fastdds"};
+          ECE_BIN_DIR "/ece_contingency_executor_fastdds", ECE_BIN_DIR "/ece_task_manager_fastdds", ""};
 }
 
 // --mixed-vendors of deploy/demo.sh: perception and grasp planner on Cyclone DDS.
@@ -57,10 +64,19 @@ class System {
     start(bin.motion_planner, "motion_planner", {});
     start(bin.executor, "executor", {});
     start(bin.task_manager, "task_manager", {"--config", ECE_SOURCE_DIR "/deploy/cell/task_manager.yaml"});
+    if (!bin.logger.empty()) {
+      // The live view on a port of its own (loopback, the default live_host).
+      start(bin.logger, "logger",
+            {"--set", "output_dir=" + (dir_ / "mcap").string(), "--set", "prefix=order", "--set",
+             "live_port=" + std::to_string(livePort(domain))});
+      logger_ = procs_.back().get();
+    }
     client_ = std::make_unique<test::TaskClient>(domain, "order_test");
   }
 
   test::TaskClient& client() { return *client_; }
+  static int livePort(int domain) { return 18700 + domain; }
+  const std::filesystem::path& dir() const { return dir_; }
 
   // The last lines of every log, for a failure message.
   std::string logs() const {
@@ -76,6 +92,17 @@ class System {
       if (names_[i] == name) return procs_[i]->output();
     return "";
   }
+  // Stops the logger (SIGTERM) and returns its file, "" when there is none.
+  std::string stopLogger() {
+    if (!logger_) return "";
+    logger_->signal(SIGTERM);
+    EXPECT_TRUE(logger_->waitExit(30s)) << logger_->output();
+    EXPECT_EQ(logger_->exitCode(), 0) << logger_->output();
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir_ / "mcap", ec))
+      if (e.path().extension() == ".mcap") return e.path().string();
+    return "";
+  }
   bool allRunning() const {
     for (const auto& p : procs_)
       if (!p->running()) return false;
@@ -86,6 +113,7 @@ class System {
   std::filesystem::path dir_;
   std::vector<std::unique_ptr<test::ChildProcess>> procs_;  // stopped by their destructors
   std::vector<std::string> names_;                           // their logs' names
+  test::ChildProcess* logger_ = nullptr;                     // one of procs_
   std::unique_ptr<test::TaskClient> client_;
 };
 
@@ -127,8 +155,17 @@ TEST(Order, BadOrdersAreRefusedAndAnOrderOfOneCompletes) {
 TEST(Order, AGraspHoldingTooManyIsDroppedBackAndTheOrderCompletes) {
   const auto faults = std::filesystem::path(testing::TempDir()) / "order_two_at_once.yaml";
   std::ofstream(faults) << "faults:\n  - {type: grasp_count, grasp: 1, count: 2, name: two_at_once}\n";
-  System sys(141, "drop_back", fastdds(), {"--faults", faults.string()});
+  Binaries bin = fastdds();
+  bin.logger = ECE_BIN_DIR "/ece_logger_cyclonedds";
+  System sys(141, "drop_back", bin, {"--faults", faults.string()});
   ASSERT_TRUE(sys.client().connect()) << sys.logs();
+  // Foxglove's own client watches the live view while the order runs: it must decode the
+  // graph's scene (protobuf) and the task status (cdr + omgidl) as Foxglove would.
+  ASSERT_TRUE(std::string(ECE_NODE) != "") << "node is not installed: deploy/test.sh installs it";
+  test::ChildProcess live(ECE_NODE,
+                          {ECE_SOURCE_DIR "/tests/node/logger_live_check.mjs",
+                           "ws://127.0.0.1:" + std::to_string(System::livePort(141)), "400"},
+                          {}, (sys.dir() / "live_check.log").string());
   const auto done = sys.client().send(order("drop-back", "tennis_ball_60g", 1), test::ended, 500s);
   ASSERT_TRUE(done) << sys.logs();
   EXPECT_EQ(done->state(), msg::TASK_DONE) << done->detail() << "\n" << sys.logs();
@@ -138,6 +175,40 @@ TEST(Order, AGraspHoldingTooManyIsDroppedBackAndTheOrderCompletes) {
   for (const msg::TaskStatus& s : sys.client().of("drop-back"))
     dropped_back |= s.state() == msg::TASK_DROP_OFF && s.detail().find("back into the bin") != std::string::npos;
   EXPECT_TRUE(dropped_back) << "no status said the two went back into the bin";
+
+  ASSERT_TRUE(live.waitExit(60s)) << live.output();
+  EXPECT_EQ(live.exitCode(), 0) << live.output() << "\n" << sys.output("logger");
+
+  // The logger labelled each grasp attempt from the executor's runs and the held objects:
+  // the first held two, and some attempt held exactly one (the one delivered).
+  const std::string path = sys.stopLogger();
+  ASSERT_FALSE(path.empty()) << sys.output("logger");
+  auto r = mcap::Reader::open(path);
+  ASSERT_TRUE(r) << r.error();
+  std::vector<std::map<std::string, std::string>> attempts;
+  for (const auto& m : r->metadata())
+    if (m.name == "grasp_attempt") attempts.push_back(m.metadata);
+  ASSERT_GE(attempts.size(), 2u) << sys.output("logger");
+  EXPECT_EQ(attempts[0].at("objects_grasped"), "2");
+  EXPECT_EQ(attempts[0].at("object_type"), "tennis_ball_60g");
+  bool one = false;
+  for (const auto& a : attempts) one |= a.at("objects_grasped") == "1" && a.at("result") == "succeeded";
+  EXPECT_TRUE(one) << "no attempt labelled with the one object delivered";
+  // The ECE graph perception published is drawn: a SceneUpdate with a box per node.
+  std::size_t scenes = 0, boxes = 0;
+  mcap::ReadOptions o;
+  o.topics = {"foxglove/ece_graph"};
+  ASSERT_TRUE(r->forEachMessage(
+      [&](const mcap::Channel& c, const mcap::Message& m) {
+        EXPECT_EQ(c.message_encoding, "protobuf");
+        foxglove::SceneUpdate u;
+        ASSERT_TRUE(u.ParseFromArray(m.data.data(), static_cast<int>(m.data.size())));
+        ++scenes;
+        if (u.entities_size() > 0) boxes = std::max<std::size_t>(boxes, u.entities(0).cubes_size());
+      },
+      o));
+  EXPECT_GE(scenes, 1u);
+  EXPECT_GE(boxes, 1u);
 }
 
 TEST(Order, TheSameOrderCompletesWithPerceptionAndGraspPlannerOnCycloneDds) {

@@ -1,6 +1,6 @@
 # Fails on an include against the layering (CONTRIBUTING.md): common/ never includes
 # services/ or tools/; a service never includes another service's files; tools/ include only
-# common/. (The build enforces the same through per-library include interfaces; this test
+# common/ (their tests, like services' tests, also tests/support). (The build enforces the same through per-library include interfaces; this test
 # names the offending line.)
 file(GLOB_RECURSE sources
   ${ROOT}/common/*.hpp ${ROOT}/common/*.cpp
@@ -28,7 +28,7 @@ foreach(f IN LISTS sources)
         string(APPEND bad "  ${rel}: production code includes ${inc}\n")
       endif()
     elseif(rel MATCHES "^tools/")
-      if(inc MATCHES "^(services|tests)/")
+      if(inc MATCHES "^services/" OR (inc MATCHES "^tests/" AND NOT rel MATCHES "^tools/test/"))
         string(APPEND bad "  ${rel}: tools/ includes ${inc}\n")
       endif()
     endif()

@@ -2,8 +2,11 @@
 // the run-time IDL codec: info, cat (through the file's own omgidl schema), export --csv,
 // label (a Metadata record, every message kept), recover of a cut file, and bad input with
 // exit code 2 and a message naming what is wrong.
+#include "common/foxglove/schema.hpp"
 #include "common/idl/dynamic.hpp"
 #include "common/mcap/mcap.hpp"
+#include "foxglove/SceneUpdate.pb.h"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,10 +14,12 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace {
 
@@ -114,6 +119,54 @@ TEST(EceLog, CatDecodesEveryMessageWithTheFilesSchemaOrTheInstalledIdl) {
   EXPECT_NE(hb.out.find("\"process\":\"perception\""), std::string::npos) << hb.out;
 }
 
+// The logger's Foxglove views are protobuf channels: cat and export decode them through the
+// FileDescriptorSet in the file (no .proto files needed), and replay leaves them out.
+TEST(EceLog, ProtobufViewChannelsDecodeThroughTheirOwnSchema) {
+  const std::string path = tempDir() + "/views.mcap";
+  {
+    auto w = mc::Writer::open(path, {.profile = "", .library = "ece_log_test"});
+    ASSERT_TRUE(w) << w.error();
+    ASSERT_TRUE(w->addSchema({1, "foxglove.SceneUpdate", "protobuf",
+                              ece::foxglove::fileDescriptorSet(foxglove::SceneUpdate::descriptor())}));
+    ASSERT_TRUE(w->addChannel({.id = 1, .schema_id = 1, .topic = "foxglove/ece_graph", .message_encoding = "protobuf"}));
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      foxglove::SceneUpdate u;
+      auto* e = u.add_entities();
+      e->set_id("ece_graph");
+      e->mutable_timestamp()->set_seconds(1766000000 + i);
+      for (std::uint32_t k = 0; k < 3; ++k) e->add_cubes()->mutable_size()->set_x(0.1 * (k + 1) + i);
+      const std::string data = u.SerializeAsString();
+      ASSERT_TRUE(w->write({1, i + 1, 1000 + i, 1000 + i, mc::Bytes(data.begin(), data.end())}));
+    }
+    ASSERT_TRUE(w->addChannel({.id = 2, .schema_id = 1, .topic = "foxglove/bad", .message_encoding = "protobuf"}));
+    ASSERT_TRUE(w->write({2, 1, 2000, 2000, mc::Bytes{0xff, 0xff, 0xff}}));  // not a SceneUpdate
+    ASSERT_TRUE(w->close());
+  }
+  ToolRun r = run("cat " + path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> got;
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') got.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(got.size(), 4u) << r.out;
+  const auto& e = got[2]["value"]["entities"][0];
+  EXPECT_EQ(e["id"], "ece_graph");
+  EXPECT_EQ(e["timestamp"], "2025-12-17T19:33:22Z");  // protobuf JSON of a Timestamp
+  ASSERT_EQ(e["cubes"].size(), 3u);
+  EXPECT_DOUBLE_EQ(e["cubes"][2]["size"]["x"].get<double>(), 2.3);
+  EXPECT_NE(got[3]["error"].get<std::string>().find("not a valid foxglove.SceneUpdate"), std::string::npos) << r.out;
+  r = run("cat " + path + " --max-array 2 --count 3");
+  EXPECT_NE(r.out.find("\"cubes\":\"<3 elements>\""), std::string::npos) << r.out;
+  r = run("export " + path + " --topic foxglove/ece_graph --csv");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("entities[0].cubes[2].size.x"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",2.3,"), std::string::npos) << r.out;
+  r = run("replay " + path + " --topic foxglove/ece_graph --domain 52 --wait 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("topic foxglove/ece_graph: message encoding 'protobuf' is not a DDS sample"), std::string::npos)
+      << r.out;
+}
+
 TEST(EceLog, ExportWritesOneCsvRowPerMessage) {
   const std::string dir = tempDir();
   const std::string f = writeFixture(dir + "/export.mcap");
@@ -191,6 +244,66 @@ TEST(EceLog, ReplayRepublishesEveryMessageToAnotherVendorsReader) {
   }
   EXPECT_EQ(n, 30);
   EXPECT_TRUE(WIFEXITED(echo_status) && WEXITSTATUS(echo_status) == 0);
+}
+
+// Record -> replay -> record: a real logger (the Cyclone DDS build) records what ece-log
+// (Fast DDS) replays from the fixture on domain 50; a second logger records the replay of that
+// recording on domain 51. Both recordings hold the fixture's orders byte for byte, in order,
+// and the replay at --rate 1 kept the recorded timing (it cannot be faster).
+TEST(EceLog, ARecordingReplayedAndRecordedAgainHasTheSameMessages) {
+  const std::string dir = tempDir() + "/round_trip";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fixture = writeFixture(dir + "/fixture.mcap");
+  auto orders = [](const std::string& path) {
+    std::vector<mc::Message> out;
+    auto r = mc::Reader::open(path);
+    EXPECT_TRUE(r) << r.error();
+    if (!r) return out;
+    mc::ReadOptions o;
+    o.topics = {"ece/task/order"};
+    EXPECT_TRUE(r->forEachMessage([&](const mc::Channel&, const mc::Message& m) { out.push_back(m); }, o));
+    return out;
+  };
+  auto record = [&](const std::string& input, int domain, const std::string& name) -> std::string {
+    const std::string out = dir + "/" + name;
+    std::filesystem::create_directories(out);
+    ece::test::ChildProcess logger(ECE_LOGGER_BIN,
+                                   {"--domain", std::to_string(domain), "--set", "output_dir=" + out, "--set",
+                                    "prefix=" + name, "--set", "flush_interval_s=0.2", "--set", "live_port=0"},
+                                   {}, dir + "/" + name + ".log");
+    std::string path;
+    for (int i = 0; i < 100 && path.empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      for (const auto& e : std::filesystem::directory_iterator(out))
+        if (e.path().extension() == ".mcap") path = e.path().string();
+    }
+    EXPECT_FALSE(path.empty()) << logger.output();
+    const ToolRun r = run("replay " + input + " --topic ece/task/order --domain " + std::to_string(domain) +
+                          " --rate 1 --wait 15");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("replayed 30 message(s) on 1 topic(s)"), std::string::npos) << r.out;
+    for (int i = 0; i < 50 && orders(path).size() < 30; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    logger.signal(SIGTERM);
+    EXPECT_TRUE(logger.waitExit(std::chrono::seconds(15))) << logger.output();
+    EXPECT_EQ(logger.exitCode(), 0) << logger.output();
+    return path;
+  };
+  const std::string first = record(fixture, 50, "first");
+  const std::string second = record(first, 51, "second");
+  const auto want = orders(fixture);
+  const auto a = orders(first);
+  const auto b = orders(second);
+  ASSERT_EQ(want.size(), 30u);
+  ASSERT_EQ(a.size(), want.size());
+  ASSERT_EQ(b.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(a[i].data, want[i].data) << i;
+    EXPECT_EQ(b[i].data, want[i].data) << i;
+    EXPECT_EQ(b[i].sequence, i + 1) << i;
+  }
+  // 29 gaps of 0.1 s in the fixture: each replay took at least that long.
+  for (const auto* m : {&a, &b}) EXPECT_GE(m->back().log_time - m->front().log_time, 2'900'000'000ULL * 9 / 10);
 }
 
 TEST(EceLog, BadInputIsRefusedWithExitCode2NamingTheProblem) {

@@ -37,7 +37,8 @@ std::shared_ptr<bus::Participant> client(int domain) {
 std::unique_ptr<ece::test::ChildProcess> startLogger(int domain, const std::string& name, const std::string& out_dir,
                                                      const std::string& flush_s, std::vector<std::string> more = {}) {
   std::vector<std::string> args{"--set", "output_dir=" + out_dir,       "--set", "prefix=test",
-                                "--set", "flush_interval_s=" + flush_s, "--set", "discover_s=0.2"};
+                                "--set", "flush_interval_s=" + flush_s, "--set", "discover_s=0.2",
+                                "--set", "live_port=0"};
   args.insert(args.end(), more.begin(), more.end());
   return ece::test::startService("logger", domain, name, args);
 }

@@ -598,7 +598,18 @@ TEST(LoggerConfig, DefaultsAndTheShippedFileAgree) {
     EXPECT_EQ(c->rotate_s, 0.0);
     EXPECT_TRUE(c->topics.empty());
     EXPECT_EQ(c->discover_s, 1.0);
+    EXPECT_TRUE(c->views);
+    EXPECT_EQ(c->stop_drain_s, 5.0);
+    EXPECT_EQ(c->live_port, 8765);
+    EXPECT_EQ(c->live_host, "127.0.0.1");  // the live view is not opened to the network unless asked
+    EXPECT_EQ(c->live_queue_mb, 64.0);
   }
+  // The shipped file draws the demo's robot and camera; the defaults have neither.
+  EXPECT_FALSE(d->has_robot);
+  EXPECT_TRUE(d->frames.empty());
+  EXPECT_TRUE(shipped->has_robot);
+  ASSERT_EQ(shipped->frames.count("camera_depth_optical_frame"), 1u);
+  EXPECT_DOUBLE_EQ(shipped->frames.at("camera_depth_optical_frame").translation().z(), 1.15);
   const auto o = ece::logger::toRecorderOptions(*d);
   EXPECT_EQ(o.chunk_bytes, 1u << 20);
   EXPECT_EQ(o.flush_interval_ns, 1'000'000'000);
@@ -648,6 +659,15 @@ TEST(LoggerConfig, BadValuesAreRefusedNamingTheKey) {
       {"topics: [a, '']", "logger.yaml: topics[1] must not be empty"},
       {"topics: [a, [b]]", "logger.yaml: topics[1]: expected a string, got a sequence"},
       {"flush_interval: 1", "logger.yaml: flush_interval: unknown key"},
+      {"stop_drain_s: -1", "logger.yaml: stop_drain_s must be >= 0 and <= 3600, got -1"},
+      {"live_port: 70000", "logger.yaml: live_port must be >= 0 and <= 65535 (0: no live view), got 70000"},
+      {"live_port: -1", "logger.yaml: live_port must be >= 0"},
+      {"live_host: ''", "logger.yaml: live_host must not be empty"},
+      {"live_queue_mb: 0", "logger.yaml: live_queue_mb must be > 0"},
+      {"views: maybe", "logger.yaml: views: expected"},
+      {"frames: {cam: [1, 2]}", "logger.yaml: frames.cam: expected {xyz"},
+      {"frames: {cam: {xyz: [0, 0, 1], look_at: [0, 0, 1]}}", "logger.yaml: frames.cam.look_at: equals xyz"},
+      {"frames: [cam]", "logger.yaml: frames: expected a map"},
       {"[1, 2]", "logger.yaml: the document must be a map"},
   };
   for (const auto& [yaml, message] : cases) {
