@@ -17,15 +17,18 @@ add_test(NAME bench_smoke_bus_bench_mixed
           "-DEXPECT=overhead_ratio" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
 set_tests_properties(bench_smoke_bus_bench_mixed PROPERTIES LABELS bench-smoke TIMEOUT 120)
 
-# The closed loop's reaction time through the five service processes (domain 145 by default).
-add_executable(e2e_bench e2e_bench.cpp)
-target_link_libraries(e2e_bench PRIVATE ece_bus_fastdds ece_test_support CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(e2e_bench PRIVATE ECE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ECE_BINARY_DIR="${CMAKE_BINARY_DIR}")
-ece_warnings(e2e_bench)
-set_target_properties(e2e_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_dependencies(e2e_bench ece_simulator_fastdds ece_perception_fastdds ece_grasp_planner_fastdds
-  ece_contingency_executor_fastdds ece_task_manager_fastdds)
-add_test(NAME bench_smoke_e2e_bench
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:e2e_bench> "-DARGS=--runs;2;--domain;146;--timeout;240;--summary-only"
-          "-DEXPECT=summary" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
-set_tests_properties(bench_smoke_e2e_bench PROPERTIES LABELS bench-smoke TIMEOUT 600 RUN_SERIAL TRUE)
+# The closed loop's reaction time through the five service processes (domain 145 by default);
+# only where those services are built (ECE_ONLY may leave them out).
+if(TARGET ece_simulator_fastdds AND TARGET ece_task_manager_fastdds)
+  add_executable(e2e_bench e2e_bench.cpp)
+  target_link_libraries(e2e_bench PRIVATE ece_bus_fastdds ece_test_support CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(e2e_bench PRIVATE ECE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ECE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  ece_warnings(e2e_bench)
+  set_target_properties(e2e_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_dependencies(e2e_bench ece_simulator_fastdds ece_perception_fastdds ece_grasp_planner_fastdds
+    ece_contingency_executor_fastdds ece_task_manager_fastdds)
+  add_test(NAME bench_smoke_e2e_bench
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:e2e_bench> "-DARGS=--runs;2;--domain;146;--timeout;240;--summary-only"
+            "-DEXPECT=summary" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+  set_tests_properties(bench_smoke_e2e_bench PROPERTIES LABELS bench-smoke TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
