@@ -216,23 +216,31 @@ int main(int argc, char** argv) {
   std::mutex m;
   std::condition_variable cv;
   std::uint64_t last = 0;
+  std::uint64_t arrivals = 0;  // every probe, resends of the same value included
   link->on_probe = [&](std::uint64_t seq) {
     {
       std::lock_guard lock(m);
       last = seq;
+      ++arrivals;
     }
     cv.notify_all();
   };
   if (role == "pong") {
     // Answer from this thread, not from the listener: a reliable write inside a Cyclone
     // listener can wait on acknowledgements that the same receive thread must process.
-    std::uint64_t answered = 0;
+    // Answer every arrival, a resent probe too: the first answer can be lost, and only a
+    // new answer recovers. (Cyclone trace of a failing cyclonedds -> fastdds 1 MiB run: the
+    // Cyclone reader, just matched, acknowledged the Fast DDS writer's first sample before
+    // its last fragment came and never delivered it; answering only new values left the
+    // ping waiting 5 s for nothing, about 1 run in 10.)
+    std::uint64_t handled = 0;
     for (;;) {  // killed by bus_bench
       std::unique_lock lock(m);
-      cv.wait(lock, [&] { return last != answered; });
-      answered = last;
+      cv.wait(lock, [&] { return arrivals != handled; });
+      handled = arrivals;
+      const std::uint64_t seq = last;
       lock.unlock();
-      link->send(answered);
+      link->send(seq);
     }
   }
   if (!ece::bus::waitUntil([&] { return link->matched(); }, 20s)) {
