@@ -1,8 +1,10 @@
 #pragma once
 // The typed bus API every service uses: Publisher<T>, Subscriber<T> (callback or polling),
 // Client<Req, Rep> / Server<Req, Rep> (request/reply with correlation ids and timeouts).
-// T is a message class generated from idl/ (see messages.hpp). Messages are encoded once,
-// here, to CDR; the linked backend (Fast DDS or Cyclone DDS) only moves the bytes.
+// T is a message class generated from idl/ (see messages.hpp). Messages are encoded here, to
+// CDR, by the same code for both vendors: written straight into the vendor's payload
+// (CdrEncoder) and decoded straight from it (the Subscriber's sink), one copy per hop like
+// the vendors' own generated type support. The backend (Fast DDS or Cyclone DDS) moves them.
 //
 //   ece::bus::ParticipantOptions options;
 //   options.name = "perception";
@@ -67,11 +69,7 @@ class Publisher {
     checkWireType<T>(spec);
     writer_ = participant.createWriter(std::string(spec.name), std::string(spec.type), qosFor(spec.qos));
   }
-  bool publish(const T& msg) {
-    std::lock_guard lock(mutex_);
-    const std::size_t n = serializeInto(msg, scratch_);
-    return writer_->write(scratch_.data(), n);
-  }
+  bool publish(const T& msg) { return writer_->write(CdrEncoder<T>(msg)); }
   // Bytes from toCdr<T>() (a message serialized once and sent several times).
   bool publishSerialized(const std::vector<std::uint8_t>& cdr) { return writer_->write(cdr.data(), cdr.size()); }
   std::size_t matchedSubscribers() const { return writer_->matchedReaders(); }
@@ -83,8 +81,6 @@ class Publisher {
  private:
   std::string topic_;
   std::unique_ptr<RawWriter> writer_;
-  std::mutex mutex_;
-  std::vector<std::uint8_t> scratch_;  // reused serialization buffer
 };
 
 template <class T>
@@ -104,10 +100,8 @@ class Subscriber {
     state_->on_error = std::move(on_error);
     // Polling queue bound: the history depth, or a large cap for keep-all topics.
     state_->max_queue = qos.history == History::kKeepAll ? 10000 : static_cast<std::size_t>(qos.depth);
-    std::weak_ptr<State> weak = state_;
-    reader_ = participant.createReader(state_->topic, std::string(spec.type), qos, [weak](const RawView& v) {
-      if (auto st = weak.lock()) st->deliver(v);
-    });
+    reader_ = participant.createReader(state_->topic, std::string(spec.type), qos,
+                                       std::make_unique<Sink>(std::weak_ptr<State>(state_)));
   }
   ~Subscriber() { reader_.reset(); }  // stop callbacks before the state goes
 
@@ -144,15 +138,11 @@ class Subscriber {
     std::atomic<std::uint64_t> received{0};
     std::atomic<std::uint64_t> rejected{0};
 
-    void deliver(const RawView& v) {
-      T msg;
-      std::string err = checkWire(kMessageName<T>, v.data, v.size);
-      if (err.empty()) err = fromCdr(v.data, v.size, msg);
-      if (!err.empty()) {
-        ++rejected;
-        if (on_error) on_error(topic + ": " + err);
-        return;
-      }
+    void reject(const std::string& err) {
+      ++rejected;
+      if (on_error) on_error(topic + ": " + err);
+    }
+    void deliver(T&& msg) {
       ++received;
       if (on_sample) {
         on_sample(std::move(msg));
@@ -165,6 +155,34 @@ class Subscriber {
       }
       cv.notify_all();
     }
+  };
+  // Decodes from the vendor's bytes while they are lent (checked against the IDL first),
+  // and hands the message over once the backend says the sample is delivered.
+  class Sink final : public SampleSink {
+   public:
+    explicit Sink(std::weak_ptr<State> state) : state_(std::move(state)) {}
+    void decode(const std::uint8_t* data, std::size_t size) override {
+      msg_ = T();
+      error_ = checkWire(kMessageName<T>, data, size);
+      if (error_.empty()) error_ = fromCdr(data, size, msg_);
+      pending_ = true;
+    }
+    void deliver(const SampleSource&) override {
+      if (!pending_) return;
+      pending_ = false;
+      auto st = state_.lock();
+      if (!st) return;
+      if (error_.empty())
+        st->deliver(std::move(msg_));
+      else
+        st->reject(error_);
+    }
+
+   private:
+    std::weak_ptr<State> state_;
+    T msg_;
+    std::string error_;
+    bool pending_ = false;
   };
   std::shared_ptr<State> state_;
   std::unique_ptr<RawReader> reader_;

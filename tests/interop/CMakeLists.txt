@@ -29,3 +29,17 @@ foreach(pub IN LISTS ECE_VENDORS)
     math(EXPR domain "${domain} + 4")
   endforeach()
 endforeach()
+
+# Raw samples' source fields (writer GUID as discovered, vendor, sequence numbers 1..n) for
+# every pair of vendors, real processes (domains 126-129).
+set(domain 126)
+foreach(pub IN LISTS ECE_VENDORS)
+  foreach(sub IN LISTS ECE_VENDORS)
+    add_test(NAME interop_source_${pub}_to_${sub}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh ${domain}
+              $<TARGET_FILE:ece_interop_peer_${pub}> pub-source --count 20 --timeout 30 --
+              $<TARGET_FILE:ece_interop_peer_${sub}> sub-source --count 20 --writer-vendor ${pub} --timeout 20)
+    set_tests_properties(interop_source_${pub}_to_${sub} PROPERTIES LABELS interop TIMEOUT 120)
+    math(EXPR domain "${domain} + 1")
+  endforeach()
+endforeach()

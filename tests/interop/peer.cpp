@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -163,6 +165,81 @@ int receiveBig(bus::Participant& p, std::size_t bytes, std::chrono::milliseconds
   return equal ? 0 : 1;
 }
 
+// Raw samples' source across vendors: a typed publisher writes `count` heartbeats; the raw
+// reader checks that each names the writer discovery reports (GUID, vendor) and that the
+// sequence numbers are the writer's 1..count.
+const bus::TopicSpec kSourceTopic{"interop/source", "ece::msg::Heartbeat", bus::QosProfile::kEvent, ""};
+
+int publishSource(bus::Participant& p, int count, std::chrono::milliseconds linger) {
+  bus::Publisher<ece::msg::Heartbeat> pub(p, kSourceTopic);
+  for (int i = 0; i < count; ++i) {
+    ece::msg::Heartbeat h;
+    h.vendor(p.vendor());
+    h.sequence_number(static_cast<std::uint64_t>(i));
+    if (!pub.publish(h)) return 1;
+  }
+  std::this_thread::sleep_for(linger);  // event QoS: transient local, late readers get all
+  return 0;
+}
+
+int receiveSource(bus::Participant& p, int count, const std::string& writer_vendor,
+                  std::chrono::milliseconds timeout) {
+  struct Got {
+    std::string guid, vendor;
+    std::int64_t seq;
+    std::uint64_t payload_seq;
+  };
+  std::mutex m;
+  std::vector<Got> got;
+  std::vector<std::string> errors;
+  auto reader = p.createReader(std::string(kSourceTopic.name), std::string(kSourceTopic.type),
+                               bus::qosFor(kSourceTopic.qos), [&](const bus::RawView& v) {
+                                 ece::msg::Heartbeat h;
+                                 const std::string err = bus::fromCdr(v.data, v.size, h);
+                                 std::lock_guard lock(m);
+                                 if (!err.empty()) errors.push_back(err);
+                                 got.push_back({std::string(v.writer_guid), std::string(v.vendor), v.sequence_number,
+                                                h.sequence_number()});
+                               });
+  const bool complete = bus::waitUntil(
+      [&] {
+        std::lock_guard lock(m);
+        return got.size() >= static_cast<std::size_t>(count);
+      },
+      timeout);
+  std::optional<bus::EndpointInfo> writer;
+  bus::waitUntil(
+      [&] {
+        for (const auto& e : p.discoveredEndpoints()) {
+          if (e.is_writer && e.topic == kSourceTopic.name) writer = e;
+        }
+        return writer.has_value();
+      },
+      timeout);
+  std::lock_guard lock(m);
+  int failures = static_cast<int>(errors.size());
+  for (const auto& e : errors) std::cerr << "undecodable: " << e << "\n";
+  if (!complete || !writer) {
+    std::cerr << "received " << got.size() << " of " << count << " samples; writer "
+              << (writer ? "discovered" : "not discovered") << "\n";
+    ++failures;
+  }
+  for (std::size_t i = 0; writer && i < got.size(); ++i) {
+    const auto& g = got[i];
+    const bool ok = g.guid == writer->guid && g.vendor == writer->vendor && g.vendor == writer_vendor &&
+                    g.seq == static_cast<std::int64_t>(i) + 1 && g.payload_seq == i;
+    if (!ok) {
+      std::cerr << "sample " << i << ": guid " << g.guid << " vendor " << g.vendor << " seq " << g.seq
+                << " (payload " << g.payload_seq << "); expected writer " << writer->guid << " (" << writer->vendor
+                << ", expected " << writer_vendor << ") seq " << i + 1 << "\n";
+      ++failures;
+    }
+  }
+  std::cout << "{\"samples\":" << got.size() << ",\"writer\":\"" << (writer ? writer->guid : "")
+            << "\",\"failures\":" << failures << "}\n";
+  return failures == 0 ? 0 : 1;
+}
+
 sensor_msgs::msg::dds_::PointCloud2_ rosCloud(int i) {
   sensor_msgs::msg::dds_::PointCloud2_ c;
   c.header().frame_id("ros_camera");
@@ -269,8 +346,11 @@ int main(int argc, char** argv) {
   int count = 3;
   std::size_t bytes = 10 * 1024 * 1024;
   double timeout_s = 20;
-  app.add_option("role", role, "pub-all | sub-all | pub-big | sub-big | ros-pub | ros-sub | server | client")
+  std::string writer_vendor;
+  app.add_option("role", role,
+                 "pub-all | sub-all | pub-big | sub-big | ros-pub | ros-sub | server | client | pub-source | sub-source")
       ->required();
+  app.add_option("--writer-vendor", writer_vendor, "sub-source: the vendor the writer must report");
   app.add_option("--seed", seed);
   app.add_option("--count", count);
   app.add_option("--bytes", bytes);
@@ -289,6 +369,8 @@ int main(int argc, char** argv) {
   if (role == "ros-sub") return rosReceive(*p, timeout);
   if (role == "server") return serve(*p, timeout);
   if (role == "client") return call(*p, count, timeout);
+  if (role == "pub-source") return publishSource(*p, count, timeout);
+  if (role == "sub-source") return receiveSource(*p, count, writer_vendor, timeout);
   std::cerr << "unknown role '" << role << "'\n";
   return 2;
 }

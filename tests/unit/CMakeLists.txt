@@ -26,3 +26,14 @@ foreach(vendor fastdds cyclonedds)
   math(EXPR domain "${domain} + 1")
 endforeach()
 ece_gtest(health_throttle_test SOURCES health_throttle_test.cpp LIBS ece_service_runner LABELS unit)
+
+# Raw samples' source fields and in-place typed writes per vendor, one process (domains 43,
+# 44; the cross-vendor pairs are interop_source_*).
+set(domain 43)
+foreach(vendor fastdds cyclonedds)
+  ece_gtest(bus_source_test_${vendor} SOURCES bus_source_test.cpp LIBS ece_bus_${vendor} LABELS unit TIMEOUT 60)
+  if(TARGET bus_source_test_${vendor})
+    target_compile_definitions(bus_source_test_${vendor} PRIVATE ECE_TEST_DOMAIN=${domain})
+  endif()
+  math(EXPR domain "${domain} + 1")
+endforeach()

@@ -1,19 +1,27 @@
-// Cyclone DDS 0.10 backend. A custom sertype whose samples are CDR byte strings: the bytes
-// the typed layer serialized go on the wire unchanged and received bytes come back
-// unchanged (the route ROS 2's Cyclone layer takes), so no idlc descriptor is needed at run
-// time and both backends share one message representation. The sertype offers no XTypes
-// type information, so endpoints match on the type name, as with Fast DDS 2.9.
+// Cyclone DDS 0.10 backend. A custom sertype whose samples are CDR byte strings: the typed
+// layer's encoder writes straight into a serdata of ours that goes on the wire unchanged,
+// and readers decode straight from the received serdata's bytes (the route ROS 2's Cyclone
+// layer takes), so no idlc descriptor is needed at run time and both backends share one
+// message representation. The sertype offers no XTypes type information, so endpoints
+// match on the type name, as with Fast DDS 2.9.
+//
+// Cyclone's dds_sample_info_t has no sequence number. A received serdata is built from the
+// DATA / DATA_FRAG submessage that carried it (from_ser), whose writerSN we keep; a locally
+// delivered one (writer and reader in one process) is our writer's, which counts its writes.
 
 #include "common/bus/participant.hpp"
 
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsi/ddsi_sertype.h>
+#include <dds/ddsi/q_protocol.h>
 #include <dds/ddsi/q_radmin.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -22,30 +30,40 @@ namespace ece::bus {
 namespace {
 
 struct RawSerdata : ddsi_serdata {
-  std::vector<unsigned char> bytes;
+  std::unique_ptr<unsigned char[]> bytes;  // not value-initialized: every byte is written
+  std::size_t size = 0;
+  std::int64_t sequence_number = 0;  // the writer's RTPS sequence number; 0 unknown
 };
 
-RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
+RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind, std::size_t size = 0) {
   auto* d = new RawSerdata();
   ddsi_serdata_init(d, type, kind);
+  if (size > 0) d->bytes.reset(new unsigned char[size]);
+  d->size = size;
   return d;
 }
 
 // ---- serdata ops -------------------------------------------------------------------------
 bool sdEqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }  // keyless
-uint32_t sdGetSize(const ddsi_serdata* d) {
-  return static_cast<uint32_t>(static_cast<const RawSerdata*>(d)->bytes.size());
-}
+uint32_t sdGetSize(const ddsi_serdata* d) { return static_cast<uint32_t>(static_cast<const RawSerdata*>(d)->size); }
 
 ddsi_serdata* sdFromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* frag, size_t size) {
-  auto* d = newSerdata(type, kind);
-  d->bytes.resize(size);
+  auto* d = newSerdata(type, kind, size);
+  // The submessage of the first fragment: Cyclone validated it and turned its writerSN
+  // into host byte order in place (q_receive.c, validate_Data / validate_DataFrag).
+  if (frag && frag->submsg_zoff != 0) {
+    Data_DataFrag_common_t hdr;
+    std::memcpy(&hdr, NN_RMSG_PAYLOADOFF(frag->rmsg, NN_RDATA_SUBMSG_OFF(frag)), sizeof hdr);
+    d->sequence_number =
+        static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(hdr.writerSN.high)) << 32) |
+                                  hdr.writerSN.low);
+  }
   uint32_t off = 0;
   // Fragments may overlap; copy only the bytes each one adds.
   for (; frag; frag = frag->nextfrag) {
     if (frag->maxp1 > off) {
       const unsigned char* payload = NN_RMSG_PAYLOADOFF(frag->rmsg, NN_RDATA_PAYLOAD_OFF(frag));
-      std::memcpy(d->bytes.data() + off, payload + (off - frag->min), frag->maxp1 - off);
+      std::memcpy(d->bytes.get() + off, payload + (off - frag->min), frag->maxp1 - off);
       off = frag->maxp1;
     }
   }
@@ -54,30 +72,35 @@ ddsi_serdata* sdFromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const 
 
 ddsi_serdata* sdFromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
                            const ddsrt_iovec_t* iov, size_t size) {
-  auto* d = newSerdata(type, kind);
-  d->bytes.reserve(size);
-  for (ddsrt_msg_iovlen_t i = 0; i < niov; ++i) {
-    auto* p = static_cast<const unsigned char*>(iov[i].iov_base);
-    d->bytes.insert(d->bytes.end(), p, p + iov[i].iov_len);
+  auto* d = newSerdata(type, kind, size);
+  std::size_t off = 0;
+  for (ddsrt_msg_iovlen_t i = 0; i < niov && off < size; ++i) {
+    const std::size_t n = std::min<std::size_t>(iov[i].iov_len, size - off);
+    std::memcpy(d->bytes.get() + off, iov[i].iov_base, n);
+    off += n;
   }
+  d->size = off;
   return d;
 }
 
 ddsi_serdata* sdFromKeyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return newSerdata(type, SDK_KEY); }
 
-// A "sample" of this sertype is a std::vector<unsigned char> holding CDR bytes.
+// A "sample" of this sertype is a std::vector<unsigned char> holding CDR bytes (only for
+// Cyclone's generic paths: our writers build serdata themselves, readers take serdata).
 ddsi_serdata* sdFromSample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
-  auto* d = newSerdata(type, kind);
-  if (kind == SDK_DATA) d->bytes = *static_cast<const std::vector<unsigned char>*>(sample);
+  if (kind != SDK_DATA) return newSerdata(type, kind);
+  const auto& v = *static_cast<const std::vector<unsigned char>*>(sample);
+  auto* d = newSerdata(type, kind, v.size());
+  if (!v.empty()) std::memcpy(d->bytes.get(), v.data(), v.size());
   return d;
 }
 
 void sdToSer(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
-  std::memcpy(buf, static_cast<const RawSerdata*>(d)->bytes.data() + off, sz);
+  std::memcpy(buf, static_cast<const RawSerdata*>(d)->bytes.get() + off, sz);
 }
 
 ddsi_serdata* sdToSerRef(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
-  ref->iov_base = const_cast<unsigned char*>(static_cast<const RawSerdata*>(d)->bytes.data() + off);
+  ref->iov_base = static_cast<const RawSerdata*>(d)->bytes.get() + off;
   ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
   return ddsi_serdata_ref(d);
 }
@@ -85,7 +108,8 @@ ddsi_serdata* sdToSerRef(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iov
 void sdToSerUnref(ddsi_serdata* d, const ddsrt_iovec_t*) { ddsi_serdata_unref(d); }
 
 bool sdToSample(const ddsi_serdata* d, void* sample, void**, void*) {
-  *static_cast<std::vector<unsigned char>*>(sample) = static_cast<const RawSerdata*>(d)->bytes;
+  const auto* r = static_cast<const RawSerdata*>(d);
+  static_cast<std::vector<unsigned char>*>(sample)->assign(r->bytes.get(), r->bytes.get() + r->size);
   return true;
 }
 
@@ -99,8 +123,7 @@ ddsi_serdata* sdToUntyped(const ddsi_serdata* d) {
 bool sdUntypedToSample(const ddsi_sertype*, const ddsi_serdata*, void*, void**, void*) { return true; }
 void sdFree(ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); }
 size_t sdPrint(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) {
-  return static_cast<size_t>(
-      std::snprintf(buf, size, "<%zu CDR bytes>", static_cast<const RawSerdata*>(d)->bytes.size()));
+  return static_cast<size_t>(std::snprintf(buf, size, "<%zu CDR bytes>", static_cast<const RawSerdata*>(d)->size));
 }
 void sdGetKeyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) { std::memset(buf, 0, sizeof(*buf)); }
 
@@ -203,13 +226,26 @@ class CycloneWriter final : public RawWriter {
  public:
   CycloneWriter(dds_entity_t w, const ddsi_sertype* st) : writer_(w), sertype_(st) {}
   ~CycloneWriter() override { dds_delete(writer_); }
-  bool write(const std::uint8_t* data, std::size_t size) override {
-    if (size < 4) return false;
-    auto* d = newSerdata(sertype_, SDK_DATA);
-    d->bytes.assign(data, data + size);
+  using RawWriter::write;
+  bool write(const SampleEncoder& sample) override {
+    const std::size_t max = sample.maxSize();
+    if (max < 4 || max > UINT32_MAX) return false;
+    auto* d = newSerdata(sertype_, SDK_DATA, max);
+    d->size = sample.encode(d->bytes.get(), max);
+    if (d->size < 4) {
+      ddsi_serdata_unref(d);
+      return false;
+    }
     d->timestamp.v = dds_time();
     d->statusinfo = 0;
-    return dds_writecdr(writer_, d) == DDS_RETCODE_OK;  // takes ownership of d
+    // Cyclone numbers a writer's accepted samples 1, 2, ... (write_sample_eot) and delivers
+    // local readers our serdata itself, so the next number is known here. One write at a
+    // time keeps it right.
+    std::lock_guard lock(mutex_);
+    d->sequence_number = written_ + 1;
+    const bool ok = dds_writecdr(writer_, d) == DDS_RETCODE_OK;  // takes ownership of d
+    if (ok) ++written_;
+    return ok;
   }
   std::size_t matchedReaders() const override {
     dds_publication_matched_status_t st{};
@@ -220,11 +256,13 @@ class CycloneWriter final : public RawWriter {
  private:
   dds_entity_t writer_;
   const ddsi_sertype* sertype_;
+  std::mutex mutex_;
+  std::int64_t written_ = 0;
 };
 
 class CycloneReader final : public RawReader {
  public:
-  explicit CycloneReader(RawCallback cb) : cb_(std::move(cb)) {}
+  CycloneReader(std::unique_ptr<SampleSink> sink, std::string type) : sink_(std::move(sink)), type_(std::move(type)) {}
   ~CycloneReader() override {
     if (reader_ > 0) dds_delete(reader_);
   }
@@ -236,19 +274,47 @@ class CycloneReader final : public RawReader {
   }
   static void onData(dds_entity_t reader, void* arg) {
     auto* self = static_cast<CycloneReader*>(arg);
+    std::lock_guard lock(self->mutex_);  // the sink's calls must not overlap
     ddsi_serdata* sd = nullptr;
     dds_sample_info_t info;
     while (dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE) == 1) {
       if (info.valid_data) {
-        const auto& bytes = static_cast<RawSerdata*>(sd)->bytes;
-        self->cb_(RawView{bytes.data(), bytes.size(), info.source_timestamp});
+        const auto* d = static_cast<const RawSerdata*>(sd);
+        RawView v;
+        v.data = d->bytes.get();
+        v.size = d->size;
+        v.type = self->type_;
+        v.sequence_number = d->sequence_number;
+        v.source_timestamp_ns = info.source_timestamp;
+        if (const Names* n = self->names(reader, info.publication_handle)) {
+          v.writer_guid = n->guid;
+          v.vendor = n->vendor;
+        }
+        self->sink_->onSample(v);
       }
       ddsi_serdata_unref(sd);
     }
   }
 
  private:
-  RawCallback cb_;
+  struct Names {
+    std::string guid, vendor;
+  };
+  // The writer behind a publication handle, asked once per writer. nullptr when Cyclone no
+  // longer knows it (the writer left before its last samples were taken).
+  const Names* names(dds_entity_t reader, dds_instance_handle_t writer) {
+    if (auto it = names_.find(writer); it != names_.end()) return &it->second;
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
+    if (!e) return nullptr;
+    Names n{guidToString(e->key.v), vendorFromGuidPrefix(e->key.v[0], e->key.v[1])};
+    dds_builtintopic_free_endpoint(e);
+    if (names_.size() >= 256) names_.clear();  // writers come and go in a long run
+    return &names_.emplace(writer, std::move(n)).first->second;
+  }
+  std::unique_ptr<SampleSink> sink_;
+  std::string type_;
+  std::mutex mutex_;
+  std::map<dds_instance_handle_t, Names> names_;
   dds_entity_t reader_ = 0;
 };
 
@@ -309,12 +375,13 @@ class CycloneParticipant final : public Participant {
     return std::make_unique<CycloneWriter>(w, st);
   }
 
+  using Participant::createReader;
   std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type, const Qos& qos,
-                                          RawCallback on_sample) override {
+                                          std::unique_ptr<SampleSink> sink) override {
     std::lock_guard lock(mutex_);
     auto [t, st] = topicFor(topic, type);
     (void)st;
-    auto reader = std::make_unique<CycloneReader>(std::move(on_sample));
+    auto reader = std::make_unique<CycloneReader>(std::move(sink), type);
     dds_qos_t* q = makeQos(qos);
     dds_listener_t* l = dds_create_listener(reader.get());
     dds_lset_data_available(l, &CycloneReader::onData);
@@ -343,8 +410,6 @@ class CycloneParticipant final : public Participant {
       if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
       const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
       if (std::memcmp(e->participant_key.v, guid_.v, 12) == 0) continue;  // our own endpoints
-      char hex[33];
-      for (int b = 0; b < 16; ++b) std::snprintf(hex + 2 * b, 3, "%02x", e->key.v[b]);
       // Not announced: the DDS defaults (writers reliable, readers best effort; volatile).
       dds_reliability_kind_t reliability = writers ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
       dds_duration_t max_blocking = 0;
@@ -355,7 +420,7 @@ class CycloneParticipant final : public Participant {
         if (!dds_qget_durability(e->qos, &durability)) durability = DDS_DURABILITY_VOLATILE;
       }
       out.push_back(
-          EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), hex, writers,
+          EndpointInfo{e->topic_name, e->type_name, vendorFromGuidPrefix(e->key.v[0], e->key.v[1]), guidToString(e->key.v), writers,
                        reliability == DDS_RELIABILITY_RELIABLE ? Reliability::kReliable : Reliability::kBestEffort,
                        durability == DDS_DURABILITY_VOLATILE ? Durability::kVolatile : Durability::kTransientLocal});
     }

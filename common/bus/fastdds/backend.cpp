@@ -1,6 +1,8 @@
-// Fast DDS 2.9 backend. Carries CDR bytes through a raw TopicDataType so that the bytes
-// written are exactly what the typed layer serialized (the same bytes the Cyclone backend
-// sends), registered under the IDL's fully scoped type name.
+// Fast DDS 2.9 backend. One TopicDataType for every type, registered under the IDL's fully
+// scoped name: serialize() runs the typed layer's encoder straight into the payload (the
+// bytes the Cyclone backend sends too), deserialize() hands the payload to the reader's sink
+// while Fast DDS still owns it, so a sample is copied once per hop, as with fastddsgen's own
+// type support.
 
 #include "common/bus/participant.hpp"
 
@@ -20,9 +22,9 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 
 namespace ece::bus {
@@ -31,11 +33,10 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
-struct RawBuffer {
-  // Write side: borrowed view of the caller's bytes. Read side: owned copy.
-  const std::uint8_t* view = nullptr;
-  std::size_t view_size = 0;
-  std::vector<std::uint8_t> owned;
+// What RawType's void* points to: the sample being written, or the reader taking one.
+struct Slot {
+  const SampleEncoder* encoder = nullptr;
+  SampleSink* sink = nullptr;
 };
 
 class RawType final : public dds::TopicDataType {
@@ -49,34 +50,37 @@ class RawType final : public dds::TopicDataType {
     m_isGetKeyDefined = false;
   }
   bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
-    auto* b = static_cast<RawBuffer*>(data);
-    if (b->view_size < 4 || payload->max_size < b->view_size) return false;
-    std::memcpy(payload->data, b->view, b->view_size);
-    payload->length = static_cast<std::uint32_t>(b->view_size);
+    const auto* s = static_cast<Slot*>(data);
+    if (!s->encoder) return false;
+    const std::size_t n = s->encoder->encode(payload->data, payload->max_size);
+    if (n < 4) return false;
+    payload->length = static_cast<std::uint32_t>(n);
     // Byte 1 of the encapsulation header: 0 big endian, 1 little endian (CDR_BE/CDR_LE).
-    payload->encapsulation = (b->view[1] & 1) ? CDR_LE : CDR_BE;
+    payload->encapsulation = (payload->data[1] & 1) ? CDR_LE : CDR_BE;
     return true;
   }
   bool deserialize(rtps::SerializedPayload_t* payload, void* data) override {
-    auto* b = static_cast<RawBuffer*>(data);
-    b->owned.assign(payload->data, payload->data + payload->length);
+    // Always true: a false return drops the sample without its info; the sink reports bytes
+    // it cannot decode when the sample is delivered.
+    if (auto* sink = static_cast<Slot*>(data)->sink) sink->decode(payload->data, payload->length);
     return true;
   }
   std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    auto* b = static_cast<RawBuffer*>(data);
-    return [b] { return static_cast<std::uint32_t>(b->view_size); };
+    // The pool hands serialize() a payload of at least this size.
+    const auto* s = static_cast<Slot*>(data);
+    const std::size_t n = s->encoder ? s->encoder->maxSize() : 0;
+    return [n] { return static_cast<std::uint32_t>(n); };
   }
-  void* createData() override { return new RawBuffer(); }
-  void deleteData(void* data) override { delete static_cast<RawBuffer*>(data); }
+  void* createData() override { return new Slot(); }
+  void deleteData(void* data) override { delete static_cast<Slot*>(data); }
   bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
-std::string guidToString(const rtps::GUID_t& g) {
-  std::ostringstream os;
-  os << std::hex;
-  for (auto b : g.guidPrefix.value) os << (b < 16 ? "0" : "") << static_cast<int>(b);
-  for (auto b : g.entityId.value) os << (b < 16 ? "0" : "") << static_cast<int>(b);
-  return os.str();
+std::string toString(const rtps::GUID_t& g) {
+  std::uint8_t b[16];
+  std::memcpy(b, g.guidPrefix.value, 12);
+  std::memcpy(b + 12, g.entityId.value, 4);
+  return ece::bus::guidToString(b);
 }
 
 void applyQos(const Qos& q, dds::ReliabilityQosPolicy& rel, dds::DurabilityQosPolicy& dur,
@@ -94,11 +98,11 @@ class FastWriter final : public RawWriter {
  public:
   FastWriter(dds::Publisher* pub, dds::DataWriter* w) : pub_(pub), writer_(w) {}
   ~FastWriter() override { pub_->delete_datawriter(writer_); }
-  bool write(const std::uint8_t* data, std::size_t size) override {
-    RawBuffer b;
-    b.view = data;
-    b.view_size = size;
-    return writer_->write(&b);
+  using RawWriter::write;
+  bool write(const SampleEncoder& sample) override {
+    if (sample.maxSize() < 4 || sample.maxSize() > std::numeric_limits<std::uint32_t>::max()) return false;
+    Slot s{&sample, nullptr};
+    return writer_->write(&s);
   }
   std::size_t matchedReaders() const override {
     dds::PublicationMatchedStatus st;
@@ -113,19 +117,45 @@ class FastWriter final : public RawWriter {
 
 class ReaderListener final : public dds::DataReaderListener {
  public:
-  explicit ReaderListener(RawCallback cb) : cb_(std::move(cb)) {}
+  explicit ReaderListener(std::unique_ptr<SampleSink> sink) : sink_(std::move(sink)) {}
   void on_data_available(dds::DataReader* reader) override {
+    // The sink's calls must not overlap (two transports may each call this).
+    std::lock_guard lock(mutex_);
     dds::SampleInfo info;
-    // One buffer per reader, reused: its capacity stays, so big samples cost no allocation.
-    while (reader->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
+    Slot slot{nullptr, sink_.get()};
+    // take_next_sample decodes the payload into the sink (RawType::deserialize), then
+    // returns the info: the source comes second.
+    while (reader->take_next_sample(&slot, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      cb_(RawView{buffer_.owned.data(), buffer_.owned.size(), info.source_timestamp.to_ns()});
+      SampleSource source;
+      const rtps::GUID_t& writer = info.sample_identity.writer_guid();
+      if (writer != rtps::GUID_t::unknown()) {
+        const Names& n = names(writer);
+        source.writer_guid = n.guid;
+        source.vendor = n.vendor;
+      }
+      source.sequence_number = static_cast<std::int64_t>(info.sample_identity.sequence_number().to64long());
+      source.source_timestamp_ns = info.source_timestamp.to_ns();
+      sink_->deliver(source);
     }
   }
 
  private:
-  RawCallback cb_;
-  RawBuffer buffer_;
+  struct Names {
+    std::string guid, vendor;
+  };
+  // Spelled once per writer, not per sample.
+  const Names& names(const rtps::GUID_t& g) {
+    auto it = names_.find(g);
+    if (it != names_.end()) return it->second;
+    if (names_.size() >= 256) names_.clear();  // writers come and go in a long run
+    return names_
+        .emplace(g, Names{toString(g), vendorFromGuidPrefix(g.guidPrefix.value[0], g.guidPrefix.value[1])})
+        .first->second;
+  }
+  std::mutex mutex_;
+  std::unique_ptr<SampleSink> sink_;
+  std::map<rtps::GUID_t, Names> names_;
 };
 
 class FastReader final : public RawReader {
@@ -174,7 +204,7 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
  private:
   void update(const rtps::GUID_t& guid, std::string topic, std::string type, bool writer, bool alive,
               dds::ReliabilityQosPolicyKind reliability, dds::DurabilityQosPolicyKind durability) {
-    std::string id = guidToString(guid);
+    std::string id = toString(guid);
     std::lock_guard lock(mutex_);
     if (!alive) {
       endpoints_.erase(id);
@@ -241,15 +271,16 @@ class FastParticipant final : public Participant {
     return std::make_unique<FastWriter>(publisher_, w);
   }
 
+  using Participant::createReader;
   std::unique_ptr<RawReader> createReader(const std::string& topic, const std::string& type, const Qos& qos,
-                                          RawCallback on_sample) override {
+                                          std::unique_ptr<SampleSink> sink) override {
     std::lock_guard lock(mutex_);
     dds::Topic* t = topicFor(topic, type);
     dds::DataReaderQos rq = subscriber_->get_default_datareader_qos();
     applyQos(qos, rq.reliability(), rq.durability(), rq.history());
     rq.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     rq.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
-    auto listener = std::make_unique<ReaderListener>(std::move(on_sample));
+    auto listener = std::make_unique<ReaderListener>(std::move(sink));
     dds::DataReader* r = subscriber_->create_datareader(t, rq, listener.get(), dds::StatusMask::data_available());
     if (!r) throw std::runtime_error("Fast DDS could not create a reader on '" + topic + "'");
     return std::make_unique<FastReader>(subscriber_, r, std::move(listener));
