@@ -22,11 +22,11 @@
 #include "common/idl/dynamic.hpp"
 #include "common/mcap/mcap.hpp"
 
-#include <CLI/CLI.hpp>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>
 #include <google/protobuf/dynamic_message.h>
 #include <google/protobuf/util/json_util.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -216,12 +216,13 @@ int info(const std::string& path) {
     last = std::max(last, t.last);
     total += t.count;
   }
-  std::cout << "file:        " << path << (r.truncated() ? "  (truncated: no summary; `ece-log recover` repairs it)" : "")
-            << "\n";
-  std::cout << "library:     " << r.header().library << (r.header().profile.empty() ? "" : ", profile ") << r.header().profile
-            << "\n";
+  std::cout << "file:        " << path
+            << (r.truncated() ? "  (truncated: no summary; `ece-log recover` repairs it)" : "") << "\n";
+  std::cout << "library:     " << r.header().library << (r.header().profile.empty() ? "" : ", profile ")
+            << r.header().profile << "\n";
   std::string compression = r.chunkIndexes().empty() ? "" : r.chunkIndexes().front().compression;
-  std::cout << "chunks:      " << r.chunkIndexes().size() << (compression.empty() ? "" : " (" + compression + ")") << "\n";
+  std::cout << "chunks:      " << r.chunkIndexes().size() << (compression.empty() ? "" : " (" + compression + ")")
+            << "\n";
   std::cout << "messages:    " << total << "\n";
   if (total > 0) {
     std::cout << "start:       " << isoTime(first) << "\nend:         " << isoTime(last) << "\n";
@@ -234,8 +235,8 @@ int info(const std::string& path) {
     const double span = t.count > 1 ? static_cast<double>(t.last - t.first) * 1e-9 : 0.0;
     char rate[32] = "-";
     if (span > 0) std::snprintf(rate, sizeof rate, "%.2f Hz", static_cast<double>(t.count - 1) / span);
-    std::cout << "  " << name << "  " << (t.type.empty() ? "(no type)" : t.type) << "  " << t.count << " msgs  "
-              << rate << "  " << t.bytes << " bytes\n";
+    std::cout << "  " << name << "  " << (t.type.empty() ? "(no type)" : t.type) << "  " << t.count << " msgs  " << rate
+              << "  " << t.bytes << " bytes\n";
   }
   for (const auto& m : r.metadata()) {
     std::cout << "metadata " << m.name << ":";
@@ -273,7 +274,8 @@ int cat(const std::string& path, const std::vector<std::string>& topics, long co
 // ------------------------------------------------------------------------------------ export
 
 // Leaf fields of a decoded sample as (path, value): "pose.position.x", "q[3]".
-void flatten(const nlohmann::json& v, const std::string& prefix, std::vector<std::pair<std::string, std::string>>* out) {
+void flatten(const nlohmann::json& v, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>* out) {
   if (v.is_object()) {
     for (const auto& [k, x] : v.items()) flatten(x, prefix.empty() ? k : prefix + "." + k, out);
   } else if (v.is_array()) {
@@ -369,10 +371,10 @@ int label(const std::string& path, const std::string& text) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   mc::RecoverOptions o;
   o.library = r.header().library;
-  o.add_metadata.push_back(
-      {"label",
-       {{"text", text},
-        {"time", isoTime(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()))}}});
+  o.add_metadata.push_back({"label",
+                            {{"text", text},
+                             {"time", isoTime(static_cast<std::uint64_t>(
+                                          std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()))}}});
   const std::string tmp = path + ".label.tmp";
   auto rep = mc::recover(path, tmp, o);
   if (!rep) throw Fail{kExitFailed, rep.error()};
@@ -400,7 +402,9 @@ int replay(const std::string& path, const std::vector<std::string>& topics, doub
   po.name = "ece-log-replay";
   auto p = bus::createParticipant(po);
   std::map<std::uint16_t, std::unique_ptr<bus::RawWriter>> writers;
-  std::vector<std::string> replayed;  // the DDS topics: channels of other encodings are not DDS samples
+  // One writer per channel: the logger's file has a channel per original writer, so the
+  // replay has as many writers as the run had. Channels of other encodings are not DDS samples.
+  std::vector<std::string> replayed;
   for (const auto& [id, c] : r.channels()) {
     const bool listed = std::find(topics.begin(), topics.end(), c.topic) != topics.end();
     if (!topics.empty() && !listed) continue;
@@ -438,13 +442,15 @@ int replay(const std::string& path, const std::vector<std::string>& topics, doub
   forEach(r, replayed, [&](const mc::Channel& c, const mc::Message& m) {
     if (n == 0) first = m.log_time;
     if (rate > 0 && m.log_time > first) {
-      std::this_thread::sleep_until(t0 + std::chrono::duration<double>(static_cast<double>(m.log_time - first) * 1e-9 / rate));
+      std::this_thread::sleep_until(
+          t0 + std::chrono::duration<double>(static_cast<double>(m.log_time - first) * 1e-9 / rate));
     }
     if (!writers.at(c.id)->write(m.data.data(), m.data.size())) ++refused;
     ++n;
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable writers: acknowledgements
-  std::cerr << "ece-log: replayed " << n << " message(s) on " << writers.size() << " topic(s) on domain " << p->domainId()
+  const std::size_t topic_count = std::set<std::string>(replayed.begin(), replayed.end()).size();
+  std::cerr << "ece-log: replayed " << n << " message(s) on " << topic_count << " topic(s) on domain " << p->domainId()
             << (refused ? ", " + std::to_string(refused) + " refused by the vendor" : "") << "\n";
   return refused ? kExitFailed : 0;
 }
@@ -484,9 +490,11 @@ int main(int argc, char** argv) {
   auto* replay_cmd = app.add_subcommand("replay", "republish the messages over DDS with their recorded timing");
   replay_cmd->add_option("file", file)->required();
   replay_cmd->add_option("--topic", topics, "only these topics (repeatable)");
-  replay_cmd->add_option("--rate", rate, "speed factor (default 1; 0: as fast as possible)")->check(CLI::NonNegativeNumber);
+  replay_cmd->add_option("--rate", rate, "speed factor (default 1; 0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
   replay_cmd->add_option("--domain", domain, "DDS domain (default: $ECE_DOMAIN_ID, $ROS_DOMAIN_ID, 0)");
-  replay_cmd->add_option("--wait", wait_s, "seconds to wait for readers first (default 2)")->check(CLI::NonNegativeNumber);
+  replay_cmd->add_option("--wait", wait_s, "seconds to wait for readers first (default 2)")
+      ->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);

@@ -154,7 +154,8 @@ YAML::Node required(const YAML::Node& parent, const std::string& where, const ch
 }
 
 Eigen::Isometry3d pose(const YAML::Node& n, const std::string& where) {
-  if (!n.IsMap()) fail(where, "expected {xyz: [..], rpy_deg: [..]}, {xyz: [..], quat_wxyz: [..]} or {xyz: [..], look_at: [..]}");
+  if (!n.IsMap())
+    fail(where, "expected {xyz: [..], rpy_deg: [..]}, {xyz: [..], quat_wxyz: [..]} or {xyz: [..], look_at: [..]}");
   constexpr double kPi = 3.14159265358979323846;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (n["xyz"]) X.translation() = vector3(n["xyz"], child(where, "xyz"));

@@ -95,8 +95,7 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
     kindColor(n.kind, cube->mutable_color());
     // Foxglove's arrows point along their pose's x axis; the EC normal is z of X_WN.
     auto* arrow = e->add_arrows();
-    const Eigen::Isometry3d X_arrow =
-        n.X_WN * Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY());  // x_arrow = z_N
+    const Eigen::Isometry3d X_arrow = n.X_WN * Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY());  // x_arrow = z_N
     setPose(arrow->mutable_pose(), X_arrow);
     arrow->set_shaft_length(0.07);
     arrow->set_shaft_diameter(0.008);
@@ -159,13 +158,13 @@ void identityPose(::foxglove::PointCloud* c) { setPose(c->mutable_pose(), Eigen:
     throw std::invalid_argument("groupedPoints: " + std::to_string(groups.size()) + " groups for " +
                                 std::to_string(points.size()) + " points");
   static constexpr std::array<std::array<std::uint8_t, 3>, 8> kPalette{{{230, 25, 75},
-                                                                       {60, 180, 75},
-                                                                       {255, 225, 25},
-                                                                       {0, 130, 200},
-                                                                       {245, 130, 48},
-                                                                       {145, 30, 180},
-                                                                       {70, 240, 240},
-                                                                       {240, 50, 230}}};
+                                                                        {60, 180, 75},
+                                                                        {255, 225, 25},
+                                                                        {0, 130, 200},
+                                                                        {245, 130, 48},
+                                                                        {145, 30, 180},
+                                                                        {70, 240, 240},
+                                                                        {240, 50, 230}}};
   ::foxglove::PointCloud c;
   setTimestamp(c.mutable_timestamp(), stamp_ns);
   c.set_frame_id(frame_id);

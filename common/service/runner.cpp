@@ -79,6 +79,7 @@ class ContextImpl final : public Context {
       hb.process(process_);
       hb.instance(instance_);
       hb.vendor(participant_->vendor());
+      hb.version(ECE_VERSION);
       hb.sequence_number(++seq);
       hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       heartbeat_.publish(hb);

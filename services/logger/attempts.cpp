@@ -52,7 +52,8 @@ void GraspAttempts::onExecutionEvent(const nlohmann::json& event, std::int64_t n
   const std::string plan = text(event, "plan_id");
   const std::string type = text(event, "type");
   if (plan.empty()) return;
-  auto it = std::find_if(open_.begin(), open_.end(), [&](const Attempt& a) { return a.plan_id == plan && a.end_ns == 0; });
+  auto it =
+      std::find_if(open_.begin(), open_.end(), [&](const Attempt& a) { return a.plan_id == plan && a.end_ns == 0; });
   if (type == "EXEC_STARTED") {
     if (task_state_ == "TASK_DROP_OFF") return;  // the task manager's drop-off or retreat
     // A new start supersedes every attempt still settling: their window ends now.

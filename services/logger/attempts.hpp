@@ -37,15 +37,15 @@ namespace ece::logger {
 struct Attempt {
   std::string plan_id;
   std::int64_t start_ns = 0;
-  std::int64_t end_ns = 0;           // 0: not ended
-  std::string result;                // "succeeded", "failed", "unfinished"
-  std::string final_mode;            // the mode of the last event
-  std::string detail;                // the last event's detail (why it failed)
+  std::int64_t end_ns = 0;  // 0: not ended
+  std::string result;       // "succeeded", "failed", "unfinished"
+  std::string final_mode;   // the mode of the last event
+  std::string detail;       // the last event's detail (why it failed)
   bool safety_stop = false;
   std::uint32_t objects_grasped = 0;
-  std::string object_type;           // of the largest count; "" when none was held
-  std::uint32_t index = 0;           // 1, 2, ... in the run
-  std::string order_id;              // the task manager's order and attempt, when it runs one
+  std::string object_type;  // of the largest count; "" when none was held
+  std::uint32_t index = 0;  // 1, 2, ... in the run
+  std::string order_id;     // the task manager's order and attempt, when it runs one
   std::uint32_t task_attempt = 0;
 
   // The MCAP Metadata record "grasp_attempt" (every value a string).

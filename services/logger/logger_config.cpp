@@ -32,10 +32,10 @@ Status inRange(const char* key, double v, double lo, bool lo_open, double hi) {
 
 const std::vector<std::string>& loggerConfigKeys() {
   static const std::vector<std::string> keys = {
-      "output_dir",     "prefix",         "compression",    "chunk_mb",      "flush_interval_s", "rotate_mb",
-      "rotate_s",       "topics",         "discover_s",     "views",         "frames",           "live_port",
-      "live_host",      "live_queue_mb",  "robot.urdf",     "robot.base_xyz", "robot.base_rpy",  "robot.tcp_link",
-      "robot.tcp_xyz",  "robot.tcp_rpy",  "stop_drain_s"};
+      "output_dir",    "prefix",        "compression", "chunk_mb",       "flush_interval_s", "rotate_mb",
+      "rotate_s",      "topics",        "discover_s",  "views",          "frames",           "live_port",
+      "live_host",     "live_queue_mb", "robot.urdf",  "robot.base_xyz", "robot.base_rpy",   "robot.tcp_link",
+      "robot.tcp_xyz", "robot.tcp_rpy", "stop_drain_s"};
   return keys;
 }
 

@@ -4,8 +4,8 @@
 #include "common/core/result.hpp"
 #include "services/logger/recorder.hpp"
 
-#include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
 
 #include <map>
 #include <string>
@@ -30,11 +30,11 @@ struct LoggerConfig {
   // The `robot:` section (common/robot/robot_setup.hpp) is read by the service, which knows
   // the file's folder; its presence is all the parser checks.
   bool has_robot = false;
-  int live_port = 8765;              // Foxglove WebSocket live view; 0: off
+  int live_port = 8765;  // Foxglove WebSocket live view; 0: off
   // Loopback by default: the live view serves every topic without authentication, so it is
   // opened to the network (0.0.0.0) only when asked.
   std::string live_host = "127.0.0.1";
-  double live_queue_mb = 64;         // per client: messages past this are dropped for that client
+  double live_queue_mb = 64;  // per client: messages past this are dropped for that client
 };
 
 // Every key parseLoggerConfig() reads, for the service runner's unknown-key check.

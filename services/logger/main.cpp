@@ -189,12 +189,14 @@ class Logger {
         const std::int64_t now = wallNs();
         last_lag_ns_ = v.source_timestamp_ns > 0 ? now - v.source_timestamp_ns : 0;
         last_arrival_ns_ = now;
-        if (live && live_->hasSubscribers(*live)) live_->publish(*live, static_cast<std::uint64_t>(now), v.data, v.size);
+        if (live && live_->hasSubscribers(*live))
+          live_->publish(*live, static_cast<std::uint64_t>(now), v.data, v.size);
         if (!recorder_.recording()) {
           ++dropped_;
           return;
         }
-        const ece::Status s = recorder_.write({topic, type, v.data, v.size, v.source_timestamp_ns, now});
+        const ece::Status s = recorder_.write({topic, type, v.data, v.size, v.source_timestamp_ns, now},
+                                              {v.writer_guid, v.vendor, v.sequence_number});
         if (!s) report(topic, s);
         if (views_ && views_->hasView(topic)) writeViews(topic, type, v, now);
       });
@@ -254,7 +256,7 @@ class Logger {
   std::map<std::string, Reader> readers_;
   std::set<std::string> checked_;  // writer GUIDs already checked against our reader
   std::atomic<std::uint64_t> dropped_{0};
-  std::atomic<std::int64_t> last_lag_ns_{0};      // arrival - source time of the last sample
+  std::atomic<std::int64_t> last_lag_ns_{0};  // arrival - source time of the last sample
   std::atomic<std::int64_t> last_arrival_ns_{0};
   std::atomic<bool> failure_reported_{false};
 };
@@ -303,8 +305,8 @@ int main(int argc, char** argv) {
         if (!robot) throw ece::Error(ctx.config().source() + ": " + robot.error());
         vo.robot = std::move(*robot);
       }
-      ctx.log().info("views: {}", vo.robot ? "robot " + vo.robot->model.name() + ", " + std::to_string(vo.frames.size()) +
-                                                 " sensor frame(s)"
+      ctx.log().info("views: {}", vo.robot ? "robot " + vo.robot->model.name() + ", " +
+                                                 std::to_string(vo.frames.size()) + " sensor frame(s)"
                                            : "no robot: no frames, beliefs or policies drawn");
       views.emplace(std::move(vo));
       for (const logger::ViewChannel& c : views->channels()) {
@@ -344,9 +346,10 @@ int main(int argc, char** argv) {
       }
     }
     if (const double behind = log.drain(config->stop_drain_s); behind > 0) {
-      ctx.log().warn("stopped {:.1f} s behind the writers after waiting stop_drain_s = {} s: what they still held "
-                     "for the logger is not recorded",
-                     behind, config->stop_drain_s);
+      ctx.log().warn(
+          "stopped {:.1f} s behind the writers after waiting stop_drain_s = {} s: what they still held "
+          "for the logger is not recorded",
+          behind, config->stop_drain_s);
     }
     log.stop();
     if (live) live->stop();

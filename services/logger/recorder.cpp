@@ -145,7 +145,7 @@ Status Recorder::openFile(std::int64_t now_ns) {
 
 Status Recorder::noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns) {
   // Decision: "the configuration of each process seen" is what its heartbeats announce --
-  // process name, instance, vendor -- plus the domain the logger records and when it was
+  // process name, instance, vendor, version -- plus the domain the logger records and when it was
   // first seen; one Metadata record "process" per (process, instance).
   if (t.info.type != "ece::msg::Heartbeat" || !t.wire_type) return Status::ok();
   nlohmann::json hb;
@@ -164,6 +164,7 @@ Status Recorder::noteProcess(const Topic& t, const mcap::Bytes& data, std::int64
   std::map<std::string, std::string> record{{"process", process},
                                             {"instance", instance},
                                             {"vendor", hb.value("vendor", "")},
+                                            {"version", hb.value("version", "")},
                                             {"topic", t.info.topic},
                                             {"first_seen_utc", utcStamp(now_ns, "%Y-%m-%dT%H:%M:%SZ")}};
   if (!options_.domain.empty()) record["domain"] = options_.domain;
@@ -226,14 +227,47 @@ Status Recorder::declare(Topic& t) {
   c.metadata["qos"] = t.info.qos;
   if (t.info.discovered) c.metadata["discovered"] = "true";
   if (t.schema_id == 0) c.metadata["schema"] = t.schema_note + "; messages are CDR without a schema";
+  if (Status s = writer_->addChannel(c); !s) return s;
+  for (const auto& [guid, w] : t.writers) {
+    if (Status s = declareWriter(t, guid, w); !s) return s;
+  }
+  return Status::ok();
+}
+
+Status Recorder::declareWriter(const Topic& t, const std::string& guid, const Topic::Writer& w) {
+  mcap::Channel c;
+  c.id = w.channel_id;
+  c.schema_id = t.schema_id;
+  c.topic = t.info.topic;
+  c.message_encoding = "cdr";
+  c.metadata["type"] = t.info.type;
+  c.metadata["qos"] = t.info.qos;
+  if (t.info.discovered) c.metadata["discovered"] = "true";
+  if (t.schema_id == 0) c.metadata["schema"] = t.schema_note + "; messages are CDR without a schema";
+  c.metadata["writer_guid"] = guid;
+  c.metadata["writer_vendor"] = w.vendor;
   return writer_->addChannel(c);
+}
+
+Result<std::uint16_t> Recorder::writerChannel(Topic& t, const SampleWriter& writer) {
+  using R = Result<std::uint16_t>;
+  if (writer.guid.empty() || t.view) return R::ok(0);
+  const std::string guid(writer.guid);
+  if (auto it = t.writers.find(guid); it != t.writers.end()) return R::ok(it->second.channel_id);
+  constexpr std::size_t kMaxWritersPerTopic = 256;
+  if (t.writers.size() >= kMaxWritersPerTopic || channels_ >= 0xFFFF || !isUtf8(guid) || !isUtf8(writer.vendor))
+    return R::ok(0);
+  const Topic::Writer w{static_cast<std::uint16_t>(++channels_), std::string(writer.vendor)};
+  if (Status s = declareWriter(t, guid, w); !s) return R::fail(s.error());
+  t.writers.emplace(guid, w);
+  return R::ok(w.channel_id);
 }
 
 Status Recorder::addTopicLocked(const TopicInfo& info, std::vector<std::uint8_t> protobuf_schema, Topic** out) {
   if (auto it = topics_.find(info.topic); it != topics_.end()) {
     if (it->second.view != !protobuf_schema.empty()) {
-      return Status::fail(info.topic + ": is " + (it->second.view ? "a view channel" : "a DDS topic") +
-                          ", not also " + (it->second.view ? "a DDS topic" : "a view channel"));
+      return Status::fail(info.topic + ": is " + (it->second.view ? "a view channel" : "a DDS topic") + ", not also " +
+                          (it->second.view ? "a DDS topic" : "a view channel"));
     }
     if (it->second.info.type != info.type) {
       return Status::fail(info.topic + ": type '" + info.type + "' differs from the topic's '" + it->second.info.type +
@@ -246,11 +280,11 @@ Status Recorder::addTopicLocked(const TopicInfo& info, std::vector<std::uint8_t>
   if (!isUtf8(info.topic)) return Status::fail("topic name is not valid UTF-8 (MCAP strings are UTF-8)");
   if (!isUtf8(info.type)) return Status::fail(info.topic + ": type name is not valid UTF-8");
   if (!isUtf8(info.qos)) return Status::fail(info.topic + ": qos is not valid UTF-8");
-  if (topics_.size() >= 0xFFFF) return Status::fail(info.topic + ": more than 65535 topics (MCAP channel ids)");
+  if (channels_ >= 0xFFFF) return Status::fail(info.topic + ": more than 65535 channels (MCAP channel ids)");
   Topic t;
   t.info = info;
   t.view = !protobuf_schema.empty();
-  t.channel_id = static_cast<std::uint16_t>(topics_.size() + 1);
+  t.channel_id = static_cast<std::uint16_t>(++channels_);
   if (auto sid = schema_ids_.find(info.type); sid != schema_ids_.end()) {
     t.schema_id = sid->second;
   } else if (t.view || (schemas_ && schemas_->schemaText(info.type))) {
@@ -295,7 +329,7 @@ Status Recorder::rotate(std::int64_t now_ns, const std::string& reason) {
   return openFile(now_ns);
 }
 
-Status Recorder::write(const Sample& sample) {
+Status Recorder::write(const Sample& sample, const SampleWriter& writer) {
   std::lock_guard lock(mutex_);
   if (!failure_.empty()) return Status::fail(failure_);
   if (closed_) return Status::fail("recorder: closed");
@@ -309,9 +343,12 @@ Status Recorder::write(const Sample& sample) {
   } else if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, {}, &t); !s) {
     return s;
   }
+  const Result<std::uint16_t> channel = writerChannel(*t, writer);
+  if (!channel) return fail(channel.status());
   mcap::Message m;
-  m.channel_id = t->channel_id;
-  m.sequence = t->sequence + 1;
+  m.channel_id = *channel != 0 ? *channel : t->channel_id;
+  // A writer's RTPS sequence number is the publisher's counter (its low 32 bits).
+  m.sequence = *channel != 0 && writer.sequence > 0 ? static_cast<std::uint32_t>(writer.sequence) : t->sequence + 1;
   m.log_time = ns(sample.log_time_ns);
   m.publish_time = sample.source_timestamp_ns > 0 ? ns(sample.source_timestamp_ns) : m.log_time;
   std::size_t size = sample.size;
@@ -323,7 +360,7 @@ Status Recorder::write(const Sample& sample) {
   if (Status s = writer_->write(m); !s) return fail(s);
   if (Status s = noteProcess(*t, m.data, sample.log_time_ns); !s) return fail(s);
   noteAttempt(*t, m.data, sample.log_time_ns);
-  t->sequence = m.sequence;
+  if (m.channel_id == t->channel_id) t->sequence = m.sequence;
   ++t->messages;
   t->bytes += size;
   ++file_messages_;

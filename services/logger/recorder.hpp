@@ -32,10 +32,19 @@
 // the message is then byte for byte what the writer serialized, whichever vendor sent it.
 // Samples of other types, and samples that do not decode, are kept exactly as received.
 //
+// Writers: a sample that names its writer (SampleWriter: the RTPS GUID, vendor and sequence
+// number the bus hands over) goes to that writer's channel: one channel per (topic, writer),
+// with the topic's metadata plus "writer_guid" and "writer_vendor", declared when its first
+// sample comes (and in every later file). Its messages' sequence is the writer's RTPS sequence
+// number (low 32 bits): the counter "assigned by publisher" of the MCAP spec, so a gap is a
+// sample the logger did not get (a best-effort topic, a late reader). The topic's own channel,
+// declared at addTopic, takes the samples that name no writer, numbered by the logger (1, 2,
+// ...), and keeps a topic visible before its first sample. At most 256 writer channels per
+// topic and 65535 channels in all; samples of writers past that go to the topic's channel.
+//
 // Times: log_time = when the logger received the sample [ns since the Unix epoch, wall
-// clock]; publish_time = the writer's source timestamp, or log_time when that is 0. The
-// sequence number counts the samples of a topic in this run (1, 2, ...) and goes on across
-// rotated files.
+// clock]; publish_time = the writer's source timestamp, or log_time when that is 0. Sequence
+// numbers go on across rotated files.
 //
 // Crash safety: tick() flushes (closes the chunk, writes, fsyncs) once flush_interval_ns has
 // passed since the last flush and something was written, so a kill -9 loses at most the
@@ -109,6 +118,13 @@ struct Sample {
   std::int64_t log_time_ns = 0;          // when the logger received it
 };
 
+// The writer of a sample, as the bus names it; views valid during write().
+struct SampleWriter {
+  std::string_view guid;      // 32 hex digits (bus::guidToString); "" = unknown
+  std::string_view vendor;    // "fastdds", "cyclonedds", ...
+  std::int64_t sequence = 0;  // RTPS sequence number; 0 = unknown (the logger numbers it)
+};
+
 struct TopicCounts {
   std::string type;
   std::uint64_t messages = 0;  // written, this run
@@ -140,10 +156,10 @@ class Recorder {
   // topics): topic.type is the message's full name ("foxglove.SceneUpdate") and the schema its
   // serialized FileDescriptorSet; a topic is either a view or a DDS topic, never both.
   Status addTopic(const TopicInfo& topic, std::vector<std::uint8_t> protobuf_schema = {});
-  // Writes one sample (declaring its topic first if needed, with an empty qos). Refused
-  // (without stopping) when the sample's type differs from its topic's; a disk error stops
-  // the recording.
-  Status write(const Sample& sample);
+  // Writes one sample (declaring its topic first if needed, with an empty qos), on its
+  // writer's channel when `writer` names one. Refused (without stopping) when the sample's
+  // type differs from its topic's; a disk error stops the recording.
+  Status write(const Sample& sample, const SampleWriter& writer = {});
   // Flushes when flush_interval_ns has passed since the last flush and something was written
   // since; rotates when rotate_ns has passed since the file was opened.
   Status tick(std::int64_t now_ns);
@@ -171,7 +187,12 @@ class Recorder {
     std::uint16_t schema_id = 0;           // 0: none
     std::string schema_note;               // why there is none
     const idl::Type* wire_type = nullptr;  // for dropping the RTPS padding; null: keep it
-    std::uint32_t sequence = 0;            // of the last sample written
+    std::uint32_t sequence = 0;            // of the last writer-less sample written
+    struct Writer {
+      std::uint16_t channel_id = 0;
+      std::string vendor;
+    };
+    std::map<std::string, Writer> writers;  // by GUID
     std::uint64_t messages = 0;
     std::uint64_t bytes = 0;
   };
@@ -179,7 +200,10 @@ class Recorder {
   Status openFile(std::int64_t now_ns);
   Status closeFile(const std::string& reason);
   Status rotate(std::int64_t now_ns, const std::string& reason);
-  Status declare(Topic& t);  // schema + channel into the open file
+  Status declare(Topic& t);  // schema + channels (the topic's and its writers') into the open file
+  Status declareWriter(const Topic& t, const std::string& guid, const Topic::Writer& w);
+  // The channel of a sample of `t` from `writer` (created on its first sample), 0 for the topic's.
+  Result<std::uint16_t> writerChannel(Topic& t, const SampleWriter& writer);
   Status fail(const Status& s);
   // A heartbeat of a (process, instance) not seen before: a Metadata record "process".
   Status noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns);
@@ -207,8 +231,9 @@ class Recorder {
   std::string failure_;
 
   std::map<std::string, Topic> topics_;
-  std::vector<std::string> topic_order_;             // declaration order = channel id order
-  std::map<std::string, std::uint16_t> schema_ids_;  // type -> schema id (0: none)
+  std::vector<std::string> topic_order_;                               // declaration order
+  std::uint32_t channels_ = 0;                                         // channel ids given so far (1, 2, ...)
+  std::map<std::string, std::uint16_t> schema_ids_;                    // type -> schema id (0: none)
   std::map<std::string, std::vector<std::uint8_t>> protobuf_schemas_;  // view type -> FileDescriptorSet
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> processes_;  // (process, instance)
   GraspAttempts attempts_;

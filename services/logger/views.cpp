@@ -20,6 +20,8 @@ namespace ece::logger {
 
 namespace {
 
+namespace topics = bus::topics;
+
 constexpr std::string_view kGraph = "foxglove/ece_graph";
 constexpr std::string_view kPoints = "foxglove/points";
 constexpr std::string_view kTf = "foxglove/tf";
@@ -89,12 +91,12 @@ std::vector<ViewChannel> ViewMaker::channels() const {
       return ViewChannel{std::string(topic), d->full_name(), foxglove::fileDescriptorSet(d), std::string(source)};
     };
     return std::vector<ViewChannel>{
-        channel(kGraph, ::foxglove::SceneUpdate::descriptor(), bus::topics::kEceGraph.name),
-        channel(kPoints, ::foxglove::PointCloud::descriptor(), bus::topics::kPoints.name),
-        channel(kTf, ::foxglove::FrameTransforms::descriptor(), bus::topics::kJointStates.name),
-        channel(kJoints, ::foxglove::JointStates::descriptor(), bus::topics::kJointStates.name),
-        channel(kBelief, ::foxglove::PointCloud::descriptor(), bus::topics::kBelief.name),
-        channel(kPolicy, ::foxglove::PointCloud::descriptor(), bus::topics::kPolicy.name),
+        channel(kGraph, ::foxglove::SceneUpdate::descriptor(), topics::kEceGraph.name),
+        channel(kPoints, ::foxglove::PointCloud::descriptor(), topics::kPoints.name),
+        channel(kTf, ::foxglove::FrameTransforms::descriptor(), topics::kJointStates.name),
+        channel(kJoints, ::foxglove::JointStates::descriptor(), topics::kJointStates.name),
+        channel(kBelief, ::foxglove::PointCloud::descriptor(), topics::kBelief.name),
+        channel(kPolicy, ::foxglove::PointCloud::descriptor(), topics::kPolicy.name),
     };
   }();
   std::vector<ViewChannel> out;
@@ -104,8 +106,8 @@ std::vector<ViewChannel> ViewMaker::channels() const {
 }
 
 bool ViewMaker::hasView(std::string_view topic) const {
-  return topic == bus::topics::kEceGraph.name || topic == bus::topics::kPoints.name || topic == bus::topics::kJointStates.name ||
-         (options_.robot && (topic == bus::topics::kBelief.name || topic == bus::topics::kPolicy.name));
+  return topic == topics::kEceGraph.name || topic == topics::kPoints.name || topic == topics::kJointStates.name ||
+         (options_.robot && (topic == topics::kBelief.name || topic == topics::kPolicy.name));
 }
 
 Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_view type, const std::uint8_t* data,
@@ -113,15 +115,15 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
   using Views = Result<std::vector<View>>;
   std::vector<View> out;
   const std::string where(topic);
-  if (topic == bus::topics::kEceGraph.name) {
-    auto msg = decode<ece::msg::EceGraph>(topic, type, bus::topics::kEceGraph.type, data, size);
+  if (topic == topics::kEceGraph.name) {
+    auto msg = decode<ece::msg::EceGraph>(topic, type, topics::kEceGraph.type, data, size);
     if (!msg) return Views::fail(msg.error());
     auto graph = convert::fromMsg(*msg);
     if (!graph) return Views::fail(where + ": " + graph.error());
     ::foxglove::SceneUpdate scene = foxglove::graphScene(*graph);
     out.push_back(view(kGraph, scene));
-  } else if (topic == bus::topics::kPoints.name) {
-    auto msg = decode<ece::msg::PointCloud>(topic, type, bus::topics::kPoints.type, data, size);
+  } else if (topic == topics::kPoints.name) {
+    auto msg = decode<ece::msg::PointCloud>(topic, type, topics::kPoints.type, data, size);
     if (!msg) return Views::fail(msg.error());
     const std::string frame = msg->header().frame_id();
     const std::int64_t stamp = stampNs(msg->header().stamp(), log_time_ns);
@@ -131,8 +133,8 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
     c.set_frame_id(frame.empty() ? options_.world_frame : frame);
     foxglove::setTimestamp(c.mutable_timestamp(), stamp);
     out.push_back(view(kPoints, c));
-  } else if (topic == bus::topics::kJointStates.name) {
-    auto msg = decode<ece::msg::JointState>(topic, type, bus::topics::kJointStates.type, data, size);
+  } else if (topic == topics::kJointStates.name) {
+    auto msg = decode<ece::msg::JointState>(topic, type, topics::kJointStates.type, data, size);
     if (!msg) return Views::fail(msg.error());
     const std::int64_t stamp = stampNs(msg->header().stamp(), log_time_ns);
     ::foxglove::JointStates js;
@@ -154,7 +156,7 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
         *tf.add_transforms() = foxglove::frameTransform(options_.world_frame, frame, X, stamp);
       out.push_back(view(kTf, tf));
     }
-  } else if (options_.robot && (topic == bus::topics::kBelief.name || topic == bus::topics::kPolicy.name)) {
+  } else if (options_.robot && (topic == topics::kBelief.name || topic == topics::kPolicy.name)) {
     const robot::RobotSetup& r = *options_.robot;
     // Each belief's particles (configurations in the robot's dof order) as TCP positions.
     std::vector<const ece::msg::Belief*> beliefs;
@@ -163,14 +165,14 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
     ece::msg::Belief belief;
     ece::msg::Policy policy;
     std::int64_t stamp = log_time_ns;
-    if (topic == bus::topics::kBelief.name) {
-      auto msg = decode<ece::msg::Belief>(topic, type, bus::topics::kBelief.type, data, size);
+    if (topic == topics::kBelief.name) {
+      auto msg = decode<ece::msg::Belief>(topic, type, topics::kBelief.type, data, size);
       if (!msg) return Views::fail(msg.error());
       belief = std::move(*msg);
       beliefs.push_back(&belief);
       groups.push_back(0);
     } else {
-      auto msg = decode<ece::msg::Policy>(topic, type, bus::topics::kPolicy.type, data, size);
+      auto msg = decode<ece::msg::Policy>(topic, type, topics::kPolicy.type, data, size);
       if (!msg) return Views::fail(msg.error());
       policy = std::move(*msg);
       stamp = stampNs(policy.header().stamp(), log_time_ns);
@@ -182,7 +184,8 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
     }
     std::size_t total = 0;
     for (const auto* b : beliefs) total += b->particles().size();
-    const std::size_t stride = total > options_.max_points ? (total + options_.max_points - 1) / options_.max_points : 1;
+    const std::size_t stride =
+        total > options_.max_points ? (total + options_.max_points - 1) / options_.max_points : 1;
     std::vector<Eigen::Vector3d> points;
     std::vector<int> colours;
     std::size_t k = 0;
@@ -196,7 +199,7 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
         colours.push_back(groups[b]);
       }
     }
-    out.push_back(view(topic == bus::topics::kBelief.name ? kBelief : kPolicy,
+    out.push_back(view(topic == topics::kBelief.name ? kBelief : kPolicy,
                        foxglove::groupedPoints(points, colours, options_.world_frame, stamp)));
   }
   return Views::ok(std::move(out));

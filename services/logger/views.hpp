@@ -45,11 +45,11 @@ struct ViewOptions {
 };
 
 struct ViewChannel {
-  std::string topic;        // "foxglove/ece_graph"
-  std::string schema_name;  // "foxglove.SceneUpdate"
+  std::string topic;                 // "foxglove/ece_graph"
+  std::string schema_name;           // "foxglove.SceneUpdate"
   std::vector<std::uint8_t> schema;  // FileDescriptorSet
-  std::string source;       // the topic it is made from
-  TopicInfo topicInfo() const;  // for Recorder::addTopic, with `schema`
+  std::string source;                // the topic it is made from
+  TopicInfo topicInfo() const;       // for Recorder::addTopic, with `schema`
 };
 
 struct View {

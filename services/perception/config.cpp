@@ -57,7 +57,8 @@ DetectorConfig parse(const YAML::Node& root) {
   }
   if (root["up_hint"] && !(root["up_hint"].IsSequence() && root["up_hint"].size() == 0)) {
     c.up_hint = ece::yaml::vector3(root["up_hint"], "up_hint");
-    if (!c.up_hint->allFinite() || c.up_hint->norm() < 1e-9) bad("up_hint", "must be a finite, non-zero vector (or [])");
+    if (!c.up_hint->allFinite() || c.up_hint->norm() < 1e-9)
+      bad("up_hint", "must be a finite, non-zero vector (or [])");
   }
   if (const YAML::Node n = section(root, "input")) {
     get(n, "input", "organized_stride", c.organized_stride);

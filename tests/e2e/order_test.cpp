@@ -32,9 +32,13 @@ struct Binaries {
 };
 
 Binaries fastdds() {
-  return {ECE_BIN_DIR "/ece_simulator_fastdds",   ECE_BIN_DIR "/ece_perception_fastdds",
-          ECE_BIN_DIR "/ece_grasp_planner_fastdds", ECE_BIN_DIR "/ece_motion_planner_fastdds",
-          ECE_BIN_DIR "/ece_contingency_executor_fastdds", ECE_BIN_DIR "/ece_task_manager_fastdds", ""};
+  return {ECE_BIN_DIR "/ece_simulator_fastdds",
+          ECE_BIN_DIR "/ece_perception_fastdds",
+          ECE_BIN_DIR "/ece_grasp_planner_fastdds",
+          ECE_BIN_DIR "/ece_motion_planner_fastdds",
+          ECE_BIN_DIR "/ece_contingency_executor_fastdds",
+          ECE_BIN_DIR "/ece_task_manager_fastdds",
+          ""};
 }
 
 // --mixed-vendors of deploy/demo.sh: perception and grasp planner on Cyclone DDS.
@@ -112,8 +116,8 @@ class System {
  private:
   std::filesystem::path dir_;
   std::vector<std::unique_ptr<test::ChildProcess>> procs_;  // stopped by their destructors
-  std::vector<std::string> names_;                           // their logs' names
-  test::ChildProcess* logger_ = nullptr;                     // one of procs_
+  std::vector<std::string> names_;                          // their logs' names
+  test::ChildProcess* logger_ = nullptr;                    // one of procs_
   std::unique_ptr<test::TaskClient> client_;
 };
 

@@ -56,8 +56,9 @@ std::string tempDir() {
 // 30 orders and 50 heartbeats, 0.1 s / 0.05 s apart, in small chunks; the order type's
 // schema is the text of idl/Task.idl and the files it includes (what a reader needs).
 std::string writeFixture(const std::string& path, std::uint64_t chunk_size = 4096) {
-  auto w = mc::Writer::open(path, {.profile = "", .library = "ece_log_test", .compression = mc::Compression::kZstd,
-                                   .chunk_size = chunk_size});
+  auto w = mc::Writer::open(
+      path,
+      {.profile = "", .library = "ece_log_test", .compression = mc::Compression::kZstd, .chunk_size = chunk_size});
   EXPECT_TRUE(w) << w.error();
   std::string schema;
   for (const char* f : {"Common.idl", "Task.idl"}) {
@@ -68,10 +69,16 @@ std::string writeFixture(const std::string& path, std::uint64_t chunk_size = 409
       if (line.rfind("#include", 0) != 0) schema += line + "\n";
   }
   EXPECT_TRUE(w->addSchema({1, "ece::msg::TaskOrder", "omgidl", mc::toBytes(schema)}));
-  EXPECT_TRUE(w->addChannel({.id = 1, .schema_id = 1, .topic = "ece/task/order", .message_encoding = "cdr",
+  EXPECT_TRUE(w->addChannel({.id = 1,
+                             .schema_id = 1,
+                             .topic = "ece/task/order",
+                             .message_encoding = "cdr",
                              .metadata = {{"type", "ece::msg::TaskOrder"}}}));
   // No schema for the heartbeats: ece-log falls back to the installed IDL.
-  EXPECT_TRUE(w->addChannel({.id = 2, .schema_id = 0, .topic = "ece/heartbeat", .message_encoding = "cdr",
+  EXPECT_TRUE(w->addChannel({.id = 2,
+                             .schema_id = 0,
+                             .topic = "ece/heartbeat",
+                             .message_encoding = "cdr",
                              .metadata = {{"type", "ece::msg::Heartbeat"}}}));
   const std::uint64_t t0 = 1766000000ULL * 1000000000ULL;
   for (std::uint32_t i = 0; i < 50; ++i) {
@@ -81,8 +88,9 @@ std::string writeFixture(const std::string& path, std::uint64_t chunk_size = 409
           nlohmann::json{{"order_id", "o-" + std::to_string(i)}, {"object_type", "ball, red"}, {"count", i}});
       EXPECT_TRUE(w->write({1, i, t0 + i * 100000000ULL, t0 + i * 100000000ULL, cdr}));
     }
-    const auto hb = ece::idl::encode(*idl().find("ece::msg::Heartbeat"),
-                                     nlohmann::json{{"process", "perception"}, {"sequence_number", i}, {"uptime", 0.05 * i}});
+    const auto hb =
+        ece::idl::encode(*idl().find("ece::msg::Heartbeat"),
+                         nlohmann::json{{"process", "perception"}, {"sequence_number", i}, {"uptime", 0.05 * i}});
     EXPECT_TRUE(w->write({2, i, t0 + i * 50000000ULL, t0 + i * 50000000ULL, hb}));
   }
   EXPECT_TRUE(w->close());
@@ -128,7 +136,8 @@ TEST(EceLog, ProtobufViewChannelsDecodeThroughTheirOwnSchema) {
     ASSERT_TRUE(w) << w.error();
     ASSERT_TRUE(w->addSchema({1, "foxglove.SceneUpdate", "protobuf",
                               ece::foxglove::fileDescriptorSet(foxglove::SceneUpdate::descriptor())}));
-    ASSERT_TRUE(w->addChannel({.id = 1, .schema_id = 1, .topic = "foxglove/ece_graph", .message_encoding = "protobuf"}));
+    ASSERT_TRUE(
+        w->addChannel({.id = 1, .schema_id = 1, .topic = "foxglove/ece_graph", .message_encoding = "protobuf"}));
     for (std::uint32_t i = 0; i < 3; ++i) {
       foxglove::SceneUpdate u;
       auto* e = u.add_entities();
@@ -279,11 +288,12 @@ TEST(EceLog, ARecordingReplayedAndRecordedAgainHasTheSameMessages) {
         if (e.path().extension() == ".mcap") path = e.path().string();
     }
     EXPECT_FALSE(path.empty()) << logger.output();
-    const ToolRun r = run("replay " + input + " --topic ece/task/order --domain " + std::to_string(domain) +
-                          " --rate 1 --wait 15");
+    const ToolRun r =
+        run("replay " + input + " --topic ece/task/order --domain " + std::to_string(domain) + " --rate 1 --wait 15");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("replayed 30 message(s) on 1 topic(s)"), std::string::npos) << r.out;
-    for (int i = 0; i < 50 && orders(path).size() < 30; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 50 && orders(path).size() < 30; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     logger.signal(SIGTERM);
     EXPECT_TRUE(logger.waitExit(std::chrono::seconds(15))) << logger.output();
     EXPECT_EQ(logger.exitCode(), 0) << logger.output();

@@ -1,8 +1,8 @@
 // Grasp attempts labelled from execution events and held objects: one record per executor run,
 // the objects the hand held after lifting, written into the MCAP file as "grasp_attempt".
+#include "services/logger/attempts.hpp"
 #include "common/idl/dynamic.hpp"
 #include "common/mcap/mcap.hpp"
-#include "services/logger/attempts.hpp"
 #include "services/logger/idl_schema.hpp"
 #include "services/logger/recorder.hpp"
 
@@ -31,7 +31,7 @@ TEST(GraspAttempts, ObjectsGraspedIsTheMostTheHandHeldUntilTheDropOff) {
   a.onHeldObjects(held(1), 12 * kS);
   a.onHeldObjects(held(2), 13 * kS);  // a second ball came along
   a.onExecutionEvent(event("p1", "EXEC_SUCCEEDED"), 14 * kS);
-  a.onHeldObjects(held(0), 15 * kS);  // dropped off
+  a.onHeldObjects(held(0), 15 * kS);    // dropped off
   EXPECT_TRUE(a.due(15 * kS).empty());  // still settling
   const auto done = a.due(17 * kS);
   ASSERT_EQ(done.size(), 1u);
@@ -53,7 +53,7 @@ TEST(GraspAttempts, AFailedEmptyGraspIsZeroAndANewStartEndsTheLastOnesWindow) {
   a.onExecutionEvent(event("p1", "EXEC_SAFETY_STOP"), 2 * kS);
   a.onExecutionEvent(event("p1", "EXEC_FAILED", "no contact with the wall"), 2 * kS);
   a.onExecutionEvent(event("p2", "EXEC_STARTED"), 3 * kS);  // before p1 settled
-  a.onHeldObjects(held(1), 4 * kS);                          // p2's object, not p1's
+  a.onHeldObjects(held(1), 4 * kS);                         // p2's object, not p1's
   auto done = a.due(3 * kS);
   ASSERT_EQ(done.size(), 1u);
   EXPECT_EQ(done[0].result, "failed");
@@ -100,7 +100,8 @@ TEST(GraspAttempts, EventsOfUnknownRunsAndBadValuesAreIgnored) {
 
 TEST(GraspAttempts, TheRecorderWritesOneMetadataRecordPerAttempt) {
   const std::string kIdlDir = std::string(ECE_SOURCE_DIR) + "/idl";
-  auto schemas = std::make_shared<const ece::logger::IdlSchemas>(ece::logger::IdlSchemas::fromDirectory(kIdlDir).value());
+  auto schemas =
+      std::make_shared<const ece::logger::IdlSchemas>(ece::logger::IdlSchemas::fromDirectory(kIdlDir).value());
   const auto registry = ece::idl::TypeRegistry::fromDirectory(kIdlDir);
   const auto* ev = registry.find("ece::msg::ExecutionEvent");
   const auto* ho = registry.find("ece::msg::HeldObjects");

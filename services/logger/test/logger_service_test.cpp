@@ -36,9 +36,9 @@ std::shared_ptr<bus::Participant> client(int domain) {
 
 std::unique_ptr<ece::test::ChildProcess> startLogger(int domain, const std::string& name, const std::string& out_dir,
                                                      const std::string& flush_s, std::vector<std::string> more = {}) {
-  std::vector<std::string> args{"--set", "output_dir=" + out_dir,       "--set", "prefix=test",
-                                "--set", "flush_interval_s=" + flush_s, "--set", "discover_s=0.2",
-                                "--set", "live_port=0"};
+  std::vector<std::string> args{
+      "--set", "output_dir=" + out_dir, "--set", "prefix=test", "--set", "flush_interval_s=" + flush_s,
+      "--set", "discover_s=0.2",        "--set", "live_port=0"};
   args.insert(args.end(), more.begin(), more.end());
   return ece::test::startService("logger", domain, name, args);
 }
@@ -182,6 +182,11 @@ TEST(LoggerService, RecordsEverySampleByteIdenticalInOrderAndClosesTheFileOnSigt
   EXPECT_EQ(ev.metadata.at("type"), "ece::msg::ExecutionEvent");
   EXPECT_EQ(r->schemas().at(ev.schema_id).name, "ece::msg::ExecutionEvent");
   EXPECT_EQ(r->schemas().at(ev.schema_id).encoding, "omgidl");
+  // The events came from one writer: its channel (the topic's last) names it; its messages'
+  // sequence numbers are the writer's (checked below: 1..200).
+  ASSERT_TRUE(ev.metadata.count("writer_guid")) << "no writer channel for ece/execution_events";
+  EXPECT_EQ(ev.metadata.at("writer_guid").size(), 32u);
+  EXPECT_EQ(ev.metadata.at("writer_vendor"), ECE_CLIENT_VENDOR);
   EXPECT_EQ(channels.at("ece/task/order").metadata.at("qos"), "command");
   EXPECT_EQ(channels.at("ece/heartbeat").metadata.at("qos"), "sensor");
   EXPECT_TRUE(channels.count("ece/points"));

@@ -8,14 +8,15 @@
 #include "services/logger/recorder.hpp"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/resource.h>
+#include <nlohmann/json.hpp>
 
 #include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <random>
 
 namespace {
@@ -292,6 +293,62 @@ std::string snapshot(const std::string& path, const std::string& name) {
   const auto copy = fs::path(path).parent_path() / name;
   fs::copy_file(path, copy, fs::copy_options::overwrite_existing);
   return copy.string();
+}
+
+// Two writers on one topic: each gets its own channel (metadata writer_guid, writer_vendor),
+// its messages carry the writer's RTPS sequence number, so a gap shows a sample that never
+// arrived; samples that name no writer stay on the topic's channel, numbered by the logger.
+// A rotated file declares the writers' channels again with the same ids.
+TEST(Recorder, EachWriterHasAChannelAndItsSequenceNumbersShowGaps) {
+  const auto dir = freshDir("writers");
+  auto o = optionsIn(dir);
+  o.rotate_bytes = 1;  // a new file after every sample
+  Recorder rec(o, schemas());
+  ASSERT_TRUE(rec.start(t0()));
+  ASSERT_TRUE(rec.addTopic({"ece/heartbeat", "ece::msg::Heartbeat", "sensor", false}));
+  const std::string a(32, 'a'), b = "0110f00dbeef0000000001c1000001c3";
+  const auto hb = sampleOf("ece::msg::Heartbeat", 1);
+  auto write = [&](const ece::logger::SampleWriter& w, int i) {
+    ASSERT_TRUE(rec.write({"ece/heartbeat", "ece::msg::Heartbeat", hb.data(), hb.size(), 0, t0() + i}, w));
+  };
+  write({a, "fastdds", 1}, 1);
+  write({b, "cyclonedds", 7}, 2);
+  write({a, "fastdds", 2}, 3);
+  write({a, "fastdds", 4}, 4);  // 3 never arrived
+  write({"", "", 0}, 5);        // no writer named
+  write({b, "cyclonedds", 8}, 6);
+  const auto files = rec.files();
+  ASSERT_TRUE(rec.close());
+  EXPECT_EQ(rec.counts().at("ece/heartbeat").messages, 6u);
+
+  std::map<std::string, std::vector<std::uint32_t>> by_writer;  // guid -> sequences, over all files
+  std::map<std::string, std::uint16_t> channel_of;
+  for (const auto& f : files) {
+    auto r = mcap::Reader::open(f);
+    ASSERT_TRUE(r) << r.error();
+    // Every file declares the topic's channel and every writer seen before it was opened.
+    ASSERT_TRUE(r->forEachMessage([&](const mcap::Channel& c, const mcap::Message& m) {
+      const auto g = c.metadata.find("writer_guid");
+      const std::string guid = g == c.metadata.end() ? "" : g->second;
+      by_writer[guid].push_back(m.sequence);
+      EXPECT_EQ(c.topic, "ece/heartbeat");
+      EXPECT_EQ(c.metadata.at("type"), "ece::msg::Heartbeat");
+      if (!guid.empty()) {
+        EXPECT_EQ(c.metadata.at("writer_vendor"), guid == a ? "fastdds" : "cyclonedds");
+      }
+      if (channel_of.count(guid)) {
+        EXPECT_EQ(channel_of[guid], c.id) << "the same id in every file";
+      }
+      channel_of[guid] = c.id;
+    }));
+  }
+  EXPECT_EQ(by_writer[a], (std::vector<std::uint32_t>{1, 2, 4}));
+  EXPECT_EQ(by_writer[b], (std::vector<std::uint32_t>{7, 8}));
+  EXPECT_EQ(by_writer[""], (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(channel_of.size(), 3u);
+  auto last = mcap::Reader::open(files.back());
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->channels().size(), 3u);
 }
 
 TEST(Recorder, TickFlushesAtTheIntervalSoACutFileKeepsEverythingBeforeIt) {

@@ -3,6 +3,7 @@
 // frames from the base placement, particles at the TCP coloured by node), bad samples give an
 // error naming the topic, and the Recorder writes view channels as protobuf with a protobuf
 // schema that holds the message.
+#include "services/logger/views.hpp"
 #include "common/bus/cdr.hpp"
 #include "common/bus/topics.hpp"
 #include "common/convert/convert.hpp"
@@ -13,7 +14,6 @@
 #include "foxglove/JointStates.pb.h"
 #include "foxglove/PointCloud.pb.h"
 #include "foxglove/SceneUpdate.pb.h"
-#include "services/logger/views.hpp"
 
 #include <google/protobuf/descriptor.pb.h>
 #include <gtest/gtest.h>
@@ -252,7 +252,8 @@ TEST(LoggerViews, TheRecorderWritesViewChannelsAsProtobuf) {
   EXPECT_EQ(schema.name, "foxglove.SceneUpdate");
   EXPECT_EQ(schema.data, ViewMaker(ViewOptions{}).channels()[0].schema);
   std::vector<ece::mcap::Message> messages;
-  ASSERT_TRUE(reader->forEachMessage([&](const ece::mcap::Channel&, const ece::mcap::Message& m) { messages.push_back(m); }));
+  ASSERT_TRUE(
+      reader->forEachMessage([&](const ece::mcap::Channel&, const ece::mcap::Message& m) { messages.push_back(m); }));
   ASSERT_EQ(messages.size(), 1u);
   foxglove::SceneUpdate back;
   ASSERT_TRUE(back.ParseFromArray(messages[0].data.data(), static_cast<int>(messages[0].data.size())));
