@@ -249,18 +249,17 @@ Status Recorder::declareWriter(const Topic& t, const std::string& guid, const To
   return writer_->addChannel(c);
 }
 
-Result<std::uint16_t> Recorder::writerChannel(Topic& t, const SampleWriter& writer) {
-  using R = Result<std::uint16_t>;
-  if (writer.guid.empty() || t.view) return R::ok(0);
-  const std::string guid(writer.guid);
-  if (auto it = t.writers.find(guid); it != t.writers.end()) return R::ok(it->second.channel_id);
+Result<Recorder::Topic::Writer*> Recorder::writerChannel(Topic& t, const SampleWriter& writer) {
+  using R = Result<Topic::Writer*>;
+  if (writer.guid.empty() || t.view) return R::ok(nullptr);
+  std::string guid(writer.guid);
+  if (auto it = t.writers.find(guid); it != t.writers.end()) return R::ok(&it->second);
   constexpr std::size_t kMaxWritersPerTopic = 256;
   if (t.writers.size() >= kMaxWritersPerTopic || channels_ >= 0xFFFF || !isUtf8(guid) || !isUtf8(writer.vendor))
-    return R::ok(0);
-  const Topic::Writer w{static_cast<std::uint16_t>(++channels_), std::string(writer.vendor)};
+    return R::ok(nullptr);
+  const Topic::Writer w{static_cast<std::uint16_t>(++channels_), std::string(writer.vendor), 0};
   if (Status s = declareWriter(t, guid, w); !s) return R::fail(s.error());
-  t.writers.emplace(guid, w);
-  return R::ok(w.channel_id);
+  return R::ok(&t.writers.emplace(std::move(guid), w).first->second);
 }
 
 Status Recorder::addTopicLocked(const TopicInfo& info, std::vector<std::uint8_t> protobuf_schema, Topic** out) {
@@ -343,12 +342,14 @@ Status Recorder::write(const Sample& sample, const SampleWriter& writer) {
   } else if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, {}, &t); !s) {
     return s;
   }
-  const Result<std::uint16_t> channel = writerChannel(*t, writer);
-  if (!channel) return fail(channel.status());
+  const Result<Topic::Writer*> w = writerChannel(*t, writer);
+  if (!w) return fail(w.status());
+  // A writer's RTPS sequence number (its low 32 bits) is the publisher's counter; without
+  // one (unknown, or the topic's channel) the logger counts.
+  std::uint32_t* counter = *w ? &(*w)->sequence : &t->sequence;
   mcap::Message m;
-  m.channel_id = *channel != 0 ? *channel : t->channel_id;
-  // A writer's RTPS sequence number is the publisher's counter (its low 32 bits).
-  m.sequence = *channel != 0 && writer.sequence > 0 ? static_cast<std::uint32_t>(writer.sequence) : t->sequence + 1;
+  m.channel_id = *w ? (*w)->channel_id : t->channel_id;
+  m.sequence = *w && writer.sequence > 0 ? static_cast<std::uint32_t>(writer.sequence) : *counter + 1;
   m.log_time = ns(sample.log_time_ns);
   m.publish_time = sample.source_timestamp_ns > 0 ? ns(sample.source_timestamp_ns) : m.log_time;
   std::size_t size = sample.size;
@@ -360,7 +361,7 @@ Status Recorder::write(const Sample& sample, const SampleWriter& writer) {
   if (Status s = writer_->write(m); !s) return fail(s);
   if (Status s = noteProcess(*t, m.data, sample.log_time_ns); !s) return fail(s);
   noteAttempt(*t, m.data, sample.log_time_ns);
-  if (m.channel_id == t->channel_id) t->sequence = m.sequence;
+  *counter = m.sequence;
   ++t->messages;
   t->bytes += size;
   ++file_messages_;

@@ -191,6 +191,7 @@ class Recorder {
     struct Writer {
       std::uint16_t channel_id = 0;
       std::string vendor;
+      std::uint32_t sequence = 0;  // of its last sample written
     };
     std::map<std::string, Writer> writers;  // by GUID
     std::uint64_t messages = 0;
@@ -202,8 +203,8 @@ class Recorder {
   Status rotate(std::int64_t now_ns, const std::string& reason);
   Status declare(Topic& t);  // schema + channels (the topic's and its writers') into the open file
   Status declareWriter(const Topic& t, const std::string& guid, const Topic::Writer& w);
-  // The channel of a sample of `t` from `writer` (created on its first sample), 0 for the topic's.
-  Result<std::uint16_t> writerChannel(Topic& t, const SampleWriter& writer);
+  // The channel of `writer`'s samples of `t` (made at its first sample); null: the topic's.
+  Result<Topic::Writer*> writerChannel(Topic& t, const SampleWriter& writer);
   Status fail(const Status& s);
   // A heartbeat of a (process, instance) not seen before: a Metadata record "process".
   Status noteProcess(const Topic& t, const mcap::Bytes& data, std::int64_t now_ns);

@@ -13,13 +13,7 @@ set(ECE_ORDER_TEST_BINS ece_simulator_fastdds ece_perception_fastdds ece_percept
   ece_logger_cyclonedds)
 ece_gtest(order_test SOURCES order_test.cpp LIBS ece_bus_fastdds ece_mcap ece_foxglove_proto ece_test_support
   LABELS e2e TIMEOUT 1500)
-# The live view's check runs Foxglove's client on node (tests/node, installed by deploy/test.sh).
-find_program(ECE_NODE_PROGRAM node)
-if(NOT ECE_NODE_PROGRAM)
-  set(ECE_NODE_PROGRAM "")
-endif()
-target_compile_definitions(order_test PRIVATE ECE_BIN_DIR="$<TARGET_FILE_DIR:ece_simulator_fastdds>"
-  ECE_NODE="${ECE_NODE_PROGRAM}")
+target_compile_definitions(order_test PRIVATE ECE_BIN_DIR="$<TARGET_FILE_DIR:ece_simulator_fastdds>")
 add_dependencies(order_test ${ECE_ORDER_TEST_BINS})
 # Five processes with a 100 Hz control loop each: alone on the CI machine's two cores, so that
 # another suite's load does not turn into control overruns.

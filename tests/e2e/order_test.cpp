@@ -14,11 +14,13 @@
 #include "foxglove/SceneUpdate.pb.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 namespace ece {
@@ -121,6 +123,17 @@ class System {
   std::unique_ptr<test::TaskClient> client_;
 };
 
+// The first executable `name` on PATH, "" when there is none.
+std::string inPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
 msg::TaskOrder order(const std::string& id, const std::string& type, std::uint32_t count) {
   msg::TaskOrder o;
   o.order_id(id);
@@ -165,8 +178,10 @@ TEST(Order, AGraspHoldingTooManyIsDroppedBackAndTheOrderCompletes) {
   ASSERT_TRUE(sys.client().connect()) << sys.logs();
   // Foxglove's own client watches the live view while the order runs: it must decode the
   // graph's scene (protobuf) and the task status (cdr + omgidl) as Foxglove would.
-  ASSERT_TRUE(std::string(ECE_NODE) != "") << "node is not installed: deploy/test.sh installs it";
-  test::ChildProcess live(ECE_NODE,
+  // node from PATH at run time (deploy/test.sh installs it after the build is configured).
+  const std::string node = inPath("node");
+  ASSERT_FALSE(node.empty()) << "node is not on PATH: deploy/test.sh installs it (and tests/node's packages)";
+  test::ChildProcess live(node,
                           {ECE_SOURCE_DIR "/tests/node/logger_live_check.mjs",
                            "ws://127.0.0.1:" + std::to_string(System::livePort(141)), "400"},
                           {}, (sys.dir() / "live_check.log").string());
