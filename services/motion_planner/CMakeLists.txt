@@ -18,10 +18,15 @@ if(ECE_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:planner_bench>
             "-DARGS=--scene;box-localization;--planner;concerrt;--time-limit;20;--validate;10;--exact-start;--displace;box=0.04,0,0"
             "-DEXPECT=displaced" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  # Replays under model mismatch: the motion noise 1.5 and 2 times the planned one.
+  add_test(NAME bench_smoke_planner_bench_mismatch
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:planner_bench>
+            "-DARGS=--scene;grasping-pomdp;--planner;ceet_b;--time-limit;20;--validate;20;--noise-factor;1.5;--noise-factor;2"
+            "-DEXPECT=mismatch" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
   add_test(NAME bench_smoke_planner_bench_bad_displace
     COMMAND planner_bench --scene box-localization --planner concerrt --validate 10 --displace lid=0,0,0)
   set_tests_properties(bench_smoke_planner_bench_displaced bench_smoke_planner_bench_bad_displace
-    PROPERTIES LABELS bench-smoke TIMEOUT 120)
+    bench_smoke_planner_bench_mismatch PROPERTIES LABELS bench-smoke TIMEOUT 120)
   set_tests_properties(bench_smoke_planner_bench_bad_displace PROPERTIES
     PASS_REGULAR_EXPRESSION "--displace 'lid=0,0,0': scene box-localization has no obstacle 'lid' \\(obstacles: box\\)")
 endif()

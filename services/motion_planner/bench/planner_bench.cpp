@@ -6,6 +6,9 @@
 // with that obstacle moved by the offset [m] (--exact-start: from q_start itself, as the
 // thesis' box-localization runs, Sec. 4.3.3) and prints per offset the success rate and the
 // tool's error against the goal moved with the obstacle (field "displaced").
+// --noise-factor F (repeatable) replays each solved plan --validate times more with the motion
+// noise F times what it was planned for (sigma_motion x F: model mismatch, issue 18) and
+// prints per factor the validated success (field "mismatch").
 // --print-policy adds the stats and the whole policy at full precision, so that two builds'
 // plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
@@ -113,12 +116,9 @@ nlohmann::json replayDisplaced(const ece::motion_planner::PlanRequest& request, 
     else
       ++failures[at_leaf ? "tool error above epsilon_goal" : end.failure];
   }
-  return {{"obstacle", d.obstacle},
-          {"offset", {d.offset[0], d.offset[1], d.offset[2]}},
-          {"runs", v.runs},
-          {"success", v.runs ? static_cast<double>(successes) / v.runs : 0.0},
-          {"failures", failures},
-          {"tool_error_m", errors}};
+  return {{"obstacle", d.obstacle}, {"offset", {d.offset[0], d.offset[1], d.offset[2]}},
+          {"runs", v.runs},         {"success", v.runs ? static_cast<double>(successes) / v.runs : 0.0},
+          {"failures", failures},   {"tool_error_m", errors}};
 }
 
 }  // namespace
@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   int runs = 1, validate = 0;
   bool verbose = false, print_policy = false, exact_start = false;
   std::vector<std::string> displace_args;
+  std::vector<double> noise_factors;
   double time_limit = 10.0, sigma = -1.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
@@ -145,6 +146,9 @@ int main(int argc, char** argv) {
   app.add_option("--displace", displace_args,
                  "OBSTACLE=dx,dy,dz: also replay each solved policy --validate times with that obstacle moved [m] "
                  "(repeatable)");
+  app.add_option("--noise-factor", noise_factors,
+                 "F: also replay each solved plan --validate times with sigma_motion x F (model mismatch; repeatable)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--exact-start", exact_start, "--displace replays start at q_start itself (no initial spread)");
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
@@ -179,6 +183,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     displacements.push_back(*d);
+  }
+  if (!noise_factors.empty() && validate == 0) {
+    std::cerr << "planner_bench: --noise-factor needs --validate M (the replays per factor)\n";
+    return 2;
   }
   if (sigma >= 0.0) {
     for (Eigen::VectorXd* v : {&scene.request.params.sigma_init, &scene.request.params.sigma_motion})
@@ -237,10 +245,24 @@ int main(int argc, char** argv) {
         for (size_t e = 0; e < v.edge_failures.size(); ++e)
           if (v.edge_failures[e] > 0) std::cerr << "  failures at edge " << e << ": " << v.edge_failures[e] << "\n";
       }
-    } else if (validate > 0)
-      j["validated_success"] = 0.0;
-    else
-      j["validated_success"] = nullptr;
+    } else {
+      j["validated_success"] = nullptr;  // nothing returned: no plan to validate
+    }
+    if (!noise_factors.empty()) {
+      nlohmann::json mismatch = nlohmann::json::array();
+      for (std::size_t k = 0; k < noise_factors.size(); ++k) {
+        nlohmann::json m{{"noise_factor", noise_factors[k]}, {"validated_success", nullptr}};
+        if (r.solved()) {
+          mp::PlanRequest noisier = req;
+          noisier.params.sigma_motion *= noise_factors[k];
+          const auto v = mp::validatePlan(noisier, r.policy, validate, req.seed * 7919 + 101 + k);
+          m["validated_success"] = v.success_rate();
+          m["failures"] = v.failures;
+        }
+        mismatch.push_back(m);
+      }
+      j["mismatch"] = mismatch;
+    }
     if (!displacements.empty()) {
       nlohmann::json displaced = nlohmann::json::array();
       for (std::size_t k = 0; k < displacements.size(); ++k)
