@@ -101,6 +101,12 @@ std::vector<ParamField> makeFields() {
   f.push_back(choice(
       "slides", "ConCERRT/ConCET: guarded slides among the contact actions (off: guarded moves only)", {"off", "on"},
       [](const P& p) { return p.slides ? 1.0 : 0.0; }, [](P& p, double v) { p.slides = v == 1; }));
+  f.push_back(choice(
+      "motion_noise",
+      "growth of an action's noise along its travel t: line (t² σ² / ‖dq‖, today's planners) or distance (t σ², Sec. "
+      "3.1)",
+      {"line", "distance"}, [](const P& p) { return p.noise_per_distance ? 1.0 : 0.0; },
+      [](P& p, double v) { p.noise_per_distance = v == 1; }));
   f.push_back(
       real("range", "", "max joint-space length of a CONNECT / SLIDE extension", 0, kInf, true, ECE_REAL(range)));
   f.push_back(real("epsilon_ec", "ε_EC", "wavefront: surfaces within r_s + robot_radius + ε_EC are a sphere's ECs [m]",

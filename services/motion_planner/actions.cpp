@@ -58,7 +58,7 @@ Eigen::VectorXd ActionSimulator::tangentialPart(const Eigen::VectorXd& q, const 
 }
 
 robot::ContactState ActionSimulator::heldContacts(const Eigen::VectorXd& q, const robot::ContactState& contact,
-                                                 const Eigen::VectorXd& dir) const {
+                                                  const Eigen::VectorXd& dir) const {
   // Decision: a contact is left when the contact point's velocity points away from the
   // surface by more than ~6 degrees (normal part > 0.1 of its speed). A slide's direction is
   // tangential at the belief's mean; at a particle beside it (an arm's other configuration)
@@ -183,15 +183,26 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // A slide's noise is only along the contact manifold (Sec. 2.3, Fig. 2.6: "if the arm
   // slides on the surface, the state uncertainty only increases along the manifold"): the
   // compliant controller keeps the contact, so the normal part of the draw is removed.
-  Eigen::VectorXd rate = dir;  // displacement per unit of commanded travel
+  // motion_noise: distance (PlannerParams::noise_per_distance, thesis Sec. 3.1) displaces the
+  // particle by sqrt(t) sigma_motion xi after a travel t (one draw xi ~ N(0, I)), so that the
+  // variance is t sigma^2 wherever the action stops; line spreads the draw for |dq| along the
+  // straight line (t^2 sigma^2 / |dq|). Both keep the direction of the deviation, and give
+  // Sec. 2.5's dq_hat at t = |dq|.
+  Eigen::VectorXd rate = dir;  // displacement per unit of commanded travel (line)
+  Eigen::VectorXd deviation;   // sigma_motion xi, scaled (distance)
   if (rng) {
-    Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;
+    Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;  // N(0, sqrt(|dq|) sigma_motion)
     if (sliding) noise = tangentialPart(q0, held, noise);
-    rate = dir + (noise_scale * noise) / len;
+    if (params_.noise_per_distance) {
+      deviation = (noise_scale / std::sqrt(len)) * noise;
+    } else {
+      rate = dir + (noise_scale * noise) / len;
+    }
   }
   r.state = checker_.check(r.q);
   for (int k = 0; k < steps; ++k) {
     Eigen::VectorXd next = r.q + rate * step_len;
+    if (deviation.size() > 0) next += (std::sqrt((k + 1) * step_len) - std::sqrt(k * step_len)) * deviation;
     auto s = checker_.check(next);
     // Task projection onto the held contacts, where the step left their band (a step that
     // keeps them is what the projection would return unchanged). Where contact cannot be

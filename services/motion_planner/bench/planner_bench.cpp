@@ -9,6 +9,8 @@
 // --noise-factor F (repeatable) replays each solved plan --validate times more with the motion
 // noise F times what it was planned for (sigma_motion x F: model mismatch, issue 18) and
 // prints per factor the validated success (field "mismatch").
+// --replay-noise line|distance replays (validation, mismatch, displaced) with that motion
+// noise model instead of the plan's (parameter motion_noise): "distance" is thesis Sec. 3.1's.
 // --print-policy adds the stats and the whole policy at full precision, so that two builds'
 // plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
@@ -130,6 +132,7 @@ int main(int argc, char** argv) {
   bool verbose = false, print_policy = false, exact_start = false;
   std::vector<std::string> displace_args;
   std::vector<double> noise_factors;
+  std::string replay_noise;
   double time_limit = 10.0, sigma = -1.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
@@ -149,6 +152,9 @@ int main(int argc, char** argv) {
   app.add_option("--noise-factor", noise_factors,
                  "F: also replay each solved plan --validate times with sigma_motion x F (model mismatch; repeatable)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--replay-noise", replay_noise,
+                 "motion noise model of the replays: line or distance (default: the plan's motion_noise)")
+      ->check(CLI::IsMember({"line", "distance"}));
   app.add_flag("--exact-start", exact_start, "--displace replays start at q_start itself (no initial spread)");
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
@@ -208,11 +214,13 @@ int main(int argc, char** argv) {
       std::cerr << "planner_bench: bad request: " << r.error << "\n";
       return 2;
     }
+    if (!replay_noise.empty()) req.params.noise_per_distance = replay_noise == "distance";  // the replays' model
     nlohmann::json j;
     j["scene"] = scene.name;
     j["planner"] = planner;
     j["run"] = run;
     j["seed"] = req.seed;
+    if (!replay_noise.empty()) j["replay_noise"] = replay_noise;
     if (sigma >= 0.0) j["sigma"] = sigma;
     j["solved"] = r.solved();
     j["time_s"] = r.time_s;
