@@ -190,6 +190,33 @@ TEST(Actions, MotionNoiseIsDrawnOncePerActionAlongAStraightLine) {
   EXPECT_TRUE(r.valid) << r.failure;
 }
 
+// A guarded move commanded 8 down that stops on the floor after t ~ 1: its sideways spread is
+// sqrt(t) sigma under motion_noise distance (thesis Sec. 3.1), t sigma / sqrt(|dq|) under line.
+TEST(Actions, MotionNoiseGrowsWithTheDistanceTravelledUnderTheDistanceModel) {
+  for (const bool per_distance : {false, true}) {
+    World w;
+    w.params.sigma_motion = Eigen::Vector2d(0.2, 0.2);
+    w.params.threads = 1;
+    w.params.belief_inflation = 0.0;
+    w.params.noise_per_distance = per_distance;
+    ActionSimulator sim(w.checker, w.params);
+    const auto a = w.action(ActionType::kGuardedMove, 0.0, -8.0);
+    belief::Rng rng(11);
+    double sum = 0, sum2 = 0, travelled = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i) {
+      const auto r = sim.simulateParticle(Eigen::Vector2d(-1.0, 1.0), a, {}, 0.0, &rng);
+      ASSERT_TRUE(r.ok) << r.failure << " at " << r.q.transpose() << " (particle " << i << ", " << per_distance << ")";
+      sum += r.q[0] + 1.0;
+      sum2 += (r.q[0] + 1.0) * (r.q[0] + 1.0);
+      travelled += 1.0 - r.q[1];
+    }
+    const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+    const double t = travelled / n;
+    EXPECT_NEAR(sd, per_distance ? std::sqrt(t) * 0.2 : t * 0.2 / std::sqrt(8.0), 0.02) << "t = " << t;
+  }
+}
+
 TEST(Actions, ConnectIntoTheWallIsInvalidAndMixedOutcomesAreRejected) {
   World w;
   belief::Rng rng(8);
