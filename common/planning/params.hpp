@@ -33,10 +33,11 @@ struct PlannerParams {
   double contact_tolerance = 0.01;
   double goal_bias = 0.1;
   bool slides = true;  // ConCERRT/ConCET: guarded slides among the contact actions
-  // How an action's motion noise grows along its travel t (ActionSimulator::simulateParticle):
-  // false ("line"): one draw for the commanded |dq|, spread along the straight line, variance
-  // t^2 sigma^2 / |dq| (under-noised for guarded moves stopping early); true ("distance"):
-  // variance t sigma^2, thesis Sec. 3.1. Both give |dq| sigma^2 at t = |dq|.
+  // How a guarded action's motion noise grows along its travel t (ActionSimulator::
+  // simulateParticle): false ("line"): one draw for the commanded |dq|, spread along the
+  // straight line, variance t^2 sigma^2 / |dq| (under-noised when it stops at contact early);
+  // true ("distance"): variance t sigma^2, thesis Sec. 3.1. Both give |dq| sigma^2 at
+  // t = |dq|; connects and slides always use the line.
   bool noise_per_distance = false;
   double range = 1.0;
   double epsilon_ec = 0.05;

@@ -183,17 +183,20 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   // A slide's noise is only along the contact manifold (Sec. 2.3, Fig. 2.6: "if the arm
   // slides on the surface, the state uncertainty only increases along the manifold"): the
   // compliant controller keeps the contact, so the normal part of the draw is removed.
-  // motion_noise: distance (PlannerParams::noise_per_distance, thesis Sec. 3.1) displaces the
-  // particle by sqrt(t) sigma_motion xi after a travel t (one draw xi ~ N(0, I)), so that the
-  // variance is t sigma^2 wherever the action stops; line spreads the draw for |dq| along the
-  // straight line (t^2 sigma^2 / |dq|). Both keep the direction of the deviation, and give
-  // Sec. 2.5's dq_hat at t = |dq|.
+  // motion_noise: distance (PlannerParams::noise_per_distance, thesis Sec. 3.1) displaces a
+  // guarded action's particle by sqrt(t) sigma_motion xi after a travel t (one draw
+  // xi ~ N(0, I)), so that the variance is t sigma^2 wherever it stops at contact; line
+  // spreads the draw for |dq| along the straight line (t^2 sigma^2 / |dq|). Both give Sec.
+  // 2.5's dq_hat at t = |dq|. Connects and slides, which travel their whole |dq|, keep the
+  // straight line in both: the sqrt(t) path leaves a surface at up to 45 degrees in its
+  // first step (0.045 sideways per 0.05), and the replays showed connects from contact
+  // failing by penetration for that alone.
   Eigen::VectorXd rate = dir;  // displacement per unit of commanded travel (line)
   Eigen::VectorXd deviation;   // sigma_motion xi, scaled (distance)
   if (rng) {
     Eigen::VectorXd noise = motion_.perturb(a.dq, *rng) - a.dq;  // N(0, sqrt(|dq|) sigma_motion)
     if (sliding) noise = tangentialPart(q0, held, noise);
-    if (params_.noise_per_distance) {
+    if (params_.noise_per_distance && guarded) {
       deviation = (noise_scale / std::sqrt(len)) * noise;
     } else {
       rate = dir + (noise_scale * noise) / len;
