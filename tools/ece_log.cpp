@@ -19,6 +19,7 @@
 #include "common/bus/topics.hpp"
 #include "common/core/paths.hpp"
 #include "common/core/result.hpp"
+#include "common/core/utc.hpp"
 #include "common/idl/dynamic.hpp"
 #include "common/mcap/mcap.hpp"
 
@@ -125,7 +126,7 @@ class Decoders {
     return *(messages_[c.id] = prototype);
   }
 
- public:
+  // The IDL type of a cdr channel: the file's omgidl schema, else the installed IDL.
   const idl::Type* find(const mc::Channel& c) {
     if (auto it = types_.find(c.id); it != types_.end()) return it->second;
     const std::string type = typeOf(reader_, c);
@@ -149,7 +150,6 @@ class Decoders {
     return types_[c.id] = t;
   }
 
- private:
   static const idl::TypeRegistry& installed() {
     static auto reg = idl::TypeRegistry::fromDirectory(dataPath("idl"));
     return reg;
@@ -179,17 +179,6 @@ void forEach(mc::Reader& r, const std::vector<std::string>& topics, const mc::Me
   mc::ReadOptions o;
   o.topics = topics;
   if (Status s = r.forEachMessage(cb, o); !s) throw Fail{kExitFailed, s.error()};
-}
-
-std::string isoTime(std::uint64_t ns) {
-  const std::time_t t = static_cast<std::time_t>(ns / 1000000000ULL);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  char out[48];
-  std::snprintf(out, sizeof out, "%s.%03uZ", buf, static_cast<unsigned>((ns / 1000000ULL) % 1000));
-  return out;
 }
 
 // ------------------------------------------------------------------------------------ info
@@ -225,7 +214,8 @@ int info(const std::string& path) {
             << "\n";
   std::cout << "messages:    " << total << "\n";
   if (total > 0) {
-    std::cout << "start:       " << isoTime(first) << "\nend:         " << isoTime(last) << "\n";
+    std::cout << "start:       " << formatUtc(static_cast<std::int64_t>(first), true)
+              << "\nend:         " << formatUtc(static_cast<std::int64_t>(last), true) << "\n";
     char duration[32];
     std::snprintf(duration, sizeof duration, "%.3f", static_cast<double>(last - first) * 1e-9);
     std::cout << "duration:    " << duration << " s\n";
@@ -371,10 +361,9 @@ int label(const std::string& path, const std::string& text) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   mc::RecoverOptions o;
   o.library = r.header().library;
-  o.add_metadata.push_back({"label",
-                            {{"text", text},
-                             {"time", isoTime(static_cast<std::uint64_t>(
-                                          std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()))}}});
+  o.add_metadata.push_back(
+      {"label",
+       {{"text", text}, {"time", formatUtc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(), true)}}});
   const std::string tmp = path + ".label.tmp";
   auto rep = mc::recover(path, tmp, o);
   if (!rep) throw Fail{kExitFailed, rep.error()};

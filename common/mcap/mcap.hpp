@@ -52,6 +52,10 @@
 
 namespace ece::mcap {
 
+// Whether s is valid UTF-8, as every MCAP string must be (the Writer refuses others): no
+// overlong forms, surrogates or code points past U+10FFFF.
+bool isUtf8(std::string_view s);
+
 // The one byte-buffer type (schema data, message data, attachment data): the bus's CDR
 // buffers are std::vector<std::uint8_t>, so a logger hands them over without converting.
 using Bytes = std::vector<std::uint8_t>;

@@ -47,8 +47,6 @@ std::string opName(std::uint8_t op);
 // zlib's CRC-32 (the spec's CRC32), continued from `crc` (0 to start).
 std::uint32_t crc32(std::uint32_t crc, const std::uint8_t* data, std::size_t size);
 
-bool isUtf8(std::string_view s);
-
 inline std::uint64_t le64(const std::uint8_t* p) {
   std::uint64_t v = 0;
   for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];

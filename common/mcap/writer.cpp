@@ -26,14 +26,14 @@ namespace {
 constexpr std::size_t kOutBufferBytes = 1 << 16;  // small records are gathered up to this before a write()
 
 Status checkUtf8(std::string_view what, std::string_view s) {
-  if (wire::isUtf8(s)) return Status::ok();
+  if (isUtf8(s)) return Status::ok();
   return Status::fail(std::string(what) + " is not valid UTF-8 (the MCAP spec requires UTF-8 strings)");
 }
 
 Status checkUtf8(std::string_view what, const std::map<std::string, std::string>& m) {
   for (const auto& [k, v] : m) {
-    if (!wire::isUtf8(k)) return Status::fail(std::string(what) + ": a key is not valid UTF-8");
-    if (!wire::isUtf8(v)) return Status::fail(std::string(what) + "['" + k + "'] is not valid UTF-8");
+    if (!isUtf8(k)) return Status::fail(std::string(what) + ": a key is not valid UTF-8");
+    if (!isUtf8(v)) return Status::fail(std::string(what) + "['" + k + "'] is not valid UTF-8");
   }
   return Status::ok();
 }

@@ -1,23 +1,12 @@
 #include "services/logger/attempts.hpp"
 
+#include "common/core/utc.hpp"
+
 #include <algorithm>
-#include <ctime>
 
 namespace ece::logger {
 
 namespace {
-
-std::string utc(std::int64_t ns) {
-  if (ns <= 0) return "";
-  const std::time_t secs = static_cast<std::time_t>(ns / 1'000'000'000);
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  char buf[40];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  char ms[8];
-  std::snprintf(ms, sizeof ms, ".%03dZ", static_cast<int>((ns / 1'000'000) % 1000));
-  return std::string(buf) + ms;
-}
 
 std::string text(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
@@ -29,12 +18,12 @@ std::string text(const nlohmann::json& j, const char* key) {
 std::map<std::string, std::string> Attempt::record() const {
   std::map<std::string, std::string> r{{"plan_id", plan_id},
                                        {"attempt", std::to_string(index)},
-                                       {"start_utc", utc(start_ns)},
+                                       {"start_utc", formatUtc(start_ns, true)},
                                        {"result", result},
                                        {"objects_grasped", std::to_string(objects_grasped)},
                                        {"labelled_by", "logger (ece/held_objects)"}};
   if (end_ns > 0) {
-    r["end_utc"] = utc(end_ns);
+    r["end_utc"] = formatUtc(end_ns, true);
     r["duration_s"] = std::to_string(static_cast<double>(end_ns - start_ns) / 1e9);
   }
   if (!object_type.empty()) r["object_type"] = object_type;

@@ -184,22 +184,24 @@ class Logger {
       return;
     }
     const std::optional<ece::foxglove_ws::ChannelId> live = advertise(topic, type);
+    const bool viewed = views_ && views_->hasView(topic);
     try {
-      r.reader = ctx_.participant().createReader(topic, type, qos, [this, topic, type, live](const bus::RawView& v) {
-        const std::int64_t now = wallNs();
-        last_lag_ns_ = v.source_timestamp_ns > 0 ? now - v.source_timestamp_ns : 0;
-        last_arrival_ns_ = now;
-        if (live && live_->hasSubscribers(*live))
-          live_->publish(*live, static_cast<std::uint64_t>(now), v.data, v.size);
-        if (!recorder_.recording()) {
-          ++dropped_;
-          return;
-        }
-        const ece::Status s = recorder_.write({topic, type, v.data, v.size, v.source_timestamp_ns, now},
-                                              {v.writer_guid, v.vendor, v.sequence_number});
-        if (!s) report(topic, s);
-        if (views_ && views_->hasView(topic)) writeViews(topic, type, v, now);
-      });
+      r.reader =
+          ctx_.participant().createReader(topic, type, qos, [this, topic, type, live, viewed](const bus::RawView& v) {
+            const std::int64_t now = wallNs();
+            last_lag_ns_ = v.source_timestamp_ns > 0 ? now - v.source_timestamp_ns : 0;
+            last_arrival_ns_ = now;
+            if (live && live_->hasSubscribers(*live))
+              live_->publish(*live, static_cast<std::uint64_t>(now), v.data, v.size);
+            if (!recorder_.recording()) {
+              ++dropped_;
+              return;
+            }
+            const ece::Status s = recorder_.write({topic, type, v.data, v.size, v.source_timestamp_ns, now},
+                                                  {v.writer_guid, v.vendor, v.sequence_number});
+            if (!s) report(topic, s);
+            if (viewed) writeViews(topic, type, v, now);
+          });
     } catch (const std::exception& e) {
       ctx_.reportError("input:" + topic, topic + ": cannot read it: " + e.what());
       return;

@@ -1,5 +1,7 @@
 #include "services/logger/recorder.hpp"
 
+#include "common/core/utc.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
@@ -15,45 +17,13 @@ namespace ece::logger {
 
 namespace {
 
-bool isUtf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t n = 0;
-    std::uint32_t cp = 0;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xE0) == 0xC0) {
-      n = 1, cp = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      n = 2, cp = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      n = 3, cp = c & 0x07;
-    } else {
-      return false;
-    }
-    if (i + n >= s.size()) return false;
-    for (std::size_t k = 1; k <= n; ++k) {
-      const auto cc = static_cast<unsigned char>(s[i + k]);
-      if ((cc & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (cc & 0x3F);
-    }
-    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8.
-    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
-        (cp >= 0xD800 && cp <= 0xDFFF))
-      return false;
-    i += n + 1;
-  }
-  return true;
-}
-
-std::string utcStamp(std::int64_t ns, const char* format) {
+// The file-name stamp: yyyymmdd-hhmmss, UTC.
+std::string fileStamp(std::int64_t ns) {
   const std::time_t secs = static_cast<std::time_t>(ns >= 0 ? ns / 1'000'000'000 : 0);
   std::tm tm{};
   gmtime_r(&secs, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, format, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
   return buf;
 }
 
@@ -75,7 +45,7 @@ Recorder::~Recorder() {
 }
 
 std::string Recorder::fileName(const std::string& dir, const std::string& prefix, std::int64_t now_ns, int n) {
-  std::string name = prefix + "_" + utcStamp(now_ns, "%Y%m%d-%H%M%S");
+  std::string name = prefix + "_" + fileStamp(now_ns);
   if (n > 0) name += "_" + std::to_string(n);
   return (std::filesystem::path(dir) / (name + ".mcap")).string();
 }
@@ -129,7 +99,7 @@ Status Recorder::openFile(std::int64_t now_ns) {
   file_schemas_.clear();
   dirty_ = false;
   if (observer_) observer_({FileEvent::kOpened, path_, 0, ""});
-  Status s = writer_->addMetadata("ece_logger", {{"run_start_utc", utcStamp(run_start_ns_, "%Y-%m-%dT%H:%M:%SZ")},
+  Status s = writer_->addMetadata("ece_logger", {{"run_start_utc", formatUtc(run_start_ns_)},
                                                  {"file_index", std::to_string(files_.size() - 1)},
                                                  {"previous_file", previous}});
   if (!s) return fail(s);
@@ -166,7 +136,7 @@ Status Recorder::noteProcess(const Topic& t, const mcap::Bytes& data, std::int64
                                             {"vendor", hb.value("vendor", "")},
                                             {"version", hb.value("version", "")},
                                             {"topic", t.info.topic},
-                                            {"first_seen_utc", utcStamp(now_ns, "%Y-%m-%dT%H:%M:%SZ")}};
+                                            {"first_seen_utc", formatUtc(now_ns)}};
   if (!options_.domain.empty()) record["domain"] = options_.domain;
   processes_[{process, instance}] = record;
   return writer_->addMetadata("process", record);
@@ -252,11 +222,12 @@ Status Recorder::declareWriter(const Topic& t, const std::string& guid, const To
 Result<Recorder::Topic::Writer*> Recorder::writerChannel(Topic& t, const SampleWriter& writer) {
   using R = Result<Topic::Writer*>;
   if (writer.guid.empty() || t.view) return R::ok(nullptr);
-  std::string guid(writer.guid);
-  if (auto it = t.writers.find(guid); it != t.writers.end()) return R::ok(&it->second);
+  if (auto it = t.writers.find(writer.guid); it != t.writers.end()) return R::ok(&it->second);
   constexpr std::size_t kMaxWritersPerTopic = 256;
-  if (t.writers.size() >= kMaxWritersPerTopic || channels_ >= 0xFFFF || !isUtf8(guid) || !isUtf8(writer.vendor))
+  if (t.writers.size() >= kMaxWritersPerTopic || channels_ >= 0xFFFF || !mcap::isUtf8(writer.guid) ||
+      !mcap::isUtf8(writer.vendor))
     return R::ok(nullptr);
+  std::string guid(writer.guid);
   const Topic::Writer w{static_cast<std::uint16_t>(++channels_), std::string(writer.vendor), 0};
   if (Status s = declareWriter(t, guid, w); !s) return R::fail(s.error());
   return R::ok(&t.writers.emplace(std::move(guid), w).first->second);
@@ -276,9 +247,9 @@ Status Recorder::addTopicLocked(const TopicInfo& info, std::vector<std::uint8_t>
     return Status::ok();
   }
   if (info.topic.empty()) return Status::fail("topic: empty name");
-  if (!isUtf8(info.topic)) return Status::fail("topic name is not valid UTF-8 (MCAP strings are UTF-8)");
-  if (!isUtf8(info.type)) return Status::fail(info.topic + ": type name is not valid UTF-8");
-  if (!isUtf8(info.qos)) return Status::fail(info.topic + ": qos is not valid UTF-8");
+  if (!mcap::isUtf8(info.topic)) return Status::fail("topic name is not valid UTF-8 (MCAP strings are UTF-8)");
+  if (!mcap::isUtf8(info.type)) return Status::fail(info.topic + ": type name is not valid UTF-8");
+  if (!mcap::isUtf8(info.qos)) return Status::fail(info.topic + ": qos is not valid UTF-8");
   if (channels_ >= 0xFFFF) return Status::fail(info.topic + ": more than 65535 channels (MCAP channel ids)");
   Topic t;
   t.info = info;
@@ -337,7 +308,7 @@ Status Recorder::write(const Sample& sample, const SampleWriter& writer) {
     if (Status s = rotate(sample.log_time_ns, "rotate_s"); !s) return s;
   }
   Topic* t = nullptr;
-  if (auto it = topics_.find(std::string(sample.topic)); it != topics_.end() && it->second.info.type == sample.type) {
+  if (auto it = topics_.find(sample.topic); it != topics_.end() && it->second.info.type == sample.type) {
     t = &it->second;  // declared before (also the view channels)
   } else if (Status s = addTopicLocked({std::string(sample.topic), std::string(sample.type), "", false}, {}, &t); !s) {
     return s;

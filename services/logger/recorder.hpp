@@ -193,7 +193,7 @@ class Recorder {
       std::string vendor;
       std::uint32_t sequence = 0;  // of its last sample written
     };
-    std::map<std::string, Writer> writers;  // by GUID
+    std::map<std::string, Writer, std::less<>> writers;  // by GUID (found by string_view: no copy per sample)
     std::uint64_t messages = 0;
     std::uint64_t bytes = 0;
   };
@@ -231,7 +231,7 @@ class Recorder {
   bool closed_ = false;
   std::string failure_;
 
-  std::map<std::string, Topic> topics_;
+  std::map<std::string, Topic, std::less<>> topics_;                   // found by string_view: no copy per sample
   std::vector<std::string> topic_order_;                               // declaration order
   std::uint32_t channels_ = 0;                                         // channel ids given so far (1, 2, ...)
   std::map<std::string, std::uint16_t> schema_ids_;                    // type -> schema id (0: none)

@@ -41,9 +41,10 @@ Result<T> decode(std::string_view topic, std::string_view type, std::string_view
   return Result<T>::ok(std::move(msg));
 }
 
+// The message's stamp, or `fallback` when it has none (0) or a malformed one.
 std::int64_t stampNs(const ece::msg::Time& t, std::int64_t fallback) {
-  const std::int64_t ns = std::int64_t(t.sec()) * 1'000'000'000 + std::int64_t(t.nanosec());
-  return ns > 0 ? ns : fallback;
+  const Result<std::int64_t> ns = convert::fromTimeMsg(t);
+  return ns && *ns > 0 ? *ns : fallback;
 }
 
 template <class M>
@@ -53,12 +54,13 @@ View view(std::string_view topic, const M& msg) {
 
 // The robot configuration of one joint vector, by the robot's dof names; names the first dof
 // that is missing or not finite. Entries for other joints (a gripper the model lacks) are ignored.
-Result<Eigen::VectorXd> configuration(const robot::RobotModel& model, const std::vector<std::string>& names,
-                                      const std::vector<double>& values, const std::string& where) {
+// `dofs` = model.jointNames().
+Result<Eigen::VectorXd> configuration(const robot::RobotModel& model, const std::vector<std::string>& dofs,
+                                      const std::vector<std::string>& names, const std::vector<double>& values,
+                                      const std::string& where) {
   if (names.size() != values.size())
     return Result<Eigen::VectorXd>::fail(where + ": " + std::to_string(names.size()) + " names for " +
                                          std::to_string(values.size()) + " positions");
-  const std::vector<std::string> dofs = model.jointNames();
   Eigen::VectorXd q(model.dof());
   for (int d = 0; d < model.dof(); ++d) {
     const auto it = std::find(names.begin(), names.end(), dofs[static_cast<std::size_t>(d)]);
@@ -83,7 +85,9 @@ TopicInfo ViewChannel::topicInfo() const {
   return t;
 }
 
-ViewMaker::ViewMaker(ViewOptions options) : options_(std::move(options)) {}
+ViewMaker::ViewMaker(ViewOptions options)
+    : options_(std::move(options)),
+      dof_names_(options_.robot ? options_.robot->model.jointNames() : std::vector<std::string>()) {}
 
 std::vector<ViewChannel> ViewMaker::channels() const {
   static const std::vector<ViewChannel> all = [] {
@@ -149,7 +153,7 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
     out.push_back(view(kJoints, js));
     if (options_.robot) {
       const robot::RobotSetup& r = *options_.robot;
-      auto q = configuration(r.model, msg->name(), msg->position(), where);
+      auto q = configuration(r.model, dof_names_, msg->name(), msg->position(), where);
       if (!q) return Views::fail(q.error());
       ::foxglove::FrameTransforms tf = foxglove::robotTransforms(r.model, *q, stamp, options_.world_frame, r.X_WB);
       for (const auto& [frame, X] : options_.frames)
@@ -176,7 +180,7 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
       if (!msg) return Views::fail(msg.error());
       policy = std::move(*msg);
       stamp = stampNs(policy.header().stamp(), log_time_ns);
-      if (policy.joint_names() != r.model.jointNames()) joint_names = policy.joint_names();
+      if (policy.joint_names() != dof_names_) joint_names = policy.joint_names();
       for (const auto& node : policy.nodes()) {
         beliefs.push_back(&node.belief());
         groups.push_back(static_cast<int>(node.id()));
@@ -192,8 +196,9 @@ Result<std::vector<View>> ViewMaker::make(std::string_view topic, std::string_vi
     for (std::size_t b = 0; b < beliefs.size(); ++b) {
       for (const auto& particle : beliefs[b]->particles()) {
         if (k++ % stride != 0) continue;
-        auto q = joint_names.empty() ? convert::fromMsg(particle, r.model.dof(), where + ": particle")
-                                     : configuration(r.model, joint_names, particle.q(), where + ": particle");
+        auto q = joint_names.empty()
+                     ? convert::fromMsg(particle, r.model.dof(), where + ": particle")
+                     : configuration(r.model, dof_names_, joint_names, particle.q(), where + ": particle");
         if (!q) return Views::fail(q.error());
         points.push_back(r.tcpPose(*q).translation());
         colours.push_back(groups[b]);

@@ -74,6 +74,7 @@ class ViewMaker {
 
  private:
   ViewOptions options_;
+  std::vector<std::string> dof_names_;  // the robot's, in dof order (none without a robot)
 };
 
 }  // namespace ece::logger
