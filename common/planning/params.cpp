@@ -85,6 +85,13 @@ std::vector<ParamField> makeFields() {
       [](const P& p) { return p.goal_space == GoalSpace::kTool ? 1.0 : 0.0; },
       [](P& p, double v) { p.goal_space = v == 1 ? GoalSpace::kTool : GoalSpace::kJoint; }));
   f.push_back(real("gamma", "γ", "NN weight of d_Σ; CERRT/CET: P(contact action)", 0, 1, false, ECE_REAL(gamma)));
+  f.push_back(choice(
+      "gamma_schedule",
+      "CEET: γ while planning: constant (gamma), beta_init, beta, k_s (β_init (1 + α)^k_s), r_s (1 − r_next / r_max); "
+      "Sec. 3.3.3",
+      {"constant", "beta_init", "beta", "k_s", "r_s"},
+      [](const P& p) { return static_cast<double>(static_cast<int>(p.gamma_schedule)); },
+      [](P& p, double v) { p.gamma_schedule = static_cast<PlannerParams::GammaSchedule>(static_cast<int>(v)); }));
   f.push_back(real("beta_init", "β_init", "initial exploration balance", 0, 1, true, ECE_REAL(beta_init)));
   f.push_back(real("alpha", "α", "rate of β increase", 0, kInf, false, ECE_REAL(alpha)));
   f.push_back(jointVector("sigma_init", "σ_init", "initial std per joint (list, or one number for every joint)",
@@ -133,11 +140,19 @@ std::vector<ParamField> makeFields() {
                       "(× the attempt's Luby term; 0: never)",
                       0, 1e9, ECE_INT(restart_iterations)));
   f.push_back(integer("acceptance_runs", "",
-                      "replays of each candidate plan before it is returned (twice that when the first batch passes; "
+                      "most replays of a candidate plan by the sequential acceptance test (undecided there: rejected; "
                       "0: off)",
-                      0, 10000, ECE_INT(acceptance_runs)));
-  f.push_back(real("acceptance_threshold", "", "least fraction of successful replays of an accepted plan", 0, 1, false,
-                   ECE_REAL(acceptance_threshold)));
+                      0, 100000, ECE_INT(acceptance_runs)));
+  f.push_back(real("acceptance_target", "",
+                   "success rate a returned plan must exceed: one at or below it passes with probability ≤ "
+                   "acceptance_error (H₀)",
+                   0, 1, true, ECE_REAL(acceptance_target)));
+  f.push_back(real("acceptance_good", "",
+                   "success rate the acceptance test accepts with probability ≥ 1 − acceptance_error (H₁, above "
+                   "acceptance_target)",
+                   0, 1, true, ECE_REAL(acceptance_good)));
+  f.push_back(real("acceptance_error", "", "both error rates of the acceptance test", 0, 0.5, true,
+                   ECE_REAL(acceptance_error)));
   f.push_back(real("belief_inflation", "", "sentinel particles at this multiple of the particles' deviation (≤ 1: off)",
                    0, kInf, false, ECE_REAL(belief_inflation)));
   f.push_back(
@@ -221,6 +236,11 @@ Status validate(const PlannerParams& params, int dof) {
     }
     const double v = f.get(params);
     if (auto p = f.problem(v); !p.empty()) return Status::fail(f.name + " = " + formatNumber(v) + " " + p);
+  }
+  if (params.acceptance_runs > 0 && !(params.acceptance_good > params.acceptance_target)) {
+    return Status::fail("acceptance_good = " + formatNumber(params.acceptance_good) +
+                        " must be above acceptance_target = " + formatNumber(params.acceptance_target) +
+                        " (the sequential test tells the two apart)");
   }
   return Status::ok();
 }

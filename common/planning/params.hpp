@@ -25,6 +25,10 @@ struct PlannerParams {
   double epsilon_goal = 0.1;  // every particle within this distance of the goal
   GoalSpace goal_space = GoalSpace::kJoint;
   double gamma = 0.3;  // weight of d_Sigma in the NN metric; CERRT/CET: P(contact action)
+  // CEET: how the NN weight changes while planning (thesis Sec. 3.3.3, Fig. 3.10): kConstant
+  // uses gamma; the others are the thesis' CEET^beta_init, CEET^beta, CEET^k_s, CEET^r_s.
+  enum class GammaSchedule { kConstant, kBetaInit, kBeta, kStuckCount, kSphereRadius };
+  GammaSchedule gamma_schedule = GammaSchedule::kConstant;
   double beta_init = 0.1;
   double alpha = 0.1;            // rate of beta increase
   Eigen::VectorXd sigma_init;    // per joint
@@ -54,12 +58,17 @@ struct PlannerParams {
   // a new sequence. Counted in iterations, so a seed gives the same plan on any machine.
   // Why Luby and why from the last progress: bench/RESULTS.md. 0: off.
   int restart_iterations = 1000;
-  // Acceptance test (extension): a candidate plan is replayed acceptance_runs times with
-  // fresh start samples and motion noise before it is returned, rejected below
-  // acceptance_threshold (Planner::acceptCandidate). The threshold sits above the 0.95
-  // target because the search offers candidates until one passes (bench/RESULTS.md).
-  int acceptance_runs = 100;
-  double acceptance_threshold = 0.97;
+  // Acceptance test (extension): a candidate plan is replayed with fresh start samples and
+  // motion noise before it is returned, one run at a time, under Wald's sequential
+  // probability ratio test of H0: p = acceptance_target against H1: p = acceptance_good with
+  // both error rates acceptance_error (Planner::acceptCandidate). A plan whose success rate
+  // is acceptance_target or below is returned with probability <= acceptance_error however
+  // many candidates the search offers before it. acceptance_runs caps the replays; a test
+  // still undecided there rejects. acceptance_runs = 0: off.
+  int acceptance_runs = 600;
+  double acceptance_target = 0.95;
+  double acceptance_good = 0.98;
+  double acceptance_error = 0.05;
   // Conservative belief (extension): actions are also simulated for sentinel particles, the
   // particles' deviation from the mean scaled by this factor; N = 20 samples under-represent
   // the tails (bench/RESULTS.md). <= 1: off.

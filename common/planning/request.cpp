@@ -91,6 +91,7 @@ Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
   p.params = req.params;
   p.sensing = req.sensing;
   p.progress = req.progress;
+  p.trace = req.trace;
   return R::ok(std::move(p));
 }
 

@@ -27,9 +27,24 @@ namespace ece::planning {
 struct PlanProgress {
   double elapsed_s = 0.0;
   long iterations = 0;
-  double success_probability = 0.0;  // P(pi) of the best policy so far (conformant: 0 or 1)
-  int open_contingencies = 0;        // unsolved branches of that policy
+  double success_probability = 0.0;        // P(pi) of the best policy so far (conformant: 0 or 1)
+  int open_contingencies = 0;              // unsolved branches of that policy
   const policy::Policy* policy = nullptr;  // the new best policy; nullptr when it did not change
+};
+
+// CEET's search state after one iteration (PlanRequest::trace): what thesis Fig. 3.11 plots.
+struct SearchTrace {
+  enum class Event { kIteration, kSphereReached, kBacktrack, kRandomPhase, kNewSequence };
+  Event event = Event::kIteration;
+  long iteration = 0;
+  double elapsed_s = 0.0;
+  int sphere = 0;       // s, the current sphere
+  int next_sphere = 0;  // s_next
+  double beta = 0.0;
+  int stuck_count = 0;  // k_s
+  double gamma = 0.0;   // the NN weight in use (PlannerParams::gamma_schedule)
+  // kNewSequence (an attempt's start): the sphere sequence, centre x, y, z and radius [m].
+  std::vector<Eigen::Vector4d> spheres;
 };
 
 struct PlanRequest {
@@ -59,6 +74,8 @@ struct PlanRequest {
   // Optional: called by the contingent planners (concerrt, concet) with every better policy
   // (anytime planning) and otherwise at most once per second.
   std::function<void(const PlanProgress&)> progress;
+  // Optional: called by CEET after every iteration (benchmarks; thesis Fig. 3.11).
+  std::function<void(const SearchTrace&)> trace;
   // Memory cap of the search: tree nodes x particles x dof (a belief tree node holds a
   // belief of particles x dof numbers; an RRT node one configuration). A plan whose tree
   // reaches it stops as kNotSolved naming the limit. 0: no cap.
@@ -69,8 +86,9 @@ struct PlannerStats {
   long iterations = 0;
   long nodes = 0;
   std::uint64_t collision_checks = 0;
-  int rejected_plans = 0;  // candidates the acceptance test turned down
-  int restarts = 0;        // CEET attempts started over (PlannerParams::restart_iterations)
+  int rejected_plans = 0;       // candidates the acceptance test turned down
+  int restarts = 0;             // CEET attempts started over (PlannerParams::restart_iterations)
+  long acceptance_replays = 0;  // replays run by the acceptance test, all candidates together
 };
 
 struct PlanResult {
@@ -117,6 +135,7 @@ struct PlanningProblem {
   Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(1.0);
   PlannerParams params;
   std::function<void(const PlanProgress&)> progress;  // PlanRequest::progress
+  std::function<void(const SearchTrace&)> trace;      // PlanRequest::trace
 };
 
 // The one validation of a request: the robot (request.robot, else the URDF parsed once),

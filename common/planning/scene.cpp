@@ -40,40 +40,43 @@ robot::Environment environmentFromNode(const YAML::Node& root) {
   return env;
 }
 
-// Every key of `parameters` through its ParamField; a joint vector may be one number for
-// every joint (dof from q_start).
+// One parameter through its ParamField (throws ece::Error naming `where`); a joint vector may
+// be one number for every joint.
+void setParameter(PlannerParams& out, const std::string& key, const YAML::Node& v, int dof, const std::string& where) {
+  const ParamField* f = findParamField(key);
+  if (!f) ece::yaml::fail(where, "not a known parameter (known: " + paramNames() + ")");
+  switch (f->kind) {
+    case ParamField::Kind::kJointVector:
+      out.*(f->vector) =
+          v.IsScalar() ? Eigen::VectorXd::Constant(dof, ece::yaml::number(v, where)) : ece::yaml::vector(v, where);
+      break;
+    case ParamField::Kind::kChoice: {
+      const std::string name = ece::yaml::text(v, where);
+      std::size_t index = 0;
+      while (index < f->choices.size() && f->choices[index] != name) ++index;
+      if (index == f->choices.size()) ece::yaml::fail(where, "'" + name + "' (expected " + f->bounds() + ")");
+      f->set(out, static_cast<double>(index));
+      break;
+    }
+    case ParamField::Kind::kInteger:
+    case ParamField::Kind::kReal: {
+      const double x = f->kind == ParamField::Kind::kInteger ? static_cast<double>(ece::yaml::integer(v, where))
+                                                             : ece::yaml::number(v, where);
+      if (auto p = f->problem(x); !p.empty()) ece::yaml::fail(where, p);
+      f->set(out, x);
+      break;
+    }
+  }
+}
+
+// Every key of `parameters` (dof from q_start).
 PlannerParams paramsFromNode(const YAML::Node& node, int dof) {
   PlannerParams out;
   if (!node) return out;
   if (!node.IsMap()) ece::yaml::fail("parameters", "expected a map");
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
-    const std::string where = "parameters." + key;
-    const ParamField* f = findParamField(key);
-    if (!f) ece::yaml::fail(where, "not a known parameter (known: " + paramNames() + ")");
-    const YAML::Node v = kv.second;
-    switch (f->kind) {
-      case ParamField::Kind::kJointVector:
-        out.*(f->vector) =
-            v.IsScalar() ? Eigen::VectorXd::Constant(dof, ece::yaml::number(v, where)) : ece::yaml::vector(v, where);
-        break;
-      case ParamField::Kind::kChoice: {
-        const std::string name = ece::yaml::text(v, where);
-        std::size_t index = 0;
-        while (index < f->choices.size() && f->choices[index] != name) ++index;
-        if (index == f->choices.size()) ece::yaml::fail(where, "'" + name + "' (expected " + f->bounds() + ")");
-        f->set(out, static_cast<double>(index));
-        break;
-      }
-      case ParamField::Kind::kInteger:
-      case ParamField::Kind::kReal: {
-        const double x = f->kind == ParamField::Kind::kInteger ? static_cast<double>(ece::yaml::integer(v, where))
-                                                               : ece::yaml::number(v, where);
-        if (auto p = f->problem(x); !p.empty()) ece::yaml::fail(where, p);
-        f->set(out, x);
-        break;
-      }
-    }
+    setParameter(out, key, kv.second, dof, "parameters." + key);
   }
   for (const char* key : {"sigma_init", "sigma_motion"}) ece::yaml::required(node, "parameters", key);
   return out;
@@ -105,6 +108,20 @@ policy::SensorModel sensingFromNode(const YAML::Node& s) {
   }
   ece::yaml::read(s, "sensing", "normal_tolerance_deg", &m.normal_tolerance_deg);
   return m;
+}
+
+Status setParameter(PlannerParams& params, const std::string& assignment, int dof) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return Status::fail("'" + assignment + "': expected NAME=VALUE (known names: " + paramNames() + ")");
+  }
+  const std::string key = assignment.substr(0, eq);
+  try {
+    setParameter(params, key, ece::yaml::load(assignment.substr(eq + 1), key), dof, key);
+  } catch (const Error& e) {
+    return Status::fail(e.what());
+  }
+  return Status::ok();
 }
 
 Result<Scene> loadScene(const std::string& dir) {

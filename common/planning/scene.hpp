@@ -20,6 +20,10 @@ struct Scene {
 // ("<dir>/problem.yaml: parameters.gamma: expected a number, got 'high'"); unknown keys in
 // parameters are errors. Sizes against the robot are makePlanningProblem's check.
 Result<Scene> loadScene(const std::string& dir);
+// One parameter from "NAME=VALUE", VALUE in the YAML syntax of a scene's parameters
+// ("gamma=0.5", "sigma_motion=[0.1, 0.1]", "gamma_schedule=beta"): what a benchmark's
+// command line overrides. The error names the parameter and what is wrong.
+Status setParameter(PlannerParams& params, const std::string& assignment, int dof);
 // A `sensing:` section ({model: contact_state | tactile | force, patches: {link: patch},
 // normal_tolerance_deg}); throws ece::Error naming the key. Links are checked against the
 // sensing links by makePlanningProblem.

@@ -2,7 +2,7 @@ find_package(ompl REQUIRED)
 
 # The planners (OMPL, FCL). Requests, parameters and scenes come from common/planning.
 ece_library(ece_motion_planner
-  SOURCES actions.cpp planner.cpp belief_tree_planner.cpp registry.cpp wavefront.cpp cerrt.cpp ceet.cpp concerrt.cpp rrt_connect.cpp ompl_rrt_connect.cpp
+  SOURCES acceptance.cpp actions.cpp planner.cpp belief_tree_planner.cpp registry.cpp wavefront.cpp cerrt.cpp ceet.cpp concerrt.cpp rrt_connect.cpp ompl_rrt_connect.cpp
           motion_planner.cpp
   PUBLIC_LIBS ece_planning ece_policy ece_belief ece_robot Eigen3::Eigen
   PRIVATE_LIBS ${OMPL_LIBRARIES})
@@ -32,7 +32,7 @@ if(ECE_BUILD_TESTS)
 endif()
 
 ece_gtest(ece_motion_planner_test
-  SOURCES test/actions_test.cpp test/planners_test.cpp
+  SOURCES test/acceptance_test.cpp test/actions_test.cpp test/planners_test.cpp
   LIBS ece_motion_planner
   LABELS unit TIMEOUT 120)
 

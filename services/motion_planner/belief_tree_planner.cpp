@@ -1,5 +1,7 @@
 #include "services/motion_planner/belief_tree_planner.hpp"
 
+#include "services/motion_planner/acceptance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,6 +26,8 @@ void BeliefTreePlanner::clear() {
   iterations_ = 0;
   failure_.clear();
   rejected_plans_ = restarts_ = 0;
+  acceptance_replays_ = 0;
+  gamma_ = params_.gamma;
 }
 
 PlannerStats BeliefTreePlanner::stats() const {
@@ -33,6 +37,7 @@ PlannerStats BeliefTreePlanner::stats() const {
   s.collision_checks = (checker_ ? checker_->queryCount() : 0) + (sim_ ? sim_->workerQueries() : 0);
   s.rejected_plans = rejected_plans_;
   s.restarts = restarts_;
+  s.acceptance_replays = acceptance_replays_;
   return s;
 }
 
@@ -126,14 +131,16 @@ bool BeliefTreePlanner::goalConnect(int from) {
 bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   if (params_.acceptance_runs <= 0) return true;
   ProblemSimulator world(problem_);
-  auto v = policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_());
-  if (v.success_rate() >= params_.acceptance_threshold) {
-    // Decision (extension): a candidate that passes is replayed once more with fresh samples
-    // and must pass on the pooled runs: the search offers candidates until one passes, so a
-    // single batch lets weak plans through (numbers: bench/RESULTS.md, "acceptance test").
-    v.add(policy::validatePolicy(policy_, world, params_.acceptance_runs, rng_()));
-    if (v.success_rate() >= params_.acceptance_threshold) return true;
+  SequentialAcceptance test(params_.acceptance_target, params_.acceptance_good, params_.acceptance_error,
+                            params_.acceptance_runs);
+  policy::ValidationResult v;
+  while (test.decision() == SequentialAcceptance::Decision::kUndecided) {
+    const auto one = policy::validatePolicy(policy_, world, 1, rng_());
+    test.add(one.successes == 1);
+    v.add(one);
   }
+  acceptance_replays_ += test.runs();
+  if (test.decision() == SequentialAcceptance::Decision::kAccept) return true;
   // Not robust enough: drop the goal node and keep searching. Decision (extension): the
   // edge where most replays failed is cut out of the search -- its target node and the
   // subtree below it are pruned -- so that the planner does not offer the same weak edge

@@ -82,6 +82,9 @@ class BeliefTreePlanner : public Planner {
   long iterations_ = 0;
   std::string failure_;
   int rejected_plans_ = 0;
+  long acceptance_replays_ = 0;
+  // The NN weight in use: params_.gamma, or CEET's schedule (PlannerParams::gamma_schedule).
+  double gamma_ = 0.0;
   int restarts_ = 0;
   std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
 
@@ -93,7 +96,7 @@ class BeliefTreePlanner : public Planner {
                          [&](std::size_t i) {
                            const TreeNode& n = tree_[i];
                            if (n.pruned) return std::numeric_limits<double>::infinity();
-                           return params_.gamma * n.belief.sqrtTrace() + (1.0 - params_.gamma) * distance(n);
+                           return gamma_ * n.belief.sqrtTrace() + (1.0 - gamma_) * distance(n);
                          })
         .index;
   }

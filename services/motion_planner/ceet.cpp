@@ -10,13 +10,16 @@
 // - SAMPLE: N(p_s, beta r_s) is read with beta r_s as the standard deviation: at beta = 1
 //   samples then cover the sphere, which is what Sec. 3.2.3 describes.
 // - A sphere is "unvisited" until a valid belief's mean tool frame lies in it; reaching any
-//   unvisited sphere of the sequence (the next or a later one) moves s there (line 13).
-//   Backtracking from s marks s and the spheres after it unvisited again (see solve()).
+//   unvisited sphere of the sequence moves s there (line 13) -- a later one, or an earlier one
+//   the tree had skipped (then the search goes on from there, as line 13 reads).
+//   Backtracking from s marks s and the spheres after it unvisited again (see search()).
+// - gamma_schedule: the NN weight of the thesis' Fig. 3.10 heuristics (scheduledGamma()).
 // - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
 // - Extension: restarts on a new sphere sequence after Luby multiples of restart_iterations
 //   without progress along the sequence (see PlannerParams::restart_iterations and solve()).
 #include "services/motion_planner/planners.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -160,6 +163,27 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   return addNode(std::move(r.belief), near, st.action, std::move(r.sentinels));
 }
 
+double CeetPlanner::scheduledGamma(double beta, int k_s, int s_next) const {
+  using G = planning::PlannerParams::GammaSchedule;
+  switch (params_.gamma_schedule) {
+    case G::kConstant: return params_.gamma;
+    case G::kBetaInit: return params_.beta_init;
+    case G::kBeta: return beta;
+    case G::kStuckCount:
+      // Decision: capped at 1, the weight's range (k_s grows past log(2) / log(1 + alpha)
+      // only for spheres much larger than their successor).
+      return std::min(1.0, params_.beta_init * std::pow(1.0 + params_.alpha, k_s));
+    case G::kSphereRadius: {
+      // Decision: the thesis prints "gamma = 1 [r_next / max r_s]"; read as 1 - r_next / r_max,
+      // the only reading in which a smaller next sphere weights uncertainty more, as the text says.
+      double r_max = 0.0;
+      for (const auto& sp : spheres_.spheres) r_max = std::max(r_max, sp.radius);
+      return r_max > 0 ? 1.0 - spheres_.spheres[static_cast<size_t>(s_next)].radius / r_max : params_.gamma;
+    }
+  }
+  return params_.gamma;
+}
+
 long lubyTerm(long i) {
   // i = 2^k - 1 ends a block and has the term 2^(k-1); inside a block the sequence repeats
   // from its start: term(i) = term(i - (2^(k-1) - 1)) for 2^(k-1) - 1 < i < 2^k - 1.
@@ -210,33 +234,56 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
   double beta = params_.beta_init;
   int k_s = 0;
   bool random_mode = false;
+  using Event = planning::SearchTrace::Event;
+  // The trace of an iteration: the state it ends in and what happened in it.
+  auto trace = [&](Event event) {
+    if (!problem_.trace) return;
+    planning::SearchTrace t;
+    t.event = event;
+    t.iteration = iterations_;
+    t.elapsed_s = termination.elapsed();
+    t.sphere = s;
+    t.next_sphere = std::min(s + 1, last);
+    t.beta = beta;
+    t.stuck_count = k_s;
+    t.gamma = gamma_;
+    if (event == Event::kNewSequence)
+      for (const auto& sp : spheres_.spheres)
+        t.spheres.emplace_back(sp.center.x(), sp.center.y(), sp.center.z(), sp.radius);
+    problem_.trace(t);
+  };
+  trace(Event::kNewSequence);
   while (!termination(iterations_)) {
     if (patience >= 0 && iterations_ - last_progress >= patience) return Attempt::kOutOfPatience;
     ++iterations_;
     const int s_next = std::min(s + 1, last);
+    gamma_ = scheduledGamma(beta, k_s, s_next);
     const int n = random_mode ? expandToward(sampleUniform()) : expandGuided(s, s_next, beta);
-    if (n >= 0) {
-      if (goalConnect(n)) return Attempt::kSolved;
-      const int reached = unvisitedSphereAt(tree_[static_cast<size_t>(n)].p_tool);
-      if (reached >= 0) {
-        visited_[static_cast<size_t>(reached)] = true;
-        s = reached;
-        if (reached > reached_) {
-          reached_ = reached;
-          last_progress = iterations_;
+    Event event = Event::kIteration;
+    // The iteration's bookkeeping (Alg. 2 lines 11-27); the trace follows it.
+    [&] {
+      if (n >= 0) {
+        const int reached = unvisitedSphereAt(tree_[static_cast<size_t>(n)].p_tool);
+        if (reached >= 0) {
+          visited_[static_cast<size_t>(reached)] = true;
+          s = reached;
+          if (reached > reached_) {
+            reached_ = reached;
+            last_progress = iterations_;
+          }
+          beta = params_.beta_init;
+          k_s = 0;
+          random_mode = false;
+          event = Event::kSphereReached;
+          return;
         }
-        beta = params_.beta_init;
-        k_s = 0;
-        random_mode = false;
-        continue;
+        if (random_mode) return;
+        beta *= 1.0 + params_.alpha;  // valid but no new sphere
+      } else {
+        if (random_mode) return;
+        beta *= (1.0 + params_.alpha) * (1.0 + params_.alpha);  // expansion failed
       }
-      if (random_mode) continue;
-      beta *= 1.0 + params_.alpha;  // valid but no new sphere
-    } else {
-      if (random_mode) continue;
-      beta *= (1.0 + params_.alpha) * (1.0 + params_.alpha);  // expansion failed
-    }
-    if (beta > 1.0) {
+      if (beta <= 1.0) return;
       beta = params_.beta_init;
       ++k_s;
       const double r_next = spheres_.spheres[static_cast<size_t>(s_next)].radius;
@@ -255,12 +302,18 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
           for (size_t i = static_cast<size_t>(s); s > 0 && i < visited_.size(); ++i) visited_[i] = false;
           s = std::max(0, s - 1);  // parent of s in the sequence
           ++backtracks_;
+          event = Event::kBacktrack;
         } else {
           random_mode = true;
           ++random_phases_;
+          event = Event::kRandomPhase;
         }
       }
-    }
+    }();
+    // GOAL_CONNECT after the bookkeeping, so that the trace's last iteration is the solving one.
+    const bool solved = n >= 0 && goalConnect(n);
+    trace(event);
+    if (solved) return Attempt::kSolved;
   }
   failure_ = "time limit reached without a solution";
   if (restarts_ > 0) failure_ += " (" + std::to_string(restarts_ + 1) + " attempts, see restart_iterations)";

@@ -56,6 +56,8 @@ class CeetPlanner : public BeliefTreePlanner {
   // One CEET search (Alg. 2) on the current sphere sequence. Gives up after `patience`
   // iterations without reaching a sphere further along it (< 0: never).
   Attempt search(const Termination& termination, long patience);
+  // The NN weight for the next iteration under PlannerParams::gamma_schedule.
+  double scheduledGamma(double beta, int k_s, int s_next) const;
 
   bool backtrack_;
   SphereSequence spheres_;
@@ -93,13 +95,13 @@ class ConcerrtPlanner : public Planner {
     std::vector<robot::ContactState> contacts;  // per particle
     policy::Observation observation;            // what the sensors report, shared by the particles
     int tree = -1, parent = -1;
-    policy::Action action;                      // from the parent
-    double probability = 1.0;                   // |partition| / |parent's particles|
-    std::vector<int> siblings;                  // the partitions of the same action, this one included
-    double family_sigma = 0.0;                  // d_Sigma(b) + sum of the siblings' d_Sigma
+    policy::Action action;      // from the parent
+    double probability = 1.0;   // |partition| / |parent's particles|
+    std::vector<int> siblings;  // the partitions of the same action, this one included
+    double family_sigma = 0.0;  // d_Sigma(b) + sum of the siblings' d_Sigma
     bool is_goal = false, connected = false;
-    double reach = 0.0;                         // probability of reaching it from the start (in the policy)
-    Eigen::MatrixXd precision;                  // (Sigma + tol^2 I)^-1, for connected beliefs
+    double reach = 0.0;         // probability of reaching it from the start (in the policy)
+    Eigen::MatrixXd precision;  // (Sigma + tol^2 I)^-1, for connected beliefs
     // In the policy: the action taken here and the children it leads to.
     policy::Action out_action;
     std::vector<int> out_children;
@@ -144,7 +146,7 @@ class ConcerrtPlanner : public Planner {
   SphereSequence spheres_;
   std::vector<Node> nodes_;
   std::vector<Tree> trees_;
-  std::vector<int> connected_;  // B_connected without the goal region itself
+  std::vector<int> connected_;             // B_connected without the goal region itself
   std::vector<std::vector<int>> parents_;  // per node, its parents in the policy (rebuildPolicy)
   policy::Policy policy_;
   double p_success_ = 0.0;

@@ -11,6 +11,10 @@
 // prints per factor the validated success (field "mismatch").
 // --replay-noise line|distance replays (validation, mismatch, displaced) with that motion
 // noise model instead of the plan's (parameter motion_noise): "distance" is thesis Sec. 3.1's.
+// --set NAME=VALUE (repeatable) overrides a scene parameter, in the scene YAML's syntax
+// (--set gamma_schedule=beta --set restart_iterations=0): the experiments' planner variants.
+// --trace FILE writes CEET's state after every iteration as JSON lines, one object per
+// iteration with its run (thesis Fig. 3.11; PlanRequest::trace).
 // --print-policy adds the stats and the whole policy at full precision, so that two builds'
 // plans for the same seeds can be compared byte for byte (everything but time_s).
 #include "common/core/paths.hpp"
@@ -22,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -123,6 +128,18 @@ nlohmann::json replayDisplaced(const ece::motion_planner::PlanRequest& request, 
           {"failures", failures},   {"tool_error_m", errors}};
 }
 
+const char* eventName(ece::planning::SearchTrace::Event e) {
+  using E = ece::planning::SearchTrace::Event;
+  switch (e) {
+    case E::kIteration: return "iteration";
+    case E::kSphereReached: return "sphere_reached";
+    case E::kBacktrack: return "backtrack";
+    case E::kRandomPhase: return "random_phase";
+    case E::kNewSequence: return "new_sequence";
+  }
+  return "iteration";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,8 +149,9 @@ int main(int argc, char** argv) {
   bool verbose = false, print_policy = false, exact_start = false;
   std::vector<std::string> displace_args;
   std::vector<double> noise_factors;
-  std::string replay_noise;
-  double time_limit = 10.0, sigma = -1.0;
+  std::string replay_noise, trace_path;
+  std::vector<std::string> assignments;
+  double time_limit = 10.0, sigma = -1.0, sigma_motion = -1.0;
   std::uint64_t seed = 1;
   app.add_option("--scene", scene_name, "scene folder name under --scenes-dir")->required();
   app.add_option("--planner", planner, "planner name")->required();
@@ -146,6 +164,10 @@ int main(int argc, char** argv) {
                  "uncertainty override: every non-zero entry of the scene's sigma_init and sigma_motion becomes S "
                  "(entries the scene sets to 0 stay 0, as Table 4.1's 7-DOF column)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--sigma-motion", sigma_motion,
+                 "motion noise override: every non-zero entry of the scene's sigma_motion becomes S (thesis Figs. "
+                 "3.9-3.10; after --sigma)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--displace", displace_args,
                  "OBSTACLE=dx,dy,dz: also replay each solved policy --validate times with that obstacle moved [m] "
                  "(repeatable)");
@@ -156,10 +178,12 @@ int main(int argc, char** argv) {
                  "motion noise model of the replays: line or distance (default: the plan's motion_noise)")
       ->check(CLI::IsMember({"line", "distance"}));
   app.add_flag("--exact-start", exact_start, "--displace replays start at q_start itself (no initial spread)");
+  app.add_option("--set", assignments,
+                 "NAME=VALUE: override a scene parameter (YAML syntax, e.g. gamma_schedule=beta; repeatable)");
+  app.add_option("--trace", trace_path, "write CEET's state after every iteration to this file (JSON lines)");
   app.add_option("--scenes-dir", scenes_dir, "folder holding the scenes");
   app.add_flag("--verbose", verbose, "print each policy and validation failures to stderr");
-  app.add_flag("--print-policy", print_policy,
-               "add iterations, restarts, rejected plans and the policy (full precision) to the JSON");
+  app.add_flag("--print-policy", print_policy, "add the policy (full precision) to the JSON");
   CLI11_PARSE(app, argc, argv);
 
   namespace mp = ece::motion_planner;
@@ -194,10 +218,30 @@ int main(int argc, char** argv) {
     std::cerr << "planner_bench: --noise-factor needs --validate M (the replays per factor)\n";
     return 2;
   }
+  for (const auto& a : assignments) {
+    if (auto s = ece::planning::setParameter(scene.request.params, a, static_cast<int>(scene.request.q_start.size()));
+        !s) {
+      std::cerr << "planner_bench: --set " << s.error() << "\n";
+      return 2;
+    }
+  }
+  std::ofstream trace_out;
+  if (!trace_path.empty()) {
+    trace_out.open(trace_path);
+    if (!trace_out) {
+      std::cerr << "planner_bench: --trace " << trace_path << ": cannot write\n";
+      return 2;
+    }
+  }
   if (sigma >= 0.0) {
     for (Eigen::VectorXd* v : {&scene.request.params.sigma_init, &scene.request.params.sigma_motion})
       for (int i = 0; i < v->size(); ++i)
         if ((*v)[i] != 0.0) (*v)[i] = sigma;
+  }
+  if (sigma_motion >= 0.0) {
+    Eigen::VectorXd& v = scene.request.params.sigma_motion;
+    for (int i = 0; i < v.size(); ++i)
+      if (v[i] != 0.0) v[i] = sigma_motion;
   }
   for (int run = 0; run < runs; ++run) {
     mp::PlanRequest req = scene.request;
@@ -209,6 +253,25 @@ int main(int argc, char** argv) {
     req.progress = [&trace](const ece::planning::PlanProgress& p) {
       if (p.policy) trace.push_back({p.elapsed_s, p.success_probability});
     };
+    if (trace_out.is_open()) {
+      req.trace = [&trace_out, run](const ece::planning::SearchTrace& t) {
+        nlohmann::json line{{"run", run},
+                            {"iteration", t.iteration},
+                            {"elapsed_s", t.elapsed_s},
+                            {"event", eventName(t.event)},
+                            {"sphere", t.sphere},
+                            {"next_sphere", t.next_sphere},
+                            {"beta", t.beta},
+                            {"k_s", t.stuck_count},
+                            {"gamma", t.gamma}};
+        if (!t.spheres.empty()) {
+          nlohmann::json spheres = nlohmann::json::array();
+          for (const auto& s : t.spheres) spheres.push_back({s[0], s[1], s[2], s[3]});
+          line["spheres"] = spheres;
+        }
+        trace_out << line.dump() << "\n";
+      };
+    }
     const mp::PlanResult r = mp::planMotion(req);
     if (r.status == mp::PlanResult::Status::kBadRequest) {
       std::cerr << "planner_bench: bad request: " << r.error << "\n";
@@ -222,10 +285,15 @@ int main(int argc, char** argv) {
     j["seed"] = req.seed;
     if (!replay_noise.empty()) j["replay_noise"] = replay_noise;
     if (sigma >= 0.0) j["sigma"] = sigma;
+    if (sigma_motion >= 0.0) j["sigma_motion"] = sigma_motion;
     j["solved"] = r.solved();
     j["time_s"] = r.time_s;
     j["nodes"] = r.stats.nodes;
     j["collision_checks"] = r.stats.collision_checks;
+    j["iterations"] = r.stats.iterations;
+    j["restarts"] = r.stats.restarts;
+    j["rejected_plans"] = r.stats.rejected_plans;
+    j["acceptance_replays"] = r.stats.acceptance_replays;
     j["path_length"] = r.solved() ? nlohmann::json(r.policy.pathLength()) : nlohmann::json(nullptr);
     j["final_sqrt_trace"] = r.solved() ? nlohmann::json(r.policy.nodes().back().sqrt_trace) : nlohmann::json(nullptr);
     if (verbose && !r.solved()) std::cerr << "not solved: " << r.error << "\n";
@@ -287,10 +355,8 @@ int main(int argc, char** argv) {
     // unsolved mass twice (P(pi) = 0.5 would score 0.25 though half of its runs succeed).
     j["score"] = validate > 0 ? nlohmann::json(validated) : nlohmann::json(nullptr);
     if (!trace.empty()) j["p_trace"] = trace;
+    if (!r.solved()) j["error"] = r.error;
     if (print_policy) {
-      j["iterations"] = r.stats.iterations;
-      j["restarts"] = r.stats.restarts;
-      j["rejected_plans"] = r.stats.rejected_plans;
       j["error"] = r.error;
       j["policy"] = toJson(r.policy);
     }

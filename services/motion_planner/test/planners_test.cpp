@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <regex>
 #include <set>
 
@@ -162,6 +164,57 @@ TEST(Planners, CeetRestartsStayDeterministicForASeed) {
   ASSERT_FALSE(r.solved()) << "attempts of a few iterations cannot reach window B";
   EXPECT_GT(r.stats.restarts, 0);
   EXPECT_NE(r.error.find("attempts, see restart_iterations"), std::string::npos) << r.error;
+}
+
+// The trace (thesis Fig. 3.11) follows Alg. 2: beta restarts at beta_init on a new sphere and
+// grows by (1 + alpha) per expansion that reaches none; every gamma schedule of Fig. 3.10
+// gives the nearest-neighbour weight its formula names, from the state the iteration started in.
+TEST(Planners, CeetTraceAndGammaSchedulesFollowTheirFormulas) {
+  using Event = ece::planning::SearchTrace::Event;
+  using G = mp::PlannerParams::GammaSchedule;
+  for (const G schedule : {G::kConstant, G::kBetaInit, G::kBeta, G::kStuckCount, G::kSphereRadius}) {
+    auto req = mp::test::smallGripperRequest("ceet_b", 9);
+    req.params.gamma_schedule = schedule;
+    req.params.gamma = 0.42;
+    req.params.restart_iterations = 0;  // one sphere sequence
+    std::vector<ece::planning::SearchTrace> trace;
+    req.trace = [&trace](const ece::planning::SearchTrace& t) { trace.push_back(t); };
+    const auto r = mp::planMotion(req);
+    ASSERT_TRUE(r.solved()) << r.error;
+    ASSERT_GE(trace.size(), 2u);
+    ASSERT_EQ(trace.front().event, Event::kNewSequence);
+    const auto& spheres = trace.front().spheres;
+    ASSERT_FALSE(spheres.empty());
+    double r_max = 0;
+    for (const auto& s : spheres) r_max = std::max(r_max, s[3]);
+    EXPECT_EQ(trace.back().iteration, r.stats.iterations);
+    const double a = req.params.alpha, b0 = req.params.beta_init;
+    for (size_t i = 1; i < trace.size(); ++i) {
+      const auto& prev = trace[i - 1];
+      const auto& t = trace[i];
+      ASSERT_NE(t.event, Event::kNewSequence) << "no restart expected here";
+      EXPECT_EQ(t.iteration, prev.iteration + 1);
+      EXPECT_GE(t.beta, b0 - 1e-12);
+      EXPECT_LE(t.beta, 1.0);
+      if (t.event == Event::kSphereReached) {
+        EXPECT_EQ(t.beta, b0);
+      }
+      if (t.event == Event::kIteration && t.stuck_count == prev.stuck_count) {
+        const double growth = t.beta / prev.beta;
+        EXPECT_TRUE(std::abs(growth - (1 + a)) < 1e-9 || std::abs(growth - (1 + a) * (1 + a)) < 1e-9) << growth;
+      }
+      double expected = 0;
+      switch (schedule) {
+        case G::kConstant: expected = 0.42; break;
+        case G::kBetaInit: expected = b0; break;
+        case G::kBeta: expected = prev.beta; break;
+        case G::kStuckCount: expected = std::min(1.0, b0 * std::pow(1 + a, prev.stuck_count)); break;
+        case G::kSphereRadius: expected = 1.0 - spheres[static_cast<size_t>(prev.next_sphere)][3] / r_max; break;
+      }
+      EXPECT_NEAR(t.gamma, expected, 1e-12)
+          << "schedule " << static_cast<int>(schedule) << ", iteration " << t.iteration;
+    }
+  }
 }
 
 TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {

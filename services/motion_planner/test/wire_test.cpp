@@ -90,7 +90,10 @@ void expectParamsEq(const mp::PlannerParams& a, const mp::PlannerParams& b) {
   EXPECT_EQ(a.restart_iterations, b.restart_iterations);
   EXPECT_EQ(a.max_steer_steps, b.max_steer_steps);
   EXPECT_EQ(a.acceptance_runs, b.acceptance_runs);
-  EXPECT_EQ(a.acceptance_threshold, b.acceptance_threshold);
+  EXPECT_EQ(a.acceptance_target, b.acceptance_target);
+  EXPECT_EQ(a.acceptance_good, b.acceptance_good);
+  EXPECT_EQ(a.acceptance_error, b.acceptance_error);
+  EXPECT_EQ(a.gamma_schedule, b.gamma_schedule);
   EXPECT_EQ(a.guard_overshoot, b.guard_overshoot);
 }
 
