@@ -110,9 +110,8 @@ std::vector<ParamField> makeFields() {
       [](const P& p) { return p.slides ? 1.0 : 0.0; }, [](P& p, double v) { p.slides = v == 1; }));
   f.push_back(choice(
       "motion_noise",
-      "growth of a guarded action's noise along its travel t: line (t² σ² / ‖dq‖, today's planners) or distance (t σ², "
-      "Sec. "
-      "3.1)",
+      "growth of a guarded action's noise along its travel t: distance (t σ², Sec. 3.1) or line (t² σ² / ‖dq‖, the "
+      "contingent scenes)",
       {"line", "distance"}, [](const P& p) { return p.noise_per_distance ? 1.0 : 0.0; },
       [](P& p, double v) { p.noise_per_distance = v == 1; }));
   f.push_back(

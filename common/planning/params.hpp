@@ -38,11 +38,12 @@ struct PlannerParams {
   double goal_bias = 0.1;
   bool slides = true;  // ConCERRT/ConCET: guarded slides among the contact actions
   // How a guarded action's motion noise grows along its travel t (ActionSimulator::
-  // simulateParticle): false ("line"): one draw for the commanded |dq|, spread along the
-  // straight line, variance t^2 sigma^2 / |dq| (under-noised when it stops at contact early);
-  // true ("distance"): variance t sigma^2, thesis Sec. 3.1. Both give |dq| sigma^2 at
-  // t = |dq|; connects and slides always use the line.
-  bool noise_per_distance = false;
+  // simulateParticle): true ("distance", the default): variance t sigma^2, thesis Sec. 3.1;
+  // false ("line"): one draw for the commanded |dq|, spread along the straight line, variance
+  // t^2 sigma^2 / |dq| (under-noised when it stops at contact early; what the contingent
+  // scenes were tuned with). Both give |dq| sigma^2 at t = |dq|; connects and slides always
+  // use the line.
+  bool noise_per_distance = true;
   double range = 1.0;
   double epsilon_ec = 0.05;
   double epsilon_position = 0.0;

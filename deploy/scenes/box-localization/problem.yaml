@@ -16,6 +16,10 @@ workspace: {min: [-0.3, -0.1, 0.0], max: [0.3, 0.4, 0.0]}
 q_start: [0.0, 0.0]
 q_goal: [0.0, 0.198]
 parameters:            # Table 4.1, 7D real robot column, in metres for the planar hand
+  # Thesis Ch. 4's figures (BENCHMARKS.md, "Contingent planners") were measured with the
+  # straight-line noise; under Sec. 3.1's (the default) ConCERRT's P(pi) on
+  # wam-container-force fell from 1.0 to 0.17-0.87 (issue 18). Kept until they are re-tuned.
+  motion_noise: line
   particles: 100       # N
   delta_step: 0.005    # the thesis' 0.5 is in its joint units; 5 mm resolves the 2 cm fingers
   epsilon_goal: 0.035  # epsilon_d [m]

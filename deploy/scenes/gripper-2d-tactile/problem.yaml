@@ -13,6 +13,10 @@ workspace: {min: [0.0, 0.0, 0.6], max: [10.0, 0.0, 5.0]}
 q_start: [5.0, 3.0]
 q_goal: [5.0, 0.605]
 parameters:            # Table 4.1, 2D gripper column
+  # Thesis Ch. 4's figures (BENCHMARKS.md, "Contingent planners") were measured with the
+  # straight-line noise; under Sec. 3.1's (the default) ConCERRT's P(pi) on
+  # wam-container-force fell from 1.0 to 0.17-0.87 (issue 18). Kept until they are re-tuned.
+  motion_noise: line
   particles: 50        # N
   delta_step: 0.05     # delta_step
   epsilon_goal: 0.2    # epsilon_d
