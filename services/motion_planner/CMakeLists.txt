@@ -12,6 +12,10 @@ if(ECE_BUILD_TESTS)
   add_executable(planner_bench bench/planner_bench.cpp)
   target_link_libraries(planner_bench PRIVATE ece_motion_planner CLI11::CLI11 nlohmann_json::nlohmann_json)
   ece_warnings(planner_bench)
+  # Free area, less-relevant area and surfaces of a 2-DOF scene (thesis Sec. 3.3.1, Fig. 3.7).
+  add_executable(scene_stats bench/scene_stats.cpp)
+  target_link_libraries(scene_stats PRIVATE ece_motion_planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+  ece_warnings(scene_stats)
   # One box-localization policy replayed against a moved box (thesis Fig. 4.10), and a
   # --displace that names no obstacle of the scene.
   add_test(NAME bench_smoke_planner_bench_displaced
@@ -25,8 +29,22 @@ if(ECE_BUILD_TESTS)
             "-DEXPECT=mismatch" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
   add_test(NAME bench_smoke_planner_bench_bad_displace
     COMMAND planner_bench --scene box-localization --planner concerrt --validate 10 --displace lid=0,0,0)
+  # The *-thesis scenes keep thesis Sec. 3.3.1's proportions (less-relevant free area 13 % and
+  # 81 %, less-relevant / all surfaces 3/21 and 32/51): fails when the scene or the measure
+  # drifts by more than 2 percentage points or a surface count changes.
+  add_test(NAME bench_smoke_scene_stats_maze_thesis
+    COMMAND scene_stats --scene grasping-maze-thesis --expect-fraction 0.13 --fraction-tolerance 0.02
+            --expect-surfaces 21 --expect-less-relevant-surfaces 3)
+  add_test(NAME bench_smoke_scene_stats_large_maze_thesis
+    COMMAND scene_stats --scene grasping-large-maze-thesis --expect-fraction 0.81 --fraction-tolerance 0.02
+            --expect-surfaces 51 --expect-less-relevant-surfaces 32)
+  # The grasping POMDP: everything relevant (thesis: 0 % and 0/5).
+  add_test(NAME bench_smoke_scene_stats_pomdp
+    COMMAND scene_stats --scene grasping-pomdp --expect-fraction 0 --fraction-tolerance 0.02
+            --expect-surfaces 5 --expect-less-relevant-surfaces 0)
   set_tests_properties(bench_smoke_planner_bench_displaced bench_smoke_planner_bench_bad_displace
-    bench_smoke_planner_bench_mismatch PROPERTIES LABELS bench-smoke TIMEOUT 120)
+    bench_smoke_planner_bench_mismatch bench_smoke_scene_stats_maze_thesis
+    bench_smoke_scene_stats_large_maze_thesis bench_smoke_scene_stats_pomdp PROPERTIES LABELS bench-smoke TIMEOUT 120)
   set_tests_properties(bench_smoke_planner_bench_bad_displace PROPERTIES
     PASS_REGULAR_EXPRESSION "--displace 'lid=0,0,0': scene box-localization has no obstacle 'lid' \\(obstacles: box\\)")
 endif()

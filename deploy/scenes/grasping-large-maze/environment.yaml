@@ -1,8 +1,9 @@
 # grasping-large-maze (thesis Fig. 3.7 right): the grasping-maze (x in [0, 24], z in [0, 16])
 # inside a large hall (x in [0, 52], z in [0, 36]). The maze roof has two large openings
 # into the hall above; the hall and the area right of the maze are task irrelevant and
-# cluttered with pillars. Irrelevant volume ~80 % of the free area (thesis: 81 %); reachable
-# faces ~55, ~38 of them irrelevant (thesis: 32/51). Approximate, by design of the layout.
+# cluttered with pillars. Measured by bench/scene_stats (H = 0.05): 82.4 % of the free area
+# and 30 of 42 surfaces less relevant (thesis: 81 %, 32/51); grasping-large-maze-thesis has
+# the thesis' numbers.
 obstacles:
   - {name: floor,      type: box, position: [26, 0, -1], size: [56, 2, 2]}
   - {name: ceiling,    type: box, position: [26, 0, 37], size: [56, 2, 2]}

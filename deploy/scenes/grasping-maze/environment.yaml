@@ -1,10 +1,9 @@
 # grasping-maze (thesis Fig. 3.7 middle): the grasping POMDP task inside an S-shaped maze,
 # x in [0, 24], z in [0, 16] (the thesis layout scaled so that the 1 m wide hand and the
 # Table 3.1 noise fit the corridors). Two shelves make three corridors; the goal is in the
-# bottom one. Faces the gripper can reach: 15 (floor, ceiling, 2 walls, 3 per shelf, 3 of
-# the alcove block, object left/top); the 3 alcove faces are task irrelevant (thesis: 3/21).
-# Irrelevant volume: the dead-end alcove behind the start, ~5 % of the free area (thesis:
-# 13 %) -- the numbers are approximate, not measured from the thesis' figure.
+# bottom one; a dead-end alcove behind the start. Measured by bench/scene_stats (H = 0.05):
+# 3.2 % of the free area and 1 of 11 surfaces less relevant (thesis: 13 %, 3/21);
+# grasping-maze-thesis has the thesis' numbers.
 obstacles:
   - {name: floor,      type: box, position: [12, 0, -1], size: [28, 2, 2]}
   - {name: ceiling,    type: box, position: [12, 0, 17],  size: [28, 2, 2]}
