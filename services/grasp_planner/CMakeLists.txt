@@ -43,10 +43,20 @@ ece_gtest(grasp_planner_wire_test
   LIBS ece_grasp_wire ece_grasp_test_graphs
   LABELS unit)
 
+# The shipped config/ under share/ece/config/grasp_planner, also for builds without the
+# process (grasp_model_bench reads it).
+ece_service_config(grasp_planner)
+
+if(ECE_BUILD_TESTS)
+  # Table 6.3 predicted from the grasp model alone (README.md "Grasp-success model").
+  add_executable(grasp_model_bench bench/grasp_model_bench.cpp)
+  target_link_libraries(grasp_model_bench PRIVATE ece_grasp_planner)
+  ece_warnings(grasp_model_bench)
+endif()
+
 # The grasp_planner process: ece_grasp_planner_fastdds and ece_grasp_planner_cyclonedds.
 if(TARGET ece_convert_planning AND TARGET ece_service_runner)
   ece_service(grasp_planner SOURCES main.cpp motion_client.cpp LIBS ece_grasp_motion ece_grasp_wire ece_convert_planning)
-  ece_service_config(grasp_planner)
 
   # Integration: each vendor's test client against the other vendor's service process.
   ece_service_test(SERVICE grasp_planner SOURCES test/grasp_planner_service_test.cpp

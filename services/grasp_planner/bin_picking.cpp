@@ -3,8 +3,13 @@
 // the pile beside one wall (the bin was tilted 5 deg so the pile stays there).
 #include "services/grasp_planner/bin_picking.hpp"
 
+#include "services/grasp_planner/grasp_planner.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
 #include <vector>
 
 namespace ece::grasp {
@@ -169,6 +174,46 @@ EceGraph makeDenseGraph(int nodes, int edges, std::uint64_t seed) {
     g.edges.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(a)});
   }
   return g;
+}
+
+Result<OrderPrediction> predictOrderAttempts(const GraspPlanner& planner, const GraspRequest& request, int items,
+                                             int initial_pile) {
+  using R = Result<OrderPrediction>;
+  if (items < 1) return R::fail("items must be >= 1");
+  if (initial_pile < items) return R::fail("initial_pile must be >= items");
+  const EndEffector* ee = planner.config().model.endEffector(request.end_effector);
+  if (!ee) return R::fail("end_effector \"" + request.end_effector + "\" is not in the grasp model");
+  OrderPrediction out;
+  // p(n) for every pile size the order can leave, from the planner itself.
+  std::map<int, double> p;
+  for (int n = initial_pile; n > initial_pile - items; --n) {
+    const GraspPlanResult r = planner.plan(makeBinPickingGraph(n, request.object_type), request);
+    if (!r.success) return R::fail("pile of " + std::to_string(n) + ": " + r.error);
+    p[n] = r.strategy.probability;
+    out.success_by_remaining.push_back(r.strategy.probability);
+    if (n == initial_pile) out.first_strategy = r.strategy.describe();
+  }
+  // E(k, n): attempts still expected with k objects to go and n in the pile.
+  //   k = 1:  E = 1 / (p (1 - mu))          (two objects are dropped back: no progress)
+  //   k >= 2: E = (1 + p (1 - mu) E(k - 1, n - 1) + p mu E(k - 2, n - 2)) / p
+  std::map<std::pair<int, int>, double> memo;
+  const std::function<double(int, int)> expected = [&](int k, int n) -> double {
+    if (k <= 0) return 0.0;
+    if (const auto it = memo.find({k, n}); it != memo.end()) return it->second;
+    const double pn = p.at(n);
+    const double mu = n >= 2 ? ee->multi_object_rate : 0.0;
+    double e = std::numeric_limits<double>::infinity();
+    if (k == 1) {
+      if (pn * (1.0 - mu) > 0.0) e = 1.0 / (pn * (1.0 - mu));
+    } else if (pn > 0.0) {
+      e = (1.0 + pn * (1.0 - mu) * expected(k - 1, n - 1) + pn * mu * expected(k - 2, n - 2)) / pn;
+    }
+    memo[{k, n}] = e;
+    return e;
+  };
+  out.attempts = expected(items, initial_pile);
+  if (!std::isfinite(out.attempts)) return R::fail("the order cannot be completed (a grasp probability is 0)");
+  return R::ok(std::move(out));
 }
 
 }  // namespace ece::grasp

@@ -11,6 +11,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -44,8 +45,74 @@ std::string fmtProbability(double p) {
   return os.str();
 }
 
+// The hand's slide in the horizontal plane: from touch-down to where the wall, the corner or
+// the slide length stops it (computeGeometry()).
+struct Slide {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+};
+
+Slide slideOf(const StrategyGeometry& geo) {
+  const double travel = geo.support_m > 0.0 ? geo.support_m : geo.slide_m;
+  return {geo.p_touch_W, geo.p_touch_W + geo.slide_dir_W * travel};
+}
+
+// A wall or corner as the margin to walls sees it, prepared once per graph.
+struct Obstacle {
+  bool wall = false;
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();    // its point
+  Eigen::Vector3d nrm = Eigen::Vector3d::Zero();  // wall: unit horizontal normal (zero: unusable)
+  double half_extent = 0.0;                       // wall: half its length; 0 = unbounded
+};
+
+Obstacle obstacleOf(const EceNode& w) {
+  Obstacle ob;
+  ob.wall = w.kind == EcKind::kWall;
+  ob.o = w.X_WN.translation();
+  Eigen::Vector3d n = w.X_WN.linear().col(2);
+  n.z() = 0.0;  // the graph's frame is z up (ece_graph.hpp)
+  if (n.norm() > 1e-9) ob.nrm = n.normalized();
+  ob.half_extent = w.extent_m > 0.0 ? w.extent_m / 2.0 : 0.0;
+  return ob;
+}
+
+// Horizontal clearance (m) of a slide from the walls and corners in `nearby` other than the
+// ECE used (`ec`); +inf when none counts. A wall counts only where the slide passes in
+// front of it (as in geometricCheck), and a corner's own two walls (those through its
+// point) are used, not obstacles.
+double wallMargin(const std::vector<Obstacle>& obstacles, const std::vector<int>& nearby, int ec, const EceGraph& graph,
+                  const Slide& s) {
+  const bool corner_ec = ec >= 0 && graph.nodes[static_cast<std::size_t>(ec)].kind == EcKind::kCorner;
+  const auto flat = [](Eigen::Vector3d v) {
+    v.z() = 0.0;
+    return v;
+  };
+  double margin = std::numeric_limits<double>::infinity();
+  for (int j : nearby) {
+    if (j == ec) continue;
+    const Obstacle& w = obstacles[static_cast<std::size_t>(j)];
+    if (w.wall) {
+      if (w.nrm.isZero()) continue;
+      if (corner_ec && std::abs((obstacles[static_cast<std::size_t>(ec)].o - w.o).dot(w.nrm)) < 1e-3) continue;
+      for (const Eigen::Vector3d& p : {s.a, s.b}) {  // the distance to a plane is least at an end
+        const Eigen::Vector3d d = flat(p - w.o);
+        const double ahead = d.dot(w.nrm);
+        if (w.half_extent > 0.0 && (d - w.nrm * ahead).norm() > w.half_extent) continue;
+        margin = std::min(margin, ahead);
+      }
+    } else {
+      const Eigen::Vector3d ab = flat(s.b - s.a);
+      const Eigen::Vector3d ao = flat(w.o - s.a);
+      const double t = ab.squaredNorm() > 1e-12 ? std::clamp(ao.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      margin = std::min(margin, (ao - ab * t).norm());
+    }
+  }
+  return margin;
+}
+
 // Lexicographic order of Sec. 6.2.2: probability first, then fewest steps; the rest only
-// makes ties deterministic.
+// makes ties deterministic. enumerate() then lets probabilities within the model's
+// probability_tolerance rank as equals.
 bool better(const GraspStrategy& a, const GraspStrategy& b) {
   if (a.probability != b.probability) return a.probability > b.probability;
   if (a.stepCount() != b.stepCount()) return a.stepCount() < b.stepCount();
@@ -236,7 +303,9 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   const GraspModel& model = config_.model;
   const ObjectType& type = *model.objectType(request.object_type);
   const EndEffector& ee = *model.endEffector(request.end_effector);
-  const double factor = model.objectFactor(ee, type);
+  const auto probability = [&](GraspEc ec, int cardinality, double corner_angle_deg = 180.0) {
+    return model.probability(ee, type, {ec, cardinality, corner_angle_deg, request.alpha_deg, request.beta_deg});
+  };
   const int n = static_cast<int>(graph.nodes.size());
   const auto node = [&](int i) -> const EceNode& { return graph.nodes[static_cast<std::size_t>(i)]; };
 
@@ -264,9 +333,9 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   if (targets.empty()) {
     return fail("no graspable node: the graph has no pile or object of type \"" + request.object_type + "\"");
   }
-  if (factor <= 0.0) {
+  if (!model.canGrasp(ee, type)) {
     return fail("no graspable node: end_effector \"" + ee.name + "\" cannot grasp \"" + type.name +
-                "\" (object factor 0 or object larger than max_object_size_mm)");
+                "\" (object factor 0 or object too large for its size_ratio)");
   }
   int start = kFree;
   if (!request.start_node.empty()) {
@@ -378,16 +447,17 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
       if (hand != kFree) {
         const EceNode& h = node(hand);
         const int c = is_target[static_cast<std::size_t>(hand)] ? node(hand).pile_cardinality : 0;
-        if (c >= 2) record(state, StrategyKind::kPileAlone, hand, hand, model.pileAlone(c) * factor);
+        if (c >= 2) record(state, StrategyKind::kPileAlone, hand, hand, probability(GraspEc::kPileAlone, c));
         for (int t : targets) {
           if (t == hand || !connected(t, hand)) continue;
           const EceNode& tn = node(t);
           if (isSupport(h)) {
-            record(state, supportKind(hand), hand, t, model.supported(cornerAngle(h), tn.pile_cardinality) * factor);
+            record(state, supportKind(hand), hand, t,
+                   probability(GraspEc::kSupported, tn.pile_cardinality, cornerAngle(h)));
           } else if (h.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
-            record(state, StrategyKind::kSurface, hand, t, model.single_surface * factor);
+            record(state, StrategyKind::kSurface, hand, t, probability(GraspEc::kSurface, 1));
           } else if (h.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
-            record(state, StrategyKind::kEdge, hand, t, model.single_edge * factor);
+            record(state, StrategyKind::kEdge, hand, t, probability(GraspEc::kEdge, 1));
           }
         }
       }
@@ -412,7 +482,7 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
           // the grasp it enables, then the hand's further moves.
           const Step push{StepAction::kConnectPile, hand, w};
           record(state, supportKind(w), w, hand,
-                 model.supported(cornerAngle(node(w)), node(hand).pile_cardinality) * factor, push);
+                 probability(GraspEc::kSupported, node(hand).pile_cardinality, cornerAngle(node(w))), push);
           visit(encode(w, true), push.action, push.from, push.to);
         }
       }
@@ -432,12 +502,78 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
                 " with non-zero probability");
   }
   const GeometryIndex index(graph);
+  std::vector<Slide> slides;  // per candidate of `out`, for the margin to walls below
+  slides.reserve(out.size());
   for (GraspStrategy& g : out) {
     // The hand orientation is part of the strategy (it is what R constrains), so every
     // candidate carries the one its hybrid automaton will use.
-    g.hand_yaw_deg = computeGeometry(graph, g, request, config_.hardware, &index).hand_yaw_deg;
+    const StrategyGeometry geo = computeGeometry(graph, g, request, config_.hardware, &index);
+    g.hand_yaw_deg = geo.hand_yaw_deg;
+    slides.push_back(slideOf(geo));
     if (!budget.tick()) return fail(budget.why());
   }
+  // Probabilities closer than the model resolves do not decide (probability_tolerance):
+  // each group holds the candidates within the tolerance of its best one, and is ordered by
+  // fewer steps, then by larger margin to walls, then as better() had it. Anchoring a group
+  // at its best keeps the order well defined (a chain of small differences cannot grow into
+  // a large one), and tolerance 0 leaves better()'s order as it is.
+  const double tolerance = model.probability_tolerance;
+  const auto indexOf = [&](const std::string& id) {
+    const auto it = index.by_id.find(id);
+    return it == index.by_id.end() ? -1 : static_cast<int>(it->second);
+  };
+  // The walls and corners that can crowd a candidate's slide: those adjacent to its target
+  // or its ECE (their hand regions overlap within a hand width, Eq. 6.2). Farther ones are
+  // skipped, which keeps the cost at the nodes' degree on a dense graph.
+  std::vector<Obstacle> obstacles(graph.nodes.size());
+  std::vector<char> support(graph.nodes.size(), 0);
+  for (int i = 0; i < n; ++i) {
+    if (!isSupport(node(i))) continue;
+    obstacles[static_cast<std::size_t>(i)] = obstacleOf(node(i));
+    support[static_cast<std::size_t>(i)] = 1;
+  }
+  std::vector<int> nearby;
+  const auto margin = [&](std::size_t i) {
+    const int target = indexOf(out[i].target_node);
+    const int ec = indexOf(out[i].ec_node);
+    nearby.clear();
+    for (int v : {target, ec}) {
+      if (v < 0) continue;
+      for (int j : out_edges[static_cast<std::size_t>(v)]) {
+        if (support[static_cast<std::size_t>(j)]) nearby.push_back(j);
+      }
+    }
+    return wallMargin(obstacles, nearby, ec, graph, slides[i]);
+  };
+  std::vector<std::size_t> order(out.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<double> margins(out.size(), 0.0);
+  for (std::size_t begin = 0; begin < out.size();) {
+    std::size_t end = begin + 1;
+    while (end < out.size() && out[begin].probability - out[end].probability < tolerance) ++end;
+    const auto first = order.begin() + static_cast<std::ptrdiff_t>(begin);
+    const auto last = order.begin() + static_cast<std::ptrdiff_t>(end);
+    std::stable_sort(first, last,
+                     [&](std::size_t a, std::size_t b) { return out[a].stepCount() < out[b].stepCount(); });
+    // Margins only where steps tie.
+    for (auto run = first; run != last;) {
+      const int steps = out[*run].stepCount();
+      const auto run_end = std::find_if(run, last, [&](std::size_t i) { return out[i].stepCount() != steps; });
+      if (run_end - run > 1) {
+        for (auto it = run; it != run_end; ++it) {
+          margins[*it] = margin(*it);
+          if (!budget.tick()) return fail(budget.why());
+        }
+        std::stable_sort(run, run_end, [&](std::size_t a, std::size_t b) { return margins[a] > margins[b]; });
+      }
+      run = run_end;
+    }
+    begin = end;
+  }
+  std::vector<GraspStrategy> ranked;
+  ranked.reserve(out.size());
+  for (std::size_t i : order) ranked.push_back(std::move(out[i]));
+  out = std::move(ranked);
   return Result<std::vector<GraspStrategy>>::ok(std::move(out));
 }
 
@@ -673,7 +809,8 @@ Result<std::vector<double>> GraspPlanner::armCheck(ArmScene& scene, const EceGra
 
   // One start: "" if the Cartesian path is clear from it, else why not; *straight: the
   // joint move's clash from home ("" when clear).
-  const auto tryFrom = [&](const Eigen::VectorXd& start, Eigen::VectorXd* q_first, std::string* straight) -> std::string {
+  const auto tryFrom = [&](const Eigen::VectorXd& start, Eigen::VectorXd* q_first,
+                           std::string* straight) -> std::string {
     X.translation() = path.front().p;
     const robot::IkResult first = robot::solveIk(setup, start, X, options);
     if (!reached(first)) return missed(first, path.front().p, " (the " + std::string(path.front().name) + " pose)");

@@ -92,7 +92,9 @@ class GraspPlanner {
   GraspPlanResult plan(const EceGraph& graph, const GraspRequest& request) const;
 
   // Every grasp strategy the symbolic search reaches (best path per (ECE, target)),
-  // sorted best first; never empty on success. Fails on bad input, when nothing is
+  // sorted best first: by probability, where candidates within the model's
+  // probability_tolerance of a group's best rank by fewer steps, then larger margin to
+  // walls (README.md "Search"); never empty on success. Fails on bad input, when nothing is
   // reachable, when the SearchLimits run out ("search budget exhausted after ...") or when
   // request.cancel() says so ("cancelled ..."), with the message plan() reports.
   Result<std::vector<GraspStrategy>> enumerate(const EceGraph& graph, const GraspRequest& request) const;

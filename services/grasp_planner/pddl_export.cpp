@@ -101,7 +101,10 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
   if (Status v = validate(graph); !v) return fail("invalid ECE graph: " + v.error());
   if (Status v = validateRequest(model, request); !v) return fail("invalid request: " + v.error());
   const ObjectType& type = *model.objectType(request.object_type);
-  const double factor = model.objectFactor(*model.endEffector(request.end_effector), type);
+  const EndEffector& ee = *model.endEffector(request.end_effector);
+  const auto probability = [&](GraspEc ec, int cardinality, double corner_angle_deg = 180.0) {
+    return model.probability(ee, type, {ec, cardinality, corner_angle_deg, request.alpha_deg, request.beta_deg});
+  };
 
   // Unique PDDL names (sanitising may merge ids: suffix the index then).
   std::vector<std::string> names;
@@ -161,15 +164,15 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
         const EceNode& tn = graph.nodes[t];
         const EceNode& en = graph.nodes[e];
         if (e == t) {
-          if (tn.pile_cardinality >= 2) p = model.pileAlone(tn.pile_cardinality);
+          if (tn.pile_cardinality >= 2) p = probability(GraspEc::kPileAlone, tn.pile_cardinality);
         } else if (en.kind == EcKind::kWall || en.kind == EcKind::kCorner) {
-          p = model.supported(en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg, tn.pile_cardinality);
+          p = probability(GraspEc::kSupported, tn.pile_cardinality,
+                          en.kind == EcKind::kWall ? 180.0 : en.corner_angle_deg);
         } else if (en.kind == EcKind::kSurface && tn.pile_cardinality == 1) {
-          p = model.single_surface;
+          p = probability(GraspEc::kSurface, 1);
         } else if (en.kind == EcKind::kEdge && tn.pile_cardinality == 1 && type.shape == ObjectShape::kFlat) {
-          p = model.single_edge;
+          p = probability(GraspEc::kEdge, 1);
         }
-        p *= factor;
       }
       os << "    (= (grasp-probability " << objectName(e) << ' ' << objectName(t) << ") " << num(p) << ")\n";
     }

@@ -16,7 +16,7 @@
 namespace ece::grasp {
 
 enum class SelectionMode {
-  kBest,    // highest probability, then fewest steps (Sec. 6.2.2)
+  kBest,    // highest probability (within the model's probability_tolerance), then fewest steps (Sec. 6.2.2)
   kRandom,  // uniformly among strategies at or above min_probability
   kSample,  // at random, proportional to probability, among those at or above min_probability
 };
@@ -105,7 +105,7 @@ struct GraspPlanResult {
   std::string error;  // why no plan; "" on success
   GraspStrategy strategy;
   HybridAutomaton automaton;
-  std::vector<GraspStrategy> candidates;  // feasible, best first (probability, then steps)
+  std::vector<GraspStrategy> candidates;  // feasible, best first (GraspPlanner::enumerate's order)
   std::vector<std::string> rejected;      // "<strategy>: <reason>" for filtered candidates
   // "<strategy>: <reason>" for candidates the motion checker got no answer for (not
   // chosen: their motion is unknown, not infeasible).

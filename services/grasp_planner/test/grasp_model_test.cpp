@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <iterator>
 
 namespace ece::grasp {
 namespace {
@@ -15,40 +17,174 @@ GraspModel loadDefault() {
   return m ? *m : GraspModel{};
 }
 
-TEST(GraspModel, DefaultYamlFollowsTheThesis) {
+double sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+// Binomial maximum likelihood of sigmoid(a + b ln n) (Newton-Raphson): what the YAML's
+// pile_alone numbers say they are.
+std::pair<double, double> fitLogLogistic(const std::vector<std::pair<int, double>>& rate_by_n, int trials) {
+  double a = 0.0, b = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    double g0 = 0, g1 = 0, h00 = 0, h01 = 0, h11 = 0;
+    for (const auto& [n, y] : rate_by_n) {
+      const double x = std::log(static_cast<double>(n));
+      const double p = sigmoid(a + b * x);
+      const double w = trials * p * (1 - p);
+      g0 += trials * (y - p);
+      g1 += trials * (y - p) * x;
+      h00 += w;
+      h01 += w * x;
+      h11 += w * x * x;
+    }
+    const double det = h00 * h11 - h01 * h01;
+    a += (h11 * g0 - h01 * g1) / det;
+    b += (h00 * g1 - h01 * g0) / det;
+  }
+  return {a, b};
+}
+
+// One-sided Fisher's exact test, P(X >= a) for a successes of n1 against c of n2.
+double fisherGreater(int a, int n1, int c, int n2) {
+  const auto logChoose = [](int n, int k) {
+    return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0);
+  };
+  const int k = a + c;
+  double p = 0.0;
+  for (int x = a; x <= std::min(n1, k); ++x) {
+    if (k - x > n2) continue;
+    p += std::exp(logChoose(n1, x) + logChoose(n2, k - x) - logChoose(n1 + n2, k));
+  }
+  return p;
+}
+
+// The pile_alone numbers are the fit they claim to be (grasp_model.yaml comments).
+TEST(GraspModel, PileAloneIsTheFitToTable62) {
   const GraspModel m = loadDefault();
-  // Sec. 6.2.2: h linear, 100 % above twenty objects; Table 6.2: 0 for a single object.
-  EXPECT_DOUBLE_EQ(m.pileAlone(1), 0.0);
-  EXPECT_NEAR(m.pileAlone(5), 0.2, 0.02);  // Table 6.2 P(GS | 5) = 0.2
-  EXPECT_DOUBLE_EQ(m.pileAlone(20), 1.0);
-  EXPECT_DOUBLE_EQ(m.pileAlone(25), 1.0);
-  EXPECT_LT(m.pileAlone(10), m.pileAlone(14));
-  // Fig. 6.9 ordering for 18 light balls: none < 270 < 180 < 90.
-  const double none = m.pileAlone(18);
-  EXPECT_LT(none, m.supported(270, 18));
-  EXPECT_LT(m.supported(270, 18), m.supported(180, 18));
-  EXPECT_LT(m.supported(180, 18), m.supported(90, 18));
-  // A wall enables small piles (Hypothesis 3) and never hurts a big one.
-  EXPECT_GT(m.supported(180, 5), 0.9);
-  EXPECT_DOUBLE_EQ(m.supported(180, 25), 1.0);
-  // Figs. 6.10-6.11: round easier than cubes; the shovel only handles light balls.
+  // Table 6.2, P(GS), 180 g balls, 20 trials per row (Sec. 6.1.3).
+  const auto [a, b] = fitLogLogistic({{1, 0.0}, {5, 0.2}, {10, 0.35}, {14, 0.65}, {18, 0.6}}, 20);
+  EXPECT_NEAR(m.log_cardinality, b, 1e-3);
+  ASSERT_EQ(m.pile_curves.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.pile_curves[1].mass_g, 180.0);
+  EXPECT_NEAR(m.pile_curves[1].intercept, a, 1e-3);
+  // Fig. 6.12: light vs heavy without walls, one-sided Fisher p = 0.32. 16 / 40 heavy
+  // successes (Table 6.2 at 5 and 18) against 13 / 40 light is that p value...
+  EXPECT_NEAR(fisherGreater(16, 40, 13, 40), 0.32, 0.005);
+  EXPECT_GT(std::abs(fisherGreater(16, 40, 12, 40) - 0.32), 0.05);
+  EXPECT_GT(std::abs(fisherGreater(16, 40, 14, 40) - 0.32), 0.05);
+  // ... and the light intercept gives h(5) + h(18) = 13 / 20 with the same slope.
+  const ObjectType& light = *m.objectType("tennis_ball_60g");
+  EXPECT_DOUBLE_EQ(m.pile_curves[0].mass_g, 60.0);
+  EXPECT_NEAR(m.pileAlone(light, 5) + m.pileAlone(light, 18), 13.0 / 20.0, 2e-3);
+  // The fit against the table's rows.
+  const ObjectType& heavy = *m.objectType("tennis_ball_180g");
+  EXPECT_LT(m.pileAlone(heavy, 1), 0.02);
+  EXPECT_NEAR(m.pileAlone(heavy, 5), 0.2, 0.05);
+  EXPECT_NEAR(m.pileAlone(heavy, 10), 0.35, 0.07);
+  EXPECT_NEAR(m.pileAlone(heavy, 18), 0.6, 0.07);
+}
+
+TEST(GraspModel, DefaultYamlFollowsSection61) {
+  const GraspModel m = loadDefault();
+  const ObjectType& light = *m.objectType("tennis_ball_60g");
+  const ObjectType& heavy = *m.objectType("tennis_ball_180g");
+  // Hypothesis 1 / Table 6.2: success grows with the pile; no "100 % above twenty".
+  EXPECT_LT(m.pileAlone(light, 10), m.pileAlone(light, 14));
+  EXPECT_LT(m.pileAlone(heavy, 20), 0.8);
+  EXPECT_DOUBLE_EQ(m.pileAlone(light, 0), 0.0);
+  // Fig. 6.12: without walls heavier is (insignificantly) easier, with walls lighter is.
+  for (int n : {5, 18}) {
+    EXPECT_LT(m.pileAlone(light, n), m.pileAlone(heavy, n)) << n;
+    for (double angle : {90.0, 180.0, 270.0}) EXPECT_GE(m.supported(light, angle, n), m.supported(heavy, angle, n));
+  }
+  EXPECT_GT(m.supported(light, 180, 18), m.supported(heavy, 180, 18));
+  // Fig. 6.9 for 18 light balls: none < 270 < 180 < 90.
+  EXPECT_LT(m.pileAlone(light, 18), m.supported(light, 270, 18));
+  EXPECT_LT(m.supported(light, 270, 18), m.supported(light, 180, 18));
+  EXPECT_LT(m.supported(light, 180, 18), m.supported(light, 90, 18));
+  // Heavy: none < 270 < 180 <= 90 (Sec. 6.1.4's 85 % corner caps the wall).
+  EXPECT_LT(m.pileAlone(heavy, 18), m.supported(heavy, 270, 18));
+  EXPECT_LT(m.supported(heavy, 270, 18), m.supported(heavy, 180, 18));
+  EXPECT_DOUBLE_EQ(m.supported(heavy, 90, 18), 0.85);
+  // Fig. 6.10: the hand by a wall, round objects, 95-100 % (the low end).
+  EXPECT_DOUBLE_EQ(m.supported(light, 180, 18), 0.95);
+  // Hypothesis 3: a wall enables small piles, from the smallest one the thesis tried (5).
+  EXPECT_GT(m.supported(light, 180, 5), 0.9);
+  EXPECT_DOUBLE_EQ(m.supported(light, 180, 4), m.pileAlone(light, 4));
+  // A wall never makes a pile worse.
+  for (int n = 1; n <= 200; n += 7) EXPECT_GE(m.supported(heavy, 270, n), m.pileAlone(heavy, n)) << n;
+  // Mass between the two curves: linear (Fig. 6.12's segment-wise interpolation).
+  ObjectType mid = light;
+  mid.mass_g = 120.0;
+  EXPECT_NEAR(m.supported(mid, 180, 18), (0.95 + 0.85) / 2, 1e-12);
+  mid.mass_g = 720.0;  // heavier than any curve: the heaviest one
+  EXPECT_DOUBLE_EQ(m.supported(mid, 180, 18), 0.85);
+  // Shape (Figs. 6.10-6.11): cylinders as balls, cubes below half of them.
+  EXPECT_DOUBLE_EQ(m.shapeFactor(ObjectShape::kCylinder), m.shapeFactor(ObjectShape::kSphere));
+  EXPECT_LT(m.shapeFactor(ObjectShape::kCube), 0.5 / 0.8);
+  EXPECT_LT(m.shapeFactor(ObjectShape::kCube), m.shapeFactor(ObjectShape::kIrregular));
+  EXPECT_LT(m.shapeFactor(ObjectShape::kIrregular), m.shapeFactor(ObjectShape::kCylinder));
+  EXPECT_DOUBLE_EQ(m.shapeFactor(ObjectShape::kFlat), 0.0);
+  // Fig. 6.10: the shovel scoops light balls by a wall in 85 % and nothing else.
   const EndEffector& hand = *m.endEffector("rbo_hand2");
   const EndEffector& shovel = *m.endEffector("shovel");
-  EXPECT_GT(m.objectFactor(hand, *m.objectType("cylinder")), m.objectFactor(hand, *m.objectType("cube")));
-  EXPECT_LT(m.objectFactor(hand, *m.objectType("cube")), 0.5);
-  EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("tennis_ball_60g")), 0.85);
-  EXPECT_LT(m.objectFactor(shovel, *m.objectType("tennis_ball_180g")), 0.5);
-  // The shovel cannot take an apple: it has no factor for it (Fig. 6.10: light balls only).
-  // Its 120 mm size limit (Fig. 6.13) no longer decides that, with the catalog's 70 mm apple.
-  EXPECT_DOUBLE_EQ(m.objectFactor(shovel, *m.objectType("apple")), 0.0);
-  EXPECT_LT(m.objectType("apple")->size_mm, shovel.max_object_size_mm);
-  // ... but the size limit still applies: a hand for objects up to 60 mm gets nothing.
+  const GraspSituation wall18{GraspEc::kSupported, 18, 180.0, 0.0, 0.0};
+  EXPECT_NEAR(m.probability(shovel, light, wall18), 0.85, 1e-3);
+  EXPECT_NEAR(m.probability(hand, light, wall18), 0.95, 1e-12);
+  for (const char* t : {"tennis_ball_180g", "cylinder", "cube", "apple", "lime_net_bag", "ticket"})
+    EXPECT_FALSE(m.canGrasp(shovel, *m.objectType(t))) << t;
+  for (const auto& [name, t] : m.object_types) EXPECT_TRUE(m.canGrasp(hand, t)) << name;
+  EXPECT_TRUE(m.isHeavy(heavy));
+  EXPECT_FALSE(m.isHeavy(light));
+  EXPECT_DOUBLE_EQ(m.probability_tolerance, 0.01);
+}
+
+// Fig. 6.11: (alpha, beta) in {(0, 0), (30, -10), (30, 20), (45, -20)}, piles by a wall.
+TEST(GraspModel, HandOrientationFollowsFig611) {
+  const GraspModel m = loadDefault();
+  const EndEffector& hand = *m.endEffector("rbo_hand2");
+  const std::vector<std::pair<double, double>> tried = {{0, 0}, {30, -10}, {30, 20}, {45, -20}};
+  const auto mean = [&](const char* type, int n) {
+    double sum = 0;
+    for (const auto& [alpha, beta] : tried)
+      sum += m.probability(hand, *m.objectType(type), {GraspEc::kSupported, n, 180.0, alpha, beta});
+    return sum / static_cast<double>(tried.size());
+  };
+  // Means >= 80 % for balls and cylinders (the lowest the text allows), < 50 % for cubes.
+  EXPECT_NEAR(mean("tennis_ball_60g", 18), 0.8, 0.005);
+  EXPECT_NEAR(mean("cylinder", 14), 0.8, 0.005);
+  EXPECT_LT(mean("cube", 14), 0.5);
+  // The factor: 1 at (0, 0), linear to the off-axis value at alpha 30 / |beta| 10, 0 past
+  // what was tried; alpha's sign does not matter.
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kSphere, 0, 0), 1.0);
+  EXPECT_NEAR(m.orientationFactor(ObjectShape::kSphere, 15, 0), 1.0 - 0.21 / 2, 1e-12);
+  EXPECT_NEAR(m.orientationFactor(ObjectShape::kSphere, 0, -5), 1.0 - 0.21 / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kSphere, 45, -20), 0.79);
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kSphere, -30, 0), 0.79);
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kSphere, 46, 0), 0.0);
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kSphere, 0, 21), 0.0);
+  EXPECT_DOUBLE_EQ(m.orientationFactor(ObjectShape::kCube, 30, 0), 0.0);
+  // Alpha turns wall and corner slides only (computeGeometry): a lone pile ignores it.
+  const ObjectType& light = *m.objectType("tennis_ball_60g");
+  EXPECT_DOUBLE_EQ(m.probability(hand, light, {GraspEc::kPileAlone, 18, 180.0, 40.0, 0.0}), m.pileAlone(light, 18));
+  EXPECT_LT(m.probability(hand, light, {GraspEc::kPileAlone, 18, 180.0, 0.0, 10.0}), m.pileAlone(light, 18));
+  // Single-object grasps do not use the pile findings at all.
+  EXPECT_DOUBLE_EQ(m.probability(hand, light, {GraspEc::kSurface, 1, 180.0, 40.0, 19.0}), m.single_surface);
+}
+
+// Fig. 6.13: no change up to the hand's largest Sec. 6.1 object, 0 for one as wide as the palm.
+TEST(GraspModel, SizeRatioFollowsFig613) {
+  const GraspModel m = loadDefault();
+  const EndEffector& hand = *m.endEffector("rbo_hand2");
+  EXPECT_DOUBLE_EQ(m.sizeFactor(hand, *m.objectType("tennis_ball_180g")), 1.0);  // 54 mm
+  EXPECT_DOUBLE_EQ(m.sizeFactor(hand, *m.objectType("cylinder")), 1.0);          // 50 mm
+  EXPECT_NEAR(m.sizeFactor(hand, *m.objectType("apple")), 1.0 - (0.70 - 0.54) / 0.46, 1e-9);
+  EXPECT_LT(m.sizeFactor(hand, *m.objectType("apple")), m.sizeFactor(hand, *m.objectType("lime_net_bag")));
   EndEffector small = hand;
-  small.max_object_size_mm = 60.0;
-  EXPECT_DOUBLE_EQ(m.objectFactor(small, *m.objectType("apple")), 0.0);
-  EXPECT_DOUBLE_EQ(m.objectFactor(small, *m.objectType("tennis_ball_60g")), 1.0);
-  EXPECT_TRUE(m.isHeavy(*m.objectType("tennis_ball_180g")));
-  EXPECT_FALSE(m.isHeavy(*m.objectType("tennis_ball_60g")));
+  small.hand_width_m = 0.06;  // the apple is wider than its palm
+  EXPECT_DOUBLE_EQ(m.sizeFactor(small, *m.objectType("apple")), 0.0);
+  EXPECT_FALSE(m.canGrasp(small, *m.objectType("apple")));
+  EXPECT_TRUE(m.canGrasp(small, *m.objectType("cube")));  // 45 mm of 60
+  // The size factor scales single-object grasps too: the object must fit the hand.
+  EXPECT_DOUBLE_EQ(m.probability(small, *m.objectType("apple"), {GraspEc::kSurface, 1}), 0.0);
 }
 
 // Mass and size come from the object catalog (common/core/object_catalog.hpp), not the YAML.
@@ -69,10 +205,8 @@ TEST(GraspModel, MassAndSizeComeFromTheObjectCatalog) {
   EXPECT_NEAR(m.objectType("lime_net_bag")->size_mm, 68.0, 1e-9);
   EXPECT_NEAR(m.objectType("apple")->mass_g, 168.0, 1e-9);
   EXPECT_EQ(m.objectType("ticket")->shape, ObjectShape::kFlat);  // the shape class stays in the YAML
-  // Neither reading of the apple and lime sizes reaches the RBO Hand 2's 150 mm limit.
-  const EndEffector& hand = *m.endEffector("rbo_hand2");
-  EXPECT_DOUBLE_EQ(m.objectFactor(hand, *m.objectType("apple")), 0.57);
-  EXPECT_DOUBLE_EQ(m.objectFactor(hand, *m.objectType("lime_net_bag")), 0.77);
+  // The apple's 168 g put it close to the heavy curve: 0.9 of the way from 60 to 180 g.
+  EXPECT_NEAR(m.supported(*m.objectType("apple"), 180, 14), 0.1 * 0.95 + 0.9 * 0.85, 1e-12);
 }
 
 // Review rule: every number in the model YAML says where it comes from, on its line or in
@@ -98,6 +232,11 @@ TEST(GraspModel, EveryNumberInTheYamlIsDocumented) {
       documented = trimmed(lines[k]).rfind('#', 0) == 0;
     EXPECT_TRUE(documented) << "grasp_model.yaml:" << i + 1 << " has an undocumented number: " << lines[i];
   }
+  // Table 6.3 is the out-of-sample check, never an input: no number of it in the YAML.
+  std::ifstream again(test::configDir() + "/grasp_model.yaml");
+  const std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+  for (const char* r : {"4.3/4", "9/4", "5.6/4", "7.6/4", "7.6", "5.6"})
+    EXPECT_EQ(text.find(r), std::string::npos) << r;
 }
 
 TEST(PiecewiseLinear, InterpolatesAndClamps) {
@@ -109,16 +248,30 @@ TEST(PiecewiseLinear, InterpolatesAndClamps) {
 }
 
 constexpr const char* kMinimal = R"(
-pile_alone: [[1, 0.0], [20, 1.0]]
-supported_by_angle: [[90, 1.0], [270, 0.9]]
+pile_alone:
+  log_cardinality: 1.5
+  intercepts: [[60, -5.0]]
+supported:
+  min_cardinality: 5
+  by_mass:
+    - {mass_g: 60, by_angle: [[90, 1.0], [270, 0.9]]}
+shape_factor: {sphere: 1.0, cylinder: 1.0, cube: 0.5, irregular: 0.7, flat: 0.0}
+orientation:
+  full_alpha_deg: 30
+  full_beta_deg: 10
+  max_alpha_deg: 45
+  max_beta_deg: 20
+  off_axis_factor: {sphere: 0.8, cylinder: 0.8, cube: 0.0, irregular: 0.4, flat: 0.0}
 single_object: {surface: 0.8, edge: 0.7}
 heavy_mass_g: 120
+probability_tolerance: 0.01
 object_types:
   tennis_ball_60g: {shape: sphere}
 end_effectors:
   hand:
     hand_width_m: 0.1
     finger_length_m: 0.1
+    size_ratio: [[0.5, 1.0], [1.0, 0.0]]
     object_factor: {tennis_ball_60g: 1.0}
 )";
 
@@ -127,6 +280,11 @@ TEST(GraspModel, ParsesMinimalYaml) {
   ASSERT_TRUE(m) << m.error();
   EXPECT_EQ(m->end_effectors.at("hand").object_factor.at("tennis_ball_60g"), 1.0);
   EXPECT_NEAR(m->object_types.at("tennis_ball_60g").mass_g, 60.0, 1e-9);
+  const ObjectType& ball = m->object_types.at("tennis_ball_60g");
+  EXPECT_NEAR(m->pileAlone(ball, 10), sigmoid(-5.0 + 1.5 * std::log(10.0)), 1e-12);
+  EXPECT_DOUBLE_EQ(m->supported(ball, 180, 10), 0.95);
+  EXPECT_DOUBLE_EQ(m->supported(ball, 180, 4), m->pileAlone(ball, 4));
+  EXPECT_EQ(m->end_effectors.at("hand").multi_object_rate, 0.0);  // optional
 }
 
 void expectError(std::string yaml, const std::string& from, const std::string& to, const std::string& message) {
@@ -144,12 +302,43 @@ TEST(GraspModel, BadYamlNamesTheKey) {
   expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: heavy",
               "model.yaml: heavy_mass_g: expected a number, got 'heavy'");
   expectError(kMinimal, "heavy_mass_g: 120", "", "model.yaml: heavy_mass_g: missing");
-  expectError(kMinimal, "[20, 1.0]", "[20, 1.0, 3]", "model.yaml: pile_alone[1]: expected 2 numbers, got 3");
+  expectError(kMinimal, "[[60, -5.0]]", "[[60, -5.0, 3]]",
+              "model.yaml: pile_alone.intercepts[0]: expected 2 numbers, got 3");
+  expectError(kMinimal, "[[60, -5.0]]", "[[60, -5.0], [30, -4.0]]",
+              "model.yaml: pile_alone.intercepts[1] mass_g must be strictly increasing");
+  expectError(kMinimal, "log_cardinality: 1.5", "log_cardinality: -1.5",
+              "model.yaml: pile_alone.log_cardinality must be >= 0 (Hypothesis 1: success grows with the pile)");
   expectError(kMinimal, "single_object: {surface: 0.8, edge: 0.7}", "single_object: 0.8",
               "model.yaml: single_object: expected a map");
-  expectError(kMinimal, "[20, 1.0]", "[20, 1.5]", "model.yaml: pile_alone[1] probability must be in [0, 1]");
+  expectError(kMinimal, "[270, 0.9]", "[270, 1.5]",
+              "model.yaml: supported.by_mass[0].by_angle[1] probability must be in [0, 1]");
   expectError(kMinimal, "[[90, 1.0], [270, 0.9]]", "[[270, 1.0], [90, 0.9]]",
-              "model.yaml: supported_by_angle[1] x must be strictly increasing");
+              "model.yaml: supported.by_mass[0].by_angle[1] x must be strictly increasing");
+  expectError(kMinimal, "min_cardinality: 5", "min_cardinality: 0",
+              "model.yaml: supported.min_cardinality must be >= 1");
+  expectError(kMinimal, "min_cardinality: 5", "min_cardinality: 4.5",
+              "model.yaml: supported.min_cardinality: expected an integer, got '4.5'");
+  expectError(kMinimal, "cube: 0.5, ", "", "model.yaml: shape_factor.cube: missing");
+  expectError(kMinimal, "cube: 0.5, ", "cube: 1.5, ", "model.yaml: shape_factor.cube must be in [0, 1]");
+  expectError(kMinimal, "flat: 0.0}\norientation", "flat: 0.0, blob: 1}\norientation",
+              "model.yaml: shape_factor.blob: unknown key (expected one of sphere, cylinder, cube, irregular, flat)");
+  expectError(kMinimal, "max_alpha_deg: 45", "max_alpha_deg: 20",
+              "model.yaml: orientation.max_alpha_deg must be >= orientation.full_alpha_deg");
+  expectError(kMinimal, "full_beta_deg: 10", "full_beta_deg: 0", "model.yaml: orientation.full_beta_deg must be > 0");
+  expectError(kMinimal, "{sphere: 0.8,", "{sphere: -0.8,",
+              "model.yaml: orientation.off_axis_factor.sphere must be in [0, 1]");
+  expectError(kMinimal, "probability_tolerance: 0.01", "probability_tolerance: -0.01",
+              "model.yaml: probability_tolerance must be in [0, 1)");
+  expectError(kMinimal, "probability_tolerance: 0.01", "", "model.yaml: probability_tolerance: missing");
+  expectError(kMinimal, "size_ratio: [[0.5, 1.0], [1.0, 0.0]]", "size_ratio: [[0.5, 1.0], [1.0, 2.0]]",
+              "model.yaml: end_effectors.hand.size_ratio[1] probability must be in [0, 1]");
+  // The key the size ratio replaced, and keys nobody reads, are errors rather than ignored.
+  expectError(kMinimal, "size_ratio:", "max_object_size_mm: 150\n    size_ratio:",
+              "model.yaml: end_effectors.hand.max_object_size_mm: was replaced by size_ratio (Fig. 6.13; README.md "
+              "\"Grasp-success model\")");
+  expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: 120\nsupported_by_angle: [[90, 1]]",
+              "model.yaml: supported_by_angle: unknown key (expected one of pile_alone, supported, shape_factor, "
+              "orientation, single_object, heavy_mass_g, probability_tolerance, object_types, end_effectors)");
   // cube is in the catalog but not in this model.
   expectError(kMinimal, "{tennis_ball_60g: 1.0}", "{cube: 1.0}",
               "model.yaml: end_effectors.hand.object_factor.cube names an unknown object type");
@@ -226,9 +415,10 @@ TEST(HardwareConfig, DefaultsAndErrors) {
   EXPECT_EQ(parseHardwareConfig("force_frame: tool0", "hw.yaml").error(),
             "hw.yaml: force_frame \"tool0\" must be world or EE (what a ForceTorqueSensor supports)");
   // A 6-joint arm: the joint gains follow the joint count.
-  EXPECT_TRUE(parseHardwareConfig("safety: {max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3]}\n"
-                                  "gains: {joint_kp: [1, 1, 1, 1, 1, 1], joint_kv: [1, 1, 1, 1, 1, 1],\n"
-                                  "        control_set_js_kp: [1, 1, 1, 1, 1, 1], control_set_js_kd: [1, 1, 1, 1, 1, 1]}"));
+  EXPECT_TRUE(
+      parseHardwareConfig("safety: {max_joint_speed_rad_s: [3, 3, 3, 3, 3, 3]}\n"
+                          "gains: {joint_kp: [1, 1, 1, 1, 1, 1], joint_kv: [1, 1, 1, 1, 1, 1],\n"
+                          "        control_set_js_kp: [1, 1, 1, 1, 1, 1], control_set_js_kd: [1, 1, 1, 1, 1, 1]}"));
   // The hardware file of a planner configuration is read with ece::readFile too.
   EXPECT_EQ(loadPlannerConfig(test::configDir() + "/grasp_model.yaml", "/nonexistent/hw.yaml").error(),
             "/nonexistent/hw.yaml: cannot read (no such file)");

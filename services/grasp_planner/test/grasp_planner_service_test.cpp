@@ -280,8 +280,10 @@ TEST(GraspPlannerService, CheckMotionUsesTheMotionPlannerProcess) {
   auto service = startService(domain, "check_motion");
   Peer peer(domain);
   peer.connect(*service);
-  // A pile of 25 beside a wall: the pile-alone grasp would slide into the wall, so
-  // check_motion drops it for the wall grasp (as likely, p = 1, but second on steps).
+  // A pile of 25 beside a wall: the wall grasp (0.95) beats the pile alone (h(25) = 0.68,
+  // Table 6.2's fit), with or without check_motion. (It used to be the pile alone, as
+  // likely then and shorter, dropped by check_motion because its slide runs into the wall;
+  // a pile of 100 ties them now, and the margin to walls ranks that slide last.)
   const auto ecUsed = [](const ece::msg::GraspPlan& p) {
     return p.strategy().steps().empty() ? std::string() : p.strategy().steps().back().to_node();
   };
@@ -289,7 +291,7 @@ TEST(GraspPlannerService, CheckMotionUsesTheMotionPlannerProcess) {
   ASSERT_TRUE(peer.graphs.publish(ece::convert::toMsg(graph)));
   ece::msg::GraspPlan unchecked = peer.callOnceGraphArrived(defaultRequest(), "no ECE graph");
   ASSERT_TRUE(unchecked.success()) << unchecked.error();
-  EXPECT_EQ(ecUsed(unchecked), "P");
+  EXPECT_EQ(ecUsed(unchecked), "W");
 
   ece::msg::GraspRequest req = defaultRequest();
   req.check_motion(true);
@@ -339,6 +341,8 @@ TEST(GraspPlannerService, UnknownMotionPlannerIsReportedByTheMotionPlanner) {
       peer.graphs.publish(ece::convert::toMsg(ece::grasp::test::tableScene(25, ece::grasp::test::WallSetup::kBeside))));
   ece::msg::GraspRequest req = defaultRequest();
   req.check_motion(true);
+  // Only the wall grasp (0.95; the pile alone has 0.68): the error is its approach's.
+  req.min_probability(0.9);
   peer.callOnceGraphArrived(req, "no ECE graph");
   ece::msg::GraspPlan rep;
   const auto deadline = std::chrono::steady_clock::now() + 30s;

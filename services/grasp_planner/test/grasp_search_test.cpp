@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -31,18 +32,27 @@ TEST_F(Search, PileOfFiveBesideAWallBeatsTheSamePileInTheOpen) {
   EXPECT_EQ(wall.strategy.ec_node, "W");
   EXPECT_EQ(wall.strategy.target_node, "P");
   EXPECT_GT(wall.strategy.probability, open.strategy.probability + 0.5);
-  EXPECT_NEAR(open.strategy.probability, 4.0 / 19.0, 1e-9);  // h(5) on the (1,0)-(20,1) line
-  EXPECT_NEAR(wall.strategy.probability, 0.95, 1e-9);        // g(180)
+  EXPECT_NEAR(open.strategy.probability, 0.1085, 1e-3);  // h_60(5): the Table 6.2 fit, light balls
+  EXPECT_NEAR(wall.strategy.probability, 0.95, 1e-9);    // g_60(180), Fig. 6.10
   // Free -> S -> W, grasp with the pile next to it: three steps, no push needed.
   EXPECT_EQ(wall.strategy.describe(), "MoveHand(free,S) MoveHand(S,W) GraspObject(P,W)");
   EXPECT_FALSE(wall.strategy.usesConnectPile());
 }
 
-TEST_F(Search, PileOfTwentyFiveInTheOpenNeedsNoWall) {
+// Table 6.2 fitted: 25 light balls alone get h = 0.68, so pushing them to a wall (0.95)
+// pays; only a pile past the wall's 0.95 needs none (it used to be 25: "100 above twenty").
+TEST_F(Search, PileOfTwentyFiveIsPushedToAWall) {
   const GraspPlanResult r = planner.plan(tableScene(25, WallSetup::kReachable), request);
   ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) ConnectPile(P,W) GraspObject(P,W)");
+  EXPECT_NEAR(r.strategy.probability, 0.95, 1e-12);
+}
+
+TEST_F(Search, HugePileInTheOpenNeedsNoWall) {
+  const GraspPlanResult r = planner.plan(tableScene(100, WallSetup::kReachable), request);
+  ASSERT_TRUE(r.success) << r.error;
   EXPECT_EQ(r.strategy.kind, StrategyKind::kPileAlone);
-  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_NEAR(r.strategy.probability, 0.961, 1e-3);  // h_60(100) > g_60(180) = 0.95
   EXPECT_FALSE(r.strategy.usesConnectPile());
   EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) GraspObject(P,P)");
   // The pushed alternative exists and ties on probability; it loses on steps.
@@ -50,7 +60,7 @@ TEST_F(Search, PileOfTwentyFiveInTheOpenNeedsNoWall) {
   for (const GraspStrategy& c : r.candidates) {
     if (c.usesConnectPile()) {
       saw_push = true;
-      EXPECT_DOUBLE_EQ(c.probability, 1.0);
+      EXPECT_DOUBLE_EQ(c.probability, r.strategy.probability);  // max(g, h) = h
       EXPECT_GT(c.stepCount(), r.strategy.stepCount());
     }
   }
@@ -77,14 +87,23 @@ TEST_F(Search, CornerBeatsWallAndFewerStepsBreakTies) {
   connect(g, "P", "C");
   const GraspPlanResult r = planner.plan(g, request);
   ASSERT_TRUE(r.success) << r.error;
+  // g_60(90) = 0.975 against g_60(180) = 0.95: more than probability_tolerance apart, so
+  // the corner wins although it takes a step more.
   EXPECT_EQ(r.strategy.kind, StrategyKind::kCorner);
-  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_DOUBLE_EQ(r.strategy.probability, 0.975);
   EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,P) MoveHand(P,C) GraspObject(P,C)");
-  // The same probability through a longer path never wins.
-  for (std::size_t i = 1; i < r.candidates.size(); ++i) {
-    const GraspStrategy& a = r.candidates[i - 1];
-    const GraspStrategy& b = r.candidates[i];
-    EXPECT_TRUE(a.probability > b.probability || (a.probability == b.probability && a.stepCount() <= b.stepCount()));
+  // No later candidate beats an earlier one by the tolerance, and at equal probability a
+  // longer path never comes first.
+  const double tol = planner.config().model.probability_tolerance;
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    for (std::size_t j = i + 1; j < r.candidates.size(); ++j) {
+      const GraspStrategy& a = r.candidates[i];
+      const GraspStrategy& b = r.candidates[j];
+      EXPECT_LT(b.probability, a.probability + tol) << a.describe() << " before " << b.describe();
+      if (a.probability == b.probability) {
+        EXPECT_LE(a.stepCount(), b.stepCount());
+      }
+    }
   }
 }
 
@@ -92,12 +111,13 @@ TEST_F(Search, ObjectTypeAndEndEffectorScaleTheProbability) {
   request.object_type = "cube";
   const GraspPlanResult cube = planner.plan(tableScene(5, WallSetup::kBeside, "cube"), request);
   ASSERT_TRUE(cube.success) << cube.error;
-  EXPECT_NEAR(cube.strategy.probability, 0.95 * 0.45, 1e-9);
+  // The 65 g cube 5 / 120 of the way to the heavy curve, times the cube's 0.5 (Fig. 6.11).
+  EXPECT_NEAR(cube.strategy.probability, (0.95 + (0.85 - 0.95) * 5.0 / 120.0) * 0.5, 1e-9);
   request.object_type = "tennis_ball_60g";
   request.end_effector = "shovel";
   const GraspPlanResult shovel = planner.plan(tableScene(5, WallSetup::kBeside), request);
   ASSERT_TRUE(shovel.success) << shovel.error;
-  EXPECT_NEAR(shovel.strategy.probability, 0.95 * 0.85, 1e-9);
+  EXPECT_NEAR(shovel.strategy.probability, 0.85, 1e-3);  // Fig. 6.10: the shovel's 85 %
 }
 
 TEST_F(Search, SingleObjectUsesSurfaceGraspOrWall) {
@@ -106,9 +126,12 @@ TEST_F(Search, SingleObjectUsesSurfaceGraspOrWall) {
   EXPECT_EQ(open.strategy.kind, StrategyKind::kSurface);
   EXPECT_EQ(open.strategy.describe(), "MoveHand(free,S) GraspObject(P,S)");
   EXPECT_DOUBLE_EQ(open.strategy.probability, 0.8);
+  // Beside a wall too: the thesis has wall data from piles of 5 up (Fig. 6.12), so a
+  // single object gets no wall credit and the surface grasp stays the best.
   const GraspPlanResult wall = planner.plan(tableScene(1, WallSetup::kBeside), request);
   ASSERT_TRUE(wall.success) << wall.error;
-  EXPECT_EQ(wall.strategy.kind, StrategyKind::kWall);  // Sec. 6.2.1: a wall grasps single objects robustly
+  EXPECT_EQ(wall.strategy.kind, StrategyKind::kSurface);
+  EXPECT_EQ(planner.plan(tableScene(5, WallSetup::kBeside), request).strategy.kind, StrategyKind::kWall);
 }
 
 TEST_F(Search, EdgeGraspForFlatObjects) {
@@ -139,13 +162,13 @@ TEST_F(Search, MinProbabilityThresholdFailsWithTheBest) {
   request.min_probability = 0.5;
   const GraspPlanResult r = planner.plan(tableScene(5, WallSetup::kNone), request);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.error, "no strategy reaches min_probability 0.500 (best: pile grasp of P with P, p = 0.211)");
-  request.min_probability = 0.2;
+  EXPECT_EQ(r.error, "no strategy reaches min_probability 0.500 (best: pile grasp of P with P, p = 0.109)");
+  request.min_probability = 0.1;
   EXPECT_TRUE(planner.plan(tableScene(5, WallSetup::kNone), request).success);
 }
 
 TEST_F(Search, RandomAndSampleModesAreSeededAndRespectTheThreshold) {
-  EceGraph g = tableScene(5, WallSetup::kBeside);  // pile alone 0.21, wall 0.95
+  EceGraph g = tableScene(5, WallSetup::kBeside);  // pile alone 0.109, wall 0.95
   std::map<StrategyKind, int> random_counts;
   std::map<StrategyKind, int> sample_counts;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
@@ -159,9 +182,9 @@ TEST_F(Search, RandomAndSampleModesAreSeededAndRespectTheThreshold) {
     ASSERT_TRUE(b.success);
     ++sample_counts[b.strategy.kind];
   }
-  // Uniform: about half each. Proportional: wall about 0.95 / (0.95 + 0.21) = 82 %.
+  // Uniform: about half each. Proportional: wall about 0.95 / (0.95 + 0.109) = 90 %.
   EXPECT_NEAR(random_counts[StrategyKind::kWall] / 400.0, 0.5, 0.1);
-  EXPECT_NEAR(sample_counts[StrategyKind::kWall] / 400.0, 0.95 / (0.95 + 4.0 / 19.0), 0.06);
+  EXPECT_NEAR(sample_counts[StrategyKind::kWall] / 400.0, 0.95 / (0.95 + 0.1085), 0.05);
   // Same seed, same answer.
   request.seed = 7;
   EXPECT_EQ(planner.plan(g, request).strategy.describe(), planner.plan(g, request).strategy.describe());
@@ -234,8 +257,130 @@ TEST_F(Search, BinPickingGraphOfFig614) {
   const GraspPlanResult r = planner.plan(g, request);
   ASSERT_TRUE(r.success) << r.error;
   EXPECT_EQ(r.strategy.kind, StrategyKind::kCorner);  // 90 deg corner beside the pile
-  EXPECT_DOUBLE_EQ(r.strategy.probability, 1.0);
+  EXPECT_DOUBLE_EQ(r.strategy.probability, 0.975);
   EXPECT_EQ(r.strategy.stepCount(), 3);
+  // Heavy balls: corner and wall both 0.85 (Sec. 6.1.4), both three steps: the wall, whose
+  // slide stays farther from the other walls than the corner's, wins on margin.
+  request.object_type = "tennis_ball_180g";
+  const GraspPlanResult heavy = planner.plan(makeBinPickingGraph(10, "tennis_ball_180g"), request);
+  ASSERT_TRUE(heavy.success) << heavy.error;
+  EXPECT_EQ(heavy.strategy.describe(), "MoveHand(free,S) MoveHand(S,W0) GraspObject(P,W0)");
+  EXPECT_DOUBLE_EQ(heavy.strategy.probability, 0.85);
+}
+
+// The ranking's tolerance (probability_tolerance): a 0.004 deg difference in two corners'
+// measured angles must not decide between them; steps do, then the margin to walls.
+class Tolerance : public ::testing::Test {
+ protected:
+  // Table S, pile P of 10 at the origin, two corners beside it, both connected to P: CA at
+  // +x (its slide runs along y = 0 to it), CB at +y (along x = 0). Wall WA stands 0.1 m
+  // beside the end of CA's slide (y = -0.1, x from 0.12 to 0.42) and beside no part of
+  // CB's, whose nearest other support is corner CA, 0.2 m away: margins 0.1 and 0.2 m.
+  static EceGraph twoCorners(double angle_a, double angle_b) {
+    EceGraph g = tableScene(10, WallSetup::kNone);
+    const auto corner = [&](const std::string& id, const Eigen::Vector3d& p, const Eigen::AngleAxisd& normal_from_z,
+                            double angle) {
+      EceNode c = test::makeNode(id, EcKind::kCorner, p, {0.05, 0.05, 0.05});
+      c.X_WN.linear() = normal_from_z.toRotationMatrix();
+      c.corner_angle_deg = angle;
+      g.nodes.push_back(c);
+      connect(g, "S", id);
+      connect(g, "P", id);
+    };
+    corner("CA", {0.2, 0, 0.05}, Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()), angle_a);  // normal -x
+    corner("CB", {0, 0.2, 0.05}, Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()), angle_b);   // normal -y
+    EceNode w = test::makeNode("WA", EcKind::kWall, {0.27, -0.1, 0}, {0.15, 0.025, 0.05});
+    w.X_WN.linear() << -1, 0, 0,  //
+        0, 0, 1,                  //
+        0, 1, 0;                  // z = +y (normal), y = up
+    w.extent_m = 0.3;
+    g.nodes.push_back(w);
+    connect(g, "S", "WA");
+    connect(g, "P", "WA");  // near enough to the pile to count for the margins
+    return g;
+  }
+  GraspRequest request;
+};
+
+TEST_F(Tolerance, NearlyEqualProbabilitiesRankByMarginToWalls) {
+  PlannerConfig config = test::defaultConfig();
+  // CA 90 deg, CB 90.004 deg: CA is 1e-6 likelier but slides past WA, 0.1 m away; CB keeps
+  // 0.2 m from everything else. Same steps: the margin decides.
+  const EceGraph g = twoCorners(90.0, 90.004);
+  const GraspPlanResult r = GraspPlanner(config).plan(g, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.ec_node, "CB");
+  EXPECT_LT(r.strategy.probability, 0.975);
+  // Mirrored angles: CA would win on probability alone, still CB on margin.
+  EXPECT_EQ(GraspPlanner(config).plan(twoCorners(90.004, 90.0), request).strategy.ec_node, "CB");
+  // Tolerance 0: the old strict order, the likelier corner first.
+  config.model.probability_tolerance = 0.0;
+  EXPECT_EQ(GraspPlanner(config).plan(g, request).strategy.ec_node, "CA");
+  // A difference above the tolerance still decides: CA at 90 deg against CB at 180 deg
+  // (0.975 vs 0.95, tolerance 0.01).
+  config.model.probability_tolerance = 0.01;
+  EXPECT_EQ(GraspPlanner(config).plan(twoCorners(90.0, 180.0), request).strategy.ec_node, "CA");
+  // ... and one just below it does not (tolerance 0.03 > 0.025).
+  config.model.probability_tolerance = 0.03;
+  EXPECT_EQ(GraspPlanner(config).plan(twoCorners(90.0, 180.0), request).strategy.ec_node, "CB");
+}
+
+TEST_F(Tolerance, NearlyEqualProbabilitiesRankByFewerStepsFirst) {
+  PlannerConfig config = test::defaultConfig();
+  EceGraph g = twoCorners(90.004, 90.0);  // now CB is the likelier one (by 1e-6)
+  // Without the S - CB edges the hand reaches CB only through the pile: one step more than
+  // CA. Although CB's margin is larger, fewer steps come first.
+  g.edges.erase(std::remove_if(g.edges.begin(), g.edges.end(),
+                               [&](const EceEdge& e) {
+                                 const std::string& a = g.nodes[e.from].id;
+                                 const std::string& b = g.nodes[e.to].id;
+                                 return (a == "CB" && b == "S") || (a == "S" && b == "CB");
+                               }),
+                g.edges.end());
+  const GraspPlanResult r = GraspPlanner(config).plan(g, request);
+  ASSERT_TRUE(r.success) << r.error;
+  EXPECT_EQ(r.strategy.ec_node, "CA");
+  EXPECT_EQ(r.strategy.describe(), "MoveHand(free,S) MoveHand(S,CA) GraspObject(P,CA)");
+  bool saw_cb = false;
+  for (const GraspStrategy& c : r.candidates) {
+    if (c.ec_node == "CB" && c.kind == StrategyKind::kCorner) {
+      saw_cb = true;
+      EXPECT_GT(c.stepCount(), r.strategy.stepCount());
+      EXPECT_GT(c.probability, r.strategy.probability);  // likelier by 1e-6, and it does not matter
+    }
+  }
+  EXPECT_TRUE(saw_cb);
+}
+
+// Table 6.3 is the out-of-sample check: R (attempts per order of N = 4) predicted from the
+// Sec. 6.1 model alone. Asserted: only orders the model implies on its own grounds (light
+// before heavy by Fig. 6.12, lime before apple by mass and size), never the table's numbers.
+// The bench (grasp_model_bench) prints prediction against table.
+TEST(Table63, PredictedAttemptsFollowTheModelsOwnOrder) {
+  const GraspPlanner planner(test::defaultConfig());
+  std::map<std::string, double> r;
+  for (const char* type : {"tennis_ball_60g", "tennis_ball_180g", "cylinder", "lime_net_bag", "apple"}) {
+    GraspRequest request;
+    request.object_type = type;
+    const auto p = predictOrderAttempts(planner, request, 4, 14);
+    ASSERT_TRUE(p) << type << ": " << p.error();
+    r[type] = p->attempts;
+    // At least N / (1 + multi-object rate) attempts, the best a perfect grasp can do.
+    EXPECT_GE(p->attempts, 4.0 / 1.15 - 1e-9) << type;
+  }
+  EXPECT_LT(r["tennis_ball_60g"], r["tennis_ball_180g"]);
+  EXPECT_LT(r["lime_net_bag"], r["apple"]);
+  EXPECT_LT(r["tennis_ball_180g"], r["lime_net_bag"]);
+  EXPECT_DOUBLE_EQ(r["tennis_ball_60g"], r["cylinder"]);  // Sec. 6.1 finds no difference (Figs. 6.8, 6.10)
+  // The recursion itself: one object at p = 0.975 without multi grasps is 1 / p attempts.
+  GraspRequest one;
+  const auto single = predictOrderAttempts(planner, one, 1, 14);
+  ASSERT_TRUE(single);
+  EXPECT_NEAR(single->attempts, 1.0 / (0.975 * (1.0 - 0.15)), 1e-9);
+  EXPECT_FALSE(predictOrderAttempts(planner, one, 5, 4));
+  one.end_effector = "shovel";
+  one.object_type = "apple";
+  EXPECT_FALSE(predictOrderAttempts(planner, one, 4, 14));  // the shovel cannot take apples
 }
 
 // --- bad input: every case is a failure naming the problem, never a crash.
