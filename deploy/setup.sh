@@ -16,6 +16,7 @@ packages=(
   libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libzstd-dev liblz4-dev zlib1g-dev iproute2 procps
+  python3-matplotlib
 )
 
 if [ "${ECE_SKIP_APT:-0}" != 1 ]; then

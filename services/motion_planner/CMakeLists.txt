@@ -42,6 +42,18 @@ if(ECE_BUILD_TESTS)
   add_test(NAME bench_smoke_scene_stats_pomdp
     COMMAND scene_stats --scene grasping-pomdp --expect-fraction 0 --fraction-tolerance 0.02
             --expect-surfaces 5 --expect-less-relevant-surfaces 0)
+  # The thesis' experiments script (bench/experiments): Fig. 3.11's traced run end to end
+  # (trace, plot, holds / does-not report), and a bad argument named.
+  add_test(NAME bench_smoke_experiments_fig3_11
+    COMMAND bash -c "rm -rf \"$0\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.11 --out \"$0\" --bench $<TARGET_FILE:planner_bench> && test -s \"$0/fig3.11.png\" && grep -qF 'depends on sphere sizes\": **' \"$0/results.md\""
+            ${CMAKE_CURRENT_BINARY_DIR}/experiments-smoke)
+  add_test(NAME bench_smoke_experiments_bad_runs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.7 --runs 0
+            --bench $<TARGET_FILE:planner_bench>)
+  set_tests_properties(bench_smoke_experiments_bad_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "--runs must be >= 1")
+  set_tests_properties(bench_smoke_experiments_fig3_11 bench_smoke_experiments_bad_runs PROPERTIES
+    LABELS bench-smoke TIMEOUT 300)
   set_tests_properties(bench_smoke_planner_bench_displaced bench_smoke_planner_bench_bad_displace
     bench_smoke_planner_bench_mismatch bench_smoke_scene_stats_maze_thesis
     bench_smoke_scene_stats_large_maze_thesis bench_smoke_scene_stats_pomdp PROPERTIES LABELS bench-smoke TIMEOUT 120)
