@@ -72,7 +72,7 @@ if(ECE_BUILD_TESTS)
     endif()
     add_test(NAME ${test}
       COMMAND ${CMAKE_COMMAND} -DDUMP=$<TARGET_FILE:foxglove_descriptor_dump>
-              -DNODE_DIR=${CMAKE_SOURCE_DIR}/tests/node -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/interop
+              -DNODE_DIR=${CMAKE_SOURCE_DIR}/tests/node -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/interop-${mode}
               -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/test/schemas_match.cmake)
     set_tests_properties(${test} PROPERTIES LABELS interop TIMEOUT 60)
   endforeach()
