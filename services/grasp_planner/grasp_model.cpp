@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <initializer_list>
 
 namespace ece::grasp {
 
@@ -70,15 +69,14 @@ YAML::Node map(const YAML::Node& parent, const std::string& where, const char* k
 }
 
 // A misspelt or removed key would otherwise be ignored silently, its number never used.
-void onlyKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> allowed) {
+void onlyKeys(const YAML::Node& node, const std::string& where, const std::vector<std::string>& allowed) {
   for (const auto& kv : node) {
     const std::string key = yaml::text(kv.first, where);
     if (key == "max_object_size_mm")
       yaml::fail(yaml::child(where, key), "was replaced by size_ratio (Fig. 6.13; README.md \"Grasp-success model\")");
-    const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* k) { return key == k; });
-    if (!known) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
-      for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+      for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
       yaml::fail(yaml::child(where, key), "unknown key (expected one of " + list + ")");
     }
   }
@@ -105,7 +103,9 @@ PiecewiseLinear breakpoints(const YAML::Node& parent, const std::string& where, 
 std::map<ObjectShape, double> perShape(const YAML::Node& parent, const std::string& where, const char* key) {
   const YAML::Node n = map(parent, where, key);
   const std::string name = yaml::child(where, key);
-  onlyKeys(n, name, {"sphere", "cylinder", "cube", "irregular", "flat"});
+  std::vector<std::string> names;
+  for (const auto& shape : kShapes) names.emplace_back(shape.second);
+  onlyKeys(n, name, names);
   std::map<ObjectShape, double> out;
   for (const auto& [shape, shape_name] : kShapes) out[shape] = number(n, name, shape_name);
   return out;

@@ -233,16 +233,16 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (sigma >= 0.0) {
-    for (Eigen::VectorXd* v : {&scene.request.params.sigma_init, &scene.request.params.sigma_motion})
-      for (int i = 0; i < v->size(); ++i)
-        if ((*v)[i] != 0.0) (*v)[i] = sigma;
-  }
-  if (sigma_motion >= 0.0) {
-    Eigen::VectorXd& v = scene.request.params.sigma_motion;
+  // Entries the scene sets to 0 stay 0 (Table 4.1's 7-DOF column).
+  const auto setNonZero = [](Eigen::VectorXd& v, double value) {
     for (int i = 0; i < v.size(); ++i)
-      if (v[i] != 0.0) v[i] = sigma_motion;
+      if (v[i] != 0.0) v[i] = value;
+  };
+  if (sigma >= 0.0) {
+    setNonZero(scene.request.params.sigma_init, sigma);
+    setNonZero(scene.request.params.sigma_motion, sigma);
   }
+  if (sigma_motion >= 0.0) setNonZero(scene.request.params.sigma_motion, sigma_motion);
   for (int run = 0; run < runs; ++run) {
     mp::PlanRequest req = scene.request;
     req.planner = planner;
