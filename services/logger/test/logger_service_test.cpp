@@ -132,7 +132,9 @@ TEST(LoggerService, RecordsEverySampleByteIdenticalInOrderAndClosesTheFileOnSigt
   ece::test::expectHeartbeatFromOtherVendor(heartbeats, "logger", ECE_CLIENT_VENDOR);
   std::string path;
   ASSERT_TRUE(waitFor([&] { return !(path = mcapIn(out)).empty(); }, 10s)) << service->output();
-  EXPECT_NE(service->output().find("writing " + path), std::string::npos) << service->output();
+  // The file exists before its log line is written and read back: wait for the line too.
+  EXPECT_TRUE(waitFor([&] { return service->output().find("writing " + path) != std::string::npos; }, 5s))
+      << service->output();
 
   // 200 events on a registry topic (reliable, transient local, keep last 1000).
   bus::Publisher<ece::msg::ExecutionEvent> events(*p, bus::topics::kExecutionEvents);
