@@ -64,6 +64,10 @@ Result<PlanningProblem> makePlanningProblem(const PlanRequest& req) {
       return R::fail("sensing_links[" + std::to_string(i) + "] '" + req.sensing_links[i] +
                      "' is not a link of the robot");
     }
+    if (model->links()[static_cast<std::size_t>(model->linkIndex(req.sensing_links[i]))].collision.empty()) {
+      return R::fail("sensing_links[" + std::to_string(i) + "] '" + req.sensing_links[i] +
+                     "' has no collision geometry, so it can never touch anything (name a link with <collision>)");
+    }
   }
   if (auto s = req.sensing.check(req.sensing_links); !s) return R::fail(s);
   if (auto s = validate(req.params, dof); !s) return R::fail("parameters: " + s.error());

@@ -117,7 +117,7 @@ struct RequestLimits {
   std::size_t max_reply_bytes = 4 * 1024 * 1024;  // estimated reply size, before serializing
   long max_tree_values = 10'000'000;              // tree nodes x particles x dof, while planning (80 MB)
 
-  robot::UrdfLimits urdf() const { return {max_urdf_bytes, max_joints, max_links}; }
+  robot::UrdfOptions urdf() const { return {max_urdf_bytes, max_joints, max_links}; }
 };
 
 // What the planners plan on: a request that passed makePlanningProblem.

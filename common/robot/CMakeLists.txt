@@ -5,12 +5,24 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
 ece_library(ece_robot
-  SOURCES robot_model.cpp collision.cpp robot_setup.cpp inverse_kinematics.cpp
+  SOURCES robot_model.cpp mesh.cpp collision.cpp robot_setup.cpp inverse_kinematics.cpp explain.cpp
   PUBLIC_LIBS ece_core Eigen3::Eigen
   PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl PkgConfig::TINYXML2)
 target_include_directories(ece_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 ece_gtest(ece_robot_test
-  SOURCES test/robot_model_test.cpp test/collision_test.cpp test/robot_setup_test.cpp test/inverse_kinematics_test.cpp
+  SOURCES test/robot_model_test.cpp test/collision_test.cpp test/mesh_test.cpp test/robot_setup_test.cpp test/inverse_kinematics_test.cpp
   LIBS ece_robot
   LABELS unit TIMEOUT 60)
+
+if(ECE_BUILD_TESTS)
+  # check() cost of the Panda with spheres vs meshes (BENCHMARKS.md).
+  add_executable(collision_bench bench/collision_bench.cpp)
+  target_link_libraries(collision_bench PRIVATE ece_robot CLI11::CLI11 nlohmann_json::nlohmann_json)
+  ece_warnings(collision_bench)
+  add_test(NAME bench_smoke_collision_bench
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:collision_bench>
+            "-DARGS=--panda;${ECE_SHARED_DIR}/data/robots/panda;--count;200"
+            "-DEXPECT=meshes_over_spheres" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  set_tests_properties(bench_smoke_collision_bench PROPERTIES LABELS bench-smoke TIMEOUT 120)
+endif()

@@ -1,10 +1,12 @@
 #include "common/robot/collision.hpp"
 
-#include <fcl/math/bv/AABB.h>
+#include "common/robot/fcl_mesh.hpp"
+
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/AABB.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -98,10 +100,11 @@ struct CollisionChecker::Impl {
     int link;
     Eigen::Isometry3d X_LS;
     std::unique_ptr<fcl::CollisionObjectd> object;
+    std::shared_ptr<fcl::CollisionGeometryd> mesh;  // the SharedBvh of a mesh shape, else null
   };
   std::vector<RobotShape> robot;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objects;
-  std::vector<int> env_index;  // user data targets (stable storage)
+  std::vector<int> env_index;                          // user data targets (stable storage)
   std::vector<std::pair<int, int>> self_links;         // link pairs checked for self-collision
   std::vector<std::pair<size_t, size_t>> self_shapes;  // their shape pairs (indices into robot)
 
@@ -131,6 +134,12 @@ struct CollisionChecker::Impl {
     fcl::DistanceRequestd req;
     req.enable_nearest_points = true;
     fcl::DistanceResultd res;
+    // A mesh's distance is the least over its triangles: starting from just above the
+    // tolerance lets FCL skip every bounding volume farther than that (5 instead of 13 us for
+    // a 12-triangle cube 3 cm from a box); beyond the tolerance the result keeps that start
+    // value. Intersecting triangles still give -1.
+    if (rob_obj->getObjectType() == fcl::OT_BVH)
+      res.min_distance = std::nextafter(q->tolerance, std::numeric_limits<double>::infinity());
     fcl::distance(rob_obj, env_obj, req, res);
     if (res.min_distance <= 0.0) return true;  // stop: the configuration is invalid
     if (res.min_distance <= q->tolerance) {
@@ -169,6 +178,11 @@ struct CollisionChecker::Impl {
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
                                    const std::vector<std::string>& sensing_links, double contact_tolerance)
+    : CollisionChecker(std::move(model), std::move(env), sensing_links, contact_tolerance, nullptr) {}
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
+                                   const std::vector<std::string>& sensing_links, double contact_tolerance,
+                                   const Impl* share)
     : model_(std::move(model)),
       env_(std::move(env)),
       sensing_names_(sensing_links),
@@ -183,19 +197,38 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
       throw std::invalid_argument("sensing link '" + name + "' is not a link of robot '" + model_->name() + "'");
     sensing_[static_cast<size_t>(l)] = true;
   }
+  std::map<const TriangleMesh*, std::shared_ptr<fcl::CollisionGeometryd>> bvh_of;  // links sharing a mesh
   for (size_t l = 0; l < model_->links().size(); ++l) {
     for (const auto& s : model_->links()[l].collision) {
-      std::shared_ptr<fcl::CollisionGeometryd> g;
+      // Primitives are cheap and per checker (their CollisionObject writes their local AABB).
+      std::shared_ptr<fcl::CollisionGeometryd> g, mesh;
       switch (s.kind) {
         case CollisionShape::Kind::kSphere: g = std::make_shared<fcl::Sphered>(s.size[0]); break;
         case CollisionShape::Kind::kBox: g = std::make_shared<fcl::Boxd>(s.size[0], s.size[1], s.size[2]); break;
         case CollisionShape::Kind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.size[0], s.size[1]); break;
         case CollisionShape::Kind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.size[0], s.size[1]); break;
+        case CollisionShape::Kind::kMesh: {
+          if (!s.mesh) throw std::invalid_argument("link '" + model_->links()[l].name + "': mesh shape without mesh");
+          if (share) {
+            mesh = share->robot[impl_->robot.size()].mesh;
+          } else {
+            auto& bvh = bvh_of[s.mesh.get()];
+            if (!bvh) bvh = std::make_shared<SharedBvh>(*s.mesh);
+            mesh = bvh;
+          }
+          g = mesh;
+          break;
+        }
       }
-      impl_->robot.push_back({static_cast<int>(l), s.X_LS, std::make_unique<fcl::CollisionObjectd>(g)});
+      impl_->robot.push_back({static_cast<int>(l), s.X_LS, std::make_unique<fcl::CollisionObjectd>(g), mesh});
     }
   }
-  initSelfCollisionPairs();
+  if (share) {
+    impl_->self_links = share->self_links;
+    impl_->self_shapes = share->self_shapes;
+  } else {
+    initSelfCollisionPairs();
+  }
   impl_->env_index.resize(env_.obstacles.size());
   for (size_t i = 0; i < env_.obstacles.size(); ++i) {
     const Obstacle& o = env_.obstacles[i];
@@ -250,11 +283,25 @@ void CollisionChecker::initSelfCollisionPairs() {
 
 const std::vector<std::pair<int, int>>& CollisionChecker::selfCollisionPairs() const { return impl_->self_links; }
 
+std::pair<int, int> CollisionChecker::selfCollidingLinks(const Eigen::VectorXd& q) {
+  impl_->place(*model_, q);
+  for (const auto& [a, b] : impl_->self_links) {
+    std::vector<std::pair<size_t, size_t>> shapes;
+    for (size_t i = 0; i < impl_->robot.size(); ++i)
+      for (size_t k = 0; k < impl_->robot.size(); ++k)
+        if (impl_->robot[i].link == a && impl_->robot[k].link == b) shapes.emplace_back(i, k);
+    if (impl_->anyOverlap(shapes)) return {a, b};
+  }
+  return {-1, -1};
+}
+
 CollisionChecker::~CollisionChecker() = default;
 CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
-CollisionChecker CollisionChecker::clone() const { return CollisionChecker(model_, env_, sensing_names_, tolerance_); }
+CollisionChecker CollisionChecker::clone() const {
+  return CollisionChecker(model_, env_, sensing_names_, tolerance_, impl_.get());
+}
 
 StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
   ++queries_;

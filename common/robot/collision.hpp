@@ -16,6 +16,14 @@
 // nearest ancestor that has collision geometry, so links joined through geometry-less frames
 // count as adjacent) and pairs already overlapping at the reference configuration (q = 0
 // clamped to the joint limits), which the model's coarse shapes cannot separate.
+// Mesh shapes (CollisionShape::Kind::kMesh) are FCL bounding-volume hierarchies (OBBRSS) of
+// their triangles, built by the constructor and shared by clones; they take part in all of
+// the above like primitives. A mesh is a surface, not a solid: it penetrates an obstacle
+// when one of its triangles intersects the obstacle, so an obstacle entirely inside a closed
+// link mesh, touching no triangle, is not found (it is then as far as the nearest triangle),
+// nor a link's mesh entirely inside another link's mesh. A mesh inside an obstacle box or
+// below a plane is found (those are solids); environment boxes smaller than a link are the
+// case to mind.
 //
 // Not thread-safe: FCL objects carry the current transforms. Use clone() per thread.
 #include "common/robot/robot_model.hpp"
@@ -84,6 +92,7 @@ class CollisionChecker {
   CollisionChecker& operator=(CollisionChecker&&) noexcept;
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
+  // Shares the mesh BVHs (built once) and copies the self-collision pairs.
   CollisionChecker clone() const;
 
   // Validity and contact state of q. A link within the contact tolerance of a box only at
@@ -106,12 +115,17 @@ class CollisionChecker {
   const std::vector<std::string>& sensingLinks() const { return sensing_names_; }
   // Link pairs checked for self-collision (index pairs into model().links()).
   const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
+  // The first of those pairs that collides at q; (-1, -1) when none does.
+  std::pair<int, int> selfCollidingLinks(const Eigen::VectorXd& q);
   // Number of configuration queries (check / linkSurfaceDistance) since construction.
   std::uint64_t queryCount() const { return queries_; }
 
  private:
   void initSelfCollisionPairs();
   struct Impl;
+  // `share`: the checker whose mesh geometry and self-collision pairs to reuse (clone()).
+  CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
+                   const std::vector<std::string>& sensing_links, double contact_tolerance, const Impl* share);
   std::shared_ptr<const RobotModel> model_;
   Environment env_;
   std::vector<std::string> sensing_names_;

@@ -8,6 +8,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -102,7 +104,7 @@ std::string nameOf(const tinyxml2::XMLElement& e) {
 }
 
 // Element counts (before urdfdom builds anything) and every number of every link and joint.
-void prescan(const std::string& urdf_xml, const UrdfLimits& limits) {
+void prescan(const std::string& urdf_xml, const UrdfOptions& limits) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS) {
     throw Error(std::string("URDF does not parse: ") + (doc.ErrorStr() ? doc.ErrorStr() : "not XML"));
@@ -147,7 +149,8 @@ void checkPose(const urdf::Pose& pose, const std::string& where) {
   }
 }
 
-void checkGeometry(const urdf::Geometry& geometry, const std::string& where) {
+// Visual geometry is only checked for what urdfdom parses (its meshes are never loaded).
+void checkGeometry(const urdf::Geometry& geometry, const std::string& where, bool collision) {
   auto check = [&where](const std::string& what, std::initializer_list<double> v) {
     for (double x : v) {
       if (!(x > 0)) throw Error(where + ": " + what + " " + formatVector(v) + " is not positive");
@@ -169,7 +172,21 @@ void checkGeometry(const urdf::Geometry& geometry, const std::string& where) {
       check("cylinder length", {c.length});
       break;
     }
-    default: break;  // meshes are not loaded (toShape)
+    case urdf::Geometry::MESH: {
+      if (!collision) break;
+      const urdf::Vector3& s = static_cast<const urdf::Mesh&>(geometry).scale;
+      // Negative entries mirror the mesh (left / right parts from one file): allowed.
+      for (double x : {s.x, s.y, s.z}) {
+        if (!(std::abs(x) > 0))
+          throw Error(where + ": mesh scale " + formatVector({s.x, s.y, s.z}) + " has a zero entry");
+        if (std::abs(x) > kMaxMagnitude) {
+          throw Error(where + ": mesh scale " + formatVector({s.x, s.y, s.z}) + " is beyond " +
+                      formatNumber(kMaxMagnitude));
+        }
+      }
+      break;
+    }
+    default: break;
   }
 }
 
@@ -179,13 +196,13 @@ void checkLink(const urdf::Link& link) {
     const auto& c = link.collision_array[i];
     const std::string w = where + " collision " + std::to_string(i);
     checkPose(c->origin, w);
-    if (c->geometry) checkGeometry(*c->geometry, w);
+    if (c->geometry) checkGeometry(*c->geometry, w, true);
   }
   for (std::size_t i = 0; i < link.visual_array.size(); ++i) {
     const auto& v = link.visual_array[i];
     const std::string w = where + " visual " + std::to_string(i);
     checkPose(v->origin, w);
-    if (v->geometry) checkGeometry(*v->geometry, w);
+    if (v->geometry) checkGeometry(*v->geometry, w, false);
   }
   if (const auto& in = link.inertial) {
     const std::string w = where + " inertial";
@@ -197,33 +214,115 @@ void checkLink(const urdf::Link& link) {
   }
 }
 
-// Returns false for meshes: visual and collision meshes are treated as absent (the shared
-// robot data carries no mesh files; every robot we use has primitive collision geometry).
+// Turns <collision> elements into shapes, reading each mesh file once per (file, scale).
 // Sizes were checked by checkLink.
-bool toShape(const urdf::Collision& c, CollisionShape* out) {
-  if (!c.geometry) return false;
-  out->X_LS = toIsometry(c.origin);
-  switch (c.geometry->type) {
-    case urdf::Geometry::SPHERE: {
-      const auto& g = static_cast<const urdf::Sphere&>(*c.geometry);
-      out->kind = CollisionShape::Kind::kSphere;
-      out->size = Eigen::Vector3d(g.radius, 0, 0);
-      return true;
+class ShapeLoader {
+ public:
+  explicit ShapeLoader(const UrdfOptions& options)
+      : options_(options), package_paths_(packageSearchPaths(options.package_paths)) {}
+
+  // `index` counts the link's <collision> elements, as checkLink's messages do.
+  void load(const urdf::Collision* c, std::size_t index, Link* link, LinkLoadReport* report) {
+    const std::string where = "link '" + link->name + "' collision " + std::to_string(index);
+    if (!c || !c->geometry) {
+      report->dropped.push_back("collision " + std::to_string(index) + ": no geometry");
+      return;
     }
-    case urdf::Geometry::BOX: {
-      const auto& g = static_cast<const urdf::Box&>(*c.geometry);
-      out->kind = CollisionShape::Kind::kBox;
-      out->size = Eigen::Vector3d(g.dim.x, g.dim.y, g.dim.z);
-      return true;
+    CollisionShape out;
+    out.X_LS = toIsometry(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::SPHERE: {
+        const auto& g = static_cast<const urdf::Sphere&>(*c->geometry);
+        out.kind = CollisionShape::Kind::kSphere;
+        out.size = Eigen::Vector3d(g.radius, 0, 0);
+        ++report->spheres;
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& g = static_cast<const urdf::Box&>(*c->geometry);
+        out.kind = CollisionShape::Kind::kBox;
+        out.size = Eigen::Vector3d(g.dim.x, g.dim.y, g.dim.z);
+        ++report->boxes;
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
+        out.kind = endsWith(c->name, "capsule") ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
+        out.size = Eigen::Vector3d(g.radius, g.length, 0);
+        ++(out.kind == CollisionShape::Kind::kCapsule ? report->capsules : report->cylinders);
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& g = static_cast<const urdf::Mesh&>(*c->geometry);
+        out.kind = CollisionShape::Kind::kMesh;
+        out.size = Eigen::Vector3d(g.scale.x, g.scale.y, g.scale.z);
+        out.mesh_filename = g.filename;
+        out.mesh = mesh(g.filename, out.size, where);
+        ++report->meshes;
+        report->triangles += out.mesh->triangles.size();
+        report->degenerate_triangles += out.mesh->degenerate_triangles;
+        report->mesh_files.push_back(g.filename);
+        break;
+      }
+      default:  // urdfdom knows no other geometry
+        report->dropped.push_back("collision " + std::to_string(index) + ": unknown geometry type");
+        return;
     }
-    case urdf::Geometry::CYLINDER: {
-      const auto& g = static_cast<const urdf::Cylinder&>(*c.geometry);
-      out->kind = endsWith(c.name, "capsule") ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
-      out->size = Eigen::Vector3d(g.radius, g.length, 0);
-      return true;
-    }
-    default: return false;
+    link->collision.push_back(std::move(out));
   }
+
+ private:
+  std::shared_ptr<const TriangleMesh> mesh(const std::string& filename, const Eigen::Vector3d& scale,
+                                           const std::string& where) {
+    const std::string prefix = where + ": mesh '" + filename + "': ";
+    std::string extension = std::filesystem::path(filename).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (extension != ".stl") {
+      throw Error(prefix + "unsupported mesh format " + (extension.empty() ? "(no extension)" : "'" + extension + "'") +
+                  " (only STL)");
+    }
+    const Result<std::string> path = resolveMeshPath(filename, options_.base_dir, package_paths_);
+    if (!path) throw Error(prefix + path.error());
+    auto& cached = cache_[{*path, {scale.x(), scale.y(), scale.z()}}];
+    if (!cached) {
+      Result<TriangleMesh> m = loadStl(*path, scale, options_.max_mesh_bytes);
+      if (!m) throw Error(prefix + m.error());
+      cached = std::make_shared<const TriangleMesh>(std::move(m).value());
+    }
+    return cached;
+  }
+
+  const UrdfOptions& options_;
+  std::vector<std::string> package_paths_;
+  std::map<std::pair<std::string, std::array<double, 3>>, std::shared_ptr<const TriangleMesh>> cache_;
+};
+
+std::string plural(std::size_t n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// "2 spheres, 1 mesh (300 triangles)" for the kinds present; `files` adds the mesh files.
+std::string shapeCounts(const LinkLoadReport& r, bool files) {
+  std::string out;
+  auto add = [&out](std::size_t n, const std::string& one, const std::string& many) {
+    if (n > 0) out += (out.empty() ? "" : ", ") + plural(n, one, many);
+  };
+  add(static_cast<std::size_t>(r.spheres), "sphere", "spheres");
+  add(static_cast<std::size_t>(r.boxes), "box", "boxes");
+  add(static_cast<std::size_t>(r.cylinders), "cylinder", "cylinders");
+  add(static_cast<std::size_t>(r.capsules), "capsule", "capsules");
+  if (r.meshes > 0) {
+    add(static_cast<std::size_t>(r.meshes), "mesh", "meshes");
+    out += " (" + plural(r.triangles, "triangle", "triangles");
+    if (r.degenerate_triangles > 0) out += ", " + std::to_string(r.degenerate_triangles) + " of zero area skipped";
+    if (files) {
+      out += ":";
+      for (std::size_t i = 0; i < r.mesh_files.size(); ++i) out += (i ? ", " : " ") + r.mesh_files[i];
+    }
+    out += ")";
+  }
+  return out;
 }
 
 // urdfdom reports why a document is rejected only through console_bridge, and it loads a
@@ -251,25 +350,28 @@ urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string& xml, std::
 
 }  // namespace
 
-RobotModel RobotModel::fromUrdfFile(const std::string& path, const UrdfLimits& limits) {
+RobotModel RobotModel::fromUrdfFile(const std::string& path, const UrdfOptions& options) {
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
-  if (!ec && limits.max_urdf_bytes > 0 && bytes > limits.max_urdf_bytes) {
+  if (!ec && options.max_urdf_bytes > 0 && bytes > options.max_urdf_bytes) {
     throw Error("URDF file '" + path + "' is " + std::to_string(bytes) +
-                " bytes, more than max_urdf_bytes = " + std::to_string(limits.max_urdf_bytes));
+                " bytes, more than max_urdf_bytes = " + std::to_string(options.max_urdf_bytes));
   }
   auto text = readFile(path);
   if (!text) throw Error("cannot read URDF file '" + path + "': " + text.error());
-  return fromUrdfString(*text, limits);
+  if (!options.base_dir.empty()) return fromUrdfString(*text, options);
+  UrdfOptions with_dir = options;
+  with_dir.base_dir = realDirectoryOf(path);
+  return fromUrdfString(*text, with_dir);
 }
 
-RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLimits& limits) {
-  if (limits.max_urdf_bytes > 0 && urdf_xml.size() > limits.max_urdf_bytes) {
+RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfOptions& options) {
+  if (options.max_urdf_bytes > 0 && urdf_xml.size() > options.max_urdf_bytes) {
     throw Error("URDF is " + std::to_string(urdf_xml.size()) +
-                " bytes, more than max_urdf_bytes = " + std::to_string(limits.max_urdf_bytes));
+                " bytes, more than max_urdf_bytes = " + std::to_string(options.max_urdf_bytes));
   }
   if (urdf_xml.find("<robot") == std::string::npos) throw ece::Error("URDF has no <robot> element");
-  prescan(urdf_xml, limits);
+  prescan(urdf_xml, options);
   std::string parse_error;
   urdf::ModelInterfaceSharedPtr urdf_model = parseCapturingErrors(urdf_xml, &parse_error);
   if (!urdf_model || !parse_error.empty()) {
@@ -280,6 +382,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLim
 
   RobotModel m;
   m.name_ = urdf_model->getName();
+  ShapeLoader shapes(options);
   std::map<std::string, int> dof_of_joint;
   std::vector<std::pair<int, urdf::JointMimicSharedPtr>> mimics;
 
@@ -290,16 +393,14 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLim
     Link link;
     link.name = ul->name;
     link.parent_joint = parent_joint;
-    for (const auto& c : ul->collision_array) {
-      CollisionShape s;
-      if (c && toShape(*c, &s)) link.collision.push_back(s);
-    }
-    if (ul->collision_array.empty() && ul->collision) {
-      CollisionShape s;
-      if (toShape(*ul->collision, &s)) link.collision.push_back(s);
-    }
+    LinkLoadReport report;
+    report.link = ul->name;
+    for (std::size_t i = 0; i < ul->collision_array.size(); ++i)
+      shapes.load(ul->collision_array[i].get(), i, &link, &report);
+    if (ul->collision_array.empty() && ul->collision) shapes.load(ul->collision.get(), 0, &link, &report);
     const int link_index = static_cast<int>(m.links_.size());
     m.links_.push_back(link);
+    m.report_.links.push_back(std::move(report));
     if (parent_joint >= 0) m.joints_[static_cast<size_t>(parent_joint)].child_link = link_index;
     for (const auto& uj : ul->child_joints) {
       Joint j;
@@ -375,6 +476,38 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfLim
     j.mimic_offset = mimic->offset;
   }
   return m;
+}
+
+std::vector<std::string> LoadReport::lines() const {
+  std::vector<std::string> out;
+  for (const LinkLoadReport& r : links) {
+    std::string line = shapeCounts(r, true);
+    if (line.empty()) line = "no collision geometry";
+    for (const std::string& d : r.dropped) line += "; dropped " + d;
+    out.push_back(r.link + ": " + line);
+  }
+  return out;
+}
+
+std::string RobotModel::loadSummary() const {
+  LinkLoadReport total;
+  int with_geometry = 0;
+  std::size_t dropped = 0;
+  for (const LinkLoadReport& r : report_.links) {
+    with_geometry += r.spheres + r.boxes + r.cylinders + r.capsules + r.meshes > 0;
+    total.spheres += r.spheres;
+    total.boxes += r.boxes;
+    total.cylinders += r.cylinders;
+    total.capsules += r.capsules;
+    total.meshes += r.meshes;
+    total.triangles += r.triangles;
+    total.degenerate_triangles += r.degenerate_triangles;
+    dropped += r.dropped.size();
+  }
+  const std::string shapes = shapeCounts(total, false);
+  return name_ + ": " + plural(static_cast<std::size_t>(with_geometry), "link", "links") +
+         " with collision geometry, " + (shapes.empty() ? "no shapes" : shapes) + ", " + std::to_string(dropped) +
+         " dropped";
 }
 
 std::vector<std::string> RobotModel::jointNames() const {

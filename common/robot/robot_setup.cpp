@@ -67,7 +67,7 @@ Eigen::Isometry3d poseFrom(const YAML::Node& robot, const std::string& where, co
 }  // namespace
 
 Result<RobotSetup> loadRobotSetup(const YAML::Node& robot, const std::string& base_dir, const std::string& where,
-                                  const UrdfLimits& limits) {
+                                  const UrdfOptions& limits) {
   using R = Result<RobotSetup>;
   try {
     if (!robot || !robot.IsMap()) yaml::fail(where, "expected a map with urdf, tcp_link, ...");

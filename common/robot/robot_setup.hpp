@@ -46,6 +46,6 @@ struct RobotSetup {
 // The `robot:` section; relative URDF paths are resolved against `base_dir`. Errors name the
 // key ("robot.tcp_link: \"hand\" is not a link of panda (links: ...)").
 Result<RobotSetup> loadRobotSetup(const YAML::Node& robot, const std::string& base_dir,
-                                  const std::string& where = "robot", const UrdfLimits& limits = {});
+                                  const std::string& where = "robot", const UrdfOptions& limits = {});
 
 }  // namespace ece::robot

@@ -361,6 +361,7 @@ int main(int argc, char** argv) {
                    setup.model.links()[static_cast<std::size_t>(setup.tcp_link)].name, joints,
                    settings.executor.control_rate_hz, settings.executor.sensor_timeout_s,
                    settings.executor.default_time_limit_s, settings.executor.max_time_limit_s);
+    ctx.log().info("collision geometry: {}", setup.model.loadSummary());
     Service service(ctx, settings, setup);
     ctx.waitForShutdown();
     return 0;

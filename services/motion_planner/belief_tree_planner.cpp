@@ -2,6 +2,8 @@
 
 #include "services/motion_planner/acceptance.hpp"
 
+#include "common/robot/explain.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -80,7 +82,10 @@ bool BeliefTreePlanner::ensureStart() {
   const auto v = belief::checkBelief(b0, *checker_);
   if (!v.valid) {
     failure_ = "start belief invalid: " +
-               std::string(v.contact_mismatch ? "particles in different contact states" : robot::toString(v.reason));
+               (v.contact_mismatch
+                    ? std::string("particles in different contact states")
+                    : "particle " + std::to_string(v.invalid_particle) + ": " +
+                          robot::explainInvalid(*checker_, b0.particles()[static_cast<size_t>(v.invalid_particle)]));
     return false;
   }
   addNode(std::move(b0), -1, {});
@@ -98,7 +103,7 @@ double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen
 
 int BeliefTreePlanner::nearestByConfiguration(const Eigen::VectorXd& q) const {
   // Alg. 5 NEAREST_NEIGHBOUR: gamma * d_Sigma + (1 - gamma) * joint distance.
-  return nearestNode([&](const TreeNode& n) { return (n.belief.mean() - q).norm(); });
+  return nearestNode([&](const TreeNode& n) { return robot::jointDistance(*problem_.model, n.belief.mean(), q); });
 }
 
 int BeliefTreePlanner::nearestByToolPosition(const Eigen::Vector3d& p) const {
@@ -114,7 +119,7 @@ bool BeliefTreePlanner::goalConnect(int from) {
   }
   policy::Action a;
   a.type = policy::ActionType::kConnect;
-  a.dq = problem_.q_goal - b.mean();
+  a.dq = robot::jointDifference(*problem_.model, b.mean(), problem_.q_goal);
   a.q_target = problem_.q_goal;
   // Cheap reject: the goal must be reachable within the goal region by every particle, so
   // the spread alone must already fit (a free-space CONNECT cannot shrink the belief).
@@ -178,7 +183,7 @@ void BeliefTreePlanner::buildPolicy(int goal_node) {
 int BeliefTreePlanner::expandToward(const Eigen::VectorXd& q_rand) {
   const int near = nearestByConfiguration(q_rand);
   const auto& nb = tree_[static_cast<size_t>(near)].belief;
-  Eigen::VectorXd dq = q_rand - nb.mean();
+  Eigen::VectorXd dq = robot::jointDifference(*problem_.model, nb.mean(), q_rand);
   if (dq.norm() < 1e-9) return -1;
   // SELECT_ACTION (Alg. 5): with probability gamma a contact-exploiting action: a guarded
   // move from free space, a slide or guarded slide (equally likely) from contact.

@@ -23,6 +23,7 @@ class BeliefTreePlanner : public Planner {
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
   long valuesPerNode() const override { return static_cast<long>(problem_.model->dof()) * params_.particles; }
+  bool plansFromBelief() const override { return true; }
   // Builds the collision checker, the action simulator and the goal region, then clear().
   void setup() override;
   void clear() override;

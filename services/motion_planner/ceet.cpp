@@ -101,7 +101,7 @@ CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen:
     Eigen::VectorXd dq;
     const double manipulability = std::sqrt(std::max(0.0, (J * J.transpose()).determinant()));
     if (manipulability < params_.singularity_threshold) {
-      dq = sampleUniform() - q;  // Alg. 4 line 11: RAND() at a singularity
+      dq = robot::jointDifference(*model, q, sampleUniform());  // Alg. 4 line 11: RAND() at a singularity
     } else {
       dq = dampedSolve(J, dx);
     }

@@ -30,6 +30,8 @@
 //   ones (anytime planning). A contingency's tree starts at its partition alone.
 #include "services/motion_planner/planners.hpp"
 
+#include "common/robot/explain.hpp"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -41,9 +43,9 @@
 namespace ece::motion_planner {
 
 namespace {
-constexpr double kEpsilonM = 2.0;  // Mahalanobis goal-connect threshold (Sec. 4.2.3)
+constexpr double kEpsilonM = 2.0;       // Mahalanobis goal-connect threshold (Sec. 4.2.3)
 constexpr int kRegenerationRounds = 1;  // see simulatePartitioned
-}
+}  // namespace
 
 ConcerrtPlanner::ConcerrtPlanner(PlanningProblem problem, std::uint64_t seed, bool restrict_to_spheres)
     : problem_(std::move(problem)), params_(problem_.params), restrict_(restrict_to_spheres), rng_(seed) {}
@@ -107,7 +109,8 @@ int ConcerrtPlanner::nearest(const Tree& t, const Eigen::VectorXd& q) const {
   double best_cost = std::numeric_limits<double>::infinity();
   for (int i : t.nodes) {
     const Node& n = nodes_[static_cast<std::size_t>(i)];
-    const double c = params_.gamma * n.family_sigma + (1.0 - params_.gamma) * (n.belief.mean() - q).norm();
+    const double c = params_.gamma * n.family_sigma +
+                     (1.0 - params_.gamma) * robot::jointDistance(*problem_.model, n.belief.mean(), q);
     if (c < best_cost) {
       best_cost = c;
       best = i;
@@ -199,7 +202,7 @@ bool ConcerrtPlanner::connectToGoalRegion(int x) {
   if (goal_.spread(n.belief) > params_.epsilon_goal) return false;
   policy::Action a;
   a.type = policy::ActionType::kConnect;
-  a.dq = problem_.q_goal - n.belief.mean();
+  a.dq = robot::jointDifference(*problem_.model, n.belief.mean(), problem_.q_goal);
   a.q_target = problem_.q_goal;
   a.contingent = true;
   if (!sim_->simulateParticle(n.belief.mean(), a, n.belief.contact(), n.belief.sqrtTrace(), nullptr).ok) return false;
@@ -225,7 +228,7 @@ bool ConcerrtPlanner::connectTo(int x, int target, const std::vector<char>& forb
   const Node& t = nodes_[static_cast<std::size_t>(target)];
   // A CONNECT ends on a contact only where it starts on it.
   if (!t.observation.empty() && !policy::sameObservation(problem_.sensing, n.observation, t.observation)) return false;
-  const Eigen::VectorXd shift = t.belief.mean() - n.belief.mean();
+  const Eigen::VectorXd shift = robot::jointDifference(*problem_.model, n.belief.mean(), t.belief.mean());
   if (mahalanobisMax(n.belief.particles(), shift, t) >= kEpsilonM) return false;
   policy::Action a;
   a.type = policy::ActionType::kConnect;
@@ -269,8 +272,8 @@ bool ConcerrtPlanner::goalConnect(int x) {
   std::vector<int> targets = connected_;
   const Eigen::VectorXd mu = nodes_[static_cast<std::size_t>(x)].belief.mean();
   std::sort(targets.begin(), targets.end(), [&](int a, int b) {
-    return (nodes_[static_cast<std::size_t>(a)].belief.mean() - mu).squaredNorm() <
-           (nodes_[static_cast<std::size_t>(b)].belief.mean() - mu).squaredNorm();
+    return robot::jointSquaredDistance(*problem_.model, nodes_[static_cast<std::size_t>(a)].belief.mean(), mu) <
+           robot::jointSquaredDistance(*problem_.model, nodes_[static_cast<std::size_t>(b)].belief.mean(), mu);
   });
   for (int t : targets)
     if (connectTo(x, t, forbidden)) return true;
@@ -306,7 +309,8 @@ void ConcerrtPlanner::solved(int t, int x) {
     Node& n = nodes_[static_cast<std::size_t>(v)];
     if (n.is_goal) continue;
     n.connected = true;
-    const Eigen::MatrixXd cov = n.belief.covariance() + tol2 * Eigen::MatrixXd::Identity(n.belief.dim(), n.belief.dim());
+    const Eigen::MatrixXd cov =
+        n.belief.covariance() + tol2 * Eigen::MatrixXd::Identity(n.belief.dim(), n.belief.dim());
     n.precision = cov.ldlt().solve(Eigen::MatrixXd::Identity(cov.rows(), cov.cols()));
     connected_.push_back(v);
   }
@@ -399,7 +403,7 @@ void ConcerrtPlanner::expand(int t, const Termination& termination) {
   const int near = nearest(trees_[static_cast<std::size_t>(t)], q_rand);
   if (near < 0) return;
   const belief::Belief& nb = nodes_[static_cast<std::size_t>(near)].belief;
-  Eigen::VectorXd dq = q_rand - nb.mean();
+  Eigen::VectorXd dq = robot::jointDifference(*problem_.model, nb.mean(), q_rand);
   if (dq.norm() < 1e-9) return;
   // SELECT_ACTION (Alg. 7 line 3): with probability gamma a contact-exploiting action -- a
   // guarded move from free space, a guarded slide in contact -- otherwise a connect.
@@ -408,8 +412,8 @@ void ConcerrtPlanner::expand(int t, const Termination& termination) {
   if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= params_.gamma) {
     a.type = policy::ActionType::kConnect;
   } else {
-    a.type = nb.contact().empty() || !params_.slides ? policy::ActionType::kGuardedMove
-                                                     : policy::ActionType::kGuardedSlide;
+    a.type =
+        nb.contact().empty() || !params_.slides ? policy::ActionType::kGuardedMove : policy::ActionType::kGuardedSlide;
   }
   if (a.type == policy::ActionType::kGuardedSlide) dq = sim_->tangentialPart(nb.mean(), nb.contact(), dq);
   const double len = dq.norm();
@@ -472,7 +476,8 @@ bool ConcerrtPlanner::solve(const Termination& termination) {
     for (std::size_t i = 0; i < b0.particles().size(); ++i) {
       const auto s = checker_->check(b0.particles()[i]);
       if (!s.valid()) {
-        failure_ = "start belief invalid: particle " + std::to_string(i) + ": " + robot::toString(s.reason);
+        failure_ = "start belief invalid: particle " + std::to_string(i) + ": " +
+                   robot::explainInvalid(*checker_, b0.particles()[i]);
         return false;
       }
       root.contacts.push_back(s.contact);

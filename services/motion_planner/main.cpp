@@ -33,7 +33,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 
 namespace {
@@ -123,6 +125,13 @@ ece::msg::PlanResult answer(Context& ctx, const Settings& s, ece::bus::Publisher
   auto converted = ece::convert::fromMsg(msg, s.scenes_dir, s.limits);
   if (!converted) return reject(converted.error());
   mp::PlanRequest request = std::move(*converted);
+  {  // What each robot's collision geometry loaded as (meshes, dropped elements): once per robot.
+    static std::mutex mutex;
+    static std::set<std::string> seen;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (seen.size() < 1000 && seen.insert(request.robot->loadSummary()).second)
+      ctx.log().info("request {}: robot {}", who, request.robot->loadSummary());
+  }
   // fromMsg has rejected NaN and inf; any finite limit above the maximum (1e308 too) is
   // clamped, <= 0 is left to planMotion to reject.
   if (request.time_limit_s > s.max_time_limit_s) {

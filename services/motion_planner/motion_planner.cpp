@@ -25,6 +25,10 @@ PlanResult planMotion(const PlanRequest& request) {
   }
   try {
     auto planner = makePlanner(request.planner, *problem, request.seed);
+    if (std::string why = checkStartAndGoal(*problem, planner->plansFromBelief(), request.seed); !why.empty()) {
+      result.error = why;
+      return result;
+    }
     const long per_node = planner->valuesPerNode();
     bool tree_full = false;
     const auto stop = [&] {

@@ -1,5 +1,8 @@
 #include "services/motion_planner/planner.hpp"
 
+#include "common/core/format.hpp"
+#include "common/robot/explain.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,14 +57,13 @@ GoalRegion::GoalRegion(const PlanningProblem& problem)
 }
 
 bool GoalRegion::contains(const Eigen::VectorXd& q) const {
-  if (!tool_space_) return (q - q_goal_).norm() <= epsilon_;
+  if (!tool_space_) return robot::jointDistance(*model_, q, q_goal_) <= epsilon_;
   return (toolPosition(q) - p_goal_).norm() <= epsilon_;
 }
 
 bool GoalRegion::contains(const belief::Belief& b) const {
-  if (!tool_space_) return b.maxDistanceTo(q_goal_) <= epsilon_;
   for (const auto& p : b.particles())
-    if ((toolPosition(p) - p_goal_).norm() > epsilon_) return false;
+    if (!contains(p)) return false;
   return true;
 }
 
@@ -110,6 +112,41 @@ robot::NamedContacts ProblemSimulator::named(const robot::ContactState& c) const
   return namedContacts(c, *problem_.model, problem_.environment);
 }
 
+std::string checkStartAndGoal(const PlanningProblem& problem, bool from_belief, std::uint64_t seed) {
+  auto checker = makeCollisionChecker(problem);
+  for (const auto& [field, q] : {std::pair{"q_start", &problem.q_start}, std::pair{"q_goal", &problem.q_goal}}) {
+    if (std::string why = robot::explainInvalid(*checker, *q); !why.empty())
+      return std::string(field) + " is invalid: " + why;
+  }
+  if (!from_belief) return "";
+  // Decision: 200 draws decide "more than 1 %" well enough (an invalid share of 3 % is seen
+  // with probability 0.998) at a cost of milliseconds; the planner's own draw of `particles`
+  // then meets an invalid particle with well under 20 % probability (20 particles).
+  constexpr int kDraws = 200;
+  belief::Rng rng(seed ^ 0x5eedb0a7u);
+  const belief::Belief b = belief::sampleInitialBelief(problem.q_start, problem.params.sigma_init, kDraws, rng);
+  int invalid = 0;
+  std::string first;
+  for (const auto& q : b.particles()) {
+    std::string why = robot::explainInvalid(*checker, q);
+    if (why.empty()) continue;
+    if (++invalid == 1) first = std::move(why);
+  }
+  if (invalid * 100 <= kDraws) return "";
+  std::string hint;
+  const robot::RobotModel& model = *problem.model;
+  for (int i = 0; i < model.dof(); ++i) {
+    if (std::string(robot::jointUnit(model, i)) == "m" && problem.params.sigma_init[i] > 0 &&
+        first.find("joint '" + model.jointNames()[static_cast<size_t>(i)] + "'") != std::string::npos) {
+      hint = "; sigma_init[" + std::to_string(i) + "] = " + formatNumber(problem.params.sigma_init[i]) +
+             " is in metres for this prismatic joint (a sigma is in its joint's unit, m or rad: give one value "
+             "per joint)";
+    }
+  }
+  return "start belief invalid: " + std::to_string(invalid * 100 / kDraws) +
+         " % of the particles drawn from N(q_start, sigma_init) are invalid, e.g. " + first + hint;
+}
+
 robot::NamedContacts namedContacts(const robot::ContactState& c, const robot::RobotModel& model,
                                    const robot::Environment& env) {
   robot::NamedContacts out;
@@ -123,6 +160,7 @@ double distanceToLimits(const robot::RobotModel& model, const Eigen::VectorXd& q
   const auto& hi = model.upperLimits();
   double t = std::numeric_limits<double>::infinity();
   for (int i = 0; i < q.size(); ++i) {
+    if (model.isContinuous(i)) continue;
     if (dir[i] > 1e-12) t = std::min(t, (hi[i] - q[i]) / dir[i]);
     if (dir[i] < -1e-12) t = std::min(t, (lo[i] - q[i]) / dir[i]);
   }

@@ -9,6 +9,7 @@
 #include "common/planning/request.hpp"
 #include "common/policy/policy.hpp"
 #include "common/robot/collision.hpp"
+#include "common/robot/joint_space.hpp"
 #include "services/motion_planner/actions.hpp"
 
 #include <chrono>
@@ -56,6 +57,9 @@ class Planner {
   // Numbers one search-tree node holds (PlanRequest::max_tree_values): one configuration
   // here, a belief of particles x dof in the belief tree planners.
   virtual long valuesPerNode() const = 0;
+  // Whether the planner plans from the start belief N(q_start, sigma_init) (planMotion then
+  // checks that belief before planning) rather than from q_start alone.
+  virtual bool plansFromBelief() const = 0;
 };
 
 // The problem's collision checker (validity and contact state of a configuration).
@@ -68,6 +72,11 @@ Eigen::VectorXd sampleUniform(const robot::RobotModel& model, belief::Rng& rng);
 // Joint-space length from q along the unit direction dir to the joint-limit box (one full
 // turn for a continuous joint).
 double distanceToLimits(const robot::RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& dir);
+// Why the request's start or goal cannot be planned from, before any planning time is spent:
+// q_start or q_goal invalid (the joint outside its limit, the link touching what), or, for a
+// planner that plans from the start belief, more than 1 % of N(q_start, sigma_init) invalid
+// (a sigma in the wrong unit, a start too close to a wall). "" when both are fine.
+std::string checkStartAndGoal(const PlanningProblem& problem, bool from_belief, std::uint64_t seed);
 // The contact state by link and surface name (the sensor models' input).
 robot::NamedContacts namedContacts(const robot::ContactState& c, const robot::RobotModel& model,
                                    const robot::Environment& env);

@@ -86,6 +86,7 @@ class ConcerrtPlanner : public Planner {
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
   long valuesPerNode() const override { return static_cast<long>(problem_.model->dof()) * params_.particles; }
+  bool plansFromBelief() const override { return true; }
   double successProbability() const { return p_success_; }
   int openContingencies() const;
 
@@ -168,6 +169,7 @@ class RrtConnectPlanner : public Planner {
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
   long valuesPerNode() const override { return problem_.model->dof(); }
+  bool plansFromBelief() const override { return false; }
 
  private:
   struct Tree {
@@ -202,6 +204,7 @@ class OmplRrtConnectPlanner : public Planner {
   PlannerStats stats() const override;
   const std::string& failure() const override { return failure_; }
   long valuesPerNode() const override { return problem_.model->dof(); }
+  bool plansFromBelief() const override { return false; }
 
  private:
   PlanningProblem problem_;

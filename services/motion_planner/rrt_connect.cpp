@@ -1,5 +1,7 @@
 #include "services/motion_planner/planners.hpp"
 
+#include "common/robot/joint_space.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,7 +18,7 @@ policy::Policy waypointPolicy(const std::vector<Eigen::VectorXd>& path, robot::C
     if (i > 0) {
       policy::Action a;
       a.type = policy::ActionType::kConnect;
-      a.dq = path[i] - path[i - 1];
+      a.dq = robot::jointDifference(checker.model(), path[i - 1], path[i]);
       a.q_target = path[i];
       p.addEdge({static_cast<int>(i) - 1, static_cast<int>(i), a, b.contact(), 1.0});
     }
@@ -54,7 +56,9 @@ bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::Vecto
   // End state first, then the interior points in bisection order: a blocked segment is
   // usually blocked away from its start, so this finds collisions with fewer queries.
   if (!checker_->isValid(b)) return false;
-  const double len = (b - a).norm();
+  const robot::RobotModel& model = *problem_.model;
+  const Eigen::VectorXd ab = robot::jointDifference(model, a, b);
+  const double len = ab.norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(len / params_.delta_step)));
   std::queue<std::pair<int, int>> ranges;
   if (steps > 1) ranges.emplace(1, steps - 1);
@@ -62,7 +66,7 @@ bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::Vecto
     const auto [lo, hi] = ranges.front();
     ranges.pop();
     const int mid = (lo + hi) / 2;
-    if (!checker_->isValid(a + (b - a) * (static_cast<double>(mid) / steps))) return false;
+    if (!checker_->isValid(a + ab * (static_cast<double>(mid) / steps))) return false;
     if (lo < mid) ranges.emplace(lo, mid - 1);
     if (mid < hi) ranges.emplace(mid + 1, hi);
   }
@@ -70,14 +74,16 @@ bool RrtConnectPlanner::motionValid(const Eigen::VectorXd& a, const Eigen::Vecto
 }
 
 RrtConnectPlanner::Extend RrtConnectPlanner::extend(Tree& t, const Eigen::VectorXd& target) {
-  const Nearest nn = nearestLinear(t.q.size(), [&](std::size_t i) { return (t.q[i] - target).squaredNorm(); });
+  const robot::RobotModel& model = *problem_.model;
+  const Nearest nn =
+      nearestLinear(t.q.size(), [&](std::size_t i) { return robot::jointSquaredDistance(model, t.q[i], target); });
   const int near = std::max(nn.index, 0);  // no finite distance (a NaN sample): extend the root
   const Eigen::VectorXd& qn = t.q[static_cast<size_t>(near)];
   Eigen::VectorXd q_new = target;
   const double d = std::sqrt(nn.distance);
   bool reached = true;
   if (d > params_.range) {
-    q_new = qn + (target - qn) * (params_.range / d);
+    q_new = qn + robot::jointDifference(model, qn, target) * (params_.range / d);
     reached = false;
   }
   if (!motionValid(qn, q_new)) return Extend::kTrapped;

@@ -1,5 +1,7 @@
 #include "services/simulator/contact_model.hpp"
 
+#include "common/robot/fcl_mesh.hpp"
+
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -42,6 +44,9 @@ ContactModel::ContactModel(const robot::RobotSetup& setup, const robot::Environm
         case robot::CollisionShape::Kind::kBox: g = std::make_shared<fcl::Boxd>(s.size[0], s.size[1], s.size[2]); break;
         case robot::CollisionShape::Kind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.size[0], s.size[1]); break;
         case robot::CollisionShape::Kind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.size[0], s.size[1]); break;
+        case robot::CollisionShape::Kind::kMesh:  // FCL's triangle-vs-box contacts (a surface, not a solid)
+          g = std::make_shared<robot::SharedBvh>(*s.mesh);
+          break;
       }
       impl_->shapes.push_back({l, is_sensed, s.X_LS, g});
     }

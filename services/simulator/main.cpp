@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
     ctx.log().info("robot {} ({} joints), {} objects in the scene, {} faults, control {} Hz, camera {} Hz",
                    simulator->setup().model.name(), simulator->jointNames().size(),
                    simulator->scene().renderScene().objects.size(), simulator->faultCount(), rate_hz, camera_hz);
+    ctx.log().info("collision geometry: {}", simulator->setup().model.loadSummary());
 
     auto& bus = ctx.participant();
     ece::bus::Publisher<ece::msg::JointState> joint_states(bus, ece::bus::topics::kJointStates);

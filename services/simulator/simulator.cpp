@@ -1,6 +1,7 @@
 #include "services/simulator/simulator.hpp"
 
 #include "common/robot/inverse_kinematics.hpp"
+#include "common/robot/joint_space.hpp"
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -12,15 +13,11 @@ namespace ece::simulator {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 std::string num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
 }
-
-double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
 
 }  // namespace
 
@@ -172,7 +169,7 @@ bool Simulator::moving() const {
     case ArmMode::kJoint: {
       for (int i = 0; i < q_.size(); ++i) {
         if (std::find(hand_dofs_.begin(), hand_dofs_.end(), i) != hand_dofs_.end()) continue;
-        const double e = setup_.model.isContinuous(i) ? wrapAngle(q_target_[i] - q_[i]) : q_target_[i] - q_[i];
+        const double e = setup_.model.isContinuous(i) ? robot::wrapAngle(q_target_[i] - q_[i]) : q_target_[i] - q_[i];
         if (std::abs(e) > 1e-4) return true;
       }
       return false;
@@ -303,7 +300,7 @@ Eigen::VectorXd Simulator::armIncrement(double dt) const {
       double scale = 1.0;
       for (int i = 0; i < n; ++i) {
         if (isHand(i)) continue;
-        dq[i] = m.isContinuous(i) ? wrapAngle(q_target_[i] - q_[i]) : q_target_[i] - q_[i];
+        dq[i] = m.isContinuous(i) ? robot::wrapAngle(q_target_[i] - q_[i]) : q_target_[i] - q_[i];
         if (std::abs(dq[i]) > vmax_[i] * dt) scale = std::min(scale, vmax_[i] * dt / std::abs(dq[i]));
       }
       dq *= scale;  // every joint arrives together: a straight line in joint space
@@ -465,9 +462,10 @@ StepOutput Simulator::step(double dt) {
     if (f.spec.kind == FaultSpec::Kind::kPhantomContact && f.start >= 0 && !f.done)
       now.push_back({f.spec.link, f.spec.surface, f.spec.normal_W});
   std::sort(now.begin(), now.end());
-  now.erase(std::unique(now.begin(), now.end(),
-                        [](const robot::NamedContact& a, const robot::NamedContact& b) { return !(a < b) && !(b < a); }),
-            now.end());
+  now.erase(
+      std::unique(now.begin(), now.end(),
+                  [](const robot::NamedContact& a, const robot::NamedContact& b) { return !(a < b) && !(b < a); }),
+      now.end());
   robot::NamedContacts lost, made;
   std::set_difference(reported_.begin(), reported_.end(), now.begin(), now.end(), std::back_inserter(lost));
   std::set_difference(now.begin(), now.end(), reported_.begin(), reported_.end(), std::back_inserter(made));
@@ -524,8 +522,9 @@ void Simulator::graspOrRelease(double previous_closure, StepOutput* out) {
       f.done = true;
       os << "(drawn " << k << ", fault '" << f.spec.name << "') ";
       k = std::min(f.spec.count, static_cast<int>(pile.size()));
-      out->health.push_back({false, "fault", "injected " + f.spec.name + ": grasp " + std::to_string(grasps_) +
-                                                 " holds " + std::to_string(k)});
+      out->health.push_back(
+          {false, "fault",
+           "injected " + f.spec.name + ": grasp " + std::to_string(grasps_) + " holds " + std::to_string(k)});
     }
     os << k;
     out->health.push_back({false, "grasp", os.str()});

@@ -2,6 +2,8 @@
 #include "common/planning/request.hpp"
 #include "common/planning/scene.hpp"
 
+#include "common/core/file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -160,6 +162,19 @@ TEST(PlanningProblem, TheOneValidationNamesTheField) {
   bad = r;
   bad.sensing_links.push_back("palm2");
   EXPECT_NE(makePlanningProblem(bad).error().find("'palm2' is not a link of the robot"), std::string::npos);
+  bad = r;
+  {  // A frame without geometry can never touch anything: naming it a sensing link is a mistake.
+    std::string urdf = ece::readFile(r.robot_urdf_path).value();
+    urdf.insert(
+        urdf.rfind("</robot>"),
+        R"(<link name="tcp"/><joint name="tcp_fixed" type="fixed"><parent link="hand"/><child link="tcp"/></joint>)");
+    bad.robot_urdf = urdf;
+    bad.robot_urdf_path.clear();
+    bad.sensing_links.push_back("tcp");
+    EXPECT_EQ(makePlanningProblem(bad).error(),
+              "sensing_links[2] 'tcp' has no collision geometry, so it can never "
+              "touch anything (name a link with <collision>)");
+  }
   bad = r;
   bad.params.gamma = -1;
   EXPECT_EQ(makePlanningProblem(bad).error(), "parameters: gamma = -1 must be in [0, 1]");

@@ -43,7 +43,7 @@ TEST_P(RealUrdf, LoadsWithLimitsAndCollisionShapes) {
   EXPECT_GE(m.linkIndex(GetParam().tool), 0);
   int shapes = 0;
   for (const auto& l : m.links()) shapes += static_cast<int>(l.collision.size());
-  EXPECT_GT(shapes, 5);  // sphere/primitive collision geometry is loaded, meshes ignored
+  EXPECT_GT(shapes, 5);  // primitives and meshes (mesh_test.cpp)
   for (int i = 0; i < m.dof(); ++i) EXPECT_LT(m.lowerLimits()[i], m.upperLimits()[i]);
 }
 
@@ -114,6 +114,7 @@ TEST_P(RealUrdf, RandomConfigurationsSometimesSelfCollide) {
 INSTANTIATE_TEST_SUITE_P(SharedRobots, RealUrdf,
                          ::testing::Values(RealRobot{"iiwa14/iiwa14_spheres_collision.urdf", "iiwa_link_ee", 7},
                                            RealRobot{"panda/panda_arm.urdf", "panda_link8", 7},
+                                           RealRobot{"panda/panda_arm_meshes.urdf", "panda_link8", 7},
                                            RealRobot{"panda/panda_arm_hand.urdf", "panda_hand", 9},
                                            RealRobot{"ur5/ur5_spherized.urdf", "tool0", 6}));
 
@@ -211,7 +212,7 @@ std::string armUrdf(const std::map<std::string, std::string>& values) {
          v["mimic"] + "'/></joint></robot>";
 }
 
-std::string loadError(const std::string& urdf, const ece::robot::UrdfLimits& limits = {}) {
+std::string loadError(const std::string& urdf, const ece::robot::UrdfOptions& limits = {}) {
   try {
     RobotModel::fromUrdfString(urdf, limits);
   } catch (const ece::Error& e) {
@@ -301,7 +302,7 @@ TEST(RobotModel, SizeLimitsAreCheckedBeforeTheModelIsBuilt) {
 // planner's default limits (common/planning RequestLimits; repeated here, since common/robot
 // does not link common/planning) with at least 2x margin.
 TEST(RobotModel, EveryShippedRobotLoadsWithinTheDefaultLimitsWithMargin) {
-  const ece::robot::UrdfLimits half{.max_urdf_bytes = 128 * 1024, .max_joints = 32, .max_links = 32};
+  const ece::robot::UrdfOptions half{.max_urdf_bytes = 128 * 1024, .max_joints = 32, .max_links = 32};
   std::vector<std::string> files;
   for (const std::string& root :
        {std::string(ECE_SHARED_DIR) + "/data/robots", std::string(ECE_SOURCE_DIR) + "/deploy/scenes"}) {

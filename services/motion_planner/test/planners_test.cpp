@@ -351,12 +351,88 @@ TEST(Planners, TheTreeStopsAtMaxTreeValuesNamingTheLimit) {
   }
 }
 
-TEST(Planners, InvalidStartBeliefIsAFailureNotACrash) {
-  auto r = mp::test::smallGripperRequest("cerrt", 1);
-  r.q_start = Eigen::Vector2d(6.45, 0.7);  // right finger inside the object
-  const auto res = mp::planMotion(r);
-  EXPECT_EQ(res.status, PlanResult::Status::kNotSolved);
-  EXPECT_NE(res.error.find("start belief invalid"), std::string::npos) << res.error;
+// Start and goal are checked before any planning time is spent, by every planner, and the
+// error names what is wrong.
+TEST(Planners, AnInvalidStartOrGoalIsABadRequestNamingTheLinkWithinASecond) {
+  for (const std::string& planner : mp::plannerNames()) {
+    for (const std::string field : {"q_start", "q_goal"}) {
+      auto r = mp::test::smallGripperRequest(planner, 1);
+      (field == "q_start" ? r.q_start : r.q_goal) = Eigen::Vector2d(8.5, 1.0);  // the hand inside the object
+      r.time_limit_s = 30;
+      const auto res = mp::planMotion(r);
+      EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner << " " << field << ": " << res.error;
+      EXPECT_EQ(res.error, field + " is invalid: link 'hand' penetrates obstacle 'object'") << planner;
+      EXPECT_LT(res.time_s, 1.0) << planner;
+    }
+  }
+}
+
+TEST(Planners, AMostlyInvalidStartBeliefIsABadRequest) {
+  for (const std::string planner : {"cerrt", "cet", "ceet_b", "ceet_e", "concerrt"}) {
+    auto r = mp::test::smallGripperRequest(planner, 1);
+    r.q_start = Eigen::Vector2d(6.45, 0.7);  // valid, but sigma_init 0.2 puts the fingers into the object
+    const auto res = mp::planMotion(r);
+    EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner;
+    EXPECT_NE(res.error.find("start belief invalid: "), std::string::npos) << res.error;
+    EXPECT_NE(res.error.find("% of the particles drawn from N(q_start, sigma_init) are invalid, e.g. "),
+              std::string::npos)
+        << res.error;
+  }
+}
+
+// The Panda's fingers slide 0..0.04 m; a sigma_init of 0.02 given for every joint (radians
+// for the arm) puts a third of the start particles outside that range.
+TEST(Planners, AStartBeliefOutsideTheJointLimitsIsABadRequestNamingTheJoint) {
+  auto req = mp::test::realArmRequest("panda/panda_arm_hand.urdf", "panda_hand", "ceet_b");
+  auto model = ece::robot::RobotModel::fromUrdfFile(req.robot_urdf_path);
+  const int n = model.dof();
+  req.q_start = 0.5 * (model.lowerLimits() + model.upperLimits());
+  req.q_goal = req.q_start;
+  req.q_goal[0] += 0.5;
+  req.params.sigma_init = Eigen::VectorXd::Constant(n, 0.02);
+  req.params.sigma_motion = Eigen::VectorXd::Constant(n, 0.02);
+  for (const auto& l : model.links())
+    if (!l.collision.empty()) req.sensing_links.push_back(l.name);
+  for (const std::string planner : {"cerrt", "cet", "ceet_b", "concerrt"}) {
+    req.planner = planner;
+    const auto res = mp::planMotion(req);
+    EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner << ": " << res.error;
+    EXPECT_NE(res.error.find("start belief invalid: "), std::string::npos) << res.error;
+    EXPECT_NE(res.error.find("joint 'panda_finger_joint"), std::string::npos) << res.error;
+    EXPECT_NE(res.error.find("is in metres for this prismatic joint"), std::string::npos) << res.error;
+    EXPECT_LT(res.time_s, 1.0) << planner;
+  }
+  // The uncertainty-unaware planners plan from q_start alone.
+  req.planner = "rrt_connect";
+  EXPECT_TRUE(mp::planMotion(req).solved());
+}
+
+// A continuous joint is a circle: a start 2 pi away from the goal's pose is the goal's pose,
+// and both RRT-Connects go the short way round (1 rad, not 2 pi - 1 rad).
+TEST(Planners, ContinuousJointsGoTheShortWayRound) {
+  std::string urdf = ece::readFile(mp::test::robotsDir() + "/ur5/ur5_spherized.urdf").value();
+  const std::string revolute = R"(<joint name="shoulder_pan_joint" type="revolute">)";
+  ASSERT_NE(urdf.find(revolute), std::string::npos);
+  urdf.replace(urdf.find(revolute), revolute.size(), R"(<joint name="shoulder_pan_joint" type="continuous">)");
+  for (const std::string planner : {"rrt_connect", "ompl_rrt_connect"}) {
+    auto req = mp::test::realArmRequest("ur5/ur5_spherized.urdf", "tool0", planner);
+    req.robot_urdf_path.clear();
+    req.robot_urdf = urdf;
+    req.q_goal = Eigen::VectorXd::Zero(6);
+    req.q_goal << 0.5, -1.2, 1.0, -1.4, -1.57, 0.0;
+    req.q_start = req.q_goal;
+    req.q_start[0] = -0.5 + 2 * M_PI;
+    req.params.sigma_init = req.params.sigma_motion = Eigen::VectorXd::Constant(6, 0.005);
+    const auto r = mp::planMotion(req);
+    ASSERT_TRUE(r.solved()) << planner << ": " << r.error;
+    double turned = 0.0;
+    for (const auto& e : r.policy.edges()) turned += std::abs(e.action.dq[0]);
+    // The long way round is 2 pi - 1 = 5.28 rad at least; RRT paths are not shortened.
+    EXPECT_LT(turned, M_PI) << planner << " turned the continuous joint " << turned << " rad";
+    // The plan ends at the goal's pose and starts at the start as given.
+    EXPECT_NEAR(ece::robot::wrapAngle(r.policy.nodes().back().mean[0] - 0.5), 0.0, 1e-9) << planner;
+    EXPECT_NEAR(r.policy.nodes().front().mean[0], req.q_start[0], 1e-9) << planner;
+  }
 }
 
 struct ArmCase {
@@ -381,7 +457,8 @@ TEST_P(RealArm, PlansAboveATable) {
   req.params.sigma_motion = Eigen::VectorXd::Constant(n, 0.005);
   req.params.min_sphere_radius = 0.05;
   // Every link may touch the table (the arm only needs to be valid, not to exploit contact).
-  for (const auto& l : model.links()) req.sensing_links.push_back(l.name);
+  for (const auto& l : model.links())
+    if (!l.collision.empty()) req.sensing_links.push_back(l.name);
   // Joints with a tiny range (the Panda's 4 cm finger slides) are not moved by these plans:
   // no noise on them (Table 3.1 likewise gives the WAM's last joint sigma_motion = 0).
   // With 5 mm noise they would leave their limits in a good share of the replays, which the
@@ -431,13 +508,9 @@ TEST(Planners, StartInsideAnObstacleIsNeverSolved) {
       const auto res = mp::planMotion(r);
       EXPECT_FALSE(res.solved()) << planner << ", " << name;
       if (name == "real") {
-        EXPECT_EQ(res.status, PlanResult::Status::kNotSolved) << planner;
-        // OMPL does not say why; it reaches the time limit.
-        if (planner != "ompl_rrt_connect") {
-          EXPECT_NE(res.error.find(planner == "rrt_connect" ? "start configuration invalid" : "start belief invalid"),
-                    std::string::npos)
-              << planner << ": " << res.error;
-        }
+        EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner;
+        EXPECT_NE(res.error.find("q_start is invalid: link 'hand' penetrates obstacle 'object'"), std::string::npos)
+            << planner << ": " << res.error;
       } else {
         EXPECT_EQ(res.status, PlanResult::Status::kBadRequest) << planner << ", " << name;
         EXPECT_NE(res.error.find("robot_urdf does not load: link 'hand' collision 0: "), std::string::npos)
