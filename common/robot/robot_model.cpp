@@ -415,7 +415,12 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const UrdfOpt
         case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
         case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
         default:
-          throw ece::Error("joint '" + uj->name + "': unsupported type (only revolute, continuous, prismatic, fixed)");
+          throw ece::Error("joint '" + uj->name + "': type " +
+                           (uj->type == urdf::Joint::FLOATING ? std::string("floating")
+                            : uj->type == urdf::Joint::PLANAR ? std::string("planar")
+                                                              : std::string("unknown")) +
+                           " is not supported (only revolute, continuous, prismatic, fixed): the planners move a "
+                           "robot whose base is fixed; fix the base to the world with a fixed joint");
       }
       if (j.type != JointType::kFixed) {
         // Scaled first: a finite axis of 1e308 has an infinite norm.

@@ -117,13 +117,11 @@ bool BeliefTreePlanner::goalConnect(int from) {
     buildPolicy(from);
     return acceptCandidate(false);
   }
-  policy::Action a;
-  a.type = policy::ActionType::kConnect;
-  a.dq = robot::jointDifference(*problem_.model, b.mean(), problem_.q_goal);
-  a.q_target = problem_.q_goal;
   // Cheap reject: the goal must be reachable within the goal region by every particle, so
   // the spread alone must already fit (a free-space CONNECT cannot shrink the belief).
   if (goal_.spread(b) > params_.epsilon_goal) return false;
+  policy::Action a;
+  if (!goalAction(from, &a)) return false;
   const auto nominal = sim_->simulateParticle(b.mean(), a, b.contact(), b.sqrtTrace(), nullptr);
   if (!nominal.ok) return false;
   auto r = simulateFrom(from, a);
@@ -166,6 +164,14 @@ bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   policy_ = policy::Policy();
   ++rejected_plans_;
   return false;
+}
+
+bool BeliefTreePlanner::goalAction(int from, policy::Action* a) {
+  const auto& b = tree_[static_cast<size_t>(from)].belief;
+  a->type = policy::ActionType::kConnect;
+  a->dq = robot::jointDifference(*problem_.model, b.mean(), problem_.q_goal);
+  a->q_target = problem_.q_goal;
+  return true;
 }
 
 void BeliefTreePlanner::buildPolicy(int goal_node) {

@@ -53,9 +53,11 @@ class BeliefTreePlanner : public Planner {
   int addNode(belief::Belief b, int parent, policy::Action a, std::vector<Eigen::VectorXd> sentinels = {});
   Eigen::Vector3d toolPosition(const Eigen::VectorXd& q) const;
   Eigen::VectorXd sampleUniform();
-  // GOAL_CONNECT: simulate a CONNECT from node `from` to q_goal; on success append the goal
-  // node and build the policy. The nominal mean path is checked first (cheap reject).
+  // GOAL_CONNECT: simulate goalAction() from node `from`; on success append the goal node and
+  // build the policy. The nominal mean path is checked first (cheap reject).
   bool goalConnect(int from);
+  // The action GOAL_CONNECT tries from `from`: a CONNECT to q_goal; false when there is none.
+  virtual bool goalAction(int from, policy::Action* a);
   void buildPolicy(int goal_node);
   // Acceptance test of the policy just built (see PlannerParams::acceptance_runs).
   bool acceptCandidate(bool goal_node_appended);

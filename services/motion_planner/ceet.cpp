@@ -163,6 +163,22 @@ int CeetPlanner::expandGuided(int s, int s_next, double beta) {
   return addNode(std::move(r.belief), near, st.action, std::move(r.sentinels));
 }
 
+// Decision: with a tool-space goal GOAL_CONNECT is a STEER of the tool to the goal's tool
+// position, as EXPAND steers to samples, not a joint-space CONNECT to q_goal: q_goal is one
+// of the arm's many configurations there, and a tree that reaches the goal's sphere in
+// another (a 7-DOF arm's null space, steered by position only) would sweep the hand through
+// the walls around the goal on a joint-space CONNECT (Panda: every one of its GOAL_CONNECTs
+// within 0.1 m of the goal failed so, 1.1 rad from q_goal on average; bench/RESULTS.md).
+bool CeetPlanner::goalAction(int from, policy::Action* a) {
+  if (!params_.goalInToolSpace()) return BeliefTreePlanner::goalAction(from, a);
+  const auto& b = tree_[static_cast<size_t>(from)].belief;
+  const Eigen::Isometry3d X_goal = problem_.model->linkPose(problem_.q_goal, tool_);
+  const Steered st = steer(b, X_goal.translation(), Eigen::Quaterniond(X_goal.linear()));
+  if (!st.moved) return false;
+  *a = st.action;
+  return true;
+}
+
 double CeetPlanner::scheduledGamma(double beta, int k_s, int s_next) const {
   using G = planning::PlannerParams::GammaSchedule;
   switch (params_.gamma_schedule) {

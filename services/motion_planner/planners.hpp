@@ -51,6 +51,7 @@ class CeetPlanner : public BeliefTreePlanner {
   };
   Steered steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample);
   int expandGuided(int s, int s_next, double beta);
+  bool goalAction(int from, policy::Action* a) override;
   int unvisitedSphereAt(const Eigen::Vector3d& p) const;
   enum class Attempt { kSolved, kFailed, kOutOfPatience };
   // One CEET search (Alg. 2) on the current sphere sequence. Gives up after `patience`

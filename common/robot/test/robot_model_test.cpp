@@ -161,6 +161,18 @@ TEST(RobotModel, BadInputsNameTheProblem) {
   } catch (const ece::Error& e) {
     EXPECT_NE(std::string(e.what()).find("nolimit"), std::string::npos) << e.what();
   }
+  for (const std::string type : {"floating", "planar"}) {
+    try {
+      RobotModel::fromUrdfString(R"(<robot name="r"><link name="world"/><link name="base"/><joint name="free" type=")" +
+                                 type + R"("><parent link="world"/><child link="base"/></joint></robot>)");
+      FAIL() << type << " joint accepted";
+    } catch (const ece::Error& e) {
+      EXPECT_EQ(std::string(e.what()), "joint 'free': type " + type +
+                                           " is not supported (only revolute, continuous, prismatic, fixed): the "
+                                           "planners move a robot whose base is fixed; fix the base to the world "
+                                           "with a fixed joint");
+    }
+  }
   const auto m = RobotModel::fromUrdfString(kPlanarUrdf);
   EXPECT_THROW(m.forwardKinematics(Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }

@@ -2,6 +2,8 @@
 
 #include "services/motion_planner/test/test_util.hpp"
 
+#include "common/robot/explain.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -377,4 +379,50 @@ TEST(Actions, TaskProjectionKeepsContactOnTheRealIiwa) {
   EXPECT_GT((moved - q).norm(), 0.03);
 }
 
+}  // namespace
+
+namespace {
+// The Panda with the manufacturer's collision meshes: a guarded move of joint 1 swings the
+// arm into a wall; every particle stops where link 7's mesh (a sensing link) touches the
+// wall, on its -x face, with that face's normal.
+TEST(Actions, AGuardedMoveStopsOnTheWallWhereTheMeshTouchesIt) {
+  auto model = std::make_shared<const robot::RobotModel>(
+      robot::RobotModel::fromUrdfFile(motion_planner::test::robotsDir() + "/panda/panda_arm_meshes.urdf"));
+  robot::Environment env;
+  robot::Obstacle wall;
+  wall.name = "wall";
+  wall.X_WO.translation() = Eigen::Vector3d(0.65, 0, 0.5);
+  wall.size = Eigen::Vector3d(0.1, 2.0, 1.0);
+  env.obstacles.push_back(wall);
+  robot::CollisionChecker checker(model, env, {"panda_link7"}, 0.005);
+  motion_planner::PlannerParams params;
+  params.delta_step = 0.02;
+  params.sigma_init = Eigen::VectorXd::Constant(7, 0.01);
+  params.sigma_motion = Eigen::VectorXd::Constant(7, 0.01);
+  params.belief_inflation = 1.0;  // the particles alone (sentinels: PlannerParams)
+  ActionSimulator sim(checker, params);
+  Eigen::VectorXd q0(7);
+  q0 << 0, -0.3, 0, -2.2, 0, 2.5, 0.8;  // the flange 0.3 rad of joint 2 before the wall
+  belief::Rng rng(3);
+  const auto b0 = belief::sampleInitialBelief(q0, params.sigma_init, 10, rng);
+  auto b_check = b0;
+  const auto v = belief::checkBelief(b_check, checker);
+  ASSERT_TRUE(v.valid) << robot::explainInvalid(
+      checker, b0.particles()[static_cast<std::size_t>(std::max(0, v.invalid_particle))]);
+  policy::Action a;
+  a.type = ActionType::kGuardedMove;
+  a.dq = Eigen::VectorXd::Zero(7);
+  a.dq[1] = 1.5;  // shoulder forward
+  const auto r = sim.simulate(b0, a, rng);
+  ASSERT_TRUE(r.valid) << r.failure;
+  ASSERT_EQ(r.belief.contact().contacts.size(), 1u) << r.belief.contact().toString(*model, env);
+  for (const robot::Contact& c : r.belief.contact().contacts) {
+    EXPECT_EQ(model->links()[static_cast<std::size_t>(c.link)].name, "panda_link7");
+    EXPECT_EQ(env.surfaceName(c.surface), "wall/-x") << r.belief.contact().toString(*model, env);
+    EXPECT_TRUE(c.normal_W.isApprox(Eigen::Vector3d(-1, 0, 0)));
+    EXPECT_NEAR(c.p_robot_W.x(), 0.6, checker.contactTolerance() + 1e-6);  // on the mesh, at the face
+  }
+  // The shoulder moved forward by about the 0.3 rad to the wall, not the commanded 1.5.
+  EXPECT_NEAR(r.belief.mean()[1] - q0[1], 0.3, 0.1);
+}
 }  // namespace

@@ -407,6 +407,52 @@ TEST(Planners, AStartBeliefOutsideTheJointLimitsIsABadRequestNamingTheJoint) {
   EXPECT_TRUE(mp::planMotion(req).solved());
 }
 
+// CEET_b on two of the shared arms it was not tuned for, each reaching into a wall deepening
+// with the WAM scene's parameters (deploy/scenes/*-wall-deepening); a seed gives one plan.
+// (The Panda with its hand is not solved yet: BENCHMARKS.md, "Any robot".)
+TEST(Planners, CeetSolvesTheSharedArmsDeepeningsDeterministically) {
+  for (const auto& [scene, seed] : {std::pair{"ur5-wall-deepening", 5}, std::pair{"iiwa-wall-deepening", 4}}) {
+    auto req = ece::planning::loadScene(mp::test::scenesDir() + "/" + scene).value().request;
+    req.planner = "ceet_b";
+    req.seed = static_cast<std::uint64_t>(seed);
+    req.time_limit_s = 60;
+    const auto a = mp::planMotion(req);
+    ASSERT_TRUE(a.solved()) << scene << ": " << a.error;
+    const auto b = mp::planMotion(req);
+    ASSERT_TRUE(b.solved()) << scene << ": " << b.error;
+    EXPECT_EQ(a.stats.iterations, b.stats.iterations) << scene;
+    ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size()) << scene;
+    for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
+      EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean) << scene << " node " << i;
+    EXPECT_FALSE(a.policy.nodes().back().contact.empty()) << scene << ": the goal is reached in contact";
+  }
+}
+
+// The manufacturer's collision meshes: a 4 mm pebble at a corner of the base that the mesh
+// covers and the sphere model leaves 2 cm clear of (common/robot/test/mesh_test.cpp).
+TEST(Planners, AStartTouchingAnObstacleOnlyThroughTheMeshIsABadRequest) {
+  for (const std::string urdf : {"panda/panda_arm_meshes.urdf", "panda/panda_arm.urdf"}) {
+    auto req = mp::test::realArmRequest(urdf, "panda_link8", "rrt_connect");
+    ece::robot::Obstacle pebble;
+    pebble.name = "pebble";
+    pebble.X_WO.translation() = Eigen::Vector3d(-0.1454, 0.0509, 0.0);
+    pebble.size = Eigen::Vector3d::Constant(0.004);
+    req.environment.obstacles = {pebble};
+    req.q_start = Eigen::VectorXd(7);
+    req.q_start << 0, 0.3, 0, -1.5, 0, 1.8, 0.8;
+    req.q_goal = req.q_start;
+    req.q_goal[0] = 0.5;
+    req.params.sigma_init = req.params.sigma_motion = Eigen::VectorXd::Constant(7, 0.005);
+    const auto r = mp::planMotion(req);
+    if (urdf == "panda/panda_arm.urdf") {
+      EXPECT_TRUE(r.solved()) << r.error;  // the spheres miss the pebble
+    } else {
+      EXPECT_EQ(r.status, PlanResult::Status::kBadRequest);
+      EXPECT_EQ(r.error, "q_start is invalid: link 'panda_link0' penetrates obstacle 'pebble'");
+    }
+  }
+}
+
 // A continuous joint is a circle: a start 2 pi away from the goal's pose is the goal's pose,
 // and both RRT-Connects go the short way round (1 rad, not 2 pi - 1 rad).
 TEST(Planners, ContinuousJointsGoTheShortWayRound) {
