@@ -119,9 +119,9 @@ std::string checkStartAndGoal(const PlanningProblem& problem, bool from_belief, 
       return std::string(field) + " is invalid: " + why;
   }
   if (!from_belief) return "";
-  // Decision: 200 draws decide "more than 1 %" well enough (an invalid share of 3 % is seen
-  // with probability 0.998) at a cost of milliseconds; the planner's own draw of `particles`
-  // then meets an invalid particle with well under 20 % probability (20 particles).
+  // Decision: 200 draws decide "more than 1 %" well enough at a cost of milliseconds (a 3 %
+  // invalid share is refused with probability 0.94, a 5 % one with 0.998); below 1 % the
+  // planner's own draw of 20 particles holds an invalid one with under 18 % probability.
   constexpr int kDraws = 200;
   belief::Rng rng(seed ^ 0x5eedb0a7u);
   const belief::Belief b = belief::sampleInitialBelief(problem.q_start, problem.params.sigma_init, kDraws, rng);
