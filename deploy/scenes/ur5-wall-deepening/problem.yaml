@@ -1,9 +1,12 @@
-# ur5-wall-deepening: the UR5 with its Robotiq 85 gripper (on its 0.91 m pedestal) reaches down into a wall deepening; at the goal the fingertips touch the deepening's left, bottom and back faces.
-# q_goal: position-only damped-least-squares IK of the hand's centre point from random seeds,
-# the hand pointing into the wall, the nearest point to the back-left-bottom corner whose
-# configuration is valid, 0.1 rad inside the joint limits and touching two of the corner's
-# faces or more; q_start: the same IK continued from q_goal back out of the deepening to a
-# point in free space 0.35 m in front of the wall.
+# ur5-wall-deepening: the UR5 with its Robotiq 85 gripper (on its 0.91 m pedestal) reaches down into a wall deepening; at the goal the fingertips touch the deepening's left, bottom and back faces (this goal's offset was grown along -x only).
+# q_goal: position-only damped-least-squares IK of a point of the hand (a collision sphere's
+# centre, or between the fingertips) from random seeds towards the deepening's back-left-bottom
+# corner, the offset from the corner grown 1 cm at a time until the configuration is valid,
+# 0.1 rad inside the joint limits and touching all three of the corner's faces (goals touching
+# two localize the tool along two axes only: the iiwa solved 3/5 with one, 5/5 with this);
+# q_start: the same IK continued from q_goal back out of the deepening to a point in free
+# space 0.35 m in front of the wall (where that hit a joint limit: from random seeds, the
+# solution nearest to q_goal 0.15 rad inside the limits).
 name: ur5-wall-deepening
 robot: ../../../../shared/data/robots/ur5/ur5_spherized.urdf
 environment: environment.yaml

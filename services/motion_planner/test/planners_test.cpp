@@ -411,7 +411,7 @@ TEST(Planners, AStartBeliefOutsideTheJointLimitsIsABadRequestNamingTheJoint) {
 // with the WAM scene's parameters (deploy/scenes/*-wall-deepening); a seed gives one plan.
 // (The Panda with its hand is not solved yet: BENCHMARKS.md, "Any robot".)
 TEST(Planners, CeetSolvesTheSharedArmsDeepeningsDeterministically) {
-  for (const auto& [scene, seed] : {std::pair{"ur5-wall-deepening", 5}, std::pair{"iiwa-wall-deepening", 4}}) {
+  for (const auto& [scene, seed] : {std::pair{"ur5-wall-deepening", 5}, std::pair{"iiwa-wall-deepening", 1}}) {
     auto req = ece::planning::loadScene(mp::test::scenesDir() + "/" + scene).value().request;
     req.planner = "ceet_b";
     req.seed = static_cast<std::uint64_t>(seed);
