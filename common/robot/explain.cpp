@@ -7,12 +7,6 @@
 namespace ece::robot {
 namespace {
 
-const Joint& jointOfDof(const RobotModel& model, int dof_index) {
-  for (const Joint& j : model.joints())
-    if (j.dof == dof_index) return j;
-  return model.joints().front();  // unreachable for a valid dof index
-}
-
 std::string linkName(const RobotModel& model, int link) { return model.links()[static_cast<size_t>(link)].name; }
 
 std::string explainLimits(const RobotModel& model, const Eigen::VectorXd& q) {
@@ -21,7 +15,7 @@ std::string explainLimits(const RobotModel& model, const Eigen::VectorXd& q) {
     const double lo = model.lowerLimits()[i], hi = model.upperLimits()[i];
     if (q[i] >= lo - 1e-9 && q[i] <= hi + 1e-9) continue;
     const char* unit = jointUnit(model, i);
-    return "joint '" + jointOfDof(model, i).name + "' = " + formatNumber(q[i]) + " " + unit + " is outside [" +
+    return "joint '" + model.dofJoint(i).name + "' = " + formatNumber(q[i]) + " " + unit + " is outside [" +
            formatNumber(lo) + ", " + formatNumber(hi) + "] by " + formatNumber(q[i] < lo ? lo - q[i] : q[i] - hi) +
            " " + unit;
   }
@@ -54,7 +48,7 @@ std::string explainContact(CollisionChecker& checker, const Eigen::VectorXd& q, 
 }  // namespace
 
 const char* jointUnit(const RobotModel& model, int dof_index) {
-  return jointOfDof(model, dof_index).type == JointType::kPrismatic ? "m" : "rad";
+  return model.dofJoint(dof_index).type == JointType::kPrismatic ? "m" : "rad";
 }
 
 std::string explainInvalid(CollisionChecker& checker, const Eigen::VectorXd& q) {

@@ -129,6 +129,10 @@ class RobotModel {
   std::string loadSummary() const;
   // Names of the active joints, in q order.
   std::vector<std::string> jointNames() const;
+  // The joint that moves q[dof_index].
+  const Joint& dofJoint(int dof_index) const {
+    return joints_[static_cast<size_t>(dof_joints_.at(static_cast<size_t>(dof_index)))];
+  }
   int linkIndex(const std::string& link_name) const;  // -1 if absent
 
   // Joint limits; continuous joints report [-pi, pi] for sampling but never violate limits.

@@ -67,11 +67,11 @@ class SeededSampler : public ob::StateSampler {
     const auto* space = space_->as<ob::CompoundStateSpace>();
     auto* s = state->as<ob::CompoundState>();
     for (unsigned i = 0; i < space->getSubspaceCount(); ++i) {
-      if (const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(space->getSubspace(i).get())) {
-        s->as<ob::RealVectorStateSpace::StateType>(i)->values[0] =
-            rng_.uniformReal(rv->getBounds().low[0], rv->getBounds().high[0]);
-      } else {
+      if (space->getSubspace(i)->getType() == ob::STATE_SPACE_SO2) {
         s->as<ob::SO2StateSpace::StateType>(i)->value = rng_.uniformReal(-M_PI, M_PI);
+      } else {
+        const auto& bounds = space->getSubspace(i)->as<ob::RealVectorStateSpace>()->getBounds();
+        s->as<ob::RealVectorStateSpace::StateType>(i)->values[0] = rng_.uniformReal(bounds.low[0], bounds.high[0]);
       }
     }
   }
@@ -89,10 +89,10 @@ class SeededSampler : public ob::StateSampler {
     space->copyState(state, centre);
     auto* s = state->as<ob::CompoundState>();
     for (unsigned i = 0; i < space->getSubspaceCount(); ++i) {
-      if (dynamic_cast<const ob::RealVectorStateSpace*>(space->getSubspace(i).get())) {
-        s->as<ob::RealVectorStateSpace::StateType>(i)->values[0] += draw();
-      } else {
+      if (space->getSubspace(i)->getType() == ob::STATE_SPACE_SO2) {
         s->as<ob::SO2StateSpace::StateType>(i)->value += draw();
+      } else {
+        s->as<ob::RealVectorStateSpace::StateType>(i)->values[0] += draw();
       }
     }
     space->enforceBounds(state);

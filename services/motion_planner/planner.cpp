@@ -127,17 +127,22 @@ std::string checkStartAndGoal(const PlanningProblem& problem, bool from_belief, 
   const belief::Belief b = belief::sampleInitialBelief(problem.q_start, problem.params.sigma_init, kDraws, rng);
   int invalid = 0;
   std::string first;
+  const Eigen::VectorXd* first_q = nullptr;
   for (const auto& q : b.particles()) {
     std::string why = robot::explainInvalid(*checker, q);
     if (why.empty()) continue;
-    if (++invalid == 1) first = std::move(why);
+    if (++invalid == 1) {
+      first = std::move(why);
+      first_q = &q;
+    }
   }
   if (invalid * 100 <= kDraws) return "";
   std::string hint;
   const robot::RobotModel& model = *problem.model;
   for (int i = 0; i < model.dof(); ++i) {
-    if (std::string(robot::jointUnit(model, i)) == "m" && problem.params.sigma_init[i] > 0 &&
-        first.find("joint '" + model.jointNames()[static_cast<size_t>(i)] + "'") != std::string::npos) {
+    const double qi = (*first_q)[i];
+    if (model.dofJoint(i).type == robot::JointType::kPrismatic && problem.params.sigma_init[i] > 0 &&
+        (qi < model.lowerLimits()[i] || qi > model.upperLimits()[i])) {
       hint = "; sigma_init[" + std::to_string(i) + "] = " + formatNumber(problem.params.sigma_init[i]) +
              " is in metres for this prismatic joint (a sigma is in its joint's unit, m or rad: give one value "
              "per joint)";
