@@ -11,7 +11,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   cyclonedds-dev cyclonedds-tools
-  libeigen3-dev libfcl-dev liburdfdom-dev libpcl-dev libopencv-dev
+  libeigen3-dev libfcl-dev liburdfdom-dev libassimp-dev libpcl-dev libopencv-dev
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev

@@ -36,8 +36,6 @@ Status SensorModel::check() const {
                         " must be in (0, 180)");
   for (const auto& [link, patch] : patches)
     if (link.empty() || patch.empty()) return Status::fail("sensing.patches: a link or patch name is empty");
-  if (kind == SensorKind::kContactState && !patches.empty())
-    return Status::fail("sensing.patches: the contact_state model has no patches (use tactile or force)");
   return Status::ok();
 }
 
@@ -60,7 +58,7 @@ Observation observe(const SensorModel& s, const robot::NamedContacts& contacts) 
     Sensed x;
     switch (s.kind) {
       case SensorKind::kContactState:
-        x.patch = c.robot_link;
+        x.patch = s.patchOf(c.robot_link);
         x.surface = c.surface;
         break;
       case SensorKind::kTactile: x.patch = s.patchOf(c.robot_link); break;
@@ -74,6 +72,12 @@ Observation observe(const SensorModel& s, const robot::NamedContacts& contacts) 
   std::sort(o.begin(), o.end(), [](const Sensed& a, const Sensed& b) {
     return std::tie(a.patch, a.surface) < std::tie(b.patch, b.surface);
   });
+  if (s.kind == SensorKind::kContactState) {
+    // A patch is one body: two of its links on one surface are one contact.
+    o.erase(std::unique(o.begin(), o.end(),
+                        [](const Sensed& a, const Sensed& b) { return a.patch == b.patch && a.surface == b.surface; }),
+            o.end());
+  }
   if (s.kind == SensorKind::kTactile) {
     // Binary per patch: two links of one patch, or one link on two surfaces, is one contact.
     o.erase(std::unique(o.begin(), o.end(), [](const Sensed& a, const Sensed& b) { return a.patch == b.patch; }),

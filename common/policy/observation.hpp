@@ -8,8 +8,11 @@
 //   Observation o = observe(s, contacts);             // the patches in contact
 //   int e = selectBranch(s, {o_edge0, o_edge1}, o);   // index of the matching edge, -1: none
 //
-// - contact_state: the set of (sensing link, surface) pairs -- what the conformant planners
-//   and the executor compared before sensor models existed; needs a world model's surface names.
+// - contact_state: the set of (patch, surface) pairs -- what the conformant planners and the
+//   executor compared before sensor models existed; needs a world model's surface names.
+//   Here a patch is a body that senses as one (a hand with its fingers, through a wrist
+//   force-torque sensor or joint torques): the planners' contact states are per patch too
+//   (robot::CollisionChecker's bodies). Without patches every sensing link is its own.
 // - tactile: binary contact per patch; the observation is the set of patches in contact.
 //   A patch is a named group of sensing links; a link not assigned to one is its own patch.
 // - force: each patch in contact with its contact normal; two observations are the same when
@@ -37,7 +40,7 @@ struct SensorModel {
   std::map<std::string, std::string> patches;  // sensing link -> patch name
   double normal_tolerance_deg = 15.0;          // force model
   const std::string& patchOf(const std::string& link) const;
-  // Names non-empty, the tolerance in (0, 180), no patches for contact_state. The error names
+  // Names non-empty, the tolerance in (0, 180). The error names
   // the entry ("sensing.normal_tolerance_deg = 200 must be in (0, 180)").
   Status check() const;
   // check(), and every patch link is one of `sensing_links`

@@ -1,5 +1,6 @@
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)  # COLLADA, OBJ and PLY collision meshes (STL is parsed by mesh.cpp)
 # The URDF is pre-scanned (element counts, every number finite) before urdfdom loads it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
@@ -7,7 +8,7 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 ece_library(ece_robot
   SOURCES robot_model.cpp mesh.cpp collision.cpp robot_setup.cpp inverse_kinematics.cpp explain.cpp
   PUBLIC_LIBS ece_core Eigen3::Eigen
-  PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl PkgConfig::TINYXML2)
+  PRIVATE_LIBS ${urdfdom_LIBRARIES} fcl assimp::assimp PkgConfig::TINYXML2)
 target_include_directories(ece_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 ece_gtest(ece_robot_test

@@ -123,7 +123,8 @@ struct CollisionChecker::Impl {
 
   struct Query {
     const CollisionChecker* self;
-    int link;
+    int link;        // reported under (the body's)
+    int shape_link;  // the shape's own
     double tolerance;
     std::map<std::pair<int, int>, Contact>* hits;  // (link, obstacle) -> closest
   };
@@ -151,6 +152,7 @@ struct CollisionChecker::Impl {
         if (face < 0) return false;  // edge or corner touch: not a contact (see check())
         Contact c;
         c.link = q->link;
+        if (q->shape_link != q->link) c.point_link = q->shape_link;
         c.p_robot_W = res.nearest_points[0];
         c.surface = obstacle * 6 + face;
         c.normal_W = q->self->env_.surfaceNormal(c.surface);
@@ -177,15 +179,17 @@ struct CollisionChecker::Impl {
 };
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
-                                   const std::vector<std::string>& sensing_links, double contact_tolerance)
-    : CollisionChecker(std::move(model), std::move(env), sensing_links, contact_tolerance, nullptr) {}
+                                   const std::vector<std::string>& sensing_links, double contact_tolerance,
+                                   const std::map<std::string, std::string>& bodies)
+    : CollisionChecker(std::move(model), std::move(env), sensing_links, contact_tolerance, bodies, nullptr) {}
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
                                    const std::vector<std::string>& sensing_links, double contact_tolerance,
-                                   const Impl* share)
+                                   const std::map<std::string, std::string>& bodies, const Impl* share)
     : model_(std::move(model)),
       env_(std::move(env)),
       sensing_names_(sensing_links),
+      bodies_(bodies),
       tolerance_(contact_tolerance),
       impl_(std::make_unique<Impl>()) {
   if (!model_) throw std::invalid_argument("CollisionChecker: null robot model");
@@ -197,6 +201,18 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
       throw std::invalid_argument("sensing link '" + name + "' is not a link of robot '" + model_->name() + "'");
     sensing_[static_cast<size_t>(l)] = true;
   }
+  reporting_.resize(model_->links().size());
+  for (size_t l = 0; l < reporting_.size(); ++l) reporting_[l] = static_cast<int>(l);
+  std::map<std::string, int> first_of_body;
+  for (const auto& name : sensing_links) {  // in sensing_links order: the body's first link reports
+    const auto b = bodies_.find(name);
+    if (b == bodies_.end()) continue;
+    const int l = model_->linkIndex(name);
+    reporting_[static_cast<size_t>(l)] = first_of_body.emplace(b->second, l).first->second;
+  }
+  for (const auto& [link, body] : bodies_)
+    if (!first_of_body.count(body) || std::find(sensing_links.begin(), sensing_links.end(), link) == sensing_links.end())
+      throw std::invalid_argument("body '" + body + "': link '" + link + "' is not a sensing link");
   std::map<const TriangleMesh*, std::shared_ptr<fcl::CollisionGeometryd>> bvh_of;  // links sharing a mesh
   for (size_t l = 0; l < model_->links().size(); ++l) {
     for (const auto& s : model_->links()[l].collision) {
@@ -300,7 +316,7 @@ CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
 CollisionChecker CollisionChecker::clone() const {
-  return CollisionChecker(model_, env_, sensing_names_, tolerance_, impl_.get());
+  return CollisionChecker(model_, env_, sensing_names_, tolerance_, bodies_, impl_.get());
 }
 
 StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
@@ -324,7 +340,7 @@ StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
   for (auto& s : impl_->robot) {
     const fcl::AABBd& box = s.object->getAABB();
     const fcl::AABBd reach(box.min_ - grow, box.max_ + grow);
-    Impl::Query query{this, s.link, tolerance_, &hits};
+    Impl::Query query{this, reporting_[static_cast<size_t>(s.link)], s.link, tolerance_, &hits};
     for (auto& e : impl_->env_objects) {
       if (!reach.overlap(e->getAABB())) continue;
       if (Impl::pairDistance(s.object.get(), e.get(), &query)) {
@@ -353,23 +369,38 @@ StateCheck CollisionChecker::check(const Eigen::VectorXd& q) {
 
 double CollisionChecker::linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id,
                                              Eigen::Vector3d* p_robot_W, Eigen::Vector3d* p_env_W, bool* penetrating) {
+  return surfaceDistance(q, link, false, surface_id, p_robot_W, p_env_W, penetrating, nullptr);
+}
+
+double CollisionChecker::bodySurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id,
+                                             Eigen::Vector3d* p_robot_W, Eigen::Vector3d* p_env_W, bool* penetrating,
+                                             int* point_link) {
+  return surfaceDistance(q, link, true, surface_id, p_robot_W, p_env_W, penetrating, point_link);
+}
+
+double CollisionChecker::surfaceDistance(const Eigen::VectorXd& q, int link, bool whole_body, int surface_id,
+                                         Eigen::Vector3d* p_robot_W, Eigen::Vector3d* p_env_W, bool* penetrating,
+                                         int* point_link) {
+  const int body = reporting_.at(static_cast<size_t>(link));
   ++queries_;
   impl_->place(*model_, q);
   const auto& env_obj = impl_->env_objects.at(static_cast<size_t>(surface_id / 6));
   double best = std::numeric_limits<double>::infinity();
   *penetrating = false;
   for (auto& s : impl_->robot) {
-    if (s.link != link) continue;
+    if (whole_body ? reporting_[static_cast<size_t>(s.link)] != body : s.link != link) continue;
     fcl::DistanceRequestd req;
     req.enable_nearest_points = true;
     fcl::DistanceResultd res;
     fcl::distance(s.object.get(), env_obj.get(), req, res);
     if (res.min_distance <= 0.0) {
       *penetrating = true;
+      if (point_link) *point_link = s.link;
       return 0.0;
     }
     if (res.min_distance < best) {
       best = res.min_distance;
+      if (point_link) *point_link = s.link;
       if (p_robot_W) *p_robot_W = res.nearest_points[0];
       if (p_env_W) *p_env_W = res.nearest_points[1];
     }

@@ -8,7 +8,11 @@
 // environment, only links that sense contact are within `contact_tolerance` of it, and no
 // two links collide with each other (see self-collision below).
 // The contact state is the set {(robot link, environment surface, outward normal)} of all
-// (sensing) link / surface pairs closer than the tolerance. A box obstacle contributes six
+// (sensing) link / surface pairs closer than the tolerance. Sensing links can form bodies
+// that sense as one (`bodies`: link -> body name, the contact_state sensor model's patches):
+// a hand whose fingers touch a face in some particles and its palm in others is one contact,
+// reported under the body's first link in `sensing_links`, and linkSurfaceDistance of that
+// link is the body's. Without bodies every sensing link is its own. A box obstacle contributes six
 // surfaces (its faces, named "<box>/+x", "<box>/-x", ...); a plane contributes one
 // ("<plane>"), modelled as a slab of thickness `kPlaneThickness` below the plane.
 // Self-collision: two links of the robot whose collision shapes overlap make q invalid,
@@ -31,6 +35,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,11 +61,13 @@ struct Environment {
 constexpr double kPlaneThickness = 1.0;
 
 struct Contact {
-  int link = -1;
+  int link = -1;  // the sensing link it is reported under (CollisionChecker::reportingLink)
   int surface = -1;
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();   // outward surface normal
   Eigen::Vector3d p_robot_W = Eigen::Vector3d::Zero();  // closest point on the robot
   double distance = 0.0;
+  int point_link = -1;  // the link p_robot_W lies on (another link of a body); -1: `link`
+  int pointLink() const { return point_link >= 0 ? point_link : link; }
   bool operator<(const Contact& o) const { return link != o.link ? link < o.link : surface < o.surface; }
 };
 
@@ -85,8 +92,11 @@ struct StateCheck {
 
 class CollisionChecker {
  public:
+  // `bodies`: sensing link -> body name (links not named are bodies of their own); every
+  // link named must be a sensing link (std::invalid_argument names it).
   CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
-                   const std::vector<std::string>& sensing_links, double contact_tolerance);
+                   const std::vector<std::string>& sensing_links, double contact_tolerance,
+                   const std::map<std::string, std::string>& bodies = {});
   ~CollisionChecker();
   CollisionChecker(CollisionChecker&&) noexcept;
   CollisionChecker& operator=(CollisionChecker&&) noexcept;
@@ -106,12 +116,18 @@ class CollisionChecker {
   // to surface `surface_id`'s obstacle, with the closest points in W.
   double linkSurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id, Eigen::Vector3d* p_robot_W,
                              Eigen::Vector3d* p_env_W, bool* penetrating);
+  // The same for the body a contact of `link` is reported under (all its links): what a
+  // contact is to keep; *point_link (if given) is the link the closest point lies on.
+  double bodySurfaceDistance(const Eigen::VectorXd& q, int link, int surface_id, Eigen::Vector3d* p_robot_W,
+                             Eigen::Vector3d* p_env_W, bool* penetrating, int* point_link = nullptr);
 
   const RobotModel& model() const { return *model_; }
   std::shared_ptr<const RobotModel> modelPtr() const { return model_; }
   const Environment& environment() const { return env_; }
   double contactTolerance() const { return tolerance_; }
   bool isSensing(int link) const { return sensing_[static_cast<size_t>(link)]; }
+  // The link a contact of `link` is reported under: the first sensing link of its body.
+  int reportingLink(int link) const { return reporting_[static_cast<size_t>(link)]; }
   const std::vector<std::string>& sensingLinks() const { return sensing_names_; }
   // Link pairs checked for self-collision (index pairs into model().links()).
   const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
@@ -122,14 +138,19 @@ class CollisionChecker {
 
  private:
   void initSelfCollisionPairs();
+  double surfaceDistance(const Eigen::VectorXd& q, int link, bool whole_body, int surface_id,
+                         Eigen::Vector3d* p_robot_W, Eigen::Vector3d* p_env_W, bool* penetrating, int* point_link);
   struct Impl;
   // `share`: the checker whose mesh geometry and self-collision pairs to reuse (clone()).
   CollisionChecker(std::shared_ptr<const RobotModel> model, Environment env,
-                   const std::vector<std::string>& sensing_links, double contact_tolerance, const Impl* share);
+                   const std::vector<std::string>& sensing_links, double contact_tolerance,
+                   const std::map<std::string, std::string>& bodies, const Impl* share);
   std::shared_ptr<const RobotModel> model_;
   Environment env_;
   std::vector<std::string> sensing_names_;
   std::vector<bool> sensing_;
+  std::map<std::string, std::string> bodies_;
+  std::vector<int> reporting_;  // link -> reportingLink
   double tolerance_;
   std::uint64_t queries_ = 0;
   std::unique_ptr<Impl> impl_;

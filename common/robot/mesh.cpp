@@ -4,14 +4,28 @@
 #include "common/core/format.hpp"
 
 #include <Eigen/Geometry>
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <bit>
+#include <cerrno>
+#include <chrono>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string_view>
 #include <unordered_map>
@@ -239,18 +253,184 @@ Result<TriangleMesh> parseStl(const std::string& bytes, const Eigen::Vector3d& s
   return toMesh(soup, scale, file);
 }
 
-Result<TriangleMesh> loadStl(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes) {
+namespace {
+
+Status checkSize(const std::string& path, std::size_t max_bytes) {
   const Result<std::uint64_t> size = regularFileSize(path);
-  if (!size) return Result<TriangleMesh>::fail(size.error());
+  if (!size) return Status::fail(size.error());
   if (max_bytes > 0 && *size > max_bytes) {
-    return Result<TriangleMesh>::fail(path + ": " + std::to_string(*size) +
-                                      " bytes, more than max_mesh_bytes = " + std::to_string(max_bytes));
+    return Status::fail(path + ": " + std::to_string(*size) +
+                        " bytes, more than max_mesh_bytes = " + std::to_string(max_bytes));
   }
+  return Status::ok();
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// COLLADA, Wavefront OBJ and PLY through assimp: the meshes of every node, placed by the
+// node transforms (aiProcess_PreTransformVertices), polygons triangulated, points and lines
+// dropped. Decision: a COLLADA file's up_axis is ignored and its <unit meter> honoured, as
+// ROS tools read robot meshes (RViz and MoveIt keep the authored axes, URDF frames are
+// Z-up); assimp would otherwise turn a Z_UP file to Y-up. Returns "E" + the error, or "T" +
+// 9 doubles per triangle.
+std::string readWithAssimp(const std::string& path) {
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices);
+  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
+    const std::string why = importer.GetErrorString();
+    if (why == "std::bad_alloc") return "Eassimp ran out of memory reading it (malformed?)";
+    return "E" + (why.empty() ? std::string("not readable") : why);
+  }
+  std::string out = "T";
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines (after triangulation)
+      for (int v = 0; v < 3; ++v) {
+        if (face.mIndices[v] >= mesh->mNumVertices) {
+          return "Emesh " + std::to_string(m) + " face " + std::to_string(f) + " names vertex " +
+                 std::to_string(face.mIndices[v]) + " of " + std::to_string(mesh->mNumVertices);
+        }
+        const aiVector3D& p = mesh->mVertices[face.mIndices[v]];
+        for (const double x : {double(p.x), double(p.y), double(p.z)})
+          out.append(reinterpret_cast<const char*>(&x), sizeof x);
+      }
+    }
+  }
+  return out;
+}
+
+// The memory and time a child process reading one mesh file may take. Decision: assimp runs
+// in a child, because a malformed file can make it allocate without bound (5.2.5: one
+// corrupted character in a COLLADA <p> list allocates until std::bad_alloc, 30 s of
+// zeroing pages and all the memory there is); the caller, a service holding accepted
+// requests, must not pay for that. A crash, a hang or exhaustion is the child's, and an error here.
+constexpr rlim_t kChildExtraMemory = rlim_t(1) << 30;  // above the caller's address space
+constexpr int kChildSeconds = 30;
+
+// The caller's virtual size: the child starts with all of it mapped.
+rlim_t currentAddressSpace() {
+  std::ifstream statm("/proc/self/statm");
+  unsigned long long pages = 0;
+  statm >> pages;
+  return static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE));
+}
+
+Result<TriangleMesh> loadWithAssimp(const std::string& path, const Eigen::Vector3d& scale) {
+  using R = Result<TriangleMesh>;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return R::fail(path + ": cannot start the mesh reader (pipe: " + std::strerror(errno) + ")");
+  const rlim_t memory = currentAddressSpace() + kChildExtraMemory;
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return R::fail(path + ": cannot start the mesh reader (fork: " + std::strerror(errno) + ")");
+  }
+  if (pid == 0) {  // the child: read, write the answer, _exit (no destructors of the caller's state)
+    ::close(fds[0]);
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's shadow memory does not fit an address-space limit
+    const rlimit as{memory, memory};
+    ::setrlimit(RLIMIT_AS, &as);
+#endif
+    const rlimit cpu{kChildSeconds, kChildSeconds};
+    ::setrlimit(RLIMIT_CPU, &cpu);
+    std::string answer;
+    try {
+      answer = readWithAssimp(path);
+    } catch (const std::bad_alloc&) {
+      answer = "Eassimp ran out of memory reading it (malformed?)";
+    } catch (const std::exception& e) {
+      answer = std::string("E") + e.what();
+    }
+    for (std::size_t done = 0; done < answer.size();) {
+      const ssize_t n = ::write(fds[1], answer.data() + done, answer.size() - done);
+      if (n <= 0) ::_exit(1);
+      done += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string answer;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kChildSeconds + 5);
+  bool timed_out = false;
+  char buf[1 << 16];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, static_cast<int>(left.count()));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      timed_out = ready == 0;
+      break;
+    }
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    answer.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) return R::fail(path + ": the mesh reader (assimp) took more than " + std::to_string(kChildSeconds) + " s");
+  if (WIFSIGNALED(status)) {
+    return R::fail(path + ": the mesh reader (assimp) " +
+                   (WTERMSIG(status) == SIGXCPU ? std::string("ran out of CPU time")
+                                                : "died of signal " + std::to_string(WTERMSIG(status))));
+  }
+  if (answer.empty() || (answer[0] != 'E' && answer[0] != 'T') ||
+      (answer[0] == 'T' && (answer.size() - 1) % (9 * sizeof(double)) != 0))
+    return R::fail(path + ": the mesh reader (assimp) gave no answer (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
+  if (answer[0] == 'E') return R::fail(path + ": " + answer.substr(1));
+  std::vector<Triangle> soup((answer.size() - 1) / (9 * sizeof(double)));
+  const char* p = answer.data() + 1;
+  for (Triangle& t : soup)
+    for (auto& v : t)
+      for (int k = 0; k < 3; ++k, p += sizeof(double)) std::memcpy(&v[k], p, sizeof(double));
+  Result<TriangleMesh> out = toMesh(soup, scale, path);
+  if (!out) return R::fail(path + ": " + out.error());
+  return out;
+}
+
+}  // namespace
+
+Result<TriangleMesh> loadStl(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes) {
+  if (Status s = checkSize(path, max_bytes); !s) return Result<TriangleMesh>::fail(s);
   const Result<std::string> bytes = readFile(path, max_bytes > 0 ? max_bytes : std::numeric_limits<std::size_t>::max());
   if (!bytes) return Result<TriangleMesh>::fail(bytes.error());
   Result<TriangleMesh> mesh = parseStl(*bytes, scale, path);
   if (!mesh) return Result<TriangleMesh>::fail(path + ": " + mesh.error());
   return mesh;
+}
+
+bool isMeshFormat(const std::string& filename) {
+  const std::string e = lowerExtension(filename);
+  return e == ".stl" || e == ".dae" || e == ".obj" || e == ".ply";
+}
+
+Result<TriangleMesh> loadMesh(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes) {
+  if (!isMeshFormat(path)) {
+    const std::string e = lowerExtension(path);
+    return Result<TriangleMesh>::fail("unsupported mesh format " + (e.empty() ? "(no extension)" : "'" + e + "'") +
+                                      " (" + kMeshFormats + ")");
+  }
+  if (lowerExtension(path) == ".stl") return loadStl(path, scale, max_bytes);
+  if (Status s = checkSize(path, max_bytes); !s) return Result<TriangleMesh>::fail(s);
+  return loadWithAssimp(path, scale);
 }
 
 Result<std::string> resolveMeshPath(const std::string& filename, const std::string& base_dir,

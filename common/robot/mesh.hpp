@@ -1,16 +1,17 @@
 #pragma once
-// Triangle meshes for collision geometry: STL files (binary and ASCII) and the URDF mesh
-// filenames that name them.
+// Triangle meshes for collision geometry: STL (binary and ASCII, our parser), COLLADA
+// (.dae), Wavefront OBJ and PLY (Debian's assimp), and the URDF mesh filenames that name them.
 //
 //   Result<std::string> path = resolveMeshPath("package://panda/meshes/link1.stl", base_dir,
 //                                              packageSearchPaths(options.package_paths));
-//   Result<TriangleMesh> mesh = loadStl(*path, Eigen::Vector3d::Ones(), 64 << 20);
+//   Result<TriangleMesh> mesh = loadMesh(*path, Eigen::Vector3d::Ones(), 64 << 20);
 //
-// Only STL is read (the format robot descriptions ship their collision meshes in); no other
-// format is guessed from the bytes. An STL file is rejected (never partly loaded) when it is
-// neither a binary STL whose triangle count matches its size nor a well-formed ASCII STL,
-// when a coordinate is not finite or lies beyond 1e6 m after scaling, or when no triangle
-// with a nonzero area is left. Triangles of zero area are skipped and counted.
+// The format is the file's extension; it is never guessed from the bytes. An STL file is
+// rejected (never partly loaded) when it is neither a binary STL whose triangle count matches
+// its size nor a well-formed ASCII STL. Any file is rejected when a coordinate is not finite
+// or lies beyond 1e6 m after scaling, or when no triangle with a nonzero area is left.
+// Triangles of zero area are skipped and counted. COLLADA: the authored axes are kept (its
+// up_axis is ignored, as ROS tools do) and <unit meter> is applied.
 #include "common/core/result.hpp"
 
 #include <Eigen/Core>
@@ -38,6 +39,15 @@ Result<TriangleMesh> parseStl(const std::string& bytes, const Eigen::Vector3d& s
 // Reads and parses `path`; fails without reading when it is not a regular file or has more
 // than max_bytes bytes (0: no limit).
 Result<TriangleMesh> loadStl(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes);
+
+// The formats loadMesh reads, for messages.
+inline constexpr const char* kMeshFormats = "STL, COLLADA .dae, OBJ, PLY";
+// True when `filename`'s extension (any case) is .stl, .dae, .obj or .ply.
+bool isMeshFormat(const std::string& filename);
+// The triangles of the mesh file `path` in the format its extension names, scaled; fails
+// without reading when it is not a regular file or has more than max_bytes bytes (0: no
+// limit), and for any other extension.
+Result<TriangleMesh> loadMesh(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes);
 
 // The file a URDF mesh filename names: an absolute path; a path relative to `base_dir` (the
 // URDF's folder; a relative path with no base_dir fails); file://PATH; or package://PKG/REST,

@@ -275,18 +275,18 @@ class ShapeLoader {
   std::shared_ptr<const TriangleMesh> mesh(const std::string& filename, const Eigen::Vector3d& scale,
                                            const std::string& where) {
     const std::string prefix = where + ": mesh '" + filename + "': ";
-    std::string extension = std::filesystem::path(filename).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (extension != ".stl") {
+    if (!isMeshFormat(filename)) {
+      std::string extension = std::filesystem::path(filename).extension().string();
+      std::transform(extension.begin(), extension.end(), extension.begin(),
+                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
       throw Error(prefix + "unsupported mesh format " + (extension.empty() ? "(no extension)" : "'" + extension + "'") +
-                  " (only STL)");
+                  " (" + kMeshFormats + ")");
     }
     const Result<std::string> path = resolveMeshPath(filename, options_.base_dir, package_paths_);
     if (!path) throw Error(prefix + path.error());
     auto& cached = cache_[{*path, {scale.x(), scale.y(), scale.z()}}];
     if (!cached) {
-      Result<TriangleMesh> m = loadStl(*path, scale, options_.max_mesh_bytes);
+      Result<TriangleMesh> m = loadMesh(*path, scale, options_.max_mesh_bytes);
       if (!m) throw Error(prefix + m.error());
       cached = std::make_shared<const TriangleMesh>(std::move(m).value());
     }

@@ -22,12 +22,12 @@
 // and never read inertias, and CAD-exported URDFs often violate it by rounding.
 //
 // Collision meshes (<collision><geometry><mesh filename=... scale=.../>) are loaded as
-// triangle meshes (kMesh, STL only: mesh.hpp), the filename resolved as resolveMeshPath
-// says against UrdfOptions::base_dir and the package search path. A collision mesh that
-// cannot be loaded -- unresolvable, missing, unreadable, over max_mesh_bytes, not STL
-// (".dae", ".obj": unsupported format), a malformed STL -- fails the load with ece::Error
+// triangle meshes (kMesh; STL, COLLADA, OBJ, PLY: mesh.hpp), the filename resolved as
+// resolveMeshPath says against UrdfOptions::base_dir and the package search path. A
+// collision mesh that cannot be loaded -- unresolvable, missing, unreadable, over
+// max_mesh_bytes, another format (".3ds"), malformed -- fails the load with ece::Error
 // naming link, collision index, filename and reason ("link 'l3' collision 0: mesh
-// 'package://p/l3.dae': unsupported mesh format '.dae' (only STL)"): a robot that loads
+// 'package://p/l3.3ds': unsupported mesh format '.3ds' (STL, COLLADA .dae, OBJ, PLY)"): a robot that loads
 // without some of its collision geometry goes through walls. Visual geometry is never
 // loaded, so its mesh files are not looked at. loadReport() says per link what was loaded.
 #include "common/core/result.hpp"

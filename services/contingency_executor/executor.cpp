@@ -43,6 +43,11 @@ const char* toString(RobotCommand::Type type) {
 
 bool sameContacts(const ContactSet& a, const ContactSet& b) { return keyOf(a) == keyOf(b); }
 
+bool contactChanged(const policy::SensorModel& s, const ContactSet& now, const ContactSet& start) {
+  if (s.kind != policy::SensorKind::kContactState) return !sameContacts(now, start);
+  return !policy::sameObservation(s, policy::observe(s, now), policy::observe(s, start));
+}
+
 std::string describe(const ContactSet& contacts) {
   const ContactKey k = keyOf(contacts);
   if (k.empty()) return "free space";
@@ -452,7 +457,7 @@ void Executor::stepPolicy(const RobotReadings& r, double now_s) {
   if (phase_ == Phase::kPolicyMove) {
     const double t = now_s - policy_edge_start_s_;
     const double s = interpolationProgress(t, policy_duration_s_, false);
-    if (isGuarded(e.action) && !sameContacts(r.contacts, policy_start_contacts_)) {
+    if (isGuarded(e.action) && contactChanged(plan_.approach.sensing, r.contacts, policy_start_contacts_)) {
       // A guarded action ends at the first contact change: hold where the arm is.
       policy_target_ = q;
       phase_ = Phase::kPolicyObserve;

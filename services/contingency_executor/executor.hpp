@@ -47,6 +47,12 @@ struct ExecutorConfig {
 // Ok, or the first bad key ("sensor_timeout_s = -1 must be > 0").
 Status validate(const ExecutorConfig& config);
 
+// What ends a guarded action of an approach policy: a change of the contact state as its
+// planner saw it -- per patch under contact_state (a patch is one body there,
+// robot::CollisionChecker's bodies), per (link, surface) under tactile and force, whose
+// planners keep per-link contact states.
+bool contactChanged(const policy::SensorModel& sensing, const ContactSet& now, const ContactSet& start);
+
 struct ApproachEdge {
   int from = -1;
   int to = -1;

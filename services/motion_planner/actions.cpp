@@ -52,7 +52,7 @@ Eigen::VectorXd ActionSimulator::tangentialPart(const Eigen::VectorXd& q, const 
   for (size_t i = 0; i < contact.contacts.size(); ++i) {
     const auto& c = contact.contacts[i];
     A.row(static_cast<Eigen::Index>(i)) =
-        contactRow(q, c.link, checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
+        contactRow(q, c.pointLink(), checker_.environment().surfaceNormal(c.surface), c.p_robot_W);
   }
   return dq - dampedSolve(A, A * dq);
 }
@@ -65,7 +65,7 @@ robot::ContactState ActionSimulator::heldContacts(const Eigen::VectorXd& q, cons
   // it is tangential only approximately, and the compliant controller keeps such a contact.
   robot::ContactState held;
   for (const auto& c : contact.contacts) {
-    const Eigen::Vector3d v = checker_.model().jacobianAtPoint(q, c.link, c.p_robot_W).topRows<3>() * dir;
+    const Eigen::Vector3d v = checker_.model().jacobianAtPoint(q, c.pointLink(), c.p_robot_W).topRows<3>() * dir;
     const double away = checker_.environment().surfaceNormal(c.surface).dot(v);
     if (away <= 0.1 * v.norm()) held.contacts.push_back(c);
   }
@@ -78,7 +78,11 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
   const double target_gap = 0.5 * tol;
   const int k = static_cast<int>(contact.contacts.size());
   std::vector<Eigen::Vector3d> p_robot(static_cast<size_t>(k));
-  for (int i = 0; i < k; ++i) p_robot[static_cast<size_t>(i)] = contact.contacts[static_cast<size_t>(i)].p_robot_W;
+  std::vector<int> p_link(static_cast<size_t>(k));  // the link each point lies on (a body's: any of its links)
+  for (int i = 0; i < k; ++i) {
+    p_robot[static_cast<size_t>(i)] = contact.contacts[static_cast<size_t>(i)].p_robot_W;
+    p_link[static_cast<size_t>(i)] = contact.contacts[static_cast<size_t>(i)].pointLink();
+  }
   std::vector<int> pen_count(static_cast<size_t>(k), 0);
   for (int iter = 0; iter < 16; ++iter) {
     Eigen::MatrixXd A(k, q.size());
@@ -88,7 +92,8 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
       const auto& c = contact.contacts[static_cast<size_t>(i)];
       bool pen = false;
       Eigen::Vector3d pr, pe;
-      const double d = checker_.linkSurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen);
+      int pl = -1;
+      const double d = checker_.bodySurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen, &pl);
       const Eigen::Vector3d n = checker_.environment().surfaceNormal(c.surface);
       if (!pen && leftFace(pr, pe, n)) {
         // The link has moved past the face's edge (slid off): this pair cannot be restored
@@ -97,7 +102,10 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
         dg[i] = 0.0;
         continue;
       }
-      if (!pen) p_robot[static_cast<size_t>(i)] = pr;
+      if (!pen) {
+        p_robot[static_cast<size_t>(i)] = pr;
+        p_link[static_cast<size_t>(i)] = pl;
+      }
       // Desired change of the gap along the outward normal: out of a penetration by one
       // tolerance, otherwise onto the middle of the contact band.
       // The push-out doubles while the pair stays penetrating, since the depth is unknown
@@ -105,7 +113,7 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
       dg[i] = pen ? tol * std::pow(2.0, pen_count[static_cast<size_t>(i)]++) : target_gap - d;
       if (!pen) pen_count[static_cast<size_t>(i)] = 0;
       if (pen || d > tol) converged = false;
-      A.row(i) = contactRow(q, c.link, n, p_robot[static_cast<size_t>(i)]);
+      A.row(i) = contactRow(q, p_link[static_cast<size_t>(i)], n, p_robot[static_cast<size_t>(i)]);
     }
     if (converged) return true;
     const Eigen::VectorXd dq = dampedSolve(A, dg);
@@ -115,7 +123,7 @@ bool ActionSimulator::projectToContact(Eigen::VectorXd& q, const robot::ContactS
   for (const auto& c : contact.contacts) {
     bool pen = false;
     Eigen::Vector3d pr, pe;
-    const double d = checker_.linkSurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen);
+    const double d = checker_.bodySurfaceDistance(q, c.link, c.surface, &pr, &pe, &pen);
     if (pen) return false;
     if (d > tol && !leftFace(pr, pe, checker_.environment().surfaceNormal(c.surface))) return false;
   }

@@ -27,9 +27,18 @@ double Termination::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+std::map<std::string, std::string> contactBodies(const PlanningProblem& problem) {
+  // The contact_state model's patches are bodies that sense as one: the planners' contact
+  // states, which they compare particle by particle, are then per patch. With the tactile
+  // and force models the contact states stay per link (finer than the observation, which
+  // the contingent planners partition by), so a patch there may span links that move apart.
+  if (problem.sensing.kind != policy::SensorKind::kContactState) return {};
+  return problem.sensing.patches;
+}
+
 std::unique_ptr<robot::CollisionChecker> makeCollisionChecker(const PlanningProblem& problem) {
   return std::make_unique<robot::CollisionChecker>(problem.model, problem.environment, problem.sensing_links,
-                                                   problem.params.contact_tolerance);
+                                                   problem.params.contact_tolerance, contactBodies(problem));
 }
 
 int toolLinkIndex(const PlanningProblem& problem) {
@@ -84,7 +93,8 @@ double GoalRegion::spread(const belief::Belief& b) const {
 
 ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
     : problem_(problem),
-      checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance),
+      checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance,
+               contactBodies(problem)),
       sim_(checker_, problem.params.serial()),  // the executor replays one particle at a time
       goal_(problem) {}
 

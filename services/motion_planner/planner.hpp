@@ -62,6 +62,8 @@ class Planner {
   virtual bool plansFromBelief() const = 0;
 };
 
+// The contact bodies of the problem's checkers (robot::CollisionChecker's `bodies`).
+std::map<std::string, std::string> contactBodies(const PlanningProblem& problem);
 // The problem's collision checker (validity and contact state of a configuration).
 std::unique_ptr<robot::CollisionChecker> makeCollisionChecker(const PlanningProblem& problem);
 // Index of the problem's tool link; throws std::invalid_argument for an unknown one.

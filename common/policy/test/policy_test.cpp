@@ -174,8 +174,27 @@ TEST(Observation, SensorModelChecksNameTheEntry) {
   s.patches.clear();
   s.normal_tolerance_deg = 200;
   EXPECT_EQ(s.check({}).error(), "sensing.normal_tolerance_deg = 200.000000 must be in (0, 180)");
-  policy::SensorModel exact{policy::SensorKind::kContactState, {{"finger", "p"}}};
-  EXPECT_FALSE(exact.check({"finger"}));
+  policy::SensorModel body{policy::SensorKind::kContactState, {{"finger", "hand"}}};
+  EXPECT_TRUE(body.check({"finger"}));  // contact_state patches are bodies (next test)
+  EXPECT_FALSE(body.check({"palm"}));
+}
+
+// contact_state with a patch: the hand and its fingers are one body, so which of them touches
+// a surface does not matter, the surface does.
+TEST(Observation, AContactStatePatchIsOneBodyOnEachSurface) {
+  policy::SensorModel hand{policy::SensorKind::kContactState,
+                           {{"palm", "hand"}, {"finger_left", "hand"}, {"finger_right", "hand"}}};
+  const auto palm = policy::observe(hand, contacts({{"palm", "wall/-x", -Eigen::Vector3d::UnitX()}}));
+  const auto fingers = policy::observe(hand, contacts({{"finger_left", "wall/-x", -Eigen::Vector3d::UnitX()},
+                                                      {"finger_right", "wall/-x", -Eigen::Vector3d::UnitX()}}));
+  EXPECT_EQ(policy::describe(fingers), "{hand/wall/-x}");
+  EXPECT_TRUE(policy::sameObservation(hand, palm, fingers));
+  const auto two_faces = policy::observe(hand, contacts({{"finger_left", "wall/-x", -Eigen::Vector3d::UnitX()},
+                                                        {"palm", "floor", kUp}}));
+  EXPECT_EQ(two_faces.size(), 2u);
+  EXPECT_FALSE(policy::sameObservation(hand, palm, two_faces));
+  // A link outside every patch is its own, as without patches.
+  EXPECT_EQ(policy::describe(policy::observe(hand, contacts({{"wrist", "floor", kUp}}))), "{wrist/floor}");
 }
 
 namespace {

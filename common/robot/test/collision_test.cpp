@@ -178,3 +178,54 @@ TEST(Collision, AdjacentAndReferenceTouchingLinksMayTouch) {
   // The cover sits on the elbow whatever j2 does: never a self-collision.
   EXPECT_TRUE(c.check(Eigen::Vector3d(0, 2.0, 0)).valid());
 }
+
+// The finger's tip and knuckle as one body (a hand sensing through its wrist): against a tall
+// wall both touch the wall's -x face, which is one contact of the body, reported under the
+// body's first sensing link; the body's distance to the table is the tip's.
+TEST(Collision, LinksOfOneBodySenseAsOne) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFingerUrdf));
+  Environment env = tableAndWall();
+  env.obstacles[1].X_WO.translation().z() = 1.0;
+  env.obstacles[1].size.z() = 2.0;  // the wall now reaches past the knuckle
+  const Eigen::Vector3d q(0.445, 0, 0.055);
+
+  CollisionChecker per_link(model, env, {"tip", "knuckle"}, 0.01);
+  const auto a = per_link.check(q);
+  ASSERT_TRUE(a.valid()) << toString(a.reason);
+  EXPECT_EQ(a.contact.toString(*model, env), "{(tip, table/+z), (tip, wall/-x), (knuckle, wall/-x)}");
+
+  CollisionChecker one_body(model, env, {"tip", "knuckle"}, 0.01, {{"tip", "finger"}, {"knuckle", "finger"}});
+  const auto b = one_body.check(q);
+  ASSERT_TRUE(b.valid());
+  EXPECT_EQ(b.contact.toString(*model, env), "{(tip, table/+z), (tip, wall/-x)}");
+  const int tip = model->linkIndex("tip"), knuckle = model->linkIndex("knuckle");
+  EXPECT_EQ(one_body.reportingLink(knuckle), tip);
+  EXPECT_EQ(per_link.reportingLink(knuckle), knuckle);
+  // The first link in sensing_links reports, whatever the link order of the model.
+  CollisionChecker knuckle_first(model, env, {"knuckle", "tip"}, 0.01, {{"tip", "finger"}, {"knuckle", "finger"}});
+  const auto k = knuckle_first.check(q);
+  EXPECT_EQ(k.contact.toString(*model, env), "{(knuckle, table/+z), (knuckle, wall/-x)}");
+  EXPECT_EQ(k.contact.contacts[0].pointLink(), model->linkIndex("tip"));  // the table touches the tip
+  // The clone keeps the bodies.
+  EXPECT_EQ(one_body.clone().check(q).contact, b.contact);
+
+  const int table_top = 4;  // obstacle 0, face +z
+  bool pen = false;
+  EXPECT_NEAR(one_body.linkSurfaceDistance(q, knuckle, table_top, nullptr, nullptr, &pen), 0.305, 1e-6);
+  Eigen::Vector3d p_robot;
+  int point_link = -1;
+  EXPECT_NEAR(one_body.bodySurfaceDistance(q, knuckle, table_top, &p_robot, nullptr, &pen, &point_link), 0.005, 1e-6);
+  EXPECT_EQ(point_link, tip);
+  EXPECT_NEAR(p_robot.z(), 0.005, 1e-6);  // on the tip
+  EXPECT_FALSE(pen);
+}
+
+TEST(Collision, ABodyOfANonSensingLinkIsRefused) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(kFingerUrdf));
+  try {
+    CollisionChecker(model, tableAndWall(), {"tip"}, 0.01, {{"tip", "finger"}, {"knuckle", "finger"}});
+    FAIL() << "accepted a body with a non-sensing link";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "body 'finger': link 'knuckle' is not a sensing link");
+  }
+}

@@ -234,30 +234,175 @@ TEST(Stl, BadFilesNameTheProblem) {
   }
 }
 
+// 1-4 random edits (a byte overwritten, the rest cut off, a byte inserted).
+std::string mutated(std::string b, std::mt19937_64& rng) {
+  const int edits = 1 + static_cast<int>(rng() % 4);
+  for (int e = 0; e < edits && !b.empty(); ++e) {
+    const std::size_t at = rng() % b.size();
+    switch (rng() % 3) {
+      case 0: b[at] = static_cast<char>(rng()); break;
+      case 1: b.resize(at); break;
+      default: b.insert(at, 1, static_cast<char>(rng())); break;
+    }
+  }
+  return b;
+}
+
+// A mutant loads as a well-formed mesh or fails with a reason; counts the loaded ones.
+void expectMeshOrReason(const ece::Result<TriangleMesh>& m, int* loaded) {
+  if (m) {
+    ++*loaded;
+    for (const auto& t : m->triangles)
+      for (std::uint32_t v : t) ASSERT_LT(v, m->vertices.size());
+  } else {
+    EXPECT_FALSE(m.error().empty());
+  }
+}
+
 TEST(Stl, MutatedFilesNeverCrash) {
   const std::string binary = binaryStl(cube(0.5)), ascii = asciiStl(cube(0.5));
   std::mt19937_64 rng(3);
   int loaded = 0;
-  for (int i = 0; i < 3000; ++i) {
-    std::string b = i % 2 ? binary : ascii;
-    const int edits = 1 + static_cast<int>(rng() % 4);
-    for (int e = 0; e < edits; ++e) {
-      const std::size_t at = rng() % b.size();
-      switch (rng() % 3) {
-        case 0: b[at] = static_cast<char>(rng()); break;
-        case 1: b.resize(at); break;
-        default: b.insert(at, 1, static_cast<char>(rng())); break;
-      }
-      if (b.empty()) break;
+  for (int i = 0; i < 3000; ++i)
+    expectMeshOrReason(parseStl(mutated(i % 2 ? binary : ascii, rng), Eigen::Vector3d::Ones(), "mutated.stl"), &loaded);
+  EXPECT_GT(loaded, 0);
+}
+
+// ---- COLLADA, OBJ, PLY (assimp) -------------------------------------------------------------
+
+namespace {
+// A cube of half-edge h centred at the origin as OBJ quads (assimp triangulates them).
+std::string objCube(double h) {
+  std::ostringstream os;
+  os << "# cube\no cube\n";
+  for (int i = 0; i < 8; ++i) os << "v " << (i & 1 ? h : -h) << " " << (i & 2 ? h : -h) << " " << (i & 4 ? h : -h) << "\n";
+  // 1-based; each face counter-clockwise seen from outside.
+  os << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  return os.str();
+}
+
+// One triangle authored in millimetres (<unit meter="0.001">), Z_UP, placed by its node 100 mm
+// up: in metres and with z kept as z, its vertices are (0,0,0.1), (0.05,0,0.1), (0,0.02,0.13).
+std::string colladaTriangle(const std::string& up_axis) {
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="millimeter" meter="0.001"/><up_axis>)" +
+         up_axis + R"(</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="tri-pos">
+        <float_array id="tri-pos-array" count="9">0 0 0  50 0 0  0 20 30</float_array>
+        <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene"><node id="n" name="n"><translate>0 0 100</translate>
+      <instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+}
+
+Eigen::AlignedBox3d bounds(const TriangleMesh& m) {
+  Eigen::AlignedBox3d b;
+  for (const auto& v : m.vertices) b.extend(v);
+  return b;
+}
+}  // namespace
+
+TEST(AssimpMesh, ObjQuadsAreTriangulatedAndScaled) {
+  const fs::path dir = freshDir("obj");
+  writeFile(dir / "cube.obj", objCube(0.05));
+  const auto m = loadMesh((dir / "cube.obj").string(), Eigen::Vector3d(2, 1, 1), 0);
+  ASSERT_TRUE(m) << m.error();
+  EXPECT_EQ(m->triangles.size(), 12u);
+  EXPECT_EQ(m->vertices.size(), 8u);
+  EXPECT_TRUE(bounds(*m).min().isApprox(Eigen::Vector3d(-0.1, -0.05, -0.05), 1e-6));
+  EXPECT_TRUE(bounds(*m).max().isApprox(Eigen::Vector3d(0.1, 0.05, 0.05), 1e-6));
+  // The same cube as STL, through our parser: the same vertex set.
+  writeFile(dir / "cube.stl", binaryStl(cube(0.05)));
+  const auto stl = loadMesh((dir / "cube.stl").string(), Eigen::Vector3d(2, 1, 1), 0);
+  ASSERT_TRUE(stl);
+  EXPECT_TRUE(bounds(*stl).isApprox(bounds(*m), 1e-6));
+}
+
+// COLLADA's documented semantics: <unit meter> converts to metres, a node's transform places
+// its geometry. Robot descriptions are Z-up whatever up_axis says (ROS tools keep the
+// authored axes), so Y_UP and Z_UP files give the same triangle.
+TEST(AssimpMesh, ColladaUnitsAndNodeTransformsApplyAndTheAuthoredAxesStay) {
+  const fs::path dir = freshDir("dae");
+  for (const std::string up : {"Z_UP", "Y_UP"}) {
+    writeFile(dir / ("tri_" + up + ".dae"), colladaTriangle(up));
+    const auto m = loadMesh((dir / ("tri_" + up + ".dae")).string(), Eigen::Vector3d::Ones(), 0);
+    ASSERT_TRUE(m) << m.error();
+    ASSERT_EQ(m->triangles.size(), 1u) << up;
+    std::vector<Eigen::Vector3d> got;
+    for (std::uint32_t v : m->triangles[0]) got.push_back(m->vertices[v]);
+    const std::vector<Eigen::Vector3d> want{{0, 0, 0.1}, {0.05, 0, 0.1}, {0, 0.02, 0.13}};
+    for (const auto& w : want) {
+      bool found = false;
+      for (const auto& g : got) found = found || (g - w).norm() < 1e-6;
+      EXPECT_TRUE(found) << up << ": no vertex at " << w.transpose();
     }
-    const auto m = parseStl(b, Eigen::Vector3d::Ones(), "mutated.stl");
-    if (m) {
-      ++loaded;
-      for (const auto& t : m->triangles)
-        for (std::uint32_t v : t) ASSERT_LT(v, m->vertices.size());
-    } else {
-      EXPECT_FALSE(m.error().empty());
+  }
+}
+
+TEST(AssimpMesh, PlyLoadsAndBadFilesNameTheProblem) {
+  const fs::path dir = freshDir("ply");
+  writeFile(dir / "tet.ply",
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const auto tet = loadMesh((dir / "tet.ply").string(), Eigen::Vector3d::Ones(), 0);
+  ASSERT_TRUE(tet) << tet.error();
+  EXPECT_EQ(tet->triangles.size(), 4u);
+
+  writeFile(dir / "empty.obj", "# nothing\n");
+  writeFile(dir / "lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n");
+  writeFile(dir / "nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
+  writeFile(dir / "garbage.dae", "<COLLADA/>");
+  // One corrupted character in the index list: assimp 5.2.5 allocates until std::bad_alloc.
+  // It reads in a child process with a memory limit, so the error comes back, not the failure.
+  std::string runaway = colladaTriangle("Z_UP");
+  runaway.replace(runaway.find("<p>0 1 2</p>"), 12, "<p>0)1 2</p>");
+  writeFile(dir / "runaway.dae", runaway);
+  const std::string d = dir.string();
+  for (const auto& [file, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"empty.obj", d + "/empty.obj: "},
+           {"lines.obj", d + "/lines.obj: "},
+           {"nan.obj", d + "/nan.obj: "},
+           {"garbage.dae", d + "/garbage.dae: "},
+           {"runaway.dae", d + "/runaway.dae: assimp ran out of memory reading it (malformed?)"},
+           {"missing.dae", d + "/missing.dae: cannot read (no such file)"},
+           {"arm.3ds", "unsupported mesh format '.3ds' (STL, COLLADA .dae, OBJ, PLY)"}}) {
+    const auto m = loadMesh(d + "/" + file, Eigen::Vector3d::Ones(), 0);
+    ASSERT_FALSE(m) << file;
+    EXPECT_EQ(m.error().rfind(expected, 0), 0u) << file << ": " << m.error();
+    if (expected.back() == ' ') {
+      EXPECT_GT(m.error().size(), expected.size()) << file << ": no reason given";
     }
+  }
+  writeFile(dir / "big.obj", objCube(0.05));
+  EXPECT_EQ(loadMesh(d + "/big.obj", Eigen::Vector3d::Ones(), 10).error(),
+            d + "/big.obj: " + std::to_string(fs::file_size(dir / "big.obj")) + " bytes, more than max_mesh_bytes = 10");
+}
+
+TEST(AssimpMesh, MutatedFilesNeverCrash) {
+  const fs::path dir = freshDir("mutated");
+  const std::vector<std::pair<std::string, std::string>> seeds{{"m.obj", objCube(0.05)},
+                                                               {"m.dae", colladaTriangle("Z_UP")}};
+  std::mt19937_64 rng(5);
+  int loaded = 0;
+  for (int i = 0; i < 400; ++i) {
+    const auto& [name, text] = seeds[static_cast<std::size_t>(i % 2)];
+    writeFile(dir / name, mutated(text, rng));
+    expectMeshOrReason(loadMesh((dir / name).string(), Eigen::Vector3d::Ones(), 0), &loaded);
   }
   EXPECT_GT(loaded, 0);
 }
@@ -414,9 +559,9 @@ TEST(MeshUrdf, MeshesThatCannotBeLoadedAreErrorsNamingLinkIndexAndFile) {
       {"missing.stl", "missing.stl': " + d + "/missing.stl: cannot read (no such file)", {}},
       {"folder.stl", "folder.stl': " + d + "/folder.stl: cannot read (a directory, not a file)", {}},
       {"big.stl", "big.stl': " + d + "/big.stl: 684 bytes, more than max_mesh_bytes = 100", {.max_mesh_bytes = 100}},
-      {"arm.dae", "arm.dae': unsupported mesh format '.dae' (only STL)", {}},
-      {"arm.obj", "arm.obj': unsupported mesh format '.obj' (only STL)", {}},
-      {"noextension", "noextension': unsupported mesh format (no extension) (only STL)", {}},
+      {"arm.dae", "arm.dae': " + d + "/arm.dae: ", {}},
+      {"arm.3ds", "arm.3ds': unsupported mesh format '.3ds' (STL, COLLADA .dae, OBJ, PLY)", {}},
+      {"noextension", "noextension': unsupported mesh format (no extension) (STL, COLLADA .dae, OBJ, PLY)", {}},
   };
   for (auto [file, expected, options] : cases) {
     options.base_dir = d;

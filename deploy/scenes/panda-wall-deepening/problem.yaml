@@ -12,6 +12,10 @@ robot: ../../../../shared/data/robots/panda/panda_arm_hand.urdf
 environment: environment.yaml
 tool_link: panda_hand
 sensing_links: [panda_hand, panda_leftfinger, panda_rightfinger]
+# The hand and its fingers sense as one body (the Panda senses contact through its joint
+# torques, not per finger): contact states are per patch. Without it CEET_b solved 0/3 here,
+# the hand touching a face in some particles and a finger in others (BENCHMARKS.md).
+sensing: {model: contact_state, patches: {panda_hand: hand, panda_leftfinger: hand, panda_rightfinger: hand}}
 workspace: {min: [0.10, -0.6, 0.05], max: [0.70, 0.6, 1.05]}
 q_start: [-0.1998, -1.4437, 0.8608, -2.483, -1.3197, 2.3265, -0.3738, 0.02, 0.02]
 q_goal: [-2.0331, -1.5663, 1.2171, -2.2693, -1.0436, 3.6013, 1.2197, 0.02, 0.02]

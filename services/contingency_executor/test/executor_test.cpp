@@ -518,6 +518,24 @@ TEST(Executor, TactileSensingBranchesOnThePatchNotTheSurface) {
   EXPECT_EQ(r.modes[1], "approach:node_2");
 }
 
+// A guarded action ends where its planner's contact state changes: a finger joining the
+// palm on the floor is no change when hand and finger are one contact_state patch (one body).
+TEST(Executor, AGuardedActionEndsAtAContactChangeAsThePlannerSawIt) {
+  const ContactSet palm{{"palm", "floor", Eigen::Vector3d::UnitZ()}};
+  const ContactSet palm_and_finger{{"palm", "floor", Eigen::Vector3d::UnitZ()},
+                                   {"finger", "floor", Eigen::Vector3d::UnitZ()}};
+  const ContactSet finger_on_wall{{"palm", "floor", Eigen::Vector3d::UnitZ()},
+                                  {"finger", "wall", Eigen::Vector3d::UnitX()}};
+  policy::SensorModel per_link;
+  policy::SensorModel hand{policy::SensorKind::kContactState, {{"palm", "hand"}, {"finger", "hand"}}};
+  policy::SensorModel tactile{policy::SensorKind::kTactile, {{"palm", "hand"}, {"finger", "hand"}}};
+  EXPECT_TRUE(contactChanged(per_link, palm_and_finger, palm));
+  EXPECT_FALSE(contactChanged(hand, palm_and_finger, palm));
+  EXPECT_TRUE(contactChanged(hand, finger_on_wall, palm));
+  EXPECT_TRUE(contactChanged(tactile, palm_and_finger, palm));  // its planners' states are per link
+  EXPECT_FALSE(contactChanged(hand, palm, palm));
+}
+
 TEST(Executor, AnUnsolvedContingencyEndsTheRun) {
   PolicyScene p;
   Bench& b = *p.bench;

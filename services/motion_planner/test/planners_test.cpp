@@ -411,7 +411,8 @@ TEST(Planners, AStartBeliefOutsideTheJointLimitsIsABadRequestNamingTheJoint) {
 // with the WAM scene's parameters (deploy/scenes/*-wall-deepening); a seed gives one plan.
 // (The Panda with its hand is not solved yet: BENCHMARKS.md, "Any robot".)
 TEST(Planners, CeetSolvesTheSharedArmsDeepeningsDeterministically) {
-  for (const auto& [scene, seed] : {std::pair{"ur5-wall-deepening", 5}, std::pair{"iiwa-wall-deepening", 1}}) {
+  for (const auto& [scene, seed] : {std::pair{"ur5-wall-deepening", 5}, std::pair{"iiwa-wall-deepening", 1},
+                                    std::pair{"panda-wall-deepening", 1}}) {
     auto req = ece::planning::loadScene(mp::test::scenesDir() + "/" + scene).value().request;
     req.planner = "ceet_b";
     req.seed = static_cast<std::uint64_t>(seed);
@@ -425,6 +426,12 @@ TEST(Planners, CeetSolvesTheSharedArmsDeepeningsDeterministically) {
     for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
       EXPECT_EQ(a.policy.nodes()[i].mean, b.policy.nodes()[i].mean) << scene << " node " << i;
     EXPECT_FALSE(a.policy.nodes().back().contact.empty()) << scene << ": the goal is reached in contact";
+    if (std::string(scene) == "panda-wall-deepening") {
+      // The hand and its fingers are one patch (one body): every contact is the hand's.
+      const int hand = ece::robot::RobotModel::fromUrdfFile(req.robot_urdf_path).linkIndex("panda_hand");
+      for (std::size_t i = 0; i < a.policy.nodes().size(); ++i)
+        for (const auto& c : a.policy.nodes()[i].contact.contacts) EXPECT_EQ(c.link, hand) << "node " << i;
+    }
   }
 }
 
