@@ -1,5 +1,7 @@
 #include "common/core/yaml.hpp"
 
+#include <algorithm>
+
 #include "common/core/pose.hpp"
 
 #include <cmath>
@@ -22,6 +24,18 @@ void fail(const std::string& where, const std::string& what) {
 
 std::string child(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
 std::string item(const std::string& where, std::size_t i) { return where + "[" + std::to_string(i) + "]"; }
+
+void onlyKeys(const YAML::Node& node, const std::string& where, const std::vector<std::string>& known) {
+  if (!node || node.IsNull()) return;
+  if (!node.IsMap()) fail(where, "expected a map");
+  for (const auto& kv : node) {
+    const std::string key = text(kv.first, where);
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    fail(child(where, key), "unknown key (known: " + list + ")");
+  }
+}
 
 YAML::Node loadFile(const std::string& path) {
   try {

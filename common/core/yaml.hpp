@@ -15,6 +15,11 @@ namespace ece::yaml {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what);
 
+// Fails ("<where>.<key>: unknown key (known: a, b, c)") for a key of the map `node` that is
+// not in `known`: a misspelt or removed key would otherwise be ignored, its value never used.
+// A null node passes; any other non-map fails "<where>: expected a map".
+void onlyKeys(const YAML::Node& node, const std::string& where, const std::vector<std::string>& known);
+
 // "<where>.<key>" (or "<key>" when where is empty); "<where>[i]" for sequences.
 std::string child(const std::string& where, const std::string& key);
 std::string item(const std::string& where, std::size_t i);

@@ -94,11 +94,7 @@ Result<robot::Environment> parseEnvironmentYaml(const std::string& yaml_text) {
 
 policy::SensorModel sensingFromNode(const YAML::Node& s) {
   policy::SensorModel m;
-  for (const auto& kv : s) {
-    const std::string key = kv.first.as<std::string>();
-    if (key != "model" && key != "patches" && key != "normal_tolerance_deg")
-      throw Error("sensing." + key + ": unknown key (known: model, patches, normal_tolerance_deg)");
-  }
+  ece::yaml::onlyKeys(s, "sensing", {"model", "patches", "normal_tolerance_deg"});
   const std::string model = ece::yaml::text(ece::yaml::required(s, "sensing", "model"), "sensing.model");
   if (!policy::sensorKindFromString(model, &m.kind))
     throw Error("sensing.model: '" + model + "' is not a sensor model (contact_state, tactile or force)");

@@ -68,20 +68,6 @@ YAML::Node map(const YAML::Node& parent, const std::string& where, const char* k
   return n;
 }
 
-// A misspelt or removed key would otherwise be ignored silently, its number never used.
-void onlyKeys(const YAML::Node& node, const std::string& where, const std::vector<std::string>& allowed) {
-  for (const auto& kv : node) {
-    const std::string key = yaml::text(kv.first, where);
-    if (key == "max_object_size_mm")
-      yaml::fail(yaml::child(where, key), "was replaced by size_ratio (Fig. 6.13; README.md \"Grasp-success model\")");
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      std::string list;
-      for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
-      yaml::fail(yaml::child(where, key), "unknown key (expected one of " + list + ")");
-    }
-  }
-}
-
 double number(const YAML::Node& parent, const std::string& where, const char* key) {
   return yaml::number(yaml::required(parent, where, key), yaml::child(where, key));
 }
@@ -105,7 +91,7 @@ std::map<ObjectShape, double> perShape(const YAML::Node& parent, const std::stri
   const std::string name = yaml::child(where, key);
   std::vector<std::string> names;
   for (const auto& shape : kShapes) names.emplace_back(shape.second);
-  onlyKeys(n, name, names);
+  yaml::onlyKeys(n, name, names);
   std::map<ObjectShape, double> out;
   for (const auto& [shape, shape_name] : kShapes) out[shape] = number(n, name, shape_name);
   return out;
@@ -127,7 +113,7 @@ ObjectType objectType(const std::string& name, const YAML::Node& node, const std
     if (node[key])
       yaml::fail(yaml::child(where, key), "comes from the object catalog (common/core/object_catalog.hpp); remove it");
   }
-  onlyKeys(node, where, {"shape"});
+  yaml::onlyKeys(node, where, {"shape"});
   const ece::ObjectSpec& spec = ece::objectSpec(*id);
   ObjectType t;
   t.name = name;
@@ -142,7 +128,10 @@ ObjectType objectType(const std::string& name, const YAML::Node& node, const std
 
 EndEffector endEffector(const std::string& name, const YAML::Node& node, const std::string& where) {
   if (!node.IsMap()) yaml::fail(where, "expected a map");
-  onlyKeys(node, where, {"hand_width_m", "finger_length_m", "multi_object_rate", "size_ratio", "object_factor"});
+  if (node["max_object_size_mm"])  // the removed key, named with its replacement
+    yaml::fail(yaml::child(where, "max_object_size_mm"),
+               "was replaced by size_ratio (Fig. 6.13; README.md \"Grasp-success model\")");
+  yaml::onlyKeys(node, where, {"hand_width_m", "finger_length_m", "multi_object_rate", "size_ratio", "object_factor"});
   EndEffector ee;
   ee.name = name;
   ee.hand_width_m = number(node, where, "hand_width_m");
@@ -158,13 +147,13 @@ EndEffector endEffector(const std::string& name, const YAML::Node& node, const s
 }
 
 GraspModel parse(const YAML::Node& root) {
-  onlyKeys(root, "",
+  yaml::onlyKeys(root, "",
            {"pile_alone", "supported", "shape_factor", "orientation", "single_object", "heavy_mass_g",
             "probability_tolerance", "object_types", "end_effectors"});
   GraspModel m;
 
   const YAML::Node pile = map(root, "", "pile_alone");
-  onlyKeys(pile, "pile_alone", {"log_cardinality", "intercepts"});
+  yaml::onlyKeys(pile, "pile_alone", {"log_cardinality", "intercepts"});
   m.log_cardinality = number(pile, "pile_alone", "log_cardinality");
   const YAML::Node intercepts = yaml::required(pile, "pile_alone", "intercepts");
   if (!intercepts.IsSequence() || intercepts.size() == 0)
@@ -175,7 +164,7 @@ GraspModel parse(const YAML::Node& root) {
   }
 
   const YAML::Node sup = map(root, "", "supported");
-  onlyKeys(sup, "supported", {"min_cardinality", "by_mass"});
+  yaml::onlyKeys(sup, "supported", {"min_cardinality", "by_mass"});
   m.min_supported_cardinality =
       static_cast<int>(yaml::integer(yaml::required(sup, "supported", "min_cardinality"), "supported.min_cardinality"));
   const YAML::Node by_mass = yaml::required(sup, "supported", "by_mass");
@@ -184,14 +173,14 @@ GraspModel parse(const YAML::Node& root) {
   for (std::size_t i = 0; i < by_mass.size(); ++i) {
     const std::string where = yaml::item("supported.by_mass", i);
     if (!by_mass[i].IsMap()) yaml::fail(where, "expected a map");
-    onlyKeys(by_mass[i], where, {"mass_g", "by_angle"});
+    yaml::onlyKeys(by_mass[i], where, {"mass_g", "by_angle"});
     m.support_curves.push_back({number(by_mass[i], where, "mass_g"), breakpoints(by_mass[i], where, "by_angle")});
   }
 
   m.shape_factor = perShape(root, "", "shape_factor");
 
   const YAML::Node orient = map(root, "", "orientation");
-  onlyKeys(orient, "orientation",
+  yaml::onlyKeys(orient, "orientation",
            {"full_alpha_deg", "full_beta_deg", "max_alpha_deg", "max_beta_deg", "off_axis_factor"});
   m.orientation.full_alpha_deg = number(orient, "orientation", "full_alpha_deg");
   m.orientation.full_beta_deg = number(orient, "orientation", "full_beta_deg");
@@ -200,7 +189,7 @@ GraspModel parse(const YAML::Node& root) {
   m.orientation.off_axis_factor = perShape(orient, "orientation", "off_axis_factor");
 
   const YAML::Node single = map(root, "", "single_object");
-  onlyKeys(single, "single_object", {"surface", "edge"});
+  yaml::onlyKeys(single, "single_object", {"surface", "edge"});
   m.single_surface = number(single, "single_object", "surface");
   m.single_edge = number(single, "single_object", "edge");
   m.heavy_mass_g = number(root, "", "heavy_mass_g");

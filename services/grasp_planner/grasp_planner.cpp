@@ -196,6 +196,17 @@ Status validateRequest(const GraspModel& model, const GraspRequest& request) {
   return Status::ok();
 }
 
+RequestProbability::RequestProbability(const GraspModel& model, const GraspRequest& request)
+    : model_(model),
+      ee_(*model.endEffector(request.end_effector)),
+      type_(*model.objectType(request.object_type)),
+      alpha_deg_(request.alpha_deg),
+      beta_deg_(request.beta_deg) {}
+
+double RequestProbability::operator()(GraspEc ec, int cardinality, double corner_angle_deg) const {
+  return model_.probability(ee_, type_, {ec, cardinality, corner_angle_deg, alpha_deg_, beta_deg_});
+}
+
 // The IK starts that worked before. A bin changes little between grasps, so a configuration
 // that reached one strategy's first pose and cleared its path is a better start for the next
 // check than a random one: without them a thinned pile left every strategy to 15 random
@@ -303,9 +314,7 @@ Result<std::vector<GraspStrategy>> GraspPlanner::enumerate(const EceGraph& graph
   const GraspModel& model = config_.model;
   const ObjectType& type = *model.objectType(request.object_type);
   const EndEffector& ee = *model.endEffector(request.end_effector);
-  const auto probability = [&](GraspEc ec, int cardinality, double corner_angle_deg = 180.0) {
-    return model.probability(ee, type, {ec, cardinality, corner_angle_deg, request.alpha_deg, request.beta_deg});
-  };
+  const RequestProbability probability(model, request);
   const int n = static_cast<int>(graph.nodes.size());
   const auto node = [&](int i) -> const EceNode& { return graph.nodes[static_cast<std::size_t>(i)]; };
 

@@ -101,10 +101,7 @@ Result<std::string> exportPddlProblem(const EceGraph& graph, const GraspModel& m
   if (Status v = validate(graph); !v) return fail("invalid ECE graph: " + v.error());
   if (Status v = validateRequest(model, request); !v) return fail("invalid request: " + v.error());
   const ObjectType& type = *model.objectType(request.object_type);
-  const EndEffector& ee = *model.endEffector(request.end_effector);
-  const auto probability = [&](GraspEc ec, int cardinality, double corner_angle_deg = 180.0) {
-    return model.probability(ee, type, {ec, cardinality, corner_angle_deg, request.alpha_deg, request.beta_deg});
-  };
+  const RequestProbability probability(model, request);
 
   // Unique PDDL names (sanitising may merge ids: suffix the index then).
   std::vector<std::string> names;

@@ -41,6 +41,20 @@ struct GraspRequest {
 // Checks the request against the model: fails with e.g. "object_type \"banana\" is not in the grasp model".
 Status validateRequest(const GraspModel& model, const GraspRequest& request);
 
+// GraspModel::probability for one request's object, end-effector and hand orientation: how
+// the planner and the PDDL export score a situation. The request must pass validateRequest.
+class RequestProbability {
+ public:
+  RequestProbability(const GraspModel& model, const GraspRequest& request);
+  double operator()(GraspEc ec, int cardinality, double corner_angle_deg = 180.0) const;
+
+ private:
+  const GraspModel& model_;
+  const EndEffector& ee_;
+  const ObjectType& type_;
+  double alpha_deg_, beta_deg_;
+};
+
 enum class StepAction { kMoveHand, kConnectPile, kGraspObject };
 const char* toString(StepAction action);
 

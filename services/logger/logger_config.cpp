@@ -44,11 +44,10 @@ Result<LoggerConfig> parseLoggerConfig(const YAML::Node& root, const std::string
   try {
     if (root && !root.IsNull()) {
       if (!root.IsMap()) yaml::fail("", "the document must be a map");
-      for (const auto& kv : root) {
-        const std::string key = kv.first.as<std::string>();
-        const auto& known = loggerConfigKeys();
-        if (key != "robot" && std::find(known.begin(), known.end(), key) == known.end()) yaml::fail(key, "unknown key");
-      }
+      std::vector<std::string> top_level{"robot"};  // robot.* are read from its section
+      for (const std::string& k : loggerConfigKeys())
+        if (k.find('.') == std::string::npos) top_level.push_back(k);
+      yaml::onlyKeys(root, "", top_level);
       const std::string w;
       yaml::read(root, w, "output_dir", &c.output_dir);
       yaml::read(root, w, "prefix", &c.prefix);

@@ -28,8 +28,8 @@ std::string SequentialAcceptance::summary() const {
   const char* what = decision_ == Decision::kAccept   ? "accepted"
                      : decision_ == Decision::kReject ? "rejected"
                                                       : "undecided";
-  return std::string(what) + " after " + std::to_string(runs_) + " replays (" + std::to_string(successes_) +
-         " successes)";
+  return std::string(what) + " after " + std::to_string(runs_) + " replays, " + std::to_string(successes_) +
+         " successes";
 }
 
 }  // namespace ece::motion_planner

@@ -27,7 +27,8 @@ class SequentialAcceptance {
   Decision decision() const { return decision_; }
   int runs() const { return runs_; }
   int successes() const { return successes_; }
-  // "accepted after 95 replays (95 successes)" for logs and failure messages.
+  // "rejected after 12 replays, 9 successes": what a failed plan's message says of the last
+  // candidate the test turned down.
   std::string summary() const;
 
  private:

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <set>
 #include <thread>
 
 namespace ece::motion_planner {
@@ -38,6 +39,23 @@ bool leftFace(const Eigen::Vector3d& p_robot, const Eigen::Vector3d& p_env, cons
   const double len = sep.norm();
   return len > 1e-9 && std::abs(sep.dot(n)) < 0.9 * len;
 }
+
+// The links of two contact states that touch the same surfaces, when only the links differ;
+// else none.
+std::vector<int> linksOnlyDiffering(const robot::ContactState& a, const robot::ContactState& b) {
+  std::set<int> surfaces_a, surfaces_b, links;
+  for (const auto& c : a.contacts) {
+    surfaces_a.insert(c.surface);
+    links.insert(c.link);
+  }
+  for (const auto& c : b.contacts) {
+    surfaces_b.insert(c.surface);
+    links.insert(c.link);
+  }
+  if (surfaces_a != surfaces_b || links.size() < 2) return {};
+  return {links.begin(), links.end()};
+}
+
 }  // namespace
 
 Eigen::RowVectorXd ActionSimulator::contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n,
@@ -424,6 +442,7 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
     if (!done[static_cast<size_t>(i)] || r.ok) continue;
     out.failure = r.failure == "contact differs" ? "particles end in different contact states"
                                                  : "particle " + std::to_string(i) + ": " + r.failure;
+    if (r.failure == "contact differs") out.same_surfaces_other_links = linksOnlyDiffering(res[0].state.contact, r.state.contact);
     return out;
   }
   const robot::ContactState shared = res[0].state.contact;

@@ -56,6 +56,9 @@ class ActionSimulator {
     // End configurations of the sentinel particles (PlannerParams::belief_inflation > 1).
     std::vector<Eigen::VectorXd> sentinels;
     std::string failure;
+    // Particles ended on the same surfaces with different sensing links (the hand in one,
+    // a finger in another): those links, sorted. Empty for every other outcome.
+    std::vector<int> same_surfaces_other_links;
   };
   // Propagates every particle (each with its own stream seeded from `rng`, so the result
   // does not depend on evaluation order) and applies the belief validity test of Alg. 2.

@@ -29,6 +29,9 @@ void BeliefTreePlanner::clear() {
   failure_.clear();
   rejected_plans_ = restarts_ = 0;
   acceptance_replays_ = 0;
+  failed_expansions_ = same_surface_failures_ = 0;
+  same_surface_links_.clear();
+  last_rejection_.clear();
   gamma_ = params_.gamma;
 }
 
@@ -94,7 +97,36 @@ bool BeliefTreePlanner::ensureStart() {
 
 ActionSimulator::BeliefResult BeliefTreePlanner::simulateFrom(int node, const policy::Action& a) {
   const auto& n = tree_[static_cast<size_t>(node)];
-  return sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
+  auto r = sim_->simulate(n.belief, a, rng_, &n.model_var, n.parent < 0);
+  if (!r.valid) {
+    ++failed_expansions_;
+    if (!r.same_surfaces_other_links.empty()) {
+      ++same_surface_failures_;
+      same_surface_links_.insert(r.same_surfaces_other_links.begin(), r.same_surfaces_other_links.end());
+    }
+  }
+  return r;
+}
+
+std::string BeliefTreePlanner::failureHints() const {
+  std::string out;
+  if (rejected_plans_ > 0) {
+    out += "; " + std::to_string(rejected_plans_) + " candidate plan" + (rejected_plans_ == 1 ? "" : "s") +
+           " failed the acceptance test (the last " + last_rejection_ + ")";
+  }
+  // Decision: worth saying from 5 % of the failures on (the Panda with its hand as three
+  // sensors: 9-53 %, bench/RESULTS.md); below, other causes dominate.
+  if (same_surface_failures_ < 20 || 20 * same_surface_failures_ < failed_expansions_) return out;
+  std::string links, patches;
+  for (int l : same_surface_links_) {
+    const std::string& name = problem_.model->links()[static_cast<std::size_t>(l)].name;
+    links += (links.empty() ? "" : ", ") + name;
+    patches += (patches.empty() ? "" : ", ") + name + ": body";
+  }
+  return out + "; " + std::to_string(100 * same_surface_failures_ / failed_expansions_) +
+         " % of the failed expansions left the particles on the same surfaces with different sensing links (" +
+         links + "): if these links sense as one body, make them one contact_state patch (sensing: {model: "
+         "contact_state, patches: {" + patches + "}})";
 }
 
 double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {
@@ -163,6 +195,7 @@ bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   if (goal_node_appended) tree_.pop_back();
   policy_ = policy::Policy();
   ++rejected_plans_;
+  last_rejection_ = test.summary();
   return false;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,11 @@ class BeliefTreePlanner : public Planner {
   int nearestByToolPosition(const Eigen::Vector3d& p) const;
   // SIMULATE from tree node `node` (its model variance; the root is the given start).
   ActionSimulator::BeliefResult simulateFrom(int node, const policy::Action& a);
+  // What a failed plan's message adds: "; 3 candidate plans failed the acceptance test (the
+  // last rejected after 12 replays, 9 successes)" when any did, and, when many expansions
+  // failed with the particles on the same surfaces but different sensing links, "; N % of
+  // the failed expansions ... make them one contact_state patch ...".
+  std::string failureHints() const;
   // Joint-space length from q along the unit direction dir to the joint-limit box.
   double distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const;
 
@@ -90,6 +96,10 @@ class BeliefTreePlanner : public Planner {
   double gamma_ = 0.0;
   int restarts_ = 0;
   std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
+  std::string last_rejection_;    // SequentialAcceptance::summary of the last rejected candidate
+  long failed_expansions_ = 0;    // simulateFrom outcomes that were not valid
+  long same_surface_failures_ = 0;  // of those, particles on the same surfaces with other links
+  std::set<int> same_surface_links_;
 
  private:
   // nearestLinear over the unpruned nodes with cost gamma * d_Sigma + (1 - gamma) * distance(node).

@@ -333,6 +333,7 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
   }
   failure_ = "time limit reached without a solution";
   if (restarts_ > 0) failure_ += " (" + std::to_string(restarts_ + 1) + " attempts, see restart_iterations)";
+  failure_ += failureHints();
   return Attempt::kFailed;
 }
 

@@ -29,6 +29,7 @@ bool CerrtPlanner::solve(const Termination& termination) {
     if (n >= 0 && goalConnect(n)) return true;
   }
   failure_ = "time limit reached without a solution";
+  failure_ += failureHints();
   return false;
 }
 

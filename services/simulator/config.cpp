@@ -8,19 +8,6 @@ namespace ece::simulator {
 
 namespace {
 
-void onlyKeys(const YAML::Node& n, const std::string& where, const std::vector<std::string>& keys) {
-  if (!n) return;
-  if (!n.IsMap()) yaml::fail(where, "expected a map");
-  for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
-    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-      std::string all;
-      for (const auto& k : keys) all += (all.empty() ? "" : ", ") + k;
-      yaml::fail(yaml::child(where, key), "unknown key (known: " + all + ")");
-    }
-  }
-}
-
 double positive(const YAML::Node& parent, const std::string& where, const char* key, double def) {
   double v = def;
   yaml::read(parent, where, key, &v);
@@ -67,13 +54,13 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
       const std::string type = yaml::text(yaml::required(f, w, "type"), yaml::child(w, "type"));
       if (type == "force_spike") {
         s.kind = FaultSpec::Kind::kForceSpike;
-        onlyKeys(f, w, {"type", "name", "at_s", "on_contact", "duration_s", "force", "torque"});
+        yaml::onlyKeys(f, w, {"type", "name", "at_s", "on_contact", "duration_s", "force", "torque"});
         s.force_T = vec3Or(f, w, "force", Eigen::Vector3d(0, 0, 50));
         s.torque_T = vec3Or(f, w, "torque", Eigen::Vector3d::Zero());
         yaml::read(f, w, "on_contact", &s.on_contact);
       } else if (type == "phantom_contact") {
         s.kind = FaultSpec::Kind::kPhantomContact;
-        onlyKeys(f, w, {"type", "name", "at_s", "duration_s", "link", "surface", "normal"});
+        yaml::onlyKeys(f, w, {"type", "name", "at_s", "duration_s", "link", "surface", "normal"});
         s.link = yaml::text(yaml::required(f, w, "link"), yaml::child(w, "link"));
         s.surface = yaml::text(yaml::required(f, w, "surface"), yaml::child(w, "surface"));
         s.normal_W = vec3Or(f, w, "normal", Eigen::Vector3d::UnitZ());
@@ -82,7 +69,7 @@ Result<std::vector<FaultSpec>> parseFaults(const YAML::Node& list, const std::st
         s.duration_s = 0.5;
       } else if (type == "grasp_count") {
         s.kind = FaultSpec::Kind::kGraspCount;
-        onlyKeys(f, w, {"type", "name", "grasp", "count"});
+        yaml::onlyKeys(f, w, {"type", "name", "grasp", "count"});
         yaml::read(f, w, "grasp", &s.grasp);
         if (s.grasp < 1) yaml::fail(yaml::child(w, "grasp"), "must be >= 1 (the first grasp is 1)");
         yaml::read(f, w, "count", &s.count);
@@ -114,7 +101,7 @@ Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root) {
   try {
     c.command_timeout_s = positive(root, "", "command_timeout_s", c.command_timeout_s);
     const YAML::Node arm = root["arm"];
-    onlyKeys(
+    yaml::onlyKeys(
         arm, "arm",
         {"velocity_scale", "default_joint_velocity", "joint_velocity_limits", "initial_positions", "max_tcp_speed_m_s",
          "max_tcp_angular_speed_rad_s", "ik_damping", "position_tolerance_m", "orientation_tolerance_rad"});
@@ -131,7 +118,7 @@ Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root) {
       c.orientation_tolerance_rad = positive(arm, "arm", "orientation_tolerance_rad", c.orientation_tolerance_rad);
     }
     const YAML::Node noise = root["noise"];
-    onlyKeys(noise, "noise", {"relative", "absolute", "wrench_n", "seed"});
+    yaml::onlyKeys(noise, "noise", {"relative", "absolute", "wrench_n", "seed"});
     if (noise) {
       c.noise_relative = nonNegative(noise, "noise", "relative", c.noise_relative);
       c.noise_absolute = nonNegative(noise, "noise", "absolute", c.noise_absolute);
@@ -139,7 +126,7 @@ Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root) {
       if (noise["seed"]) c.seed = static_cast<std::uint64_t>(yaml::integer(noise["seed"], "noise.seed"));
     }
     const YAML::Node hand = root["hand"];
-    onlyKeys(hand, "hand", {"joints", "open", "closed", "speed_per_s", "grasp_closure", "release_closure"});
+    yaml::onlyKeys(hand, "hand", {"joints", "open", "closed", "speed_per_s", "grasp_closure", "release_closure"});
     if (hand) {
       if (hand["joints"]) c.hand_joints = yaml::texts(hand["joints"], "hand.joints");
       if (hand["open"]) c.hand_open = yaml::numbers(hand["open"], "hand.open");
@@ -152,7 +139,7 @@ Result<SimulatorConfig> parseSimulatorConfig(const YAML::Node& root) {
         yaml::fail("hand.release_closure", "must be in [0, hand.grasp_closure)");
     }
     const YAML::Node contact = root["contact"];
-    onlyKeys(contact, "contact", {"stiffness_n_per_m", "friction", "tolerance_m", "slip_velocity_m_s", "links"});
+    yaml::onlyKeys(contact, "contact", {"stiffness_n_per_m", "friction", "tolerance_m", "slip_velocity_m_s", "links"});
     if (contact) {
       c.contact.stiffness_n_per_m = positive(contact, "contact", "stiffness_n_per_m", c.contact.stiffness_n_per_m);
       c.contact.friction = nonNegative(contact, "contact", "friction", c.contact.friction);

@@ -173,11 +173,10 @@ Result<PileOutcomeParams> parsePileParams(const YAML::Node& node, const std::str
                                                                {"multi_rate_shovel", &p.multi_rate_shovel},
                                                                {"hand_width_m", &p.hand_width_m},
                                                                {"shovel_width_m", &p.shovel_width_m}};
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return key == k.first; });
-      if (it == keys.end() && key != "end_effector") yaml::fail(yaml::child(where, key), "unknown key");
-    }
+    std::vector<std::string> known;
+    for (const auto& k : keys) known.emplace_back(k.first);
+    known.emplace_back("end_effector");
+    yaml::onlyKeys(node, where, known);
     for (const auto& [key, out] : keys) yaml::read(node, where, key, out);
     for (const auto& [key, value] : {std::pair<const char*, double>{"multi_rate_hand", p.multi_rate_hand},
                                      {"multi_rate_shovel", p.multi_rate_shovel}})

@@ -25,11 +25,7 @@ int wallIndex(const YAML::Node& n, const std::string& where) {
 
 PileSpec parsePile(const YAML::Node& n, const std::string& where) {
   if (!n.IsMap()) yaml::fail(where, "expected a map {type, count, at, side}");
-  for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
-    if (key != "type" && key != "count" && key != "at" && key != "side")
-      yaml::fail(yaml::child(where, key), "unknown key");
-  }
+  yaml::onlyKeys(n, where, {"type", "count", "at", "side"});
   PileSpec p;
   const std::string type = yaml::text(yaml::required(n, where, "type"), yaml::child(where, "type"));
   const auto t = objectTypeFromString(type);
@@ -88,13 +84,12 @@ Result<SceneSpec> parseSceneSpec(const YAML::Node& node, const std::string& base
         yaml::fail(yaml::child(where, "file"), e.what());
       }
     }
+    std::vector<std::string> known(kRenderKeys.begin(), kRenderKeys.end());
+    known.insert(known.end(), kOwnKeys.begin(), kOwnKeys.end());
+    yaml::onlyKeys(node, where, known);
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
-      if (std::find(kRenderKeys.begin(), kRenderKeys.end(), key) != kRenderKeys.end()) {
-        render_node[key] = kv.second;
-      } else if (std::find(kOwnKeys.begin(), kOwnKeys.end(), key) == kOwnKeys.end()) {
-        yaml::fail(yaml::child(where, key), "unknown key");
-      }
+      if (std::find(kRenderKeys.begin(), kRenderKeys.end(), key) != kRenderKeys.end()) render_node[key] = kv.second;
     }
     auto base = render::parseScene(YAML::Dump(render_node));
     if (!base) yaml::fail(where, base.error());

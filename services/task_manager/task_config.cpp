@@ -22,10 +22,7 @@ Eigen::Matrix4d fingersDownAt(const Eigen::Vector3d& p_W) {
 
 Eigen::Matrix4d readPose(const YAML::Node& n, const std::string& where) {
   if (!n.IsMap()) yaml::fail(where, "expected a map {xyz: [x, y, z], rpy: [roll, pitch, yaw]}");
-  for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
-    if (key != "xyz" && key != "rpy") yaml::fail(yaml::child(where, key), "unknown key (expected xyz, rpy)");
-  }
+  yaml::onlyKeys(n, where, {"xyz", "rpy"});
   Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
   X.topRightCorner<3, 1>() = yaml::vector3(yaml::required(n, where, "xyz"), yaml::child(where, "xyz"));
   if (n["rpy"]) X.topLeftCorner<3, 3>() = rotationFromRpy(yaml::vector3(n["rpy"], yaml::child(where, "rpy")));

@@ -321,7 +321,7 @@ TEST(GraspModel, BadYamlNamesTheKey) {
   expectError(kMinimal, "cube: 0.5, ", "", "model.yaml: shape_factor.cube: missing");
   expectError(kMinimal, "cube: 0.5, ", "cube: 1.5, ", "model.yaml: shape_factor.cube must be in [0, 1]");
   expectError(kMinimal, "flat: 0.0}\norientation", "flat: 0.0, blob: 1}\norientation",
-              "model.yaml: shape_factor.blob: unknown key (expected one of sphere, cylinder, cube, irregular, flat)");
+              "model.yaml: shape_factor.blob: unknown key (known: sphere, cylinder, cube, irregular, flat)");
   expectError(kMinimal, "max_alpha_deg: 45", "max_alpha_deg: 20",
               "model.yaml: orientation.max_alpha_deg must be >= orientation.full_alpha_deg");
   expectError(kMinimal, "full_beta_deg: 10", "full_beta_deg: 0", "model.yaml: orientation.full_beta_deg must be > 0");
@@ -337,7 +337,7 @@ TEST(GraspModel, BadYamlNamesTheKey) {
               "model.yaml: end_effectors.hand.max_object_size_mm: was replaced by size_ratio (Fig. 6.13; README.md "
               "\"Grasp-success model\")");
   expectError(kMinimal, "heavy_mass_g: 120", "heavy_mass_g: 120\nsupported_by_angle: [[90, 1]]",
-              "model.yaml: supported_by_angle: unknown key (expected one of pile_alone, supported, shape_factor, "
+              "model.yaml: supported_by_angle: unknown key (known: pile_alone, supported, shape_factor, "
               "orientation, single_object, heavy_mass_g, probability_tolerance, object_types, end_effectors)");
   // cube is in the catalog but not in this model.
   expectError(kMinimal, "{tennis_ball_60g: 1.0}", "{cube: 1.0}",

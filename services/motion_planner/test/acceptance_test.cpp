@@ -59,7 +59,7 @@ TEST(SequentialAcceptance, StopsAtTheCapUndecidedAsARejection) {
   EXPECT_EQ(test.runs(), 10);
   test.add(true);  // decided: ignored
   EXPECT_EQ(test.runs(), 10);
-  EXPECT_EQ(test.summary(), "rejected after 10 replays (10 successes)");
+  EXPECT_EQ(test.summary(), "rejected after 10 replays, 10 successes");
 }
 
 TEST(SequentialAcceptance, OneFailureRejectsWhenTheGoodRateIsOne) {

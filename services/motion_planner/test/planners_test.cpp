@@ -435,6 +435,25 @@ TEST(Planners, CeetSolvesTheSharedArmsDeepeningsDeterministically) {
   }
 }
 
+// Without the patch the hand and its fingers are three sensors, and particles touching a face
+// with the hand in one and a finger in another fail the belief: the failure says so and
+// names the fix.
+TEST(Planners, AFailureFromLinksThatShouldSenseAsOneNamesThePatch) {
+  auto req = ece::planning::loadScene(mp::test::scenesDir() + "/panda-wall-deepening").value().request;
+  ASSERT_FALSE(req.sensing.patches.empty());
+  req.sensing.patches.clear();
+  req.planner = "ceet_b";
+  req.seed = 1;
+  req.time_limit_s = 6;
+  const auto r = mp::planMotion(req);
+  ASSERT_EQ(r.status, PlanResult::Status::kNotSolved);
+  EXPECT_NE(r.error.find("left the particles on the same surfaces with different sensing links (panda_hand, "
+                         "panda_leftfinger, panda_rightfinger): if these links sense as one body, make them one "
+                         "contact_state patch (sensing: {model: contact_state, patches: {panda_hand: body, "),
+            std::string::npos)
+      << r.error;
+}
+
 // The manufacturer's collision meshes: a 4 mm pebble at a corner of the base that the mesh
 // covers and the sphere model leaves 2 cm clear of (common/robot/test/mesh_test.cpp).
 TEST(Planners, AStartTouchingAnObstacleOnlyThroughTheMeshIsABadRequest) {

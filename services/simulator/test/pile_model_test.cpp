@@ -107,7 +107,8 @@ TEST(PileModel, EffectsPointTheThesisWay) {
 }
 
 TEST(PileModel, ConfigErrorsNameTheKey) {
-  EXPECT_EQ(parsePileParams(yaml::load("{walls: 1}", "t")).error(), "pile_model.walls: unknown key");
+  EXPECT_EQ(parsePileParams(yaml::load("{walls: 1}", "t")).error().rfind("pile_model.walls: unknown key (known: intercept, ", 0),
+            0u);
   EXPECT_EQ(parsePileParams(yaml::load("{multi_rate_hand: 2}", "t")).error(),
             "pile_model.multi_rate_hand: must be in [0, 1]");
   EXPECT_NE(parsePileParams(yaml::load("{wall: high}", "t")).error().find("pile_model.wall"), std::string::npos);

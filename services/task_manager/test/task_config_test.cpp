@@ -76,7 +76,7 @@ TEST(TaskConfig, BadValuesNameTheKey) {
   EXPECT_EQ(error("fresh_by: magic"), "t.yaml: fresh_by: expected stamp or receipt, got 'magic'");
   EXPECT_EQ(error("drop_off: {tote_pose: {xyz: [1, 2]}}"), "t.yaml: drop_off.tote_pose.xyz: expected 3 numbers, got 2");
   EXPECT_EQ(error("drop_off: {bin_pose: {xyz: [0, 0, 0], quat: [1, 0, 0, 0]}}"),
-            "t.yaml: drop_off.bin_pose.quat: unknown key (expected xyz, rpy)");
+            "t.yaml: drop_off.bin_pose.quat: unknown key (known: xyz, rpy)");
   EXPECT_EQ(error("drop_off: {tote_pose: {rpy: [0, 0, 0]}}"), "t.yaml: drop_off.tote_pose.xyz: missing");
   EXPECT_EQ(error("hardware: {safety: {safe_mode: float}}"),
             "t.yaml: hardware.safety.safe_mode: \"float\" is not hold or gravity_compensation");
