@@ -11,8 +11,9 @@
 // (sensing) link / surface pairs closer than the tolerance. Sensing links can form bodies
 // that sense as one (`bodies`: link -> body name, the contact_state sensor model's patches):
 // a hand whose fingers touch a face in some particles and its palm in others is one contact,
-// reported under the body's first link in `sensing_links`, and linkSurfaceDistance of that
-// link is the body's. Without bodies every sensing link is its own. A box obstacle contributes six
+// reported under the body's first link in `sensing_links` (bodySurfaceDistance measures the
+// whole body). Thesis Sec. 3.2: a contact is (surface_robot, surface_EC, n) -- a robot
+// surface may span links. Without bodies every sensing link is its own. A box obstacle contributes six
 // surfaces (its faces, named "<box>/+x", "<box>/-x", ...); a plane contributes one
 // ("<plane>"), modelled as a slab of thickness `kPlaneThickness` below the plane.
 // Self-collision: two links of the robot whose collision shapes overlap make q invalid,
