@@ -330,6 +330,9 @@ TEST(AssimpMesh, ObjQuadsAreTriangulatedAndScaled) {
   const auto stl = loadMesh((dir / "cube.stl").string(), Eigen::Vector3d(2, 1, 1), 0);
   ASSERT_TRUE(stl);
   EXPECT_TRUE(bounds(*stl).isApprox(bounds(*m), 1e-6));
+  // Through a URDF, as a link's collision geometry.
+  EXPECT_EQ(RobotModel::fromUrdfString(gantryUrdf(meshGeometry("cube.obj")), {.base_dir = dir.string()}).loadSummary(),
+            "gantry: 1 link with collision geometry, 1 mesh (12 triangles), 0 dropped");
 }
 
 // COLLADA's documented semantics: <unit meter> converts to metres, a node's transform places
