@@ -91,6 +91,23 @@ function(ece_gtest name)
   set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT})
 endfunction()
 
+# ece_bench_smoke(NAME TARGET t EXPECT key ARGS ... [TIMEOUT s] [RUN_SERIAL])
+# A benchmark's smoke test (label bench-smoke): runs TARGET with ARGS and fails unless it
+# exits 0 and prints a JSON object with the key EXPECT (tests/bench/expect_json.cmake).
+function(ece_bench_smoke name)
+  cmake_parse_arguments(A "RUN_SERIAL" "TARGET;EXPECT;TIMEOUT" "ARGS" ${ARGN})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:${A_TARGET}> "-DARGS=${A_ARGS}" "-DEXPECT=${A_EXPECT}"
+            -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS bench-smoke TIMEOUT ${A_TIMEOUT})
+  if(A_RUN_SERIAL)
+    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endfunction()
+
 # ece_service(NAME SOURCES ... LIBS ...)
 # Builds ece_<NAME>_fastdds and ece_<NAME>_cyclonedds from the same sources; each links
 # only its vendor's bus backend.

@@ -21,9 +21,6 @@ if(ECE_BUILD_TESTS)
   add_executable(collision_bench bench/collision_bench.cpp)
   target_link_libraries(collision_bench PRIVATE ece_robot CLI11::CLI11 nlohmann_json::nlohmann_json)
   ece_warnings(collision_bench)
-  add_test(NAME bench_smoke_collision_bench
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:collision_bench>
-            "-DARGS=--panda;${ECE_SHARED_DIR}/data/robots/panda;--count;200"
-            "-DEXPECT=meshes_over_spheres" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
-  set_tests_properties(bench_smoke_collision_bench PROPERTIES LABELS bench-smoke TIMEOUT 120)
+  ece_bench_smoke(bench_smoke_collision_bench TARGET collision_bench EXPECT meshes_over_spheres
+    ARGS --panda ${ECE_SHARED_DIR}/data/robots/panda --count 200)
 endif()

@@ -211,7 +211,8 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotModel> model, Envi
     reporting_[static_cast<size_t>(l)] = first_of_body.emplace(b->second, l).first->second;
   }
   for (const auto& [link, body] : bodies_)
-    if (!first_of_body.count(body) || std::find(sensing_links.begin(), sensing_links.end(), link) == sensing_links.end())
+    if (!first_of_body.count(body) ||
+        std::find(sensing_links.begin(), sensing_links.end(), link) == sensing_links.end())
       throw std::invalid_argument("body '" + body + "': link '" + link + "' is not a sensing link");
   std::map<const TriangleMesh*, std::shared_ptr<fcl::CollisionGeometryd>> bvh_of;  // links sharing a mesh
   for (size_t l = 0; l < model_->links().size(); ++l) {

@@ -3,11 +3,11 @@
 #include "common/core/file.hpp"
 #include "common/core/format.hpp"
 
-#include <Eigen/Geometry>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <Eigen/Geometry>
+#include <assimp/Importer.hpp>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -17,10 +17,10 @@
 #include <unistd.h>
 
 #include <bit>
-#include <cerrno>
-#include <chrono>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -327,7 +327,8 @@ rlim_t currentAddressSpace() {
 Result<TriangleMesh> loadWithAssimp(const std::string& path, const Eigen::Vector3d& scale) {
   using R = Result<TriangleMesh>;
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return R::fail(path + ": cannot start the mesh reader (pipe: " + std::strerror(errno) + ")");
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    return R::fail(path + ": cannot start the mesh reader (pipe: " + std::strerror(errno) + ")");
   const rlim_t memory = currentAddressSpace() + kChildExtraMemory;
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -364,7 +365,8 @@ Result<TriangleMesh> loadWithAssimp(const std::string& path, const Eigen::Vector
   bool timed_out = false;
   char buf[1 << 16];
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       timed_out = true;
       break;
@@ -386,7 +388,8 @@ Result<TriangleMesh> loadWithAssimp(const std::string& path, const Eigen::Vector
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (timed_out) return R::fail(path + ": the mesh reader (assimp) took more than " + std::to_string(kChildSeconds) + " s");
+  if (timed_out)
+    return R::fail(path + ": the mesh reader (assimp) took more than " + std::to_string(kChildSeconds) + " s");
   if (WIFSIGNALED(status)) {
     return R::fail(path + ": the mesh reader (assimp) " +
                    (WTERMSIG(status) == SIGXCPU ? std::string("ran out of CPU time")
@@ -394,7 +397,8 @@ Result<TriangleMesh> loadWithAssimp(const std::string& path, const Eigen::Vector
   }
   if (answer.empty() || (answer[0] != 'E' && answer[0] != 'T') ||
       (answer[0] == 'T' && (answer.size() - 1) % (9 * sizeof(double)) != 0))
-    return R::fail(path + ": the mesh reader (assimp) gave no answer (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
+    return R::fail(path + ": the mesh reader (assimp) gave no answer (exit status " +
+                   std::to_string(WEXITSTATUS(status)) + ")");
   if (answer[0] == 'E') return R::fail(path + ": " + answer.substr(1));
   std::vector<Triangle> soup((answer.size() - 1) / (9 * sizeof(double)));
   const char* p = answer.data() + 1;
@@ -417,17 +421,15 @@ Result<TriangleMesh> loadStl(const std::string& path, const Eigen::Vector3d& sca
   return mesh;
 }
 
-bool isMeshFormat(const std::string& filename) {
+Status checkMeshFormat(const std::string& filename) {
   const std::string e = lowerExtension(filename);
-  return e == ".stl" || e == ".dae" || e == ".obj" || e == ".ply";
+  if (e == ".stl" || e == ".dae" || e == ".obj" || e == ".ply") return Status::ok();
+  return Status::fail("unsupported mesh format " + (e.empty() ? "(no extension)" : "'" + e + "'") +
+                      " (STL, COLLADA .dae, OBJ, PLY)");
 }
 
 Result<TriangleMesh> loadMesh(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes) {
-  if (!isMeshFormat(path)) {
-    const std::string e = lowerExtension(path);
-    return Result<TriangleMesh>::fail("unsupported mesh format " + (e.empty() ? "(no extension)" : "'" + e + "'") +
-                                      " (" + kMeshFormats + ")");
-  }
+  if (Status s = checkMeshFormat(path); !s) return Result<TriangleMesh>::fail(s);
   if (lowerExtension(path) == ".stl") return loadStl(path, scale, max_bytes);
   if (Status s = checkSize(path, max_bytes); !s) return Result<TriangleMesh>::fail(s);
   return loadWithAssimp(path, scale);

@@ -40,10 +40,9 @@ Result<TriangleMesh> parseStl(const std::string& bytes, const Eigen::Vector3d& s
 // than max_bytes bytes (0: no limit).
 Result<TriangleMesh> loadStl(const std::string& path, const Eigen::Vector3d& scale, std::size_t max_bytes);
 
-// The formats loadMesh reads, for messages.
-inline constexpr const char* kMeshFormats = "STL, COLLADA .dae, OBJ, PLY";
-// True when `filename`'s extension (any case) is .stl, .dae, .obj or .ply.
-bool isMeshFormat(const std::string& filename);
+// Ok when `filename`'s extension (any case) is .stl, .dae, .obj or .ply; else "unsupported
+// mesh format '.3ds' (STL, COLLADA .dae, OBJ, PLY)".
+Status checkMeshFormat(const std::string& filename);
 // The triangles of the mesh file `path` in the format its extension names, scaled; fails
 // without reading when it is not a regular file or has more than max_bytes bytes (0: no
 // limit), and for any other extension.

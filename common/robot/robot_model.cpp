@@ -275,13 +275,7 @@ class ShapeLoader {
   std::shared_ptr<const TriangleMesh> mesh(const std::string& filename, const Eigen::Vector3d& scale,
                                            const std::string& where) {
     const std::string prefix = where + ": mesh '" + filename + "': ";
-    if (!isMeshFormat(filename)) {
-      std::string extension = std::filesystem::path(filename).extension().string();
-      std::transform(extension.begin(), extension.end(), extension.begin(),
-                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-      throw Error(prefix + "unsupported mesh format " + (extension.empty() ? "(no extension)" : "'" + extension + "'") +
-                  " (" + kMeshFormats + ")");
-    }
+    if (Status s = checkMeshFormat(filename); !s) throw Error(prefix + s.error());
     const Result<std::string> path = resolveMeshPath(filename, options_.base_dir, package_paths_);
     if (!path) throw Error(prefix + path.error());
     auto& cached = cache_[{*path, {scale.x(), scale.y(), scale.z()}}];

@@ -148,8 +148,8 @@ EndEffector endEffector(const std::string& name, const YAML::Node& node, const s
 
 GraspModel parse(const YAML::Node& root) {
   yaml::onlyKeys(root, "",
-           {"pile_alone", "supported", "shape_factor", "orientation", "single_object", "heavy_mass_g",
-            "probability_tolerance", "object_types", "end_effectors"});
+                 {"pile_alone", "supported", "shape_factor", "orientation", "single_object", "heavy_mass_g",
+                  "probability_tolerance", "object_types", "end_effectors"});
   GraspModel m;
 
   const YAML::Node pile = map(root, "", "pile_alone");
@@ -181,7 +181,7 @@ GraspModel parse(const YAML::Node& root) {
 
   const YAML::Node orient = map(root, "", "orientation");
   yaml::onlyKeys(orient, "orientation",
-           {"full_alpha_deg", "full_beta_deg", "max_alpha_deg", "max_beta_deg", "off_axis_factor"});
+                 {"full_alpha_deg", "full_beta_deg", "max_alpha_deg", "max_beta_deg", "off_axis_factor"});
   m.orientation.full_alpha_deg = number(orient, "orientation", "full_alpha_deg");
   m.orientation.full_beta_deg = number(orient, "orientation", "full_beta_deg");
   m.orientation.max_alpha_deg = number(orient, "orientation", "max_alpha_deg");

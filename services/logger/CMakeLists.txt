@@ -63,9 +63,7 @@ if(TARGET ece_service_runner AND ECE_BUILD_TESTS)
     add_dependencies(${bench} ece_logger_fastdds ece_logger_cyclonedds)
   endforeach()
   add_dependencies(logger_bench logger_bench_cyclonedds)
-  add_test(NAME bench_smoke_logger_bench
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:logger_bench>
-            "-DARGS=--publishers;2;--rate;100;--seconds;2;--cloud-hz;5;--domain;54;--dd-mb;16;--timeout;100;--out;${CMAKE_CURRENT_BINARY_DIR}/logger_bench_smoke.mcap"
-            "-DEXPECT=lost" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
-  set_tests_properties(bench_smoke_logger_bench PROPERTIES LABELS bench-smoke TIMEOUT 120)
+  ece_bench_smoke(bench_smoke_logger_bench TARGET logger_bench EXPECT lost
+    ARGS --publishers 2 --rate 100 --seconds 2 --cloud-hz 5 --domain 54 --dd-mb 16 --timeout 100
+         --out ${CMAKE_CURRENT_BINARY_DIR}/logger_bench_smoke.mcap)
 endif()

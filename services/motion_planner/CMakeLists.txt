@@ -18,15 +18,11 @@ if(ECE_BUILD_TESTS)
   ece_warnings(scene_stats)
   # One box-localization policy replayed against a moved box (thesis Fig. 4.10), and a
   # --displace that names no obstacle of the scene.
-  add_test(NAME bench_smoke_planner_bench_displaced
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:planner_bench>
-            "-DARGS=--scene;box-localization;--planner;concerrt;--time-limit;20;--validate;10;--exact-start;--displace;box=0.04,0,0"
-            "-DEXPECT=displaced" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  ece_bench_smoke(bench_smoke_planner_bench_displaced TARGET planner_bench EXPECT displaced
+    ARGS --scene box-localization --planner concerrt --time-limit 20 --validate 10 --exact-start --displace box=0.04,0,0)
   # Replays under model mismatch: the motion noise 1.5 and 2 times the planned one.
-  add_test(NAME bench_smoke_planner_bench_mismatch
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:planner_bench>
-            "-DARGS=--scene;grasping-pomdp;--planner;ceet_b;--time-limit;20;--validate;20;--noise-factor;1.5;--noise-factor;2"
-            "-DEXPECT=mismatch" -P ${CMAKE_SOURCE_DIR}/tests/bench/expect_json.cmake)
+  ece_bench_smoke(bench_smoke_planner_bench_mismatch TARGET planner_bench EXPECT mismatch
+    ARGS --scene grasping-pomdp --planner ceet_b --time-limit 20 --validate 20 --noise-factor 1.5 --noise-factor 2)
   add_test(NAME bench_smoke_planner_bench_bad_displace
     COMMAND planner_bench --scene box-localization --planner concerrt --validate 10 --displace lid=0,0,0)
   # The *-thesis scenes keep thesis Sec. 3.3.1's proportions (less-relevant free area 13 % and
@@ -54,8 +50,7 @@ if(ECE_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "--runs must be >= 1")
   set_tests_properties(bench_smoke_experiments_fig3_11 bench_smoke_experiments_bad_runs PROPERTIES
     LABELS bench-smoke TIMEOUT 300)
-  set_tests_properties(bench_smoke_planner_bench_displaced bench_smoke_planner_bench_bad_displace
-    bench_smoke_planner_bench_mismatch bench_smoke_scene_stats_maze_thesis
+  set_tests_properties(bench_smoke_planner_bench_bad_displace bench_smoke_scene_stats_maze_thesis
     bench_smoke_scene_stats_large_maze_thesis bench_smoke_scene_stats_pomdp PROPERTIES LABELS bench-smoke TIMEOUT 120)
   set_tests_properties(bench_smoke_planner_bench_bad_displace PROPERTIES
     PASS_REGULAR_EXPRESSION "--displace 'lid=0,0,0': scene box-localization has no obstacle 'lid' \\(obstacles: box\\)")

@@ -442,7 +442,8 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
     if (!done[static_cast<size_t>(i)] || r.ok) continue;
     out.failure = r.failure == "contact differs" ? "particles end in different contact states"
                                                  : "particle " + std::to_string(i) + ": " + r.failure;
-    if (r.failure == "contact differs") out.same_surfaces_other_links = linksOnlyDiffering(res[0].state.contact, r.state.contact);
+    if (r.failure == "contact differs")
+      out.same_surfaces_other_links = linksOnlyDiffering(res[0].state.contact, r.state.contact);
     return out;
   }
   const robot::ContactState shared = res[0].state.contact;

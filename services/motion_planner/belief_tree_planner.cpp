@@ -124,9 +124,10 @@ std::string BeliefTreePlanner::failureHints() const {
     patches += (patches.empty() ? "" : ", ") + name + ": body";
   }
   return out + "; " + std::to_string(100 * same_surface_failures_ / failed_expansions_) +
-         " % of the failed expansions left the particles on the same surfaces with different sensing links (" +
-         links + "): if these links sense as one body, make them one contact_state patch (sensing: {model: "
-         "contact_state, patches: {" + patches + "}})";
+         " % of the failed expansions left the particles on the same surfaces with different sensing links (" + links +
+         "): if these links sense as one body, make them one contact_state patch (sensing: {model: "
+         "contact_state, patches: {" +
+         patches + "}})";
 }
 
 double BeliefTreePlanner::distanceToLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& dir) const {

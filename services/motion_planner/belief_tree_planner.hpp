@@ -95,9 +95,9 @@ class BeliefTreePlanner : public Planner {
   // The NN weight in use: params_.gamma, or CEET's schedule (PlannerParams::gamma_schedule).
   double gamma_ = 0.0;
   int restarts_ = 0;
-  std::vector<int> policy_path_;  // tree node of each policy node of the policy just built
-  std::string last_rejection_;    // SequentialAcceptance::summary of the last rejected candidate
-  long failed_expansions_ = 0;    // simulateFrom outcomes that were not valid
+  std::vector<int> policy_path_;    // tree node of each policy node of the policy just built
+  std::string last_rejection_;      // SequentialAcceptance::summary of the last rejected candidate
+  long failed_expansions_ = 0;      // simulateFrom outcomes that were not valid
   long same_surface_failures_ = 0;  // of those, particles on the same surfaces with other links
   std::set<int> same_surface_links_;
 

@@ -12,10 +12,8 @@ foreach(t bench_peer_fastdds bench_peer_cyclonedds bus_bench)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
 
-add_test(NAME bench_smoke_bus_bench_mixed
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:bus_bench> "-DARGS=--pub;fastdds;--sub;cyclonedds;--size;1000;--iterations;40"
-          "-DEXPECT=overhead_ratio" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
-set_tests_properties(bench_smoke_bus_bench_mixed PROPERTIES LABELS bench-smoke TIMEOUT 120)
+ece_bench_smoke(bench_smoke_bus_bench_mixed TARGET bus_bench EXPECT overhead_ratio
+  ARGS --pub fastdds --sub cyclonedds --size 1000 --iterations 40)
 
 # The closed loop's reaction time through the five service processes (domain 145 by default);
 # only where those services are built (ECE_ONLY may leave them out).
@@ -27,8 +25,6 @@ if(TARGET ece_simulator_fastdds AND TARGET ece_task_manager_fastdds)
   set_target_properties(e2e_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   add_dependencies(e2e_bench ece_simulator_fastdds ece_perception_fastdds ece_grasp_planner_fastdds
     ece_contingency_executor_fastdds ece_task_manager_fastdds)
-  add_test(NAME bench_smoke_e2e_bench
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:e2e_bench> "-DARGS=--runs;2;--domain;146;--timeout;240;--summary-only"
-            "-DEXPECT=summary" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
-  set_tests_properties(bench_smoke_e2e_bench PROPERTIES LABELS bench-smoke TIMEOUT 600 RUN_SERIAL TRUE)
+  ece_bench_smoke(bench_smoke_e2e_bench TARGET e2e_bench EXPECT summary TIMEOUT 600 RUN_SERIAL
+    ARGS --runs 2 --domain 146 --timeout 240 --summary-only)
 endif()

@@ -107,7 +107,9 @@ TEST(PileModel, EffectsPointTheThesisWay) {
 }
 
 TEST(PileModel, ConfigErrorsNameTheKey) {
-  EXPECT_EQ(parsePileParams(yaml::load("{walls: 1}", "t")).error().rfind("pile_model.walls: unknown key (known: intercept, ", 0),
+  EXPECT_EQ(parsePileParams(yaml::load("{walls: 1}", "t"))
+                .error()
+                .rfind("pile_model.walls: unknown key (known: intercept, ", 0),
             0u);
   EXPECT_EQ(parsePileParams(yaml::load("{multi_rate_hand: 2}", "t")).error(),
             "pile_model.multi_rate_hand: must be in [0, 1]");

@@ -50,8 +50,9 @@ TEST(Scene, ErrorsNameTheKey) {
   EXPECT_EQ(err("{bins: [{name: bin}], piles: [{type: cube, count: 0}]}"), "scene.piles[0].count: must be in [1, 500]");
   EXPECT_EQ(err("{bin_tilt_toward: up}"), "scene.bin_tilt_toward: expected one of +x, -x, +y, -y, got 'up'");
   EXPECT_EQ(err("{piles: [{type: cube, count: 2}]}"), "scene.piles: piles need a bin (scene.bins is empty)");
-  EXPECT_EQ(err("{colour: red}"), "scene.colour: unknown key (known: camera, noise, ground_z, bins, tables, walls, objects, file, "
-                                  "bin_tilt_deg, bin_tilt_toward, seed, piles, tote)");
+  EXPECT_EQ(err("{colour: red}"),
+            "scene.colour: unknown key (known: camera, noise, ground_z, bins, tables, walls, objects, file, "
+            "bin_tilt_deg, bin_tilt_toward, seed, piles, tote)");
   EXPECT_NE(
       SimScene::create(
           parseSceneSpec(yaml::load("{bins: [{name: bin}], piles: [{type: apple, count: 400}]}", "t"), ".").value())
