@@ -156,8 +156,9 @@ std::vector<ParamField> makeFields() {
                    0, kInf, false, ECE_REAL(belief_inflation)));
   f.push_back(
       real("guard_overshoot", "", "guarded travel margin (× spread)", 0, kInf, false, ECE_REAL(guard_overshoot)));
-  f.push_back(
-      integer("threads", "", "threads propagating particles (the plan does not depend on it)", 1, 2, ECE_INT(threads)));
+  f.push_back(integer("threads", "",
+                      "threads propagating particles and replaying candidates (the plan does not depend on it)", 1, 2,
+                      ECE_INT(threads)));
   return f;
 }
 

@@ -77,7 +77,8 @@ struct PlannerParams {
   // Guarded actions travel at most |dq| + overshoot * max(1, belief_inflation) *
   // sqrt(tr Sigma + |dq| |sigma_motion|^2) + 2 delta_step.
   double guard_overshoot = 3.0;
-  // Threads propagating a belief's particles (1 or 2). The plan does not depend on it.
+  // Threads propagating a belief's particles and replaying a candidate in the acceptance
+  // test (1 or 2). The plan does not depend on it.
   int threads = 2;
 
   bool goalInToolSpace() const { return goal_space == GoalSpace::kTool; }

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <thread>
 #include <utility>
 
 namespace ece::motion_planner {
@@ -166,14 +168,35 @@ bool BeliefTreePlanner::goalConnect(int from) {
 
 bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   if (params_.acceptance_runs <= 0) return true;
-  ProblemSimulator world(problem_);
   SequentialAcceptance test(params_.acceptance_target, params_.acceptance_good, params_.acceptance_error,
                             params_.acceptance_runs);
+  // Replay i draws from seed base + i, so that the decision does not depend on the threads:
+  // with two, replays run in pairs (each thread its own world: FCL objects are not shared) and
+  // the second of a pair that comes after the decision is dropped.
+  const std::uint64_t base = rng_();
+  const int workers = params_.threads > 1 ? 2 : 1;
+  std::vector<std::unique_ptr<ProblemSimulator>> worlds;
+  for (int w = 0; w < workers; ++w) worlds.push_back(std::make_unique<ProblemSimulator>(problem_));
+  std::vector<policy::ValidationResult> pair(static_cast<size_t>(workers));
   policy::ValidationResult v;
   while (test.decision() == SequentialAcceptance::Decision::kUndecided) {
-    const auto one = policy::validatePolicy(policy_, world, 1, rng_());
-    test.add(one.successes == 1);
-    v.add(one);
+    const auto first = static_cast<std::uint64_t>(test.runs());
+    auto replay = [&](int w) {
+      pair[static_cast<size_t>(w)] =
+          policy::validatePolicy(policy_, *worlds[static_cast<size_t>(w)], 1, base + first + w);
+    };
+    if (workers == 2) {
+      std::thread second(replay, 1);
+      replay(0);
+      second.join();
+    } else {
+      replay(0);
+    }
+    for (const auto& one : pair) {
+      if (test.decision() != SequentialAcceptance::Decision::kUndecided) break;
+      test.add(one.successes == 1);
+      v.add(one);
+    }
   }
   acceptance_replays_ += test.runs();
   if (test.decision() == SequentialAcceptance::Decision::kAccept) return true;

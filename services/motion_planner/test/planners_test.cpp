@@ -227,6 +227,11 @@ TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   ASSERT_EQ(a.policy.nodes().size(), b.policy.nodes().size());
   for (size_t i = 0; i < a.policy.nodes().size(); ++i)
     EXPECT_EQ(a.policy.nodes()[i].particles, b.policy.nodes()[i].particles);
+  // The acceptance test replays in pairs on two threads and drops a pair's result after its
+  // decision: the same replays decide.
+  EXPECT_GT(a.stats.acceptance_replays, 0);
+  EXPECT_EQ(a.stats.acceptance_replays, b.stats.acceptance_replays);
+  EXPECT_EQ(a.stats.rejected_plans, b.stats.rejected_plans);
 }
 
 TEST(Planners, WavefrontSpheresLinkStartToGoal) {
