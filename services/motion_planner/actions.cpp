@@ -273,6 +273,29 @@ ActionSimulator::ParticleResult ActionSimulator::simulateParticle(const Eigen::V
   return r;
 }
 
+Eigen::VectorXd ActionSimulator::sentinelScale(const belief::Belief& b, const Eigen::VectorXd* model_var) const {
+  // Per-joint scale of the particle deviations up to the model variance: the search keeps
+  // the beliefs whose random particle sets happened to fit (a corridor, a slide past an
+  // edge), so a node's sample spread is biased low; the model spread is not. Capped at 3
+  // so that one nearly collapsed joint is not blown up.
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(b.dim());
+  if (model_var && model_var->size() == b.dim())
+    for (int j = 0; j < b.dim(); ++j) {
+      const double v = b.covariance()(j, j);
+      if (v > 1e-12 && (*model_var)[j] > v) scale[j] = std::min(3.0, std::sqrt((*model_var)[j] / v));
+    }
+  return scale;
+}
+
+int ActionSimulator::firstInvalidSentinelStart(const belief::Belief& b, const Eigen::VectorXd* model_var) {
+  if (params_.belief_inflation <= 1.0 || !b.contact().empty()) return -1;
+  const Eigen::VectorXd scale = sentinelScale(b, model_var);
+  Eigen::VectorXd start;
+  for (int i = 0; i < b.size(); ++i)
+    if (!sentinelStart(b, i, scale, &start)) return i;
+  return -1;
+}
+
 bool ActionSimulator::sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale,
                                     Eigen::VectorXd* out) {
   const Eigen::VectorXd& q = b.particles()[static_cast<size_t>(i)];
@@ -418,6 +441,16 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
   const bool sentinels = params_.belief_inflation > 1.0;
   std::vector<std::uint64_t> seeds(static_cast<size_t>(sentinels ? 2 * n : n));
   for (auto& s : seeds) s = rng();
+  // Cheap reject (n collision checks) before the particles are simulated: an invalid inflated
+  // start in free space fails every action (16 % of CET's failed expansions on grasping-maze,
+  // each of which had simulated all 20 particles first; bench/RESULTS.md, session 22).
+  if (sentinels && !given_start) {
+    const int bad = firstInvalidSentinelStart(b, model_var);
+    if (bad >= 0) {
+      out.failure = "sentinel " + std::to_string(bad) + ": inflated start invalid";
+      return out;
+    }
+  }
   std::vector<ParticleResult> res(static_cast<size_t>(n));
   std::vector<char> done(static_cast<size_t>(n), 0);
   // A particle fails the belief if its motion fails or it ends in another contact state than
@@ -448,16 +481,7 @@ ActionSimulator::BeliefResult ActionSimulator::simulate(const belief::Belief& b,
   }
   const robot::ContactState shared = res[0].state.contact;
   if (sentinels) {
-    // Per-joint scale of the particle deviations up to the model variance: the search keeps
-    // the beliefs whose random particle sets happened to fit (a corridor, a slide past an
-    // edge), so a node's sample spread is biased low; the model spread is not. Capped at 3
-    // so that one nearly collapsed joint is not blown up.
-    Eigen::VectorXd scale = Eigen::VectorXd::Ones(b.dim());
-    if (model_var && model_var->size() == b.dim())
-      for (int j = 0; j < b.dim(); ++j) {
-        const double v = b.covariance()(j, j);
-        if (v > 1e-12 && (*model_var)[j] > v) scale[j] = std::min(3.0, std::sqrt((*model_var)[j] / v));
-      }
+    const Eigen::VectorXd scale = sentinelScale(b, model_var);
     std::vector<ParticleResult> sres(static_cast<size_t>(n));
     std::vector<char> sdone(static_cast<size_t>(n), 0);
     forEach(0, n, [&](ActionSimulator& s, int i) {

@@ -71,14 +71,20 @@ class ActionSimulator {
   BeliefResult simulate(const belief::Belief& b, const policy::Action& a, belief::Rng& rng,
                         const Eigen::VectorXd* model_var = nullptr, bool given_start = false);
 
+  // Index of the first sentinel whose inflated start (see simulate()) is not a valid free-space
+  // configuration, -1 if none is (always -1 in contact, where an invalid start falls back to
+  // its particle, and without sentinels). A belief with one is not the given start can take no
+  // action at all: every simulate() from it fails.
+  int firstInvalidSentinelStart(const belief::Belief& b, const Eigen::VectorXd* model_var);
+
   // Contingent planners: every particle from its own contact state (particles of one
   // observation may touch different surfaces), each with its own noise stream seeded from
   // `rng`; no shared-contact test and no sentinels -- the caller partitions by observation.
   // Particles after the first failure of either thread may be left unsimulated (ok = false,
   // failure empty): one failure makes the belief invalid.
   std::vector<ParticleResult> simulateEach(const std::vector<Eigen::VectorXd>& particles,
-                                           const std::vector<robot::ContactState>& contacts,
-                                           const policy::Action& a, belief::Rng& rng);
+                                           const std::vector<robot::ContactState>& contacts, const policy::Action& a,
+                                           belief::Rng& rng);
 
   // Task projection of q onto the contact manifold of every (link, surface) pair of
   // `contact`; true if all pairs end within (0, contact_tolerance]. A pair whose link has moved
@@ -102,6 +108,9 @@ class ActionSimulator {
   // Contact Jacobian row n^T J_p of `link` at the world point p_W.
   Eigen::RowVectorXd contactRow(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& n,
                                 const Eigen::Vector3d& p_W) const;
+  // Per-joint factor on the particles' deviations from the mean that brings the sentinels'
+  // spread up to model_var (see simulate()).
+  Eigen::VectorXd sentinelScale(const belief::Belief& b, const Eigen::VectorXd* model_var) const;
   // Start configuration of the sentinel of particle i (see PlannerParams::belief_inflation);
   // false when it is not a valid configuration in the belief's contact state.
   bool sentinelStart(const belief::Belief& b, int i, const Eigen::VectorXd& scale, Eigen::VectorXd* out);

@@ -71,6 +71,10 @@ int BeliefTreePlanner::addNode(belief::Belief b, int parent, policy::Action a, s
     const auto& pv = tree_[static_cast<size_t>(parent)].model_var;
     n.model_var = (pv + a.dq.norm() * params_.sigma_motion.cwiseAbs2()).cwiseMax(sample_var);
   }
+  // A node that can take no action (ActionSimulator::firstInvalidSentinelStart) stays in the
+  // tree -- it may lie in the goal region itself -- but nearest-neighbour queries skip it:
+  // samples drawn to it would all fail (bench/RESULTS.md, session 22).
+  n.pruned = parent >= 0 && sim_->firstInvalidSentinelStart(b, &n.model_var) >= 0;
   n.p_tool = toolPosition(b.mean());
   n.belief = std::move(b);
   n.parent = parent;

@@ -45,7 +45,8 @@ class BeliefTreePlanner : public Planner {
     // it from the sample variance (the event localizes in directions the model does not track).
     Eigen::VectorXd model_var;
     // Removed from the search: the acceptance test found the edge into this node (or one
-    // above it) unreliable. Nearest-neighbour queries skip pruned nodes.
+    // above it) unreliable, or no action can start from it (an invalid sentinel start).
+    // Nearest-neighbour queries skip pruned nodes.
     bool pruned = false;
   };
   // The root: samples the start belief N(q_start, sigma_init) once per tree (a no-op while

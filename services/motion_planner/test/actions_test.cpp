@@ -301,6 +301,36 @@ TEST(Actions, SentinelsRejectAMotionThatOnlyTheSampledParticlesSurvive) {
   }
 }
 
+TEST(Actions, AFreeBeliefWhoseInflatedStartIsInTheWallTakesNoActionAndCostsNoParticle) {
+  // Particles at x = 0.7, 0.8, 0.9 (tips 0.05 short of the wall at x = 1 at most): inflated by
+  // 2 the third starts at x = 1.0, inside the wall. Every action fails before a particle moves.
+  World w;
+  w.params.belief_inflation = 2.0;
+  w.params.threads = 1;
+  ActionSimulator sim(w.checker, w.params);
+  belief::Belief b({Eigen::Vector2d(0.7, 1.0), Eigen::Vector2d(0.8, 1.0), Eigen::Vector2d(0.9, 1.0)});
+  ASSERT_TRUE(belief::checkBelief(b, w.checker).valid);
+  EXPECT_EQ(sim.firstInvalidSentinelStart(b, nullptr), 2);
+  belief::Rng rng(4);
+  const auto before = w.checker.queryCount();
+  const auto away = sim.simulate(b, w.action(ActionType::kConnect, -0.3, 0.0), rng);
+  EXPECT_FALSE(away.valid);
+  EXPECT_EQ(away.failure, "sentinel 2: inflated start invalid");
+  EXPECT_LE(w.checker.queryCount() - before, 3u);  // the three inflated starts, no particle step
+  // The start belief must be left however close to the wall it is.
+  EXPECT_TRUE(sim.simulate(b, w.action(ActionType::kConnect, -0.3, 0.0), rng, nullptr, true).valid);
+  // Without sentinels, or in contact (inflated starts are projected back onto the surface),
+  // nothing is refused.
+  w.params.belief_inflation = 1.0;
+  EXPECT_EQ(ActionSimulator(w.checker, w.params).firstInvalidSentinelStart(b, nullptr), -1);
+  w.params.belief_inflation = 2.0;
+  belief::Rng rng2(5);
+  auto b0 = belief::sampleInitialBelief(Eigen::Vector2d(0.0, 0.6), w.params.sigma_init, 20, rng2);
+  const auto floor = sim.simulate(b0, w.action(ActionType::kGuardedMove, 0.0, -0.55), rng2, nullptr, true);
+  ASSERT_TRUE(floor.valid) << floor.failure;
+  EXPECT_EQ(sim.firstInvalidSentinelStart(floor.belief, nullptr), -1);
+}
+
 TEST(Actions, TwoThreadsGiveTheSameBeliefAsOne) {
   World w;
   auto b0 = [&] {
