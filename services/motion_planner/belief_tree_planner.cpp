@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -190,9 +191,23 @@ bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
           policy::validatePolicy(policy_, *worlds[static_cast<size_t>(w)], 1, base + first + w);
     };
     if (workers == 2) {
-      std::thread second(replay, 1);
-      replay(0);
+      // An exception on either thread reaches the caller (a planner never terminates).
+      std::exception_ptr error;
+      std::thread second([&] {
+        try {
+          replay(1);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+      try {
+        replay(0);
+      } catch (...) {
+        second.join();
+        throw;
+      }
       second.join();
+      if (error) std::rethrow_exception(error);
     } else {
       replay(0);
     }
