@@ -73,8 +73,8 @@ class ActionSimulator {
 
   // Index of the first sentinel whose inflated start (see simulate()) is not a valid free-space
   // configuration, -1 if none is (always -1 in contact, where an invalid start falls back to
-  // its particle, and without sentinels). A belief with one is not the given start can take no
-  // action at all: every simulate() from it fails.
+  // its particle, and without sentinels). A belief with one, unless it is the given start, can
+  // take no action at all: every simulate() from it fails.
   int firstInvalidSentinelStart(const belief::Belief& b, const Eigen::VectorXd* model_var);
 
   // Contingent planners: every particle from its own contact state (particles of one
