@@ -22,6 +22,7 @@ void BeliefTreePlanner::setup() {
   sim_ = std::make_unique<ActionSimulator>(*checker_, params_);
   tool_ = toolLinkIndex(problem_);
   goal_ = GoalRegion(problem_);
+  worlds_.clear();
   clear();
 }
 
@@ -180,15 +181,14 @@ bool BeliefTreePlanner::acceptCandidate(bool goal_node_appended) {
   // the second of a pair that comes after the decision is dropped.
   const std::uint64_t base = rng_();
   const int workers = params_.threads > 1 ? 2 : 1;
-  std::vector<std::unique_ptr<ProblemSimulator>> worlds;
-  for (int w = 0; w < workers; ++w) worlds.push_back(std::make_unique<ProblemSimulator>(problem_));
+  while (static_cast<int>(worlds_.size()) < workers) worlds_.push_back(std::make_unique<ProblemSimulator>(problem_));
   std::vector<policy::ValidationResult> pair(static_cast<size_t>(workers));
   policy::ValidationResult v;
   while (test.decision() == SequentialAcceptance::Decision::kUndecided) {
     const auto first = static_cast<std::uint64_t>(test.runs());
     auto replay = [&](int w) {
       pair[static_cast<size_t>(w)] =
-          policy::validatePolicy(policy_, *worlds[static_cast<size_t>(w)], 1, base + first + w);
+          policy::validatePolicy(policy_, *worlds_[static_cast<size_t>(w)], 1, base + first + w);
     };
     if (workers == 2) {
       // An exception on either thread reaches the caller (a planner never terminates).

@@ -93,6 +93,9 @@ class BeliefTreePlanner : public Planner {
   std::string failure_;
   int rejected_plans_ = 0;
   long acceptance_replays_ = 0;
+  // The acceptance test's replay worlds, one per thread, built at the first candidate (their
+  // collision checkers are as dear as the planner's own).
+  std::vector<std::unique_ptr<ProblemSimulator>> worlds_;
   // The NN weight in use: params_.gamma, or CEET's schedule (PlannerParams::gamma_schedule).
   double gamma_ = 0.0;
   int restarts_ = 0;

@@ -93,9 +93,8 @@ double GoalRegion::spread(const belief::Belief& b) const {
 
 ProblemSimulator::ProblemSimulator(const PlanningProblem& problem)
     : problem_(problem),
-      checker_(problem.model, problem.environment, problem.sensing_links, problem.params.contact_tolerance,
-               contactBodies(problem)),
-      sim_(checker_, problem.params.serial()),  // the executor replays one particle at a time
+      checker_(makeCollisionChecker(problem)),
+      sim_(*checker_, problem.params.serial()),  // the executor replays one particle at a time
       goal_(problem) {}
 
 Eigen::VectorXd ProblemSimulator::sampleStart(belief::Rng& rng) {
@@ -107,7 +106,7 @@ policy::PolicySimulator::Outcome ProblemSimulator::execute(const policy::Action&
   Outcome o;
   // Slides keep, and guarded actions change, the particle's own contact state: after a
   // contingent branch the particles of one observation may touch different surfaces.
-  const robot::ContactState own = a.contingent ? checker_.check(q).contact : from.contact;
+  const robot::ContactState own = a.contingent ? checker_->check(q).contact : from.contact;
   auto r = sim_.simulateParticle(q, a, own, from.sqrt_trace, &rng);
   o.ok = r.ok;
   o.q = r.q;

@@ -121,7 +121,7 @@ class ProblemSimulator : public policy::PolicySimulator {
 
  private:
   const PlanningProblem& problem_;
-  robot::CollisionChecker checker_;
+  std::unique_ptr<robot::CollisionChecker> checker_;  // makeCollisionChecker: the planner's own
   ActionSimulator sim_;
   GoalRegion goal_;
 };
