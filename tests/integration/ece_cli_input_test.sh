@@ -60,9 +60,11 @@ transfer "--file - 4.8 MB" $real "$ece_c" "$tmp/cloud5.json" "$ece" topic pub ec
 
 # Missing fields are zero, floats included (they were NaN: "alpha_deg is not finite").
 "$ece_c" topic echo ece/grasp/request --count 1 --timeout 20 > "$tmp/grasp.out" 2> "$tmp/grasp.err" & echo_pid=$!; pids+=($echo_pid)
-"$ece" topic pub ece/grasp/request '{"object_type":"tennis_ball_60g","end_effector":"rbo_hand2"}' --timeout 10 2> "$tmp/gpub.err" \
-  || fail "pub GraspRequest: $(cat "$tmp/gpub.err")"
-wait $echo_pid || fail "echo GraspRequest: $(cat "$tmp/grasp.err")"
+# Repeated until echo has it (see ece_cli_test.sh: the reader may match the writer late).
+"$ece" topic pub ece/grasp/request '{"object_type":"tennis_ball_60g","end_effector":"rbo_hand2"}' \
+  --count 200 --rate 10 --timeout 20 2> "$tmp/gpub.err" & pub_pid=$!; pids+=($pub_pid)
+wait $echo_pid || fail "echo GraspRequest: $(cat "$tmp/grasp.err") / pub: $(cat "$tmp/gpub.err")"
+kill $pub_pid 2>/dev/null
 python3 - "$tmp/grasp.out" <<'PY' || fail "missing fields: $(cat "$tmp/grasp.out")"
 import json, sys
 r = json.loads(open(sys.argv[1]).readline())

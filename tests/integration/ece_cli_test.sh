@@ -9,13 +9,14 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/n
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-# Five samples for two: pub writes once its writer has matched echo's reader, which does not
-# mean that the Cyclone reader has matched the writer yet (a volatile reader drops samples
-# from a writer it has not discovered; seen once on a loaded machine).
-"$ece_c" topic echo ece/task/order --count 2 --timeout 20 > "$tmp/echo.out" 2> "$tmp/echo.err" & echo_pid=$!; pids+=($echo_pid)
+# pub repeats the order until echo has two: a writer that has matched echo's reader cannot
+# tell whether the Cyclone reader has matched it yet, and a volatile reader drops what a writer
+# it has not discovered sent (0 of 5 samples once in CI on a loaded machine).
+"$ece_c" topic echo ece/task/order --count 2 --timeout 30 > "$tmp/echo.out" 2> "$tmp/echo.err" & echo_pid=$!; pids+=($echo_pid)
 "$ece" topic pub ece/task/order '{"order_id":"o-17","object_type":"tennis_ball","count":4,"source":"bin"}' \
-  --count 5 --timeout 10 2> "$tmp/pub.err" || fail "pub failed: $(cat "$tmp/pub.err")"
-wait $echo_pid || fail "echo did not get 2 samples: $(cat "$tmp/echo.err")"
+  --count 300 --rate 10 --timeout 30 2> "$tmp/pub.err" & pub_pid=$!; pids+=($pub_pid)
+wait $echo_pid || fail "echo did not get 2 samples: $(cat "$tmp/echo.err") / pub: $(cat "$tmp/pub.err")"
+kill $pub_pid 2>/dev/null
 [ "$(grep -c '"order_id":"o-17"' "$tmp/echo.out")" = 2 ] || fail "echo output: $(cat "$tmp/echo.out")"
 grep -q '"count":4' "$tmp/echo.out" && grep -q '"object_type":"tennis_ball"' "$tmp/echo.out" && grep -q '"destination":""' "$tmp/echo.out" \
   || fail "fields missing: $(cat "$tmp/echo.out")"
