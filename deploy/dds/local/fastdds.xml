@@ -6,10 +6,18 @@
      - Shared memory with a 16 MiB segment for large Fast DDS <-> Fast DDS samples.
      - 8 MiB socket buffers (the kernel caps them at net.core.[rw]mem_max; raise those for
        10 MB point clouds at rate) and 64 KB datagrams for large messages.
+     - Intra-process delivery off: between two participants of one process it skips the
+       acknowledgement mechanism, and a reply missed there was never repeated (a test's reply
+       reader stalled for good about once in 40 runs, tests/bench/RESULTS.md); such participants
+       talk over shared memory instead, as separate processes do.
      QoS of every endpoint is set in code (common/bus/qos.hpp); only transport and
      heartbeat settings live here. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <library_settings>
+      <intraprocess_delivery>OFF</intraprocess_delivery>
+    </library_settings>
+
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>ece_udp</transport_id>
