@@ -39,7 +39,9 @@ struct SampleSource {
 // A received sample, valid only during the callback: the bytes are the vendor's (or a
 // reused buffer), so large samples are not copied once more before they are used.
 struct RawView : SampleSource {
-  const std::uint8_t* data = nullptr;  // encapsulation header + CDR body, exactly as received
+  // Encapsulation header + CDR body, exactly as received: the wire may have padded the
+  // body with up to 3 zero bytes to a multiple of 4.
+  const std::uint8_t* data = nullptr;
   std::size_t size = 0;
   std::string_view type;  // the registered type name the reader was created with
 };

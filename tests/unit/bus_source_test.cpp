@@ -1,13 +1,15 @@
 // Raw samples and their source on one vendor, writer and reader in one process (Cyclone
-// delivers locally, Fast DDS intra-process): the writer GUID is the one discovery reports,
-// the vendor is the writer's, sequence numbers count the writer's samples from 1, and the
-// bytes are the ones written. Typed messages written in place keep the bytes toCdr gives.
+// delivers locally, Fast DDS over shared memory: the local profile turns intra-process
+// delivery off): the writer GUID is the one discovery reports, the vendor is the writer's,
+// sequence numbers count the writer's samples from 1, and the bytes are the ones written
+// (padded to 4). Typed messages written in place keep the bytes toCdr gives.
 // Built once per vendor (ECE_TEST_DOMAIN differs); the cross-vendor pairs, in two
 // processes, are interop_source_*.
 #include "common/bus/bus.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <mutex>
 #include <vector>
 
@@ -112,7 +114,14 @@ TEST(BusSource, RawSamplesCarryTheWritersGuidVendorAndSequenceNumbers) {
     EXPECT_EQ(got[i].sequence_number, static_cast<std::int64_t>(i) + 1);
     EXPECT_GE(got[i].source_timestamp_ns, t0 - 1000000);
     EXPECT_LE(got[i].source_timestamp_ns, t1 + 1000000);
-    EXPECT_EQ(got[i].bytes, sent[i]);
+    // The bytes sent, then at most 3 zero bytes: the wire pads a payload to 4 bytes (sent
+    // 73, received 76 between two Fast DDS participants over shared memory).
+    const auto& b = got[i].bytes;
+    ASSERT_GE(b.size(), sent[i].size());
+    EXPECT_LE(b.size() - sent[i].size(), 3u);
+    EXPECT_TRUE(std::equal(sent[i].begin(), sent[i].end(), b.begin()));
+    EXPECT_TRUE(std::all_of(b.begin() + static_cast<std::ptrdiff_t>(sent[i].size()), b.end(),
+                            [](std::uint8_t x) { return x == 0; }));
   }
 }
 
