@@ -40,13 +40,13 @@ if(ECE_BUILD_TESTS)
             --expect-surfaces 5 --expect-less-relevant-surfaces 0)
   # The thesis' experiments script (bench/experiments): Fig. 3.11's traced run end to end
   # (trace, plot, holds / does-not report) published into a BENCHMARKS.md with its block;
-  # Fig. 3.7 at one run per setup, two at a time (every row of the table, in order); bad
-  # arguments named.
+  # Fig. 3.7 at one run per setup, two at a time (every row of the table, in order, and the
+  # target table); bad arguments named.
   add_test(NAME bench_smoke_experiments_fig3_11
     COMMAND bash -c "rm -rf \"$0\" && mkdir -p \"$0/pub\" && printf '# B\\n<!-- experiments fig3.11 -->\\nold\\n<!-- /experiments fig3.11 -->\\ntail\\n' > \"$0/pub/BENCHMARKS.md\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.11 --out \"$0\" --bench $<TARGET_FILE:planner_bench> --publish \"$0/pub/BENCHMARKS.md\" && test -s \"$0/fig3.11.png\" && grep -qF 'depends on sphere sizes\": **' \"$0/results.md\" && test -s \"$0/pub/services/motion_planner/bench/thesis-fig3.11.png\" && grep -qF 'depends on sphere sizes\": **' \"$0/pub/BENCHMARKS.md\" && grep -qF ' planner run in ' \"$0/pub/BENCHMARKS.md\" && ! grep -qx old \"$0/pub/BENCHMARKS.md\" && grep -qx tail \"$0/pub/BENCHMARKS.md\""
             ${CMAKE_CURRENT_BINARY_DIR}/experiments-smoke)
   add_test(NAME bench_smoke_experiments_fig3_7_jobs
-    COMMAND bash -c "rm -rf \"$0\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.7 --runs 1 --budget 1 --validate 5 --jobs 2 --out \"$0\" --bench $<TARGET_FILE:planner_bench> && test -s \"$0/fig3.7.png\" && test $(grep -c '^{' \"$0/runs.jsonl\") -eq 40 && grep '^| grasping' \"$0/results.md\" | cut -d'|' -f2-4 | tr -d ' ' | paste -sd, | grep -qx 'grasping-pomdp|CERRT|thesis,grasping-pomdp|CERRT|ours,grasping-pomdp|CET|thesis,.*grasping-large-maze-thesis|CEET_b|ours'"
+    COMMAND bash -c "rm -rf \"$0\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.7 --runs 1 --budget 1 --validate 5 --jobs 2 --out \"$0\" --bench $<TARGET_FILE:planner_bench> && test -s \"$0/fig3.7.png\" && test $(grep -c '^{' \"$0/runs.jsonl\") -eq 60 && grep -E '^[|] grasping[^|]*[|][^|]*[|] (thesis|checked|ours) [|]' \"$0/results.md\" | cut -d'|' -f2-4 | tr -d ' ' | paste -sd, | grep -qx 'grasping-pomdp|CERRT|thesis,grasping-pomdp|CERRT|checked,grasping-pomdp|CERRT|ours,grasping-pomdp|CET|thesis,.*grasping-large-maze-thesis|CEET_b|ours' && grep -qF '| ours at least as fast |' \"$0/results.md\""
             ${CMAKE_CURRENT_BINARY_DIR}/experiments-smoke-jobs)
   add_test(NAME bench_smoke_experiments_bad_runs
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/experiments fig3.7 --runs 0
