@@ -35,7 +35,8 @@ for st in '{"order_id":"x","state":"TASK_DETECT","count":4,"picked":1,"attempts"
           '{"order_id":"other","state":"TASK_FAILED","detail":"refused: busy"}' \
           '{"order_id":"x","state":"TASK_DETECT","count":4,"picked":1,"attempts":2,"detail":"attempt 3: waiting"}' \
           '{"order_id":"x","state":"TASK_DONE","count":4,"picked":4,"attempts":5,"detail":"done: picked 4"}'; do
-  "$ece" topic pub ece/task/status "$st" "${d[@]}" 2> /dev/null || fail "pub $st"
+  # Three copies: a repeat is not a change, and the writer lives longer for a late reader.
+  "$ece" topic pub ece/task/status "$st" --count 3 --rate 10 "${d[@]}" 2> /dev/null || fail "pub $st"
 done
 wait $sp; rc=$?
 [ $rc = 0 ] || fail "status of a done order: exit $rc: $(cat "$tmp/se")"

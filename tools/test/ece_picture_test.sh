@@ -83,9 +83,12 @@ sleep 1.5
   fail "pub failed plan: $(cat "$tmp/pub.e")"
 sleep 0.5
 [ -e "$tmp/p.png" ] && fail "a picture after a failed plan"
-"$ece2" topic pub ece/grasp/reply --file "$tmp/plan.json" --timeout 10 "${d[@]}" 2> "$tmp/pub.e" ||
-  fail "pub plan: $(cat "$tmp/pub.e")"
+# The plan is repeated until the picture is taken: ece/grasp/reply is volatile, and picture's
+# reader may match this new writer only after a single sample (ece_cli_test.sh).
+"$ece2" topic pub ece/grasp/reply --file "$tmp/plan.json" --count 150 --rate 5 --timeout 10 "${d[@]}" \
+  2> "$tmp/pub.e" & plan_pub=$!; pids+=($plan_pub)
 wait $pic; rc=$?
+kill $plan_pub 2>/dev/null
 [ $rc = 0 ] || fail "picture: exit $rc: $(cat "$tmp/e")"
 [ "$(cat "$tmp/o")" = "$tmp/p.png" ] || fail "printed '$(cat "$tmp/o")'"
 python3 - "$tmp/p.png" <<'PY' || fail "not a 40 x 30 PNG"
