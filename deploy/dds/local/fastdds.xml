@@ -8,8 +8,8 @@
        10 MB point clouds at rate) and 64 KB datagrams for large messages.
      - Intra-process delivery off: between two participants of one process it skips the
        acknowledgement mechanism, and a reply missed there was never repeated (a test's reply
-       reader stalled for good about once in 40 runs, tests/bench/RESULTS.md); such participants
-       talk over shared memory instead, as separate processes do.
+       reader stalled for good about once in 30 runs under load, tests/bench/RESULTS.md);
+       such participants talk over shared memory instead, as separate processes do.
      QoS of every endpoint is set in code (common/bus/qos.hpp); only transport and
      heartbeat settings live here. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
