@@ -34,7 +34,9 @@ struct PlanProgress {
 
 // CEET's search state after one iteration (PlanRequest::trace): what thesis Fig. 3.11 plots.
 struct SearchTrace {
-  enum class Event { kIteration, kSphereReached, kBacktrack, kRandomPhase, kNewSequence };
+  // kPlanRejected: the iteration's candidate failed the acceptance test; s may have dropped
+  // (CeetPlanner::resyncSphere).
+  enum class Event { kIteration, kSphereReached, kBacktrack, kRandomPhase, kNewSequence, kPlanRejected };
   Event event = Event::kIteration;
   long iteration = 0;
   double elapsed_s = 0.0;

@@ -1,5 +1,5 @@
 // CEET (thesis Alg. 2-4) with the two escape strategies CEET_b (backtracking to the parent
-// sphere) and CEET_e (random exploration of C_valid until an unvisited sphere is reached).
+// sphere) and CEET_e (random exploration of C_valid until a sphere ahead is reached).
 //
 // Decisions where the pseudo-code is ambiguous (each marked "Decision" below):
 // - Alg. 2 line 24 reads "r_next + r_s >= r_next (1+alpha)^k_s"; the text says the planner is
@@ -9,14 +9,19 @@
 //   dx = T_sample - T_new and line 8 as J*(q_new) (the Jacobian at the current iterate).
 // - SAMPLE: N(p_s, beta r_s) is read with beta r_s as the standard deviation: at beta = 1
 //   samples then cover the sphere, which is what Sec. 3.2.3 describes.
-// - A sphere is "unvisited" until a valid belief's mean tool frame lies in it; reaching any
-//   unvisited sphere of the sequence moves s there (line 13) -- a later one, or an earlier one
-//   the tree had skipped (then the search goes on from there, as line 13 reads).
-//   Backtracking from s marks s and the spheres after it unvisited again (see search()).
+// - Line 13's "new sphere" is one after s: "the next sphere or one even closer to the goal"
+//   (Sec. 3.2.4). A belief whose mean tool frame lands in a sphere before s -- one the tree
+//   had skipped -- is no progress. Counting it (reading line 13 as "any unvisited sphere")
+//   sent s back toward a next sphere the tree had already passed, where no node could count
+//   until the escape rule fired: about 80 % of CEET_e's iterations on grasping-maze, thesis
+//   CEET_b up to 8.5x slower (bench/RESULTS.md, "Skipped spheres").
+//   Backtracking from s makes s current again when a belief re-enters it (see search()).
 // - gamma_schedule: the NN weight of the thesis' Fig. 3.10 heuristics (scheduledGamma()).
 // - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
 // - Extension: restarts on a new sphere sequence after Luby multiples of restart_iterations
 //   without progress along the sequence (see PlannerParams::restart_iterations and solve()).
+// - Extension: a plan the acceptance test rejects prunes a subtree; s then drops to the
+//   furthest sphere up to s that still holds an unpruned node (see resyncSphere()).
 #include "services/motion_planner/planners.hpp"
 
 #include <algorithm>
@@ -37,16 +42,24 @@ void CeetPlanner::setup() {
 
 void CeetPlanner::clear() {
   BeliefTreePlanner::clear();
-  visited_.clear();
   backtracks_ = random_phases_ = reached_ = 0;
 }
 
-int CeetPlanner::unvisitedSphereAt(const Eigen::Vector3d& p) const {
-  for (int i = static_cast<int>(spheres_.spheres.size()) - 1; i >= 0; --i) {
-    const auto& s = spheres_.spheres[static_cast<size_t>(i)];
-    if (!visited_[static_cast<size_t>(i)] && (s.center - p).norm() <= s.radius) return i;
+int CeetPlanner::sphereAheadAt(const Eigen::Vector3d& p, int s) const {
+  for (int i = static_cast<int>(spheres_.spheres.size()) - 1; i > s; --i) {
+    const auto& sp = spheres_.spheres[static_cast<size_t>(i)];
+    if ((sp.center - p).norm() <= sp.radius) return i;
   }
   return -1;
+}
+
+int CeetPlanner::resyncSphere(int s) const {
+  for (; s > 0; --s) {
+    const auto& sp = spheres_.spheres[static_cast<size_t>(s)];
+    for (const auto& n : tree_)
+      if (!n.pruned && (sp.center - n.p_tool).norm() <= sp.radius) return s;
+  }
+  return 0;
 }
 
 CeetPlanner::Steered CeetPlanner::steer(const belief::Belief& near, const Eigen::Vector3d& p_sample,
@@ -228,7 +241,6 @@ bool CeetPlanner::solve(const Termination& termination) {
     // nearest-neighbour rule would keep expanding them toward the new spheres.
     ++restarts_;
     tree_.clear();  // ensureStart() samples a new root
-    visited_.clear();
     spheres_ = computeSpheres(problem_, rng_);
   }
 }
@@ -244,8 +256,6 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
   reached_ = 0;
   long last_progress = iterations_;
   const int last = static_cast<int>(spheres_.spheres.size()) - 1;
-  if (visited_.empty()) visited_.assign(spheres_.spheres.size(), false);
-  visited_[0] = true;
   int s = 0;
   double beta = params_.beta_init;
   int k_s = 0;
@@ -279,9 +289,8 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
     // The iteration's bookkeeping (Alg. 2 lines 11-27); the trace follows it.
     [&] {
       if (n >= 0) {
-        const int reached = unvisitedSphereAt(tree_[static_cast<size_t>(n)].p_tool);
+        const int reached = sphereAheadAt(tree_[static_cast<size_t>(n)].p_tool, s);
         if (reached >= 0) {
-          visited_[static_cast<size_t>(reached)] = true;
           s = reached;
           if (reached > reached_) {
             reached_ = reached;
@@ -308,14 +317,11 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       if (r_next * std::pow(1.0 + params_.alpha, k_s) >= r_next + r_s) {
         k_s = 0;
         if (backtrack_) {
-          // Decision: backtracking re-opens s and the spheres after it. After the backtrack
-          // Alg. 2 samples toward s_next = the sphere it was stuck in; if that stayed
-          // "visited", new beliefs entering it would never count as progress, beta would run
-          // out again and the planner cascaded back to the first sphere (WAM: from the
-          // deepening's entrance to sphere 0 within 30 s, thousands of nodes near the start).
-          // Re-entering s with a new belief makes it current again ("combing through the
-          // haystack multiple times", Sec. 3.3.2).
-          for (size_t i = static_cast<size_t>(s); s > 0 && i < visited_.size(); ++i) visited_[i] = false;
+          // Decision: after the backtrack a new belief entering the sphere it was stuck in
+          // (now s_next) counts as progress. Had it stayed "visited", beta would run out again
+          // and the planner cascaded back to the first sphere (WAM: from the deepening's
+          // entrance to sphere 0 within 30 s, thousands of nodes near the start). Re-entering
+          // makes it current again ("combing through the haystack multiple times", Sec. 3.3.2).
           s = std::max(0, s - 1);  // parent of s in the sequence
           ++backtracks_;
           event = Event::kBacktrack;
@@ -327,7 +333,19 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       }
     }();
     // GOAL_CONNECT after the bookkeeping, so that the trace's last iteration is the solving one.
+    const int rejected = rejected_plans_;
     const bool solved = n >= 0 && goalConnect(n);
+    if (rejected_plans_ != rejected) {
+      event = Event::kPlanRejected;
+      const int live = resyncSphere(s);
+      if (live != s) {
+        s = live;
+        reached_ = std::min(reached_, live);
+        beta = params_.beta_init;
+        k_s = 0;
+        random_mode = false;
+      }
+    }
     trace(event);
     if (solved) return Attempt::kSolved;
   }

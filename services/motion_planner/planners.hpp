@@ -52,7 +52,12 @@ class CeetPlanner : public BeliefTreePlanner {
   Steered steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample);
   int expandGuided(int s, int s_next, double beta);
   bool goalAction(int from, policy::Action* a) override;
-  int unvisitedSphereAt(const Eigen::Vector3d& p) const;
+  // The furthest sphere after s whose ball holds p (-1: none): Alg. 2 line 13's new sphere.
+  int sphereAheadAt(const Eigen::Vector3d& p, int s) const;
+  // After the acceptance test pruned a subtree: the furthest sphere up to s that an unpruned
+  // node's mean tool frame lies in. Otherwise s would stay where only pruned nodes were, and
+  // no node could count as progress until the escape rule fired.
+  int resyncSphere(int s) const;
   enum class Attempt { kSolved, kFailed, kOutOfPatience };
   // One CEET search (Alg. 2) on the current sphere sequence. Gives up after `patience`
   // iterations without reaching a sphere further along it (< 0: never).
@@ -62,7 +67,6 @@ class CeetPlanner : public BeliefTreePlanner {
 
   bool backtrack_;
   SphereSequence spheres_;
-  std::vector<bool> visited_;
   int backtracks_ = 0, random_phases_ = 0, reached_ = 0;
   Eigen::Matrix<bool, 3, 1> task_axes_;
 };

@@ -136,6 +136,7 @@ const char* eventName(ece::planning::SearchTrace::Event e) {
     case E::kBacktrack: return "backtrack";
     case E::kRandomPhase: return "random_phase";
     case E::kNewSequence: return "new_sequence";
+    case E::kPlanRejected: return "plan_rejected";
   }
   return "iteration";
 }

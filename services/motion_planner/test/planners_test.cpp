@@ -217,6 +217,36 @@ TEST(Planners, CeetTraceAndGammaSchedulesFollowTheirFormulas) {
   }
 }
 
+// Alg. 2 line 13 counts only a sphere after s as reached (Sec. 3.2.4: "the next sphere or one
+// even closer to the goal"). Reading it as "any unvisited sphere" sent s back to a sphere the
+// tree had skipped -- on this seed from 39 to 13 at iteration 132 -- toward a next sphere the
+// tree had passed, where no node could count until the escape rule fired.
+TEST(Planners, CeetsCurrentSphereMovesBackOnlyByBacktrackingOrARejectedPlan) {
+  using Event = ece::planning::SearchTrace::Event;
+  for (const char* planner : {"ceet_e", "ceet_b"}) {
+    auto req = ece::planning::loadScene(mp::test::scenesDir() + "/grasping-maze").value().request;
+    req.planner = planner;
+    req.seed = 1;
+    req.time_limit_s = 60;
+    std::vector<ece::planning::SearchTrace> trace;
+    req.trace = [&trace](const ece::planning::SearchTrace& t) { trace.push_back(t); };
+    const auto r = mp::planMotion(req);
+    ASSERT_TRUE(r.solved()) << planner << ": " << r.error;
+    int reached = 0;
+    for (size_t i = 1; i < trace.size(); ++i) {
+      const auto& prev = trace[i - 1];
+      const auto& t = trace[i];
+      if (t.event == Event::kSphereReached) {
+        EXPECT_GT(t.sphere, prev.sphere) << planner << ", iteration " << t.iteration;
+        ++reached;
+      } else if (t.event == Event::kIteration || t.event == Event::kRandomPhase) {
+        EXPECT_EQ(t.sphere, prev.sphere) << planner << ", iteration " << t.iteration;
+      }
+    }
+    EXPECT_GT(reached, 5) << planner << ": the tree moves along the sequence";
+  }
+}
+
 TEST(Planners, OneOrTwoThreadsGiveTheSamePlan) {
   auto req = mp::test::smallGripperRequest("ceet_b", 5);
   req.params.threads = 1;
