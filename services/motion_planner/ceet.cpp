@@ -14,14 +14,15 @@
 //   had skipped -- is no progress. Counting it (reading line 13 as "any unvisited sphere")
 //   sent s back toward a next sphere the tree had already passed, where no node could count
 //   until the escape rule fired: about 80 % of CEET_e's iterations on grasping-maze, thesis
-//   CEET_b up to 8.5x slower (bench/RESULTS.md, "Skipped spheres").
+//   CEET_b up to 9x slower (bench/RESULTS.md, sessions 23-24).
 //   Backtracking from s makes s current again when a belief re-enters it (see search()).
 // - gamma_schedule: the NN weight of the thesis' Fig. 3.10 heuristics (scheduledGamma()).
 // - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
 // - Extension: restarts on a new sphere sequence after Luby multiples of restart_iterations
 //   without progress along the sequence (see PlannerParams::restart_iterations and solve()).
 // - Extension: a plan the acceptance test rejects prunes a subtree; s then drops to the
-//   furthest sphere up to s that still holds an unpruned node (see resyncSphere()).
+//   furthest sphere up to s that still holds an unpruned node, and the attempt's progress
+//   mark for restarts with it (see resyncSphere()).
 #include "services/motion_planner/planners.hpp"
 
 #include <algorithm>
@@ -317,11 +318,11 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       if (r_next * std::pow(1.0 + params_.alpha, k_s) >= r_next + r_s) {
         k_s = 0;
         if (backtrack_) {
-          // Decision: after the backtrack a new belief entering the sphere it was stuck in
-          // (now s_next) counts as progress. Had it stayed "visited", beta would run out again
-          // and the planner cascaded back to the first sphere (WAM: from the deepening's
-          // entrance to sphere 0 within 30 s, thousands of nodes near the start). Re-entering
-          // makes it current again ("combing through the haystack multiple times", Sec. 3.3.2).
+          // Decision: the sphere it was stuck in is ahead of s again, so a new belief entering
+          // it counts as progress ("combing through the haystack multiple times", Sec. 3.3.2).
+          // Kept as reached, beta would run out again and the planner cascaded back to the
+          // first sphere (WAM: from the deepening's entrance to sphere 0 within 30 s,
+          // thousands of nodes near the start).
           s = std::max(0, s - 1);  // parent of s in the sequence
           ++backtracks_;
           event = Event::kBacktrack;

@@ -42,7 +42,8 @@ class CeetPlanner : public BeliefTreePlanner {
   // Counters exposed for tests and benchmarks.
   int backtracks() const { return backtracks_; }
   int randomPhases() const { return random_phases_; }
-  int reachedSphere() const { return reached_; }  // furthest sphere of the current sequence
+  // The furthest sphere of the current sequence reached (drops after a rejected plan).
+  int reachedSphere() const { return reached_; }
 
  private:
   struct Steered {
