@@ -219,8 +219,8 @@ TEST(Planners, CeetTraceAndGammaSchedulesFollowTheirFormulas) {
 
 // Alg. 2 line 13 counts only a sphere after s as reached (Sec. 3.2.4: "the next sphere or one
 // even closer to the goal"). Reading it as "any unvisited sphere" sent s back to a sphere the
-// tree had skipped -- on this seed from 39 to 13 at iteration 132 -- toward a next sphere the
-// tree had passed, where no node could count until the escape rule fired.
+// tree had skipped (on this seed at iterations 352, 429, ... of CEET_e), toward a next sphere
+// the tree had passed, where no node could count until the escape rule fired.
 TEST(Planners, CeetsCurrentSphereMovesBackOnlyByBacktrackingOrARejectedPlan) {
   using Event = ece::planning::SearchTrace::Event;
   for (const char* planner : {"ceet_e", "ceet_b"}) {
