@@ -46,20 +46,10 @@ void CeetPlanner::clear() {
   backtracks_ = random_phases_ = reached_ = 0;
 }
 
-int CeetPlanner::sphereAheadAt(const Eigen::Vector3d& p, int s) const {
-  for (int i = static_cast<int>(spheres_.spheres.size()) - 1; i > s; --i) {
-    const auto& sp = spheres_.spheres[static_cast<size_t>(i)];
-    if ((sp.center - p).norm() <= sp.radius) return i;
-  }
-  return -1;
-}
-
 int CeetPlanner::resyncSphere(int s) const {
-  for (; s > 0; --s) {
-    const auto& sp = spheres_.spheres[static_cast<size_t>(s)];
+  for (; s > 0; --s)
     for (const auto& n : tree_)
-      if (!n.pruned && (sp.center - n.p_tool).norm() <= sp.radius) return s;
-  }
+      if (!n.pruned && spheres_.spheres[static_cast<size_t>(s)].contains(n.p_tool)) return s;
   return 0;
 }
 
@@ -261,6 +251,13 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
   double beta = params_.beta_init;
   int k_s = 0;
   bool random_mode = false;
+  // s becomes `sphere`, and the search state of Alg. 2 starts over there.
+  auto enter = [&](int sphere) {
+    s = sphere;
+    beta = params_.beta_init;
+    k_s = 0;
+    random_mode = false;
+  };
   using Event = planning::SearchTrace::Event;
   // The trace of an iteration: the state it ends in and what happened in it.
   auto trace = [&](Event event) {
@@ -290,16 +287,14 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
     // The iteration's bookkeeping (Alg. 2 lines 11-27); the trace follows it.
     [&] {
       if (n >= 0) {
-        const int reached = sphereAheadAt(tree_[static_cast<size_t>(n)].p_tool, s);
+        // Line 13's new sphere: one after s (see header).
+        const int reached = spheres_.containing(tree_[static_cast<size_t>(n)].p_tool, s);
         if (reached >= 0) {
-          s = reached;
+          enter(reached);
           if (reached > reached_) {
             reached_ = reached;
             last_progress = iterations_;
           }
-          beta = params_.beta_init;
-          k_s = 0;
-          random_mode = false;
           event = Event::kSphereReached;
           return;
         }
@@ -340,11 +335,8 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       event = Event::kPlanRejected;
       const int live = resyncSphere(s);
       if (live != s) {
-        s = live;
+        enter(live);
         reached_ = std::min(reached_, live);
-        beta = params_.beta_init;
-        k_s = 0;
-        random_mode = false;
       }
     }
     trace(event);

@@ -53,8 +53,6 @@ class CeetPlanner : public BeliefTreePlanner {
   Steered steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample);
   int expandGuided(int s, int s_next, double beta);
   bool goalAction(int from, policy::Action* a) override;
-  // The furthest sphere after s whose ball holds p (-1: none): Alg. 2 line 13's new sphere.
-  int sphereAheadAt(const Eigen::Vector3d& p, int s) const;
   // After the acceptance test pruned a subtree: the furthest sphere up to s that an unpruned
   // node's mean tool frame lies in. Otherwise s would stay where only pruned nodes were, and
   // no node could count as progress until the escape rule fired.

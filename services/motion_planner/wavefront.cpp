@@ -46,9 +46,9 @@ Eigen::Vector3d closestPointOnSurface(const robot::Environment& env, int surface
   return X * p_B;
 }
 
-int SphereSequence::containing(const Eigen::Vector3d& p) const {
-  for (int i = static_cast<int>(spheres.size()) - 1; i >= 0; --i)
-    if ((spheres[static_cast<size_t>(i)].center - p).norm() <= spheres[static_cast<size_t>(i)].radius) return i;
+int SphereSequence::containing(const Eigen::Vector3d& p, int after) const {
+  for (int i = static_cast<int>(spheres.size()) - 1; i > after; --i)
+    if (spheres[static_cast<size_t>(i)].contains(p)) return i;
   return -1;
 }
 

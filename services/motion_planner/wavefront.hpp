@@ -25,6 +25,7 @@ struct WorkspaceSphere {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.0;
   std::vector<SphereEc> ecs;
+  bool contains(const Eigen::Vector3d& p) const { return (center - p).norm() <= radius; }
 };
 
 struct WavefrontParams {
@@ -42,8 +43,8 @@ struct SphereSequence {
   std::vector<WorkspaceSphere> spheres;  // start ... goal
   bool reaches_goal = false;
   int tree_size = 0;
-  // Index of the last sphere containing p, -1 if none.
-  int containing(const Eigen::Vector3d& p) const;
+  // Index of the last sphere after `after` containing p, -1 if none.
+  int containing(const Eigen::Vector3d& p, int after = -1) const;
   bool contains(const Eigen::Vector3d& p) const { return containing(p) >= 0; }
 };
 
