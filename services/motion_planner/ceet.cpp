@@ -20,9 +20,9 @@
 // - epsilon_position defaults to min(delta_step, min_sphere_radius / 2) (see steer()).
 // - Extension: restarts on a new sphere sequence after Luby multiples of restart_iterations
 //   without progress along the sequence (see PlannerParams::restart_iterations and solve()).
-// - Extension: a plan the acceptance test rejects prunes a subtree; s then drops to the
-//   furthest sphere up to s that still holds an unpruned node, and the attempt's progress
-//   mark for restarts with it (see resyncSphere()).
+// - Extension: a plan the acceptance test rejects prunes a subtree; in CEET_b s then drops to
+//   the furthest sphere up to s that still holds an unpruned node, and the attempt's progress
+//   mark for restarts with it (see resyncSphere()); CEET_e keeps s (see search()).
 #include "services/motion_planner/planners.hpp"
 
 #include <algorithm>
@@ -333,7 +333,10 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
     const bool solved = n >= 0 && goalConnect(n);
     if (rejected_plans_ != rejected) {
       event = Event::kPlanRejected;
-      const int live = resyncSphere(s);
+      // Decision: only CEET_b drops s. CEET_e left at the pruned sphere escapes by its random
+      // phase, which spreads the tree; dropped, its guided search offered the same region's
+      // plans again (checked CEET_e, grasping-maze: 43.8 rejections per run against 6.9).
+      const int live = backtrack_ ? resyncSphere(s) : s;
       if (live != s) {
         enter(live);
         reached_ = std::min(reached_, live);

@@ -221,29 +221,42 @@ TEST(Planners, CeetTraceAndGammaSchedulesFollowTheirFormulas) {
 // even closer to the goal"). Reading it as "any unvisited sphere" sent s back to a sphere the
 // tree had skipped (on this seed at iterations 352, 429, ... of CEET_e), toward a next sphere
 // the tree had passed, where no node could count until the escape rule fired.
+// A rejected plan moves s back only in CEET_b: CEET_e keeps it, so that its random phase
+// spreads the tree (the checked variant, without restarts or sentinels, rejects plans often).
 TEST(Planners, CeetsCurrentSphereMovesBackOnlyByBacktrackingOrARejectedPlan) {
   using Event = ece::planning::SearchTrace::Event;
-  for (const char* planner : {"ceet_e", "ceet_b"}) {
+  for (const std::string variant : {"ceet_e", "ceet_b", "checked ceet_e"}) {
+    const bool checked = variant.rfind("checked ", 0) == 0;
+    const std::string planner = checked ? variant.substr(8) : variant;
     auto req = ece::planning::loadScene(mp::test::scenesDir() + "/grasping-maze").value().request;
     req.planner = planner;
     req.seed = 1;
     req.time_limit_s = 60;
+    if (checked) {
+      req.params.restart_iterations = 0;
+      req.params.belief_inflation = 1;
+    }
     std::vector<ece::planning::SearchTrace> trace;
     req.trace = [&trace](const ece::planning::SearchTrace& t) { trace.push_back(t); };
     const auto r = mp::planMotion(req);
-    ASSERT_TRUE(r.solved()) << planner << ": " << r.error;
-    int reached = 0;
+    ASSERT_TRUE(r.solved()) << variant << ": " << r.error;
+    int reached = 0, rejected = 0;
     for (size_t i = 1; i < trace.size(); ++i) {
       const auto& prev = trace[i - 1];
       const auto& t = trace[i];
       if (t.event == Event::kSphereReached) {
-        EXPECT_GT(t.sphere, prev.sphere) << planner << ", iteration " << t.iteration;
+        EXPECT_GT(t.sphere, prev.sphere) << variant << ", iteration " << t.iteration;
         ++reached;
-      } else if (t.event == Event::kIteration || t.event == Event::kRandomPhase) {
-        EXPECT_EQ(t.sphere, prev.sphere) << planner << ", iteration " << t.iteration;
+      } else if (t.event == Event::kIteration || t.event == Event::kRandomPhase ||
+                 (t.event == Event::kPlanRejected && planner == "ceet_e")) {
+        EXPECT_EQ(t.sphere, prev.sphere) << variant << ", iteration " << t.iteration;
       }
+      rejected += t.event == Event::kPlanRejected;
     }
-    EXPECT_GT(reached, 5) << planner << ": the tree moves along the sequence";
+    EXPECT_GT(reached, 5) << variant << ": the tree moves along the sequence";
+    if (checked) {
+      EXPECT_GT(rejected, 0) << variant << ": the case under test occurs";
+    }
   }
 }
 
