@@ -335,7 +335,8 @@ CeetPlanner::Attempt CeetPlanner::search(const Termination& termination, long pa
       event = Event::kPlanRejected;
       // Decision: only CEET_b drops s. CEET_e left at the pruned sphere escapes by its random
       // phase, which spreads the tree; dropped, its guided search offered the same region's
-      // plans again (checked CEET_e, grasping-maze: 43.8 rejections per run against 6.9).
+      // plans again (checked CEET_e, grasping-maze: 43.8 rejections per run against 6.9;
+      // bench/RESULTS.md, sessions 24-25).
       const int live = backtrack_ ? resyncSphere(s) : s;
       if (live != s) {
         enter(live);

@@ -53,9 +53,9 @@ class CeetPlanner : public BeliefTreePlanner {
   Steered steer(const belief::Belief& near, const Eigen::Vector3d& p_sample, const Eigen::Quaterniond& R_sample);
   int expandGuided(int s, int s_next, double beta);
   bool goalAction(int from, policy::Action* a) override;
-  // After the acceptance test pruned a subtree: the furthest sphere up to s that an unpruned
-  // node's mean tool frame lies in. Otherwise s would stay where only pruned nodes were, and
-  // no node could count as progress until the escape rule fired.
+  // After the acceptance test pruned a subtree (CEET_b only): the furthest sphere up to s that
+  // an unpruned node's mean tool frame lies in. Otherwise s would stay where only pruned nodes
+  // were, and no node could count as progress until the escape rule fired.
   int resyncSphere(int s) const;
   enum class Attempt { kSolved, kFailed, kOutOfPatience };
   // One CEET search (Alg. 2) on the current sphere sequence. Gives up after `patience`
