@@ -42,7 +42,7 @@ class CeetPlanner : public BeliefTreePlanner {
   // Counters exposed for tests and benchmarks.
   int backtracks() const { return backtracks_; }
   int randomPhases() const { return random_phases_; }
-  // The furthest sphere of the current sequence reached (drops after a rejected plan).
+  // The furthest sphere of the current sequence reached (CEET_b: drops after a rejected plan).
   int reachedSphere() const { return reached_; }
 
  private:

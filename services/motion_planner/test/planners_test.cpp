@@ -225,9 +225,12 @@ TEST(Planners, CeetTraceAndGammaSchedulesFollowTheirFormulas) {
 // spreads the tree (the checked variant, without restarts or sentinels, rejects plans often).
 TEST(Planners, CeetsCurrentSphereMovesBackOnlyByBacktrackingOrARejectedPlan) {
   using Event = ece::planning::SearchTrace::Event;
-  for (const std::string variant : {"ceet_e", "ceet_b", "checked ceet_e"}) {
-    const bool checked = variant.rfind("checked ", 0) == 0;
-    const std::string planner = checked ? variant.substr(8) : variant;
+  struct Variant {
+    std::string planner;
+    bool checked;  // the thesis' algorithm held to the acceptance test
+  };
+  for (const auto& [planner, checked] : {Variant{"ceet_e", false}, {"ceet_b", false}, {"ceet_e", true}}) {
+    const std::string variant = (checked ? "checked " : "") + planner;
     auto req = ece::planning::loadScene(mp::test::scenesDir() + "/grasping-maze").value().request;
     req.planner = planner;
     req.seed = 1;
